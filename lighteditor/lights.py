@@ -1,0 +1,137 @@
+"""Plain data: the four light types, the material, the camera and the preset.
+
+No GPU state lives here. All colours are linear RGB; positions are world units;
+directions are world-space vectors (any non-zero length); angles are degrees.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from typing import Literal, Union
+
+from .attenuation import DEFAULT_DISTANCE, row_for_distance
+
+Vec3 = tuple[float, float, float]
+SCENES = ("showcase", "plane")
+ENCODINGS = ("srgb", "linear")
+LIGHT_TYPES = ("ambient", "directional", "point", "spot")
+
+
+@dataclass
+class Attenuation:
+    """``1 / (constant + linear*d + quadratic*d^2)``, d in world units."""
+
+    constant: float = 1.0
+    linear: float = 0.09
+    quadratic: float = 0.032
+
+    @classmethod
+    def ogre(cls, distance: int = DEFAULT_DISTANCE) -> Attenuation:
+        row = row_for_distance(distance)
+        return cls(row.constant, row.linear, row.quadratic)
+
+    def at(self, d: float) -> float:
+        return 1.0 / (self.constant + self.linear * d + self.quadratic * d * d)
+
+
+@dataclass
+class AmbientLight:
+    """Uniform light: adds ``intensity * color * kd`` everywhere."""
+
+    color: Vec3 = (0.05, 0.05, 0.05)
+    intensity: float = 1.0
+    name: str = ""
+    enabled: bool = True
+    type: Literal["ambient"] = field(default="ambient", init=False, repr=False)
+
+
+@dataclass
+class DirectionalLight:
+    """Light from infinitely far along ``direction`` (the way the light travels)."""
+
+    color: Vec3 = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    direction: Vec3 = (-0.2, -1.0, -0.3)
+    name: str = ""
+    enabled: bool = True
+    type: Literal["directional"] = field(default="directional", init=False, repr=False)
+
+
+@dataclass
+class PointLight:
+    """Omnidirectional light at ``position`` (world units) with attenuation."""
+
+    color: Vec3 = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    position: Vec3 = (0.0, 2.0, 0.0)
+    attenuation: Attenuation = field(default_factory=Attenuation.ogre)
+    name: str = ""
+    enabled: bool = True
+    type: Literal["point"] = field(default="point", init=False, repr=False)
+
+
+@dataclass
+class SpotLight:
+    """A point light limited to a cone around ``direction``.
+
+    ``inner_cone_deg``/``outer_cone_deg`` are FULL opening angles in degrees
+    (the seed's ``cos(spotcone_fov/2)``); 0 <= inner <= outer <= 180.
+    """
+
+    color: Vec3 = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    position: Vec3 = (0.0, 4.0, 0.0)
+    direction: Vec3 = (0.0, -1.0, 0.0)
+    attenuation: Attenuation = field(default_factory=Attenuation.ogre)
+    inner_cone_deg: float = 25.0
+    outer_cone_deg: float = 35.0
+    name: str = ""
+    enabled: bool = True
+    type: Literal["spot"] = field(default="spot", init=False, repr=False)
+
+
+Light = Union[AmbientLight, DirectionalLight, PointLight, SpotLight]
+LIGHT_CLASSES: dict[str, type] = {
+    "ambient": AmbientLight,
+    "directional": DirectionalLight,
+    "point": PointLight,
+    "spot": SpotLight,
+}
+
+
+@dataclass
+class Material:
+    """Phong material: diffuse kd and specular ks (linear RGB), shininess s > 0."""
+
+    diffuse: Vec3 = (0.8, 0.8, 0.8)
+    specular: Vec3 = (0.5, 0.5, 0.5)
+    shininess: float = 32.0
+
+
+@dataclass
+class Camera:
+    """Right-handed look-at camera; vertical field of view in degrees."""
+
+    position: Vec3 = (0.0, 6.0, 12.0)
+    target: Vec3 = (0.0, 0.0, 0.0)
+    up: Vec3 = (0.0, 1.0, 0.0)
+    fov_y_deg: float = 45.0
+    near: float = 0.1
+    far: float = 500.0
+
+
+@dataclass
+class Preset:
+    """Everything a preset file holds: lights, camera, material, scene, output."""
+
+    name: str = "Untitled"
+    scene: str = "showcase"
+    camera: Camera = field(default_factory=Camera)
+    material: Material = field(default_factory=Material)
+    encoding: str = "srgb"
+    background: Vec3 = (0.05, 0.05, 0.07)
+    lights: list[Light] = field(default_factory=list)
+
+    def copy(self) -> Preset:
+        return copy.deepcopy(self)

@@ -1,0 +1,106 @@
+"""Lights -> numpy arrays for the shader's uniform blocks. Imports no moderngl.
+
+Colours are pre-multiplied by intensity, cone angles become cosines, ambient lights
+are summed into one colour, positions are made camera-relative (float64 on the
+CPU), and lights that contribute nothing (disabled, black, zero intensity) are dropped.
+Each record is a std140 struct of vec4s; its byte size is asserted.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .lights import AmbientLight, DirectionalLight, Light, PointLight, SpotLight
+
+HARD_EDGE_EPS = 1e-6   # ci - co below this: a hard spot edge (model definition)
+NEAR_LIGHT_EPS = 1e-5  # a light this close to the surface uses L = N, att = 1/Kc
+
+DIR_DTYPE = np.dtype([("color", "<f4", 4), ("L", "<f4", 4)])
+POINT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4)])
+# cone = (cos_outer, cos_inner, 1/(cos_inner - cos_outer) or 0, hard flag)
+SPOT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4),
+                       ("direction", "<f4", 4), ("cone", "<f4", 4)])
+assert DIR_DTYPE.itemsize == 32
+assert POINT_DTYPE.itemsize == 48
+assert SPOT_DTYPE.itemsize == 80
+DTYPES = {"directional": DIR_DTYPE, "point": POINT_DTYPE, "spot": SPOT_DTYPE}
+
+
+def contributes(light: Light) -> bool:
+    return light.enabled and light.intensity > 0 and max(light.color) > 0
+
+
+def cone_cosines(inner_deg: float, outer_deg: float) -> tuple[float, float, bool]:
+    """(cos_inner, cos_outer, hard) for full opening angles in degrees."""
+    ci = math.cos(math.radians(inner_deg) / 2.0)
+    co = math.cos(math.radians(outer_deg) / 2.0)
+    return ci, co, (ci - co) < HARD_EDGE_EPS
+
+
+def unit(v) -> np.ndarray:
+    a = np.asarray(v, dtype=np.float64)
+    return a / np.linalg.norm(a)
+
+
+@dataclass
+class PackedLights:
+    """What the shader needs, ready to upload. Positions are relative to ``origin``."""
+
+    ambient: np.ndarray
+    directional: np.ndarray
+    point: np.ndarray
+    spot: np.ndarray
+
+    @property
+    def counts(self) -> dict[str, int]:
+        return {"directional": len(self.directional), "point": len(self.point),
+                "spot": len(self.spot)}
+
+
+def pack(lights: list[Light], origin=(0.0, 0.0, 0.0)) -> PackedLights:
+    """Pack ``lights`` with world positions made relative to ``origin`` (the eye)."""
+    o = np.asarray(origin, dtype=np.float64)
+    live = [light for light in lights if contributes(light)]
+    ambient = np.zeros(3, dtype=np.float64)
+    dirs = [x for x in live if isinstance(x, DirectionalLight)]
+    points = [x for x in live if isinstance(x, PointLight)]
+    spots = [x for x in live if isinstance(x, SpotLight)]
+    for a in live:
+        if isinstance(a, AmbientLight):
+            ambient += a.intensity * np.asarray(a.color, dtype=np.float64)
+
+    d = np.zeros(len(dirs), DIR_DTYPE)
+    if dirs:
+        d["color"][:, :3] = [np.multiply(x.color, x.intensity) for x in dirs]
+        d["L"][:, :3] = [-unit(x.direction) for x in dirs]
+
+    p = np.zeros(len(points), POINT_DTYPE)
+    if points:
+        p["position"][:, :3] = [np.asarray(x.position, dtype=np.float64) - o for x in points]
+        p["color"][:, :3] = [np.multiply(x.color, x.intensity) for x in points]
+        p["att"][:, :3] = [(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic)
+                           for x in points]
+
+    s = np.zeros(len(spots), SPOT_DTYPE)
+    if spots:
+        s["position"][:, :3] = [np.asarray(x.position, dtype=np.float64) - o for x in spots]
+        s["color"][:, :3] = [np.multiply(x.color, x.intensity) for x in spots]
+        s["att"][:, :3] = [(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic)
+                           for x in spots]
+        s["direction"][:, :3] = [unit(x.direction) for x in spots]
+        cones = []
+        for x in spots:
+            ci, co, hard = cone_cosines(x.inner_cone_deg, x.outer_cone_deg)
+            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if hard else 0.0))
+        s["cone"] = cones
+    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s)
+
+
+def bucket(n: int) -> int:
+    """Array capacity compiled for ``n`` lights: 0, then powers of two (1, 2, 4, 8...)."""
+    if n <= 0:
+        return 0
+    return 1 << (n - 1).bit_length()

@@ -1,0 +1,390 @@
+"""Preset format v1: strict validation, loading and atomic saving.
+
+The format is documented in docs/preset-format.md. Every error is a
+:class:`PresetError` whose message names the file and the path of the bad value,
+for example ``scene.json: lights[2].attenuation.linear: must be >= 0``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from .lights import (
+    ENCODINGS,
+    SCENES,
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Light,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
+
+FORMAT = "lighteditor-preset"
+VERSION = 1
+
+
+class PresetError(ValueError):
+    """A preset that cannot be read or written; the message names file and field."""
+
+
+class _Invalid(Exception):
+    def __init__(self, path: str, message: str) -> None:
+        super().__init__(f"{path}: {message}" if path else message)
+
+
+def _join(path: str, key: str | int) -> str:
+    if isinstance(key, int):
+        return f"{path}[{key}]"
+    return f"{path}.{key}" if path else key
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _number(obj: dict, key: str, path: str, *, default: Any = None, minimum: float | None = None,
+            exclusive_min: bool = False, maximum: float | None = None) -> float:
+    p = _join(path, key)
+    if key not in obj:
+        if default is None:
+            raise _Invalid(p, "missing")
+        return default
+    v = obj[key]
+    if not _is_number(v):
+        raise _Invalid(p, f"must be a number, got {_kind(v)}")
+    if not math.isfinite(v):
+        raise _Invalid(p, f"must be a finite number, got {v}")
+    v = float(v)
+    if minimum is not None:
+        if exclusive_min and v <= minimum:
+            raise _Invalid(p, f"must be > {_fmt(minimum)}")
+        if not exclusive_min and v < minimum:
+            raise _Invalid(p, f"must be >= {_fmt(minimum)}")
+    if maximum is not None and v > maximum:
+        raise _Invalid(p, f"must be <= {_fmt(maximum)}")
+    return v
+
+
+def _fmt(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() else str(x)
+
+
+def _kind(v: Any) -> str:
+    if v is None:
+        return "null"
+    if isinstance(v, bool):
+        return "a boolean"
+    return {str: "a string", list: "a list", dict: "an object", int: "a number",
+            float: "a number"}.get(type(v), type(v).__name__)
+
+
+def _vec3(obj: dict, key: str, path: str, *, default: Any = None, non_negative: bool = False,
+          non_zero: bool = False) -> tuple[float, float, float]:
+    p = _join(path, key)
+    if key not in obj:
+        if default is None:
+            raise _Invalid(p, "missing")
+        return default
+    v = obj[key]
+    if not isinstance(v, list):
+        raise _Invalid(p, f"must be a list of 3 numbers, got {_kind(v)}")
+    if len(v) != 3:
+        raise _Invalid(p, f"must have 3 components, got {len(v)}")
+    out = []
+    for i, c in enumerate(v):
+        if not _is_number(c):
+            raise _Invalid(_join(p, i), f"must be a number, got {_kind(c)}")
+        if not math.isfinite(c):
+            raise _Invalid(_join(p, i), f"must be a finite number, got {c}")
+        if non_negative and c < 0:
+            raise _Invalid(_join(p, i), "must be >= 0")
+        out.append(float(c))
+    if non_zero and math.sqrt(sum(c * c for c in out)) < 1e-12:
+        raise _Invalid(p, "must not be a zero-length vector")
+    return (out[0], out[1], out[2])
+
+
+def _string(obj: dict, key: str, path: str, default: str | None = None,
+            choices: tuple[str, ...] | None = None) -> str:
+    p = _join(path, key)
+    if key not in obj:
+        if default is None:
+            raise _Invalid(p, "missing")
+        return default
+    v = obj[key]
+    if not isinstance(v, str):
+        raise _Invalid(p, f"must be a string, got {_kind(v)}")
+    if choices is not None and v not in choices:
+        raise _Invalid(p, f"must be one of {', '.join(repr(c) for c in choices)}, got {v!r}")
+    return v
+
+
+def _bool(obj: dict, key: str, path: str, default: bool) -> bool:
+    if key not in obj:
+        return default
+    v = obj[key]
+    if not isinstance(v, bool):
+        raise _Invalid(_join(path, key), f"must be true or false, got {_kind(v)}")
+    return v
+
+
+def _object(v: Any, path: str, allowed: set[str]) -> dict:
+    if not isinstance(v, dict):
+        raise _Invalid(path, f"must be an object, got {_kind(v)}")
+    unknown = sorted(set(v) - allowed)
+    if unknown:
+        key = unknown[0]
+        hint = _close_match(key, allowed)
+        raise _Invalid(_join(path, key), "unknown key" + (f" (did you mean {hint!r}?)" if hint else ""))
+    return v
+
+
+def _close_match(key: str, allowed: set[str]) -> str | None:
+    import difflib
+
+    m = difflib.get_close_matches(key, sorted(allowed), n=1, cutoff=0.6)
+    return m[0] if m else None
+
+
+_TOP = {"format", "version", "name", "scene", "camera", "material", "output", "background", "lights"}
+_CAMERA = {"position", "target", "up", "fov_y_deg", "near", "far"}
+_MATERIAL = {"diffuse", "specular", "shininess"}
+_ATT = {"constant", "linear", "quadratic"}
+_COMMON = {"type", "name", "enabled", "color", "intensity"}
+_LIGHT_KEYS = {
+    "ambient": _COMMON,
+    "directional": _COMMON | {"direction"},
+    "point": _COMMON | {"position", "attenuation"},
+    "spot": _COMMON | {"position", "direction", "attenuation", "inner_cone_deg", "outer_cone_deg"},
+}
+
+
+def _parse_attenuation(obj: dict, path: str) -> Attenuation:
+    if "attenuation" not in obj:
+        return Attenuation.ogre()
+    p = _join(path, "attenuation")
+    a = _object(obj["attenuation"], p, _ATT)
+    return Attenuation(
+        constant=_number(a, "constant", p, minimum=0.0, exclusive_min=True),
+        linear=_number(a, "linear", p, minimum=0.0),
+        quadratic=_number(a, "quadratic", p, minimum=0.0),
+    )
+
+
+def _parse_light(v: Any, path: str) -> Light:
+    if not isinstance(v, dict):
+        raise _Invalid(path, f"must be an object, got {_kind(v)}")
+    kind = _string(v, "type", path, choices=tuple(_LIGHT_KEYS))
+    _object(v, path, _LIGHT_KEYS[kind])
+    common = dict(
+        color=_vec3(v, "color", path, non_negative=True),
+        intensity=_number(v, "intensity", path, default=1.0, minimum=0.0),
+        name=_string(v, "name", path, default=""),
+        enabled=_bool(v, "enabled", path, True),
+    )
+    if kind == "ambient":
+        return AmbientLight(**common)
+    if kind == "directional":
+        return DirectionalLight(direction=_vec3(v, "direction", path, non_zero=True), **common)
+    position = _vec3(v, "position", path)
+    att = _parse_attenuation(v, path)
+    if kind == "point":
+        return PointLight(position=position, attenuation=att, **common)
+    inner = _number(v, "inner_cone_deg", path, minimum=0.0, maximum=180.0)
+    outer = _number(v, "outer_cone_deg", path, minimum=0.0, exclusive_min=True, maximum=180.0)
+    if inner > outer:
+        raise _Invalid(_join(path, "inner_cone_deg"),
+                       f"must be <= outer_cone_deg ({_fmt(outer)}), got {_fmt(inner)}")
+    return SpotLight(position=position, direction=_vec3(v, "direction", path, non_zero=True),
+                     attenuation=att, inner_cone_deg=inner, outer_cone_deg=outer, **common)
+
+
+def preset_from_dict(data: Any) -> Preset:
+    """Validate a decoded JSON document; raises PresetError (without a file name)."""
+    try:
+        return _parse(data)
+    except _Invalid as e:
+        raise PresetError(str(e)) from None
+
+
+def _parse(data: Any) -> Preset:
+    if not isinstance(data, dict):
+        raise _Invalid("", f"the document must be a JSON object, got {_kind(data)}")
+    if "format" not in data:
+        raise _Invalid("format", f"missing (expected {FORMAT!r})")
+    if data["format"] != FORMAT:
+        raise _Invalid("format", f"must be {FORMAT!r}, got {data['format']!r}")
+    if "version" not in data:
+        raise _Invalid("version", f"missing (expected {VERSION})")
+    if not _is_number(data["version"]) or data["version"] != VERSION:
+        raise _Invalid("version", f"unsupported version {data['version']!r} (this build reads {VERSION})")
+    _object(data, "", _TOP)
+    preset = Preset(
+        name=_string(data, "name", "", default="Untitled"),
+        scene=_string(data, "scene", "", default="showcase", choices=SCENES),
+        background=_vec3(data, "background", "", default=(0.05, 0.05, 0.07), non_negative=True),
+    )
+    if "camera" in data:
+        c = _object(data["camera"], "camera", _CAMERA)
+        d = Camera()
+        cam = Camera(
+            position=_vec3(c, "position", "camera", default=d.position),
+            target=_vec3(c, "target", "camera", default=d.target),
+            up=_vec3(c, "up", "camera", default=d.up, non_zero=True),
+            fov_y_deg=_number(c, "fov_y_deg", "camera", default=d.fov_y_deg, minimum=0.0,
+                              exclusive_min=True),
+            near=_number(c, "near", "camera", default=d.near, minimum=0.0, exclusive_min=True),
+            far=_number(c, "far", "camera", default=d.far, minimum=0.0, exclusive_min=True),
+        )
+        if cam.fov_y_deg >= 180.0:
+            raise _Invalid("camera.fov_y_deg", "must be < 180")
+        if cam.far <= cam.near:
+            raise _Invalid("camera.far", f"must be > near ({_fmt(cam.near)})")
+        fwd = [t - p for t, p in zip(cam.target, cam.position)]
+        n = math.sqrt(sum(x * x for x in fwd))
+        if n < 1e-9:
+            raise _Invalid("camera.target", "must differ from camera.position")
+        up = cam.up
+        cross = (fwd[1] * up[2] - fwd[2] * up[1], fwd[2] * up[0] - fwd[0] * up[2],
+                 fwd[0] * up[1] - fwd[1] * up[0])
+        if math.sqrt(sum(x * x for x in cross)) < 1e-9 * n * math.sqrt(sum(x * x for x in up)):
+            raise _Invalid("camera.up", "must not be parallel to the view direction")
+        preset.camera = cam
+    if "material" in data:
+        m = _object(data["material"], "material", _MATERIAL)
+        d = Material()
+        preset.material = Material(
+            diffuse=_vec3(m, "diffuse", "material", default=d.diffuse, non_negative=True),
+            specular=_vec3(m, "specular", "material", default=d.specular, non_negative=True),
+            shininess=_number(m, "shininess", "material", default=d.shininess, minimum=0.0,
+                              exclusive_min=True),
+        )
+    if "output" in data:
+        o = _object(data["output"], "output", {"encoding"})
+        preset.encoding = _string(o, "encoding", "output", default="srgb", choices=ENCODINGS)
+    if "lights" in data:
+        if not isinstance(data["lights"], list):
+            raise _Invalid("lights", f"must be a list, got {_kind(data['lights'])}")
+        preset.lights = [_parse_light(v, f"lights[{i}]") for i, v in enumerate(data["lights"])]
+    return preset
+
+
+def _reject_constant(token: str) -> float:
+    raise ValueError(f"{token} is not valid JSON (numbers must be finite)")
+
+
+def loads(text: str, source: str = "<string>") -> Preset:
+    """Parse and validate preset JSON text; ``source`` names it in messages."""
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as e:
+        raise PresetError(f"{source}: not valid JSON: {e.msg} (line {e.lineno}, column {e.colno})") from None
+    except ValueError as e:
+        raise PresetError(f"{source}: {e}") from None
+    try:
+        return _parse(data)
+    except _Invalid as e:
+        raise PresetError(f"{source}: {e}") from None
+
+
+def load(path: str | os.PathLike) -> Preset:
+    """Read and validate a preset file. Never partially applies anything."""
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except FileNotFoundError:
+        raise PresetError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise PresetError(f"{p}: is a folder, not a preset file") from None
+    except OSError as e:
+        raise PresetError(f"{p}: cannot read: {e.strerror}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise PresetError(f"{p}: not valid JSON: the file is not UTF-8 text") from None
+    return loads(text, str(p))
+
+
+def _light_dict(light: Light) -> dict:
+    d: dict[str, Any] = {"type": light.type}
+    if light.name:
+        d["name"] = light.name
+    if not light.enabled:
+        d["enabled"] = False
+    d["color"] = list(light.color)
+    d["intensity"] = light.intensity
+    if isinstance(light, DirectionalLight):
+        d["direction"] = list(light.direction)
+    if isinstance(light, (PointLight, SpotLight)):
+        d["position"] = list(light.position)
+    if isinstance(light, SpotLight):
+        d["direction"] = list(light.direction)
+    if isinstance(light, (PointLight, SpotLight)):
+        a = light.attenuation
+        d["attenuation"] = {"constant": a.constant, "linear": a.linear, "quadratic": a.quadratic}
+    if isinstance(light, SpotLight):
+        d["inner_cone_deg"] = light.inner_cone_deg
+        d["outer_cone_deg"] = light.outer_cone_deg
+    return d
+
+
+def preset_to_dict(preset: Preset) -> dict:
+    c, m = preset.camera, preset.material
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "name": preset.name,
+        "scene": preset.scene,
+        "camera": {"position": list(c.position), "target": list(c.target), "up": list(c.up),
+                   "fov_y_deg": c.fov_y_deg, "near": c.near, "far": c.far},
+        "material": {"diffuse": list(m.diffuse), "specular": list(m.specular),
+                     "shininess": m.shininess},
+        "output": {"encoding": preset.encoding},
+        "background": list(preset.background),
+        "lights": [_light_dict(light) for light in preset.lights],
+    }
+
+
+def dumps(preset: Preset) -> str:
+    data = preset_to_dict(preset)
+    text = json.dumps(data, indent=2, allow_nan=False)
+    # Refuse to write what we could not read back.
+    preset_from_dict(json.loads(text))
+    return text + "\n"
+
+
+def save(preset: Preset, path: str | os.PathLike) -> None:
+    """Write atomically: a temporary file beside the target, fsync, then rename."""
+    p = Path(path)
+    try:
+        text = dumps(preset)
+    except (PresetError, ValueError) as e:
+        raise PresetError(f"{p}: refusing to save an invalid preset: {e}") from None
+    if not p.parent.is_dir():
+        raise PresetError(f"{p}: cannot save: folder {p.parent} does not exist")
+    fd, tmp = None, None
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            fd = None
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, p)
+        tmp = None
+    except OSError as e:
+        raise PresetError(f"{p}: cannot save: {e.strerror or e}") from None
+    finally:
+        if fd is not None:
+            os.close(fd)
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)

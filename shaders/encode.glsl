@@ -1,0 +1,23 @@
+#version 330 core
+// Final pass: clamp linear radiance to [0, 1] and apply the output encoding.
+// Done here, not with GL_FRAMEBUFFER_SRGB, so the UI can be drawn afterwards.
+
+#if defined VERTEX_SHADER
+out vec2 v_uv;
+void main() {
+    // one triangle covering the viewport
+    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+
+#elif defined FRAGMENT_SHADER
+#include "include/encode_srgb.glsl"
+uniform sampler2D u_radiance;
+uniform ivec2 u_offset;    // window pixel of the viewport's lower-left corner
+uniform int u_encoding;    // 0: linear, 1: sRGB
+out vec4 f_color;
+void main() {
+    vec3 c = clamp(texelFetch(u_radiance, ivec2(gl_FragCoord.xy) - u_offset, 0).rgb, 0.0, 1.0);
+    f_color = vec4(u_encoding == 1 ? encode_srgb(c) : c, 1.0);
+}
+#endif

@@ -1,0 +1,73 @@
+// Attenuation, the spot cone and the Phong terms. Mirrored function by function,
+// with the same names, in lighteditor/reference.py.
+
+const float NEAR_LIGHT_EPS = 1e-5;
+
+float attenuation(vec3 att, float d) {
+    return 1.0 / (att.x + att.y * d + att.z * d * d);
+}
+
+float spot_factor(float cos_theta, vec4 cone) {
+    if (cone.w > 0.5) {
+        return cos_theta >= cone.x ? 1.0 : 0.0;
+    }
+    return clamp((cos_theta - cone.x) * cone.z, 0.0, 1.0);
+}
+
+// Diffuse + specular of one light of radiance `radiance` arriving along unit L.
+vec3 direct_light(vec3 radiance, vec3 L, vec3 N, vec3 V) {
+    float n_dot_l = dot(N, L);
+    if (n_dot_l <= 0.0) {
+        return vec3(0.0);
+    }
+    vec3 R = reflect(-L, N);
+    float r_dot_v = max(dot(R, V), 0.0);
+    float spec = r_dot_v > 0.0 ? pow(r_dot_v, u_shininess) : 0.0;
+    return radiance * (u_kd * n_dot_l + u_ks * spec);
+}
+
+// Unit vector to a positional light and its distance; L = N when the light is
+// within NEAR_LIGHT_EPS of the surface point.
+vec3 light_vector(vec3 light_pos, vec3 P, vec3 N, out float d) {
+    vec3 Lv = light_pos - P;
+    d = length(Lv);
+    return d < NEAR_LIGHT_EPS ? N : Lv / d;
+}
+
+vec3 point_light(PointLight light, vec3 P, vec3 N, vec3 V) {
+    float d;
+    vec3 L = light_vector(light.position.xyz, P, N, d);
+    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att.xyz, d);
+    return direct_light(light.color.rgb * att, L, N, V);
+}
+
+vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
+    float d;
+    vec3 L = light_vector(light.position.xyz, P, N, d);
+    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att.xyz, d);
+    float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
+    return direct_light(light.color.rgb * (att * spot), L, N, V);
+}
+
+// Sum of every light at camera-relative position P with unit normal N.
+vec3 shade(vec3 P, vec3 N) {
+    float dist = length(P);
+    vec3 V = dist > 0.0 ? -P / dist : N;
+    vec3 c = u_ambient * u_kd;
+#if DIR_CAP > 0
+    for (int i = 0; i < u_num_dir; ++i) {
+        c += direct_light(u_dir[i].color.rgb, u_dir[i].L.xyz, N, V);
+    }
+#endif
+#if POINT_CAP > 0
+    for (int i = 0; i < u_num_point; ++i) {
+        c += point_light(u_point[i], P, N, V);
+    }
+#endif
+#if SPOT_CAP > 0
+    for (int i = 0; i < u_num_spot; ++i) {
+        c += spot_light(u_spot[i], P, N, V);
+    }
+#endif
+    return c;
+}

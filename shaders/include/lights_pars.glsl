@@ -1,0 +1,38 @@
+// Declarations: light records (std140, one vec4 per field, see lighteditor/packing.py)
+// and the uniform blocks. DIR_CAP, POINT_CAP, SPOT_CAP are #defined by the loader;
+// a type with capacity 0 compiles out.
+
+struct DirLight {
+    vec4 color;      // rgb: linear colour * intensity
+    vec4 L;          // xyz: unit vector towards the light (= -direction)
+};
+struct PointLight {
+    vec4 position;   // xyz: camera-relative world position
+    vec4 color;      // rgb: linear colour * intensity
+    vec4 att;        // x: Kc, y: Kl, z: Kq
+};
+struct SpotLight {
+    vec4 position;
+    vec4 color;
+    vec4 att;
+    vec4 direction;  // xyz: unit spot direction D
+    vec4 cone;       // x: cos(outer/2), y: cos(inner/2), z: 1/(y-x) (soft), w: 1 if hard edge
+};
+
+uniform vec3 u_ambient;   // sum of ambient lights (linear rgb)
+uniform vec3 u_kd;
+uniform vec3 u_ks;
+uniform float u_shininess;
+
+#if DIR_CAP > 0
+layout(std140) uniform DirBlock { DirLight u_dir[DIR_CAP]; };
+uniform int u_num_dir;
+#endif
+#if POINT_CAP > 0
+layout(std140) uniform PointBlock { PointLight u_point[POINT_CAP]; };
+uniform int u_num_point;
+#endif
+#if SPOT_CAP > 0
+layout(std140) uniform SpotBlock { SpotLight u_spot[SPOT_CAP]; };
+uniform int u_num_spot;
+#endif
