@@ -175,16 +175,48 @@ def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
     N = np.broadcast_to(np.array([0.0, 1.0, 0.0]), P.shape)
     Ps = np.where(covered[..., None], P, 0.0)
     lit = shade(preset, Ps, N)
-    for light in preset.lights:
-        if isinstance(light, SpotLight) and contributes(light):
-            ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
-            L, _ = light_vector(light.position, Ps, N)
-            cos_theta = _dot(-L, unit(light.direction))
-            if hard:
-                reliable &= np.abs(cos_theta - co) > 1e-4
+    reliable &= ~_discontinuities(preset, Ps, N)
     bg = np.asarray(preset.background, dtype=np.float64)
     linear = np.where(covered[..., None], lit, bg)
     return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=preset.encoding)
+
+
+def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray:
+    """Where the model itself jumps, so float32 noise on either side is not an error:
+    a hard spot edge, grazing light (N.L = 0) where the specular term, which the
+    model switches on at N.L > 0, is visible, and R.V = 0 when shininess < 1."""
+    out = np.zeros(P.shape[:-1], dtype=bool)
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    V = E - P
+    V /= np.maximum(np.linalg.norm(V, axis=-1), 1e-300)[..., None]
+    ks = max(preset.material.specular)
+    for light in preset.lights:
+        if not contributes(light) or isinstance(light, AmbientLight):
+            continue
+        if isinstance(light, DirectionalLight):
+            L = np.broadcast_to(-unit(light.direction), P.shape)
+            scale = np.ones(P.shape[:-1])
+        else:
+            L, d = light_vector(light.position, P, N)
+            scale = _att(light, d)
+            if isinstance(light, SpotLight):
+                ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
+                cos_theta = _dot(-L, unit(light.direction))
+                if hard:
+                    out |= np.abs(cos_theta - co) < 1e-4
+                scale = scale * np.clip((cos_theta - co) / max(ci - co, 1e-6) + 1.0, 0.0, 1.0)
+        n_dot_l = _dot(N, L)
+        R = 2.0 * n_dot_l[..., None] * N - L
+        r_dot_v = _dot(R, V)
+        s = preset.material.shininess
+        with np.errstate(under="ignore"):
+            spec = np.power(np.maximum(r_dot_v, 0.0), s)
+        radiance = light.intensity * max(light.color) * ks * scale
+        # 1e-4 linear: a third of a step near black in sRGB
+        out |= (np.abs(n_dot_l) < 1e-5) & (radiance * spec > 1e-4)
+        # with s < 1, pow(x, s) jumps from 0 at R.V = 0 to visible values just above it
+        out |= (n_dot_l > 0) & (np.abs(r_dot_v) < 1e-4) & (radiance * 1e-4**s > 1e-4)
+    return out
 
 
 def _any_neighbour_covered(preset: Preset, width: int, height: int) -> np.ndarray:

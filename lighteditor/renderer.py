@@ -55,6 +55,18 @@ def make_program(ctx: moderngl.Context, name: str, defines: dict[str, int] | Non
         raise RenderError(f"shader {name} {d} failed to compile: {e}") from None
 
 
+def _set(prog: moderngl.Program, name: str, value) -> None:
+    """Set a uniform the compiler may have optimised out (e.g. u_ks with no direct lights)."""
+    if name in prog:
+        prog[name].value = value
+
+
+def _write(prog: moderngl.Program, name: str, matrix: np.ndarray) -> None:
+    """Write a float64 matrix (pyrr layout) as float32, if the uniform is active."""
+    if name in prog:
+        prog[name].write(np.ascontiguousarray(matrix, dtype="f4").tobytes())
+
+
 @dataclass
 class DrawItem:
     vao: object
@@ -92,10 +104,6 @@ class Renderer:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        try:
-            moderngl_window.ctx()
-        except ValueError:
-            moderngl_window.activate_context(ctx=ctx)
         self.stats = Stats()
         self._programs: dict[tuple[int, int, int], moderngl.Program] = {}
         self._encode = make_program(ctx, "encode.glsl")
@@ -103,6 +111,7 @@ class Renderer:
         self._ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
         self._scenes: dict[str, list[DrawItem]] = {}
         self._packed: PackedLights | None = None
+        self._packed_key: tuple | None = None
         self._dirty = True
         self._radiance: tuple[moderngl.Texture, moderngl.Renderbuffer, moderngl.Framebuffer] | None = None
         self.limits = {
@@ -120,7 +129,10 @@ class Renderer:
         self._dirty = True
 
     def _update(self, preset: Preset) -> PackedLights:
-        if not self._dirty and self._packed is not None:
+        # A different preset object or a moved camera re-packs by itself; edits made
+        # in place to the same preset need mark_dirty().
+        key = (id(preset), tuple(preset.camera.position))
+        if not self._dirty and self._packed is not None and key == self._packed_key:
             return self._packed
         packed = pack(preset.lights, preset.camera.position)
         self.stats.packs += 1
@@ -141,6 +153,7 @@ class Renderer:
             buf.write(data.tobytes())
             self.stats.uploads += 1
         self._packed = packed
+        self._packed_key = key
         self._dirty = False
         return packed
 
@@ -190,11 +203,11 @@ class Renderer:
         ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)
         m = preset.material
-        prog["u_ambient"].value = tuple(float(x) for x in packed.ambient)
-        prog["u_kd"].value = tuple(m.diffuse)
-        prog["u_ks"].value = tuple(m.specular)
-        prog["u_shininess"].value = float(m.shininess)
-        prog["u_view_proj"].write(self.view_proj(preset, size).astype("f4").tobytes())
+        _set(prog, "u_ambient", tuple(float(x) for x in packed.ambient))
+        _set(prog, "u_kd", tuple(m.diffuse))
+        _set(prog, "u_ks", tuple(m.specular))
+        _set(prog, "u_shininess", float(m.shininess))
+        _write(prog, "u_view_proj", self.view_proj(preset, size))
         for binding, kind in enumerate(("directional", "point", "spot")):
             n = packed.counts[kind]
             uname = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot"}[kind]
@@ -202,16 +215,26 @@ class Renderer:
                 prog[uname].value = n
                 self._ubos[kind].bind_to_uniform_block(binding)
         for item in self.scene_items(preset.scene):
-            prog["u_model_rel"].write(cam.model_relative(item.model, preset.camera).astype("f4").tobytes())
-            prog["u_normal_matrix"].write(cam.normal_matrix(item.model).astype("f4").tobytes())
+            _write(prog, "u_model_rel", cam.model_relative(item.model, preset.camera))
+            _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))
             item.vao.render(prog)
         self.stats.frames += 1
         return tex
 
     def scene_items(self, scene: str) -> list[DrawItem]:
         if scene not in self._scenes:
+            self._activate()
             self._scenes[scene] = _scene_items(scene)
         return self._scenes[scene]
+
+    def _activate(self) -> None:
+        """moderngl-window's geometry creates buffers in its active context: make it ours."""
+        try:
+            current = moderngl_window.ctx()
+        except ValueError:
+            current = None
+        if current is not self.ctx:
+            moderngl_window.activate_context(ctx=self.ctx)
 
     def encode_to(self, fbo: moderngl.Framebuffer, encoding: str,
                   viewport: tuple[int, int, int, int] | None = None) -> None:

@@ -1,0 +1,61 @@
+"""Shared fixtures: one headless GL context for the session (skips where no GL exists)."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+EXAMPLE = {
+    "format": "lighteditor-preset", "version": 1, "name": "Three lights", "scene": "plane",
+    "camera": {"position": [0, 6, 12], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 45,
+               "near": 0.1, "far": 500},
+    "material": {"diffuse": [0.8, 0.8, 0.8], "specular": [0.5, 0.5, 0.5], "shininess": 32},
+    "output": {"encoding": "srgb"}, "background": [0.05, 0.05, 0.07],
+    "lights": [
+        {"type": "ambient", "name": "fill", "color": [0.05, 0.05, 0.05]},
+        {"type": "directional", "color": [0.4, 0.4, 0.35], "intensity": 1.0, "direction": [-0.2, -1, -0.3]},
+        {"type": "point", "color": [1, 0.6, 0.2], "position": [2, 1.5, 1],
+         "attenuation": {"constant": 1, "linear": 0.09, "quadratic": 0.032}},
+        {"type": "spot", "color": [0.3, 0.6, 1], "position": [-2, 5, -1], "direction": [0.3, -1, 0.1],
+         "attenuation": {"constant": 1, "linear": 0.09, "quadratic": 0.032},
+         "inner_cone_deg": 25, "outer_cone_deg": 35},
+    ],
+}
+
+
+@pytest.fixture
+def example_doc() -> dict:
+    return copy.deepcopy(EXAMPLE)
+
+
+@pytest.fixture
+def write_json(tmp_path):
+    def write(doc, name="preset.json") -> Path:
+        p = tmp_path / name
+        p.write_text(doc if isinstance(doc, str) else json.dumps(doc), encoding="utf-8")
+        return p
+
+    return write
+
+
+@pytest.fixture(scope="session")
+def gl_ctx():
+    from lighteditor.renderer import RenderError, create_headless_context
+
+    try:
+        ctx = create_headless_context()
+    except RenderError as e:
+        pytest.skip(f"no OpenGL context: {e}")
+    yield ctx
+
+
+@pytest.fixture(scope="session")
+def renderer(gl_ctx):
+    from lighteditor.renderer import Renderer
+
+    return Renderer(gl_ctx)
