@@ -68,3 +68,27 @@ def match_row(
         ):
             return row
     return None
+
+
+def one_step_linear(encoding: str) -> float:
+    """Linear radiance of one 8-bit step above black in the output encoding."""
+    return 1.0 / 255.0 / (12.92 if encoding == "srgb" else 1.0)
+
+
+def reach(constant: float, linear: float, quadratic: float, peak: float, threshold: float) -> float:
+    """Distance (world units) beyond which ``peak * att(d)`` stays below ``threshold``.
+
+    ``peak`` is the light's largest radiance before attenuation (intensity * max colour *
+    the largest material response). Returns 0 when it never reaches the threshold and
+    ``inf`` when it never falls below it (no linear or quadratic term).
+    """
+    import math
+
+    k = peak / threshold - constant      # solve Kq d^2 + Kl d - k = 0
+    if k <= 0:
+        return 0.0
+    if quadratic > 0:
+        return (-linear + math.sqrt(linear * linear + 4.0 * quadratic * k)) / (2.0 * quadratic)
+    if linear > 0:
+        return k / linear
+    return math.inf

@@ -299,3 +299,30 @@ def create_headless_context() -> moderngl.Context:
             return moderngl.create_standalone_context(require=330)
         except Exception:  # noqa: BLE001
             raise RenderError(f"no OpenGL 3.3 context available (EGL: {first})") from None
+
+
+class GizmoDrawer:
+    """Draws gizmo line lists (from lighteditor.editor.gizmos) over the encoded image."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.prog = make_program(ctx, "gizmo.glsl")
+        self.buf = ctx.buffer(reserve=7 * 4 * 64, dynamic=True)
+        self.vao = ctx.vertex_array(self.prog, [(self.buf, "3f 4f", "in_position", "in_color")])
+
+    def draw(self, fbo: moderngl.Framebuffer, lines: np.ndarray, view_proj: np.ndarray,
+             viewport: tuple[int, int, int, int]) -> None:
+        if len(lines) == 0:
+            return
+        data = np.ascontiguousarray(lines, dtype="f4").tobytes()
+        if len(data) > self.buf.size:
+            self.buf.orphan(len(data))
+        self.buf.write(data)
+        fbo.use()
+        fbo.viewport = viewport
+        self.ctx.disable(moderngl.DEPTH_TEST)
+        self.ctx.enable(moderngl.BLEND)
+        self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        _write(self.prog, "u_view_proj", view_proj)
+        self.vao.render(moderngl.LINES, vertices=len(lines))
+        self.ctx.disable(moderngl.BLEND)

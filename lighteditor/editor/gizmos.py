@@ -1,0 +1,144 @@
+"""Light gizmos as line lists (numpy only), and picking lights on screen.
+
+Lines are camera-relative world positions (x, y, z) with an RGBA colour per vertex,
+drawn by :class:`lighteditor.renderer.GizmoDrawer` after the encode pass, so they
+never reach an exported screenshot.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..attenuation import one_step_linear, reach
+from ..lights import DirectionalLight, PointLight, Preset, SpotLight
+from ..packing import unit
+
+SELECTED = (1.0, 0.85, 0.1, 1.0)
+
+
+def _perp(d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    a = np.array([1.0, 0.0, 0.0]) if abs(d[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    u = np.cross(d, a)
+    u /= np.linalg.norm(u)
+    return u, np.cross(d, u)
+
+
+def _circle(centre, u, v, r, n=48):
+    t = np.linspace(0, 2 * math.pi, n + 1)
+    pts = centre + r * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
+    return np.repeat(pts, 2, axis=0)[1:-1]
+
+
+def light_range(light, preset: Preset) -> float:
+    """Distance where the light's largest contribution falls below one 8-bit step."""
+    m = preset.material
+    peak = light.intensity * max(light.color) * (max(m.diffuse) + max(m.specular))
+    a = light.attenuation
+    return reach(a.constant, a.linear, a.quadratic, peak, one_step_linear(preset.encoding))
+
+
+def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> np.ndarray:
+    """(N, 7) float32 vertices, pairs of line end points, camera-relative."""
+    eye = np.asarray(preset.camera.position, dtype=np.float64)
+    target = np.asarray(preset.camera.target, dtype=np.float64)
+    segs: list[tuple[np.ndarray, tuple]] = []
+
+    def add(points, colour):
+        segs.append((np.asarray(points, dtype=np.float64).reshape(-1, 3), colour))
+
+    for i, light in enumerate(preset.lights):
+        base = tuple(min(1.0, 0.35 + 0.65 * c) for c in light.color) + (1.0,)
+        if not light.enabled:
+            base = (0.4, 0.4, 0.4, 1.0)
+        colour = SELECTED if i == selected else base
+        if isinstance(light, (PointLight, SpotLight)):
+            p = np.asarray(light.position, dtype=np.float64)
+            size = 0.04 * np.linalg.norm(p - eye)
+            if show.get("icons", True):
+                for axis in np.eye(3):
+                    add([p - size * axis, p + size * axis], colour)
+                for d in ([1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]):
+                    v = unit(d) * size * 0.6
+                    add([p - v, p + v], colour)
+            if show.get("ranges", False):
+                r = light_range(light, preset)
+                if math.isfinite(r) and r > 0:
+                    for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]),
+                                 (np.eye(3)[1], np.eye(3)[2])):
+                        add(_circle(p, u, v, r), colour[:3] + (0.6,))
+        if isinstance(light, SpotLight):
+            d = unit(light.direction)
+            u, v = _perp(d)
+            r = light_range(light, preset)
+            length = min(r if math.isfinite(r) else 10.0, 0.25 * np.linalg.norm(p - eye) + 2.0)
+            if show.get("cones", True):
+                for angle, alpha in ((light.inner_cone_deg, 1.0), (light.outer_cone_deg, 0.55)):
+                    half = math.radians(min(angle, 179.0)) / 2.0
+                    c = p + d * length * math.cos(half)
+                    rad = length * math.sin(half)
+                    col = colour[:3] + (alpha,)
+                    add(_circle(c, u, v, rad), col)
+                    for k in range(4):
+                        t = k * math.pi / 2
+                        add([p, c + rad * (math.cos(t) * u + math.sin(t) * v)], col)
+            if show.get("directions", True):
+                add([p, p + d * length * 0.5], colour)
+        if isinstance(light, DirectionalLight) and show.get("directions", True):
+            d = unit(light.direction)
+            scale = 0.15 * np.linalg.norm(target - eye)
+            start = target - d * scale * 2.0
+            add([start, start + d * scale], colour)
+            u, v = _perp(d)
+            tip = start + d * scale
+            for w in (u, -u, v, -v):
+                add([tip, tip - d * scale * 0.25 + w * scale * 0.1], colour)
+    if not segs:
+        return np.zeros((0, 7), dtype=np.float32)
+    out = []
+    for pts, colour in segs:
+        rows = np.empty((len(pts), 7))
+        rows[:, :3] = pts - eye
+        rows[:, 3:] = colour
+        out.append(rows)
+    return np.concatenate(out).astype(np.float32)
+
+
+def anchor(light, preset: Preset) -> np.ndarray | None:
+    """World point that represents a light on screen (None for ambient)."""
+    if isinstance(light, (PointLight, SpotLight)):
+        return np.asarray(light.position, dtype=np.float64)
+    if isinstance(light, DirectionalLight):
+        eye = np.asarray(preset.camera.position, dtype=np.float64)
+        target = np.asarray(preset.camera.target, dtype=np.float64)
+        return target - unit(light.direction) * 0.15 * np.linalg.norm(target - eye) * 2.0
+    return None
+
+
+def project(point: np.ndarray, preset: Preset, view_proj: np.ndarray,
+            size: tuple[int, int]) -> tuple[float, float] | None:
+    """Window pixel (x right, y down) of a world point, or None behind the camera."""
+    rel = np.append(point - np.asarray(preset.camera.position, dtype=np.float64), 1.0)
+    clip = rel @ view_proj
+    if clip[3] <= 1e-9:
+        return None
+    ndc = clip[:3] / clip[3]
+    return ((ndc[0] + 1) * 0.5 * size[0], (1 - ndc[1]) * 0.5 * size[1])
+
+
+def pick(preset: Preset, view_proj: np.ndarray, size: tuple[int, int], x: float, y: float,
+         radius: float = 14.0) -> int | None:
+    """Index of the light whose gizmo is nearest to window pixel (x, y), within radius."""
+    best, best_d = None, radius
+    for i, light in enumerate(preset.lights):
+        a = anchor(light, preset)
+        if a is None:
+            continue
+        s = project(a, preset, view_proj, size)
+        if s is None:
+            continue
+        d = math.hypot(s[0] - x, s[1] - y)
+        if d <= best_d:
+            best, best_d = i, d
+    return best

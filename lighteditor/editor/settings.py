@@ -1,0 +1,69 @@
+"""Per-user settings: window geometry, recent files, screenshot folder, ImGui layout.
+
+Stored under ``$LIGHTEDITOR_CONFIG_DIR`` or ``$XDG_CONFIG_HOME/lighteditor``
+(``~/.config/lighteditor``). A broken settings file is ignored, never fatal.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+
+def config_dir() -> Path:
+    env = os.environ.get("LIGHTEDITOR_CONFIG_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CONFIG_HOME") or str(Path.home() / ".config")
+    return Path(base) / "lighteditor"
+
+
+@dataclass
+class Settings:
+    window_size: tuple[int, int] = (1280, 800)
+    window_position: tuple[int, int] | None = None
+    recent: list[str] = field(default_factory=list)
+    screenshot_dir: str = ""
+    screenshot_size: tuple[int, int] | None = None
+    gizmos: dict[str, bool] = field(default_factory=lambda: {
+        "icons": True, "cones": True, "directions": True, "ranges": False})
+
+    @property
+    def user_presets(self) -> Path:
+        return config_dir() / "presets"
+
+    @property
+    def imgui_ini(self) -> Path:
+        return config_dir() / "imgui.ini"
+
+    def add_recent(self, path: Path) -> None:
+        p = str(Path(path).resolve())
+        self.recent = [p] + [r for r in self.recent if r != p][:9]
+
+    @classmethod
+    def load(cls) -> Settings:
+        s = cls()
+        try:
+            data = json.loads((config_dir() / "settings.json").read_text(encoding="utf-8"))
+            if isinstance(data, dict):
+                for key, value in data.items():
+                    if hasattr(s, key) and value is not None:
+                        default = getattr(s, key)
+                        if isinstance(default, tuple):
+                            value = tuple(int(v) for v in value)
+                        setattr(s, key, value)
+        except (OSError, ValueError, TypeError):
+            pass
+        return s
+
+    def save(self) -> None:
+        d = config_dir()
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            tmp = d / "settings.json.tmp"
+            tmp.write_text(json.dumps(asdict(self), indent=2), encoding="utf-8")
+            os.replace(tmp, d / "settings.json")
+        except OSError:
+            pass

@@ -1,0 +1,207 @@
+"""The editor's state: the preset being edited, the selection, files, history.
+
+No GL handles here. Every change to the preset goes through :meth:`EditorState.edit`
+(which records an undo step first) so the renderer re-packs only when something changed.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import presets
+from ..lights import (LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, PointLight, Preset,
+                      SpotLight)
+from ..resources import default_preset
+from .commands import History
+from .settings import Settings
+
+
+def light_label(light: Light, index: int) -> str:
+    return light.name or f"{light.type} {index + 1}"
+
+
+@dataclass
+class EditorState:
+    preset: Preset
+    path: Path | None = None
+    selected: int | None = None
+    solo: int | None = None
+    history: History = field(default_factory=History)
+    settings: Settings = field(default_factory=Settings)
+    last_error: str = ""
+    message: str = ""
+    version: int = 0            # bumps on every change the renderer must see
+
+    # ---- edits -------------------------------------------------------------------
+    def edit(self, label: str, key: str | None = None) -> Preset:
+        """Record an undo step (merged by ``key``) and return the preset to change."""
+        self.history.record(self.preset, label, key)
+        self.version += 1
+        return self.preset
+
+    def changed_view(self) -> None:
+        """Something that is not in the file changed (solo): redraw only."""
+        self.version += 1
+
+    def undo(self) -> None:
+        p = self.history.undo(self.preset)
+        if p is not None:
+            self._replace(p)
+            self.message = "undo"
+
+    def redo(self) -> None:
+        p = self.history.redo(self.preset)
+        if p is not None:
+            self._replace(p)
+            self.message = "redo"
+
+    def _replace(self, preset: Preset) -> None:
+        self.preset = preset
+        n = len(preset.lights)
+        if self.selected is not None and self.selected >= n:
+            self.selected = n - 1 if n else None
+        if self.solo is not None and self.solo >= n:
+            self.solo = None
+        self.version += 1
+
+    @property
+    def dirty(self) -> bool:
+        return self.history.dirty
+
+    @property
+    def title(self) -> str:
+        name = self.path.name if self.path else "untitled"
+        return f"{'* ' if self.dirty else ''}{name} - lighteditor"
+
+    # ---- the light list ---------------------------------------------------------
+    def add_light(self, kind: str) -> None:
+        light = LIGHT_CLASSES[kind]()
+        p = self.edit(f"add {kind} light")
+        existing = {x.name for x in p.lights}
+        n = 1
+        while f"{kind} {n}" in existing:
+            n += 1
+        light.name = f"{kind} {n}"
+        if isinstance(light, AmbientLight):
+            light.color = (0.05, 0.05, 0.05)
+        p.lights.append(light)
+        self.selected = len(p.lights) - 1
+
+    def remove_light(self, index: int) -> None:
+        p = self.edit("delete light")
+        del p.lights[index]
+        if self.solo is not None:
+            self.solo = None if self.solo == index else self.solo - (self.solo > index)
+        n = len(p.lights)
+        self.selected = None if n == 0 else min(index, n - 1)
+
+    def duplicate_light(self, index: int) -> None:
+        p = self.edit("duplicate light")
+        light = copy.deepcopy(p.lights[index])
+        light.name = (light.name or light.type) + " copy"
+        p.lights.insert(index + 1, light)
+        self.selected = index + 1
+
+    def move_light(self, index: int, offset: int) -> None:
+        j = index + offset
+        if not (0 <= j < len(self.preset.lights)):
+            return
+        p = self.edit("reorder lights")
+        p.lights[index], p.lights[j] = p.lights[j], p.lights[index]
+        if self.selected == index:
+            self.selected = j
+        if self.solo in (index, j):
+            self.solo = j if self.solo == index else index
+
+    def toggle_solo(self, index: int) -> None:
+        self.solo = None if self.solo == index else index
+        self.changed_view()
+
+    def render_preset(self) -> Preset:
+        """What the viewport shows: the preset, or only the solo light."""
+        if self.solo is None:
+            return self.preset
+        view = copy.copy(self.preset)
+        view.lights = [x for i, x in enumerate(self.preset.lights) if i == self.solo]
+        return view
+
+    # ---- files ---------------------------------------------------------------------
+    def open(self, path: str | Path) -> bool:
+        """Load ``path``; on error keep everything as it was and show the message."""
+        try:
+            preset = presets.load(path)
+        except presets.PresetError as e:
+            self.last_error = str(e)
+            return False
+        self.preset = preset
+        self.path = Path(path)
+        self.selected = 0 if preset.lights else None
+        self.solo = None
+        self.history.reset()
+        self.last_error = ""
+        self.message = f"opened {self.path}"
+        self.settings.add_recent(self.path)
+        self.version += 1
+        return True
+
+    def new(self) -> None:
+        try:
+            self.preset = presets.load(default_preset())
+        except presets.PresetError:
+            self.preset = Preset()
+        self.preset.name = "Untitled"
+        self.path = None
+        self.selected = 0 if self.preset.lights else None
+        self.solo = None
+        self.history.reset()
+        # a new document is unsaved until written
+        self.history.state_id, self.history.saved_id = -1, 0
+        self.version += 1
+
+    def save(self, path: str | Path | None = None) -> bool:
+        target = Path(path) if path is not None else self.path
+        if target is None:
+            self.last_error = "no file name: use Save As"
+            return False
+        try:
+            presets.save(self.preset, target)
+        except presets.PresetError as e:
+            self.last_error = str(e)
+            return False
+        self.path = target
+        self.history.mark_saved()
+        self.last_error = ""
+        self.message = f"saved {target}"
+        self.settings.add_recent(target)
+        return True
+
+
+def yaw_pitch(direction) -> tuple[float, float]:
+    """Degrees: yaw about +y from +z towards +x, pitch above the horizon."""
+    x, y, z = direction
+    n = math.sqrt(x * x + y * y + z * z)
+    return math.degrees(math.atan2(x, z)), math.degrees(math.asin(max(-1.0, min(1.0, y / n))))
+
+
+def from_yaw_pitch(yaw: float, pitch: float) -> tuple[float, float, float]:
+    y, p = math.radians(yaw), math.radians(pitch)
+    return (math.cos(p) * math.sin(y), math.sin(p), math.cos(p) * math.cos(y))
+
+
+def order_cones(inner: float, outer: float, moved: str) -> tuple[float, float]:
+    """Keep 0 <= inner <= outer <= 180, outer > 0, pushing the other slider along."""
+    inner = min(max(inner, 0.0), 180.0)
+    outer = min(max(outer, 0.01), 180.0)
+    if inner > outer:
+        if moved == "inner":
+            outer = inner if inner > 0 else 0.01
+        else:
+            inner = outer
+    return inner, outer
+
+
+__all__ = ["EditorState", "light_label", "yaw_pitch", "from_yaw_pitch", "order_cones",
+           "DirectionalLight", "PointLight", "SpotLight"]
