@@ -1,0 +1,172 @@
+"""File dialogs: an ImGui file browser (used where no native dialog exists), the preset
+browser (shipped presets and the user's folder) and the unsaved-changes question."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from imgui_bundle import imgui
+
+from ..resources import shipped_presets
+from .panel import RECTS, _rect
+
+
+@dataclass
+class FileBrowser:
+    """A modal that picks a .json file to open or a name to save as."""
+
+    mode: str = ""                       # "" (closed), "open", "save", "folder"
+    folder: Path = field(default_factory=Path.cwd)
+    name: str = ""
+    on_done: Callable[[Path], None] | None = None
+    error: str = ""
+    _opened: bool = False
+
+    def start(self, mode: str, on_done: Callable[[Path], None], folder: Path | None = None,
+              name: str = "") -> None:
+        self.mode, self.on_done, self.name, self.error = mode, on_done, name, ""
+        if folder is not None and folder.is_dir():
+            self.folder = folder
+        self._opened = False
+
+    def draw(self) -> None:
+        if not self.mode:
+            return
+        title = {"open": "Open preset", "save": "Save preset as", "folder": "Choose folder"}[self.mode]
+        if not self._opened:
+            imgui.open_popup(title)
+            self._opened = True
+        imgui.set_next_window_size(imgui.ImVec2(560, 420), imgui.Cond_.appearing)
+        opened, _ = imgui.begin_popup_modal(title, None)
+        if not opened:
+            return
+        imgui.text(str(self.folder))
+        if imgui.button("Up") and self.folder.parent != self.folder:
+            self.folder = self.folder.parent
+        imgui.begin_child("entries", imgui.ImVec2(0, -70), imgui.ChildFlags_.borders)
+        try:
+            entries = sorted(self.folder.iterdir(), key=lambda p: (not p.is_dir(), p.name.lower()))
+        except OSError as e:
+            entries = []
+            imgui.text_disabled(f"cannot list: {e.strerror}")
+        for entry in entries:
+            if entry.name.startswith("."):
+                continue
+            if entry.is_dir():
+                clicked, _ = imgui.selectable(f"[{entry.name}]", False,
+                                              imgui.SelectableFlags_.no_auto_close_popups)
+                if clicked:
+                    self.folder = entry
+            elif entry.suffix.lower() == ".json" and self.mode != "folder":
+                clicked, _ = imgui.selectable(entry.name, self.name == entry.name,
+                                              imgui.SelectableFlags_.no_auto_close_popups)
+                if clicked:
+                    self.name = entry.name
+                    if imgui.is_mouse_double_clicked(0):
+                        self._finish()
+        imgui.end_child()
+        if self.mode != "folder":
+            _, self.name = imgui.input_text("file name", self.name)
+            RECTS["browser.name"] = _rect()
+        if imgui.button("Open" if self.mode == "open" else "OK"):
+            self._finish()
+        RECTS["browser.ok"] = _rect()
+        imgui.same_line()
+        if imgui.button("Cancel") or imgui.is_key_pressed(imgui.Key.escape):
+            self.close()
+        if self.error:
+            imgui.text_colored(imgui.ImVec4(1, 0.4, 0.35, 1), self.error)
+        if not self.mode:
+            imgui.close_current_popup()
+        imgui.end_popup()
+
+    def _finish(self) -> None:
+        if self.mode == "folder":
+            target = self.folder
+        else:
+            if not self.name.strip():
+                self.error = "type a file name"
+                return
+            target = self.folder / self.name.strip()
+            if self.mode == "save" and target.suffix.lower() != ".json":
+                target = target.with_suffix(".json")
+            if self.mode == "open" and not target.is_file():
+                self.error = f"{target}: no such file"
+                return
+        done = self.on_done
+        self.close()
+        if done is not None:
+            done(target)
+
+    def close(self) -> None:
+        self.mode = ""
+        self.on_done = None
+
+
+@dataclass
+class Confirm:
+    """'Save changes?' before an action that would drop unsaved work."""
+
+    action: Callable[[], None] | None = None
+    label: str = ""
+    _opened: bool = False
+
+    def ask(self, label: str, action: Callable[[], None]) -> None:
+        self.label, self.action, self._opened = label, action, False
+
+    def draw(self, save: Callable[[], bool]) -> None:
+        if self.action is None:
+            return
+        title = "Unsaved changes"
+        if not self._opened:
+            imgui.open_popup(title)
+            self._opened = True
+        opened, _ = imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)
+        if not opened:
+            return
+        imgui.text(f"Save your changes before you {self.label}?")
+        if imgui.button("Save"):
+            if save():
+                self._run()
+            else:
+                self.action = None
+        RECTS["confirm.save"] = _rect()
+        imgui.same_line()
+        if imgui.button("Discard"):
+            self._run()
+        RECTS["confirm.discard"] = _rect()
+        imgui.same_line()
+        if imgui.button("Cancel") or imgui.is_key_pressed(imgui.Key.escape):
+            self.action = None
+        RECTS["confirm.cancel"] = _rect()
+        if self.action is None:
+            imgui.close_current_popup()
+        imgui.end_popup()
+
+    def _run(self) -> None:
+        action, self.action = self.action, None
+        if action is not None:
+            action()
+
+    @property
+    def open(self) -> bool:
+        return self.action is not None
+
+
+def preset_menu(user_folder: Path, open_path: Callable[[Path], None]) -> None:
+    """Menu items for the shipped presets and the user's own preset folder."""
+    if imgui.begin_menu("Shipped presets"):
+        for p in shipped_presets():
+            if imgui.menu_item_simple(p.stem):
+                open_path(p)
+        imgui.end_menu()
+    if imgui.begin_menu("My presets"):
+        files = sorted(user_folder.glob("*.json")) if user_folder.is_dir() else []
+        if not files:
+            imgui.text_disabled(f"none yet in {user_folder}")
+        for p in files:
+            if imgui.menu_item_simple(p.stem):
+                open_path(p)
+        imgui.end_menu()

@@ -1,0 +1,252 @@
+"""The ImGui panel: functions that take the editor state and change it through edits.
+
+Every widget that edits the preset calls ``state.edit(label, key)`` before writing,
+so undo and the unsaved marker follow; ``key`` merges a drag into one undo step.
+Each light's widgets live under their own ImGui ID (``push_id``).
+``RECTS`` records where the main widgets were drawn this frame (tests click them).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from imgui_bundle import imgui
+
+from ..attenuation import OGRE_TABLE, match_row
+from ..colour import to_linear3, to_srgb3
+from ..lights import ENCODINGS, LIGHT_TYPES, SCENES, AmbientLight, DirectionalLight, PointLight, SpotLight
+from .state import EditorState, from_yaw_pitch, light_label, order_cones, yaw_pitch
+
+RECTS: dict[str, tuple[float, float, float, float]] = {}
+ATT_ITEMS = ["custom"] + [f"Ogre {r.distance}  ({r.constant:g}, {r.linear:g}, {r.quadratic:g})"
+                          for r in OGRE_TABLE]
+
+
+def _track(state: EditorState, key: str) -> None:
+    """Merge a held widget's edits into one step; remember its rectangle."""
+    if imgui.is_item_activated():
+        state.history.close()
+    if imgui.is_item_active():
+        state.history.hold(key)
+    if imgui.is_item_deactivated():
+        state.history.close()
+    a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    RECTS[key] = (a.x, a.y, b.x, b.y)
+
+
+def _vec3_widget(state, label, value, key, speed=0.05, lo=0.0, hi=0.0, fmt="%.3f"):
+    changed, v = imgui.drag_float3(label, list(value), speed, lo, hi, fmt)
+    _track(state, key)
+    return changed, (float(v[0]), float(v[1]), float(v[2]))
+
+
+def _colour_widget(state, label, rgb, key):
+    """Shows sRGB (perceptual), stores linear."""
+    changed, v = imgui.color_edit3(label, to_srgb3(rgb), imgui.ColorEditFlags_.float)
+    _track(state, key)
+    return changed, to_linear3(v)
+
+
+def draw_panel(state: EditorState, top: float, height: float, status) -> float:
+    """The side panel, docked left under the menu bar; returns its width (resizable)."""
+    imgui.set_next_window_pos(imgui.ImVec2(0, top), imgui.Cond_.always)
+    imgui.set_next_window_size(imgui.ImVec2(380, height - top), imgui.Cond_.first_use_ever)
+    imgui.set_next_window_size_constraints(imgui.ImVec2(260, height - top), imgui.ImVec2(900, height - top))
+    imgui.begin("Lights", None, imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
+                | imgui.WindowFlags_.no_title_bar)
+    width = imgui.get_window_width()
+    _light_list(state)
+    imgui.separator()
+    if state.selected is not None and state.selected < len(state.preset.lights):
+        _light_properties(state, state.selected)
+    if imgui.collapsing_header("Material, output and scene", imgui.TreeNodeFlags_.default_open):
+        _material(state)
+    if imgui.collapsing_header("Status", imgui.TreeNodeFlags_.default_open):
+        status()
+    imgui.end()
+    return width
+
+
+def _light_list(state: EditorState) -> None:
+    imgui.text("Lights   add:")
+    for kind in LIGHT_TYPES:
+        imgui.same_line()
+        if imgui.small_button(kind):
+            state.add_light(kind)
+        a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        RECTS[f"add.{kind}"] = (a.x, a.y, b.x, b.y)
+    lights = state.preset.lights
+    imgui.begin_child("light list", imgui.ImVec2(0, min(220, 26 * len(lights) + 8)),
+                      imgui.ChildFlags_.borders)
+    for i, light in enumerate(lights):
+        imgui.push_id(f"row{i}")
+        changed, enabled = imgui.checkbox("##on", light.enabled)
+        RECTS[f"row{i}.enabled"] = _rect()
+        if changed:
+            state.edit("enable light" if enabled else "disable light").lights[i].enabled = enabled
+        imgui.same_line()
+        solo = state.solo == i
+        if imgui.small_button("S" if not solo else "S*"):
+            state.toggle_solo(i)
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("solo: show only this light")
+        imgui.same_line()
+        label = f"{light_label(light, i)}  [{light.type}]"
+        clicked, _ = imgui.selectable(label, state.selected == i)
+        RECTS[f"row{i}"] = _rect()
+        if clicked:
+            state.selected = i
+        imgui.pop_id()
+    imgui.end_child()
+    sel = state.selected
+    has = sel is not None and sel < len(lights)
+    imgui.begin_disabled(not has)
+    if imgui.button("Duplicate") and has:
+        state.duplicate_light(sel)
+    RECTS["duplicate"] = _rect()
+    imgui.same_line()
+    if imgui.button("Delete") and has:
+        state.remove_light(sel)
+    RECTS["delete"] = _rect()
+    imgui.same_line()
+    if imgui.arrow_button("up", imgui.Dir.up) and has:
+        state.move_light(sel, -1)
+    imgui.same_line()
+    if imgui.arrow_button("down", imgui.Dir.down) and has:
+        state.move_light(sel, +1)
+    imgui.end_disabled()
+
+
+def _rect():
+    a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    return (a.x, a.y, b.x, b.y)
+
+
+def _light_properties(state: EditorState, i: int) -> None:
+    light = state.preset.lights[i]
+    imgui.push_id(f"light{i}")
+    k = f"light{i}"
+    imgui.text(f"{light.type.capitalize()} light")
+    changed, name = imgui.input_text("name", light.name)
+    _track(state, f"{k}.name")
+    if changed:
+        state.edit("rename light", f"{k}.name").lights[i].name = name
+    changed, c = _colour_widget(state, "colour", light.color, f"{k}.color")
+    if changed:
+        state.edit("light colour", f"{k}.color").lights[i].color = c
+    changed, v = imgui.drag_float("intensity", light.intensity, 0.01, 0.0, 1e4, "%.3f",
+                                  imgui.SliderFlags_.always_clamp)
+    _track(state, f"{k}.intensity")
+    if changed:
+        state.edit("light intensity", f"{k}.intensity").lights[i].intensity = max(0.0, v)
+    if isinstance(light, (PointLight, SpotLight)):
+        changed, p = _vec3_widget(state, "position", light.position, f"{k}.position")
+        if changed:
+            state.edit("move light", f"{k}.position").lights[i].position = p
+    if isinstance(light, (DirectionalLight, SpotLight)):
+        _direction(state, i, light, k)
+    if isinstance(light, (PointLight, SpotLight)):
+        _attenuation(state, i, light, k)
+    if isinstance(light, SpotLight):
+        _cones(state, i, light, k)
+    if isinstance(light, AmbientLight):
+        imgui.text_disabled("adds intensity * colour * diffuse everywhere")
+    imgui.pop_id()
+
+
+def _direction(state, i, light, k):
+    changed, d = _vec3_widget(state, "direction", light.direction, f"{k}.direction", 0.01)
+    if changed and math.sqrt(sum(x * x for x in d)) > 1e-9:
+        state.edit("light direction", f"{k}.direction").lights[i].direction = d
+    yaw, pitch = yaw_pitch(light.direction)
+    changed, (yaw, pitch) = _yaw_pitch_widget(state, yaw, pitch, f"{k}.yawpitch")
+    if changed:
+        state.edit("light direction", f"{k}.direction").lights[i].direction = from_yaw_pitch(yaw, pitch)
+
+
+def _yaw_pitch_widget(state, yaw, pitch, key):
+    changed, v = imgui.drag_float2("yaw / pitch", [yaw, pitch], 0.5, -360.0, 360.0, "%.1f deg")
+    _track(state, key)
+    return changed, (float(v[0]), max(-90.0, min(90.0, float(v[1]))))
+
+
+def _attenuation(state, i, light, k):
+    a = light.attenuation
+    row = match_row(a.constant, a.linear, a.quadratic)
+    current = 0 if row is None else OGRE_TABLE.index(row) + 1
+    changed, idx = imgui.combo("attenuation", current, ATT_ITEMS)
+    RECTS[f"{k}.attenuation"] = _rect()
+    if changed and idx > 0:
+        r = OGRE_TABLE[idx - 1]
+        att = state.edit(f"attenuation Ogre {r.distance}").lights[i].attenuation
+        att.constant, att.linear, att.quadratic = r.constant, r.linear, r.quadratic
+    changed, v = imgui.drag_float3("Kc Kl Kq", [a.constant, a.linear, a.quadratic], 0.001, 0.0, 100.0,
+                                   "%.5g")
+    _track(state, f"{k}.coefficients")
+    if changed:
+        att = state.edit("attenuation coefficients", f"{k}.coefficients").lights[i].attenuation
+        att.constant = max(1e-4, float(v[0]))
+        att.linear = max(0.0, float(v[1]))
+        att.quadratic = max(0.0, float(v[2]))
+
+
+def _cones(state, i, light, k):
+    changed, inner = imgui.slider_float("inner cone", light.inner_cone_deg, 0.0, 180.0, "%.2f deg")
+    _track(state, f"{k}.inner")
+    if changed:
+        lt = state.edit("spot cone", f"{k}.inner").lights[i]
+        lt.inner_cone_deg, lt.outer_cone_deg = order_cones(inner, lt.outer_cone_deg, "inner")
+    changed, outer = imgui.slider_float("outer cone", light.outer_cone_deg, 0.01, 180.0, "%.2f deg")
+    _track(state, f"{k}.outer")
+    if changed:
+        lt = state.edit("spot cone", f"{k}.outer").lights[i]
+        lt.inner_cone_deg, lt.outer_cone_deg = order_cones(lt.inner_cone_deg, outer, "outer")
+    imgui.text_disabled("full opening angles; inner <= outer")
+
+
+def _material(state: EditorState) -> None:
+    p = state.preset
+    m = p.material
+    changed, c = _colour_widget(state, "diffuse", m.diffuse, "material.diffuse")
+    if changed:
+        state.edit("material diffuse", "material.diffuse").material.diffuse = c
+    changed, c = _colour_widget(state, "specular", m.specular, "material.specular")
+    if changed:
+        state.edit("material specular", "material.specular").material.specular = c
+    changed, s = imgui.drag_float("shininess", m.shininess, 0.5, 0.01, 4096.0, "%.2f",
+                                  imgui.SliderFlags_.always_clamp | imgui.SliderFlags_.logarithmic)
+    _track(state, "material.shininess")
+    if changed:
+        state.edit("shininess", "material.shininess").material.shininess = max(0.01, s)
+    changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
+    RECTS["encoding"] = _rect()
+    if changed:
+        state.edit("output encoding").encoding = ENCODINGS[idx]
+    changed, c = _colour_widget(state, "background", p.background, "background")
+    if changed:
+        state.edit("background", "background").background = c
+    changed, idx = imgui.combo("scene", SCENES.index(p.scene), list(SCENES))
+    RECTS["scene"] = _rect()
+    if changed:
+        state.edit("scene").scene = SCENES[idx]
+
+
+def draw_status(state: EditorState, frame_ms: np.ndarray, renderer_name: str) -> None:
+    counts = {t: 0 for t in LIGHT_TYPES}
+    for light in state.preset.lights:
+        counts[light.type] += 1
+    imgui.text("  ".join(f"{t}: {n}" for t, n in counts.items()))
+    if len(frame_ms):
+        imgui.plot_lines("##frames", frame_ms.astype(np.float32), 0,
+                         f"frame {frame_ms[-1]:.1f} ms (median {np.median(frame_ms):.1f})",
+                         0.0, float(max(frame_ms.max(), 1.0)), imgui.ImVec2(0, 40))
+    imgui.text_disabled(renderer_name)
+    if state.last_error:
+        imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(1.0, 0.4, 0.35, 1.0))
+        imgui.text_wrapped(state.last_error)
+        imgui.pop_style_color()
+        if imgui.small_button("dismiss"):
+            state.last_error = ""
+    elif state.message:
+        imgui.text_wrapped(state.message)
