@@ -105,6 +105,24 @@ def create_app(preset_path: str | None = None, window: str = "pyglet", size=None
     return config.editor
 
 
+_KEY_NAMES = ([chr(c) for c in range(ord("A"), ord("Z") + 1)] + [f"F{i}" for i in range(1, 13)]
+              + ["TAB", "LEFT", "RIGHT", "UP", "DOWN", "PAGE_UP", "PAGE_DOWN", "HOME", "END",
+                 "DELETE", "SPACE", "BACKSPACE", "ENTER", "ESCAPE"])
+
+
+def window_keys(wnd):
+    """The window's key constants; the headless window leaves them all "undefined", so
+    there (and only there) each key is named by itself, for injected events in tests."""
+    keys = wnd.keys
+    values = [getattr(keys, n, None) for n in _KEY_NAMES]
+    if len(set(values)) == len(values):
+        return keys
+    from types import SimpleNamespace
+
+    return SimpleNamespace(ACTION_PRESS=keys.ACTION_PRESS, ACTION_RELEASE=keys.ACTION_RELEASE,
+                           **{n: n for n in _KEY_NAMES})
+
+
 class Editor:
     """Everything between window events and the state, renderer and panel."""
 
@@ -131,9 +149,6 @@ class Editor:
         path = preset_path or str(default_preset())
         if not self.state.open(path) and preset_path is None:
             self.state.new()
-        if preset_path is None:
-            self.state.settings.recent = [r for r in settings.recent if r != str(Path(path).resolve())] \
-                if False else settings.recent
         self.browser = FileBrowser()
         self.confirm = Confirm()
         self.show_help = False
@@ -143,7 +158,7 @@ class Editor:
         self.frames = 0
         self._drawn = None
         self._last_input = time.monotonic()
-        self._keys = wnd.keys
+        self.keys = window_keys(wnd)
         self._drag_mode: str | None = None
         self._gizmo_active = False
         self.last_screenshot: Path | None = None
@@ -417,14 +432,19 @@ class Editor:
                      lambda: self.browser.start("open", self.state.open, folder))
 
     def save(self) -> bool:
-        if self.state.path is None:
+        """Save in place; untitled documents and shipped presets go to Save As."""
+        if self.state.path is None or self.state.is_shipped:
             self.save_as_dialog()
             return False
         return self.state.save()
 
     def save_as_dialog(self) -> None:
-        folder = self.state.path.parent if self.state.path else self.state.settings.user_presets
-        folder.mkdir(parents=True, exist_ok=True)
+        st = self.state
+        folder = st.path.parent if st.path and not st.is_shipped else st.settings.user_presets
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            folder = Path.cwd()
         name = self.state.path.name if self.state.path else "my_preset.json"
         self.browser.start("save", self.state.save, folder, name)
 
@@ -523,7 +543,7 @@ class Editor:
         self._last_input = time.monotonic()
 
     def _build_key_map(self) -> dict:
-        imgui, k = self.imgui, self._keys
+        imgui, k = self.imgui, self.keys
         m = {k.TAB: imgui.Key.tab, k.LEFT: imgui.Key.left_arrow, k.RIGHT: imgui.Key.right_arrow,
              k.UP: imgui.Key.up_arrow, k.DOWN: imgui.Key.down_arrow, k.PAGE_UP: imgui.Key.page_up,
              k.PAGE_DOWN: imgui.Key.page_down, k.HOME: imgui.Key.home, k.END: imgui.Key.end,
@@ -538,7 +558,7 @@ class Editor:
 
     def on_key(self, key, action, modifiers) -> None:
         self._touch()
-        k = self._keys
+        k = self.keys
         down = action == k.ACTION_PRESS
         if action not in (k.ACTION_PRESS, k.ACTION_RELEASE):
             return
@@ -553,7 +573,7 @@ class Editor:
 
     def shortcut(self, key, ctrl: bool, shift: bool) -> bool:
         """Global shortcuts; returns True when one ran."""
-        k, st = self._keys, self.state
+        k, st = self.keys, self.state
         if self.browser.mode or self.confirm.open:
             return False
         typing = self.io.want_text_input

@@ -35,17 +35,26 @@ def _track(state: EditorState, key: str) -> None:
     RECTS[key] = (a.x, a.y, b.x, b.y)
 
 
+def keep_unchanged(old, new) -> tuple[float, ...]:
+    """ImGui edits float32: keep each component the widget did not change exactly as it
+    was (float64), so editing one field never rounds the others."""
+    return tuple(float(o) if np.float32(n) == np.float32(o) else float(n) for o, n in zip(old, new))
+
+
 def _vec3_widget(state, label, value, key, speed=0.05, lo=0.0, hi=0.0, fmt="%.3f"):
     changed, v = imgui.drag_float3(label, list(value), speed, lo, hi, fmt)
     _track(state, key)
-    return changed, (float(v[0]), float(v[1]), float(v[2]))
+    return changed, keep_unchanged(value, v)
 
 
 def _colour_widget(state, label, rgb, key):
     """Shows sRGB (perceptual), stores linear."""
-    changed, v = imgui.color_edit3(label, to_srgb3(rgb), imgui.ColorEditFlags_.float)
+    shown = to_srgb3(rgb)
+    changed, v = imgui.color_edit3(label, shown, imgui.ColorEditFlags_.float)
     _track(state, key)
-    return changed, to_linear3(v)
+    new = to_linear3(v)
+    return changed, tuple(o if np.float32(a) == np.float32(b) else n
+                          for o, n, a, b in zip(rgb, new, shown, v))
 
 
 def draw_panel(state: EditorState, top: float, height: float, status) -> float:
@@ -168,23 +177,32 @@ def _direction(state, i, light, k):
 def _yaw_pitch_widget(state, yaw, pitch, key):
     changed, v = imgui.drag_float2("yaw / pitch", [yaw, pitch], 0.5, -360.0, 360.0, "%.1f deg")
     _track(state, key)
-    return changed, (float(v[0]), max(-90.0, min(90.0, float(v[1]))))
+    v = keep_unchanged((yaw, pitch), v)
+    return changed, (v[0], max(-90.0, min(90.0, v[1])))
 
 
 def _attenuation(state, i, light, k):
     a = light.attenuation
     row = match_row(a.constant, a.linear, a.quadratic)
     current = 0 if row is None else OGRE_TABLE.index(row) + 1
-    changed, idx = imgui.combo("attenuation", current, ATT_ITEMS)
+    changed, idx = False, current
+    if imgui.begin_combo("attenuation", ATT_ITEMS[current]):
+        for j, item in enumerate(ATT_ITEMS):
+            clicked, _ = imgui.selectable(item, j == current)
+            RECTS[f"{k}.attenuation.item{j}"] = _rect()
+            if clicked and j != current:
+                changed, idx = True, j
+        imgui.end_combo()
     RECTS[f"{k}.attenuation"] = _rect()
     if changed and idx > 0:
         r = OGRE_TABLE[idx - 1]
         att = state.edit(f"attenuation Ogre {r.distance}").lights[i].attenuation
         att.constant, att.linear, att.quadratic = r.constant, r.linear, r.quadratic
-    changed, v = imgui.drag_float3("Kc Kl Kq", [a.constant, a.linear, a.quadratic], 0.001, 0.0, 100.0,
-                                   "%.5g")
+    old = (a.constant, a.linear, a.quadratic)
+    changed, v = imgui.drag_float3("Kc Kl Kq", list(old), 0.001, 0.0, 100.0, "%.5g")
     _track(state, f"{k}.coefficients")
     if changed:
+        v = keep_unchanged(old, v)
         att = state.edit("attenuation coefficients", f"{k}.coefficients").lights[i].attenuation
         att.constant = max(1e-4, float(v[0]))
         att.linear = max(0.0, float(v[1]))

@@ -14,7 +14,7 @@ from pathlib import Path
 from .. import presets
 from ..lights import (LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, PointLight, Preset,
                       SpotLight)
-from ..resources import default_preset
+from ..resources import data_dir, default_preset
 from .commands import History
 from .settings import Settings
 
@@ -66,6 +66,16 @@ class EditorState:
         if self.solo is not None and self.solo >= n:
             self.solo = None
         self.version += 1
+
+    @property
+    def is_shipped(self) -> bool:
+        """A preset shipped with lighteditor: a template, never overwritten in place."""
+        if self.path is None:
+            return False
+        try:
+            return self.path.resolve().parent == data_dir("presets").resolve()
+        except OSError:
+            return False
 
     @property
     def dirty(self) -> bool:

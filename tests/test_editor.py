@@ -1,0 +1,286 @@
+"""The editor driven through ImGui's io (mouse and keys injected) in a headless window."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="module")
+def app(tmp_path_factory, gl_ctx):
+    os.environ["LIGHTEDITOR_CONFIG_DIR"] = str(tmp_path_factory.mktemp("config"))
+    from lighteditor.editor.app import create_app
+
+    a = create_app(None, window="headless", size=(1280, 800))
+    yield a
+
+
+@pytest.fixture
+def ed(app, tmp_path):
+    """The app on a fresh copy of the seed preset, in a temporary folder."""
+    src = ROOT / "presets" / "three_lights.json"
+    path = tmp_path / "scene.json"
+    shutil.copy(src, path)
+    assert app.state.open(path)
+    app.browser.close()
+    app.confirm.action = None
+    app.state.settings.screenshot_dir = str(tmp_path)
+    frames(app, 3)
+    return app
+
+
+def frames(app, n=1):
+    for _ in range(n):
+        app.wnd.render(0.0, 1 / 60)
+
+
+def centre(key):
+    from lighteditor.editor.panel import RECTS
+
+    x0, y0, x1, y1 = RECTS[key]
+    return (x0 + x1) / 2, (y0 + y1) / 2
+
+
+def click(app, key=None, at=None):
+    x, y = centre(key) if key else at
+    app.on_mouse_move(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_button(x, y, 1, True)
+    frames(app)
+    app.on_mouse_button(x, y, 1, False)
+    frames(app, 2)
+
+
+def drag(app, key, dx, steps=8, start_dx=0.0):
+    x, y = centre(key)
+    x += start_dx
+    app.on_mouse_move(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_button(x, y, 1, True)
+    frames(app)
+    for i in range(1, steps + 1):
+        app.on_mouse_drag(x + dx * i / steps, y, dx / steps, 0)
+        frames(app)
+    app.on_mouse_button(x + dx, y, 1, False)
+    frames(app, 2)
+
+
+def key(app, name, ctrl=False, shift=False):
+    k = app.keys
+
+    class Mods:
+        pass
+
+    m = Mods()
+    m.ctrl, m.shift, m.alt = ctrl, shift, False
+    app.on_key(getattr(k, name), k.ACTION_PRESS, m)
+    frames(app)
+    m.ctrl = m.shift = False                         # keys and modifiers released together
+    app.on_key(getattr(k, name), k.ACTION_RELEASE, m)
+    frames(app)
+
+
+def screen(app):
+    fbo = app.wnd.fbo
+    w, h = fbo.size
+    return np.frombuffer(fbo.read(components=3, alignment=1), np.uint8).reshape(h, w, 3)[::-1]
+
+
+def test_add_spot_and_drag_outer_below_inner(ed):
+    n = len(ed.state.preset.lights)
+    click(ed, "add.spot")
+    assert len(ed.state.preset.lights) == n + 1
+    spot = ed.state.preset.lights[-1]
+    assert spot.type == "spot" and ed.state.selected == n
+    frames(ed, 2)
+    k = f"light{n}"
+    before = (spot.inner_cone_deg, spot.outer_cone_deg)
+    drag(ed, f"{k}.outer", -400)                 # far left: below the inner cone
+    spot = ed.state.preset.lights[-1]
+    assert spot.outer_cone_deg < before[1]
+    assert spot.inner_cone_deg <= spot.outer_cone_deg
+    assert spot.inner_cone_deg < before[0]       # inner was pushed down with it
+    drag(ed, f"{k}.inner", +400)                 # inner far right: outer pushed up
+    spot = ed.state.preset.lights[-1]
+    assert spot.inner_cone_deg <= spot.outer_cone_deg
+    assert spot.outer_cone_deg > 90
+
+
+def test_slider_drag_is_one_undo_step(ed):
+    click(ed, "add.spot")
+    n = len(ed.state.preset.lights) - 1
+    frames(ed, 2)
+    before = ed.state.preset.copy()
+    drag(ed, f"light{n}.outer", 60, steps=10)
+    after = ed.state.preset.copy()
+    assert after.lights[n].outer_cone_deg != before.lights[n].outer_cone_deg
+    key(ed, "Z", ctrl=True)
+    assert ed.state.preset == before
+    key(ed, "Y", ctrl=True)
+    assert ed.state.preset == after
+    key(ed, "Z", ctrl=True)
+    key(ed, "Z", ctrl=True, shift=True)          # Ctrl+Shift+Z redoes too
+    assert ed.state.preset == after
+
+
+def test_pick_ogre_row_fills_coefficients(ed):
+    from lighteditor.attenuation import row_for_distance
+    from lighteditor.editor.panel import ATT_ITEMS
+
+    lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
+    click(ed, f"row{lamp}")
+    assert ed.state.selected == lamp
+    frames(ed, 2)
+    click(ed, f"light{lamp}.attenuation")        # opens the combo
+    assert ed.state.preset.lights[lamp].attenuation.linear == 0.09   # shows "Ogre 50"
+    click(ed, f"light{lamp}.attenuation.item1")  # item 0 is "custom", then the rows
+    att = ed.state.preset.lights[lamp].attenuation
+    assert ATT_ITEMS[1].startswith("Ogre 7")
+    assert (att.constant, att.linear, att.quadratic) == row_for_distance(7).coefficients
+    key(ed, "Z", ctrl=True)
+    assert ed.state.preset.lights[lamp].attenuation.linear == 0.09
+    from lighteditor.attenuation import match_row
+
+    # editing a coefficient by hand shows "custom" (no row matches)
+    from lighteditor.editor.panel import RECTS
+
+    x0, _, x1, _ = RECTS[f"light{lamp}.coefficients"]
+    drag(ed, f"light{lamp}.coefficients", 30, start_dx=x0 + 15 - (x0 + x1) / 2)   # the Kc field
+    att = ed.state.preset.lights[lamp].attenuation
+    assert match_row(att.constant, att.linear, att.quadratic) is None
+    assert att.constant > 1.0
+    assert (att.linear, att.quadratic) == (0.09, 0.032)      # the other fields stay exact
+
+
+def test_save_and_reload_round_trip(ed):
+    from lighteditor.presets import load
+
+    click(ed, "add.point")
+    assert ed.state.dirty and ed.state.title.startswith("* ")
+    key(ed, "S", ctrl=True)
+    assert not ed.state.dirty, ed.state.last_error
+    on_disk = load(ed.state.path)
+    assert on_disk == ed.state.preset
+    assert ed.state.open(ed.state.path)
+    assert ed.state.preset == on_disk
+
+
+def test_viewport_changes_with_a_light_and_not_otherwise(ed):
+    frames(ed, 3)
+    draws = ed.scene_draws
+    a = screen(ed).copy()
+    frames(ed, 3)
+    assert ed.scene_draws == draws                  # nothing changed: no 3D redraw
+    assert np.array_equal(a, screen(ed))
+    lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
+    ed.state.edit("test colour").lights[lamp].color = (0.0, 0.0, 1.0)
+    frames(ed, 2)
+    assert ed.scene_draws == draws + 1
+    b = screen(ed)
+    vx, vy, w, h = ed.viewport()
+    assert not np.array_equal(a[vy:, vx:], b[vy:, vx:])
+
+
+def test_bad_file_keeps_scene(ed, tmp_path):
+    bad = tmp_path / "bad.json"
+    doc = json.loads((ROOT / "presets" / "three_lights.json").read_text())
+    doc["lights"][0]["colr"] = [1, 1, 1]
+    bad.write_text(json.dumps(doc))
+    before = ed.state.preset.copy()
+    click(ed, "add.point")
+    edited = ed.state.preset.copy()
+    ed.open_path(bad)                                # unsaved work: asks first
+    assert ed.confirm.open
+    frames(ed, 2)
+    click(ed, "confirm.discard")
+    assert ed.state.preset == edited                 # failed load keeps the scene
+    assert "bad.json: lights[0].colr: unknown key" in ed.state.last_error
+    assert ed.state.dirty and before != edited
+
+
+def test_delete_duplicate_reorder_solo_and_shortcuts(ed):
+    st = ed.state
+    n = len(st.preset.lights)
+    click(ed, "row2")
+    key(ed, "D", ctrl=True)
+    assert len(st.preset.lights) == n + 1 and st.preset.lights[3].name.endswith("copy")
+    key(ed, "DELETE")
+    assert len(st.preset.lights) == n
+    st.toggle_solo(1)
+    assert [x.type for x in st.render_preset().lights] == ["directional"]
+    click(ed, "row1.enabled")
+    assert st.preset.lights[1].enabled is False
+    st.move_light(1, 1)
+    assert st.preset.lights[2].enabled is False and st.solo == 2
+
+
+def test_colour_picker_is_perceptual_file_is_linear(ed):
+    from lighteditor.colour import linear_to_srgb, srgb_to_linear
+
+    assert abs(linear_to_srgb(0.2140) - 0.5) < 1e-3
+    assert abs(srgb_to_linear(linear_to_srgb(0.37)) - 0.37) < 1e-12
+
+
+def test_quit_with_unsaved_changes_asks(ed):
+    click(ed, "add.point")
+    key(ed, "Q", ctrl=True)
+    assert ed.confirm.open and not ed.quit_requested
+    frames(ed, 2)
+    click(ed, "confirm.cancel")
+    assert not ed.confirm.open and not ed.quit_requested
+    ed.on_window_close()                             # the window's close button
+    assert ed.confirm.open and not ed.wnd.is_closing
+
+
+def test_screenshot_has_no_gizmos(ed, tmp_path):
+    from PIL import Image
+
+    from lighteditor.renderer import Renderer
+
+    path = ed.screenshot()
+    assert path is not None and path.parent == tmp_path and path.name.startswith("lighteditor-")
+    shot = np.asarray(Image.open(path))
+    vx, vy, w, h = ed.viewport()
+    assert shot.shape == (h, w, 3)
+    clean = Renderer(ed.ctx).render_image(ed.state.preset, (w, h))
+    assert np.array_equal(shot, clean)               # exactly the scene: no UI, no gizmos
+    view = screen(ed)[vy:, vx:]
+    assert not np.array_equal(view, shot)            # the window shows gizmos and UI over it
+
+
+def test_click_gizmo_selects_light(ed):
+    from lighteditor.editor.gizmos import anchor, project
+
+    st = ed.state
+    lamp = [i for i, x in enumerate(st.preset.lights) if x.type == "point"][0]
+    st.selected = 0
+    vx, vy, w, h = ed.viewport()
+    vp = ed.renderer.view_proj(st.preset, (w, h))
+    sx, sy = project(anchor(st.preset.lights[lamp], st.preset), st.preset, vp, (w, h))
+    click(ed, at=(vx + sx, vy + sy))
+    assert st.selected == lamp
+
+
+def test_orbit_is_one_undo_step(ed):
+    st = ed.state
+    vx, vy, w, h = ed.viewport()
+    x, y = vx + w - 40, vy + h - 40
+    before = st.preset.camera.position
+    ed.on_mouse_move(x, y, 0, 0)
+    frames(ed)
+    ed.on_mouse_button(x, y, 1, True)
+    for i in range(5):
+        ed.on_mouse_drag(x - 10 * i, y, -10, 0)
+        frames(ed)
+    ed.on_mouse_button(x - 50, y, 1, False)
+    frames(ed)
+    assert st.preset.camera.position != before
+    key(ed, "Z", ctrl=True)
+    assert st.preset.camera.position == before
