@@ -236,6 +236,7 @@ def test_quit_with_unsaved_changes_asks(ed):
     click(ed, "confirm.cancel")
     assert not ed.confirm.open and not ed.quit_requested
     ed.on_window_close()                             # the window's close button
+    ed._keep_open()
     assert ed.confirm.open and not ed.wnd.is_closing
 
 

@@ -3,6 +3,7 @@ editor, draws the viewport with the renderer, and renders only when something ch
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 import sys
@@ -57,6 +58,7 @@ def create_app(preset_path: str | None = None, window: str = "pyglet", size=None
     settings = Settings.load()
 
     class EditorWindow(mglw.WindowConfig):
+        log_level = logging.WARNING
         gl_version = (3, 3)
         title = "lighteditor"
         window_size = tuple(size or settings.window_size)
@@ -171,13 +173,38 @@ class Editor:
                 pass
         self._last_title = ""
         self.panel_width = 380.0
+        self._pending_press = None
+        self._pending_wheel = 0.0
+        self._veto_close = False
+        self._keep_escape(wnd)
         self.menu_height = 20.0
+
+    @staticmethod
+    def _keep_escape(wnd) -> None:
+        """moderngl-window and pyglet both close the window on Escape; here Escape only
+        reaches the editor (to cancel a dialog), through moderngl-window's handler."""
+        wnd.exit_key = None
+        inner = getattr(wnd, "_window", None)
+        if inner is None or not hasattr(inner, "push_handlers"):
+            return
+        from pyglet.window import key as pyglet_key
+
+        def on_key_press(symbol, modifiers):
+            if symbol == pyglet_key.ESCAPE:
+                wnd.on_key_press(symbol, modifiers)
+                return True
+            return None
+
+        inner.push_handlers(on_key_press=on_key_press)
 
     # ---- main loop ------------------------------------------------------------------
     def run(self) -> None:
         """Render on demand: frames only after input or a change; sleep otherwise."""
         wnd = self.wnd
-        while not wnd.is_closing and not self.quit_requested:
+        while not self.quit_requested:
+            self._keep_open()
+            if wnd.is_closing:
+                break
             if self.needs_frame():
                 wnd.render(time.monotonic(), 1 / 60)
                 wnd.swap_buffers()          # also dispatches events
@@ -266,6 +293,7 @@ class Editor:
         screen.viewport = (0, 0, W, H)
         imgui.new_frame()
         self._draw_ui()
+        self._viewport_input()     # now ImGui and ImGuizmo know what the mouse is over
         imgui.render()
         screen.use()
         self.ui.render(imgui.get_draw_data())
@@ -456,10 +484,20 @@ class Editor:
         self.wnd.is_closing = True
 
     def on_window_close(self) -> None:
+        """The window's close button: with unsaved changes, ask first."""
         if self.state.dirty and not self.quit_requested:
-            self.wnd.is_closing = False          # ask first
+            self._veto_close = True
             self.confirm.ask("close the window", self._quit)
             self._last_input = time.monotonic()
+
+    def _keep_open(self) -> None:
+        """Undo the close that the window library already flagged (pyglet sets has_exit)."""
+        if self._veto_close:
+            self._veto_close = False
+            inner = getattr(self.wnd, "_window", None)
+            if inner is not None and hasattr(inner, "has_exit"):
+                inner.has_exit = False
+            self.wnd.is_closing = False
 
     def screenshot(self) -> Path | None:
         from ..images import save_png
@@ -616,13 +654,26 @@ class Editor:
             if self._drag_mode is not None:
                 self.state.history.close()
             self._drag_mode = None
+            self._pending_press = None
             return
-        if io.want_capture_mouse or self._gizmo_active:
+        # decided in the next frame, once ImGui has seen the mouse at (x, y)
+        self._pending_press = (x, y, b, bool(self.wnd.modifiers.shift))
+
+    def _viewport_input(self) -> None:
+        press, self._pending_press = self._pending_press, None
+        wheel, self._pending_wheel = self._pending_wheel, 0.0
+        if self.io.want_capture_mouse or self._gizmo_active:
             return
+        if wheel:
+            self.zoom(wheel)
+        if press is not None:
+            self._press(*press)
+
+    def _press(self, x, y, b, shift) -> None:
         vx, vy, w, h = self.viewport()
         if not (vx <= x < vx + w and vy <= y < vy + h):
             return
-        if b == 0 and not self.wnd.modifiers.shift:
+        if b == 0 and not shift:
             vp = self.renderer.view_proj(self.state.preset, (w, h))
             from .gizmos import pick
 
@@ -633,7 +684,7 @@ class Editor:
                 self._drag_mode = None
                 return
             self._drag_mode = "orbit"
-        elif b == 2 or (b == 0 and self.wnd.modifiers.shift):
+        elif b == 2 or (b == 0 and shift):
             self._drag_mode = "pan"
 
     def on_mouse_drag(self, x, y, dx, dy) -> None:
@@ -647,5 +698,4 @@ class Editor:
     def on_scroll(self, dx, dy) -> None:
         self._touch()
         self.io.add_mouse_wheel_event(float(dx), float(dy))
-        if not self.io.want_capture_mouse:
-            self.zoom(dy)
+        self._pending_wheel += dy

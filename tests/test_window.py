@@ -1,0 +1,174 @@
+"""The editor in a real window under Xvfb (skipped where Xvfb or xdotool are missing)."""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+needs_x = pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool") and shutil.which("import")),
+                             reason="Xvfb, xdotool and ImageMagick are needed (.ci/run installs them)")
+
+
+@pytest.fixture(scope="module")
+def display():
+    # a display number with neither a lock nor a (possibly stale) socket
+    n = next(i for i in range(90, 200) if not Path(f"/tmp/.X{i}-lock").exists()
+             and not Path(f"/tmp/.X11-unix/X{i}").exists())
+    name = f":{n}"
+    proc = subprocess.Popen(["Xvfb", name, "-screen", "0", "1400x900x24", "-nolisten", "tcp"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 30
+    while subprocess.run(["xdotool", "getdisplaygeometry"], env=dict(os.environ, DISPLAY=name),
+                         capture_output=True).returncode != 0:
+        assert proc.poll() is None and time.monotonic() < deadline, "Xvfb did not start"
+        time.sleep(0.2)
+    yield name
+    proc.terminate()
+    proc.wait(10)
+
+
+def start(display, tmp_path, *args):
+    env = dict(os.environ, DISPLAY=display, LIGHTEDITOR_CONFIG_DIR=str(tmp_path / "config"),
+               PYTHONPATH=os.pathsep.join([str(ROOT)] + os.environ.get("PYTHONPATH", "").split(os.pathsep)))
+    env.pop("PYOPENGL_PLATFORM", None)
+    log = open(tmp_path / "editor.log", "w")
+    proc = subprocess.Popen([sys.executable, "-m", "lighteditor", *args], env=env, cwd=tmp_path,
+                            stdout=log, stderr=subprocess.STDOUT, text=True)
+    deadline = time.monotonic() + 60
+    ids: list[str] = []
+    while not ids and time.monotonic() < deadline:
+        assert proc.poll() is None, (tmp_path / "editor.log").read_text()
+        out = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "lighteditor"], env=env,
+                             capture_output=True, text=True)
+        ids = out.stdout.split()
+        time.sleep(0.3)
+    assert ids, "no editor window appeared"
+    wid = int(ids[-1])
+    time.sleep(2.0)
+    return proc, wid, env
+
+
+def press(env, wid, combo):
+    """Focus the window and type a key combination through XTEST, as a user would."""
+    r = subprocess.run(["xdotool", "windowfocus", "--sync", str(wid)], env=env, timeout=10,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr + subprocess.run(["xdotool", "search", "--name", "lighteditor"],
+                                                         env=env, capture_output=True, text=True).stdout
+    subprocess.run(["xdotool", "key", combo], env=env, check=True, timeout=10)
+    time.sleep(0.5)
+
+
+def grab(env, path):
+    subprocess.run(["import", "-window", "root", str(path)], env=env, check=True, timeout=30)
+    from PIL import Image
+
+    return np.asarray(Image.open(path).convert("RGB"))
+
+
+def cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def send_wm_delete(display: str, wid: int) -> None:
+    """What a window manager's close button sends: a WM_DELETE_WINDOW client message."""
+    x = ctypes.cdll.LoadLibrary("libX11.so.6")
+    x.XOpenDisplay.restype = ctypes.c_void_p
+    x.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x.XInternAtom.restype = ctypes.c_ulong
+    x.XInternAtom.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int]
+
+    class ClientMessage(ctypes.Structure):
+        _fields_ = [("type", ctypes.c_int), ("serial", ctypes.c_ulong), ("send_event", ctypes.c_int),
+                    ("display", ctypes.c_void_p), ("window", ctypes.c_ulong),
+                    ("message_type", ctypes.c_ulong), ("format", ctypes.c_int),
+                    ("data", ctypes.c_long * 5), ("pad", ctypes.c_long * 12)]
+
+    d = x.XOpenDisplay(display.encode())
+    ev = ClientMessage(type=33, window=wid, message_type=x.XInternAtom(d, b"WM_PROTOCOLS", 0), format=32)
+    ev.data[0] = x.XInternAtom(d, b"WM_DELETE_WINDOW", 0)
+    ev.data[1] = 0
+    x.XSendEvent.argtypes = [ctypes.c_void_p, ctypes.c_ulong, ctypes.c_int, ctypes.c_long, ctypes.c_void_p]
+    x.XSendEvent(d, wid, 0, 0, ctypes.byref(ev))
+    x.XFlush.argtypes = [ctypes.c_void_p]
+    x.XFlush(d)
+    x.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    x.XCloseDisplay(d)
+
+
+@needs_x
+def test_window_draws_scene_and_panel_idles_and_quits_on_ctrl_q(display, tmp_path):
+    preset = tmp_path / "scene.json"
+    shutil.copy(ROOT / "presets" / "spot_stage.json", preset)
+    proc, wid, env = start(display, tmp_path, str(preset))
+    try:
+        img = grab(env, tmp_path / "shot.png")
+        panel = img[100:700, 20:300]
+        view = img[100:780, 500:1250]
+        assert panel.std() > 10 and view.std() > 10
+        # the scene's green spot pool is there (spot_stage.json) and the panel is ImGui grey
+        g = view.astype(int)
+        assert ((g[..., 1] - g[..., 0] > 40) & (g[..., 1] - g[..., 2] > 40)).sum() > 500
+        # idle: no redraws, next to no CPU
+        time.sleep(1.0)
+        c0 = cpu_seconds(proc.pid)
+        time.sleep(10.0)
+        idle = cpu_seconds(proc.pid) - c0
+        print(f"CPU seconds over 10 s idle: {idle:.3f}")
+        assert idle < 1.0
+        press(env, wid, "ctrl+q")
+        assert proc.wait(20) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+
+
+@needs_x
+def test_window_close_button_and_unsaved_question(display, tmp_path):
+    preset = tmp_path / "scene.json"
+    shutil.copy(ROOT / "presets" / "three_lights.json", preset)
+    proc, wid, env = start(display, tmp_path, str(preset))
+    try:
+        # an edit (orbit the camera), then close: the editor asks instead of quitting
+        subprocess.run(["xdotool", "mousemove", "900", "500", "mousedown", "1"], env=env, check=True)
+        for i in range(8):
+            subprocess.run(["xdotool", "mousemove", str(900 - 12 * i), "500"], env=env, check=True)
+            time.sleep(0.05)
+        subprocess.run(["xdotool", "mouseup", "1"], env=env, check=True)
+        time.sleep(1.0)
+        title = subprocess.run(["xdotool", "getwindowname", str(wid)], env=env, capture_output=True,
+                               text=True).stdout.strip()
+        assert title == "* scene.json - lighteditor"        # the unsaved marker
+        send_wm_delete(display, wid)
+        time.sleep(2.0)
+        assert proc.poll() is None, "closed without asking about unsaved changes"
+        press(env, wid, "Escape")                # cancel the question
+        press(env, wid, "ctrl+s")
+        time.sleep(0.5)
+        send_wm_delete(display, wid)
+        assert proc.wait(20) == 0
+        from lighteditor.presets import load
+
+        assert load(preset).camera.position != (0.0, 6.0, 12.0)      # the orbit was saved
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+
+
+def test_no_display_prints_one_line(tmp_path):
+    env = dict(os.environ, LIGHTEDITOR_CONFIG_DIR=str(tmp_path), PYTHONPATH=str(ROOT))
+    env.pop("DISPLAY", None)
+    env.pop("WAYLAND_DISPLAY", None)
+    r = subprocess.run([sys.executable, "-m", "lighteditor"], env=env, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 1
+    assert r.stderr.strip() == "lighteditor: no display: use `lighteditor render`, or set DISPLAY"
