@@ -380,12 +380,16 @@ class Editor:
 
     def _help(self) -> None:
         imgui = self.imgui
-        imgui.set_next_window_size(imgui.ImVec2(460, 0), imgui.Cond_.appearing)
+        imgui.set_next_window_size(imgui.ImVec2(640, 0), imgui.Cond_.appearing)
         _, self.show_help = imgui.begin("Help", True)
-        for keys, what in SHORTCUTS:
-            imgui.text(f"{keys:<32}")
-            imgui.same_line(220)
-            imgui.text_disabled(what)
+        if imgui.begin_table("shortcuts", 2, imgui.TableFlags_.row_bg):
+            for keys, what in SHORTCUTS:
+                imgui.table_next_row()
+                imgui.table_next_column()
+                imgui.text(keys)
+                imgui.table_next_column()
+                imgui.text_disabled(what)
+            imgui.end_table()
         imgui.end()
 
     def _screenshot_window(self) -> None:

@@ -23,12 +23,15 @@ class FileBrowser:
     on_done: Callable[[Path], None] | None = None
     error: str = ""
     _opened: bool = False
+    _confirm_replace: Path | None = None
 
     def start(self, mode: str, on_done: Callable[[Path], None], folder: Path | None = None,
               name: str = "") -> None:
         self.mode, self.on_done, self.name, self.error = mode, on_done, name, ""
+        self._confirm_replace = None
         if folder is not None and folder.is_dir():
             self.folder = folder
+        self.folder = self.folder.resolve()
         self._opened = False
 
     def draw(self) -> None:
@@ -45,6 +48,9 @@ class FileBrowser:
         imgui.text(str(self.folder))
         if imgui.button("Up") and self.folder.parent != self.folder:
             self.folder = self.folder.parent
+        imgui.same_line()
+        if imgui.button("Home"):
+            self.folder = Path.home()
         imgui.begin_child("entries", imgui.ImVec2(0, -70), imgui.ChildFlags_.borders)
         try:
             entries = sorted(self.folder.iterdir(), key=lambda p: (not p.is_dir(), p.name.lower()))
@@ -68,7 +74,10 @@ class FileBrowser:
                         self._finish()
         imgui.end_child()
         if self.mode != "folder":
-            _, self.name = imgui.input_text("file name", self.name)
+            imgui.set_next_item_width(-90)
+            changed, self.name = imgui.input_text("file name", self.name)
+            if changed:
+                self._confirm_replace, self.error = None, ""
             RECTS["browser.name"] = _rect()
         if imgui.button("Open" if self.mode == "open" else "OK"):
             self._finish()
@@ -94,6 +103,10 @@ class FileBrowser:
                 target = target.with_suffix(".json")
             if self.mode == "open" and not target.is_file():
                 self.error = f"{target}: no such file"
+                return
+            if self.mode == "save" and target.exists() and self._confirm_replace != target:
+                self._confirm_replace = target
+                self.error = f"{target.name} exists: press OK again to replace it"
                 return
         done = self.on_done
         self.close()
