@@ -131,8 +131,10 @@ class Renderer:
     def _update(self, preset: Preset) -> PackedLights:
         # A different preset object or a moved camera re-packs by itself; edits made
         # in place to the same preset need mark_dirty().
-        key = (id(preset), tuple(preset.camera.position))
-        if not self._dirty and self._packed is not None and key == self._packed_key:
+        # the preset itself is kept (not its id, which Python reuses once it is freed)
+        key = (preset, tuple(preset.camera.position))
+        if (not self._dirty and self._packed is not None and self._packed_key is not None
+                and key[0] is self._packed_key[0] and key[1] == self._packed_key[1]):
             return self._packed
         packed = pack(preset.lights, preset.camera.position)
         self.stats.packs += 1

@@ -16,6 +16,7 @@ ROOT = Path(__file__).resolve().parent.parent
 @pytest.fixture(scope="module")
 def app(tmp_path_factory, gl_ctx):
     os.environ["LIGHTEDITOR_CONFIG_DIR"] = str(tmp_path_factory.mktemp("config"))
+    os.environ["LIGHTEDITOR_DIALOGS"] = "imgui"      # the same dialogs on every machine
     from lighteditor.editor.app import create_app
 
     a = create_app(None, window="headless", size=(1280, 800))
@@ -285,3 +286,51 @@ def test_orbit_is_one_undo_step(ed):
     assert st.preset.camera.position != before
     key(ed, "Z", ctrl=True)
     assert st.preset.camera.position == before
+
+
+def test_shipped_preset_saves_as_through_the_browser(ed, tmp_path):
+    from lighteditor.presets import load
+    from lighteditor.resources import data_dir
+
+    shipped = data_dir("presets") / "spot_stage.json"
+    before = shipped.read_bytes()
+    assert ed.state.open(shipped)
+    click(ed, "add.point")
+    key(ed, "S", ctrl=True)                          # a shipped preset: Save goes to Save As
+    assert ed.browser.mode == "save" and shipped.read_bytes() == before
+    ed.browser.folder = tmp_path
+    frames(ed, 2)
+    click(ed, "browser.name")
+    key(ed, "A", ctrl=True)                          # select the suggested name, type another
+    for ch in "mine":
+        ed.on_char(ch)
+    frames(ed, 2)
+    assert ed.browser.name == "mine"
+    click(ed, "browser.ok")
+    saved = tmp_path / "mine.json"
+    assert saved.is_file() and ed.state.path == saved and not ed.state.dirty
+    assert load(saved) == ed.state.preset
+    assert shipped.read_bytes() == before
+    # Save As onto an existing file asks before replacing it
+    ed.save_as_dialog()
+    frames(ed, 2)
+    ed.browser.folder = tmp_path
+    ed.browser.name = "mine.json"
+    frames(ed)
+    click(ed, "browser.ok")
+    assert "exists" in ed.browser.error and ed.browser.mode == "save"
+    click(ed, "browser.ok")
+    assert ed.browser.mode == ""
+
+
+def test_open_through_the_browser_and_recent(ed, tmp_path):
+    other = tmp_path / "other.json"
+    shutil.copy(ROOT / "presets" / "ogre_rows.json", other)
+    key(ed, "O", ctrl=True)
+    assert ed.browser.mode == "open"
+    ed.browser.folder = tmp_path
+    ed.browser.name = "other.json"
+    frames(ed, 2)
+    click(ed, "browser.ok")
+    assert ed.state.path == other and ed.state.preset.scene == "plane"
+    assert ed.state.settings.recent[0] == str(other.resolve())

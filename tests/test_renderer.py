@@ -224,3 +224,15 @@ def test_any_size(renderer):
     p = plane(ONE_OF_EACH["directional"])
     for size in ((1, 1), (7, 300), (333, 17)):
         assert renderer.render_image(p, size).shape == (size[1], size[0], 3)
+
+
+def test_a_new_preset_repacks_even_at_a_reused_address(gl_ctx):
+    """A fresh preset object is never confused with a freed one that had the same id."""
+    from lighteditor.renderer import Renderer
+
+    r = Renderer(gl_ctx)
+    seen = []
+    for colour in ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)):
+        img = r.render_image(plane(DirectionalLight(color=colour, direction=(0, -1, 0))), (8, 8))
+        seen.append(tuple(img[4, 4]))
+    assert len(set(seen)) == 3

@@ -132,7 +132,7 @@ class Editor:
         from imgui_bundle import imgui
         from imgui_bundle.python_backends.opengl_backend_programmable import ProgrammablePipelineRenderer
 
-        from .files import Confirm, FileBrowser
+        from .files import Confirm, FileBrowser, NativeDialog, native_dialogs_available
 
         self.wnd, self.ctx = wnd, ctx
         self.imgui = imgui
@@ -152,6 +152,7 @@ class Editor:
         if not self.state.open(path) and preset_path is None:
             self.state.new()
         self.browser = FileBrowser()
+        self.native = NativeDialog() if native_dialogs_available() else None
         self.confirm = Confirm()
         self.show_help = False
         self.quit_requested = False
@@ -221,7 +222,8 @@ class Editor:
     def needs_frame(self) -> bool:
         """True after input (for a short while, so ImGui can settle) or when the view is stale."""
         idle = time.monotonic() - self._last_input
-        return idle < 0.5 or self._drawn != self._view_key()
+        waiting = self.native is not None and self.native.open
+        return idle < 0.5 or waiting or self._drawn != self._view_key()
 
     def _view_key(self):
         return (self.state.version, self.gl_viewport())
@@ -317,6 +319,8 @@ class Editor:
         if self.show_help:
             self._help()
         self.browser.draw()
+        if self.native is not None:
+            self.native.poll()
         self.confirm.draw(self.save)
 
     # ---- menus and windows ---------------------------------------------------------
@@ -405,8 +409,8 @@ class Editor:
         _, s.screenshot_dir = imgui.input_text("folder", s.screenshot_dir or str(Path.cwd()))
         imgui.same_line()
         if imgui.small_button("..."):
-            self.browser.start("folder", lambda p: setattr(s, "screenshot_dir", str(p)),
-                               Path(s.screenshot_dir or Path.cwd()))
+            self.file_dialog("folder", lambda p: setattr(s, "screenshot_dir", str(p)),
+                             Path(s.screenshot_dir or Path.cwd()))
         _, self.screenshot_size = imgui.input_int2("size (0 = viewport)", self.screenshot_size)
         if imgui.button("Save screenshot (F12)"):
             self.screenshot()
@@ -461,7 +465,7 @@ class Editor:
     def open_dialog(self) -> None:
         folder = self.state.path.parent if self.state.path else Path.cwd()
         self.guarded("open another file",
-                     lambda: self.browser.start("open", self.state.open, folder))
+                     lambda: self.file_dialog("open", self.state.open, folder))
 
     def save(self) -> bool:
         """Save in place; untitled documents and shipped presets go to Save As."""
@@ -478,7 +482,14 @@ class Editor:
         except OSError:
             folder = Path.cwd()
         name = self.state.path.name if self.state.path else "my_preset.json"
-        self.browser.start("save", self.state.save, folder, name)
+        self.file_dialog("save", self.state.save, folder, name)
+
+    def file_dialog(self, mode: str, on_done, folder: Path, name: str = "") -> None:
+        """The native dialog where the system has one, else the ImGui browser."""
+        if self.native is not None:
+            self.native.start(mode, on_done, folder, name)
+        else:
+            self.browser.start(mode, on_done, folder, name)
 
     def request_quit(self) -> None:
         self.guarded("quit", self._quit)
@@ -616,7 +627,7 @@ class Editor:
     def shortcut(self, key, ctrl: bool, shift: bool) -> bool:
         """Global shortcuts; returns True when one ran."""
         k, st = self.keys, self.state
-        if self.browser.mode or self.confirm.open:
+        if self.browser.mode or self.confirm.open or (self.native is not None and self.native.open):
             return False
         typing = self.io.want_text_input
         actions = {}

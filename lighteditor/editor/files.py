@@ -183,3 +183,55 @@ def preset_menu(user_folder: Path, open_path: Callable[[Path], None]) -> None:
             if imgui.menu_item_simple(p.stem):
                 open_path(p)
         imgui.end_menu()
+
+
+def native_dialogs_available() -> bool:
+    """portable_file_dialogs drives zenity, kdialog, matedialog or qarma on Linux; with none
+    of them installed (or LIGHTEDITOR_DIALOGS=imgui) the ImGui browser is used instead."""
+    import os
+    import shutil
+    import sys
+
+    if os.environ.get("LIGHTEDITOR_DIALOGS", "").lower() == "imgui":
+        return False
+    if not sys.platform.startswith("linux"):
+        return True
+    return any(shutil.which(t) for t in ("zenity", "kdialog", "matedialog", "qarma"))
+
+
+@dataclass
+class NativeDialog:
+    """A native dialog polled each frame, so the editor keeps drawing while it is open."""
+
+    pending: object | None = None
+    on_done: Callable[[Path], None] | None = None
+    mode: str = ""
+
+    def start(self, mode: str, on_done: Callable[[Path], None], folder: Path, name: str = "") -> None:
+        from imgui_bundle import portable_file_dialogs as pfd
+
+        filters = ["Presets (*.json)", "*.json", "All files", "*"]
+        if mode == "open":
+            self.pending = pfd.open_file("Open preset", str(folder), filters)
+        elif mode == "save":
+            self.pending = pfd.save_file("Save preset as", str(folder / name), filters)
+        else:
+            self.pending = pfd.select_folder("Choose folder", str(folder))
+        self.mode, self.on_done = mode, on_done
+
+    @property
+    def open(self) -> bool:
+        return self.pending is not None
+
+    def poll(self) -> None:
+        if self.pending is None or not self.pending.ready(0):
+            return
+        result = self.pending.result()
+        done, self.pending = self.on_done, None
+        if isinstance(result, list):
+            result = result[0] if result else ""
+        if result and done is not None:
+            target = Path(result)
+            if self.mode == "save" and target.suffix.lower() != ".json":
+                target = target.with_suffix(".json")
+            done(target)
