@@ -60,17 +60,22 @@ class PackedLights:
                 "spot": len(self.spot)}
 
 
-def pack(lights: list[Light], origin=(0.0, 0.0, 0.0)) -> PackedLights:
-    """Pack ``lights`` with world positions made relative to ``origin`` (the eye)."""
-    o = np.asarray(origin, dtype=np.float64)
+def live_lights(lights: list[Light]):
+    """(ambient rgb sum, directional, point, spot lists) of the lights that contribute,
+    in the order the shader's arrays hold them."""
     live = [light for light in lights if contributes(light)]
     ambient = np.zeros(3, dtype=np.float64)
-    dirs = [x for x in live if isinstance(x, DirectionalLight)]
-    points = [x for x in live if isinstance(x, PointLight)]
-    spots = [x for x in live if isinstance(x, SpotLight)]
     for a in live:
         if isinstance(a, AmbientLight):
             ambient += a.intensity * np.asarray(a.color, dtype=np.float64)
+    return (ambient, [x for x in live if isinstance(x, DirectionalLight)],
+            [x for x in live if isinstance(x, PointLight)], [x for x in live if isinstance(x, SpotLight)])
+
+
+def pack(lights: list[Light], origin=(0.0, 0.0, 0.0)) -> PackedLights:
+    """Pack ``lights`` with world positions made relative to ``origin`` (the eye)."""
+    o = np.asarray(origin, dtype=np.float64)
+    ambient, dirs, points, spots = live_lights(lights)
 
     d = np.zeros(len(dirs), DIR_DTYPE)
     if dirs:

@@ -16,9 +16,14 @@ import numpy as np
 from moderngl_window import geometry
 
 from . import camera as cam
+from .culling import (DEFAULT_BUDGET, Culler, LightLists, Pieces, cull_windowed, floor_grid,
+                      visible_pieces, window_ranges)
 from .lights import Preset
 from .packing import DTYPES, PackedLights, bucket, pack
 from .resources import data_dir
+
+STRATEGIES = ("culled", "exact", "windowed", "seed")
+TEX_WIDTH = 1024
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 
@@ -71,6 +76,26 @@ def _write(prog: moderngl.Program, name: str, matrix: np.ndarray) -> None:
 class DrawItem:
     vao: object
     model: np.ndarray
+    local_lo: tuple = (-0.5, -0.5, -0.5)   # the mesh's bounds before ``model``
+    local_hi: tuple = (0.5, 0.5, 0.5)
+    grid: tuple | None = None               # floors: (half size, cells per side) of the patch grid
+
+    def world_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        lo, hi = np.array(self.local_lo, float), np.array(self.local_hi, float)
+        corners = np.array([[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                            for z in (lo[2], hi[2])]) @ self.model
+        return corners[:, :3].min(axis=0), corners[:, :3].max(axis=0)
+
+
+@dataclass
+class SceneParts:
+    """A scene's draw items and its pieces for culling: the floor's grid first, then one
+    piece per object. ``piece_of[i]`` is item i's piece (-1: the floor grid)."""
+
+    items: list[DrawItem]
+    pieces: Pieces
+    piece_of: list[int]
+    grid: tuple[float, int]
 
 
 @dataclass
@@ -78,38 +103,65 @@ class Stats:
     """Counters that tests and benchmarks read."""
 
     packs: int = 0
+    culls: int = 0
     uploads: int = 0
     compiles: int = 0
     frames: int = 0
     program_keys: list = field(default_factory=list)
 
 
-def _scene_items(name: str) -> list[DrawItem]:
+def _scene_parts(name: str) -> SceneParts:
     floor = geometry.quad_2d(size=(1.0, 1.0), uvs=False)
     turn = cam.rotate_x_minus_90()
+    flat = ((-0.5, -0.5, 0.0), (0.5, 0.5, 0.0))
     if name == "plane":
-        return [DrawItem(floor, cam.scale((100.0, 100.0, 1.0)) @ turn)]
-    cube = geometry.cube(size=(1.0, 1.0, 1.0), uvs=False)
-    sphere = geometry.sphere(radius=1.0, sectors=64, rings=32, uvs=False)
-    items = [DrawItem(floor, cam.scale((40.0, 40.0, 1.0)) @ turn)]
-    for pos, size in (((-3.0, 0.75, -1.0), 1.5), ((3.5, 0.5, 1.5), 1.0), ((0.5, 1.0, -4.0), 2.0)):
-        items.append(DrawItem(cube, cam.scale((size, size, size)) @ cam.translation(pos)))
-    for pos, r in (((0.0, 1.0, 0.0), 1.0), ((-1.5, 0.5, 3.0), 0.5), ((4.0, 0.8, -2.5), 0.8)):
-        items.append(DrawItem(sphere, cam.scale((r, r, r)) @ cam.translation(pos)))
-    return items
+        items = [DrawItem(floor, cam.scale((100.0, 100.0, 1.0)) @ turn, *flat, grid=(50.0, 32))]
+    else:
+        cube = geometry.cube(size=(1.0, 1.0, 1.0), uvs=False)
+        sphere = geometry.sphere(radius=1.0, sectors=64, rings=32, uvs=False)
+        items = [DrawItem(floor, cam.scale((40.0, 40.0, 1.0)) @ turn, *flat, grid=(20.0, 16))]
+        for pos, size in (((-3.0, 0.75, -1.0), 1.5), ((3.5, 0.5, 1.5), 1.0), ((0.5, 1.0, -4.0), 2.0)):
+            items.append(DrawItem(cube, cam.scale((size, size, size)) @ cam.translation(pos)))
+        for pos, r in (((0.0, 1.0, 0.0), 1.0), ((-1.5, 0.5, 3.0), 0.5), ((4.0, 0.8, -2.5), 0.8)):
+            items.append(DrawItem(sphere, cam.scale((r, r, r)) @ cam.translation(pos),
+                                  (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0)))
+    half, n = items[0].grid
+    grid = floor_grid(half, n)
+    lo, hi, normal = [grid.lo], [grid.hi], [grid.normal]
+    piece_of = [-1]
+    for item in items[1:]:
+        a, b = item.world_bounds()
+        eps = 1e-4 * (1.0 + np.abs(a).max() + np.abs(b).max())
+        lo.append([a - eps])
+        hi.append([b + eps])
+        normal.append(np.zeros((1, 3)))
+        piece_of.append(len(grid) + len(piece_of) - 1)
+    pieces = Pieces(np.concatenate(lo), np.concatenate(hi), np.concatenate(normal))
+    return SceneParts(items, pieces, piece_of, (half, n))
 
 
 class Renderer:
     """Draws a :class:`Preset` with moderngl. Call :meth:`mark_dirty` after edits."""
 
-    def __init__(self, ctx: moderngl.Context) -> None:
+    def __init__(self, ctx: moderngl.Context, strategy: str = "culled",
+                 budget: float = DEFAULT_BUDGET) -> None:
+        if strategy not in STRATEGIES:
+            raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
         self.ctx = ctx
+        self.strategy = strategy
+        self.budget = budget          # culling error budget, steps of 8 bits
+        self.heatmap = False          # draw the lights each piece evaluates instead of light
+        self.lists: LightLists | None = None
         self.stats = Stats()
-        self._programs: dict[tuple[int, int, int], moderngl.Program] = {}
+        self._programs: dict[tuple, moderngl.Program] = {}
+        self._list_tex: dict[str, moderngl.Texture] = {}
+        self._seed = None
+        self._aspect = 1.0
+        self._culler = Culler()
         self._encode = make_program(ctx, "encode.glsl")
         self._encode_vao = ctx.vertex_array(self._encode, [])
         self._ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
-        self._scenes: dict[str, list[DrawItem]] = {}
+        self._scenes: dict[str, SceneParts] = {}
         self._packed: PackedLights | None = None
         self._packed_key: tuple | None = None
         self._dirty = True
@@ -132,11 +184,17 @@ class Renderer:
         # A different preset object or a moved camera re-packs by itself; edits made
         # in place to the same preset need mark_dirty().
         # the preset itself is kept (not its id, which Python reuses once it is freed)
-        key = (preset, tuple(preset.camera.position))
+        c = preset.camera
+        key = (preset, (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), preset.scene,
+               self.budget, self.strategy, self._aspect)
         if (not self._dirty and self._packed is not None and self._packed_key is not None
-                and key[0] is self._packed_key[0] and key[1] == self._packed_key[1]):
+                and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
         packed = pack(preset.lights, preset.camera.position)
+        if self.strategy == "windowed":
+            _, _, points, spots = _live(preset.lights)
+            packed.point["att"][:, 3] = window_ranges(points)
+            packed.spot["att"][:, 3] = window_ranges(spots)
         self.stats.packs += 1
         for kind, arr in (("directional", packed.directional), ("point", packed.point),
                           ("spot", packed.spot)):
@@ -154,23 +212,62 @@ class Renderer:
                 buf.orphan(data.nbytes)
             buf.write(data.tobytes())
             self.stats.uploads += 1
+        if self.strategy in ("culled", "windowed"):
+            self._cull(preset, packed)
         self._packed = packed
         self._packed_key = key
         self._dirty = False
         return packed
 
+    def _cull(self, preset: Preset, packed: PackedLights) -> None:
+        """Per-piece light lists (lighteditor/culling.py), uploaded as two int textures."""
+        parts = self.scene_parts(preset.scene)
+        c = preset.camera
+        world_to_clip = cam.translation(-np.asarray(c.position, dtype=np.float64)) @ \
+            cam.view_relative(c) @ cam.projection(c, self._aspect)
+        visible = visible_pieces(parts.pieces, world_to_clip)
+        if self.strategy == "windowed":
+            lists = cull_windowed(preset.lights, parts.pieces)
+        else:
+            lists = self._culler.cull(preset.lights, preset.material, preset.encoding, parts.pieces,
+                                      self.budget, eye=c.position, visible=visible)
+        self.lists = lists
+        p_off, p_cnt, p_idx = lists.csr("point")
+        s_off, s_cnt, s_idx = lists.csr("spot")
+        table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
+        self._upload_int("table", table, 4)
+        self._upload_int("index", np.concatenate([p_idx, s_idx]).astype(np.int32), 1)
+        self.stats.culls += 1
+
+    def _upload_int(self, name: str, data: np.ndarray, components: int) -> None:
+        rows = max(1, -(-len(data) // TEX_WIDTH))
+        flat = np.zeros((rows * TEX_WIDTH, components), np.int32)
+        flat[: len(data)] = data.reshape(len(data), components)
+        tex = self._list_tex.get(name)
+        if tex is None or tex.size != (TEX_WIDTH, rows):
+            if tex is not None:
+                tex.release()
+            tex = self.ctx.texture((TEX_WIDTH, rows), components, dtype="i4")
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._list_tex[name] = tex
+        tex.write(flat.tobytes())
+
     def program_for(self, counts: dict[str, int]) -> moderngl.Program:
-        key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]))
+        culled = self.strategy in ("culled", "windowed")
+        key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
+               int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap))
         prog = self._programs.get(key)
         if prog is None:
             prog = make_program(self.ctx, "phong.glsl",
-                                {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2]})
+                                {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2],
+                                 "CULLED": key[3], "WINDOWED": key[4], "HEATMAP": key[5],
+                                 "TEX_WIDTH": TEX_WIDTH})
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:
                     prog[block].binding = binding
             self._programs[key] = prog
             self.stats.compiles += 1
-            self.stats.program_keys.append(key)
+            self.stats.program_keys.append(key[:3])
         return prog
 
     # ---- targets --------------------------------------------------------------
@@ -196,6 +293,9 @@ class Renderer:
 
     def draw_radiance(self, preset: Preset, size: tuple[int, int]) -> moderngl.Texture:
         """The Phong pass into the float target; returns its texture (linear, unclamped)."""
+        if self.strategy == "seed":
+            return self._seed_renderer().draw(preset, size)
+        self._aspect = size[0] / size[1]
         packed = self._update(preset)
         prog = self.program_for(packed.counts)
         tex, _, fbo = self._radiance_target(size)
@@ -214,20 +314,42 @@ class Renderer:
             n = packed.counts[kind]
             uname = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot"}[kind]
             if n:
-                prog[uname].value = n
+                _set(prog, uname, n)
                 self._ubos[kind].bind_to_uniform_block(binding)
-        for item in self.scene_items(preset.scene):
+        parts = self.scene_parts(preset.scene)
+        culled = self.strategy in ("culled", "windowed")
+        if culled:
+            self._list_tex["table"].use(1)
+            self._list_tex["index"].use(2)
+            _set(prog, "u_table", 1)
+            _set(prog, "u_index", 2)
+            half, n = parts.grid
+            eye = np.asarray(preset.camera.position, dtype=np.float64)
+            _set(prog, "u_grid", (float(-half - eye[0]), float(-half - eye[2]), n / (2.0 * half), float(n)))
+            _set(prog, "u_grid_base", 0)
+            _set(prog, "u_num_positional", packed.counts["point"] + packed.counts["spot"])
+        for item, piece in zip(parts.items, parts.piece_of):
+            if culled:
+                _set(prog, "u_piece", piece)
             _write(prog, "u_model_rel", cam.model_relative(item.model, preset.camera))
             _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))
             item.vao.render(prog)
         self.stats.frames += 1
         return tex
 
-    def scene_items(self, scene: str) -> list[DrawItem]:
+    def scene_parts(self, scene: str) -> SceneParts:
         if scene not in self._scenes:
             self._activate()
-            self._scenes[scene] = _scene_items(scene)
+            self._scenes[scene] = _scene_parts(scene)
         return self._scenes[scene]
+
+    def _radiance_fbo(self, size: tuple[int, int]) -> moderngl.Framebuffer:
+        return self._radiance_target(size)[2]
+
+    def _seed_renderer(self):
+        if self._seed is None:
+            self._seed = SeedRenderer(self)
+        return self._seed
 
     def _activate(self) -> None:
         """moderngl-window's geometry creates buffers in its active context: make it ours."""
@@ -283,6 +405,86 @@ class Renderer:
 
     def finish(self) -> None:
         self.ctx.finish()
+
+
+def _live(lights):
+    from .packing import live_lights
+
+    return live_lights(lights)
+
+
+class SeedRenderer:
+    """The seed course's design, kept as the baseline every figure is compared with: one
+    Light struct array, one loop over every light with a branch on its type, and every
+    uniform set by name, field by field, each frame. Same lighting model (exact)."""
+
+    MAX_FIELDS = 13
+
+    def __init__(self, owner: Renderer) -> None:
+        self.owner = owner
+        self.ctx = owner.ctx
+        self._programs: dict[int, moderngl.Program] = {}
+
+    def program(self, n: int) -> moderngl.Program:
+        cap = max(1, bucket(n))
+        prog = self._programs.get(cap)
+        if prog is None:
+            prog = make_program(self.ctx, "seed.glsl", {"MAX_LIGHTS": cap})
+            self._programs[cap] = prog
+            self.owner.stats.compiles += 1
+        return prog
+
+    def set_uniforms(self, prog: moderngl.Program, preset: Preset) -> int:
+        """Every light's every field by name, as the course's setMaterialUniforms does."""
+        from .lights import AmbientLight, DirectionalLight, PointLight, SpotLight
+        from .packing import cone_cosines
+
+        lights = [x for x in preset.lights if x.enabled]
+        for i, light in enumerate(lights):
+            name = f"u_lights[{i}]"
+            kind = {AmbientLight: 0, DirectionalLight: 1, PointLight: 2, SpotLight: 3}[type(light)]
+            _set(prog, f"{name}.type", kind)
+            _set(prog, f"{name}.color", tuple(float(c) * light.intensity for c in light.color))
+            if isinstance(light, (PointLight, SpotLight)):
+                _set(prog, f"{name}.position", tuple(float(v) for v in light.position))
+                a = light.attenuation
+                _set(prog, f"{name}.constant", float(a.constant))
+                _set(prog, f"{name}.linear", float(a.linear))
+                _set(prog, f"{name}.quadratic", float(a.quadratic))
+            if isinstance(light, (DirectionalLight, SpotLight)):
+                _set(prog, f"{name}.direction", tuple(float(v) for v in light.direction))
+            if isinstance(light, SpotLight):
+                ci, co, _ = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
+                _set(prog, f"{name}.cos_inner", float(ci))
+                _set(prog, f"{name}.cos_outer", float(co))
+        _set(prog, "u_num_lights", len(lights))
+        return len(lights)
+
+    def draw(self, preset: Preset, size: tuple[int, int]) -> moderngl.Texture:
+        owner = self.owner
+        n = sum(1 for x in preset.lights if x.enabled)
+        prog = self.program(n)
+        self.set_uniforms(prog, preset)
+        owner.stats.packs += 1
+        tex, _, fbo = owner._radiance_target(size)
+        fbo.use()
+        bg = preset.background
+        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        m = preset.material
+        _set(prog, "u_kd", tuple(m.diffuse))
+        _set(prog, "u_ks", tuple(m.specular))
+        _set(prog, "u_shininess", float(m.shininess))
+        _set(prog, "u_eye", tuple(float(v) for v in preset.camera.position))
+        view = cam.view_relative(preset.camera) @ cam.projection(preset.camera, size[0] / size[1])
+        for item in owner.scene_parts(preset.scene).items:
+            # the course works in world space: model matrix as is, eye translation in view
+            _write(prog, "u_model", item.model)
+            _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))
+            _write(prog, "u_view_proj", cam.translation(-np.asarray(preset.camera.position)) @ view)
+            item.vao.render(prog)
+        owner.stats.frames += 1
+        return tex
 
 
 def read_rgb8(fbo: moderngl.Framebuffer) -> np.ndarray:

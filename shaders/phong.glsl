@@ -19,6 +19,7 @@ void main() {
 
 #elif defined FRAGMENT_SHADER
 #include "include/lights_pars.glsl"
+#include "include/culling_pars.glsl"
 #include "include/light_terms.glsl"
 in vec3 v_pos;
 in vec3 v_normal;
@@ -26,6 +27,10 @@ out vec4 f_color;
 void main() {
     float n = length(v_normal);
     vec3 N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
+#if HEATMAP
+    f_color = vec4(light_count_heat(v_pos), 1.0);
+#else
     f_color = vec4(shade(v_pos, N), 1.0);
+#endif
 }
 #endif

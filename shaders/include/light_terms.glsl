@@ -3,8 +3,15 @@
 
 const float NEAR_LIGHT_EPS = 1e-5;
 
-float attenuation(vec3 att, float d) {
-    return 1.0 / (att.x + att.y * d + att.z * d * d);
+float attenuation(vec4 att, float d) {
+    float a = 1.0 / (att.x + att.y * d + att.z * d * d);
+#if WINDOWED
+    // the inexact fast end: a window that reaches 0 at the range att.w
+    float x = d / att.w;
+    float w = clamp(1.0 - x * x * x * x, 0.0, 1.0);
+    a *= w * w;
+#endif
+    return a;
 }
 
 float spot_factor(float cos_theta, vec4 cone) {
@@ -37,19 +44,20 @@ vec3 light_vector(vec3 light_pos, vec3 P, vec3 N, out float d) {
 vec3 point_light(PointLight light, vec3 P, vec3 N, vec3 V) {
     float d;
     vec3 L = light_vector(light.position.xyz, P, N, d);
-    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att.xyz, d);
+    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
     return direct_light(light.color.rgb * att, L, N, V);
 }
 
 vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
     float d;
     vec3 L = light_vector(light.position.xyz, P, N, d);
-    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att.xyz, d);
+    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
     float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
     return direct_light(light.color.rgb * (att * spot), L, N, V);
 }
 
-// Sum of every light at camera-relative position P with unit normal N.
+// Sum of every light at camera-relative position P with unit normal N. With CULLED,
+// only the point and spot lights on this piece's lists (those that can matter here).
 vec3 shade(vec3 P, vec3 N) {
     float dist = length(P);
     vec3 V = dist > 0.0 ? -P / dist : N;
@@ -59,15 +67,39 @@ vec3 shade(vec3 P, vec3 N) {
         c += direct_light(u_dir[i].color.rgb, u_dir[i].L.xyz, N, V);
     }
 #endif
+#if CULLED
+    ivec4 lists = piece_lists(P);
+#endif
 #if POINT_CAP > 0
+#if CULLED
+    for (int k = 0; k < lists.y; ++k) {
+        c += point_light(u_point[light_index(lists.x + k)], P, N, V);
+    }
+#else
     for (int i = 0; i < u_num_point; ++i) {
         c += point_light(u_point[i], P, N, V);
     }
 #endif
+#endif
 #if SPOT_CAP > 0
+#if CULLED
+    for (int k = 0; k < lists.w; ++k) {
+        c += spot_light(u_spot[light_index(lists.z + k)], P, N, V);
+    }
+#else
     for (int i = 0; i < u_num_spot; ++i) {
         c += spot_light(u_spot[i], P, N, V);
     }
 #endif
+#endif
     return c;
 }
+
+#if CULLED
+// Heat map of the lights each piece still evaluates: blue (none) to red (all).
+vec3 light_count_heat(vec3 P) {
+    ivec4 lists = piece_lists(P);
+    float t = clamp(float(lists.y + lists.w) / max(float(u_num_positional), 1.0), 0.0, 1.0);
+    return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);
+}
+#endif

@@ -1,6 +1,6 @@
 // Declarations: light records (std140, one vec4 per field, see lighteditor/packing.py)
-// and the uniform blocks. DIR_CAP, POINT_CAP, SPOT_CAP are #defined by the loader;
-// a type with capacity 0 compiles out.
+// and the uniform blocks. DIR_CAP, POINT_CAP, SPOT_CAP, CULLED, WINDOWED, HEATMAP and
+// TEX_WIDTH are #defined by the loader; a type with capacity 0 compiles out.
 
 struct DirLight {
     vec4 color;      // rgb: linear colour * intensity
@@ -9,7 +9,7 @@ struct DirLight {
 struct PointLight {
     vec4 position;   // xyz: camera-relative world position
     vec4 color;      // rgb: linear colour * intensity
-    vec4 att;        // x: Kc, y: Kl, z: Kq
+    vec4 att;        // x: Kc, y: Kl, z: Kq, w: range of the windowed falloff (WINDOWED only)
 };
 struct SpotLight {
     vec4 position;

@@ -1,0 +1,324 @@
+"""Error-bounded light culling (numpy only).
+
+The scene is split into pieces (floor patches, objects). For every piece and light we
+bound the light's largest contribution over the piece from its geometry (nearest
+distance, the cone, the facing of the surface, the specular peak <= 1), and the piece's
+brightness from below (ambient and the smallest contribution of the lights kept). Per
+piece, lights are dropped in order of their bound while the output-space error stays
+within the budget:
+
+    encode(min(1, B_kept + dropped)) - encode(min(1, B_kept)) <= budget / 255
+
+per channel, where B_kept is the lower bound of what is still evaluated and ``dropped``
+the sum of the upper bounds of what is not. ``encode`` is concave, so the true error
+(with the true, larger, brightness) is smaller still. Dropping a light whose bound is 0
+(behind the surface, outside the cone) is exact.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .lights import Material
+from .packing import cone_cosines, live_lights, unit
+
+DEFAULT_BUDGET = 0.9   # steps of 8 bits: below 1, so after rounding every pixel stays within 1 step
+
+
+@dataclass
+class Pieces:
+    """Axis-aligned boxes (world units) with an optional exact normal (flat pieces)."""
+
+    lo: np.ndarray        # (P, 3)
+    hi: np.ndarray        # (P, 3)
+    normal: np.ndarray    # (P, 3); zero for pieces with many normals (objects)
+
+    def __len__(self) -> int:
+        return len(self.lo)
+
+    @property
+    def centre(self) -> np.ndarray:
+        return 0.5 * (self.lo + self.hi)
+
+    @property
+    def radius(self) -> np.ndarray:
+        return 0.5 * np.linalg.norm(self.hi - self.lo, axis=1)
+
+
+def floor_grid(half: float, n: int, y: float = 0.0) -> Pieces:
+    """n x n patches of the square |x|, |z| <= half on y = 0, normal +y, row-major in z
+    then x (index = iz * n + ix). Patches are widened by a hair so that a fragment a
+    float32 rounding outside its own patch is still inside the patch it is lit with."""
+    edges = np.linspace(-half, half, n + 1)
+    eps = 1e-4 * (2 * half / n) + 1e-6 * half
+    iz, ix = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    ix, iz = ix.ravel(), iz.ravel()
+    lo = np.stack([edges[ix] - eps, np.full(ix.shape, y - eps), edges[iz] - eps], axis=1)
+    hi = np.stack([edges[ix + 1] + eps, np.full(ix.shape, y + eps), edges[iz + 1] + eps], axis=1)
+    normal = np.tile([0.0, 1.0, 0.0], (len(lo), 1))
+    return Pieces(lo, hi, normal)
+
+
+def _encode(c: np.ndarray, encoding: str) -> np.ndarray:
+    c = np.clip(c, 0.0, 1.0)
+    if encoding != "srgb":
+        return c
+    return np.where(c < 0.0031308, c * 12.92, 1.055 * np.power(np.maximum(c, 0.0031308), 1 / 2.4) - 0.055)
+
+
+def _positional_bounds(pos, pieces: Pieces):
+    """Nearest and farthest distance from each light to each box, and the range of
+    N.(p - P) over the box for flat pieces. Shapes (L, P)."""
+    p = pos[:, None, :]
+    nearest = np.clip(p, pieces.lo[None], pieces.hi[None])
+    dmin = np.linalg.norm(p - nearest, axis=2)
+    far = np.where(np.abs(p - pieces.lo[None]) > np.abs(p - pieces.hi[None]), pieces.lo[None], pieces.hi[None])
+    dmax = np.linalg.norm(p - far, axis=2)
+    n = pieces.normal[None]
+    # N.(p - P) over the box: extremes at the corners (linear in P)
+    base = np.sum(n * p, axis=2)
+    lo_dot = np.sum(np.where(n > 0, n * pieces.hi[None], n * pieces.lo[None]), axis=2)
+    hi_dot = np.sum(np.where(n > 0, n * pieces.lo[None], n * pieces.hi[None]), axis=2)
+    h_min, h_max = base - lo_dot, base - hi_dot
+    return dmin, dmax, h_min, h_max
+
+
+def _facing(dmin, dmax, h_min, h_max, flat):
+    """Upper and lower bounds of max(N.L, 0) over the box."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = np.where(dmin > 1e-12, np.clip(h_max / dmin, 0.0, 1.0), 1.0)
+        low = np.where((h_min > 0) & (dmax > 0), np.clip(h_min / dmax, 0.0, 1.0), 0.0)
+    up = np.where(flat, np.where(h_max <= 0, 0.0, up), 1.0)
+    low = np.where(flat, low, 0.0)
+    return up, low
+
+
+def _spot_bounds(pos, dirs, cones, pieces: Pieces):
+    """Upper and lower bounds of the spot factor over each piece's bounding sphere."""
+    c = pieces.centre[None]
+    r = pieces.radius[None]
+    v = c - pos[:, None, :]
+    dist = np.linalg.norm(v, axis=2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cos_c = np.sum(v * dirs[:, None, :], axis=2) / dist
+        half = np.arcsin(np.clip(r / dist, 0.0, 1.0))
+    theta = np.arccos(np.clip(np.nan_to_num(cos_c, nan=1.0), -1.0, 1.0))
+    inside = dist <= r * (1 + 1e-9)
+    tmin = np.where(inside, 0.0, np.maximum(theta - half, 0.0))
+    tmax = np.where(inside, math.pi, np.minimum(theta + half, math.pi))
+    ci, co, hard = cones[:, 0:1], cones[:, 1:2], cones[:, 2:3] > 0.5
+    cmax, cmin = np.cos(tmin), np.cos(tmax)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        soft_up = np.clip((cmax - co) / (ci - co), 0.0, 1.0)
+        soft_low = np.clip((cmin - co) / (ci - co), 0.0, 1.0)
+    # a margin for float32 on the GPU at the cone's edge
+    up = np.where(hard, (cmax >= co - 1e-6).astype(float), np.clip(soft_up + 1e-6, 0.0, 1.0))
+    low = np.where(hard, (cmin > co + 1e-6).astype(float), np.clip(soft_low - 1e-6, 0.0, 1.0))
+    return up, low
+
+
+@dataclass
+class LightLists:
+    """Per piece, which packed point and spot lights are still evaluated: ``keep_point``
+    (P, n_point) and ``keep_spot`` (P, n_spot) boolean masks."""
+
+    keep_point: np.ndarray
+    keep_spot: np.ndarray
+
+    @property
+    def total(self) -> int:
+        return self.keep_point.shape[1] + self.keep_spot.shape[1]
+
+    def counts(self) -> np.ndarray:
+        return self.keep_point.sum(axis=1) + self.keep_spot.sum(axis=1)
+
+    def csr(self, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(offsets, counts, indices): piece p evaluates indices[offsets[p]:offsets[p]+counts[p]]."""
+        keep = self.keep_point if kind == "point" else self.keep_spot
+        counts = keep.sum(axis=1).astype(np.int32)
+        offsets = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int32)
+        indices = np.nonzero(keep)[1].astype(np.int32)     # row-major: grouped by piece
+        return offsets, counts, indices
+
+
+def _cone_of(target_dir: np.ndarray, dist: np.ndarray, radius: np.ndarray):
+    """Unit axis and half-angle of the directions from a box's bounding sphere to a point."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        axis = target_dir / dist[..., None]
+        half = np.where(dist > radius, np.arcsin(np.clip(radius / dist, 0.0, 1.0)), math.pi)
+    return np.nan_to_num(axis), half
+
+
+def _spec_bound(pos, pieces: Pieces, eye: np.ndarray | None, shininess: float, flat) -> np.ndarray:
+    """Upper bound of pow(max(R.V, 0), s) over each flat piece: R, the mirror of L about
+    N, lies in a cone around the mirrored axis; V in a cone around the axis to the eye."""
+    if eye is None:
+        return np.ones((len(pos), len(pieces)))
+    c, r, n = pieces.centre, pieces.radius, pieces.normal
+    lv = pos[:, None, :] - c[None]
+    l_axis, l_half = _cone_of(lv, np.linalg.norm(lv, axis=2), r[None])
+    r_axis = 2.0 * np.sum(l_axis * n[None], axis=2)[..., None] * n[None] - l_axis
+    ev = eye[None, :] - c
+    v_axis, v_half = _cone_of(ev, np.linalg.norm(ev, axis=1), r)
+    cos_rv = np.clip(np.sum(r_axis * v_axis[None], axis=2), -1.0, 1.0)
+    gap = np.maximum(np.arccos(cos_rv) - l_half - v_half[None], 0.0)
+    bound = np.where(gap < math.pi / 2, np.power(np.cos(np.minimum(gap, math.pi / 2)), shininess), 0.0)
+    return np.where(flat, np.clip(bound * (1 + 1e-6) + 1e-9, 0.0, 1.0), 1.0)
+
+
+def visible_pieces(pieces: Pieces, view_proj_world: np.ndarray) -> np.ndarray:
+    """Pieces not wholly outside one clip plane of ``view_proj_world`` (row-vector layout,
+    world to clip). Conservative: a piece that may be seen is kept."""
+    lo, hi = pieces.lo, pieces.hi
+    corners = np.stack([np.stack([np.where(m & 1, hi[:, 0], lo[:, 0]), np.where(m & 2, hi[:, 1], lo[:, 1]),
+                                  np.where(m & 4, hi[:, 2], lo[:, 2]), np.ones(len(lo))], axis=1)
+                        for m in range(8)], axis=1)                     # (P, 8, 4)
+    clip = corners @ view_proj_world
+    x, y, z, w = clip[..., 0], clip[..., 1], clip[..., 2], clip[..., 3]
+    outside = ((x > w).all(1) | (x < -w).all(1) | (y > w).all(1) | (y < -w).all(1)
+               | (z > w).all(1) | (z < -w).all(1))
+    return ~outside
+
+
+def _light_key(kind: str, x) -> tuple:
+    a = x.attenuation
+    key = (kind, tuple(x.position), tuple(x.color), x.intensity, a.constant, a.linear, a.quadratic)
+    if kind == "spot":
+        key += (tuple(x.direction), x.inner_cone_deg, x.outer_cone_deg)
+    return key
+
+
+def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat):
+    """Scalar upper and lower bounds (L, P) of each light's contribution over each piece:
+    upper = the largest channel, lower = the smallest channel (both conservative)."""
+    kd = np.asarray(material.diffuse, dtype=np.float64)
+    ks = np.asarray(material.specular, dtype=np.float64)
+    pos = np.array([x.position for x in group], dtype=np.float64)
+    rad = np.array([np.multiply(x.color, x.intensity) for x in group], dtype=np.float64)
+    att = np.array([(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic)
+                    for x in group], dtype=np.float64)
+    dmin, dmax, h_min, h_max = _positional_bounds(pos, pieces)
+    f_up, f_low = _facing(dmin, dmax, h_min, h_max, flat)
+    a_up = 1.0 / (att[:, 0:1] + att[:, 1:2] * dmin + att[:, 2:3] * dmin * dmin)
+    a_low = 1.0 / (att[:, 0:1] + att[:, 1:2] * dmax + att[:, 2:3] * dmax * dmax)
+    s_up = s_low = 1.0
+    if kind == "spot":
+        dirs = np.array([unit(x.direction) for x in group])
+        cones = np.array([cone_cosines(x.inner_cone_deg, x.outer_cone_deg) for x in group], dtype=float)
+        s_up, s_low = _spot_bounds(pos, dirs, cones, pieces)
+    # specular is only there where N.L > 0
+    spec = np.where(f_up > 0, _spec_bound(pos, pieces, eye, material.shininess, flat), 0.0)
+    d_peak, s_peak = rad * kd, rad * ks                             # (L, 3)
+    up = np.max(d_peak[:, None, :] * f_up[..., None] + s_peak[:, None, :] * spec[..., None], axis=2)
+    up = up * a_up * s_up
+    low = d_peak.min(axis=1)[:, None] * f_low * a_low * s_low
+    return up, low
+
+
+class Culler:
+    """Computes light lists, keeping each light's bounds until that light, the material,
+    the camera or the pieces change, so an edit of one light bounds one light again."""
+
+    def __init__(self) -> None:
+        self._context = None
+        self._rows: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+
+    def cull(self, lights, material: Material, encoding: str, pieces: Pieces,
+             budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None) -> LightLists:
+        """Light lists per piece that keep the output within ``budget`` steps of 8 bits.
+        With ``eye`` (world position of the camera) the specular peak is bounded by the
+        view too; without it, by 1. Pieces outside ``visible`` get empty lists (never drawn)."""
+        P = len(pieces)
+        if visible is None:
+            visible = np.ones(P, bool)
+        eye = None if eye is None else np.asarray(eye, dtype=np.float64)
+        context = (id(pieces), visible.tobytes(), tuple(material.diffuse), tuple(material.specular),
+                   material.shininess, None if eye is None else tuple(eye))
+        if context != self._context:
+            self._context, self._rows = context, {}
+        sub = Pieces(pieces.lo[visible], pieces.hi[visible], pieces.normal[visible])
+        ambient, dirs, points, spots = live_lights(lights)
+        kd = np.asarray(material.diffuse, dtype=np.float64)
+        flat = np.any(sub.normal != 0, axis=1)[None]          # (1, V)
+        low_total = np.tile(ambient * kd, (len(sub), 1))        # (V, 3)
+        for d in dirs:
+            ndl = np.maximum(sub.normal @ -unit(d.direction), 0.0)
+            rad = d.intensity * np.asarray(d.color, dtype=np.float64)
+            low_total += np.where(flat[0][:, None], ndl[:, None] * rad * kd, 0.0)
+        ups, lows = [], []
+        for kind, group in (("point", points), ("spot", spots)):
+            keys = [_light_key(kind, x) for x in group]
+            missing = [i for i, k in enumerate(keys) if k not in self._rows]
+            if missing:
+                up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat)
+                for j, i in enumerate(missing):
+                    self._rows[keys[i]] = (up[j].astype(np.float32), low[j].astype(np.float32))
+            ups += [self._rows[k][0] for k in keys]
+            lows += [self._rows[k][1] for k in keys]
+        n_point, n_spot = len(points), len(spots)
+        out_point = np.zeros((P, n_point), bool)
+        out_spot = np.zeros((P, n_spot), bool)
+        if not ups or not len(sub):
+            return LightLists(out_point, out_spot)
+        up = np.stack(ups, axis=1)                                  # (V, L) float32
+        low = np.stack(lows, axis=1)
+        low_all = low_total.min(axis=1) + low.sum(axis=1)           # (V,)
+        order = np.argsort(up, axis=1, kind="stable")               # smallest bound first
+        dropped = np.cumsum(np.take_along_axis(up, order, axis=1), axis=1)   # dropping the first k+1
+        kept_low = np.maximum(low_all[:, None] - np.cumsum(np.take_along_axis(low, order, axis=1), axis=1), 0.0)
+        err = (_encode(kept_low + dropped, encoding) - _encode(kept_low, encoding)) * 255.0
+        ok = err <= budget
+        n_drop = np.where(ok.all(axis=1), up.shape[1], np.argmin(ok, axis=1))   # first failing prefix
+        rank = np.empty_like(order)
+        np.put_along_axis(rank, order, np.broadcast_to(np.arange(order.shape[1]), order.shape), axis=1)
+        keep = rank >= n_drop[:, None]                              # (V, L), lights in pack order
+        out_point[visible] = keep[:, :n_point]
+        out_spot[visible] = keep[:, n_point:]
+        return LightLists(out_point, out_spot)
+
+
+def cull(lights, material: Material, encoding: str, pieces: Pieces,
+         budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None) -> LightLists:
+    """One-off :meth:`Culler.cull` (no bounds kept between calls)."""
+    return Culler().cull(lights, material, encoding, pieces, budget, eye, visible)
+
+
+WINDOW_THRESHOLD = 1.0 / 255.0   # the windowed falloff reaches 0 where att * peak hits this
+
+
+def window_ranges(group) -> np.ndarray:
+    """Range (world units) of each light's windowed falloff, the inexact fast end: where
+    its peak radiance times the seed's attenuation falls to one linear 8-bit step."""
+    from .attenuation import reach
+
+    out = []
+    for x in group:
+        a = x.attenuation
+        r = reach(a.constant, a.linear, a.quadratic, x.intensity * max(x.color), WINDOW_THRESHOLD)
+        out.append(min(r, 1e9) if r > 0 else 1e-6)
+    return np.asarray(out, dtype=np.float32)
+
+
+def cull_windowed(lights, pieces: Pieces) -> LightLists:
+    """Lists for the windowed falloff: a light is kept where it reaches the piece (within
+    its range, in its cone, in front of the surface); elsewhere it is exactly 0."""
+    _, _, points, spots = live_lights(lights)
+    flat = np.any(pieces.normal != 0, axis=1)[None]
+    keeps = []
+    for kind, group in (("point", points), ("spot", spots)):
+        if not group:
+            keeps.append(np.zeros((len(pieces), 0), bool))
+            continue
+        pos = np.array([x.position for x in group], dtype=np.float64)
+        dmin, dmax, h_min, h_max = _positional_bounds(pos, pieces)
+        f_up, _ = _facing(dmin, dmax, h_min, h_max, flat)
+        keep = (dmin <= window_ranges(group)[:, None]) & (f_up > 0)
+        if kind == "spot":
+            dirs = np.array([unit(x.direction) for x in group])
+            cones = np.array([cone_cosines(x.inner_cone_deg, x.outer_cone_deg) for x in group], dtype=float)
+            keep &= _spot_bounds(pos, dirs, cones, pieces)[0] > 0
+        keeps.append(keep.T)
+    return LightLists(keeps[0], keeps[1])

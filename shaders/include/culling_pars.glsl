@@ -1,0 +1,30 @@
+// Per-piece light lists (lighteditor/culling.py): a table with, per piece, the offset
+// and count of its point and spot lights in an index texture. Floor fragments find
+// their piece from their position on a grid; objects are one piece per draw.
+#if CULLED
+uniform isampler2D u_table;   // RGBA32I: point offset, point count, spot offset, spot count
+uniform isampler2D u_index;   // R32I: light indices, row-major, TEX_WIDTH wide
+uniform int u_piece;          // >= 0: this draw is that piece; -1: the floor grid
+uniform vec4 u_grid;          // camera-relative x and z of the grid corner, 1/cell size, cells
+uniform int u_grid_base;      // piece index of the grid's first cell
+uniform int u_num_positional; // point + spot lights in the arrays (for the heat map)
+
+ivec2 tex_coord(int i) {
+    return ivec2(i % TEX_WIDTH, i / TEX_WIDTH);
+}
+
+ivec4 piece_lists(vec3 P) {
+    int piece = u_piece;
+    if (piece < 0) {
+        int n = int(u_grid.w);
+        int ix = clamp(int(floor((P.x - u_grid.x) * u_grid.z)), 0, n - 1);
+        int iz = clamp(int(floor((P.z - u_grid.y) * u_grid.z)), 0, n - 1);
+        piece = u_grid_base + iz * n + ix;
+    }
+    return texelFetch(u_table, tex_coord(piece), 0);
+}
+
+int light_index(int i) {
+    return texelFetch(u_index, tex_coord(i), 0).r;
+}
+#endif
