@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
-import time
 from pathlib import Path
 
 from . import __version__
@@ -18,6 +18,16 @@ examples:
   lighteditor check presets/*.json
   lighteditor bench presets/many_lights.json --size 640x360 --frames 30
 """
+
+
+BENCH_EXAMPLES = """\
+examples:
+  lighteditor bench presets/hundred_short.json --strategy seed
+  lighteditor bench presets/hundred_short.json --strategy culled --budget 2
+  lighteditor bench --suite --out-dir docs/bench
+  lighteditor bench --scaling --out-dir docs/bench
+"""
+STRATEGY_NAMES = ("culled", "exact", "windowed", "seed")
 
 
 class CliError(Exception):
@@ -50,11 +60,23 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--size", type=_size, default=(1280, 720), help="WxH (default 1280x720)")
     c = sub.add_parser("check", help="validate preset files")
     c.add_argument("presets", nargs="+")
-    b = sub.add_parser("bench", help="time frames after an edit (re-pack, upload, draw, encode)")
-    b.add_argument("preset")
+    b = sub.add_parser("bench", help="time frames after an edit (re-pack, upload, draw, encode)",
+                       epilog=BENCH_EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    b.add_argument("preset", nargs="?", help="preset to time (not with --suite / --scaling)")
     b.add_argument("--size", type=_size, default=(640, 360))
     b.add_argument("--frames", type=int, default=30)
     b.add_argument("--out", help="save the last timed frame as PNG")
+    b.add_argument("--strategy", choices=STRATEGY_NAMES, default="culled",
+                   help="culled (default, exact within the budget), exact (no culling), "
+                        "windowed (inexact fast end), seed (the course's design, the baseline)")
+    b.add_argument("--budget", type=float, default=0.9,
+                   help="culling error budget in steps of 8 bits (default 0.9: within 1 step)")
+    b.add_argument("--suite", action="store_true",
+                   help="every strategy over a set of scenes and budgets: table and plot")
+    b.add_argument("--scaling", action="store_true", help="frame time against the number of lights")
+    b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
+    b.add_argument("--repeats", type=int, default=3, help="suite: repeats of --frames (default 3)")
+    b.add_argument("--out-dir", default=".", help="suite/scaling: folder for the table and plots")
     return p
 
 
@@ -102,6 +124,46 @@ def _renderer():
         raise CliError(str(e)) from None
 
 
+def _bench_suite(args) -> int:
+    import platform
+
+    from . import bench
+
+    out = Path(args.out_dir)
+    if not out.is_dir():
+        raise CliError(f"{out}: output folder does not exist")
+    r = _renderer()
+    ctx = r.ctx
+    machine = (f"{platform.machine()}, {os.cpu_count()} CPUs, {platform.system()} {platform.release()}; "
+               f"GL: {ctx.info['GL_RENDERER']}, {ctx.info['GL_VERSION']}")
+    md = [f"Machine: {machine}", f"Size: {args.size[0]}x{args.size[1]}", ""]
+    if args.suite:
+        rows = bench.run_suite(ctx, args.size, args.frames, args.repeats, args.quick)
+        md += ["## Suite: run time against error", "", bench.table(rows), ""]
+        bench.plot_suite(rows, out / "error_vs_time.png")
+        md += ["![error against time](error_vs_time.png)", ""]
+        cost = bench.run_upload_cost(ctx, n=12 if args.quick else 100)
+        md += ["## CPU cost of getting the lights to the GPU after an edit", "",
+               f"{12 if args.quick else 100} lights, median of 50: seed design (every field by name) "
+               f"{cost['seed']:.3f} ms; ours, exact (pack + one write per array) {cost['exact']:.3f} ms "
+               f"({cost['seed'] / cost['exact']:.1f}x less); culled (pack, cull, upload lists) "
+               f"{cost['culled']:.3f} ms.", ""]
+    if args.scaling:
+        data = bench.run_scaling(ctx, args.size, frames=max(1, min(args.frames, 3)),
+                                 counts=[1, 2, 4, 8, 16] if args.quick else None)
+        bench.plot_scaling(data, out / "scaling.png")
+        strategies = list(data)
+        md += ["## Frame time against the number of lights (ms per edit frame, median)", "",
+               "| lights | " + " | ".join(strategies) + " |", "|---:|" + "---:|" * len(strategies)]
+        for i, (n, _) in enumerate(data[strategies[0]]):
+            md.append(f"| {n} | " + " | ".join(f"{data[s][i][1]:.1f}" for s in strategies) + " |")
+        md += ["", "![scaling](scaling.png)", ""]
+    text = "\n".join(md)
+    (out / "results.md").write_text(text + "\n", encoding="utf-8")
+    print(text)
+    return 0
+
+
 def _render(args) -> int:
     from .images import save_png
     from .renderer import RenderError
@@ -139,32 +201,39 @@ def _check(args) -> int:
 
 
 def _bench(args) -> int:
+    from . import bench
     from .images import save_png
     from .renderer import RenderError, read_rgb8
 
     if args.frames < 1:
         raise CliError(f"--frames must be >= 1, got {args.frames}")
+    if not args.budget > 0:
+        raise CliError(f"--budget must be > 0 steps, got {args.budget}")
+    if args.suite or args.scaling:
+        return _bench_suite(args)
+    if args.preset is None:
+        raise CliError("bench needs a PRESET (or --suite / --scaling)")
     if args.out and not Path(args.out).parent.is_dir():
         raise CliError(f"{args.out}: output folder {Path(args.out).parent} does not exist")
     preset = _load(args.preset)
     r = _renderer()
+    r.strategy, r.budget = args.strategy, args.budget
     try:
-        r.render_image(preset, args.size)  # warm-up: compile, allocate
-        r.finish()
-        times = []
-        for _ in range(args.frames):
-            t0 = time.perf_counter()
-            r.mark_dirty()
-            fbo = r.render_frame(preset, args.size)
-            r.finish()
-            times.append(time.perf_counter() - t0)
+        times = bench.time_frames(r, preset, args.size, args.frames, warmup=1)
+        fbo = r.render_frame(preset, args.size)
     except RenderError as e:
         raise CliError(f"{args.preset}: {e}") from None
-    times.sort()
-    median = times[len(times) // 2] if len(times) % 2 else 0.5 * sum(times[len(times) // 2 - 1:][:2])
-    print(json.dumps({"ms_per_frame": round(1000 * sum(times) / len(times), 4),
-                      "median_ms": round(1000 * median, 4), "frames": args.frames,
-                      "size": list(args.size), "renderer": r.ctx.info["GL_RENDERER"]}))
+    result = {"ms_per_frame": round(1000 * sum(times) / len(times), 4),
+              "median_ms": round(1000 * bench.median(times), 4), "frames": args.frames,
+              "size": list(args.size), "strategy": args.strategy, "budget": args.budget,
+              "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
+    stats = bench.error_stats(read_rgb8(fbo), preset)
+    if stats is not None:
+        result["max_error_steps"] = stats.max_steps
+        result["psnr_db"] = None if stats.psnr == float("inf") else round(stats.psnr, 2)
+        if stats.flip is not None:
+            result["flip_mean"] = round(stats.flip, 6)
+    print(json.dumps(result))
     if args.out:
         try:
             save_png(read_rgb8(fbo), args.out)

@@ -111,12 +111,12 @@ def _spot_bounds(pos, dirs, cones, pieces: Pieces):
     tmax = np.where(inside, math.pi, np.minimum(theta + half, math.pi))
     ci, co, hard = cones[:, 0:1], cones[:, 1:2], cones[:, 2:3] > 0.5
     cmax, cmin = np.cos(tmin), np.cos(tmax)
+    # a margin of 1e-6 in cos(theta) for float32 on the GPU at the cone's edges
     with np.errstate(divide="ignore", invalid="ignore"):
-        soft_up = np.clip((cmax - co) / (ci - co), 0.0, 1.0)
-        soft_low = np.clip((cmin - co) / (ci - co), 0.0, 1.0)
-    # a margin for float32 on the GPU at the cone's edge
-    up = np.where(hard, (cmax >= co - 1e-6).astype(float), np.clip(soft_up + 1e-6, 0.0, 1.0))
-    low = np.where(hard, (cmin > co + 1e-6).astype(float), np.clip(soft_low - 1e-6, 0.0, 1.0))
+        soft_up = np.clip((cmax + 1e-6 - co) / (ci - co), 0.0, 1.0)
+        soft_low = np.clip((cmin - 1e-6 - co) / (ci - co), 0.0, 1.0)
+    up = np.where(hard, (cmax >= co - 1e-6).astype(float), soft_up)
+    low = np.where(hard, (cmin > co + 1e-6).astype(float), soft_low)
     return up, low
 
 
@@ -286,18 +286,20 @@ def cull(lights, material: Material, encoding: str, pieces: Pieces,
     return Culler().cull(lights, material, encoding, pieces, budget, eye, visible)
 
 
-WINDOW_THRESHOLD = 1.0 / 255.0   # the windowed falloff reaches 0 where att * peak hits this
+WINDOW_FRACTION = 0.012   # the windowed falloff reaches 0 where att falls to 1.2 % (Ogre's ranges)
+MIN_LIGHTS_TO_CULL = 8    # below this many point and spot lights, lists cost more than they save
 
 
 def window_ranges(group) -> np.ndarray:
     """Range (world units) of each light's windowed falloff, the inexact fast end: where
-    its peak radiance times the seed's attenuation falls to one linear 8-bit step."""
+    the seed's attenuation falls to 1.2 % of its value at the light, about the nominal
+    distance of the Ogre row."""
     from .attenuation import reach
 
     out = []
     for x in group:
         a = x.attenuation
-        r = reach(a.constant, a.linear, a.quadratic, x.intensity * max(x.color), WINDOW_THRESHOLD)
+        r = reach(a.constant, a.linear, a.quadratic, 1.0 / a.constant, WINDOW_FRACTION / a.constant)
         out.append(min(r, 1e9) if r > 0 else 1e-6)
     return np.asarray(out, dtype=np.float32)
 

@@ -16,7 +16,7 @@ import numpy as np
 from moderngl_window import geometry
 
 from . import camera as cam
-from .culling import (DEFAULT_BUDGET, Culler, LightLists, Pieces, cull_windowed, floor_grid,
+from .culling import (DEFAULT_BUDGET, MIN_LIGHTS_TO_CULL, Culler, LightLists, Pieces, cull_windowed, floor_grid,
                       visible_pieces, window_ranges)
 from .lights import Preset
 from .packing import DTYPES, PackedLights, bucket, pack
@@ -158,6 +158,7 @@ class Renderer:
         self._seed = None
         self._aspect = 1.0
         self._culler = Culler()
+        self._heat_max = 1
         self._encode = make_program(ctx, "encode.glsl")
         self._encode_vao = ctx.vertex_array(self._encode, [])
         self._ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
@@ -212,7 +213,8 @@ class Renderer:
                 buf.orphan(data.nbytes)
             buf.write(data.tobytes())
             self.stats.uploads += 1
-        if self.strategy in ("culled", "windowed"):
+        self.lists = None
+        if self.uses_lists(packed.counts):
             self._cull(preset, packed)
         self._packed = packed
         self._packed_key = key
@@ -232,6 +234,7 @@ class Renderer:
             lists = self._culler.cull(preset.lights, preset.material, preset.encoding, parts.pieces,
                                       self.budget, eye=c.position, visible=visible)
         self.lists = lists
+        self._heat_max = int(max(1, lists.counts().max(initial=0)))
         p_off, p_cnt, p_idx = lists.csr("point")
         s_off, s_cnt, s_idx = lists.csr("spot")
         table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
@@ -252,8 +255,15 @@ class Renderer:
             self._list_tex[name] = tex
         tex.write(flat.tobytes())
 
+    def uses_lists(self, counts: dict[str, int]) -> bool:
+        """Whether this frame evaluates per-piece light lists (culled and windowed with
+        enough lights; a handful of lights is cheaper to evaluate everywhere, exactly)."""
+        if self.strategy == "windowed":
+            return True
+        return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
+
     def program_for(self, counts: dict[str, int]) -> moderngl.Program:
-        culled = self.strategy in ("culled", "windowed")
+        culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap))
         prog = self._programs.get(key)
@@ -317,7 +327,7 @@ class Renderer:
                 _set(prog, uname, n)
                 self._ubos[kind].bind_to_uniform_block(binding)
         parts = self.scene_parts(preset.scene)
-        culled = self.strategy in ("culled", "windowed")
+        culled = self.uses_lists(packed.counts)
         if culled:
             self._list_tex["table"].use(1)
             self._list_tex["index"].use(2)
@@ -327,7 +337,7 @@ class Renderer:
             eye = np.asarray(preset.camera.position, dtype=np.float64)
             _set(prog, "u_grid", (float(-half - eye[0]), float(-half - eye[2]), n / (2.0 * half), float(n)))
             _set(prog, "u_grid_base", 0)
-            _set(prog, "u_num_positional", packed.counts["point"] + packed.counts["spot"])
+            _set(prog, "u_heat_max", self._heat_max)
         for item, piece in zip(parts.items, parts.piece_of):
             if culled:
                 _set(prog, "u_piece", piece)
@@ -418,7 +428,13 @@ class SeedRenderer:
     Light struct array, one loop over every light with a branch on its type, and every
     uniform set by name, field by field, each frame. Same lighting model (exact)."""
 
-    MAX_FIELDS = 13
+    COMPONENTS_PER_LIGHT = 20   # int + 3 vec3 + 5 floats, each vec3 rounded up to 4
+
+    @classmethod
+    def max_lights(cls, ctx: moderngl.Context) -> int:
+        """Most lights the course's uniform array holds here (power of two), from the GL limit."""
+        n = max(1, (ctx.info["GL_MAX_FRAGMENT_UNIFORM_COMPONENTS"] - 64) // cls.COMPONENTS_PER_LIGHT)
+        return 1 << (n.bit_length() - 1)
 
     def __init__(self, owner: Renderer) -> None:
         self.owner = owner
@@ -426,6 +442,11 @@ class SeedRenderer:
         self._programs: dict[int, moderngl.Program] = {}
 
     def program(self, n: int) -> moderngl.Program:
+        most = self.max_lights(self.ctx)
+        if n > most:
+            raise RenderError(f"{n} lights: the seed design holds at most {most} here "
+                              f"(GL_MAX_FRAGMENT_UNIFORM_COMPONENTS = "
+                              f"{self.ctx.info['GL_MAX_FRAGMENT_UNIFORM_COMPONENTS']})")
         cap = max(1, bucket(n))
         prog = self._programs.get(cap)
         if prog is None:

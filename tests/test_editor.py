@@ -334,3 +334,22 @@ def test_open_through_the_browser_and_recent(ed, tmp_path):
     click(ed, "browser.ok")
     assert ed.state.path == other and ed.state.preset.scene == "plane"
     assert ed.state.settings.recent[0] == str(other.resolve())
+
+
+def test_budget_and_heat_map_controls(ed, tmp_path):
+    many = tmp_path / "many.json"
+    shutil.copy(ROOT / "presets" / "hundred_short.json", many)
+    assert ed.state.open(many)
+    frames(ed, 3)
+    assert ed.renderer.lists is not None and ed.renderer.budget == ed.state.settings.budget
+    before = screen(ed).copy()
+    click(ed, "heatmap")
+    assert ed.state.settings.heatmap and ed.renderer.heatmap
+    frames(ed, 2)
+    assert not np.array_equal(before, screen(ed))
+    click(ed, "heatmap")
+    mean_before = ed.renderer.lists.counts().mean()
+    drag(ed, "budget", 200)                           # a larger budget drops more lights
+    assert ed.state.settings.budget > 0.9
+    assert ed.renderer.lists.counts().mean() < mean_before
+    assert not ed.state.dirty                         # view settings are not edits of the file

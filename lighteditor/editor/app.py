@@ -272,6 +272,8 @@ class Editor:
         key = self._view_key()
         if self._drawn != key:
             t0 = time.perf_counter()
+            self.renderer.budget = self.state.settings.budget
+            self.renderer.heatmap = self.state.settings.heatmap
             self.renderer.mark_dirty()
             try:
                 self.renderer.draw_radiance(preset, (w, h))
@@ -307,13 +309,15 @@ class Editor:
                 pass
 
     def _draw_ui(self) -> None:
-        from .panel import draw_panel, draw_status
+        from .panel import draw_panel, draw_quality, draw_status
 
         self._menu()
         W, H = self.wnd.size
-        self.panel_width = draw_panel(self.state, self.menu_height, H,
-                                      lambda: draw_status(self.state, np.array(self.frame_ms),
-                                                          self.ctx.info["GL_RENDERER"]))
+        def status():
+            draw_status(self.state, np.array(self.frame_ms), self.ctx.info["GL_RENDERER"])
+            draw_quality(self.state, self.renderer.lists)
+
+        self.panel_width = draw_panel(self.state, self.menu_height, H, status)
         self._screenshot_window()
         self._translate_gizmo()
         if self.show_help:
@@ -371,6 +375,10 @@ class Editor:
             for key, label in (("icons", "Light icons"), ("cones", "Spot cones"),
                                ("directions", "Directions"), ("ranges", "Point light reach (1 step of 8 bits)")):
                 clicked, g[key] = imgui.menu_item(label, "", g.get(key, True))
+            clicked, heat = imgui.menu_item("Heat map of lights per piece", "", self.state.settings.heatmap)
+            if clicked:
+                self.state.settings.heatmap = heat
+                self.state.changed_view()
             if imgui.menu_item_simple("Frame scene", "F"):
                 self.frame_scene()
             imgui.end_menu()

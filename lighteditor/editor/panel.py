@@ -250,6 +250,30 @@ def _material(state: EditorState) -> None:
         state.edit("scene").scene = SCENES[idx]
 
 
+def draw_quality(state: EditorState, lists) -> None:
+    """The culling budget (steps of 8 bits) and the heat map of lights per piece."""
+    s = state.settings
+    changed, b = imgui.slider_float("error budget", s.budget, 0.1, 16.0, "%.2f steps",
+                                    imgui.SliderFlags_.logarithmic | imgui.SliderFlags_.always_clamp)
+    RECTS["budget"] = _rect()
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("largest error culling may add, in steps of 8 bits;\n"
+                          "below 1 keeps every pixel within 1 step of the exact model")
+    if changed:
+        s.budget = max(0.1, float(b))
+        state.changed_view()
+    changed, s.heatmap = imgui.checkbox("heat map: lights evaluated per piece", s.heatmap)
+    RECTS["heatmap"] = _rect()
+    if changed:
+        state.changed_view()
+    if lists is not None:
+        c = lists.counts()
+        c = c[c > 0] if (c > 0).any() else c
+        imgui.text_disabled(f"lights per piece: mean {c.mean():.1f}, max {c.max()} of {lists.total}")
+    else:
+        imgui.text_disabled("few lights: every light is evaluated everywhere")
+
+
 def draw_status(state: EditorState, frame_ms: np.ndarray, renderer_name: str) -> None:
     counts = {t: 0 for t in LIGHT_TYPES}
     for light in state.preset.lights:

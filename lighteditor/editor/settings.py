@@ -27,6 +27,8 @@ class Settings:
     recent: list[str] = field(default_factory=list)
     screenshot_dir: str = ""
     screenshot_size: tuple[int, int] | None = None
+    budget: float = 0.9          # culling error budget, steps of 8 bits
+    heatmap: bool = False
     gizmos: dict[str, bool] = field(default_factory=lambda: {
         "icons": True, "cones": True, "directions": True, "ranges": False})
 

@@ -99,7 +99,7 @@ vec3 shade(vec3 P, vec3 N) {
 // Heat map of the lights each piece still evaluates: blue (none) to red (all).
 vec3 light_count_heat(vec3 P) {
     ivec4 lists = piece_lists(P);
-    float t = clamp(float(lists.y + lists.w) / max(float(u_num_positional), 1.0), 0.0, 1.0);
+    float t = clamp(float(lists.y + lists.w) / max(float(u_heat_max), 1.0), 0.0, 1.0);
     return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);
 }
 #endif

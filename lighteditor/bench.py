@@ -1,0 +1,304 @@
+"""Benchmarks: run time against error for every rendering strategy.
+
+Every figure comes from running: frames are timed with a wall clock around
+``ctx.finish()`` (GL timer queries read wrong on llvmpipe), after a warm-up, with
+several repeats, and reported as medians. Each timed frame does what the editor does
+after an edit: one light changes, then re-pack (and re-cull), upload, draw, encode.
+"""
+
+from __future__ import annotations
+
+import colorsys
+import math
+import random
+import sys
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import reference as ref
+from .lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight, Preset,
+                     SpotLight)
+from .renderer import STRATEGIES, Renderer, read_rgb8
+
+BUDGETS = (0.9, 2.0, 4.0, 8.0)
+
+
+def nudge(preset: Preset, frame: int) -> None:
+    """An edit that changes one light (alternately up and down by a hair), as a slider does."""
+    if preset.lights:
+        light = preset.lights[frame % len(preset.lights)]
+        light.intensity = light.intensity * (1.0 + (1e-7 if frame % 2 else -1e-7))
+
+
+def time_frames(renderer: Renderer, preset: Preset, size, frames: int, warmup: int = 1) -> list[float]:
+    """Wall-clock seconds of ``frames`` edit frames (after ``warmup`` untimed ones)."""
+    preset = preset.copy()
+    times = []
+    for i in range(warmup + frames):
+        t0 = time.perf_counter()
+        nudge(preset, i)
+        renderer.mark_dirty()
+        renderer.render_frame(preset, size)
+        renderer.finish()
+        if i >= warmup:
+            times.append(time.perf_counter() - t0)
+    return times
+
+
+def median(values) -> float:
+    return float(np.median(np.asarray(values))) if len(values) else float("nan")
+
+
+@dataclass
+class ErrorStats:
+    max_steps: int
+    psnr: float
+    flip: float | None
+
+
+def error_stats(image: np.ndarray, preset: Preset) -> ErrorStats | None:
+    """Against the float64 reference (plane scenes, where every pixel can be checked)."""
+    if preset.scene != "plane":
+        return None
+    h, w = image.shape[:2]
+    expected = ref.render_plane(preset, w, h)
+    diff = np.abs(image.astype(int) - expected.image8.astype(int)).max(axis=2)
+    mask = expected.reliable
+    max_steps = int(diff[mask].max()) if mask.any() else 0
+    mse = float(np.mean((image.astype(float) - expected.image8.astype(float)) ** 2))
+    psnr = float("inf") if mse == 0 else 10 * math.log10(255.0 ** 2 / mse)
+    flip = None
+    try:
+        import flip_evaluator
+
+        _, flip, _ = flip_evaluator.evaluate(expected.image8.astype(np.float32) / 255.0,
+                                             image.astype(np.float32) / 255.0, "LDR")
+        flip = float(flip)
+    except ImportError:
+        pass
+    return ErrorStats(max_steps, psnr, flip)
+
+
+# ---- scenes -------------------------------------------------------------------------------
+def generated_scene(n: int, rows=(7, 13, 20), area: float = 40.0, ambient: float = 0.0,
+                    seed: int = 1, name: str = "") -> Preset:
+    """n point and spot lights (alternating) with Ogre ``rows`` over an area x area region
+    of the plane, seen from above; ``ambient`` adds a grey ambient light (bright scenes)."""
+    rng = random.Random(seed)
+    lights = [AmbientLight(color=(ambient,) * 3, name="fill")] if ambient > 0 else []
+    h = area / 2
+    for i in range(n):
+        c = colorsys.hsv_to_rgb(rng.random(), 0.6, 1.0)
+        pos = (rng.uniform(-h, h), rng.uniform(0.5, 2.0), rng.uniform(-h, h))
+        att = Attenuation.ogre(rng.choice(rows))
+        if i % 2:
+            lights.append(SpotLight(color=c, position=(pos[0], pos[1] + 1.5, pos[2]), attenuation=att,
+                                    direction=(rng.uniform(-0.4, 0.4), -1.0, rng.uniform(-0.4, 0.4)),
+                                    inner_cone_deg=30, outer_cone_deg=60, name=f"spot {i}"))
+        else:
+            lights.append(PointLight(color=c, position=pos, attenuation=att, name=f"point {i}"))
+    height = area * 1.1
+    return Preset(name=name or f"{n} lights, Ogre {rows[0]}-{rows[-1]}", scene="plane",
+                  camera=Camera(position=(0.0, height, 0.01), target=(0, 0, 0), up=(0, 0, -1),
+                                fov_y_deg=50.0, far=10 * height),
+                  material=Material(diffuse=(0.7, 0.7, 0.7), specular=(0.3, 0.3, 0.3), shininess=32),
+                  background=(0.0, 0.0, 0.0), lights=lights)
+
+
+def few_lights(n: int) -> Preset:
+    kinds = [DirectionalLight(color=(0.5, 0.5, 0.45), direction=(-0.3, -1, -0.2), name="sun"),
+             PointLight(color=(1, 0.6, 0.3), position=(2, 1.5, 1), name="lamp"),
+             SpotLight(color=(0.3, 0.6, 1), position=(-2, 5, -1), direction=(0.3, -1, 0.1), name="spot"),
+             AmbientLight(color=(0.05, 0.05, 0.05), name="fill")]
+    return Preset(name=f"{n} light{'s' if n > 1 else ''} (seed-like)", scene="plane",
+                  camera=Camera(position=(0, 6, 12)), lights=kinds[:n])
+
+
+def suite_scenes(quick: bool = False) -> list[Preset]:
+    from .presets import load
+    from .resources import shipped_presets
+
+    scenes = [few_lights(1), few_lights(4),
+              generated_scene(100, (7, 13, 20), name="100 short-range (Ogre 7-20), dark"),
+              generated_scene(100, (7, 13, 20), ambient=0.2, seed=2, name="100 short-range, bright ambient"),
+              generated_scene(64, (100, 160, 200), seed=3, name="64 long-range (Ogre 100-200)"),
+              generated_scene(32, (13, 20, 32), area=20.0, seed=4, name="32 mid-range, dense")]
+    if quick:
+        return [few_lights(2), generated_scene(12, (7, 13), area=20.0, name="12 short-range")]
+    scenes += [load(p) for p in shipped_presets()]
+    return scenes
+
+
+# ---- runs -----------------------------------------------------------------------------------
+@dataclass
+class Row:
+    scene: str
+    strategy: str
+    budget: float | None
+    lights: int
+    ms: float
+    speedup: float
+    error: ErrorStats | None
+
+
+def progress(done: int, total: int, label: str) -> None:
+    width = 30
+    filled = int(width * done / max(total, 1))
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {label[:48]:<48}")
+    sys.stderr.flush()
+    if done == total:
+        sys.stderr.write("\n")
+
+
+def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bool = False,
+              budgets=BUDGETS) -> list[Row]:
+    scenes = suite_scenes(quick)
+    plans = [("seed", None), ("exact", None)] + [("culled", b) for b in budgets] + [("windowed", None)]
+    total = len(scenes) * len(plans)
+    rows: list[Row] = []
+    done = 0
+    for preset in scenes:
+        seed_ms = None
+        for strategy, budget in plans:
+            progress(done, total, f"{preset.name}: {strategy}")
+            r = Renderer(ctx, strategy, budget if budget is not None else 0.9)
+            # repeats of `frames` frames; the median frame of all of them
+            times = []
+            for _ in range(repeats):
+                times += time_frames(r, preset, size, frames)
+            ms = 1000 * median(times)
+            image = read_rgb8(r.render_frame(preset, size))
+            if strategy == "seed":
+                seed_ms = ms
+            rows.append(Row(preset.name, strategy, budget, len(preset.lights), ms,
+                            (seed_ms / ms) if seed_ms else float("nan"), error_stats(image, preset)))
+            done += 1
+    progress(done, total, "done")
+    return rows
+
+
+def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None) -> dict[str, list[tuple[int, float]]]:
+    """Frame time against the number of lights, 1 to the most the GPU holds, per strategy."""
+    probe = Renderer(ctx)
+    most = min(probe.max_lights("spot"), probe.max_lights("point"), seed_max_lights(ctx))
+    if counts is None:
+        counts = [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024]
+    counts = [n for n in counts if n <= most] + ([most] if most not in counts else [])
+    out: dict[str, list[tuple[int, float]]] = {}
+    total = len(counts) * len(STRATEGIES)
+    done = 0
+    for strategy in STRATEGIES:
+        r = Renderer(ctx, strategy)
+        for n in counts:
+            progress(done, total, f"{strategy}: {n} lights")
+            preset = generated_scene(n, (7, 13, 20), area=max(10.0, 4 * math.sqrt(n)), seed=n)
+            out.setdefault(strategy, []).append((n, 1000 * median(time_frames(r, preset, size, frames))))
+            done += 1
+    progress(done, total, "done")
+    return out
+
+
+def seed_max_lights(ctx) -> int:
+    from .renderer import SeedRenderer
+
+    return SeedRenderer.max_lights(ctx)
+
+
+# ---- output -------------------------------------------------------------------------------
+def table(rows: list[Row]) -> str:
+    lines = ["| scene | lights | strategy | budget (steps) | ms/frame | speed-up vs seed | max error (steps) | PSNR (dB) | FLIP mean |",
+             "|---|---:|---|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        e = r.error
+        err = "-" if e is None else str(e.max_steps)
+        psnr = "-" if e is None else ("inf" if math.isinf(e.psnr) else f"{e.psnr:.1f}")
+        flip = "-" if e is None or e.flip is None else f"{e.flip:.5f}"
+        budget = "-" if r.budget is None else f"{r.budget:g}"
+        lines.append(f"| {r.scene} | {r.lights} | {r.strategy} | {budget} | {r.ms:.1f} | "
+                     f"{r.speedup:.2f}x | {err} | {psnr} | {flip} |")
+    return "\n".join(lines)
+
+
+def plot_suite(rows: list[Row], path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 5.5), dpi=110)
+    markers = {"seed": "s", "exact": "o", "culled": "^", "windowed": "x"}
+    scenes = [s for s in dict.fromkeys(r.scene for r in rows)]
+    for k, scene in enumerate(scenes):
+        pts = [r for r in rows if r.scene == scene and r.error is not None]
+        if not pts:
+            continue
+        colour = plt.cm.tab10(k % 10)
+        pts.sort(key=lambda r: r.ms)
+        ax.plot([r.ms for r in pts], [r.error.max_steps for r in pts], "-", color=colour, alpha=0.5,
+                label=scene)
+        for r in pts:
+            ax.plot(r.ms, r.error.max_steps, markers[r.strategy], color=colour, ms=7)
+    for s, m in markers.items():
+        ax.plot([], [], m, color="grey", label=s)
+    ax.set_xscale("log")
+    ax.set_yscale("symlog", linthresh=1)
+    ax.axhline(1.0, color="k", lw=0.6, ls=":")
+    ax.set_xlabel("ms per edit frame (median, log scale)")
+    ax.set_ylabel("max error against the float64 reference (8-bit steps)")
+    ax.set_title("Run time against error (culled: budgets 0.9, 2, 4, 8 steps)")
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_scaling(data: dict[str, list[tuple[int, float]]], path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
+    for strategy, pts in data.items():
+        ax.plot([n for n, _ in pts], [ms for _, ms in pts], "o-", label=strategy)
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("lights")
+    ax.set_ylabel("ms per edit frame (median)")
+    ax.set_title("Frame time against the number of lights")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def run_upload_cost(ctx, n: int = 100, repeats: int = 50) -> dict[str, float]:
+    """CPU milliseconds to get n edited lights to the GPU: our pack + one write per array
+    (exact and culled: the latter with its light lists) against the seed design's
+    setting of every field by name."""
+    preset = generated_scene(n)
+    out = {}
+    for strategy in ("exact", "culled"):
+        r = Renderer(ctx, strategy)
+        r.render_frame(preset, (64, 36))
+        r._aspect = 64 / 36
+        ts = []
+        for i in range(repeats):
+            nudge(preset, i)
+            t0 = time.perf_counter()
+            r.mark_dirty()
+            r._update(preset)
+            ts.append(time.perf_counter() - t0)
+        out[strategy] = 1000 * median(ts)
+    seed = Renderer(ctx, "seed")._seed_renderer()
+    prog = seed.program(n)
+    ts = []
+    for i in range(repeats):
+        nudge(preset, i)
+        t0 = time.perf_counter()
+        seed.set_uniforms(prog, preset)
+        ts.append(time.perf_counter() - t0)
+    out["seed"] = 1000 * median(ts)
+    return out

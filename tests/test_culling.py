@@ -1,0 +1,163 @@
+"""Error-bounded culling: the bounds hold, and the image stays within the budget."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from lighteditor import reference as ref
+from lighteditor.bench import generated_scene
+from lighteditor.culling import Culler, Pieces, cull, floor_grid, _bounds, live_lights
+from lighteditor.lights import (AmbientLight, Attenuation, Camera, Material, PointLight, Preset,
+                                SpotLight)
+from lighteditor.presets import load
+from lighteditor.renderer import Renderer
+from lighteditor.resources import data_dir
+
+
+def max_error(renderer, preset, size):
+    img = renderer.render_image(preset, size)
+    expected = ref.render_plane(preset, *size)
+    diff = np.abs(img.astype(int) - expected.image8.astype(int)).max(axis=2)
+    return int(diff[expected.reliable].max())
+
+
+def test_default_budget_keeps_every_pixel_within_one_step(gl_ctx):
+    p = load(data_dir("presets") / "hundred_short.json")
+    r = Renderer(gl_ctx)                         # culled is the default
+    assert r.strategy == "culled"
+    assert max_error(r, p, (320, 180)) <= 1
+    counts = r.lists.counts()
+    assert counts[counts > 0].mean() < 0.6 * len(p.lights)   # and it does skip lights
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(n=st.integers(8, 40), seed=st.integers(0, 10_000), budget=st.sampled_from([0.5, 0.9, 2.0, 5.0]),
+       ambient=st.sampled_from([0.0, 0.05, 0.3]), rows=st.sampled_from([(7, 13), (13, 20, 32), (50, 100)]),
+       encoding=st.sampled_from(["srgb", "linear"]))
+def test_measured_error_never_exceeds_budget_plus_rounding(gl_ctx, n, seed, budget, ambient, rows, encoding):
+    p = generated_scene(n, rows, area=30.0, ambient=ambient, seed=seed)
+    p.encoding = encoding
+    p.camera.position = (seed % 7 - 3.0, 25.0, 18.0)
+    r = Renderer(gl_ctx, "culled", budget)
+    assert max_error(r, p, (128, 72)) <= budget + 1
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), kind=st.sampled_from(["point", "spot"]))
+def test_bounds_hold_over_sampled_points(seed, kind):
+    """Each light's upper bound over a patch is >= what it gives anywhere on the patch,
+    and its lower bound <= (sampled on a 9 x 9 grid of the patch, with the reference)."""
+    rng = np.random.default_rng(seed)
+    pos = (rng.uniform(-6, 6), rng.uniform(-1, 4), rng.uniform(-6, 6))
+    att = Attenuation(rng.uniform(0.2, 2), rng.uniform(0, 1), rng.uniform(0, 2))
+    if kind == "point":
+        light = PointLight(color=tuple(rng.uniform(0, 1, 3)), position=pos, attenuation=att)
+    else:
+        inner = rng.uniform(0, 90)
+        light = SpotLight(color=tuple(rng.uniform(0, 1, 3)), position=pos, attenuation=att,
+                          direction=tuple(rng.normal(size=3)), inner_cone_deg=inner,
+                          outer_cone_deg=inner + rng.uniform(0.5, 60))
+    eye = np.array([rng.uniform(-8, 8), rng.uniform(1, 10), rng.uniform(-8, 8)])
+    m = Material(diffuse=tuple(rng.uniform(0, 1, 3)), specular=tuple(rng.uniform(0, 1, 3)),
+                 shininess=float(rng.uniform(1, 200)))
+    grid = floor_grid(6.0, 4)
+    up, low = _bounds(kind, [light], grid, m, eye, np.ones((1, len(grid)), bool))
+    preset = Preset(scene="plane", camera=Camera(position=tuple(eye)), material=m, lights=[light])
+    for i in range(len(grid)):
+        xs = np.linspace(grid.lo[i, 0] + 1e-4, grid.hi[i, 0] - 1e-4, 9)
+        zs = np.linspace(grid.lo[i, 2] + 1e-4, grid.hi[i, 2] - 1e-4, 9)
+        X, Z = np.meshgrid(xs, zs)
+        P = np.stack([X, np.zeros_like(X), Z], -1).reshape(-1, 3)
+        c = ref.shade(preset, P, np.tile([0.0, 1.0, 0.0], (len(P), 1)))
+        assert c.max() <= up[0, i] * (1 + 1e-6) + 1e-12
+        assert c.min(axis=1).min() >= low[0, i] * (1 - 1e-6) - 1e-12
+
+
+def test_lights_that_cannot_reach_are_dropped_exactly():
+    grid = floor_grid(10.0, 4)
+    below = PointLight(color=(1, 1, 1), position=(0, -1, 0))                  # behind the floor
+    away = SpotLight(color=(1, 1, 1), position=(0, 2, 0), direction=(0, 1, 0))  # cone points up
+    near = PointLight(color=(1, 1, 1), position=(0, 1, 0))
+    lists = cull([near, below], Material(), "srgb", grid, budget=1e-9)
+    assert lists.keep_point[:, 0].all() and not lists.keep_point[:, 1].any()
+    lists = cull([away], Material(), "srgb", grid, budget=1e-9)
+    assert not lists.keep_spot.any()
+
+
+def test_saturated_pieces_drop_everything():
+    grid = floor_grid(5.0, 2)
+    lights = [AmbientLight(color=(5, 5, 5))] + [PointLight(position=(i, 1, 0)) for i in range(4)]
+    assert not cull(lights, Material(), "srgb", grid).keep_point.any()
+
+
+def test_culler_rebounds_only_what_changed(monkeypatch):
+    import lighteditor.culling as culling
+
+    p = generated_scene(20)
+    grid = floor_grid(50.0, 8)
+    c = Culler()
+    c.cull(p.lights, p.material, p.encoding, grid, eye=p.camera.position)
+    calls = []
+    real = culling._bounds
+    monkeypatch.setattr(culling, "_bounds", lambda kind, group, *a: calls.append(len(group)) or real(kind, group, *a))
+    p.lights[3].intensity *= 1.5
+    c.cull(p.lights, p.material, p.encoding, grid, eye=p.camera.position)
+    assert calls == [1]                       # only the edited light was bounded again
+    calls.clear()
+    c.cull(p.lights, p.material, p.encoding, grid, eye=(0.0, 10.0, 10.0))   # the camera moved
+    assert sum(calls) == 20
+
+
+def test_nothing_recomputed_when_nothing_changed(gl_ctx):
+    p = generated_scene(20)
+    r = Renderer(gl_ctx)
+    r.render_image(p, (64, 36))
+    culls, packs = r.stats.culls, r.stats.packs
+    r.render_image(p, (64, 36))
+    assert (r.stats.culls, r.stats.packs) == (culls, packs)
+
+
+@pytest.mark.parametrize("strategy", ["seed", "exact", "culled"])
+def test_exact_strategies_match_reference(gl_ctx, strategy):
+    p = generated_scene(24, (7, 13, 20), area=20.0, ambient=0.05, seed=5)
+    assert max_error(Renderer(gl_ctx, strategy), p, (160, 90)) <= 1
+
+
+def test_windowed_is_the_inexact_fast_end(gl_ctx):
+    p = generated_scene(40, (7, 13, 20), area=20.0, seed=6)
+    r = Renderer(gl_ctx, "windowed")
+    assert max_error(r, p, (160, 90)) > 1          # it cuts light off: visibly inexact
+    assert np.all(np.isfinite(r.render_float(p, (160, 90))))
+
+
+def test_seed_design_refuses_too_many_lights(gl_ctx):
+    from lighteditor.renderer import RenderError, SeedRenderer
+
+    most = SeedRenderer.max_lights(gl_ctx)
+    p = generated_scene(most + 1)
+    with pytest.raises(RenderError, match=f"{most + 1} lights: the seed design holds at most {most}"):
+        Renderer(gl_ctx, "seed").render_image(p, (32, 18))
+
+
+def test_heat_map_shows_light_counts(gl_ctx):
+    p = generated_scene(40, (7,), area=40.0, seed=8)
+    r = Renderer(gl_ctx)
+    r.heatmap = True
+    img = r.render_image(p, (96, 54)).astype(int)
+    # hot (red) where many lights overlap, cool (blue) where few reach
+    assert (img[..., 0] > img[..., 2] + 50).any() and (img[..., 2] > img[..., 0] + 50).any()
+
+
+def test_one_more_light_does_not_recompile(gl_ctx):
+    r = Renderer(gl_ctx)
+    p = generated_scene(20)
+    r.render_image(p, (32, 18))
+    n = r.stats.compiles
+    for extra in range(3, 12):                # 23..31 positional lights: all in bucket 16/16
+        p.lights.append(PointLight(position=(extra, 1, 0), name=f"x{extra}"))
+        r.mark_dirty()
+        r.render_image(p, (32, 18))
+    assert r.stats.compiles <= n + 1
