@@ -225,3 +225,42 @@ def _any_neighbour_covered(preset: Preset, width: int, height: int) -> np.ndarra
         _, c2 = _hit_plane(preset, pixel_rays(preset, width, height, jit))
         out |= c2
     return out
+
+
+def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4,
+                tolerance_steps: float = 0.25) -> np.ndarray:
+    """Pixels where the reference is smooth at the scale of float32 positions.
+
+    Two perturbations, each of a few float32 ulps: the sample moves by ``jitter_px``
+    pixels across the surface, and off the surface along N by 2^-21 of its distance to
+    the camera plus the light's (camera-relative float32 positions carry that error;
+    a light closer to a surface than that cannot be resolved). Where either changes the
+    8-bit value by ``tolerance_steps`` or more, the reference is not smooth."""
+    base = render_plane(preset, width, height)
+    enc = base.encoded
+    ok = base.reliable.copy()
+    N = np.array([0.0, 1.0, 0.0])
+    bg = np.asarray(preset.background)
+    for jit in ((jitter_px, 0.0), (-jitter_px, 0.0), (0.0, jitter_px), (0.0, -jitter_px)):
+        P, covered = _hit_plane(preset, pixel_rays(preset, width, height, jit))
+        lit = shade(preset, np.where(covered[..., None], P, 0.0), np.broadcast_to(N, P.shape))
+        moved = encode(np.where(covered[..., None], lit, bg), preset.encoding)
+        ok &= (np.abs(moved - enc).max(axis=-1) * 255.0 < tolerance_steps) & (covered == base.covered)
+    P, covered = _hit_plane(preset, pixel_rays(preset, width, height))
+    P = np.where(covered[..., None], P, 0.0)
+    Nb = np.broadcast_to(N, P.shape)
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    to_eye = np.linalg.norm(P - E, axis=-1)
+    for light in preset.lights:
+        if not contributes(light) or isinstance(light, AmbientLight):
+            continue
+        one = Preset(scene=preset.scene, camera=preset.camera, material=preset.material,
+                     encoding=preset.encoding, lights=[light])
+        reach = to_eye + (np.linalg.norm(np.asarray(light.position) - E)
+                          if isinstance(light, (PointLight, SpotLight)) else 0.0)
+        delta = (2.0 ** -21 * reach)[..., None] * N
+        here = encode(shade(one, P, Nb), preset.encoding)
+        for sign in (1.0, -1.0):
+            moved = encode(shade(one, P + sign * delta, Nb), preset.encoding)
+            ok &= ~covered | (np.abs(moved - here).max(axis=-1) * 255.0 < tolerance_steps)
+    return ok
