@@ -1,9 +1,11 @@
 """View and projection matrices (pyrr, float64). The one module that uses pyrr.
 
-Lighting is done relative to the camera: the view matrix returned here has the
-eye at the origin, and model matrices are translated by ``-eye`` in float64
-before they reach float32, so large world coordinates do not cancel on the GPU.
-Matrices are pyrr's row-vector layout, whose bytes are column-major for GL.
+Lighting is done relative to the scene's origin (the centre of its geometry): model
+matrices are translated by ``-origin`` and light positions made relative to it in
+float64 before they reach float32, so neither large world coordinates nor a far camera
+cancel on the GPU. ``view_relative`` puts the eye at the origin; ``scene_view_proj``
+maps origin-relative positions to clip space. Matrices are pyrr's row-vector layout,
+whose bytes are column-major for GL.
 """
 
 from __future__ import annotations
@@ -44,9 +46,17 @@ def projection(camera: Camera, aspect: float) -> np.ndarray:
         camera.fov_y_deg, aspect, camera.near, camera.far, dtype=np.float64)
 
 
-def model_relative(model: np.ndarray, camera: Camera) -> np.ndarray:
-    """``model`` followed by a translation by -eye, in float64 (row-vector layout)."""
-    return model @ matrix44.create_from_translation(-eye(camera), dtype=np.float64)
+def model_relative(model: np.ndarray, origin) -> np.ndarray:
+    """``model`` followed by a translation by -origin, in float64 (row-vector layout)."""
+    return model @ matrix44.create_from_translation(-np.asarray(origin, dtype=np.float64),
+                                                    dtype=np.float64)
+
+
+def scene_view_proj(camera: Camera, aspect: float, origin) -> np.ndarray:
+    """Clip-space matrix for positions relative to ``origin`` (float64)."""
+    shift = np.asarray(origin, dtype=np.float64) - eye(camera)
+    return (matrix44.create_from_translation(shift, dtype=np.float64) @ view_relative(camera)
+            @ projection(camera, aspect))
 
 
 def translation(offset) -> np.ndarray:

@@ -74,6 +74,8 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--suite", action="store_true",
                    help="every strategy over a set of scenes and budgets: table and plot")
     b.add_argument("--scaling", action="store_true", help="frame time against the number of lights")
+    b.add_argument("--precision", action="store_true",
+                   help="error against the camera's distance (float32 range)")
     b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
     b.add_argument("--repeats", type=int, default=3, help="suite: repeats of --frames (default 3)")
     b.add_argument("--out-dir", default=".", help="suite/scaling: folder for the table and plots")
@@ -158,6 +160,14 @@ def _bench_suite(args) -> int:
         for i, (n, _) in enumerate(data[strategies[0]]):
             md.append(f"| {n} | " + " | ".join(f"{data[s][i][1]:.1f}" for s in strategies) + " |")
         md += ["", "![scaling](scaling.png)", ""]
+    if args.precision:
+        rows = bench.run_precision(ctx, distances=(10, 1e3, 1e6) if args.quick else
+                                   (10, 100, 1e3, 1e4, 1e5, 1e6))
+        md += ["## Precision: max error against the camera's distance", "",
+               "| camera distance | strategy | max error, all continuous pixels | max error, float32-smooth pixels | smooth share |",
+               "|---:|---|---:|---:|---:|"]
+        md += [f"| {d:g} | {s} | {a} | {b} | {f:.1%} |" for d, s, a, b, f in rows]
+        md += [""]
     text = "\n".join(md)
     (out / "results.md").write_text(text + "\n", encoding="utf-8")
     print(text)
@@ -209,7 +219,7 @@ def _bench(args) -> int:
         raise CliError(f"--frames must be >= 1, got {args.frames}")
     if not args.budget > 0:
         raise CliError(f"--budget must be > 0 steps, got {args.budget}")
-    if args.suite or args.scaling:
+    if args.suite or args.scaling or args.precision:
         return _bench_suite(args)
     if args.preset is None:
         raise CliError("bench needs a PRESET (or --suite / --scaling)")

@@ -1,7 +1,7 @@
 """Lights -> numpy arrays for the shader's uniform blocks. Imports no moderngl.
 
 Colours are pre-multiplied by intensity, cone angles become cosines, ambient lights
-are summed into one colour, positions are made camera-relative (float64 on the
+are summed into one colour, positions are made relative to the shading origin (float64 on the
 CPU), and lights that contribute nothing (disabled, black, zero intensity) are dropped.
 Each record is a std140 struct of vec4s; its byte size is asserted.
 """
@@ -47,7 +47,7 @@ def unit(v) -> np.ndarray:
 
 @dataclass
 class PackedLights:
-    """What the shader needs, ready to upload. Positions are relative to ``origin``."""
+    """What the shader needs, ready to upload. Positions are relative to the origin."""
 
     ambient: np.ndarray
     directional: np.ndarray
@@ -73,7 +73,7 @@ def live_lights(lights: list[Light]):
 
 
 def pack(lights: list[Light], origin=(0.0, 0.0, 0.0)) -> PackedLights:
-    """Pack ``lights`` with world positions made relative to ``origin`` (the eye)."""
+    """Pack ``lights`` with world positions made relative to ``origin`` (the shading origin)."""
     o = np.asarray(origin, dtype=np.float64)
     ambient, dirs, points, spots = live_lights(lights)
 

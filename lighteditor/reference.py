@@ -2,7 +2,7 @@
 
 Each function has the name of its GLSL twin and works on arrays of points
 (shape (..., 3)), so a mismatch with the GPU points at one function. It reads
-the light objects directly (world space, not the packed camera-relative arrays)
+the light objects directly (world space, not the packed origin-relative arrays)
 so that it checks the packing as well. ``render_plane`` ray-casts the "plane"
 scene at pixel centres, as GL rasterisation samples it.
 """
@@ -233,9 +233,9 @@ def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4
 
     Two perturbations, each of a few float32 ulps: the sample moves by ``jitter_px``
     pixels across the surface, and off the surface along N by 2^-21 of its distance to
-    the camera plus the light's (camera-relative float32 positions carry that error;
-    a light closer to a surface than that cannot be resolved). Where either changes the
-    8-bit value by ``tolerance_steps`` or more, the reference is not smooth."""
+    the shading origin plus the light's (float32 positions relative to the origin carry
+    that error; a light closer to a surface than that cannot be resolved). Where either
+    changes the 8-bit value by ``tolerance_steps`` or more, the reference is not smooth."""
     base = render_plane(preset, width, height)
     enc = base.encoded
     ok = base.reliable.copy()
@@ -249,14 +249,14 @@ def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4
     P, covered = _hit_plane(preset, pixel_rays(preset, width, height))
     P = np.where(covered[..., None], P, 0.0)
     Nb = np.broadcast_to(N, P.shape)
-    E = np.asarray(preset.camera.position, dtype=np.float64)
-    to_eye = np.linalg.norm(P - E, axis=-1)
+    O = np.zeros(3)   # the shading origin of the built-in scenes
+    to_origin = np.linalg.norm(P - O, axis=-1)
     for light in preset.lights:
         if not contributes(light) or isinstance(light, AmbientLight):
             continue
         one = Preset(scene=preset.scene, camera=preset.camera, material=preset.material,
                      encoding=preset.encoding, lights=[light])
-        reach = to_eye + (np.linalg.norm(np.asarray(light.position) - E)
+        reach = to_origin + (np.linalg.norm(np.asarray(light.position) - O)
                           if isinstance(light, (PointLight, SpotLight)) else 0.0)
         delta = (2.0 ** -21 * reach)[..., None] * N
         here = encode(shade(one, P, Nb), preset.encoding)

@@ -96,6 +96,7 @@ class SceneParts:
     pieces: Pieces
     piece_of: list[int]
     grid: tuple[float, int]
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)   # shading origin: the geometry's centre
 
 
 @dataclass
@@ -191,7 +192,8 @@ class Renderer:
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
-        packed = pack(preset.lights, preset.camera.position)
+        origin = self.scene_parts(preset.scene).origin
+        packed = pack(preset.lights, origin)
         if self.strategy == "windowed":
             _, _, points, spots = _live(preset.lights)
             packed.point["att"][:, 3] = window_ranges(points)
@@ -319,14 +321,17 @@ class Renderer:
         _set(prog, "u_kd", tuple(m.diffuse))
         _set(prog, "u_ks", tuple(m.specular))
         _set(prog, "u_shininess", float(m.shininess))
-        _write(prog, "u_view_proj", self.view_proj(preset, size))
+        parts = self.scene_parts(preset.scene)
+        origin = np.asarray(parts.origin, dtype=np.float64)
+        eye = np.asarray(preset.camera.position, dtype=np.float64)
+        _write(prog, "u_view_proj", cam.scene_view_proj(preset.camera, size[0] / size[1], origin))
+        _set(prog, "u_eye", tuple(float(v) for v in eye - origin))
         for binding, kind in enumerate(("directional", "point", "spot")):
             n = packed.counts[kind]
             uname = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot"}[kind]
             if n:
                 _set(prog, uname, n)
                 self._ubos[kind].bind_to_uniform_block(binding)
-        parts = self.scene_parts(preset.scene)
         culled = self.uses_lists(packed.counts)
         if culled:
             self._list_tex["table"].use(1)
@@ -334,14 +339,13 @@ class Renderer:
             _set(prog, "u_table", 1)
             _set(prog, "u_index", 2)
             half, n = parts.grid
-            eye = np.asarray(preset.camera.position, dtype=np.float64)
-            _set(prog, "u_grid", (float(-half - eye[0]), float(-half - eye[2]), n / (2.0 * half), float(n)))
+            _set(prog, "u_grid", (float(-half - origin[0]), float(-half - origin[2]), n / (2.0 * half), float(n)))
             _set(prog, "u_grid_base", 0)
             _set(prog, "u_heat_max", self._heat_max)
         for item, piece in zip(parts.items, parts.piece_of):
             if culled:
                 _set(prog, "u_piece", piece)
-            _write(prog, "u_model_rel", cam.model_relative(item.model, preset.camera))
+            _write(prog, "u_model_rel", cam.model_relative(item.model, origin))
             _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))
             item.vao.render(prog)
         self.stats.frames += 1

@@ -1,12 +1,12 @@
 #version 330 core
 // Forward Phong: one pass, all lights, output linear radiance (unclamped) to a
-// float target. Positions are camera-relative (see lighteditor/camera.py).
+// float target. Positions are relative to the shading origin (lighteditor/camera.py).
 
 #if defined VERTEX_SHADER
 in vec3 in_position;
 in vec3 in_normal;
-uniform mat4 u_model_rel;   // model, then translation by -eye
-uniform mat4 u_view_proj;   // projection * view (eye at the origin)
+uniform mat4 u_model_rel;   // model, then translation by -origin
+uniform mat4 u_view_proj;   // origin-relative world to clip
 uniform mat3 u_normal_matrix;
 out vec3 v_pos;
 out vec3 v_normal;

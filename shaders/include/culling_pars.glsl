@@ -5,7 +5,7 @@
 uniform isampler2D u_table;   // RGBA32I: point offset, point count, spot offset, spot count
 uniform isampler2D u_index;   // R32I: light indices, row-major, TEX_WIDTH wide
 uniform int u_piece;          // >= 0: this draw is that piece; -1: the floor grid
-uniform vec4 u_grid;          // camera-relative x and z of the grid corner, 1/cell size, cells
+uniform vec4 u_grid;          // origin-relative x and z of the grid corner, 1/cell size, cells
 uniform int u_grid_base;      // piece index of the grid's first cell
 uniform int u_heat_max;       // the longest list of any piece (the heat map's red)
 

@@ -56,11 +56,12 @@ vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
     return direct_light(light.color.rgb * (att * spot), L, N, V);
 }
 
-// Sum of every light at camera-relative position P with unit normal N. With CULLED,
+// Sum of every light at origin-relative position P with unit normal N. With CULLED,
 // only the point and spot lights on this piece's lists (those that can matter here).
 vec3 shade(vec3 P, vec3 N) {
-    float dist = length(P);
-    vec3 V = dist > 0.0 ? -P / dist : N;
+    vec3 to_eye = u_eye - P;
+    float dist = length(to_eye);
+    vec3 V = dist > 0.0 ? to_eye / dist : N;
     vec3 c = u_ambient * u_kd;
 #if DIR_CAP > 0
     for (int i = 0; i < u_num_dir; ++i) {

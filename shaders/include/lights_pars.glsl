@@ -7,7 +7,7 @@ struct DirLight {
     vec4 L;          // xyz: unit vector towards the light (= -direction)
 };
 struct PointLight {
-    vec4 position;   // xyz: camera-relative world position
+    vec4 position;   // xyz: world position relative to the shading origin
     vec4 color;      // rgb: linear colour * intensity
     vec4 att;        // x: Kc, y: Kl, z: Kq, w: range of the windowed falloff (WINDOWED only)
 };
@@ -20,6 +20,7 @@ struct SpotLight {
 };
 
 uniform vec3 u_ambient;   // sum of ambient lights (linear rgb)
+uniform vec3 u_eye;       // camera position relative to the shading origin
 uniform vec3 u_kd;
 uniform vec3 u_ks;
 uniform float u_shininess;

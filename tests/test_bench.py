@@ -1,0 +1,37 @@
+"""The benchmark commands keep working (a small suite; figures are not asserted)."""
+
+import json
+
+from lighteditor.cli import main
+
+
+def test_small_suite_writes_table_and_plots(tmp_path, capsys):
+    assert main(["bench", "--suite", "--scaling", "--precision", "--quick", "--frames", "1",
+                 "--repeats", "1", "--size", "64x36", "--out-dir", str(tmp_path)]) == 0
+    out = capsys.readouterr()
+    text = (tmp_path / "results.md").read_text()
+    assert "| scene | lights | strategy |" in text and "seed" in text and "windowed" in text
+    assert "Frame time against the number of lights" in text and "camera distance" in text
+    assert "llvmpipe" in text or "GL:" in text
+    for png in ("error_vs_time.png", "scaling.png"):
+        assert (tmp_path / png).stat().st_size > 1000
+    assert "[" in out.err and "done" in out.err            # the progress bar
+
+
+def test_single_bench_reports_error_for_plane_scenes(tmp_path, capsys):
+    from lighteditor.bench import generated_scene
+    from lighteditor.presets import save
+
+    f = tmp_path / "p.json"
+    save(generated_scene(10), f)
+    for strategy in ("seed", "culled"):
+        assert main(["bench", str(f), "--strategy", strategy, "--frames", "2", "--size", "64x36"]) == 0
+        d = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+        assert d["strategy"] == strategy and d["max_error_steps"] <= 1 and d["median_ms"] > 0
+
+
+def test_bench_needs_a_preset_or_a_suite(capsys):
+    assert main(["bench"]) == 1
+    assert "bench needs a PRESET" in capsys.readouterr().err
+    assert main(["bench", "x.json", "--budget", "0"]) == 1
+    assert "--budget must be > 0" in capsys.readouterr().err
