@@ -15,6 +15,10 @@ examples:
   lighteditor                                 open the editor on the default preset
   lighteditor my_scene.json                   open the editor on a preset
   lighteditor render presets/three_lights.json -o out.png --size 1280x720
+  lighteditor render presets/*.json -o renders/          several presets into a folder
+  lighteditor render presets/spot_stage.json -o turn/ --turntable 36
+  lighteditor export-gltf presets/spot_stage.json -o lights.gltf
+  lighteditor import-gltf scene.glb -o imported.json
   lighteditor check presets/*.json
   lighteditor bench presets/many_lights.json --size 640x360 --frames 30
 """
@@ -53,11 +57,21 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     e = sub.add_parser("edit", help="open the editor (the default command)")
     e.add_argument("preset", nargs="?", help="preset file to open (default: the shipped one)")
-    r = sub.add_parser("render", help="render a preset headless to a PNG",
+    r = sub.add_parser("render", help="render presets headless to PNGs",
                        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
-    r.add_argument("preset")
-    r.add_argument("-o", "--output", required=True, help="PNG file to write")
+    r.add_argument("presets", nargs="+", metavar="PRESET")
+    r.add_argument("-o", "--output", required=True,
+                   help="PNG file to write (one preset), or an existing folder (several, or --turntable)")
     r.add_argument("--size", type=_size, default=(1280, 720), help="WxH (default 1280x720)")
+    r.add_argument("--turntable", type=int, metavar="N",
+                   help="N views around the camera's target (same distance and height)")
+    g = sub.add_parser("export-gltf", help="write a preset's lights as glTF (KHR_lights_punctual)")
+    g.add_argument("preset")
+    g.add_argument("-o", "--output", required=True, help=".gltf or .glb file")
+    gi = sub.add_parser("import-gltf", help="read the lights of a .gltf/.glb into a preset")
+    gi.add_argument("gltf")
+    gi.add_argument("-o", "--output", required=True, help="preset file to write")
+    gi.add_argument("--into", help="add the lights to this preset (default: a new preset)")
     c = sub.add_parser("check", help="validate preset files")
     c.add_argument("presets", nargs="+")
     b = sub.add_parser("bench", help="time frames after an edit (re-pack, upload, draw, encode)",
@@ -84,7 +98,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    commands = {"edit", "render", "check", "bench"}
+    commands = {"edit", "render", "check", "bench", "export-gltf", "import-gltf"}
     if not argv or (argv[0] not in commands and not argv[0].startswith("-")):
         argv = ["edit", *argv]
     args = _parser().parse_args(argv)
@@ -95,6 +109,10 @@ def main(argv: list[str] | None = None) -> int:
             return _check(args)
         if args.command == "bench":
             return _bench(args)
+        if args.command == "export-gltf":
+            return _export_gltf(args)
+        if args.command == "import-gltf":
+            return _import_gltf(args)
         if args.command == "edit":
             from .editor.app import run_editor
 
@@ -175,24 +193,104 @@ def _bench_suite(args) -> int:
 
 
 def _render(args) -> int:
+    from .bench import progress
     from .images import save_png
     from .renderer import RenderError
 
     out = Path(args.output)
-    if not out.parent.is_dir():
-        raise CliError(f"{out}: output folder {out.parent} does not exist")
-    if out.is_dir():
-        raise CliError(f"{out}: is a folder; give a .png file name")
+    many = len(args.presets) > 1 or args.turntable is not None
+    if args.turntable is not None and not (1 <= args.turntable <= 3600):
+        raise CliError(f"--turntable must be between 1 and 3600, got {args.turntable}")
+    if many and not out.is_dir():
+        raise CliError(f"{out}: with several presets or --turntable, -o must be an existing folder")
+    if not many:
+        if out.is_dir():
+            raise CliError(f"{out}: is a folder; give a .png file name")
+        if not out.parent.is_dir():
+            raise CliError(f"{out}: output folder {out.parent} does not exist")
+    presets = [(path, _load(path)) for path in args.presets]     # all valid before any output
+    jobs = []
+    for path, preset in presets:
+        views = turntable(preset, args.turntable) if args.turntable else [preset]
+        stem = Path(path).stem
+        for k, view in enumerate(views):
+            if not many:
+                target = out
+            elif args.turntable:
+                target = out / f"{stem}_{k:03d}.png"
+            else:
+                target = out / f"{stem}.png"
+            jobs.append((path, view, target))
+    renderer = _renderer()
+    for n, (path, view, target) in enumerate(jobs):
+        if len(jobs) > 1:
+            progress(n, len(jobs), Path(path).name)
+        try:
+            image = renderer.render_image(view, args.size)
+        except RenderError as e:
+            raise CliError(f"{path}: {e}") from None
+        try:
+            save_png(image, target)
+        except OSError as e:
+            raise CliError(f"{target}: cannot write: {e.strerror or e}") from None
+    if len(jobs) > 1:
+        progress(len(jobs), len(jobs), "done")
+    print(f"wrote {len(jobs)} image{'s' if len(jobs) > 1 else ''} ({args.size[0]}x{args.size[1]})"
+          + ("" if many else f": {out}"))
+    return 0
+
+
+def turntable(preset, n: int) -> list:
+    """n copies of the preset with the camera turned about the vertical through its target."""
+    import math
+
+    import numpy as np
+
+    c = preset.camera
+    t = np.asarray(c.target, dtype=np.float64)
+    off = np.asarray(c.position, dtype=np.float64) - t
+    views = []
+    for k in range(n):
+        a = 2 * math.pi * k / n
+        rot = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+        view = preset.copy()
+        view.camera.position = tuple(float(v) for v in t + rot @ off)
+        views.append(view)
+    return views
+
+
+def _export_gltf(args) -> int:
+    from .gltf_lights import GltfError, export_lights
+
     preset = _load(args.preset)
     try:
-        image = _renderer().render_image(preset, args.size)
-    except RenderError as e:
-        raise CliError(f"{args.preset}: {e}") from None
+        path = export_lights(preset.lights, args.output)
+    except GltfError as e:
+        raise CliError(str(e)) from None
+    skipped = sum(1 for x in preset.lights if x.type == "ambient")
+    print(f"wrote {path}: {len(preset.lights) - skipped} lights"
+          + (f" ({skipped} ambient kept in extras: glTF has no ambient lights)" if skipped else ""))
+    return 0
+
+
+def _import_gltf(args) -> int:
+    from .gltf_lights import GltfError, import_lights
+    from .lights import Preset
+    from .presets import PresetError, save
+
     try:
-        save_png(image, out)
-    except OSError as e:
-        raise CliError(f"{out}: cannot write: {e.strerror or e}") from None
-    print(f"wrote {out} ({args.size[0]}x{args.size[1]})")
+        lights, messages = import_lights(args.gltf)
+    except GltfError as e:
+        raise CliError(str(e)) from None
+    for m in messages:
+        print(f"  {m}", file=sys.stderr)
+    preset = _load(args.into) if args.into else Preset(name=Path(args.gltf).stem)
+    preset.lights += lights
+    try:
+        save(preset, args.output)
+    except PresetError as e:
+        raise CliError(str(e)) from None
+    print(f"wrote {args.output}: {len(lights)} lights from {args.gltf}")
     return 0
 
 

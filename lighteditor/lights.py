@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Literal, Union
 
 from .attenuation import DEFAULT_DISTANCE, row_for_distance
 
 Vec3 = tuple[float, float, float]
-SCENES = ("showcase", "plane")
+SCENES = ("showcase", "plane")        # built in; "model" is the user's own (Preset.model)
 ENCODINGS = ("srgb", "linear")
 LIGHT_TYPES = ("ambient", "directional", "point", "spot")
 
@@ -43,6 +44,7 @@ class AmbientLight:
     intensity: float = 1.0
     name: str = ""
     enabled: bool = True
+    temperature_k: float | None = None   # the black-body temperature ``color`` came from
     type: Literal["ambient"] = field(default="ambient", init=False, repr=False)
 
 
@@ -55,6 +57,7 @@ class DirectionalLight:
     direction: Vec3 = (-0.2, -1.0, -0.3)
     name: str = ""
     enabled: bool = True
+    temperature_k: float | None = None   # the black-body temperature ``color`` came from
     type: Literal["directional"] = field(default="directional", init=False, repr=False)
 
 
@@ -68,6 +71,7 @@ class PointLight:
     attenuation: Attenuation = field(default_factory=Attenuation.ogre)
     name: str = ""
     enabled: bool = True
+    temperature_k: float | None = None   # the black-body temperature ``color`` came from
     type: Literal["point"] = field(default="point", init=False, repr=False)
 
 
@@ -88,6 +92,7 @@ class SpotLight:
     outer_cone_deg: float = 35.0
     name: str = ""
     enabled: bool = True
+    temperature_k: float | None = None   # the black-body temperature ``color`` came from
     type: Literal["spot"] = field(default="spot", init=False, repr=False)
 
 
@@ -132,6 +137,17 @@ class Preset:
     encoding: str = "srgb"
     background: Vec3 = (0.05, 0.05, 0.07)
     lights: list[Light] = field(default_factory=list)
+    model: str | None = None       # scene == "model": the file, as written (relative to base_dir)
+    base_dir: Path | None = field(default=None, compare=False, repr=False)   # the preset's folder
 
     def copy(self) -> Preset:
         return copy.deepcopy(self)
+
+    def model_path(self) -> Path | None:
+        """The model file (absolute when the preset's folder is known)."""
+        if self.scene != "model" or not self.model:
+            return None
+        p = Path(self.model).expanduser()
+        if not p.is_absolute() and self.base_dir is not None:
+            p = self.base_dir / p
+        return p

@@ -14,6 +14,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from .colour import KELVIN_MAX, KELVIN_MIN
 from .lights import (
     ENCODINGS,
     SCENES,
@@ -159,7 +160,7 @@ _TOP = {"format", "version", "name", "scene", "camera", "material", "output", "b
 _CAMERA = {"position", "target", "up", "fov_y_deg", "near", "far"}
 _MATERIAL = {"diffuse", "specular", "shininess"}
 _ATT = {"constant", "linear", "quadratic"}
-_COMMON = {"type", "name", "enabled", "color", "intensity"}
+_COMMON = {"type", "name", "enabled", "color", "intensity", "temperature_k"}
 _LIGHT_KEYS = {
     "ambient": _COMMON,
     "directional": _COMMON | {"direction"},
@@ -191,6 +192,8 @@ def _parse_light(v: Any, path: str) -> Light:
         name=_string(v, "name", path, default=""),
         enabled=_bool(v, "enabled", path, True),
     )
+    if "temperature_k" in v:
+        common["temperature_k"] = _number(v, "temperature_k", path, minimum=KELVIN_MIN, maximum=KELVIN_MAX)
     if kind == "ambient":
         return AmbientLight(**common)
     if kind == "directional":
@@ -230,9 +233,16 @@ def _parse(data: Any) -> Preset:
     _object(data, "", _TOP)
     preset = Preset(
         name=_string(data, "name", "", default="Untitled"),
-        scene=_string(data, "scene", "", default="showcase", choices=SCENES),
         background=_vec3(data, "background", "", default=(0.05, 0.05, 0.07), non_negative=True),
     )
+    if isinstance(data.get("scene"), dict):
+        sc = _object(data["scene"], "scene", {"model"})
+        model = _string(sc, "model", "scene")
+        if not model.strip():
+            raise _Invalid("scene.model", "must name a model file")
+        preset.scene, preset.model = "model", model
+    else:
+        preset.scene = _string(data, "scene", "", default="showcase", choices=SCENES)
     if "camera" in data:
         c = _object(data["camera"], "camera", _CAMERA)
         d = Camera()
@@ -311,7 +321,9 @@ def load(path: str | os.PathLike) -> Preset:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise PresetError(f"{p}: not valid JSON: the file is not UTF-8 text") from None
-    return loads(text, str(p))
+    preset = loads(text, str(p))
+    preset.base_dir = p.resolve().parent
+    return preset
 
 
 def _light_dict(light: Light) -> dict:
@@ -321,6 +333,8 @@ def _light_dict(light: Light) -> dict:
     if not light.enabled:
         d["enabled"] = False
     d["color"] = list(light.color)
+    if light.temperature_k is not None:
+        d["temperature_k"] = light.temperature_k
     d["intensity"] = light.intensity
     if isinstance(light, DirectionalLight):
         d["direction"] = list(light.direction)
@@ -337,13 +351,27 @@ def _light_dict(light: Light) -> dict:
     return d
 
 
+def _rebase_model(preset: Preset, folder: Path) -> Preset:
+    """A copy whose model path is relative to ``folder`` (absolute if on another drive)."""
+    target = preset.model_path()
+    if target is None or not target.is_absolute():
+        return preset
+    out = preset.copy()
+    try:
+        out.model = Path(os.path.relpath(target, folder)).as_posix()
+    except ValueError:
+        out.model = str(target)
+    out.base_dir = folder
+    return out
+
+
 def preset_to_dict(preset: Preset) -> dict:
     c, m = preset.camera, preset.material
     return {
         "format": FORMAT,
         "version": VERSION,
         "name": preset.name,
-        "scene": preset.scene,
+        "scene": {"model": preset.model} if preset.scene == "model" else preset.scene,
         "camera": {"position": list(c.position), "target": list(c.target), "up": list(c.up),
                    "fov_y_deg": c.fov_y_deg, "near": c.near, "far": c.far},
         "material": {"diffuse": list(m.diffuse), "specular": list(m.specular),
@@ -363,10 +391,12 @@ def dumps(preset: Preset) -> str:
 
 
 def save(preset: Preset, path: str | os.PathLike) -> None:
-    """Write atomically: a temporary file beside the target, fsync, then rename."""
+    """Write atomically: a temporary file beside the target, fsync, then rename. A model's
+    path is written relative to the new file's folder (where it can be)."""
     p = Path(path)
+    rebased = _rebase_model(preset, p.resolve().parent) if p.parent.is_dir() else preset
     try:
-        text = dumps(preset)
+        text = dumps(rebased)
     except (PresetError, ValueError) as e:
         raise PresetError(f"{p}: refusing to save an invalid preset: {e}") from None
     if not p.parent.is_dir():
@@ -388,3 +418,4 @@ def save(preset: Preset, path: str | os.PathLike) -> None:
             os.close(fd)
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
+    preset.model, preset.base_dir = rebased.model, p.resolve().parent

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import moderngl
 import moderngl_window
@@ -111,6 +112,42 @@ class Stats:
     program_keys: list = field(default_factory=list)
 
 
+def scene_key(preset: Preset) -> tuple:
+    """Built-in scenes by name; a model by its absolute path and modification time."""
+    if preset.scene != "model":
+        return (preset.scene,)
+    path = preset.model_path()
+    if path is None:
+        raise RenderError("scene.model: no model file given")
+    path = path.resolve()
+    try:
+        mtime = path.stat().st_mtime_ns
+    except OSError:
+        raise RenderError(f"scene.model: {path}: no such file") from None
+    return ("model", str(path), mtime)
+
+
+def _model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
+    """The user's model as one draw and one piece, shaded relative to its centre."""
+    from moderngl_window.opengl.vao import VAO
+
+    from .models import ModelError, load_mesh
+
+    try:
+        mesh = load_mesh(path)
+    except ModelError as e:
+        raise RenderError(f"scene.model: {e}") from None
+    vao = VAO(f"model {path.name}")
+    vao.buffer(np.hstack([mesh.positions, mesh.normals]).astype("f4"), "3f 3f", ["in_position", "in_normal"])
+    vao.index_buffer(mesh.indices, index_element_size=4)
+    lo, hi = mesh.bounds
+    item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi))
+    eps = 1e-4 * (1.0 + float(np.abs(lo).max()) + float(np.abs(hi).max()))
+    pieces = Pieces(np.array([lo - eps]), np.array([hi + eps]), np.zeros((1, 3)))
+    centre = tuple(float(v) for v in 0.5 * (lo + hi))
+    return SceneParts([item], pieces, [0], (1.0, 1), origin=centre)
+
+
 def _scene_parts(name: str) -> SceneParts:
     floor = geometry.quad_2d(size=(1.0, 1.0), uvs=False)
     turn = cam.rotate_x_minus_90()
@@ -187,12 +224,12 @@ class Renderer:
         # in place to the same preset need mark_dirty().
         # the preset itself is kept (not its id, which Python reuses once it is freed)
         c = preset.camera
-        key = (preset, (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), preset.scene,
+        key = (preset, (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), scene_key(preset),
                self.budget, self.strategy, self._aspect)
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
-        origin = self.scene_parts(preset.scene).origin
+        origin = self.scene_parts(preset).origin
         packed = pack(preset.lights, origin)
         if self.strategy == "windowed":
             _, _, points, spots = _live(preset.lights)
@@ -225,7 +262,7 @@ class Renderer:
 
     def _cull(self, preset: Preset, packed: PackedLights) -> None:
         """Per-piece light lists (lighteditor/culling.py), uploaded as two int textures."""
-        parts = self.scene_parts(preset.scene)
+        parts = self.scene_parts(preset)
         c = preset.camera
         world_to_clip = cam.translation(-np.asarray(c.position, dtype=np.float64)) @ \
             cam.view_relative(c) @ cam.projection(c, self._aspect)
@@ -321,7 +358,7 @@ class Renderer:
         _set(prog, "u_kd", tuple(m.diffuse))
         _set(prog, "u_ks", tuple(m.specular))
         _set(prog, "u_shininess", float(m.shininess))
-        parts = self.scene_parts(preset.scene)
+        parts = self.scene_parts(preset)
         origin = np.asarray(parts.origin, dtype=np.float64)
         eye = np.asarray(preset.camera.position, dtype=np.float64)
         _write(prog, "u_view_proj", cam.scene_view_proj(preset.camera, size[0] / size[1], origin))
@@ -351,11 +388,16 @@ class Renderer:
         self.stats.frames += 1
         return tex
 
-    def scene_parts(self, scene: str) -> SceneParts:
-        if scene not in self._scenes:
+    def scene_parts(self, preset: Preset) -> SceneParts:
+        """The preset's geometry and pieces, built once per scene (or model file)."""
+        key = scene_key(preset)
+        if key not in self._scenes:
             self._activate()
-            self._scenes[scene] = _scene_parts(scene)
-        return self._scenes[scene]
+            if key[0] == "model":
+                self._scenes[key] = _model_parts(self.ctx, Path(key[1]))
+            else:
+                self._scenes[key] = _scene_parts(key[0])
+        return self._scenes[key]
 
     def _radiance_fbo(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         return self._radiance_target(size)[2]
@@ -502,7 +544,7 @@ class SeedRenderer:
         _set(prog, "u_shininess", float(m.shininess))
         _set(prog, "u_eye", tuple(float(v) for v in preset.camera.position))
         view = cam.view_relative(preset.camera) @ cam.projection(preset.camera, size[0] / size[1])
-        for item in owner.scene_parts(preset.scene).items:
+        for item in owner.scene_parts(preset).items:
             # the course works in world space: model matrix as is, eye translation in view
             _write(prog, "u_model", item.model)
             _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))

@@ -102,3 +102,34 @@ def test_non_editable_install_finds_shaders_and_presets(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert (elsewhere / "o.png").is_file()
+
+
+def test_batch_render_into_a_folder(tmp_path, capsys):
+    files = [str(p) for p in shipped_presets()][:3]
+    assert main(["render", *files, "-o", str(tmp_path), "--size", "48x27"]) == 0
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == sorted(Path(f).stem + ".png" for f in files)
+    assert main(["render", *files, "-o", str(tmp_path / "x.png")]) == 1
+    assert "must be an existing folder" in capsys.readouterr().err
+
+
+def test_turntable(tmp_path):
+    preset = ROOT / "presets" / "three_lights.json"
+    assert main(["render", str(preset), "-o", str(tmp_path), "--turntable", "4", "--size", "64x36"]) == 0
+    shots = sorted(tmp_path.glob("three_lights_*.png"))
+    assert [p.name for p in shots] == [f"three_lights_{k:03d}.png" for k in range(4)]
+    assert main(["render", str(preset), "-o", str(tmp_path / "one.png"), "--size", "64x36"]) == 0
+    first = np.asarray(Image.open(shots[0]))
+    assert np.array_equal(first, np.asarray(Image.open(tmp_path / "one.png")))   # view 0: the camera as is
+    assert not np.array_equal(first, np.asarray(Image.open(shots[1])))
+
+
+def test_batch_validates_every_preset_first(tmp_path, capsys, example_doc):
+    bad = tmp_path / "bad.json"
+    example_doc["lights"][0]["color"] = [1, 1]
+    bad.write_text(json.dumps(example_doc))
+    good = str(ROOT / "presets" / "three_lights.json")
+    out = tmp_path / "out"
+    out.mkdir()
+    assert main(["render", good, str(bad), "-o", str(out)]) == 1
+    assert "bad.json: lights[0].color: must have 3 components" in capsys.readouterr().err
+    assert list(out.iterdir()) == []                   # nothing written

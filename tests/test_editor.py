@@ -19,7 +19,7 @@ def app(tmp_path_factory, gl_ctx):
     os.environ["LIGHTEDITOR_DIALOGS"] = "imgui"      # the same dialogs on every machine
     from lighteditor.editor.app import create_app
 
-    a = create_app(None, window="headless", size=(1280, 800))
+    a = create_app(None, window="headless", size=(1280, 1000))   # tall: the whole panel shows
     yield a
 
 
@@ -353,3 +353,51 @@ def test_budget_and_heat_map_controls(ed, tmp_path):
     assert ed.state.settings.budget > 0.9
     assert ed.renderer.lists.counts().mean() < mean_before
     assert not ed.state.dirty                         # view settings are not edits of the file
+
+
+def test_open_model_and_a_broken_one(ed, tmp_path):
+    good = tmp_path / "cube.obj"
+    from test_models import CUBE_OBJ
+
+    good.write_text(CUBE_OBJ)
+    bad = tmp_path / "broken.obj"
+    bad.write_text("garbage")
+    before = ed.state.preset.copy()
+    assert not ed.open_model(bad)
+    assert ed.state.preset == before and "broken.obj" in ed.state.last_error   # the scene stays
+    assert ed.open_model(good)
+    assert ed.state.preset.scene == "model" and ed.state.dirty
+    frames(ed, 2)
+    key(ed, "Z", ctrl=True)
+    assert ed.state.preset.scene == before.scene
+
+
+def test_import_gltf_lights_into_the_editor(ed, tmp_path):
+    from lighteditor.gltf_lights import export_lights
+    from lighteditor.presets import load
+
+    stage = load(ROOT / "presets" / "spot_stage.json")
+    export_lights(stage.lights, tmp_path / "l.gltf")
+    n = len(ed.state.preset.lights)
+    assert ed.import_gltf(tmp_path / "l.gltf")
+    assert ed.state.preset.lights[n:] == stage.lights
+    key(ed, "Z", ctrl=True)                              # one undo step
+    assert len(ed.state.preset.lights) == n
+    assert ed.export_gltf(tmp_path / "out.glb") and (tmp_path / "out.glb").stat().st_size > 100
+
+
+def test_colour_by_temperature(ed):
+    from lighteditor.colour import kelvin_to_linear_srgb
+
+    lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
+    click(ed, f"row{lamp}")
+    frames(ed, 2)
+    drag(ed, f"light{lamp}.temperature", -60)            # warmer than 6500 K
+    light = ed.state.preset.lights[lamp]
+    assert light.temperature_k is not None and light.temperature_k < 6500
+    assert light.color == kelvin_to_linear_srgb(light.temperature_k)
+    path = ed.state.path
+    key(ed, "S", ctrl=True)
+    from lighteditor.presets import load
+
+    assert load(path).lights[lamp].temperature_k == light.temperature_k

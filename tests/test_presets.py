@@ -186,3 +186,14 @@ def test_dumps_is_json_with_format_and_version(example_doc):
     d = json.loads(dumps(loads(json.dumps(example_doc))))
     assert d["format"] == "lighteditor-preset" and d["version"] == 1
     assert len(d["lights"]) == 4
+
+
+def test_temperature_is_kept_and_checked(example_doc, tmp_path):
+    example_doc["lights"][2]["temperature_k"] = 2700
+    p = loads(json.dumps(example_doc))
+    assert p.lights[2].temperature_k == 2700.0
+    save(p, tmp_path / "t.json")
+    assert load(tmp_path / "t.json").lights[2].temperature_k == 2700.0
+    example_doc["lights"][2]["temperature_k"] = 500
+    with pytest.raises(PresetError, match=r"lights\[2\].temperature_k: must be >= 1000"):
+        loads(json.dumps(example_doc))

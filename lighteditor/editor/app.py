@@ -352,6 +352,13 @@ class Editor:
             if imgui.menu_item_simple("Save As...", "Ctrl+Shift+S"):
                 self.save_as_dialog()
             imgui.separator()
+            if imgui.menu_item_simple("Open Model..."):
+                self.open_model_dialog()
+            if imgui.menu_item_simple("Import glTF lights..."):
+                self.import_gltf_dialog()
+            if imgui.menu_item_simple("Export glTF lights..."):
+                self.export_gltf_dialog()
+            imgui.separator()
             if imgui.menu_item_simple("Screenshot", "F12"):
                 self.screenshot()
             imgui.separator()
@@ -492,12 +499,77 @@ class Editor:
         name = self.state.path.name if self.state.path else "my_preset.json"
         self.file_dialog("save", self.state.save, folder, name)
 
-    def file_dialog(self, mode: str, on_done, folder: Path, name: str = "") -> None:
+    def file_dialog(self, mode: str, on_done, folder: Path, name: str = "",
+                    suffixes: tuple[str, ...] = (".json",), title: str = "") -> None:
         """The native dialog where the system has one, else the ImGui browser."""
         if self.native is not None:
-            self.native.start(mode, on_done, folder, name)
+            self.native.start(mode, on_done, folder, name, suffixes, title)
         else:
-            self.browser.start(mode, on_done, folder, name)
+            self.browser.start(mode, on_done, folder, name, suffixes, title)
+
+    def _folder(self) -> Path:
+        st = self.state
+        return st.path.parent if st.path and not st.is_shipped else Path.cwd()
+
+    def open_model_dialog(self) -> None:
+        from ..models import MODEL_SUFFIXES
+
+        self.file_dialog("open", self.open_model, self._folder(), suffixes=MODEL_SUFFIXES,
+                         title="Open model")
+
+    def open_model(self, path: Path) -> bool:
+        """Light the user's model; a model that fails to load leaves the scene as it was."""
+        st = self.state
+        trial = st.preset.copy()
+        trial.scene, trial.model = "model", str(Path(path).resolve())
+        try:
+            parts = self.renderer.scene_parts(trial)
+        except Exception as e:  # noqa: BLE001 - RenderError with the file and the reason
+            st.last_error = str(e)
+            return False
+        p = st.edit("open model")
+        p.scene, p.model = "model", trial.model
+        if st.path is not None:
+            p.base_dir = st.path.resolve().parent
+        self.frame_scene(parts, record=False)
+        st.last_error = ""
+        st.message = f"lighting {Path(path).name}"
+        return True
+
+    def import_gltf_dialog(self) -> None:
+        self.file_dialog("open", self.import_gltf, self._folder(), suffixes=(".gltf", ".glb"),
+                         title="Import glTF lights")
+
+    def import_gltf(self, path: Path) -> bool:
+        """Add the lights of a glTF file (one undo step); the messages say what was mapped."""
+        from ..gltf_lights import GltfError, import_lights
+
+        try:
+            lights, messages = import_lights(path)
+        except GltfError as e:
+            self.state.last_error = str(e)
+            return False
+        if lights:
+            self.state.edit(f"import {len(lights)} glTF lights").lights.extend(lights)
+            self.state.selected = len(self.state.preset.lights) - 1
+        self.state.message = "\n".join([f"imported {len(lights)} lights from {Path(path).name}"] + messages)
+        return True
+
+    def export_gltf_dialog(self) -> None:
+        name = (self.state.path.stem if self.state.path else "lights") + ".gltf"
+        self.file_dialog("save", self.export_gltf, self._folder(), name, suffixes=(".gltf", ".glb"),
+                         title="Export glTF lights")
+
+    def export_gltf(self, path: Path) -> bool:
+        from ..gltf_lights import GltfError, export_lights
+
+        try:
+            export_lights(self.state.preset.lights, path)
+        except GltfError as e:
+            self.state.last_error = str(e)
+            return False
+        self.state.message = f"exported the lights to {path}"
+        return True
 
     def request_quit(self) -> None:
         self.guarded("quit", self._quit)
@@ -547,21 +619,30 @@ class Editor:
         self.state.message = f"screenshot saved: {path}"
         return path
 
-    def frame_scene(self) -> None:
+    def frame_scene(self, parts=None, record: bool = True) -> None:
+        """Fit the geometry (and, for the built-in scenes, the positional lights) in view;
+        ``record=False`` when it is part of an edit already recorded."""
         from ..lights import PointLight, SpotLight
 
         p = self.state.preset
-        pts = [np.asarray(x.position) for x in p.lights if isinstance(x, (PointLight, SpotLight))]
-        extent = 6.0 if p.scene == "showcase" else 20.0
-        pts += [np.array([-extent, 0, -extent]), np.array([extent, 2, extent])]
-        pts = np.array(pts)
+        if parts is not None or p.scene == "model":
+            try:
+                parts = parts or self.renderer.scene_parts(p)
+            except Exception as e:  # noqa: BLE001
+                self.state.last_error = str(e)
+                return
+            pts = np.concatenate([parts.pieces.lo, parts.pieces.hi])
+        else:
+            pts = [np.asarray(x.position) for x in p.lights if isinstance(x, (PointLight, SpotLight))]
+            extent = 6.0 if p.scene == "showcase" else 20.0
+            pts = np.array(pts + [np.array([-extent, 0, -extent]), np.array([extent, 2, extent])])
         centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
         radius = 0.5 * np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))
         c = p.camera
         fwd = np.asarray(c.target) - np.asarray(c.position)
         fwd /= np.linalg.norm(fwd)
         dist = radius / math.sin(math.radians(c.fov_y_deg) / 2)
-        camera = self.state.edit("frame scene").camera
+        camera = self.state.edit("frame scene").camera if record else self.state.preset.camera
         camera.target = tuple(float(x) for x in centre)
         camera.position = tuple(float(x) for x in centre - fwd * dist)
         camera.far = max(camera.far, 4 * dist)

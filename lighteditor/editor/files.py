@@ -20,14 +20,18 @@ class FileBrowser:
     mode: str = ""                       # "" (closed), "open", "save", "folder"
     folder: Path = field(default_factory=Path.cwd)
     name: str = ""
+    suffixes: tuple[str, ...] = (".json",)
+    title: str = ""
     on_done: Callable[[Path], None] | None = None
     error: str = ""
     _opened: bool = False
     _confirm_replace: Path | None = None
 
     def start(self, mode: str, on_done: Callable[[Path], None], folder: Path | None = None,
-              name: str = "") -> None:
+              name: str = "", suffixes: tuple[str, ...] = (".json",), title: str = "") -> None:
         self.mode, self.on_done, self.name, self.error = mode, on_done, name, ""
+        self.suffixes = suffixes
+        self.title = title or {"open": "Open preset", "save": "Save preset as", "folder": "Choose folder"}[mode]
         self._confirm_replace = None
         if folder is not None and folder.is_dir():
             self.folder = folder
@@ -37,7 +41,7 @@ class FileBrowser:
     def draw(self) -> None:
         if not self.mode:
             return
-        title = {"open": "Open preset", "save": "Save preset as", "folder": "Choose folder"}[self.mode]
+        title = self.title
         if not self._opened:
             imgui.open_popup(title)
             self._opened = True
@@ -65,7 +69,7 @@ class FileBrowser:
                                               imgui.SelectableFlags_.no_auto_close_popups)
                 if clicked:
                     self.folder = entry
-            elif entry.suffix.lower() == ".json" and self.mode != "folder":
+            elif entry.suffix.lower() in self.suffixes and self.mode != "folder":
                 clicked, _ = imgui.selectable(entry.name, self.name == entry.name,
                                               imgui.SelectableFlags_.no_auto_close_popups)
                 if clicked:
@@ -99,8 +103,8 @@ class FileBrowser:
                 self.error = "type a file name"
                 return
             target = self.folder / self.name.strip()
-            if self.mode == "save" and target.suffix.lower() != ".json":
-                target = target.with_suffix(".json")
+            if self.mode == "save" and target.suffix.lower() not in self.suffixes:
+                target = target.with_suffix(self.suffixes[0])
             if self.mode == "open" and not target.is_file():
                 self.error = f"{target}: no such file"
                 return
@@ -207,17 +211,19 @@ class NativeDialog:
     on_done: Callable[[Path], None] | None = None
     mode: str = ""
 
-    def start(self, mode: str, on_done: Callable[[Path], None], folder: Path, name: str = "") -> None:
+    def start(self, mode: str, on_done: Callable[[Path], None], folder: Path, name: str = "",
+              suffixes: tuple[str, ...] = (".json",), title: str = "") -> None:
         from imgui_bundle import portable_file_dialogs as pfd
 
-        filters = ["Presets (*.json)", "*.json", "All files", "*"]
+        pattern = " ".join(f"*{x}" for x in suffixes)
+        filters = [f"{' '.join(x.upper()[1:] for x in suffixes)} ({pattern})", pattern, "All files", "*"]
         if mode == "open":
-            self.pending = pfd.open_file("Open preset", str(folder), filters)
+            self.pending = pfd.open_file(title or "Open preset", str(folder), filters)
         elif mode == "save":
-            self.pending = pfd.save_file("Save preset as", str(folder / name), filters)
+            self.pending = pfd.save_file(title or "Save preset as", str(folder / name), filters)
         else:
-            self.pending = pfd.select_folder("Choose folder", str(folder))
-        self.mode, self.on_done = mode, on_done
+            self.pending = pfd.select_folder(title or "Choose folder", str(folder))
+        self.mode, self.on_done, self.suffixes = mode, on_done, suffixes
 
     @property
     def open(self) -> bool:
@@ -232,6 +238,6 @@ class NativeDialog:
             result = result[0] if result else ""
         if result and done is not None:
             target = Path(result)
-            if self.mode == "save" and target.suffix.lower() != ".json":
-                target = target.with_suffix(".json")
+            if self.mode == "save" and target.suffix.lower() not in self.suffixes:
+                target = target.with_suffix(self.suffixes[0])
             done(target)

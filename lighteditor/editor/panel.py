@@ -14,7 +14,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from ..attenuation import OGRE_TABLE, match_row
-from ..colour import to_linear3, to_srgb3
+from ..colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
 from ..lights import ENCODINGS, LIGHT_TYPES, SCENES, AmbientLight, DirectionalLight, PointLight, SpotLight
 from .state import EditorState, from_yaw_pitch, light_label, order_cones, yaw_pitch
 
@@ -143,7 +143,9 @@ def _light_properties(state: EditorState, i: int) -> None:
         state.edit("rename light", f"{k}.name").lights[i].name = name
     changed, c = _colour_widget(state, "colour", light.color, f"{k}.color")
     if changed:
-        state.edit("light colour", f"{k}.color").lights[i].color = c
+        lt = state.edit("light colour", f"{k}.color").lights[i]
+        lt.color, lt.temperature_k = c, None        # picked by hand: no longer a temperature
+    _temperature(state, i, light, k)
     changed, v = imgui.drag_float("intensity", light.intensity, 0.01, 0.0, 1e4, "%.3f",
                                   imgui.SliderFlags_.always_clamp)
     _track(state, f"{k}.intensity")
@@ -162,6 +164,19 @@ def _light_properties(state: EditorState, i: int) -> None:
     if isinstance(light, AmbientLight):
         imgui.text_disabled("adds intensity * colour * diffuse everywhere")
     imgui.pop_id()
+
+
+def _temperature(state, i, light, k):
+    """Pick the colour by black-body temperature (the file keeps both)."""
+    t = light.temperature_k or 6500.0
+    label = "temperature (K)" if light.temperature_k is not None else "by temperature (K)"
+    changed, t = imgui.drag_float(label, t, 20.0, KELVIN_MIN, KELVIN_MAX, "%.0f K",
+                                  imgui.SliderFlags_.always_clamp | imgui.SliderFlags_.logarithmic)
+    _track(state, f"{k}.temperature")
+    if changed:
+        t = min(max(float(t), KELVIN_MIN), KELVIN_MAX)
+        lt = state.edit("light temperature", f"{k}.temperature").lights[i]
+        lt.temperature_k, lt.color = t, kelvin_to_linear_srgb(t)
 
 
 def _direction(state, i, light, k):
@@ -244,10 +259,13 @@ def _material(state: EditorState) -> None:
     changed, c = _colour_widget(state, "background", p.background, "background")
     if changed:
         state.edit("background", "background").background = c
-    changed, idx = imgui.combo("scene", SCENES.index(p.scene), list(SCENES))
+    names = list(SCENES) + (["model"] if p.model else [])
+    changed, idx = imgui.combo("scene", names.index(p.scene), names)
     RECTS["scene"] = _rect()
     if changed:
-        state.edit("scene").scene = SCENES[idx]
+        state.edit("scene").scene = names[idx]
+    if p.model:
+        imgui.text_disabled(f"model: {p.model}")
 
 
 def draw_quality(state: EditorState, lists) -> None:

@@ -1,0 +1,287 @@
+"""Lights in and out of glTF 2.0 with the KHR_lights_punctual extension (pygltflib).
+
+Export: directional, point and spot lights become nodes (translation, and a rotation
+taking the node's -Z to the light's direction) that use lights of the extension.
+Cones become half-angles in radians (ours are full opening angles in degrees); colours
+are linear in both formats; intensity is carried over as is. Our attenuation has no
+glTF field: ``range`` is the distance where the light's contribution falls below one
+step of 8 bits (sRGB), and the exact light, as in our preset format, goes in the light's
+``extras`` (ambient lights, which glTF lacks, in the asset's ``extras``), so a round
+trip through our own importer is exact.
+
+Import: every node of the default scene (or all scenes) with a light, its world
+transform applied to position and direction (-Z forward), the extension's defaults for
+missing fields, ``range`` mapped to the Ogre row with the nearest distance (the
+messages say which), and a clear message for whatever is skipped.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .attenuation import OGRE_TABLE, one_step_linear, reach
+from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from .presets import PresetError, _Invalid, _light_dict, _parse_light
+
+EXT = "KHR_lights_punctual"
+
+
+class GltfError(ValueError):
+    """A glTF file that cannot be read or written; the message names file and field."""
+
+
+# ---- rotations ------------------------------------------------------------------------------
+def quaternion_from_minus_z(direction) -> list[float]:
+    """Unit quaternion (x, y, z, w) rotating (0, 0, -1) onto ``direction``."""
+    d = np.asarray(direction, dtype=np.float64)
+    d = d / np.linalg.norm(d)
+    a = np.array([0.0, 0.0, -1.0])
+    dot = float(np.clip(a @ d, -1.0, 1.0))
+    if dot < -1.0 + 1e-12:                       # opposite: half a turn about +y
+        return [0.0, 1.0, 0.0, 0.0]
+    axis = np.cross(a, d)
+    q = np.array([axis[0], axis[1], axis[2], 1.0 + dot])
+    q /= np.linalg.norm(q)
+    return [float(x) for x in q]
+
+
+def _quat_matrix(q) -> np.ndarray:
+    x, y, z, w = q
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if n == 0:
+        raise ValueError("zero-length rotation quaternion")
+    x, y, z, w = x / n, y / n, z / n, w / n
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def node_matrix(node) -> np.ndarray:
+    """Local 4x4 (column-vector convention) of a glTF node: matrix, or T * R * S."""
+    if node.matrix is not None and list(node.matrix) != [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]:
+        m = np.asarray(node.matrix, dtype=np.float64)
+        if m.shape != (16,):
+            raise ValueError("matrix must have 16 numbers")
+        return m.reshape(4, 4).T                 # glTF stores column-major
+    m = np.eye(4)
+    s = np.asarray(node.scale if node.scale is not None else [1, 1, 1], dtype=np.float64)
+    r = _quat_matrix(node.rotation if node.rotation is not None else [0, 0, 0, 1])
+    m[:3, :3] = r * s[None, :]
+    m[:3, 3] = np.asarray(node.translation if node.translation is not None else [0, 0, 0], dtype=np.float64)
+    return m
+
+
+# ---- export ---------------------------------------------------------------------------------
+def gltf_range(light) -> float | None:
+    """Distance where the light's largest contribution falls below one 8-bit step (sRGB)."""
+    a = light.attenuation
+    r = reach(a.constant, a.linear, a.quadratic, light.intensity * max(light.color), one_step_linear("srgb"))
+    return r if math.isfinite(r) and r > 0 else None
+
+
+def to_gltf(lights: list[Light]):
+    """A pygltflib GLTF2 holding ``lights`` as KHR_lights_punctual nodes."""
+    from pygltflib import GLTF2, Asset, Node, Scene
+
+    g = GLTF2(asset=Asset(version="2.0", generator="lighteditor"))
+    defs, nodes, ambient = [], [], []
+    for light in lights:
+        if isinstance(light, AmbientLight):
+            ambient.append(_light_dict(light))
+            continue
+        d = {"type": light.type, "color": [float(c) for c in light.color],
+             "intensity": float(light.intensity), "extras": {"lighteditor": _light_dict(light)}}
+        if light.name:
+            d["name"] = light.name
+        node = Node(name=light.name or light.type, extensions={EXT: {"light": len(defs)}})
+        if isinstance(light, (PointLight, SpotLight)):
+            rng = gltf_range(light)
+            if rng is not None:
+                d["range"] = rng
+            node.translation = [float(v) for v in light.position]
+        if isinstance(light, (DirectionalLight, SpotLight)):
+            node.rotation = quaternion_from_minus_z(light.direction)
+        if isinstance(light, SpotLight):
+            outer = math.radians(light.outer_cone_deg) / 2
+            inner = math.radians(light.inner_cone_deg) / 2
+            # the extension wants inner < outer; a hard edge (equal) is exact in extras
+            d["spot"] = {"innerConeAngle": min(inner, outer * (1 - 1e-9)), "outerConeAngle": outer}
+        defs.append(d)
+        nodes.append(node)
+    g.nodes = nodes
+    g.scenes = [Scene(name="lights", nodes=list(range(len(nodes))))]
+    g.scene = 0
+    g.extensionsUsed = [EXT]
+    g.extensions = {EXT: {"lights": defs}}
+    if ambient:
+        g.extras = {"lighteditor": {"ambient": ambient}}
+    return g
+
+
+def export_lights(lights: list[Light], path: str | os.PathLike) -> Path:
+    """Write ``.gltf`` (JSON) or ``.glb`` (binary), atomically."""
+    import tempfile
+
+    p = Path(path)
+    if p.suffix.lower() not in (".gltf", ".glb"):
+        raise GltfError(f"{p}: the file name must end in .gltf or .glb")
+    if not p.parent.is_dir():
+        raise GltfError(f"{p}: folder {p.parent} does not exist")
+    g = to_gltf(lights)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix, dir=p.parent)
+    os.close(fd)
+    try:
+        if p.suffix.lower() == ".glb":
+            g.save_binary(tmp)
+        else:
+            g.save_json(tmp)
+        os.replace(tmp, p)
+    except OSError as e:
+        raise GltfError(f"{p}: cannot write: {e.strerror or e}") from None
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return p
+
+
+# ---- import ---------------------------------------------------------------------------------
+def nearest_ogre(range_: float | None):
+    """The Ogre row whose distance is nearest to ``range_`` (log scale); None: the longest."""
+    if range_ is None:
+        return OGRE_TABLE[-1]
+    return min(OGRE_TABLE, key=lambda r: abs(math.log(r.distance / range_)))
+
+
+def _number(d: dict, key: str, path: str, default: float) -> float:
+    v = d.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise _Invalid(f"{path}.{key}", f"must be a finite number, got {v!r}")
+    return float(v)
+
+
+def import_lights(path: str | os.PathLike) -> tuple[list[Light], list[str]]:
+    """Lights of a .gltf or .glb file, and messages about mappings and skipped content."""
+    from pygltflib import GLTF2
+
+    p = Path(path)
+    if not p.is_file():
+        raise GltfError(f"{p}: no such file")
+    try:
+        g = GLTF2().load_binary(str(p)) if p.suffix.lower() == ".glb" else GLTF2().load_json(str(p))
+    except Exception as e:  # noqa: BLE001 - pygltflib raises many kinds for bad files
+        raise GltfError(f"{p}: not a readable glTF file: {e}") from None
+    if g is None:
+        raise GltfError(f"{p}: not a readable glTF file")
+    try:
+        return _import(g, p)
+    except _Invalid as e:
+        raise GltfError(f"{p}: {e}") from None
+
+
+def _import(g, p: Path) -> tuple[list[Light], list[str]]:
+    msgs: list[str] = []
+    ext = (g.extensions or {}).get(EXT)
+    if ext is None:
+        msgs.append(f"{p.name}: no {EXT} lights in this file")
+        return [], msgs
+    defs = ext.get("lights") if isinstance(ext, dict) else None
+    if not isinstance(defs, list):
+        raise _Invalid(f"extensions.{EXT}.lights", "must be a list")
+    lights: list[Light] = []
+    extras = (g.extras or {}).get("lighteditor", {}) if isinstance(g.extras, dict) else {}
+    for i, d in enumerate(extras.get("ambient", [])):
+        lights.append(_parse_light(d, f"extras.lighteditor.ambient[{i}]"))
+    nodes = g.nodes or []
+    if g.scenes:
+        scene_ids = [g.scene] if g.scene is not None else list(range(len(g.scenes)))
+        roots = [n for s in scene_ids for n in (g.scenes[s].nodes or [])]
+    else:
+        children = {c for n in nodes for c in (n.children or [])}
+        roots = [i for i in range(len(nodes)) if i not in children]
+    stack = [(i, np.eye(4)) for i in roots]
+    seen = set()
+    while stack:
+        i, parent = stack.pop(0)
+        if not (isinstance(i, int) and 0 <= i < len(nodes)):
+            raise _Invalid("nodes", f"no node {i!r}")
+        if i in seen:
+            raise _Invalid(f"nodes[{i}]", "is reached twice (a cycle or a shared child)")
+        seen.add(i)
+        node = nodes[i]
+        try:
+            world = parent @ node_matrix(node)
+        except (ValueError, TypeError) as e:
+            raise _Invalid(f"nodes[{i}]", f"bad transform: {e}") from None
+        stack += [(c, world) for c in (node.children or [])]
+        ref_ = (node.extensions or {}).get(EXT)
+        if ref_ is None:
+            continue
+        k = ref_.get("light") if isinstance(ref_, dict) else None
+        where = f"nodes[{i}].extensions.{EXT}.light"
+        if not isinstance(k, int) or isinstance(k, bool) or not (0 <= k < len(defs)):
+            msgs.append(f"{where}: no light {k!r}: node skipped")
+            continue
+        light = _light_from(defs[k], f"extensions.{EXT}.lights[{k}]", world, node.name, msgs)
+        if light is not None:
+            lights.append(light)
+    return lights, msgs
+
+
+def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light | None:
+    if not isinstance(d, dict):
+        msgs.append(f"{path}: not an object: skipped")
+        return None
+    ours = (d.get("extras") or {}).get("lighteditor") if isinstance(d.get("extras"), dict) else None
+    if isinstance(ours, dict):
+        return _parse_light(ours, f"{path}.extras.lighteditor")     # exact round trip
+    kind = d.get("type")
+    if kind not in ("directional", "point", "spot"):
+        msgs.append(f"{path}: unknown light type {kind!r}: skipped")
+        return None
+    name = d.get("name") or node_name or kind
+    color = d.get("color", [1.0, 1.0, 1.0])
+    if (not isinstance(color, list) or len(color) != 3
+            or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and c >= 0 for c in color)):
+        raise _Invalid(f"{path}.color", f"must be 3 numbers >= 0, got {color!r}")
+    intensity = _number(d, "intensity", path, 1.0)
+    if intensity < 0:
+        raise _Invalid(f"{path}.intensity", "must be >= 0")
+    common = dict(color=tuple(float(c) for c in color), intensity=intensity, name=str(name))
+    position = tuple(float(v) for v in world[:3, 3])
+    forward = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
+    n = np.linalg.norm(forward)
+    if n < 1e-12:
+        msgs.append(f"{path}: the node's transform collapses its direction: skipped")
+        return None
+    direction = tuple(float(v) for v in forward / n)
+    if kind == "directional":
+        return DirectionalLight(direction=direction, **common)
+    rng = d.get("range")
+    if rng is not None:
+        rng = _number(d, "range", path, 0.0)
+        if rng <= 0:
+            raise _Invalid(f"{path}.range", "must be > 0")
+    row = nearest_ogre(rng)
+    msgs.append(f"{name}: range {'undefined (infinite)' if rng is None else f'{rng:g}'} "
+                f"-> attenuation Ogre {row.distance} ({row.constant:g}, {row.linear:g}, {row.quadratic:g})")
+    att = Attenuation(row.constant, row.linear, row.quadratic)
+    if kind == "point":
+        return PointLight(position=position, attenuation=att, **common)
+    spot = d.get("spot") or {}
+    if not isinstance(spot, dict):
+        raise _Invalid(f"{path}.spot", "must be an object")
+    outer = _number(spot, "outerConeAngle", f"{path}.spot", math.pi / 4)
+    inner = _number(spot, "innerConeAngle", f"{path}.spot", 0.0)
+    if not (0 <= inner <= outer <= math.pi / 2 and outer > 0):
+        raise _Invalid(f"{path}.spot", f"needs 0 <= innerConeAngle <= outerConeAngle <= pi/2, got {inner}, {outer}")
+    return SpotLight(position=position, direction=direction, attenuation=att,
+                     inner_cone_deg=min(180.0, math.degrees(2 * inner)),
+                     outer_cone_deg=min(180.0, math.degrees(2 * outer)), **common)
+
+
+__all__ = ["GltfError", "export_lights", "import_lights", "to_gltf", "nearest_ogre", "gltf_range",
+           "PresetError"]
