@@ -154,48 +154,54 @@ def progress(done: int, total: int, label: str) -> None:
 
 def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bool = False,
               budgets=BUDGETS) -> list[Row]:
+    """Every strategy and budget on every scene. Strategies take turns within each repeat,
+    so that drift on a shared machine falls on all of them alike; medians of all frames."""
     scenes = suite_scenes(quick)
     plans = [("seed", None), ("exact", None)] + [("culled", b) for b in budgets] + [("windowed", None)]
-    total = len(scenes) * len(plans)
+    total = len(scenes) * repeats
     rows: list[Row] = []
     done = 0
     for preset in scenes:
-        seed_ms = None
-        for strategy, budget in plans:
-            progress(done, total, f"{preset.name}: {strategy}")
-            r = Renderer(ctx, strategy, budget if budget is not None else 0.9)
-            # repeats of `frames` frames; the median frame of all of them
-            times = []
-            for _ in range(repeats):
-                times += time_frames(r, preset, size, frames)
-            ms = 1000 * median(times)
-            image = read_rgb8(r.render_frame(preset, size))
-            if strategy == "seed":
-                seed_ms = ms
-            rows.append(Row(preset.name, strategy, budget, len(preset.lights), ms,
-                            (seed_ms / ms) if seed_ms else float("nan"), error_stats(image, preset)))
+        renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in plans]
+        times: list[list[float]] = [[] for _ in plans]
+        for _ in range(repeats):
+            progress(done, total, preset.name)
+            for k, r in enumerate(renderers):
+                times[k] += time_frames(r, preset, size, frames)
             done += 1
+        seed_ms = 1000 * median(times[0])
+        for (strategy, budget), r, t in zip(plans, renderers, times):
+            ms = 1000 * median(t)
+            image = read_rgb8(r.render_frame(preset, size))
+            rows.append(Row(preset.name, strategy, budget, len(preset.lights), ms, seed_ms / ms,
+                            error_stats(image, preset)))
     progress(done, total, "done")
     return rows
 
 
-def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None) -> dict[str, list[tuple[int, float]]]:
-    """Frame time against the number of lights, 1 to the most the GPU holds, per strategy."""
+def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int = 2
+                ) -> dict[str, list[tuple[int, float]]]:
+    """Frame time against the number of lights, 1 to the most the GPU holds, per strategy
+    (strategies take turns within each repeat)."""
     probe = Renderer(ctx)
     most = min(probe.max_lights("spot"), probe.max_lights("point"), seed_max_lights(ctx))
     if counts is None:
         counts = [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024]
     counts = [n for n in counts if n <= most] + ([most] if most not in counts else [])
-    out: dict[str, list[tuple[int, float]]] = {}
-    total = len(counts) * len(STRATEGIES)
+    renderers = {s: Renderer(ctx, s) for s in STRATEGIES}
+    out: dict[str, list[tuple[int, float]]] = {s: [] for s in STRATEGIES}
+    total = len(counts) * repeats
     done = 0
-    for strategy in STRATEGIES:
-        r = Renderer(ctx, strategy)
-        for n in counts:
-            progress(done, total, f"{strategy}: {n} lights")
-            preset = generated_scene(n, (7, 13, 20), area=max(10.0, 4 * math.sqrt(n)), seed=n)
-            out.setdefault(strategy, []).append((n, 1000 * median(time_frames(r, preset, size, frames))))
+    for n in counts:
+        preset = generated_scene(n, (7, 13, 20), area=max(10.0, 4 * math.sqrt(n)), seed=n)
+        times: dict[str, list[float]] = {s: [] for s in STRATEGIES}
+        for _ in range(repeats):
+            progress(done, total, f"{n} lights")
+            for s, r in renderers.items():
+                times[s] += time_frames(r, preset, size, frames)
             done += 1
+        for s in STRATEGIES:
+            out[s].append((n, 1000 * median(times[s])))
     progress(done, total, "done")
     return out
 

@@ -297,13 +297,22 @@ def _import_gltf(args) -> int:
 def _check(args) -> int:
     from .presets import PresetError, load
 
+    from .models import ModelError, load_mesh
+
     bad = 0
     for path in args.presets:
         try:
             p = load(path)
-            print(f"{path}: ok ({len(p.lights)} lights)")
+            extra = ""
+            if p.scene == "model":
+                mesh = load_mesh(p.model_path())
+                extra = f", model {p.model}: {len(mesh.indices) // 3} triangles"
+            print(f"{path}: ok ({len(p.lights)} lights{extra})")
         except PresetError as e:
             print(f"lighteditor: {e}", file=sys.stderr)
+            bad += 1
+        except ModelError as e:
+            print(f"lighteditor: {path}: scene.model: {e}", file=sys.stderr)
             bad += 1
     return 1 if bad else 0
 

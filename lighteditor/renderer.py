@@ -67,6 +67,11 @@ def _set(prog: moderngl.Program, name: str, value) -> None:
         prog[name].value = value
 
 
+def _set_bytes(prog: moderngl.Program, name: str, data: bytes) -> None:
+    if name in prog:
+        prog[name].write(data)
+
+
 def _write(prog: moderngl.Program, name: str, matrix: np.ndarray) -> None:
     """Write a float64 matrix (pyrr layout) as float32, if the uniform is active."""
     if name in prog:
@@ -98,6 +103,16 @@ class SceneParts:
     piece_of: list[int]
     grid: tuple[float, int]
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)   # shading origin: the geometry's centre
+    _matrices: list | None = None
+
+    def matrices(self) -> list[tuple[bytes, bytes]]:
+        """Per item, float32 bytes of its origin-relative model and normal matrices (fixed)."""
+        if self._matrices is None:
+            self._matrices = [
+                (np.ascontiguousarray(cam.model_relative(i.model, self.origin), dtype="f4").tobytes(),
+                 np.ascontiguousarray(cam.normal_matrix(i.model), dtype="f4").tobytes())
+                for i in self.items]
+        return self._matrices
 
 
 @dataclass
@@ -186,6 +201,7 @@ class Renderer:
         if strategy not in STRATEGIES:
             raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
         self.ctx = ctx
+        self._activate()
         self.strategy = strategy
         self.budget = budget          # culling error budget, steps of 8 bits
         self.heatmap = False          # draw the lights each piece evaluates instead of light
@@ -197,6 +213,8 @@ class Renderer:
         self._aspect = 1.0
         self._culler = Culler()
         self._heat_max = 1
+        self._vp_key: tuple | None = None
+        self._vp_bytes = b""
         self._encode = make_program(ctx, "encode.glsl")
         self._encode_vao = ctx.vertex_array(self._encode, [])
         self._ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
@@ -342,6 +360,8 @@ class Renderer:
 
     def draw_radiance(self, preset: Preset, size: tuple[int, int]) -> moderngl.Texture:
         """The Phong pass into the float target; returns its texture (linear, unclamped)."""
+        # moderngl-window's VAOs make their vertex arrays in its active context: ours
+        self._activate()
         if self.strategy == "seed":
             return self._seed_renderer().draw(preset, size)
         self._aspect = size[0] / size[1]
@@ -361,7 +381,12 @@ class Renderer:
         parts = self.scene_parts(preset)
         origin = np.asarray(parts.origin, dtype=np.float64)
         eye = np.asarray(preset.camera.position, dtype=np.float64)
-        _write(prog, "u_view_proj", cam.scene_view_proj(preset.camera, size[0] / size[1], origin))
+        c = preset.camera
+        vp_key = (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far, size, parts.origin)
+        if self._vp_key != vp_key:
+            vp = cam.scene_view_proj(c, size[0] / size[1], origin)
+            self._vp_key, self._vp_bytes = vp_key, np.ascontiguousarray(vp, dtype="f4").tobytes()
+        _set_bytes(prog, "u_view_proj", self._vp_bytes)
         _set(prog, "u_eye", tuple(float(v) for v in eye - origin))
         for binding, kind in enumerate(("directional", "point", "spot")):
             n = packed.counts[kind]
@@ -379,11 +404,11 @@ class Renderer:
             _set(prog, "u_grid", (float(-half - origin[0]), float(-half - origin[2]), n / (2.0 * half), float(n)))
             _set(prog, "u_grid_base", 0)
             _set(prog, "u_heat_max", self._heat_max)
-        for item, piece in zip(parts.items, parts.piece_of):
+        for item, piece, (model_rel, normal) in zip(parts.items, parts.piece_of, parts.matrices()):
             if culled:
                 _set(prog, "u_piece", piece)
-            _write(prog, "u_model_rel", cam.model_relative(item.model, origin))
-            _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))
+            _set_bytes(prog, "u_model_rel", model_rel)
+            _set_bytes(prog, "u_normal_matrix", normal)
             item.vao.render(prog)
         self.stats.frames += 1
         return tex
@@ -408,7 +433,13 @@ class Renderer:
         return self._seed
 
     def _activate(self) -> None:
-        """moderngl-window's geometry creates buffers in its active context: make it ours."""
+        """Make our GL context current (another one in this process, a window or a second
+        headless context, may have been made current since), and moderngl-window's active
+        one, in which its geometry makes buffers and vertex arrays."""
+        try:
+            self.ctx.__enter__()
+        except Exception:  # noqa: BLE001 - a window's detected context cannot always be entered
+            pass
         try:
             current = moderngl_window.ctx()
         except ValueError:

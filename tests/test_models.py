@@ -69,7 +69,11 @@ def test_model_validation(example_doc):
 
 
 def test_missing_or_broken_model_is_a_clear_error(model_preset, tmp_path, capsys):
+    assert main(["check", str(model_preset)]) == 0
+    assert "model models/cube.obj: 12 triangles" in capsys.readouterr().out
     (model_preset.parent / "models" / "cube.obj").unlink()
+    assert main(["check", str(model_preset)]) == 1
+    assert "scene.json: scene.model:" in capsys.readouterr().err
     out = tmp_path / "x.png"
     assert main(["render", str(model_preset), "-o", str(out)]) == 1
     err = capsys.readouterr().err
