@@ -6,13 +6,13 @@ import json
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from lighteditor import reference as ref
 from lighteditor.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material,
                                 PointLight, Preset, SpotLight)
-from lighteditor.presets import load, loads
+from lighteditor.presets import PresetError, load, loads, preset_from_dict, preset_to_dict
 from lighteditor.renderer import RenderError
 from lighteditor.resources import shipped_presets
 
@@ -143,9 +143,14 @@ def random_preset(draw):
     eye = (draw(st.floats(-10, 10)), draw(st.floats(1, 15)), draw(st.floats(-10, 10)))
     target = (draw(st.floats(-3, 3)), 0.0, draw(st.floats(-3, 3)))
     m = Material(diffuse=draw(colour), specular=draw(colour), shininess=draw(st.floats(1, 512)))
-    return Preset(scene="plane", camera=Camera(position=eye, target=target, fov_y_deg=draw(st.floats(20, 90))),
-                  material=m, encoding=draw(st.sampled_from(["srgb", "linear"])),
-                  background=draw(colour), lights=draw(st.lists(light, min_size=1, max_size=6)))
+    p = Preset(scene="plane", camera=Camera(position=eye, target=target, fov_y_deg=draw(st.floats(20, 90))),
+               material=m, encoding=draw(st.sampled_from(["srgb", "linear"])),
+               background=draw(colour), lights=draw(st.lists(light, min_size=1, max_size=6)))
+    try:                                   # only presets a file could hold (e.g. up not along the view)
+        preset_from_dict(preset_to_dict(p))
+    except PresetError:
+        assume(False)
+    return p
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
