@@ -110,7 +110,18 @@ def _spot_bounds(pos, dirs, cones, pieces: Pieces):
     tmin = np.where(inside, 0.0, np.maximum(theta - half, 0.0))
     tmax = np.where(inside, math.pi, np.minimum(theta + half, math.pi))
     ci, co, hard = cones[:, 0:1], cones[:, 1:2], cones[:, 2:3] > 0.5
-    cmax, cmin = np.cos(tmin), np.cos(tmax)
+    cmax = np.cos(tmin)
+    # the angle to the axis is quasiconvex where it is below 90 degrees, so over a box its
+    # largest value is at a corner: a far tighter lower bound than the bounding sphere's
+    lo, hi = pieces.lo[None], pieces.hi[None]
+    cmin = np.full(dist.shape, np.inf)
+    for m in range(8):
+        corner = np.where(np.array([m & 1, m & 2, m & 4], bool), hi, lo)
+        w = corner - pos[:, None, :]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cos_w = np.sum(w * dirs[:, None, :], axis=2) / np.linalg.norm(w, axis=2)
+        cmin = np.minimum(cmin, np.nan_to_num(cos_w, nan=-1.0))
+    cmin = np.where(inside | (cmin <= 0.0), -1.0, cmin)
     # a margin of 1e-6 in cos(theta) for float32 on the GPU at the cone's edges
     with np.errstate(divide="ignore", invalid="ignore"):
         soft_up = np.clip((cmax + 1e-6 - co) / (ci - co), 0.0, 1.0)

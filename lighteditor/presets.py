@@ -31,6 +31,7 @@ from .lights import (
 
 FORMAT = "lighteditor-preset"
 VERSION = 1
+LARGEST = 1e15   # magnitude limit of every number: the GPU computes in float32 (d^2 stays finite)
 
 
 class PresetError(ValueError):
@@ -64,6 +65,8 @@ def _number(obj: dict, key: str, path: str, *, default: Any = None, minimum: flo
         raise _Invalid(p, f"must be a number, got {_kind(v)}")
     if not math.isfinite(v):
         raise _Invalid(p, f"must be a finite number, got {v}")
+    if abs(v) > LARGEST:
+        raise _Invalid(p, f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {v:g}")
     v = float(v)
     if minimum is not None:
         if exclusive_min and v <= minimum:
@@ -106,6 +109,8 @@ def _vec3(obj: dict, key: str, path: str, *, default: Any = None, non_negative: 
             raise _Invalid(_join(p, i), f"must be a number, got {_kind(c)}")
         if not math.isfinite(c):
             raise _Invalid(_join(p, i), f"must be a finite number, got {c}")
+        if abs(c) > LARGEST:
+            raise _Invalid(_join(p, i), f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {c:g}")
         if non_negative and c < 0:
             raise _Invalid(_join(p, i), "must be >= 0")
         out.append(float(c))

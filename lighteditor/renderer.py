@@ -24,7 +24,8 @@ from .packing import DTYPES, PackedLights, bucket, pack
 from .resources import data_dir
 
 STRATEGIES = ("culled", "exact", "windowed", "seed")
-TEX_WIDTH = 1024
+TEX_SHIFT = 10
+TEX_WIDTH = 1 << TEX_SHIFT        # row length of the light-list textures
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 
@@ -328,7 +329,7 @@ class Renderer:
             prog = make_program(self.ctx, "phong.glsl",
                                 {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2],
                                  "CULLED": key[3], "WINDOWED": key[4], "HEATMAP": key[5],
-                                 "TEX_WIDTH": TEX_WIDTH})
+                                 "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT})
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:
                     prog[block].binding = binding

@@ -74,6 +74,10 @@ BAD = [
     ("lights[1]", 3, "lights[1]: must be an object"),
     ("background", [0, 0, -1], "background[2]: must be >= 0"),
     ("name", 5, "name: must be a string"),
+    ("lights[1].intensity", 1e30, "lights[1].intensity: must be at most 1e+15 in size"),
+    ("lights[2].position", [0, 1e16, 0], "lights[2].position[1]: must be at most 1e+15 in size"),
+    ("camera", 5, "camera: must be an object, got a number"),
+    ("lights[2].attenuation", [], "lights[2].attenuation: must be an object, got a list"),
 ]
 
 

@@ -9,8 +9,9 @@ uniform vec4 u_grid;          // origin-relative x and z of the grid corner, 1/c
 uniform int u_grid_base;      // piece index of the grid's first cell
 uniform int u_heat_max;       // the longest list of any piece (the heat map's red)
 
+// TEX_WIDTH is 1 << TEX_SHIFT: masks and shifts, as integer division is slow on CPU rasterisers
 ivec2 tex_coord(int i) {
-    return ivec2(i % TEX_WIDTH, i / TEX_WIDTH);
+    return ivec2(i & (TEX_WIDTH - 1), i >> TEX_SHIFT);
 }
 
 ivec4 piece_lists(vec3 P) {
