@@ -392,7 +392,10 @@ def test_colour_by_temperature(ed):
     lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
     click(ed, f"row{lamp}")
     frames(ed, 2)
-    drag(ed, f"light{lamp}.temperature", -60)            # warmer than 6500 K
+    from lighteditor.editor.panel import RECTS
+
+    x0, _, x1, _ = RECTS[f"light{lamp}.temperature"]
+    drag(ed, f"light{lamp}.temperature", 10, start_dx=x0 + 20 - (x0 + x1) / 2)   # near the warm end
     light = ed.state.preset.lights[lamp]
     assert light.temperature_k is not None and light.temperature_k < 6500
     assert light.color == kelvin_to_linear_srgb(light.temperature_k)

@@ -170,8 +170,8 @@ def _temperature(state, i, light, k):
     """Pick the colour by black-body temperature (the file keeps both)."""
     t = light.temperature_k or 6500.0
     label = "temperature (K)" if light.temperature_k is not None else "by temperature (K)"
-    changed, t = imgui.drag_float(label, t, 20.0, KELVIN_MIN, KELVIN_MAX, "%.0f K",
-                                  imgui.SliderFlags_.always_clamp | imgui.SliderFlags_.logarithmic)
+    changed, t = imgui.slider_float(label, t, KELVIN_MIN, KELVIN_MAX, "%.0f K",
+                                    imgui.SliderFlags_.always_clamp | imgui.SliderFlags_.logarithmic)
     _track(state, f"{k}.temperature")
     if changed:
         t = min(max(float(t), KELVIN_MIN), KELVIN_MAX)
