@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import os
 import shutil
@@ -105,12 +106,22 @@ def send_wm_delete(display: str, wid: int) -> None:
     x.XCloseDisplay(d)
 
 
-@needs_x
-def test_window_draws_scene_and_panel_idles_and_quits_on_ctrl_q(display, tmp_path):
+@contextlib.contextmanager
+def editor(display, tmp_path, shipped: str):
+    """The editor on a copy of a shipped preset; killed at the end if it is still running."""
     preset = tmp_path / "scene.json"
-    shutil.copy(ROOT / "presets" / "spot_stage.json", preset)
+    shutil.copy(ROOT / "presets" / shipped, preset)
     proc, wid, env = start(display, tmp_path, str(preset))
     try:
+        yield proc, wid, env, preset
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+
+
+@needs_x
+def test_window_draws_scene_and_panel_idles_and_quits_on_ctrl_q(display, tmp_path):
+    with editor(display, tmp_path, "spot_stage.json") as (proc, wid, env, _):
         img = grab(env, tmp_path / "shot.png")
         panel = img[100:700, 20:300]
         view = img[100:780, 500:1250]
@@ -127,17 +138,11 @@ def test_window_draws_scene_and_panel_idles_and_quits_on_ctrl_q(display, tmp_pat
         assert idle < 1.0
         press(env, wid, "ctrl+q")
         assert proc.wait(20) == 0
-    finally:
-        if proc.poll() is None:
-            proc.kill()
 
 
 @needs_x
 def test_window_close_button_and_unsaved_question(display, tmp_path):
-    preset = tmp_path / "scene.json"
-    shutil.copy(ROOT / "presets" / "three_lights.json", preset)
-    proc, wid, env = start(display, tmp_path, str(preset))
-    try:
+    with editor(display, tmp_path, "three_lights.json") as (proc, wid, env, preset):
         # an edit (orbit the camera), then close: the editor asks instead of quitting
         subprocess.run(["xdotool", "mousemove", "900", "500", "mousedown", "1"], env=env, check=True)
         for i in range(8):
@@ -159,9 +164,6 @@ def test_window_close_button_and_unsaved_question(display, tmp_path):
         from lighteditor.presets import load
 
         assert load(preset).camera.position != (0.0, 6.0, 12.0)      # the orbit was saved
-    finally:
-        if proc.poll() is None:
-            proc.kill()
 
 
 def test_no_display_prints_one_line(tmp_path):
