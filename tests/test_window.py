@@ -174,3 +174,25 @@ def test_no_display_prints_one_line(tmp_path):
                        timeout=60)
     assert r.returncode == 1
     assert r.stderr.strip() == "lighteditor: no display: use `lighteditor render`, or set DISPLAY"
+
+
+@needs_x
+def test_window_geometry_and_layout_persist(display, tmp_path):
+    import json
+
+    with editor(display, tmp_path, "three_lights.json") as (proc, wid, env, _):
+        subprocess.run(["xdotool", "windowsize", str(wid), "1100", "700"], env=env, check=True)
+        time.sleep(1.0)
+        press(env, wid, "ctrl+q")
+        assert proc.wait(20) == 0
+    config = tmp_path / "config"
+    settings = json.loads((config / "settings.json").read_text())
+    assert settings["window_size"] == [1100, 700]
+    assert str((tmp_path / "scene.json").resolve()) in settings["recent"]
+    assert "[Window][Lights]" in (config / "imgui.ini").read_text()
+    with editor(display, tmp_path, "three_lights.json") as (proc, wid, env, _):
+        out = subprocess.run(["xdotool", "getwindowgeometry", str(wid)], env=env, capture_output=True,
+                             text=True).stdout
+        assert "1100x700" in out                       # the next run opens at the saved size
+        press(env, wid, "ctrl+q")
+        assert proc.wait(20) == 0
