@@ -167,11 +167,12 @@ def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
     rays = pixel_rays(preset, width, height)
     P, covered = _hit_plane(preset, rays)
     # a pixel whose coverage changes under a tiny shift of its centre is on an edge
-    reliable = covered.copy()
+    all_covered, any_covered = covered.copy(), covered.copy()
     for jit in ((0.02, 0.0), (-0.02, 0.0), (0.0, 0.02), (0.0, -0.02)):
         _, c2 = _hit_plane(preset, pixel_rays(preset, width, height, jit))
-        reliable &= c2
-    reliable |= ~covered & ~_any_neighbour_covered(preset, width, height)
+        all_covered &= c2
+        any_covered |= c2
+    reliable = all_covered | ~any_covered
     N = np.broadcast_to(np.array([0.0, 1.0, 0.0]), P.shape)
     Ps = np.where(covered[..., None], P, 0.0)
     lit = shade(preset, Ps, N)
@@ -216,14 +217,6 @@ def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray
         out |= (np.abs(n_dot_l) < 1e-5) & (radiance * spec > 1e-4)
         # with s < 1, pow(x, s) jumps from 0 at R.V = 0 to visible values just above it
         out |= (n_dot_l > 0) & (np.abs(r_dot_v) < 1e-4) & (radiance * 1e-4**s > 1e-4)
-    return out
-
-
-def _any_neighbour_covered(preset: Preset, width: int, height: int) -> np.ndarray:
-    out = np.zeros((height, width), dtype=bool)
-    for jit in ((0.02, 0.0), (-0.02, 0.0), (0.0, 0.02), (0.0, -0.02)):
-        _, c2 = _hit_plane(preset, pixel_rays(preset, width, height, jit))
-        out |= c2
     return out
 
 
