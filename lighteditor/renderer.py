@@ -283,9 +283,7 @@ class Renderer:
         """Per-piece light lists (lighteditor/culling.py), uploaded as two int textures."""
         parts = self.scene_parts(preset)
         c = preset.camera
-        world_to_clip = cam.translation(-np.asarray(c.position, dtype=np.float64)) @ \
-            cam.view_relative(c) @ cam.projection(c, self._aspect)
-        visible = visible_pieces(parts.pieces, world_to_clip)
+        visible = visible_pieces(parts.pieces, cam.scene_view_proj(c, self._aspect, (0.0, 0.0, 0.0)))
         if self.strategy == "windowed":
             lists = cull_windowed(preset.lights, parts.pieces)
         else:
@@ -357,7 +355,8 @@ class Renderer:
 
     # ---- drawing --------------------------------------------------------------
     def view_proj(self, preset: Preset, size: tuple[int, int]) -> np.ndarray:
-        return cam.view_relative(preset.camera) @ cam.projection(preset.camera, size[0] / size[1])
+        """Clip-space matrix for camera-relative positions (gizmos, picking)."""
+        return cam.scene_view_proj(preset.camera, size[0] / size[1], preset.camera.position)
 
     def draw_radiance(self, preset: Preset, size: tuple[int, int]) -> moderngl.Texture:
         """The Phong pass into the float target; returns its texture (linear, unclamped)."""
@@ -424,9 +423,6 @@ class Renderer:
             else:
                 self._scenes[key] = _scene_parts(key[0])
         return self._scenes[key]
-
-    def _radiance_fbo(self, size: tuple[int, int]) -> moderngl.Framebuffer:
-        return self._radiance_target(size)[2]
 
     def _seed_renderer(self):
         if self._seed is None:
@@ -575,12 +571,12 @@ class SeedRenderer:
         _set(prog, "u_ks", tuple(m.specular))
         _set(prog, "u_shininess", float(m.shininess))
         _set(prog, "u_eye", tuple(float(v) for v in preset.camera.position))
-        view = cam.view_relative(preset.camera) @ cam.projection(preset.camera, size[0] / size[1])
+        # the course works in world space: model matrix as is, world-to-clip view
+        world_to_clip = cam.scene_view_proj(preset.camera, size[0] / size[1], (0.0, 0.0, 0.0))
         for item in owner.scene_parts(preset).items:
-            # the course works in world space: model matrix as is, eye translation in view
             _write(prog, "u_model", item.model)
             _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))
-            _write(prog, "u_view_proj", cam.translation(-np.asarray(preset.camera.position)) @ view)
+            _write(prog, "u_view_proj", world_to_clip)
             item.vao.render(prog)
         owner.stats.frames += 1
         return tex
