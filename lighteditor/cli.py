@@ -187,7 +187,12 @@ def _bench_suite(args) -> int:
         md += [f"| {d:g} | {s} | {a} | {b} | {f:.1%} |" for d, s, a, b, f in rows]
         md += [""]
     text = "\n".join(md)
-    (out / "results.md").write_text(text + "\n", encoding="utf-8")
+    from .writes import WriteError, atomic_write
+
+    try:
+        atomic_write(out / "results.md", text + "\n")
+    except WriteError as e:
+        raise CliError(str(e)) from None
     print(text)
     return 0
 
@@ -232,7 +237,7 @@ def _render(args) -> int:
         try:
             save_png(image, target)
         except OSError as e:
-            raise CliError(f"{target}: cannot write: {e.strerror or e}") from None
+            raise CliError(str(e)) from None
     if len(jobs) > 1:
         progress(len(jobs), len(jobs), "done")
     print(f"wrote {len(jobs)} image{'s' if len(jobs) > 1 else ''} ({args.size[0]}x{args.size[1]})"
@@ -355,6 +360,6 @@ def _bench(args) -> int:
         try:
             save_png(read_rgb8(fbo), args.out)
         except OSError as e:
-            raise CliError(f"{args.out}: cannot write: {e.strerror or e}") from None
+            raise CliError(str(e)) from None
     return 0
 

@@ -26,6 +26,7 @@ import numpy as np
 from .attenuation import OGRE_TABLE, one_step_linear, reach
 from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from .presets import PresetError, _Invalid, _light_dict, _parse_light
+from .writes import WriteError, atomic_write
 
 EXT = "KHR_lights_punctual"
 
@@ -123,28 +124,16 @@ def to_gltf(lights: list[Light]):
 
 
 def export_lights(lights: list[Light], path: str | os.PathLike) -> Path:
-    """Write ``.gltf`` (JSON) or ``.glb`` (binary), atomically."""
-    import tempfile
-
+    """Write ``.gltf`` (JSON, no buffers) or ``.glb`` (binary), atomically; returns ``path``."""
     p = Path(path)
     if p.suffix.lower() not in (".gltf", ".glb"):
         raise GltfError(f"{p}: the file name must end in .gltf or .glb")
-    if not p.parent.is_dir():
-        raise GltfError(f"{p}: folder {p.parent} does not exist")
     g = to_gltf(lights)
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=p.suffix, dir=p.parent)
-    os.close(fd)
+    content = b"".join(g.save_to_bytes()) if p.suffix.lower() == ".glb" else g.gltf_to_json()
     try:
-        if p.suffix.lower() == ".glb":
-            g.save_binary(tmp)
-        else:
-            g.save_json(tmp)
-        os.replace(tmp, p)
-    except OSError as e:
-        raise GltfError(f"{p}: cannot write: {e.strerror or e}") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        atomic_write(p, content)
+    except WriteError as e:
+        raise GltfError(str(e)) from None
     return p
 
 

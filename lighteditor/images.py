@@ -1,27 +1,18 @@
-"""PNG output, written atomically (temporary file beside the target, then rename)."""
+"""PNG output, written atomically through :func:`lighteditor.writes.atomic_write`."""
 
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 from PIL import Image
 
+from .writes import atomic_write
+
 
 def save_png(image: np.ndarray, path: str | os.PathLike) -> Path:
-    """Write an (H, W, 3) uint8 image; raises OSError with a clear message."""
-    p = Path(path)
-    if not p.parent.is_dir():
-        raise OSError(f"{p}: folder {p.parent} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            Image.fromarray(image).save(f, format="PNG")
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return p
+    """Write an (H, W, 3) uint8 image; returns ``path``. Raises
+    :class:`~lighteditor.writes.WriteError` (an OSError whose text is one line naming the file)."""
+    atomic_write(path, lambda f: Image.fromarray(image).save(f, format="PNG"))
+    return Path(path)

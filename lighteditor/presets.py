@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +27,7 @@ from .lights import (
     Preset,
     SpotLight,
 )
+from .writes import WriteError, Written, atomic_write
 
 FORMAT = "lighteditor-preset"
 VERSION = 1
@@ -395,9 +395,10 @@ def dumps(preset: Preset) -> str:
     return text + "\n"
 
 
-def save(preset: Preset, path: str | os.PathLike) -> None:
-    """Write atomically: a temporary file beside the target, fsync, then rename. A model's
-    path is written relative to the new file's folder (where it can be)."""
+def save(preset: Preset, path: str | os.PathLike) -> Written:
+    """Write atomically (:func:`lighteditor.writes.atomic_write`: temporary file beside the
+    target, fsync, rename; the mode of a replaced file is kept, a symlink written through).
+    A model's path is written relative to the new file's folder (where it can be)."""
     p = Path(path)
     rebased = _rebase_model(preset, p.resolve().parent) if p.parent.is_dir() else preset
     try:
@@ -406,21 +407,9 @@ def save(preset: Preset, path: str | os.PathLike) -> None:
         raise PresetError(f"{p}: refusing to save an invalid preset: {e}") from None
     if not p.parent.is_dir():
         raise PresetError(f"{p}: cannot save: folder {p.parent} does not exist")
-    fd, tmp = None, None
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            fd = None
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, p)
-        tmp = None
-    except OSError as e:
-        raise PresetError(f"{p}: cannot save: {e.strerror or e}") from None
-    finally:
-        if fd is not None:
-            os.close(fd)
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)
+        written = atomic_write(p, text, verb="cannot save")
+    except WriteError as e:
+        raise PresetError(str(e)) from None
     preset.model, preset.base_dir = rebased.model, p.resolve().parent
+    return written

@@ -11,6 +11,8 @@ import os
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from ..writes import atomic_write
+
 
 def config_dir() -> Path:
     env = os.environ.get("LIGHTEDITOR_CONFIG_DIR")
@@ -64,8 +66,6 @@ class Settings:
         d = config_dir()
         try:
             d.mkdir(parents=True, exist_ok=True)
-            tmp = d / "settings.json.tmp"
-            tmp.write_text(json.dumps(asdict(self), indent=2), encoding="utf-8")
-            os.replace(tmp, d / "settings.json")
+            atomic_write(d / "settings.json", json.dumps(asdict(self), indent=2))
         except OSError:
             pass
