@@ -92,6 +92,7 @@ def test_non_editable_install_finds_shaders_and_presets(tmp_path):
     assert (pkg / "shaders" / "phong.glsl").is_file()
     assert (pkg / "shaders" / "include" / "light_terms.glsl").is_file()
     assert (pkg / "presets" / "three_lights.json").is_file()
+    assert (pkg / "py.typed").is_file()                      # PEP 561: the API's type hints
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     env = dict(os.environ, PYTHONPATH=str(target))
