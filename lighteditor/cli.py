@@ -127,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _load(path: str):
-    from .presets import PresetError, load
+    from .api import PresetError, load
 
     try:
         return load(path)
@@ -136,11 +136,13 @@ def _load(path: str):
 
 
 def _renderer():
-    from .renderer import RenderError, Renderer, create_headless_context
+    """A renderer of its own (bench sets its strategy) on the API's shared headless context."""
+    from .api import NoContextError, _context
+    from .renderer import RenderError, Renderer
 
     try:
-        return Renderer(create_headless_context())
-    except RenderError as e:
+        return Renderer(_context())
+    except (NoContextError, RenderError) as e:
         raise CliError(str(e)) from None
 
 
@@ -198,9 +200,9 @@ def _bench_suite(args) -> int:
 
 
 def _render(args) -> int:
+    from . import api
     from .bench import progress
     from .images import save_png
-    from .renderer import RenderError
 
     out = Path(args.output)
     many = len(args.presets) > 1 or args.turntable is not None
@@ -226,13 +228,16 @@ def _render(args) -> int:
             else:
                 target = out / f"{stem}.png"
             jobs.append((path, view, target))
-    renderer = _renderer()
+    try:
+        api._context()                     # no GL: one message before any image
+    except api.NoContextError as e:
+        raise CliError(str(e)) from None
     for n, (path, view, target) in enumerate(jobs):
         if len(jobs) > 1:
             progress(n, len(jobs), Path(path).name)
         try:
-            image = renderer.render_image(view, args.size)
-        except RenderError as e:
+            image = api.render(view, args.size, samples=getattr(args, "samples", None))
+        except (api.RenderError, ValueError) as e:
             raise CliError(f"{path}: {e}") from None
         try:
             save_png(image, target)
