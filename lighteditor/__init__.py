@@ -42,21 +42,26 @@ from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
-# name -> submodule that defines it; imported on first use so that ``import lighteditor``
-# loads neither numpy nor moderngl (PEP 562).
-_API_NAMES = (
+__all__ = [
+    "__version__",
+    # presets
     "load", "loads", "save", "dumps", "validate", "PresetError", "shipped_preset", "shipped_presets",
+    # the data
     "Preset", "AmbientLight", "DirectionalLight", "PointLight", "SpotLight", "Attenuation",
     "Material", "Camera", "Light",
+    # images
     "render", "render_linear", "render_reference", "compare", "save_png", "Reference", "Comparison",
     "RenderError", "NoContextError",
+    # tables and conversions
     "OGRE_TABLE", "OgreRow", "ogre_row", "ogre_match", "kelvin_to_rgb", "KELVIN_MIN", "KELVIN_MAX",
     "srgb_to_linear", "linear_to_srgb",
-    "import_gltf", "export_gltf", "GltfImportWarning",
-)
-_LAZY = {**{name: "api" for name in _API_NAMES}, "GltfError": "gltf_lights"}
+    # glTF
+    "import_gltf", "export_gltf", "GltfImportWarning", "GltfError",
+]
 
-__all__ = ["__version__", *_API_NAMES, "GltfError"]
+# name -> the submodule that defines it, imported on first use so that ``import lighteditor``
+# loads neither numpy nor moderngl (PEP 562)
+_LAZY = {name: "gltf_lights" if name == "GltfError" else "api" for name in __all__[1:]}
 
 if TYPE_CHECKING:
     from .api import (

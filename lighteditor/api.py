@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import inspect
 import io
+import math
 import numbers
 import os
 import threading
@@ -119,7 +120,7 @@ def shipped_preset(name: str) -> Path:
     """The path of a shipped preset by name, with or without ``.json``
     (``shipped_preset("three_lights")``); KeyError lists the names there are."""
     found = {p.stem: p for p in shipped_presets()}
-    stem = name[:-5] if name.endswith(".json") else name
+    stem = name.removesuffix(".json")
     if stem not in found:
         raise KeyError(f"no shipped preset {name!r} (there are: {', '.join(sorted(found))})")
     return found[stem]
@@ -206,7 +207,7 @@ def _check_budget(budget: float | None) -> float:
         b = float(budget)
     except (TypeError, ValueError):
         raise ValueError(f"budget must be a number of 8-bit steps, got {budget!r}") from None
-    if not b > 0 or b != b:
+    if not (b > 0 and math.isfinite(b)):
         raise ValueError(f"budget must be > 0 steps of 8 bits, got {budget!r}")
     return b
 
@@ -381,7 +382,8 @@ def compare(a: np.ndarray | Reference, b: np.ndarray | Reference) -> Comparison:
     ia, ma = unpack(a, "a")
     ib, mb = unpack(b, "b")
     if ia.shape != ib.shape:
-        raise ValueError(f"images differ in size: {ia.shape[1]}x{ia.shape[0]} and {ib.shape[1]}x{ib.shape[0]}")
+        raise ValueError(f"images differ in size: {ia.shape[1]}x{ia.shape[0]} and "
+                         f"{ib.shape[1]}x{ib.shape[0]}")
     mask = np.ones(ia.shape[:2], dtype=bool)
     for m in (ma, mb):
         if m is not None:

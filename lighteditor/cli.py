@@ -138,7 +138,7 @@ def _load(path: str):
 def _renderer():
     """A renderer of its own (bench sets its strategy) on the API's shared headless context."""
     from .api import NoContextError, _context
-    from .renderer import RenderError, Renderer
+    from .renderer import Renderer, RenderError
 
     try:
         return Renderer(_context())

@@ -107,6 +107,16 @@ def test_script_loads_moves_renders_and_saves(gl, tmp_path):
     assert not np.array_equal(saved, le.render(original, (320, 180)))
 
 
+def test_readme_example_runs(gl, tmp_path):
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    (code,) = re.findall(r"^```python\n(.*?)^```", readme, re.M | re.S)
+    assert len(code.strip().splitlines()) == 3
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=ENV,
+                       cwd=tmp_path, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert Image.open(tmp_path / "lamp.png").size == (640, 360)
+
+
 # ---- rendering -----------------------------------------------------------------------------
 def test_render_is_the_cli_image(gl, tmp_path):
     from lighteditor.cli import main
