@@ -270,11 +270,12 @@ def turntable(preset, n: int) -> list:
 
 
 def _export_gltf(args) -> int:
-    from .gltf_lights import GltfError, export_lights
+    from .api import export_gltf
+    from .gltf_lights import GltfError
 
     preset = _load(args.preset)
     try:
-        path = export_lights(preset.lights, args.output)
+        path = export_gltf(preset, args.output)
     except GltfError as e:
         raise CliError(str(e)) from None
     skipped = sum(1 for x in preset.lights if x.type == "ambient")
@@ -305,8 +306,7 @@ def _import_gltf(args) -> int:
 
 
 def _check(args) -> int:
-    from .presets import PresetError, load
-
+    from .api import PresetError, load
     from .models import ModelError, load_mesh
 
     bad = 0
