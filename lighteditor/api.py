@@ -62,6 +62,7 @@ __all__ = [
     "import_gltf", "export_gltf", "GltfImportWarning",
 ]
 
+DEFAULT_SIZE = (1280, 720)        # pixels, as ``lighteditor render``
 MAX_SIZE = 16384                  # largest width or height, pixels (as the command line)
 THUMBNAIL_SIZE = (320, 180)       # Preset._repr_png_ (Jupyter), pixels
 
@@ -243,14 +244,14 @@ def _draw(method_name: str, preset: Preset, size: Sequence[int], samples: int | 
             raise RenderError(str(e)) from None
 
 
-def render(preset: Preset, size: Sequence[int] = (640, 360), *, samples: int | None = None,
+def render(preset: Preset, size: Sequence[int] = DEFAULT_SIZE, *, samples: int | None = None,
            budget: float | None = None) -> np.ndarray:
     """Render a preset offscreen: the same image as ``lighteditor render``.
 
     Parameters
     ----------
     preset : the scene; it is validated first (:class:`PresetError` names a bad field).
-    size : (width, height) in pixels, 1 to 16384 each.
+    size : (width, height) in pixels, 1 to 16384 each (default 1280 x 720, as the CLI).
     samples : anti-aliasing samples per pixel; None is the command line's default.
     budget : the culling error budget, in steps of 8 bits of the output encoding
         (None: 0.9, so every pixel stays within one step of the exact model).
@@ -266,7 +267,7 @@ def render(preset: Preset, size: Sequence[int] = (640, 360), *, samples: int | N
     return _draw("render_image", preset, size, samples, budget)
 
 
-def render_linear(preset: Preset, size: Sequence[int] = (640, 360), *, samples: int | None = None,
+def render_linear(preset: Preset, size: Sequence[int] = DEFAULT_SIZE, *, samples: int | None = None,
                   budget: float | None = None) -> np.ndarray:
     """Render linear radiance: (height, width, 3) float32, linear RGB, not clamped nor
     encoded, top row first. Arguments and errors as :func:`render`."""
@@ -322,7 +323,7 @@ class Reference:
     reliable: np.ndarray
 
 
-def render_reference(preset: Preset, size: Sequence[int] = (640, 360)) -> Reference:
+def render_reference(preset: Preset, size: Sequence[int] = DEFAULT_SIZE) -> Reference:
     """The float64 reference image of a preset, to check :func:`render` against
     (:func:`compare`). ``size`` is (width, height) in pixels. NotImplementedError for a
     scene the reference of this build does not cover (it covers the plane)."""

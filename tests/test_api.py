@@ -128,6 +128,9 @@ def test_render_is_the_cli_image(gl, tmp_path):
         image = le.render(le.load(path), (96, 54))
         assert image.shape == (54, 96, 3) and image.dtype == np.uint8
         assert np.array_equal(np.asarray(Image.open(out)), image)
+    out = tmp_path / "default.png"                   # the defaults agree too (1280 x 720)
+    assert main(["render", str(le.shipped_preset("three_lights")), "-o", str(out)]) == 0
+    assert np.array_equal(np.asarray(Image.open(out)), le.render(le.load(le.shipped_preset("three_lights"))))
 
 
 def test_render_matches_a_fresh_renderer(gl):
