@@ -194,17 +194,19 @@ def visible_pieces(pieces: Pieces, view_proj_world: np.ndarray) -> np.ndarray:
     return ~outside
 
 
-def _light_key(kind: str, x) -> tuple:
+def _light_key(kind: str, x, shadows: bool) -> tuple:
     a = x.attenuation
-    key = (kind, tuple(x.position), tuple(x.color), x.intensity, a.constant, a.linear, a.quadratic)
+    key = (kind, tuple(x.position), tuple(x.color), x.intensity, a.constant, a.linear, a.quadratic,
+           shadows and x.cast_shadows)
     if kind == "spot":
         key += (tuple(x.direction), x.inner_cone_deg, x.outer_cone_deg)
     return key
 
 
-def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat):
+def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, shadows: bool = False):
     """Scalar upper and lower bounds (L, P) of each light's contribution over each piece:
-    upper = the largest channel, lower = the smallest channel (both conservative)."""
+    upper = the largest channel, lower = the smallest channel (both conservative). A light
+    that casts shadows (with ``shadows``) may be blocked anywhere: its lower bound is 0."""
     kd = np.asarray(material.diffuse, dtype=np.float64)
     ks = np.asarray(material.specular, dtype=np.float64)
     pos = np.array([x.position for x in group], dtype=np.float64)
@@ -226,6 +228,9 @@ def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat):
     up = np.max(d_peak[:, None, :] * f_up[..., None] + s_peak[:, None, :] * spec[..., None], axis=2)
     up = up * a_up * s_up
     low = d_peak.min(axis=1)[:, None] * f_low * a_low * s_low
+    if shadows:
+        cast = np.array([x.cast_shadows for x in group], dtype=bool)
+        low = np.where(cast[:, None], 0.0, low)
     return up, low
 
 
@@ -238,8 +243,10 @@ class Culler:
         self._rows: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
 
     def cull(self, lights, material: Material, encoding: str, pieces: Pieces,
-             budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None) -> LightLists:
+             budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None,
+             shadows: bool = False) -> LightLists:
         """Light lists per piece that keep the output within ``budget`` steps of 8 bits.
+        With ``shadows``, lights that cast shadows count 0 towards the lower bound.
         With ``eye`` (world position of the camera) the specular peak is bounded by the
         view too; without it, by 1. Pieces outside ``visible`` get empty lists (never drawn)."""
         P = len(pieces)
@@ -256,15 +263,17 @@ class Culler:
         flat = np.any(sub.normal != 0, axis=1)[None]          # (1, V)
         low_total = np.tile(ambient * kd, (len(sub), 1))        # (V, 3)
         for d in dirs:
+            if shadows and d.cast_shadows:
+                continue                 # may be blocked: nothing is sure to arrive
             ndl = np.maximum(sub.normal @ -unit(d.direction), 0.0)
             rad = d.intensity * np.asarray(d.color, dtype=np.float64)
             low_total += np.where(flat[0][:, None], ndl[:, None] * rad * kd, 0.0)
         ups, lows = [], []
         for kind, group in (("point", points), ("spot", spots)):
-            keys = [_light_key(kind, x) for x in group]
+            keys = [_light_key(kind, x, shadows) for x in group]
             missing = [i for i, k in enumerate(keys) if k not in self._rows]
             if missing:
-                up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat)
+                up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat, shadows)
                 for j, i in enumerate(missing):
                     self._rows[keys[i]] = (up[j].astype(np.float32), low[j].astype(np.float32))
             ups += [self._rows[k][0] for k in keys]
@@ -292,9 +301,10 @@ class Culler:
 
 
 def cull(lights, material: Material, encoding: str, pieces: Pieces,
-         budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None) -> LightLists:
+         budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None,
+         shadows: bool = False) -> LightLists:
     """One-off :meth:`Culler.cull` (no bounds kept between calls)."""
-    return Culler().cull(lights, material, encoding, pieces, budget, eye, visible)
+    return Culler().cull(lights, material, encoding, pieces, budget, eye, visible, shadows)
 
 
 WINDOW_FRACTION = 0.012   # the windowed falloff reaches 0 where att falls to 1.2 % (Ogre's ranges)

@@ -57,6 +57,7 @@ class DirectionalLight:
     direction: Vec3 = (-0.2, -1.0, -0.3)
     name: str = ""
     enabled: bool = True
+    cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
     type: Literal["directional"] = field(default="directional", init=False, repr=False)
 
@@ -71,6 +72,7 @@ class PointLight:
     attenuation: Attenuation = field(default_factory=Attenuation.ogre)
     name: str = ""
     enabled: bool = True
+    cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
     type: Literal["point"] = field(default="point", init=False, repr=False)
 
@@ -92,6 +94,7 @@ class SpotLight:
     outer_cone_deg: float = 35.0
     name: str = ""
     enabled: bool = True
+    cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
     type: Literal["spot"] = field(default="spot", init=False, repr=False)
 

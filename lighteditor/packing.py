@@ -72,8 +72,10 @@ def live_lights(lights: list[Light]):
             [x for x in live if isinstance(x, PointLight)], [x for x in live if isinstance(x, SpotLight)])
 
 
-def pack(lights: list[Light], origin=(0.0, 0.0, 0.0)) -> PackedLights:
-    """Pack ``lights`` with world positions made relative to ``origin`` (the shading origin)."""
+def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> PackedLights:
+    """Pack ``lights`` with world positions made relative to ``origin`` (the shading origin).
+    With ``shadows``, each record's shadow flag (``L.w``, ``position.w``) says whether the
+    light casts shadows; without, no light does."""
     o = np.asarray(origin, dtype=np.float64)
     ambient, dirs, points, spots = live_lights(lights)
 
@@ -101,7 +103,17 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0)) -> PackedLights:
             ci, co, hard = cone_cosines(x.inner_cone_deg, x.outer_cone_deg)
             cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if hard else 0.0))
         s["cone"] = cones
+    if shadows:
+        d["L"][:, 3] = [1.0 if x.cast_shadows else 0.0 for x in dirs]
+        p["position"][:, 3] = [1.0 if x.cast_shadows else 0.0 for x in points]
+        s["position"][:, 3] = [1.0 if x.cast_shadows else 0.0 for x in spots]
     return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s)
+
+
+def casts_shadows(packed: PackedLights) -> bool:
+    """Whether any packed light has its shadow flag set (the shader traces shadow rays)."""
+    return bool((packed.directional["L"][:, 3] > 0.5).any() or (packed.point["position"][:, 3] > 0.5).any()
+                or (packed.spot["position"][:, 3] > 0.5).any())
 
 
 def bucket(n: int) -> int:

@@ -20,10 +20,13 @@ from . import camera as cam
 from .culling import (DEFAULT_BUDGET, MIN_LIGHTS_TO_CULL, Culler, LightLists, Pieces, cull_windowed, floor_grid,
                       visible_pieces, window_ranges)
 from .lights import Preset
-from .packing import DTYPES, PackedLights, bucket, pack
+from .packing import DTYPES, PackedLights, bucket, casts_shadows, pack
 from .resources import data_dir
+from .samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
+from .scenes import BUILTIN, FLOOR_ID, MODEL_ID
 
 STRATEGIES = ("culled", "exact", "windowed", "seed")
+__all__ = ["DEFAULT_SAMPLES", "MAX_SAMPLES", "RenderError", "Renderer", "create_headless_context"]
 TEX_SHIFT = 10
 TEX_WIDTH = 1 << TEX_SHIFT        # row length of the light-list textures
 
@@ -86,6 +89,8 @@ class DrawItem:
     local_lo: tuple = (-0.5, -0.5, -0.5)   # the mesh's bounds before ``model``
     local_hi: tuple = (0.5, 0.5, 0.5)
     grid: tuple | None = None               # floors: (half size, cells per side) of the patch grid
+    occluder: int = -1                      # occluder id (lighteditor/scenes.py) for shadows
+    sphere: tuple | None = None             # impostor: (world centre, radius); the VAO is its box
 
     def world_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         lo, hi = np.array(self.local_lo, float), np.array(self.local_hi, float)
@@ -104,6 +109,10 @@ class SceneParts:
     piece_of: list[int]
     grid: tuple[float, int]
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)   # shading origin: the geometry's centre
+    builtin: object = None                  # the scenes.BuiltinScene, or None for a model
+    mesh: object = None                     # the model's models.Mesh (for its shadow BVH)
+    shadow_tex: tuple | None = None         # the model's BVH textures (nodes, triangles), built once
+    model_eps: float = 0.0                  # model hits nearer than this are the surface itself
     _matrices: list | None = None
 
     def matrices(self) -> list[tuple[bytes, bytes]]:
@@ -125,6 +134,7 @@ class Stats:
     uploads: int = 0
     compiles: int = 0
     frames: int = 0
+    shadow_builds: int = 0
     program_keys: list = field(default_factory=list)
 
 
@@ -157,28 +167,39 @@ def _model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
     vao.buffer(np.hstack([mesh.positions, mesh.normals]).astype("f4"), "3f 3f", ["in_position", "in_normal"])
     vao.index_buffer(mesh.indices, index_element_size=4)
     lo, hi = mesh.bounds
-    item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi))
+    item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi), occluder=MODEL_ID)
     eps = 1e-4 * (1.0 + float(np.abs(lo).max()) + float(np.abs(hi).max()))
     pieces = Pieces(np.array([lo - eps]), np.array([hi + eps]), np.zeros((1, 3)))
     centre = tuple(float(v) for v in 0.5 * (lo + hi))
-    return SceneParts([item], pieces, [0], (1.0, 1), origin=centre)
+    return SceneParts([item], pieces, [0], (1.0, 1), origin=centre, mesh=mesh,
+                      model_eps=model_shadow_eps(lo, hi))
+
+
+def model_shadow_eps(lo, hi) -> float:
+    """Along a model's shadow segment, hits nearer than this are the shaded surface itself
+    (its neighbours through a shared edge): 1e-5 of the model's size (float32 positions
+    carry about 1e-7 of it)."""
+    return 1e-5 * float(np.linalg.norm(np.asarray(hi, float) - np.asarray(lo, float)) + 1e-30)
 
 
 def _scene_parts(name: str) -> SceneParts:
+    desc = BUILTIN[name]
     floor = geometry.quad_2d(size=(1.0, 1.0), uvs=False)
     turn = cam.rotate_x_minus_90()
     flat = ((-0.5, -0.5, 0.0), (0.5, 0.5, 0.0))
-    if name == "plane":
-        items = [DrawItem(floor, cam.scale((100.0, 100.0, 1.0)) @ turn, *flat, grid=(50.0, 32))]
-    else:
+    side = 2.0 * desc.floor_half
+    items = [DrawItem(floor, cam.scale((side, side, 1.0)) @ turn, *flat, grid=(desc.floor_half, desc.grid),
+                      occluder=FLOOR_ID)]
+    if desc.boxes or desc.spheres:
         cube = geometry.cube(size=(1.0, 1.0, 1.0), uvs=False)
-        sphere = geometry.sphere(radius=1.0, sectors=64, rings=32, uvs=False)
-        items = [DrawItem(floor, cam.scale((40.0, 40.0, 1.0)) @ turn, *flat, grid=(20.0, 16))]
-        for pos, size in (((-3.0, 0.75, -1.0), 1.5), ((3.5, 0.5, 1.5), 1.0), ((0.5, 1.0, -4.0), 2.0)):
-            items.append(DrawItem(cube, cam.scale((size, size, size)) @ cam.translation(pos)))
-        for pos, r in (((0.0, 1.0, 0.0), 1.0), ((-1.5, 0.5, 3.0), 0.5), ((4.0, 0.8, -2.5), 0.8)):
-            items.append(DrawItem(sphere, cam.scale((r, r, r)) @ cam.translation(pos),
-                                  (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0)))
+        for k, box in enumerate(desc.boxes):
+            items.append(DrawItem(cube, cam.scale((box.size,) * 3) @ cam.translation(box.centre),
+                                  occluder=desc.box_id(k)))
+        for k, sph in enumerate(desc.spheres):
+            # an impostor: the sphere's bounding box, ray-cast per fragment
+            d = 2.0 * sph.radius
+            items.append(DrawItem(cube, cam.scale((d, d, d)) @ cam.translation(sph.centre),
+                                  occluder=desc.sphere_id(k), sphere=(sph.centre, sph.radius)))
     half, n = items[0].grid
     grid = floor_grid(half, n)
     lo, hi, normal = [grid.lo], [grid.hi], [grid.normal]
@@ -191,7 +212,7 @@ def _scene_parts(name: str) -> SceneParts:
         normal.append(np.zeros((1, 3)))
         piece_of.append(len(grid) + len(piece_of) - 1)
     pieces = Pieces(np.concatenate(lo), np.concatenate(hi), np.concatenate(normal))
-    return SceneParts(items, pieces, piece_of, (half, n))
+    return SceneParts(items, pieces, piece_of, (half, n), builtin=desc)
 
 
 class Renderer:
@@ -206,6 +227,7 @@ class Renderer:
         self.strategy = strategy
         self.budget = budget          # culling error budget, steps of 8 bits
         self.heatmap = False          # draw the lights each piece evaluates instead of light
+        self.shadows = True           # False: every light passes through geometry (the View toggle)
         self.lists: LightLists | None = None
         self.stats = Stats()
         self._programs: dict[tuple, moderngl.Program] = {}
@@ -218,6 +240,10 @@ class Renderer:
         self._vp_bytes = b""
         self._encode = make_program(ctx, "encode.glsl")
         self._encode_vao = ctx.vertex_array(self._encode, [])
+        self._accumulate = make_program(ctx, "accumulate.glsl")
+        self._accumulate_vao = ctx.vertex_array(self._accumulate, [])
+        self._accum: tuple[moderngl.Texture, moderngl.Framebuffer] | None = None
+        self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or its mean
         self._ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
         self._scenes: dict[str, SceneParts] = {}
         self._packed: PackedLights | None = None
@@ -244,12 +270,12 @@ class Renderer:
         # the preset itself is kept (not its id, which Python reuses once it is freed)
         c = preset.camera
         key = (preset, (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), scene_key(preset),
-               self.budget, self.strategy, self._aspect)
+               self.budget, self.strategy, self._aspect, self.shadows)
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
         origin = self.scene_parts(preset).origin
-        packed = pack(preset.lights, origin)
+        packed = pack(preset.lights, origin, shadows=self.shadows)
         if self.strategy == "windowed":
             _, _, points, spots = _live(preset.lights)
             packed.point["att"][:, 3] = window_ranges(points)
@@ -288,7 +314,7 @@ class Renderer:
             lists = cull_windowed(preset.lights, parts.pieces)
         else:
             lists = self._culler.cull(preset.lights, preset.material, preset.encoding, parts.pieces,
-                                      self.budget, eye=c.position, visible=visible)
+                                      self.budget, eye=c.position, visible=visible, shadows=self.shadows)
         self.lists = lists
         self._heat_max = int(max(1, lists.counts().max(initial=0)))
         p_off, p_cnt, p_idx = lists.csr("point")
@@ -318,16 +344,21 @@ class Renderer:
             return True
         return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
 
-    def program_for(self, counts: dict[str, int]) -> moderngl.Program:
+    def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: bool = False,
+                    impostor: bool = False) -> moderngl.Program:
+        """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
+        (some light casts), ``model_bvh`` the model's hierarchy, ``impostor`` the sphere pass."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
-               int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap))
+               int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
+               int(shadows), int(shadows and model_bvh), int(impostor))
         prog = self._programs.get(key)
         if prog is None:
             prog = make_program(self.ctx, "phong.glsl",
                                 {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2],
                                  "CULLED": key[3], "WINDOWED": key[4], "HEATMAP": key[5],
-                                 "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT})
+                                 "SHADOWS": key[6], "MODEL_BVH": key[7], "IMPOSTOR": key[8],
+                                 "MODEL_ID": MODEL_ID, "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT})
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:
                     prog[block].binding = binding
@@ -358,27 +389,69 @@ class Renderer:
         """Clip-space matrix for camera-relative positions (gizmos, picking)."""
         return cam.scene_view_proj(preset.camera, size[0] / size[1], preset.camera.position)
 
-    def draw_radiance(self, preset: Preset, size: tuple[int, int]) -> moderngl.Texture:
-        """The Phong pass into the float target; returns its texture (linear, unclamped)."""
+    def draw_radiance(self, preset: Preset, size: tuple[int, int],
+                      offset: tuple[float, float] = (0.0, 0.0)) -> moderngl.Texture:
+        """The Phong pass into the float target; returns its texture (linear, unclamped).
+        ``offset``: where in each pixel the sample lies, in pixels from its centre (x right,
+        y down), for anti-aliasing; (0, 0) samples pixel centres."""
         # moderngl-window's VAOs make their vertex arrays in its active context: ours
         self._activate()
         if self.strategy == "seed":
-            return self._seed_renderer().draw(preset, size)
+            self._shown = self._seed_renderer().draw(preset, size)
+            return self._shown
         self._aspect = size[0] / size[1]
         packed = self._update(preset)
-        prog = self.program_for(packed.counts)
+        parts = self.scene_parts(preset)
+        shadows = casts_shadows(packed)
+        model_bvh = shadows and parts.mesh is not None
+        if model_bvh:
+            self._model_shadow_textures(parts)
         tex, _, fbo = self._radiance_target(size)
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
         ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)
+        jitter = (-2.0 * offset[0] / size[0], 2.0 * offset[1] / size[1])
+        ready: dict[bool, moderngl.Program] = {}
+        culled = self.uses_lists(packed.counts)
+        for item, piece, (model_rel, normal) in zip(parts.items, parts.piece_of, parts.matrices()):
+            impostor = item.sphere is not None
+            prog = ready.get(impostor)
+            if prog is None:
+                prog = self.program_for(packed.counts, shadows, model_bvh, impostor)
+                self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
+                ready[impostor] = prog
+                # impostors are drawn from their boxes' back faces (the camera may be inside)
+                if impostor:
+                    ctx.enable(moderngl.CULL_FACE)
+                    ctx.cull_face = "front"
+                else:
+                    ctx.disable(moderngl.CULL_FACE)
+            if culled:
+                _set(prog, "u_piece", piece)
+            if shadows:
+                _set(prog, "u_self", item.occluder)
+            if impostor:
+                c = np.asarray(item.sphere[0], dtype=np.float64) - np.asarray(parts.origin, dtype=np.float64)
+                _set(prog, "u_sphere", (float(c[0]), float(c[1]), float(c[2]), float(item.sphere[1])))
+            _set_bytes(prog, "u_model_rel", model_rel)
+            _set_bytes(prog, "u_normal_matrix", normal)
+            item.vao.render(prog)
+        ctx.disable(moderngl.CULL_FACE)
+        ctx.cull_face = "back"
+        self.stats.frames += 1
+        self._shown = tex
+        return tex
+
+    def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
+                    shadows: bool) -> None:
+        """Set what every draw of this frame shares: material, camera, lights, lists, occluders."""
         m = preset.material
         _set(prog, "u_ambient", tuple(float(x) for x in packed.ambient))
         _set(prog, "u_kd", tuple(m.diffuse))
         _set(prog, "u_ks", tuple(m.specular))
         _set(prog, "u_shininess", float(m.shininess))
-        parts = self.scene_parts(preset)
         origin = np.asarray(parts.origin, dtype=np.float64)
         eye = np.asarray(preset.camera.position, dtype=np.float64)
         c = preset.camera
@@ -387,15 +460,17 @@ class Renderer:
             vp = cam.scene_view_proj(c, size[0] / size[1], origin)
             self._vp_key, self._vp_bytes = vp_key, np.ascontiguousarray(vp, dtype="f4").tobytes()
         _set_bytes(prog, "u_view_proj", self._vp_bytes)
+        _set(prog, "u_jitter", (float(jitter[0]), float(jitter[1])))
         _set(prog, "u_eye", tuple(float(v) for v in eye - origin))
+        _set(prog, "u_forward", tuple(float(v) for v in -cam.basis(c)[2]))
+        _set(prog, "u_near", float(c.near))
         for binding, kind in enumerate(("directional", "point", "spot")):
             n = packed.counts[kind]
             uname = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot"}[kind]
             if n:
                 _set(prog, uname, n)
                 self._ubos[kind].bind_to_uniform_block(binding)
-        culled = self.uses_lists(packed.counts)
-        if culled:
+        if self.uses_lists(packed.counts):
             self._list_tex["table"].use(1)
             self._list_tex["index"].use(2)
             _set(prog, "u_table", 1)
@@ -404,14 +479,103 @@ class Renderer:
             _set(prog, "u_grid", (float(-half - origin[0]), float(-half - origin[2]), n / (2.0 * half), float(n)))
             _set(prog, "u_grid_base", 0)
             _set(prog, "u_heat_max", self._heat_max)
-        for item, piece, (model_rel, normal) in zip(parts.items, parts.piece_of, parts.matrices()):
-            if culled:
-                _set(prog, "u_piece", piece)
-            _set_bytes(prog, "u_model_rel", model_rel)
-            _set_bytes(prog, "u_normal_matrix", normal)
-            item.vao.render(prog)
-        self.stats.frames += 1
-        return tex
+        if shadows:
+            self._bind_occluders(prog, parts)
+
+    def _bind_occluders(self, prog, parts: SceneParts) -> None:
+        o = np.asarray(parts.origin, dtype=np.float64)
+        desc = parts.builtin
+        if desc is None:
+            _set(prog, "u_floor", (0.0, 0.0, -1.0, 0.0))
+            _set(prog, "u_num_boxes", 0)
+            _set(prog, "u_num_spheres", 0)
+        else:
+            _set(prog, "u_floor", (float(desc.floor_half), float(-o[1]), float(FLOOR_ID), 0.0))
+            lo = np.zeros((8, 4), np.float32)
+            hi = np.zeros((8, 4), np.float32)
+            for k, box in enumerate(desc.boxes):
+                lo[k, :3] = np.asarray(box.lo) - o
+                hi[k, :3] = np.asarray(box.hi) - o
+                lo[k, 3] = desc.box_id(k)
+            sph = np.zeros((8, 4), np.float32)
+            for k, sp in enumerate(desc.spheres):
+                sph[k, :3] = np.asarray(sp.centre) - o
+                sph[k, 3] = sp.radius
+            _set(prog, "u_num_boxes", len(desc.boxes))
+            _set_bytes(prog, "u_box_lo", lo.tobytes())
+            _set_bytes(prog, "u_box_hi", hi.tobytes())
+            _set(prog, "u_num_spheres", len(desc.spheres))
+            _set_bytes(prog, "u_spheres", sph.tobytes())
+            _set(prog, "u_sphere_base", desc.sphere_id(0))
+        if parts.shadow_tex is not None:
+            parts.shadow_tex[0].use(3)
+            parts.shadow_tex[1].use(4)
+            _set(prog, "u_bvh", 3)
+            _set(prog, "u_tris", 4)
+            _set(prog, "u_model_eps", float(parts.model_eps))
+
+    def _model_shadow_textures(self, parts: SceneParts) -> None:
+        """The model's BVH as two float textures, built the first time a light casts on it."""
+        if parts.shadow_tex is not None:
+            return
+        from . import bvh
+
+        mesh = parts.mesh
+        faces = mesh.indices.reshape(-1, 3).astype(np.int64)
+        tree = bvh.build(mesh.positions, faces)
+        textures = []
+        for data in (bvh.node_texels(tree, parts.origin),
+                     bvh.triangle_texels(tree, mesh.positions, faces, parts.origin)):
+            t = self.ctx.texture((bvh.TEX_WIDTH, len(data) // bvh.TEX_WIDTH), 4, data.tobytes(), dtype="f4")
+            t.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            textures.append(t)
+        parts.shadow_tex = tuple(textures)
+        self.stats.shadow_builds += 1
+
+    def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Texture:
+        """The image's linear radiance: one pass at pixel centres (unclamped) for
+        ``samples`` = 1, else the mean of ``samples`` jittered passes, each clamped to
+        [0, 1] first (lighteditor/samples.py has the positions)."""
+        if samples <= 1:
+            return self.draw_radiance(preset, size)
+        offsets = sample_offsets(samples)
+        acc_tex, acc_fbo = self._accum_target(size)
+        acc_fbo.use()
+        acc_fbo.clear(0.0, 0.0, 0.0, 0.0)
+        for k, off in enumerate(offsets):
+            tex = self.draw_radiance(preset, size, off)
+            self.accumulate(tex, 1.0 / len(offsets), clear=False)
+        self._shown = acc_tex
+        return acc_tex
+
+    def accumulate(self, tex: moderngl.Texture, weight: float, clear: bool) -> moderngl.Texture:
+        """Add ``weight * clamp(tex, 0, 1)`` into the accumulation target (cleared first
+        with ``clear``); returns it. The editor's progressive anti-aliasing uses this."""
+        acc_tex, acc_fbo = self._accum_target(tex.size)
+        acc_fbo.use()
+        if clear:
+            acc_fbo.clear(0.0, 0.0, 0.0, 0.0)
+        ctx = self.ctx
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_func = moderngl.ONE, moderngl.ONE
+        tex.use(0)
+        self._accumulate["u_radiance"].value = 0
+        self._accumulate["u_weight"].value = float(weight)
+        self._accumulate_vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.disable(moderngl.BLEND)
+        self._shown = acc_tex
+        return acc_tex
+
+    def _accum_target(self, size: tuple[int, int]):
+        if self._accum is None or self._accum[0].size != size:
+            if self._accum is not None:
+                for obj in self._accum:
+                    obj.release()
+            tex = self.ctx.texture(size, 4, dtype="f4")
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._accum = (tex, self.ctx.framebuffer(color_attachments=[tex]))
+        return self._accum
 
     def scene_parts(self, preset: Preset) -> SceneParts:
         """The preset's geometry and pieces, built once per scene (or model file)."""
@@ -446,8 +610,9 @@ class Renderer:
 
     def encode_to(self, fbo: moderngl.Framebuffer, encoding: str,
                   viewport: tuple[int, int, int, int] | None = None) -> None:
-        """Encode the float target into ``fbo`` (whole, or the given viewport)."""
-        tex = self._radiance[0]
+        """Encode the last image drawn (a pass or a mean of passes) into ``fbo``
+        (whole, or the given viewport)."""
+        tex = self._shown if self._shown is not None else self._radiance[0]
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp
@@ -459,20 +624,22 @@ class Renderer:
         self._encode_vao.render(moderngl.TRIANGLES, vertices=3)
 
     # ---- offscreen ------------------------------------------------------------
-    def render_frame(self, preset: Preset, size: tuple[int, int]) -> moderngl.Framebuffer:
+    def render_frame(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Framebuffer:
         """Draw and encode into the offscreen RGBA8 target; returns it (not read back)."""
-        self.draw_radiance(preset, size)
+        self.draw_samples(preset, size, samples)
         fbo = self.offscreen_target(size)
         self.encode_to(fbo, preset.encoding)
         return fbo
 
-    def render_image(self, preset: Preset, size: tuple[int, int]) -> np.ndarray:
-        """Render offscreen; returns (H, W, 3) uint8, top row first. No UI, no gizmos."""
-        return read_rgb8(self.render_frame(preset, size))
+    def render_image(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> np.ndarray:
+        """Render offscreen; returns (H, W, 3) uint8, top row first. No UI, no gizmos.
+        ``samples`` > 1 anti-aliases (the mean of that many jittered passes)."""
+        return read_rgb8(self.render_frame(preset, size, samples))
 
-    def render_float(self, preset: Preset, size: tuple[int, int]) -> np.ndarray:
-        """Linear radiance from the float32 target, (H, W, 3) float32, top row first."""
-        tex = self.draw_radiance(preset, size)
+    def render_float(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> np.ndarray:
+        """Linear radiance from the float32 target, (H, W, 3) float32, top row first
+        (unclamped with one sample; the mean of clamped samples with more)."""
+        tex = self.draw_samples(preset, size, samples)
         data = tex.read()
         return np.frombuffer(data, np.float32).reshape(size[1], size[0], 4)[::-1, :, :3].copy()
 
@@ -514,6 +681,7 @@ class SeedRenderer:
         self.owner = owner
         self.ctx = owner.ctx
         self._programs: dict[int, moderngl.Program] = {}
+        self._sphere = None
 
     def program(self, n: int) -> moderngl.Program:
         most = self.max_lights(self.ctx)
@@ -574,10 +742,16 @@ class SeedRenderer:
         # the course works in world space: model matrix as is, world-to-clip view
         world_to_clip = cam.scene_view_proj(preset.camera, size[0] / size[1], (0.0, 0.0, 0.0))
         for item in owner.scene_parts(preset).items:
-            _write(prog, "u_model", item.model)
-            _write(prog, "u_normal_matrix", cam.normal_matrix(item.model))
+            vao, model = item.vao, item.model
+            if item.sphere is not None:      # the course draws tessellated spheres
+                if self._sphere is None:
+                    self._sphere = geometry.sphere(radius=1.0, sectors=64, rings=32, uvs=False)
+                vao = self._sphere
+                model = cam.scale((item.sphere[1],) * 3) @ cam.translation(item.sphere[0])
+            _write(prog, "u_model", model)
+            _write(prog, "u_normal_matrix", cam.normal_matrix(model))
             _write(prog, "u_view_proj", world_to_clip)
-            item.vao.render(prog)
+            vao.render(prog)
         owner.stats.frames += 1
         return tex
 

@@ -1,6 +1,8 @@
 #version 330 core
 // Forward Phong: one pass, all lights, output linear radiance (unclamped) to a
 // float target. Positions are relative to the shading origin (lighteditor/camera.py).
+// With IMPOSTOR the draw is a sphere's bounding box (back faces), and each fragment
+// ray-casts the exact sphere: its point, normal and depth (lighteditor/scenes.py).
 
 #if defined VERTEX_SHADER
 in vec3 in_position;
@@ -8,29 +10,73 @@ in vec3 in_normal;
 uniform mat4 u_model_rel;   // model, then translation by -origin
 uniform mat4 u_view_proj;   // origin-relative world to clip
 uniform mat3 u_normal_matrix;
+uniform vec2 u_jitter;      // sub-pixel offset of this sample, in clip units (anti-aliasing)
 out vec3 v_pos;
 out vec3 v_normal;
 void main() {
     vec4 p = u_model_rel * vec4(in_position, 1.0);
     v_pos = p.xyz;
     v_normal = u_normal_matrix * in_normal;
-    gl_Position = u_view_proj * p;
+    vec4 clip = u_view_proj * p;
+    gl_Position = vec4(clip.xy + u_jitter * clip.w, clip.zw);
 }
 
 #elif defined FRAGMENT_SHADER
 #include "include/lights_pars.glsl"
 #include "include/culling_pars.glsl"
+#include "include/shadows.glsl"
 #include "include/light_terms.glsl"
 in vec3 v_pos;
 in vec3 v_normal;
 out vec4 f_color;
+#if IMPOSTOR
+uniform vec4 u_sphere;      // origin-relative centre, radius
+uniform mat4 u_view_proj;
+uniform vec3 u_forward;     // unit view direction
+uniform float u_near;
+
+// The exact sphere along the ray from the eye through v_pos (a point of the proxy box):
+// the nearer hit in front of the near plane, else the farther one (the camera is inside).
+bool sphere_hit(out vec3 P, out vec3 N) {
+    vec3 D = normalize(v_pos - u_eye);
+    vec3 h = u_sphere.xyz - v_pos;
+    float tca = dot(h, D);
+    vec3 q = h - tca * D;
+    float d2 = dot(q, q);
+    float r2 = u_sphere.w * u_sphere.w;
+    if (d2 >= r2) {
+        return false;
+    }
+    float thc = sqrt(r2 - d2);
+    P = v_pos + (tca - thc) * D;
+    if (dot(P - u_eye, u_forward) < u_near) {
+        P = v_pos + (tca + thc) * D;
+        if (dot(P - u_eye, u_forward) < u_near) {
+            return false;
+        }
+    }
+    N = (P - u_sphere.xyz) / u_sphere.w;
+    return true;
+}
+#endif
+
 void main() {
-    float n = length(v_normal);
-    vec3 N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
-#if HEATMAP
-    f_color = vec4(light_count_heat(v_pos), 1.0);
+    vec3 P = v_pos;
+    vec3 N;
+#if IMPOSTOR
+    if (!sphere_hit(P, N)) {
+        discard;
+    }
+    vec4 clip = u_view_proj * vec4(P, 1.0);
+    gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
 #else
-    f_color = vec4(shade(v_pos, N), 1.0);
+    float n = length(v_normal);
+    N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
+#endif
+#if HEATMAP
+    f_color = vec4(light_count_heat(P), 1.0);
+#else
+    f_color = vec4(shade(P, N), 1.0);
 #endif
 }
 #endif

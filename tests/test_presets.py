@@ -29,7 +29,7 @@ _DELETE = object()
 BAD = [
     ("format", "other", "format: must be 'lighteditor-preset'"),
     ("format", _DELETE, "format: missing"),
-    ("version", 2, "version: unsupported version 2"),
+    ("version", 3, "version: unsupported version 3"),
     ("version", _DELETE, "version: missing"),
     ("version", True, "version: unsupported"),
     ("colour", 1, "colour: unknown key"),

@@ -41,11 +41,22 @@ vec3 light_vector(vec3 light_pos, vec3 P, vec3 N, out float d) {
     return d < NEAR_LIGHT_EPS ? N : Lv / d;
 }
 
+// A light's contribution c at P, times its visibility where it casts shadows (flag > 0.5);
+// the segment is traced only where c is not already 0.
+vec3 shadowed(vec3 c, float flag, vec3 P, vec3 L, float dist) {
+#if SHADOWS
+    if (flag > 0.5 && max(max(c.r, c.g), c.b) > 0.0) {
+        return c * visibility(P, L, dist);
+    }
+#endif
+    return c;
+}
+
 vec3 point_light(PointLight light, vec3 P, vec3 N, vec3 V) {
     float d;
     vec3 L = light_vector(light.position.xyz, P, N, d);
     float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
-    return direct_light(light.color.rgb * att, L, N, V);
+    return shadowed(direct_light(light.color.rgb * att, L, N, V), light.position.w, P, L, d);
 }
 
 vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
@@ -53,7 +64,7 @@ vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
     vec3 L = light_vector(light.position.xyz, P, N, d);
     float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
     float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
-    return direct_light(light.color.rgb * (att * spot), L, N, V);
+    return shadowed(direct_light(light.color.rgb * (att * spot), L, N, V), light.position.w, P, L, d);
 }
 
 // Sum of every light at origin-relative position P with unit normal N. With CULLED,
@@ -65,7 +76,8 @@ vec3 shade(vec3 P, vec3 N) {
     vec3 c = u_ambient * u_kd;
 #if DIR_CAP > 0
     for (int i = 0; i < u_num_dir; ++i) {
-        c += direct_light(u_dir[i].color.rgb, u_dir[i].L.xyz, N, V);
+        c += shadowed(direct_light(u_dir[i].color.rgb, u_dir[i].L.xyz, N, V), u_dir[i].L.w, P,
+                      u_dir[i].L.xyz, 3.0e38);
     }
 #endif
 #if CULLED

@@ -1,13 +1,13 @@
 // Declarations: light records (std140, one vec4 per field, see lighteditor/packing.py)
-// and the uniform blocks. DIR_CAP, POINT_CAP, SPOT_CAP, CULLED, WINDOWED, HEATMAP and
-// TEX_WIDTH are #defined by the loader; a type with capacity 0 compiles out.
+// and the uniform blocks. DIR_CAP, POINT_CAP, SPOT_CAP, CULLED, WINDOWED, HEATMAP, SHADOWS,
+// MODEL_BVH, IMPOSTOR and TEX_WIDTH are #defined by the loader; a type with capacity 0 compiles out.
 
 struct DirLight {
     vec4 color;      // rgb: linear colour * intensity
-    vec4 L;          // xyz: unit vector towards the light (= -direction)
+    vec4 L;          // xyz: unit vector towards the light (= -direction), w: 1 if it casts shadows
 };
 struct PointLight {
-    vec4 position;   // xyz: world position relative to the shading origin
+    vec4 position;   // xyz: world position relative to the shading origin, w: 1 if it casts shadows
     vec4 color;      // rgb: linear colour * intensity
     vec4 att;        // x: Kc, y: Kl, z: Kq, w: range of the windowed falloff (WINDOWED only)
 };
