@@ -312,10 +312,11 @@ if "_repr_png_" not in Preset.__dict__:     # Jupyter shows a Preset as its thum
 class Reference:
     """The float64 reference of a preset: the exact lighting model ray-cast at pixel centres.
 
-    ``linear`` (H, W, 3) float64 linear radiance (the background where no surface is hit);
+    ``linear`` (H, W, 3) float64 linear radiance (the background where no surface is hit;
+    with several samples per pixel, the mean of the clamped radiance of the samples);
     ``image`` (H, W, 3) uint8 in the preset's output encoding, as :func:`render` returns;
-    ``reliable`` (H, W) bool: pixels away from silhouettes and hard spot edges, where a
-    rendered pixel must agree (elsewhere a pixel may legitimately see the other side).
+    ``reliable`` (H, W) bool: pixels away from silhouettes, shadow boundaries and hard spot
+    edges, where a rendered pixel must agree (elsewhere a sample may fall either side).
     """
 
     linear: np.ndarray
@@ -323,24 +324,32 @@ class Reference:
     reliable: np.ndarray
 
 
-def render_reference(preset: Preset, size: Sequence[int] = DEFAULT_SIZE) -> Reference:
+def render_reference(preset: Preset, size: Sequence[int] = DEFAULT_SIZE, *,
+                     samples: int | None = None) -> Reference:
     """The float64 reference image of a preset, to check :func:`render` against
-    (:func:`compare`). ``size`` is (width, height) in pixels. NotImplementedError for a
-    scene the reference of this build does not cover (it covers the plane)."""
+    (:func:`compare`). ``size`` is (width, height) in pixels; ``samples`` per pixel as
+    :func:`render` (None: the same default), at the renderer's sample positions, so that
+    ``compare(render(p, size), render_reference(p, size))`` compares like with like.
+    NotImplementedError for a scene the reference of this build does not cover."""
     import numpy as np
 
     from . import reference as _ref
 
     validate(preset)
     w, h = _check_size(size)
+    n = _check_samples(samples)
     whole = getattr(_ref, "render_scene", None)
     if whole is not None:
-        out = whole(preset, w, h)
-    elif preset.scene == "plane":
-        out = _ref.render_plane(preset, w, h)
-    else:
+        out = whole(preset, w, h, samples=n) if _accepts_samples(whole) else whole(preset, w, h)
+        if n != 1 and not _accepts_samples(whole):
+            raise ValueError(f"samples={n}: this build's reference samples pixel centres only (samples=1)")
+    elif preset.scene != "plane":
         raise NotImplementedError(
             f"the float64 reference of this build covers the 'plane' scene, not {preset.scene!r}")
+    elif n != 1:
+        raise ValueError(f"samples={n}: this build's reference samples pixel centres only (samples=1)")
+    else:
+        out = _ref.render_plane(preset, w, h)
     return Reference(linear=np.asarray(out.linear, dtype=np.float64),
                      image=np.asarray(out.image8, dtype=np.uint8),
                      reliable=np.asarray(out.reliable, dtype=bool))

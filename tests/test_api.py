@@ -231,8 +231,11 @@ def test_reference_and_compare(gl):
     ref = le.render_reference(preset, (160, 90))
     assert ref.linear.dtype == np.float64 and ref.linear.shape == (90, 160, 3)
     assert ref.image.dtype == np.uint8 and ref.reliable.shape == (90, 160) and ref.reliable.mean() > 0.5
-    c = le.compare(le.render(preset, (160, 90), samples=1), ref)
+    c = le.compare(le.render(preset, (160, 90)), ref)
     assert c.max_error <= 1 and c.psnr > 40 and c.pixels == int(ref.reliable.sum())
+    one = le.compare(le.render(preset, (160, 90), samples=1),
+                     le.render_reference(preset, (160, 90), samples=1))
+    assert one.max_error <= 1
     assert le.compare(ref, ref.image) == le.Comparison(0, float("inf"), c.pixels)
     assert "PSNR" in str(c)
 
@@ -250,15 +253,30 @@ def test_compare_plain_images():
         le.compare(a.astype(float), a)
 
 
-def test_reference_of_other_scenes():
+def test_reference_of_other_scenes(gl):
     preset = le.load(le.shipped_preset("three_lights"))       # the showcase
     from lighteditor import reference
 
     if hasattr(reference, "render_scene"):
-        assert le.render_reference(preset, (16, 9)).image.shape == (9, 16, 3)
+        ref = le.render_reference(preset, (96, 54))
+        assert ref.image.shape == (54, 96, 3)
+        assert le.compare(le.render(preset, (96, 54)), ref).max_error <= 1
     else:
         with pytest.raises(NotImplementedError, match="'plane' scene"):
             le.render_reference(preset, (16, 9))
+
+
+def test_reference_before_the_whole_scene_reference(monkeypatch):
+    """Builds whose reference module has only render_plane: the plane at pixel centres."""
+    from lighteditor import reference
+
+    monkeypatch.delattr(reference, "render_scene", raising=False)
+    plane = le.load(le.shipped_preset("ogre_rows"))
+    assert le.render_reference(plane, (16, 9), samples=1).image.shape == (9, 16, 3)
+    with pytest.raises(ValueError, match="pixel centres only"):
+        le.render_reference(plane, (16, 9), samples=4)
+    with pytest.raises(NotImplementedError, match="'plane' scene, not 'showcase'"):
+        le.render_reference(le.load(le.shipped_preset("three_lights")), (16, 9), samples=1)
 
 
 # ---- presets, tables, colours, glTF -------------------------------------------------------------
