@@ -69,7 +69,7 @@ THUMBNAIL_SIZE = (320, 180)       # Preset._repr_png_ (Jupyter), pixels
 
 # ---- presets --------------------------------------------------------------------------------
 def load(path: str | os.PathLike[str]) -> Preset:
-    """Read and validate a preset file (format v1, docs/preset-format.md).
+    """Read and validate a preset file (docs/preset-format.md).
 
     Raises :class:`PresetError` naming the file and the field, e.g.
     ``scene.json: lights[2].attenuation.linear: must be >= 0``. A relative model path
@@ -84,7 +84,7 @@ def loads(text: str, source: str = "<string>") -> Preset:
 
 
 def dumps(preset: Preset) -> str:
-    """The preset as format-v1 JSON text; raises :class:`PresetError` if it is invalid."""
+    """The preset as preset-format JSON text; raises :class:`PresetError` if it is invalid."""
     try:
         return _presets.dumps(preset)
     except (TypeError, ValueError) as e:
