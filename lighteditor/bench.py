@@ -32,7 +32,8 @@ def nudge(preset: Preset, frame: int) -> None:
         light.intensity = light.intensity * (1.0 + (1e-7 if frame % 2 else -1e-7))
 
 
-def time_frames(renderer: Renderer, preset: Preset, size, frames: int, warmup: int = 1) -> list[float]:
+def time_frames(renderer: Renderer, preset: Preset, size, frames: int, warmup: int = 1,
+                samples: int = 1) -> list[float]:
     """Wall-clock seconds of ``frames`` edit frames (after ``warmup`` untimed ones)."""
     preset = preset.copy()
     times = []
@@ -40,7 +41,7 @@ def time_frames(renderer: Renderer, preset: Preset, size, frames: int, warmup: i
         t0 = time.perf_counter()
         nudge(preset, i)
         renderer.mark_dirty()
-        renderer.render_frame(preset, size)
+        renderer.render_frame(preset, size, samples)
         renderer.finish()
         if i >= warmup:
             times.append(time.perf_counter() - t0)
@@ -58,12 +59,11 @@ class ErrorStats:
     flip: float | None
 
 
-def error_stats(image: np.ndarray, preset: Preset) -> ErrorStats | None:
-    """Against the float64 reference (plane scenes, where every pixel can be checked)."""
-    if preset.scene != "plane":
-        return None
+def error_stats(image: np.ndarray, preset: Preset, samples: int = 1, shadows: bool = True) -> ErrorStats:
+    """Against the float64 reference of the whole scene (ray-cast, with shadows), over the
+    pixels it can check (away from outlines, shadow boundaries and hard spot edges)."""
     h, w = image.shape[:2]
-    expected = ref.render_plane(preset, w, h)
+    expected = ref.render_scene(preset, w, h, samples=samples, shadows=shadows)
     diff = np.abs(image.astype(int) - expected.image8.astype(int)).max(axis=2)
     mask = expected.reliable
     max_steps = int(diff[mask].max()) if mask.any() else 0
@@ -127,7 +127,16 @@ def suite_scenes(quick: bool = False) -> list[Preset]:
               generated_scene(32, (13, 20, 32), area=20.0, seed=4, name="32 mid-range, dense")]
     if quick:
         return [few_lights(2), generated_scene(12, (7, 13), area=20.0, name="12 short-range")]
-    scenes += [load(p) for p in shipped_presets()]
+    for path in shipped_presets():
+        preset = load(path)
+        scenes.append(preset)
+        if any(getattr(x, "cast_shadows", False) for x in preset.lights):
+            off = preset.copy()
+            off.name = f"{preset.name} (shadows off)"
+            for x in off.lights:
+                if hasattr(x, "cast_shadows"):
+                    x.cast_shadows = False
+            scenes.append(off)
     return scenes
 
 

@@ -265,6 +265,9 @@ def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4
 # comes from lighteditor/scenes.py (the built-in scenes) or the model file's triangles
 # (lighteditor/models.py, the float32 vertices and normals the renderer draws).
 
+SHADOW_VISIBLE = 1e-4   # linear radiance: a light weaker than this hides no visible shadow edge
+
+
 @dataclass
 class Geometry:
     """What the rays meet: the built-in scene's floor, boxes and spheres, or a model."""
@@ -570,7 +573,9 @@ def _light_terms(preset: Preset, light, P, N, V, geom: Geometry | None, hits: Hi
         need = (c.max(axis=-1) > 0.0) & (hits.obj >= 0)
         if need.any():
             vis[need] = visibility(geom, P[need], L[need], dist[need], hits.obj[need], hits.face[need])
+        visible = c.max(axis=-1) > SHADOW_VISIBLE
         c = c * vis[..., None]
+        vis = np.where(visible, vis, 1.0)     # for the boundary mask: only shadows that show
     return c, L, dist, vis
 
 
