@@ -63,6 +63,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("-o", "--output", required=True,
                    help="PNG file to write (one preset), or an existing folder (several, or --turntable)")
     r.add_argument("--size", type=_size, default=(1280, 720), help="WxH (default 1280x720)")
+    r.add_argument("--samples", type=int, metavar="N", default=None,
+                   help="anti-aliasing samples per pixel (default 4; 1: the exact single-sample image)")
     r.add_argument("--turntable", type=int, metavar="N",
                    help="N views around the camera's target (same distance and height)")
     g = sub.add_parser("export-gltf", help="write a preset's lights as glTF (KHR_lights_punctual)")
@@ -80,6 +82,8 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--size", type=_size, default=(640, 360))
     b.add_argument("--frames", type=int, default=30)
     b.add_argument("--out", help="save the last timed frame as PNG")
+    b.add_argument("--samples", type=int, default=1, metavar="N",
+                   help="anti-aliasing samples per pixel (default 1: as the seed design)")
     b.add_argument("--strategy", choices=STRATEGY_NAMES, default="culled",
                    help="culled (default, exact within the budget), exact (no culling), "
                         "windowed (inexact fast end), seed (the course's design, the baseline)")
@@ -228,6 +232,7 @@ def _render(args) -> int:
             else:
                 target = out / f"{stem}.png"
             jobs.append((path, view, target))
+    _check_models(presets)
     try:
         api._context()                     # no GL: one message before any image
     except api.NoContextError as e:
@@ -248,6 +253,22 @@ def _render(args) -> int:
     print(f"wrote {len(jobs)} image{'s' if len(jobs) > 1 else ''} ({args.size[0]}x{args.size[1]})"
           + ("" if many else f": {out}"))
     return 0
+
+
+def _check_models(presets) -> None:
+    """Load each preset's model once before any output: a broken one writes nothing."""
+    from .models import ModelError, load_mesh
+
+    seen = set()
+    for path, preset in presets:
+        model = preset.model_path()
+        if model is None or model in seen:
+            continue
+        seen.add(model)
+        try:
+            load_mesh(model)
+        except ModelError as e:
+            raise CliError(f"{path}: scene.model: {e}") from None
 
 
 def turntable(preset, n: int) -> list:
@@ -330,7 +351,7 @@ def _check(args) -> int:
 def _bench(args) -> int:
     from . import bench
     from .images import save_png
-    from .renderer import RenderError, read_rgb8
+    from .renderer import MAX_SAMPLES, RenderError, read_rgb8
 
     if args.frames < 1:
         raise CliError(f"--frames must be >= 1, got {args.frames}")
@@ -346,15 +367,19 @@ def _bench(args) -> int:
     r = _renderer()
     r.strategy, r.budget = args.strategy, args.budget
     try:
-        times = bench.time_frames(r, preset, args.size, args.frames, warmup=1)
-        fbo = r.render_frame(preset, args.size)
+        if not 1 <= args.samples <= MAX_SAMPLES:
+            raise CliError(f"--samples must be between 1 and {MAX_SAMPLES}, got {args.samples}")
+        times = bench.time_frames(r, preset, args.size, args.frames, warmup=1, samples=args.samples)
+        fbo = r.render_frame(preset, args.size, args.samples)
     except RenderError as e:
         raise CliError(f"{args.preset}: {e}") from None
     result = {"ms_per_frame": round(1000 * sum(times) / len(times), 4),
               "median_ms": round(1000 * bench.median(times), 4), "frames": args.frames,
               "size": list(args.size), "strategy": args.strategy, "budget": args.budget,
+              "samples": args.samples,
+              "shadows": sum(1 for x in preset.lights if getattr(x, "cast_shadows", False) and x.enabled),
               "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
-    stats = bench.error_stats(read_rgb8(fbo), preset)
+    stats = bench.error_stats(read_rgb8(fbo), preset, args.samples)
     if stats is not None:
         result["max_error_steps"] = stats.max_steps
         result["psnr_db"] = None if stats.psnr == float("inf") else round(stats.psnr, 2)
