@@ -25,7 +25,10 @@ import numpy as np
 
 from .attenuation import OGRE_TABLE, one_step_linear, reach
 from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
-from .presets import PresetError, _Invalid, _light_dict, _parse_light
+from .gltf_check import GltfStructureError, check_document, read_document
+from .models import MAX_BYTES
+from .presets import PresetError, _Invalid, _brief, _light_dict, _parse_light, one_line
+from .reads import TooLarge, read_limited
 from .writes import WriteError, atomic_write
 
 EXT = "KHR_lights_punctual"
@@ -148,7 +151,7 @@ def nearest_ogre(range_: float | None):
 def _number(d: dict, key: str, path: str, default: float) -> float:
     v = d.get(key, default)
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise _Invalid(f"{path}.{key}", f"must be a finite number, got {v!r}")
+        raise _Invalid(f"{path}.{key}", f"must be a finite number, got {_brief(v)}")
     return float(v)
 
 
@@ -157,18 +160,34 @@ def import_lights(path: str | os.PathLike) -> tuple[list[Light], list[str]]:
     from pygltflib import GLTF2
 
     p = Path(path)
-    if not p.is_file():
-        raise GltfError(f"{p}: no such file")
     try:
-        g = GLTF2().load_binary(str(p)) if p.suffix.lower() == ".glb" else GLTF2().load_json(str(p))
-    except Exception as e:  # noqa: BLE001 - pygltflib raises many kinds for bad files
+        data = read_limited(p, MAX_BYTES, "glTF file")
+    except FileNotFoundError:
+        raise GltfError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise GltfError(f"{p}: is a folder, not a glTF file") from None
+    except TooLarge as e:
+        raise GltfError(str(e)) from None
+    except OSError as e:
+        raise GltfError(f"{p}: cannot read: {e.strerror or e}") from None
+    binary = p.suffix.lower() == ".glb" or data[:4] == b"glTF"
+    try:
+        check_document(read_document(data, binary))      # before pygltflib walks it
+    except GltfStructureError as e:
         raise GltfError(f"{p}: not a readable glTF file: {e}") from None
+    try:
+        g = GLTF2.load_from_bytes(data) if binary else GLTF2.gltf_from_json(data.decode("utf-8-sig"))
+    except Exception as e:  # noqa: BLE001 - pygltflib raises many kinds for bad files
+        raise GltfError(f"{p}: not a readable glTF file: {one_line(str(e) or type(e).__name__)}") from None
     if g is None:
         raise GltfError(f"{p}: not a readable glTF file")
     try:
         return _import(g, p)
     except _Invalid as e:
         raise GltfError(f"{p}: {e}") from None
+    except (TypeError, ValueError, AttributeError, KeyError, IndexError) as e:
+        # pygltflib keeps whatever types the JSON had: a field of the wrong kind ends here
+        raise GltfError(f"{p}: malformed glTF: {one_line(str(e) or type(e).__name__)}") from None
 
 
 def _import(g, p: Path) -> tuple[list[Light], list[str]]:
@@ -221,6 +240,14 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
 
 
 def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light | None:
+    """The light, checked as a preset's light would be (finite, within 1e15, cones)."""
+    light = _light_from_gltf(d, path, world, node_name, msgs)
+    if light is not None and not getattr(light, "cast_shadows", False):   # (extras: parsed already)
+        _parse_light(_light_dict(light), path)      # raises _Invalid naming the field
+    return light
+
+
+def _light_from_gltf(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light | None:
     if not isinstance(d, dict):
         msgs.append(f"{path}: not an object: skipped")
         return None
@@ -232,10 +259,13 @@ def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> 
         msgs.append(f"{path}: unknown light type {kind!r}: skipped")
         return None
     name = d.get("name") or node_name or kind
+    if not isinstance(name, str):
+        name = kind
     color = d.get("color", [1.0, 1.0, 1.0])
     if (not isinstance(color, list) or len(color) != 3
-            or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and c >= 0 for c in color)):
-        raise _Invalid(f"{path}.color", f"must be 3 numbers >= 0, got {color!r}")
+            or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) and c >= 0
+                       for c in color)):
+        raise _Invalid(f"{path}.color", f"must be 3 finite numbers >= 0, got {_brief(color)}")
     intensity = _number(d, "intensity", path, 1.0)
     if intensity < 0:
         raise _Invalid(f"{path}.intensity", "must be >= 0")

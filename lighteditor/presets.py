@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +28,7 @@ from .lights import (
     Preset,
     SpotLight,
 )
+from .reads import TooLarge, read_limited
 from .writes import WriteError, Written, atomic_write
 
 FORMAT = "lighteditor-preset"
@@ -40,7 +42,26 @@ class PresetError(ValueError):
 
 class _Invalid(Exception):
     def __init__(self, path: str, message: str) -> None:
-        super().__init__(f"{path}: {message}" if path else message)
+        super().__init__(one_line(f"{path}: {message}" if path else message))
+
+
+MAX_BYTES = 16 * 1024 * 1024   # the largest preset file read (the biggest shipped one is ~30 KB)
+MAX_DEPTH = 32                 # JSON nesting limit (a preset needs 4: lights[i].attenuation.linear)
+
+
+def one_line(text: str, limit: int = 300) -> str:
+    """``text`` with control characters escaped, shortened in the middle past ``limit``."""
+    text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+    return text if len(text) <= limit else f"{text[: limit - 60]} ... {text[-50:]}"
+
+
+def _brief(v: Any) -> str:
+    """A short repr of a value from the file, for messages (deep or huge values cut)."""
+    import reprlib
+
+    r = reprlib.Repr()
+    r.maxlevel, r.maxstring, r.maxother, r.maxlist, r.maxdict = 2, 40, 40, 4, 4
+    return r.repr(v)
 
 
 def _join(path: str, key: str | int) -> str:
@@ -130,7 +151,7 @@ def _string(obj: dict, key: str, path: str, default: str | None = None,
     if not isinstance(v, str):
         raise _Invalid(p, f"must be a string, got {_kind(v)}")
     if choices is not None and v not in choices:
-        raise _Invalid(p, f"must be one of {', '.join(repr(c) for c in choices)}, got {v!r}")
+        raise _Invalid(p, f"must be one of {', '.join(repr(c) for c in choices)}, got {_brief(v)}")
     return v
 
 
@@ -161,7 +182,9 @@ def _close_match(key: str, allowed: set[str]) -> str | None:
     return m[0] if m else None
 
 
-_TOP = {"format", "version", "name", "scene", "camera", "material", "output", "background", "lights"}
+_TOP = {"format", "version", "name", "scene", "camera", "material", "output", "background", "lights",
+        "recovery"}
+_RECOVERY = {"source", "saved_at"}   # an editor's crash-recovery copy: where it came from, when
 _CAMERA = {"position", "target", "up", "fov_y_deg", "near", "far"}
 _MATERIAL = {"diffuse", "specular", "shininess"}
 _ATT = {"constant", "linear", "quadratic"}
@@ -230,12 +253,17 @@ def _parse(data: Any) -> Preset:
     if "format" not in data:
         raise _Invalid("format", f"missing (expected {FORMAT!r})")
     if data["format"] != FORMAT:
-        raise _Invalid("format", f"must be {FORMAT!r}, got {data['format']!r}")
+        raise _Invalid("format", f"must be {FORMAT!r}, got {_brief(data['format'])}")
     if "version" not in data:
         raise _Invalid("version", f"missing (expected {VERSION})")
     if not _is_number(data["version"]) or data["version"] != VERSION:
         raise _Invalid("version", f"unsupported version {data['version']!r} (this build reads {VERSION})")
     _object(data, "", _TOP)
+    if "recovery" in data:                       # checked, not kept: see editor/recovery.py
+        r = _object(data["recovery"], "recovery", _RECOVERY)
+        if r.get("source") is not None:
+            _string(r, "source", "recovery")
+        _string(r, "saved_at", "recovery", default="")
     preset = Preset(
         name=_string(data, "name", "", default="Untitled"),
         background=_vec3(data, "background", "", default=(0.05, 0.05, 0.07), non_negative=True),
@@ -297,14 +325,37 @@ def _reject_constant(token: str) -> float:
     raise ValueError(f"{token} is not valid JSON (numbers must be finite)")
 
 
+def _too_deep(data: Any, limit: int) -> bool:
+    """True when lists/objects nest deeper than ``limit`` (iterative: no recursion)."""
+    stack = [(data, 1)]
+    while stack:
+        v, depth = stack.pop()
+        if isinstance(v, (list, dict)):
+            if depth > limit:
+                return True
+            stack.extend((c, depth + 1) for c in (v.values() if isinstance(v, dict) else v))
+    return False
+
+
 def loads(text: str, source: str = "<string>") -> Preset:
-    """Parse and validate preset JSON text; ``source`` names it in messages."""
+    """Parse and validate preset JSON text; ``source`` names it in messages. Every failure,
+    hostile input included (deep nesting, NUL bytes, trailing data), is a PresetError."""
+    if len(text) > MAX_BYTES:
+        raise PresetError(f"{source}: too large for a preset ({len(text) / 2**20:.1f} MiB; "
+                          f"the limit is {MAX_BYTES // 2**20} MiB)")
+    if "\x00" in text:
+        raise PresetError(f"{source}: not valid JSON: the file contains NUL bytes (not a text file)")
     try:
         data = json.loads(text, parse_constant=_reject_constant)
     except json.JSONDecodeError as e:
-        raise PresetError(f"{source}: not valid JSON: {e.msg} (line {e.lineno}, column {e.colno})") from None
+        what = "data after the end of the JSON document" if e.msg == "Extra data" else e.msg
+        raise PresetError(f"{source}: not valid JSON: {what} (line {e.lineno}, column {e.colno})") from None
+    except RecursionError:
+        raise PresetError(f"{source}: not a preset: nested deeper than {MAX_DEPTH} levels") from None
     except ValueError as e:
-        raise PresetError(f"{source}: {e}") from None
+        raise PresetError(f"{source}: {one_line(str(e))}") from None
+    if _too_deep(data, MAX_DEPTH):
+        raise PresetError(f"{source}: not a preset: nested deeper than {MAX_DEPTH} levels")
     try:
         return _parse(data)
     except _Invalid as e:
@@ -315,13 +366,15 @@ def load(path: str | os.PathLike) -> Preset:
     """Read and validate a preset file. Never partially applies anything."""
     p = Path(path)
     try:
-        raw = p.read_bytes()
+        raw = read_limited(p, MAX_BYTES, "preset")
     except FileNotFoundError:
         raise PresetError(f"{p}: no such file") from None
     except IsADirectoryError:
         raise PresetError(f"{p}: is a folder, not a preset file") from None
+    except TooLarge as e:
+        raise PresetError(str(e)) from None
     except OSError as e:
-        raise PresetError(f"{p}: cannot read: {e.strerror}") from None
+        raise PresetError(f"{p}: cannot read: {e.strerror or e}") from None
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
@@ -387,9 +440,20 @@ def preset_to_dict(preset: Preset) -> dict:
     }
 
 
+_NUM = r"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?"
+_SHORT_ARRAY = re.compile(rf"\[\n\s*({_NUM}(?:,\n\s*{_NUM}){{0,3}})\n\s*\]")
+
+
+def _one_line_arrays(text: str) -> str:
+    """Put arrays of up to 4 numbers (vectors, colours) on one line in indented JSON. Only
+    JSON's own line breaks match: a string value cannot hold a raw newline."""
+    return _SHORT_ARRAY.sub(lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]", text)
+
+
 def dumps(preset: Preset) -> str:
+    """Indented JSON, with vectors and colours on one line each."""
     data = preset_to_dict(preset)
-    text = json.dumps(data, indent=2, allow_nan=False)
+    text = _one_line_arrays(json.dumps(data, indent=2, allow_nan=False))
     # Refuse to write what we could not read back.
     preset_from_dict(json.loads(text))
     return text + "\n"

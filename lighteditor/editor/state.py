@@ -10,6 +10,7 @@ import copy
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 from .. import presets
 from ..lights import (LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, PointLight, Preset,
@@ -34,6 +35,7 @@ class EditorState:
     last_error: str = ""
     message: str = ""
     version: int = 0            # bumps on every change the renderer must see
+    check_scene: Callable[[Preset], object] | None = None   # raises if a preset's model cannot load
 
     # ---- edits -------------------------------------------------------------------
     def edit(self, label: str, key: str | None = None) -> Preset:
@@ -143,8 +145,13 @@ class EditorState:
         """Load ``path``; on error keep everything as it was and show the message."""
         try:
             preset = presets.load(path)
+            if self.check_scene is not None and preset.scene == "model":
+                self.check_scene(preset)
         except presets.PresetError as e:
             self.last_error = str(e)
+            return False
+        except Exception as e:  # noqa: BLE001 - the renderer's error naming the model file
+            self.last_error = f"{path}: {e}"
             return False
         self.preset = preset
         self.path = Path(path)

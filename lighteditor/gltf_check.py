@@ -1,0 +1,158 @@
+"""Structural checks of a glTF 2.0 document before any library walks it.
+
+Both the model loader (trimesh) and the light importer (pygltflib) read glTF; neither
+says clearly what is wrong with an empty or truncated GLB, and a node graph whose
+children form a cycle can send a walker round forever. :func:`read_document` parses the
+JSON (of a ``.gltf``, or the first chunk of a ``.glb``) and :func:`check_document`
+checks what the walkers rely on. Errors are :class:`GltfStructureError` with the
+path of the bad value and no file name; callers prefix the file.
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+from typing import Any
+
+GLB_MAGIC = b"glTF"
+CHUNK_JSON = 0x4E4F534A
+MAX_DEPTH = 64      # JSON nesting; extensions and extras nest a little, never this deep
+
+
+class GltfStructureError(ValueError):
+    """The document is not structurally valid glTF; the message has the path."""
+
+
+def glb_json_chunk(data: bytes) -> bytes:
+    """The JSON chunk of a binary glTF, with the header and chunk bounds checked."""
+    if len(data) == 0:
+        raise GltfStructureError("empty file (0 bytes), not a GLB")
+    if len(data) < 20:
+        raise GltfStructureError(f"truncated GLB: {len(data)} bytes, shorter than its headers (20)")
+    magic, version, length = struct.unpack_from("<4sII", data, 0)
+    if magic != GLB_MAGIC:
+        raise GltfStructureError("not a GLB file (it does not start with 'glTF')")
+    if version != 2:
+        raise GltfStructureError(f"GLB version {version} (only glTF 2 is read)")
+    if length > len(data):
+        raise GltfStructureError(f"truncated GLB: the header says {length} bytes, the file has {len(data)}")
+    chunk_len, chunk_type = struct.unpack_from("<II", data, 12)
+    if chunk_type != CHUNK_JSON:
+        raise GltfStructureError("the first GLB chunk is not JSON")
+    if 20 + chunk_len > length:
+        raise GltfStructureError(f"truncated GLB: its JSON chunk ({chunk_len} bytes) runs past the end")
+    return data[20: 20 + chunk_len]
+
+
+def read_document(data: bytes, binary: bool) -> dict:
+    """The glTF JSON of a ``.glb`` (``binary``) or ``.gltf`` file's bytes."""
+    raw = glb_json_chunk(data) if binary else data
+    raw = raw.rstrip(b"\x00 ") if binary else raw         # GLB pads its JSON chunk
+    if not raw.strip():
+        raise GltfStructureError("the GLB's JSON chunk is empty" if binary else "empty file, not glTF JSON")
+    if b"\x00" in raw:
+        raise GltfStructureError("the JSON contains NUL bytes")
+    try:
+        text = raw.decode("utf-8-sig")
+        doc = json.loads(text)
+    except UnicodeDecodeError:
+        raise GltfStructureError("the JSON is not UTF-8 text") from None
+    except RecursionError:
+        raise GltfStructureError(f"the JSON is nested deeper than {MAX_DEPTH} levels") from None
+    except json.JSONDecodeError as e:
+        raise GltfStructureError(f"not valid JSON: {e.msg} (line {e.lineno}, column {e.colno})") from None
+    if _too_deep(doc, MAX_DEPTH):
+        raise GltfStructureError(f"the JSON is nested deeper than {MAX_DEPTH} levels")
+    if not isinstance(doc, dict):
+        raise GltfStructureError("the document must be a JSON object")
+    return doc
+
+
+def _too_deep(data: Any, limit: int) -> bool:
+    stack = [(data, 1)]
+    while stack:
+        v, depth = stack.pop()
+        if isinstance(v, (list, dict)):
+            if depth > limit:
+                return True
+            stack.extend((c, depth + 1) for c in (v.values() if isinstance(v, dict) else v))
+    return False
+
+
+def _index(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _list(doc: dict, key: str) -> list:
+    v = doc.get(key, [])
+    if v is None:
+        return []
+    if not isinstance(v, list):
+        raise GltfStructureError(f"{key}: must be a list")
+    return v
+
+
+def check_document(doc: dict, max_buffer_bytes: int | None = None) -> None:
+    """Nodes, children and scenes refer to nodes that exist; no node is its own ancestor
+    (no cycles) and none has two parents (the spec's strict tree); the buffers declare
+    at most ``max_buffer_bytes`` in all."""
+    asset = doc.get("asset")
+    if asset is not None and not isinstance(asset, dict):
+        raise GltfStructureError("asset: must be an object")
+    nodes = _list(doc, "nodes")
+    parent: dict[int, int] = {}
+    for i, node in enumerate(nodes):
+        if not isinstance(node, dict):
+            raise GltfStructureError(f"nodes[{i}]: must be an object")
+        children = node.get("children") or []
+        if not isinstance(children, list):
+            raise GltfStructureError(f"nodes[{i}].children: must be a list")
+        for c in children:
+            if not _index(c) or not 0 <= c < len(nodes):
+                raise GltfStructureError(f"nodes[{i}].children: no node {c!r}")
+            if c == i:
+                raise GltfStructureError(f"nodes[{i}].children: the node is its own child (a cycle)")
+            if c in parent and parent[c] != i:
+                raise GltfStructureError(f"nodes[{c}]: has two parents (nodes {parent[c]} and {i})")
+            parent[c] = i
+    # with one parent each, a cycle is a walk up the parents that comes back
+    done: set[int] = set()
+    for start in range(len(nodes)):
+        path, n = [], start
+        on_path: set[int] = set()
+        while n in parent and n not in done:
+            if n in on_path:
+                loop = path[path.index(n):] + [n]
+                raise GltfStructureError("nodes: the children form a cycle ("
+                                         + " -> ".join(f"nodes[{k}]" for k in reversed(loop)) + ")")
+            on_path.add(n)
+            path.append(n)
+            n = parent[n]
+        done.update(path)
+    scenes = _list(doc, "scenes")
+    for s, scene in enumerate(scenes):
+        if not isinstance(scene, dict):
+            raise GltfStructureError(f"scenes[{s}]: must be an object")
+        roots = scene.get("nodes") or []
+        if not isinstance(roots, list):
+            raise GltfStructureError(f"scenes[{s}].nodes: must be a list")
+        for r in roots:
+            if not _index(r) or not 0 <= r < len(nodes):
+                raise GltfStructureError(f"scenes[{s}].nodes: no node {r!r}")
+    scene = doc.get("scene")
+    if scene is not None and (not _index(scene) or not 0 <= scene < len(scenes)):
+        raise GltfStructureError(f"scene: no scene {scene!r}")
+    total = 0
+    for b, buf in enumerate(_list(doc, "buffers")):
+        if not isinstance(buf, dict):
+            raise GltfStructureError(f"buffers[{b}]: must be an object")
+        n = buf.get("byteLength")
+        if not _index(n) or n < 0:
+            raise GltfStructureError(f"buffers[{b}].byteLength: must be a whole number >= 0")
+        total += n
+    if max_buffer_bytes is not None and total > max_buffer_bytes:
+        raise GltfStructureError(f"buffers: {total / 2**20:.1f} MiB declared, over the limit of "
+                                 f"{max_buffer_bytes / 2**20:g} MiB")
+
+
+__all__ = ["GltfStructureError", "check_document", "glb_json_chunk", "read_document"]
