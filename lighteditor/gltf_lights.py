@@ -27,7 +27,7 @@ from .attenuation import OGRE_TABLE, one_step_linear, reach
 from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from .gltf_check import GltfStructureError, check_document, read_document
 from .models import MAX_BYTES
-from .presets import PresetError, _Invalid, _brief, _light_dict, _parse_light, one_line
+from .presets import VERSION, PresetError, _Invalid, _brief, _light_dict, _parse_light, one_line
 from .reads import TooLarge, read_limited
 from .writes import WriteError, atomic_write
 
@@ -202,7 +202,7 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
     lights: list[Light] = []
     extras = (g.extras or {}).get("lighteditor", {}) if isinstance(g.extras, dict) else {}
     for i, d in enumerate(extras.get("ambient", [])):
-        lights.append(_parse_light(d, f"extras.lighteditor.ambient[{i}]"))
+        lights.append(_parse_light(d, f"extras.lighteditor.ambient[{i}]", VERSION))
     nodes = g.nodes or []
     if g.scenes:
         scene_ids = [g.scene] if g.scene is not None else list(range(len(g.scenes)))
@@ -243,7 +243,7 @@ def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> 
     """The light, checked as a preset's light would be (finite, within 1e15, cones)."""
     light = _light_from_gltf(d, path, world, node_name, msgs)
     if light is not None and not getattr(light, "cast_shadows", False):   # (extras: parsed already)
-        _parse_light(_light_dict(light), path)      # raises _Invalid naming the field
+        _parse_light(_light_dict(light), path, VERSION)   # raises _Invalid naming the field
     return light
 
 
@@ -253,7 +253,7 @@ def _light_from_gltf(d, path: str, world: np.ndarray, node_name, msgs: list[str]
         return None
     ours = (d.get("extras") or {}).get("lighteditor") if isinstance(d.get("extras"), dict) else None
     if isinstance(ours, dict):
-        return _parse_light(ours, f"{path}.extras.lighteditor")     # exact round trip
+        return _parse_light(ours, f"{path}.extras.lighteditor", VERSION)   # exact round trip
     kind = d.get("type")
     if kind not in ("directional", "point", "spot"):
         msgs.append(f"{path}: unknown light type {kind!r}: skipped")

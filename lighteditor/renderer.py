@@ -243,7 +243,9 @@ class Renderer:
         self._accumulate = make_program(ctx, "accumulate.glsl")
         self._accumulate_vao = ctx.vertex_array(self._accumulate, [])
         self._accum: tuple[moderngl.Texture, moderngl.Framebuffer] | None = None
-        self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or its mean
+        self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or a sum of passes
+        self._shown_scale = 1.0                        # ... times this (1 / the passes summed)
+        self._accumulated = 0
         self._ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
         self._scenes: dict[str, SceneParts] = {}
         self._packed: PackedLights | None = None
@@ -397,7 +399,7 @@ class Renderer:
         # moderngl-window's VAOs make their vertex arrays in its active context: ours
         self._activate()
         if self.strategy == "seed":
-            self._shown = self._seed_renderer().draw(preset, size)
+            self._shown, self._shown_scale = self._seed_renderer().draw(preset, size), 1.0
             return self._shown
         self._aspect = size[0] / size[1]
         packed = self._update(preset)
@@ -441,7 +443,7 @@ class Renderer:
         ctx.disable(moderngl.CULL_FACE)
         ctx.cull_face = "back"
         self.stats.frames += 1
-        self._shown = tex
+        self._shown, self._shown_scale = tex, 1.0
         return tex
 
     def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
@@ -538,33 +540,29 @@ class Renderer:
         [0, 1] first (lighteditor/samples.py has the positions)."""
         if samples <= 1:
             return self.draw_radiance(preset, size)
-        offsets = sample_offsets(samples)
-        acc_tex, acc_fbo = self._accum_target(size)
-        acc_fbo.use()
-        acc_fbo.clear(0.0, 0.0, 0.0, 0.0)
-        for k, off in enumerate(offsets):
-            tex = self.draw_radiance(preset, size, off)
-            self.accumulate(tex, 1.0 / len(offsets), clear=False)
-        self._shown = acc_tex
-        return acc_tex
+        for k, off in enumerate(sample_offsets(samples)):
+            acc = self.accumulate(self.draw_radiance(preset, size, off), clear=k == 0)
+        return acc
 
-    def accumulate(self, tex: moderngl.Texture, weight: float, clear: bool) -> moderngl.Texture:
-        """Add ``weight * clamp(tex, 0, 1)`` into the accumulation target (cleared first
-        with ``clear``); returns it. The editor's progressive anti-aliasing uses this."""
+    def accumulate(self, tex: moderngl.Texture, clear: bool) -> moderngl.Texture:
+        """Add ``clamp(tex, 0, 1)`` into the accumulation target (cleared first with
+        ``clear``) and show the mean of what it holds; returns the target (its sum). The
+        editor's progressive anti-aliasing adds one pass a frame this way."""
         acc_tex, acc_fbo = self._accum_target(tex.size)
         acc_fbo.use()
         if clear:
             acc_fbo.clear(0.0, 0.0, 0.0, 0.0)
+            self._accumulated = 0
         ctx = self.ctx
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
         tex.use(0)
         self._accumulate["u_radiance"].value = 0
-        self._accumulate["u_weight"].value = float(weight)
         self._accumulate_vao.render(moderngl.TRIANGLES, vertices=3)
         ctx.disable(moderngl.BLEND)
-        self._shown = acc_tex
+        self._accumulated += 1
+        self._shown, self._shown_scale = acc_tex, 1.0 / self._accumulated
         return acc_tex
 
     def _accum_target(self, size: tuple[int, int]):
@@ -613,6 +611,7 @@ class Renderer:
         """Encode the last image drawn (a pass or a mean of passes) into ``fbo``
         (whole, or the given viewport)."""
         tex = self._shown if self._shown is not None else self._radiance[0]
+        self._encode["u_scale"].value = float(self._shown_scale)
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp
@@ -640,8 +639,8 @@ class Renderer:
         """Linear radiance from the float32 target, (H, W, 3) float32, top row first
         (unclamped with one sample; the mean of clamped samples with more)."""
         tex = self.draw_samples(preset, size, samples)
-        data = tex.read()
-        return np.frombuffer(data, np.float32).reshape(size[1], size[0], 4)[::-1, :, :3].copy()
+        data = np.frombuffer(tex.read(), np.float32).reshape(size[1], size[0], 4)[::-1, :, :3]
+        return data * np.float32(self._shown_scale)
 
     def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         cur = getattr(self, "_out", None)
@@ -797,5 +796,20 @@ class GizmoDrawer:
         self.ctx.enable(moderngl.BLEND)
         self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         _write(self.prog, "u_view_proj", view_proj)
+        smooth = _line_smoothing(True)         # anti-aliased lines (coverage into alpha)
         self.vao.render(moderngl.LINES, vertices=len(lines))
+        if smooth:
+            _line_smoothing(False)
         self.ctx.disable(moderngl.BLEND)
+
+
+def _line_smoothing(on: bool) -> bool:
+    """GL_LINE_SMOOTH (moderngl has no flag for it); False where GL refuses it."""
+    try:
+        from OpenGL import GL
+
+        (GL.glEnable if on else GL.glDisable)(GL.GL_LINE_SMOOTH)
+        GL.glHint(GL.GL_LINE_SMOOTH_HINT, GL.GL_NICEST)
+        return True
+    except Exception:  # noqa: BLE001 - no PyOpenGL or a context without it: plain lines
+        return False

@@ -1,6 +1,6 @@
 #version 330 core
-// Anti-aliasing: add one pass's radiance, clamped to [0, 1] and weighted, into the
-// accumulation target (additive blending). The mean of the clamped samples is encoded.
+// Anti-aliasing: add one pass's radiance, clamped to [0, 1], into the accumulation
+// target (additive blending). The encode pass scales the sum to the mean.
 
 #if defined VERTEX_SHADER
 void main() {
@@ -10,10 +10,9 @@ void main() {
 
 #elif defined FRAGMENT_SHADER
 uniform sampler2D u_radiance;
-uniform float u_weight;
 out vec4 f_color;
 void main() {
     vec3 c = clamp(texelFetch(u_radiance, ivec2(gl_FragCoord.xy), 0).rgb, 0.0, 1.0);
-    f_color = vec4(c * u_weight, u_weight);
+    f_color = vec4(c, 1.0);
 }
 #endif

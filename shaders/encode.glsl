@@ -15,9 +15,10 @@ void main() {
 uniform sampler2D u_radiance;
 uniform ivec2 u_offset;    // window pixel of the viewport's lower-left corner
 uniform int u_encoding;    // 0: linear, 1: sRGB
+uniform float u_scale;     // 1, or 1 / the passes summed in an anti-aliased image
 out vec4 f_color;
 void main() {
-    vec3 c = clamp(texelFetch(u_radiance, ivec2(gl_FragCoord.xy) - u_offset, 0).rgb, 0.0, 1.0);
+    vec3 c = clamp(texelFetch(u_radiance, ivec2(gl_FragCoord.xy) - u_offset, 0).rgb * u_scale, 0.0, 1.0);
     f_color = vec4(u_encoding == 1 ? encode_srgb(c) : c, 1.0);
 }
 #endif

@@ -173,8 +173,38 @@ def test_save_and_reload_round_trip(ed):
     assert ed.state.preset == on_disk
 
 
+def settle(app, limit=40):
+    """Frames until the viewport's anti-aliasing has all its passes (as at rest)."""
+    app._last_input = -1e9
+    for _ in range(limit):
+        frames(app)
+        if not app.aa.pending(app.state.settings.samples):
+            break
+    app._last_input = -1e9
+
+
+def test_viewport_refines_to_the_anti_aliased_image_at_rest(ed):
+    ed.state.settings.samples = 4
+    ed.state.settings.gizmos = {k: False for k in ed.state.settings.gizmos}
+    ed.state.changed_view()
+    frames(ed)
+    vx, vy, w, h = ed.viewport()
+    first = screen(ed)[vy:vy + h, vx:vx + w].copy()
+    assert ed.aa.pending(4)                           # a change shows the exact pass first
+    settle(ed)
+    assert not ed.aa.pending(4) and not ed.needs_frame()
+    done = screen(ed)[vy:vy + h, vx:vx + w]
+    gx, gy, gw, gh = ed.gl_viewport()
+    want = ed.renderer.render_image(ed.state.render_preset(), (gw, gh), samples=4)
+    ed._drawn = None
+    settle(ed)
+    if (gw, gh) == (w, h):                           # below the collapsed Screenshot window
+        assert np.abs(done.astype(int) - want.astype(int))[60:].max() <= 1
+    assert not np.array_equal(first, done)
+
+
 def test_viewport_changes_with_a_light_and_not_otherwise(ed):
-    frames(ed, 3)
+    settle(ed)
     draws = ed.scene_draws
     a = screen(ed).copy()
     frames(ed, 3)
@@ -182,7 +212,7 @@ def test_viewport_changes_with_a_light_and_not_otherwise(ed):
     assert np.array_equal(a, screen(ed))
     lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
     ed.state.edit("test colour").lights[lamp].color = (0.0, 0.0, 1.0)
-    frames(ed, 2)
+    settle(ed)
     assert ed.scene_draws == draws + 1
     b = screen(ed)
     vx, vy, w, h = ed.viewport()
@@ -251,7 +281,9 @@ def test_screenshot_has_no_gizmos(ed, tmp_path):
     shot = np.asarray(Image.open(path))
     vx, vy, w, h = ed.viewport()
     assert shot.shape == (h, w, 3)
-    clean = Renderer(ed.ctx).render_image(ed.state.preset, (w, h))
+    samples = ed.state.settings.screenshot_samples
+    assert samples > 1                               # anti-aliased by default
+    clean = Renderer(ed.ctx).render_image(ed.state.preset, (w, h), samples=samples)
     assert np.array_equal(shot, clean)               # exactly the scene: no UI, no gizmos
     view = screen(ed)[vy:, vx:]
     assert not np.array_equal(view, shot)            # the window shows gizmos and UI over it
@@ -404,3 +436,58 @@ def test_colour_by_temperature(ed):
     from lighteditor.presets import load
 
     assert load(path).lights[lamp].temperature_k == light.temperature_k
+
+
+# ---- broken files and crash recovery (issue 11) -------------------------------------------
+def test_bad_files_leave_the_scene_and_say_why(ed, tmp_path):
+    st = ed.state
+    before, path = st.preset.copy(), st.path
+    (tmp_path / "deep.json").write_text("[" * 200_000)
+    (tmp_path / "nul.json").write_bytes(b"\0" * 100)
+    (tmp_path / "folder.glb").mkdir()
+    (tmp_path / "nan.obj").write_text("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    (tmp_path / "cut.glb").write_bytes(b"glTF\x02\x00\x00\x00\xff\xff\x00\x00")
+    doc = {"asset": {"version": "2.0"}, "nodes": [{"children": [1]}, {"children": [0]}]}
+    (tmp_path / "cycle.gltf").write_text(json.dumps(doc))
+    model_preset = json.loads((Path(path)).read_text())
+    model_preset["scene"] = {"model": "nan.obj"}
+    (tmp_path / "with_model.json").write_text(json.dumps(model_preset))
+    attempts = [lambda: st.open(tmp_path / "deep.json"), lambda: st.open(tmp_path / "nul.json"),
+                lambda: st.open(tmp_path / "with_model.json"),
+                lambda: ed.open_model(tmp_path / "folder.glb"), lambda: ed.open_model(tmp_path / "nan.obj"),
+                lambda: ed.open_model(tmp_path / "cut.glb"), lambda: ed.import_gltf(tmp_path / "cycle.gltf"),
+                lambda: ed.import_gltf(tmp_path / "cut.glb")]
+    names = ["deep.json", "nul.json", "with_model.json", "folder.glb", "nan.obj", "cut.glb", "cycle.gltf", "cut.glb"]
+    for attempt, name in zip(attempts, names):
+        st.last_error = ""
+        assert attempt() is False
+        frames(ed, 2)                                       # drawn in the Status section, no exception
+        assert name in st.last_error and "\n" not in st.last_error, st.last_error
+        assert st.preset == before and st.path == path and not st.dirty
+
+
+def test_unsaved_work_found_is_offered_in_the_editor(ed, tmp_path):
+    from lighteditor.editor.panel import RECTS
+    from lighteditor.editor.recovery import Recovery
+    from tests.test_recovery import crash_leaving
+
+    folder = tmp_path / "recovery"
+    crash_leaving(ed.state.path, folder, 6.5)
+    own = ed.recovery
+    ed.recovery = Recovery.start(ed.state, folder=folder)
+    try:
+        assert ed.recovery.asking
+        frames(ed, 3)
+        assert "recovery.restore" in RECTS
+        key(ed, "F")                                        # shortcuts wait for the answer
+        click(ed, "recovery.restore")
+        assert not ed.recovery.asking
+        assert ed.state.preset.lights[0].intensity == 6.5 and ed.state.dirty
+        assert "restored unsaved work" in ed.state.message
+        assert ed.recovery.file is not None and ed.recovery.file.parent == folder
+        ed.state.undo()                                     # nothing to undo: the restore is the start
+        assert ed.state.dirty
+    finally:
+        ed.recovery.close()
+        ed.recovery = own
+        ed.state.open(ed.state.path)

@@ -161,6 +161,14 @@ def _light_properties(state: EditorState, i: int) -> None:
         _attenuation(state, i, light, k)
     if isinstance(light, SpotLight):
         _cones(state, i, light, k)
+    if not isinstance(light, AmbientLight):
+        changed, cast = imgui.checkbox("cast shadows", light.cast_shadows)
+        RECTS["cast_shadows"] = _rect()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("hard shadows: scene geometry blocks this light\n"
+                              "(View > Shadows turns all shadows off)")
+        if changed:
+            state.edit("cast shadows" if cast else "no shadows", f"{k}.cast_shadows").lights[i].cast_shadows = cast
     if isinstance(light, AmbientLight):
         imgui.text_disabled("adds intensity * colour * diffuse everywhere")
     imgui.pop_id()

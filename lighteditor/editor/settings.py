@@ -31,6 +31,9 @@ class Settings:
     screenshot_size: tuple[int, int] | None = None
     budget: float = 0.9          # culling error budget, steps of 8 bits
     heatmap: bool = False
+    shadows: bool = True         # View > Shadows: off draws every light through geometry (faster)
+    samples: int = 4             # anti-aliasing samples of the viewport at rest (1: off)
+    screenshot_samples: int = 4  # anti-aliasing samples of screenshots
     gizmos: dict[str, bool] = field(default_factory=lambda: {
         "icons": True, "cones": True, "directions": True, "ranges": False})
 
