@@ -491,3 +491,58 @@ def test_unsaved_work_found_is_offered_in_the_editor(ed, tmp_path):
         ed.recovery.close()
         ed.recovery = own
         ed.state.open(ed.state.path)
+
+
+# ---- broken files and crash recovery (issue 11) -------------------------------------------
+def test_bad_files_leave_the_scene_and_say_why(ed, tmp_path):
+    st = ed.state
+    before, path = st.preset.copy(), st.path
+    (tmp_path / "deep.json").write_text("[" * 200_000)
+    (tmp_path / "nul.json").write_bytes(b"\0" * 100)
+    (tmp_path / "folder.glb").mkdir()
+    (tmp_path / "nan.obj").write_text("v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    (tmp_path / "cut.glb").write_bytes(b"glTF\x02\x00\x00\x00\xff\xff\x00\x00")
+    doc = {"asset": {"version": "2.0"}, "nodes": [{"children": [1]}, {"children": [0]}]}
+    (tmp_path / "cycle.gltf").write_text(json.dumps(doc))
+    model_preset = json.loads((Path(path)).read_text())
+    model_preset["scene"] = {"model": "nan.obj"}
+    (tmp_path / "with_model.json").write_text(json.dumps(model_preset))
+    attempts = [lambda: st.open(tmp_path / "deep.json"), lambda: st.open(tmp_path / "nul.json"),
+                lambda: st.open(tmp_path / "with_model.json"),
+                lambda: ed.open_model(tmp_path / "folder.glb"), lambda: ed.open_model(tmp_path / "nan.obj"),
+                lambda: ed.open_model(tmp_path / "cut.glb"), lambda: ed.import_gltf(tmp_path / "cycle.gltf"),
+                lambda: ed.import_gltf(tmp_path / "cut.glb")]
+    names = ["deep.json", "nul.json", "with_model.json", "folder.glb", "nan.obj", "cut.glb", "cycle.gltf", "cut.glb"]
+    for attempt, name in zip(attempts, names):
+        st.last_error = ""
+        assert attempt() is False
+        frames(ed, 2)                                       # drawn in the Status section, no exception
+        assert name in st.last_error and "\n" not in st.last_error, st.last_error
+        assert st.preset == before and st.path == path and not st.dirty
+
+
+def test_unsaved_work_found_is_offered_in_the_editor(ed, tmp_path):
+    from lighteditor.editor.panel import RECTS
+    from lighteditor.editor.recovery import Recovery
+    from tests.test_recovery import crash_leaving
+
+    folder = tmp_path / "recovery"
+    crash_leaving(ed.state.path, folder, 6.5)
+    own = ed.recovery
+    ed.recovery = Recovery.start(ed.state, folder=folder)
+    try:
+        assert ed.recovery.asking
+        frames(ed, 3)
+        assert "recovery.restore" in RECTS
+        key(ed, "F")                                        # shortcuts wait for the answer
+        click(ed, "recovery.restore")
+        assert not ed.recovery.asking
+        assert ed.state.preset.lights[0].intensity == 6.5 and ed.state.dirty
+        assert "restored unsaved work" in ed.state.message
+        assert ed.recovery.file is not None and ed.recovery.file.parent == folder
+        ed.state.undo()                                     # nothing to undo: the restore is the start
+        assert ed.state.dirty
+    finally:
+        ed.recovery.close()
+        ed.recovery = own
+        ed.state.open(ed.state.path)

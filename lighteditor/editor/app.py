@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import camera as cam
 from ..resources import default_preset
+from .recovery import Recovery
 from .settings import Settings
 from .state import EditorState
 
@@ -145,12 +146,14 @@ class Editor:
         self.ui = ProgrammablePipelineRenderer()
         self.renderer = renderer_cls(ctx)
         self.gizmo_drawer = gizmo_cls(ctx)
-        self.state = EditorState(preset=None, settings=settings)  # type: ignore[arg-type]
+        self.state = EditorState(preset=None, settings=settings,  # type: ignore[arg-type]
+                                 check_scene=self.renderer.scene_parts)
         self.state.new()
         self.state.path = None
         path = preset_path or str(default_preset())
         if not self.state.open(path) and preset_path is None:
             self.state.new()
+        self.recovery = Recovery.start(self.state)      # autosave; offers what a crash left
         self.browser = FileBrowser()
         self.native = NativeDialog() if native_dialogs_available() else None
         self.confirm = Confirm()
@@ -206,6 +209,7 @@ class Editor:
         wnd = self.wnd
         while not self.quit_requested:
             self._keep_open()
+            self.recovery.tick()            # debounced: writes a few seconds after the last edit
             if wnd.is_closing:
                 break
             if self.needs_frame():
@@ -241,6 +245,7 @@ class Editor:
         s.screenshot_size = tuple(self.screenshot_size) if all(self.screenshot_size) else None
         self.imgui.save_ini_settings_to_disk(self._ini)
         s.save()
+        self.recovery.close()
         if not self.wnd.is_closing:
             self.wnd.close()
 
@@ -333,6 +338,7 @@ class Editor:
         if self.native is not None:
             self.native.poll()
         self.confirm.draw(self.save)
+        self.recovery.draw()
 
     # ---- menus and windows ---------------------------------------------------------
     def _menu(self) -> None:
@@ -723,7 +729,8 @@ class Editor:
     def shortcut(self, key, ctrl: bool, shift: bool) -> bool:
         """Global shortcuts; returns True when one ran."""
         k, st = self.keys, self.state
-        if self.browser.mode or self.confirm.open or (self.native is not None and self.native.open):
+        if self.browser.mode or self.confirm.open or self.recovery.asking or \
+                (self.native is not None and self.native.open):
             return False
         typing = self.io.want_text_input
         actions = {}

@@ -41,6 +41,7 @@ class History:
         now = time.monotonic() if now is None else now
         last = self._undo[-1] if self._undo else None
         if (key is not None and last is not None and last.key == key and last.id == self.state_id
+                and self.state_id != self.saved_id       # an edit after a save is a new step
                 and (now - last.time <= self.merge_seconds or self._open_key == key)):
             last.time = now
             self._redo.clear()
