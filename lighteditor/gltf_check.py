@@ -79,6 +79,23 @@ def _too_deep(data: Any, limit: int) -> bool:
     return False
 
 
+_ARRAYS = ("accessors", "animations", "buffers", "bufferViews", "cameras", "images", "materials", "meshes",
+           "nodes", "samplers", "scenes", "skins", "textures")
+_NODE_NUMBERS = {"translation": 3, "rotation": 4, "scale": 3, "matrix": 16}
+
+
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _brief(v: Any) -> str:
+    import reprlib
+
+    r = reprlib.Repr()
+    r.maxlevel, r.maxstring, r.maxother, r.maxlist, r.maxdict = 2, 30, 30, 4, 4
+    return r.repr(v)
+
+
 def _index(v: Any) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
 
@@ -96,20 +113,34 @@ def check_document(doc: dict, max_buffer_bytes: int | None = None) -> None:
     """Nodes, children and scenes refer to nodes that exist; no node is its own ancestor
     (no cycles) and none has two parents (the spec's strict tree); the buffers declare
     at most ``max_buffer_bytes`` in all."""
-    asset = doc.get("asset")
-    if asset is not None and not isinstance(asset, dict):
-        raise GltfStructureError("asset: must be an object")
+    for key in ("asset", "extensions", "extras"):     # (extras: the spec allows any value; readers need objects)
+        if doc.get(key) is not None and not isinstance(doc[key], dict):
+            raise GltfStructureError(f"{key}: must be an object")
+    for key in ("extensionsUsed", "extensionsRequired"):
+        if doc.get(key) is not None and not (isinstance(doc[key], list) and all(isinstance(x, str) for x in doc[key])):
+            raise GltfStructureError(f"{key}: must be a list of names")
+    for key in _ARRAYS:
+        for i, item in enumerate(_list(doc, key)):
+            if not isinstance(item, dict):
+                raise GltfStructureError(f"{key}[{i}]: must be an object")
+            for sub in ("extensions", "extras"):
+                if item.get(sub) is not None and not isinstance(item[sub], dict):
+                    raise GltfStructureError(f"{key}[{i}].{sub}: must be an object")
     nodes = _list(doc, "nodes")
     parent: dict[int, int] = {}
     for i, node in enumerate(nodes):
-        if not isinstance(node, dict):
-            raise GltfStructureError(f"nodes[{i}]: must be an object")
+        for key, n in _NODE_NUMBERS.items():
+            v = node.get(key)
+            if v is not None and not (isinstance(v, list) and len(v) == n and all(_number(x) for x in v)):
+                raise GltfStructureError(f"nodes[{i}].{key}: must be a list of {n} numbers, got {_brief(v)}")
+        if node.get("name") is not None and not isinstance(node["name"], str):
+            raise GltfStructureError(f"nodes[{i}].name: must be a string")
         children = node.get("children") or []
         if not isinstance(children, list):
             raise GltfStructureError(f"nodes[{i}].children: must be a list")
         for c in children:
             if not _index(c) or not 0 <= c < len(nodes):
-                raise GltfStructureError(f"nodes[{i}].children: no node {c!r}")
+                raise GltfStructureError(f"nodes[{i}].children: no node {_brief(c)}")
             if c == i:
                 raise GltfStructureError(f"nodes[{i}].children: the node is its own child (a cycle)")
             if c in parent and parent[c] != i:
@@ -138,10 +169,10 @@ def check_document(doc: dict, max_buffer_bytes: int | None = None) -> None:
             raise GltfStructureError(f"scenes[{s}].nodes: must be a list")
         for r in roots:
             if not _index(r) or not 0 <= r < len(nodes):
-                raise GltfStructureError(f"scenes[{s}].nodes: no node {r!r}")
+                raise GltfStructureError(f"scenes[{s}].nodes: no node {_brief(r)}")
     scene = doc.get("scene")
     if scene is not None and (not _index(scene) or not 0 <= scene < len(scenes)):
-        raise GltfStructureError(f"scene: no scene {scene!r}")
+        raise GltfStructureError(f"scene: no scene {_brief(scene)}")
     total = 0
     for b, buf in enumerate(_list(doc, "buffers")):
         if not isinstance(buf, dict):

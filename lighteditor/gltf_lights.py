@@ -201,6 +201,8 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         raise _Invalid(f"extensions.{EXT}.lights", "must be a list")
     lights: list[Light] = []
     extras = (g.extras or {}).get("lighteditor", {}) if isinstance(g.extras, dict) else {}
+    if not isinstance(extras, dict) or not isinstance(extras.get("ambient", []), list):
+        raise _Invalid("extras.lighteditor", "must be an object with a list of ambient lights")
     for i, d in enumerate(extras.get("ambient", [])):
         lights.append(_parse_light(d, f"extras.lighteditor.ambient[{i}]", VERSION))
     nodes = g.nodes or []
