@@ -17,6 +17,7 @@ import numpy as np
 from moderngl_window import geometry
 
 from . import camera as cam
+from . import shadows as shadows_mod
 from .culling import (DEFAULT_BUDGET, MIN_LIGHTS_TO_CULL, Culler, LightLists, Pieces, cull_windowed, floor_grid,
                       visible_pieces, window_ranges)
 from .lights import Preset
@@ -278,6 +279,12 @@ class Renderer:
             return self._packed
         origin = self.scene_parts(preset).origin
         packed = pack(preset.lights, origin, shadows=self.shadows)
+        if self.shadows and casts_shadows(packed):
+            _, dirs, points, spots = _live(preset.lights)
+            md, mp, ms = shadows_mod.occluder_masks(self.scene_parts(preset), dirs, points, spots)
+            packed.directional["color"][:, 3] = md
+            packed.point["color"][:, 3] = mp
+            packed.spot["color"][:, 3] = ms
         if self.strategy == "windowed":
             _, _, points, spots = _live(preset.lights)
             packed.point["att"][:, 3] = window_ranges(points)
@@ -406,8 +413,8 @@ class Renderer:
         parts = self.scene_parts(preset)
         shadows = casts_shadows(packed)
         model_bvh = shadows and parts.mesh is not None
-        if model_bvh:
-            self._model_shadow_textures(parts)
+        if model_bvh and shadows_mod.model_textures(self.ctx, parts):
+            self.stats.shadow_builds += 1
         tex, _, fbo = self._radiance_target(size)
         fbo.use()
         bg = preset.background
@@ -482,57 +489,7 @@ class Renderer:
             _set(prog, "u_grid_base", 0)
             _set(prog, "u_heat_max", self._heat_max)
         if shadows:
-            self._bind_occluders(prog, parts)
-
-    def _bind_occluders(self, prog, parts: SceneParts) -> None:
-        o = np.asarray(parts.origin, dtype=np.float64)
-        desc = parts.builtin
-        if desc is None:
-            _set(prog, "u_floor", (0.0, 0.0, -1.0, 0.0))
-            _set(prog, "u_num_boxes", 0)
-            _set(prog, "u_num_spheres", 0)
-        else:
-            _set(prog, "u_floor", (float(desc.floor_half), float(-o[1]), float(FLOOR_ID), 0.0))
-            lo = np.zeros((8, 4), np.float32)
-            hi = np.zeros((8, 4), np.float32)
-            for k, box in enumerate(desc.boxes):
-                lo[k, :3] = np.asarray(box.lo) - o
-                hi[k, :3] = np.asarray(box.hi) - o
-                lo[k, 3] = desc.box_id(k)
-            sph = np.zeros((8, 4), np.float32)
-            for k, sp in enumerate(desc.spheres):
-                sph[k, :3] = np.asarray(sp.centre) - o
-                sph[k, 3] = sp.radius
-            _set(prog, "u_num_boxes", len(desc.boxes))
-            _set_bytes(prog, "u_box_lo", lo.tobytes())
-            _set_bytes(prog, "u_box_hi", hi.tobytes())
-            _set(prog, "u_num_spheres", len(desc.spheres))
-            _set_bytes(prog, "u_spheres", sph.tobytes())
-            _set(prog, "u_sphere_base", desc.sphere_id(0))
-        if parts.shadow_tex is not None:
-            parts.shadow_tex[0].use(3)
-            parts.shadow_tex[1].use(4)
-            _set(prog, "u_bvh", 3)
-            _set(prog, "u_tris", 4)
-            _set(prog, "u_model_eps", float(parts.model_eps))
-
-    def _model_shadow_textures(self, parts: SceneParts) -> None:
-        """The model's BVH as two float textures, built the first time a light casts on it."""
-        if parts.shadow_tex is not None:
-            return
-        from . import bvh
-
-        mesh = parts.mesh
-        faces = mesh.indices.reshape(-1, 3).astype(np.int64)
-        tree = bvh.build(mesh.positions, faces)
-        textures = []
-        for data in (bvh.node_texels(tree, parts.origin),
-                     bvh.triangle_texels(tree, mesh.positions, faces, parts.origin)):
-            t = self.ctx.texture((bvh.TEX_WIDTH, len(data) // bvh.TEX_WIDTH), 4, data.tobytes(), dtype="f4")
-            t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            textures.append(t)
-        parts.shadow_tex = tuple(textures)
-        self.stats.shadow_builds += 1
+            shadows_mod.bind_occluders(prog, parts)
 
     def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Texture:
         """The image's linear radiance: one pass at pixel centres (unclamped) for

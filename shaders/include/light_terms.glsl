@@ -5,13 +5,11 @@ const float NEAR_LIGHT_EPS = 1e-5;
 
 float attenuation(vec4 att, float d) {
     float a = 1.0 / (att.x + att.y * d + att.z * d * d);
-#if WINDOWED
-    // the inexact fast end: a window that reaches 0 at the range att.w
+    // glTF's window, 0 from the range att.w on: the light's own range (1e30, none: the window
+    // is exactly 1), or with WINDOWED (the inexact fast end) the smaller of it and the strategy's
     float x = d / att.w;
     float w = clamp(1.0 - x * x * x * x, 0.0, 1.0);
-    a *= w * w;
-#endif
-    return a;
+    return a * (w * w);
 }
 
 float spot_factor(float cos_theta, vec4 cone) {
@@ -42,11 +40,11 @@ vec3 light_vector(vec3 light_pos, vec3 P, vec3 N, out float d) {
 }
 
 // A light's contribution c at P, times its visibility where it casts shadows (flag > 0.5);
-// the segment is traced only where c is not already 0.
-vec3 shadowed(vec3 c, float flag, vec3 P, vec3 L, float dist) {
+// the segment is traced only where c is not already 0, against the occluders in ``mask``.
+vec3 shadowed(vec3 c, float flag, float mask, vec3 P, vec3 L, float dist) {
 #if SHADOWS
     if (flag > 0.5 && max(max(c.r, c.g), c.b) > 0.0) {
-        return c * visibility(P, L, dist);
+        return c * visibility(P, L, dist, int(mask));
     }
 #endif
     return c;
@@ -56,7 +54,7 @@ vec3 point_light(PointLight light, vec3 P, vec3 N, vec3 V) {
     float d;
     vec3 L = light_vector(light.position.xyz, P, N, d);
     float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
-    return shadowed(direct_light(light.color.rgb * att, L, N, V), light.position.w, P, L, d);
+    return shadowed(direct_light(light.color.rgb * att, L, N, V), light.position.w, light.color.w, P, L, d);
 }
 
 vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
@@ -64,7 +62,8 @@ vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
     vec3 L = light_vector(light.position.xyz, P, N, d);
     float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
     float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
-    return shadowed(direct_light(light.color.rgb * (att * spot), L, N, V), light.position.w, P, L, d);
+    return shadowed(direct_light(light.color.rgb * (att * spot), L, N, V), light.position.w, light.color.w,
+                    P, L, d);
 }
 
 // Sum of every light at origin-relative position P with unit normal N. With CULLED,
@@ -76,8 +75,8 @@ vec3 shade(vec3 P, vec3 N) {
     vec3 c = u_ambient * u_kd;
 #if DIR_CAP > 0
     for (int i = 0; i < u_num_dir; ++i) {
-        c += shadowed(direct_light(u_dir[i].color.rgb, u_dir[i].L.xyz, N, V), u_dir[i].L.w, P,
-                      u_dir[i].L.xyz, 3.0e38);
+        c += shadowed(direct_light(u_dir[i].color.rgb, u_dir[i].L.xyz, N, V), u_dir[i].L.w, u_dir[i].color.w,
+                      P, u_dir[i].L.xyz, 3.0e38);
     }
 #endif
 #if CULLED

@@ -3,13 +3,14 @@
 // MODEL_BVH, IMPOSTOR and TEX_WIDTH are #defined by the loader; a type with capacity 0 compiles out.
 
 struct DirLight {
-    vec4 color;      // rgb: linear colour * intensity
+    vec4 color;      // rgb: linear colour * intensity, w: occluder mask (shadows.py)
     vec4 L;          // xyz: unit vector towards the light (= -direction), w: 1 if it casts shadows
 };
 struct PointLight {
     vec4 position;   // xyz: world position relative to the shading origin, w: 1 if it casts shadows
-    vec4 color;      // rgb: linear colour * intensity
-    vec4 att;        // x: Kc, y: Kl, z: Kq, w: range of the windowed falloff (WINDOWED only)
+    vec4 color;      // rgb: linear colour * intensity, w: occluder mask (shadows.py)
+    vec4 att;        // x: Kc, y: Kl, z: Kq, w: range (the light's own, 1e30 for none; WINDOWED: the smaller
+                     // of it and the strategy's range)
 };
 struct SpotLight {
     vec4 position;

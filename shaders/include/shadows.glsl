@@ -129,24 +129,28 @@ bool model_blocks(vec3 P, vec3 D, vec3 invD, float tmax) {
 }
 #endif
 
-// 1 where the segment from P along unit L, of length dist, is free, else 0
-float visibility(vec3 P, vec3 L, float dist) {
-    if (u_floor.z >= 0.0 && u_self != int(u_floor.z) && floor_blocks(P, L, dist)) {
+// 1 where the segment from P along unit L, of length dist, is free, else 0. ``mask``: the
+// occluders that can block this light at all (lighteditor/shadows.py, occluder_masks):
+// bit 0 the floor, 1 + k box k, 9 + k sphere k, 17 the model.
+float visibility(vec3 P, vec3 L, float dist, int mask) {
+    if ((mask & 1) != 0 && u_floor.z >= 0.0 && u_self != int(u_floor.z) && floor_blocks(P, L, dist)) {
         return 0.0;
     }
     vec3 invL = safe_inverse(L);
     for (int i = 0; i < u_num_boxes; ++i) {
-        if (int(u_box_lo[i].w) != u_self && box_blocks(u_box_lo[i].xyz, u_box_hi[i].xyz, P, invL, dist)) {
+        if (((mask >> (1 + i)) & 1) != 0 && int(u_box_lo[i].w) != u_self
+                && box_blocks(u_box_lo[i].xyz, u_box_hi[i].xyz, P, invL, dist)) {
             return 0.0;
         }
     }
     for (int i = 0; i < u_num_spheres; ++i) {
-        if (u_sphere_base + i != u_self && sphere_blocks(u_spheres[i], P, L, dist)) {
+        if (((mask >> (9 + i)) & 1) != 0 && u_sphere_base + i != u_self
+                && sphere_blocks(u_spheres[i], P, L, dist)) {
             return 0.0;
         }
     }
 #if MODEL_BVH
-    if (model_blocks(P, L, invL, dist)) {
+    if (((mask >> 17) & 1) != 0 && model_blocks(P, L, invL, dist)) {
         return 0.0;
     }
 #endif
