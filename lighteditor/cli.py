@@ -94,6 +94,9 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--scaling", action="store_true", help="frame time against the number of lights")
     b.add_argument("--precision", action="store_true",
                    help="error against the camera's distance (float32 range)")
+    b.add_argument("--aa", action="store_true",
+                   help="anti-aliasing: jittered passes against hardware MSAA, time and outline error "
+                        "(PRESET, default the shipped three_lights)")
     b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
     b.add_argument("--repeats", type=int, default=3, help="suite: repeats of --frames (default 3)")
     b.add_argument("--out-dir", default=".", help="suite/scaling: folder for the table and plots")
@@ -148,6 +151,21 @@ def _renderer():
         return Renderer(_context())
     except (NoContextError, RenderError) as e:
         raise CliError(str(e)) from None
+
+
+def _bench_aa(args) -> int:
+    from . import bench
+    from .resources import default_preset
+
+    preset = _load(args.preset or str(default_preset()))
+    ctx = _renderer().ctx
+    print(f"GL: {ctx.info['GL_RENDERER']} (GL_MAX_SAMPLES {ctx.max_samples}), {args.size[0]}x{args.size[1]}")
+    print("| method | samples | ms/frame (median) | mean error at outlines (steps) | max |")
+    print("|---|---:|---:|---:|---:|")
+    for row in bench.run_aa(ctx, preset, args.size, args.frames, args.repeats):
+        print(f"| {row['method']} | {row['samples']} | {row['ms']:.1f} | {row['outline_mean_steps']:.3f} "
+              f"| {row['outline_max_steps']} |")
+    return 0
 
 
 def _bench_suite(args) -> int:
@@ -357,6 +375,8 @@ def _bench(args) -> int:
         raise CliError(f"--frames must be >= 1, got {args.frames}")
     if not args.budget > 0:
         raise CliError(f"--budget must be > 0 steps, got {args.budget}")
+    if args.aa:
+        return _bench_aa(args)
     if args.suite or args.scaling or args.precision:
         return _bench_suite(args)
     if args.preset is None:
