@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .lights import Material
-from .packing import cone_cosines, live_lights, unit
+from .packing import cone_cosines, light_range, live_lights, unit
 
 DEFAULT_BUDGET = 0.9   # steps of 8 bits: below 1, so after rounding every pixel stays within 1 step
 
@@ -197,10 +197,17 @@ def visible_pieces(pieces: Pieces, view_proj_world: np.ndarray) -> np.ndarray:
 def _light_key(kind: str, x, shadows: bool) -> tuple:
     a = x.attenuation
     key = (kind, tuple(x.position), tuple(x.color), x.intensity, a.constant, a.linear, a.quadratic,
-           shadows and x.cast_shadows)
+           shadows and x.cast_shadows, x.range)
     if kind == "spot":
         key += (tuple(x.direction), x.inner_cone_deg, x.outer_cone_deg)
     return key
+
+
+def _window(d: np.ndarray, rng: np.ndarray) -> np.ndarray:
+    """glTF's range window clamp(1 - (d/range)^4, 0, 1)^2 (decreasing in d), as the shader's."""
+    x = d / rng
+    w = np.clip(1.0 - x * x * x * x, 0.0, 1.0)
+    return w * w
 
 
 def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, shadows: bool = False):
@@ -217,6 +224,10 @@ def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, sha
     f_up, f_low = _facing(dmin, dmax, h_min, h_max, flat)
     a_up = 1.0 / (att[:, 0:1] + att[:, 1:2] * dmin + att[:, 2:3] * dmin * dmin)
     a_low = 1.0 / (att[:, 0:1] + att[:, 1:2] * dmax + att[:, 2:3] * dmax * dmax)
+    # the light's range window falls with d: largest at dmin, smallest at dmax
+    rng = np.array([[light_range(x)] for x in group], dtype=np.float64)
+    a_up = a_up * _window(dmin, rng)
+    a_low = a_low * _window(dmax, rng)
     s_up = s_low = 1.0
     if kind == "spot":
         dirs = np.array([unit(x.direction) for x in group])
@@ -321,7 +332,8 @@ def window_ranges(group) -> np.ndarray:
     for x in group:
         a = x.attenuation
         r = reach(a.constant, a.linear, a.quadratic, 1.0 / a.constant, WINDOW_FRACTION / a.constant)
-        out.append(min(r, 1e9) if r > 0 else 1e-6)
+        r = min(r, 1e9) if r > 0 else 1e-6
+        out.append(min(r, light_range(x)))        # a light's own range windows it already
     return np.asarray(out, dtype=np.float32)
 
 

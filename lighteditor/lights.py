@@ -32,8 +32,20 @@ class Attenuation:
         row = row_for_distance(distance)
         return cls(row.constant, row.linear, row.quadratic)
 
-    def at(self, d: float) -> float:
-        return 1.0 / (self.constant + self.linear * d + self.quadratic * d * d)
+    def at(self, d: float, range_: float | None = None) -> float:
+        """The falloff at distance ``d``, windowed to 0 at ``range_`` (world units) when given."""
+        return (1.0 / (self.constant + self.linear * d + self.quadratic * d * d)) * range_window(d, range_)
+
+
+def range_window(d, range_: float | None):
+    """glTF KHR_lights_punctual's window ``clamp(1 - (d/range)^4, 0, 1)^2``; 1 without a range.
+    Works on floats and numpy arrays."""
+    if range_ is None:
+        return 1.0 if isinstance(d, (int, float)) else d * 0.0 + 1.0
+    x = d / range_
+    w = 1.0 - x * x * x * x
+    w = min(max(w, 0.0), 1.0) if isinstance(w, (int, float)) else w.clip(0.0, 1.0)
+    return w * w
 
 
 @dataclass
@@ -74,6 +86,7 @@ class PointLight:
     enabled: bool = True
     cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
+    range: float | None = None        # world units: att * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's window); None: none
     type: Literal["point"] = field(default="point", init=False, repr=False)
 
 
@@ -96,6 +109,7 @@ class SpotLight:
     enabled: bool = True
     cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
+    range: float | None = None        # world units: att * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's window); None: none
     type: Literal["spot"] = field(default="spot", init=False, repr=False)
 
 
@@ -115,6 +129,7 @@ class Material:
     diffuse: Vec3 = (0.8, 0.8, 0.8)
     specular: Vec3 = (0.5, 0.5, 0.5)
     shininess: float = 32.0
+    model_colors: bool = False   # a model's meshes use their own base colour as kd (diffuse: the fallback)
 
 
 @dataclass

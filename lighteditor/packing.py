@@ -17,6 +17,7 @@ from .lights import AmbientLight, DirectionalLight, Light, PointLight, SpotLight
 
 HARD_EDGE_EPS = 1e-6   # ci - co below this: a hard spot edge (model definition)
 NEAR_LIGHT_EPS = 1e-5  # a light this close to the surface uses L = N, att = 1/Kc
+NO_RANGE = 1e30        # att.w of a light without a range: (d / 1e30)^4 is 0 in float32 and float64
 
 DIR_DTYPE = np.dtype([("color", "<f4", 4), ("L", "<f4", 4)])
 POINT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4)])
@@ -38,6 +39,12 @@ def cone_cosines(inner_deg: float, outer_deg: float) -> tuple[float, float, bool
     ci = math.cos(math.radians(inner_deg) / 2.0)
     co = math.cos(math.radians(outer_deg) / 2.0)
     return ci, co, (ci - co) < HARD_EDGE_EPS
+
+
+def light_range(light) -> float:
+    """The light's range for ``att.w`` (world units); :data:`NO_RANGE` where it has none."""
+    r = getattr(light, "range", None)
+    return NO_RANGE if r is None else float(r)
 
 
 def unit(v) -> np.ndarray:
@@ -88,15 +95,15 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
     if points:
         p["position"][:, :3] = [np.asarray(x.position, dtype=np.float64) - o for x in points]
         p["color"][:, :3] = [np.multiply(x.color, x.intensity) for x in points]
-        p["att"][:, :3] = [(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic)
-                           for x in points]
+        p["att"] = [(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic, light_range(x))
+                    for x in points]
 
     s = np.zeros(len(spots), SPOT_DTYPE)
     if spots:
         s["position"][:, :3] = [np.asarray(x.position, dtype=np.float64) - o for x in spots]
         s["color"][:, :3] = [np.multiply(x.color, x.intensity) for x in spots]
-        s["att"][:, :3] = [(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic)
-                           for x in spots]
+        s["att"] = [(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic, light_range(x))
+                    for x in spots]
         s["direction"][:, :3] = [unit(x.direction) for x in spots]
         cones = []
         for x in spots:

@@ -25,9 +25,16 @@ def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.sum(a * b, axis=-1)
 
 
-def attenuation(att, d: np.ndarray) -> np.ndarray:
+def attenuation(att, d: np.ndarray, range_: float | None = None) -> np.ndarray:
+    """1 / (Kc + Kl d + Kq d^2), times glTF's window clamp(1 - (d/range)^4, 0, 1)^2 where the
+    light has a range (the GLSL packs "none" as 1e30, where the window is exactly 1)."""
     kc, kl, kq = att.constant, att.linear, att.quadratic
-    return 1.0 / (kc + kl * d + kq * d * d)
+    a = 1.0 / (kc + kl * d + kq * d * d)
+    if range_ is None:
+        return a
+    x = d / range_
+    w = np.clip(1.0 - x * x * x * x, 0.0, 1.0)
+    return a * (w * w)
 
 
 def spot_factor(cos_theta: np.ndarray, inner_deg: float, outer_deg: float) -> np.ndarray:
@@ -67,7 +74,7 @@ def _radiance(light) -> np.ndarray:
 
 def _att(light, d: np.ndarray) -> np.ndarray:
     near = d < NEAR_LIGHT_EPS
-    return np.where(near, 1.0 / light.attenuation.constant, attenuation(light.attenuation, d))
+    return np.where(near, 1.0 / light.attenuation.constant, attenuation(light.attenuation, d, light.range))
 
 
 def point_light(light: PointLight, P, N, V, material: Material) -> np.ndarray:
