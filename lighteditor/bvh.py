@@ -1,8 +1,8 @@
 """A bounding-volume hierarchy over a model's triangles, for shadow rays on the GPU
 (shaders/include/shadows.glsl, ``model_blocks``). Numpy only; built once per model.
 
-Median split on the longest axis of the triangle centroids, at most ``LEAF`` triangles
-per leaf. Nodes are stored depth-first with a node's two children side by side, so an
+Split on the longest axis of the triangle centroids where the surface-area heuristic is
+least (a full sweep), at most ``LEAF`` triangles per leaf. Nodes are stored depth-first with a node's two children side by side, so an
 inner node needs only its first child's index. The shader's stack holds 32 entries;
 the build stops splitting at depth ``MAX_DEPTH`` (a leaf may then hold more triangles).
 """
@@ -57,8 +57,7 @@ def build(vertices: np.ndarray, faces: np.ndarray) -> BVH:
             continue
         c = cent[idx]
         axis = int(np.argmax(c.max(axis=0) - c.min(axis=0)))
-        mid = (b - a) // 2
-        part = np.argpartition(c[:, axis], mid)
+        mid, part = _sah_split(c[:, axis], t_lo[idx], t_hi[idx])
         order[a:b] = idx[part]
         left = len(lo)
         lo += [None, None]
@@ -69,6 +68,26 @@ def build(vertices: np.ndarray, faces: np.ndarray) -> BVH:
         tasks.append((left + 1, a + mid, b, depth + 1))
         tasks.append((left, a, a + mid, depth + 1))
     return BVH(np.array(lo), np.array(hi), np.array(first), np.array(count), order)
+
+
+def _area(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    e = np.maximum(hi - lo, 0.0)
+    return e[..., 0] * e[..., 1] + e[..., 1] * e[..., 2] + e[..., 2] * e[..., 0]
+
+
+def _sah_split(key: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[int, np.ndarray]:
+    """The split of triangles sorted along ``key`` (centroids on the longest axis) with the
+    least surface-area cost: left area * left count + right area * right count. A scene
+    of large and small triangles (a floor under a detailed object) gets tight boxes."""
+    part = np.argsort(key, kind="stable")
+    lo, hi = lo[part], hi[part]
+    n = len(key)
+    left = _area(np.minimum.accumulate(lo), np.maximum.accumulate(hi))[:-1]
+    right = _area(np.minimum.accumulate(lo[::-1])[::-1], np.maximum.accumulate(hi[::-1])[::-1])[1:]
+    counts = np.arange(1, n)
+    cost = left * counts + right * (n - counts)
+    mid = int(np.argmin(cost)) + 1
+    return mid, part
 
 
 def _rows(n_texels: int) -> int:
