@@ -56,7 +56,9 @@ class Written:
 
     def describe(self) -> str:
         """``path``, or ``path (through the symlink to target)``."""
-        return f"{self.path} (through the symlink to {self.target})" if self.through_symlink else str(self.path)
+        if self.through_symlink:
+            return f"{self.path} (through the symlink to {self.target})"
+        return str(self.path)
 
 
 _HINTS = {

@@ -93,7 +93,8 @@ def edits():
 
     def rename(st, rng):
         i = rng.randrange(len(st.preset.lights))
-        st.edit("rename light", f"light{i}.name").lights[i].name = rng.choice(["key", "fill", "rim", "", "é ∞"])
+        name = rng.choice(["key", "fill", "rim", "", "é ∞"])
+        st.edit("rename light", f"light{i}.name").lights[i].name = name
 
     def recolour(st, rng):
         i = rng.randrange(len(st.preset.lights))
@@ -138,7 +139,10 @@ def edits():
         i = pick(_of(st, "spot"), rng)
         moved = rng.choice(["inner", "outer"])
         lt = st.edit("spot cone", f"light{i}.{moved}").lights[i]
-        a, b = (rng.uniform(0, 180), lt.outer_cone_deg) if moved == "inner" else (lt.inner_cone_deg, rng.uniform(0, 180))
+        if moved == "inner":
+            a, b = rng.uniform(0, 180), lt.outer_cone_deg
+        else:
+            a, b = lt.inner_cone_deg, rng.uniform(0, 180)
         lt.inner_cone_deg, lt.outer_cone_deg = order_cones(a, b, moved)
 
     def shadows(st, rng):
@@ -178,7 +182,8 @@ def edits():
 
     some = lambda st: bool(st.preset.lights)           # noqa: E731
     return [
-        ("add", lambda st: len(st.preset.lights) < 16, add), ("remove", lambda st: len(st.preset.lights) > 1, remove),
+        ("add", lambda st: len(st.preset.lights) < 16, add),
+        ("remove", lambda st: len(st.preset.lights) > 1, remove),
         ("duplicate", lambda st: 0 < len(st.preset.lights) < 16, duplicate), ("move", some, move),
         ("solo", some, solo), ("enable", some, enable), ("rename", some, rename), ("colour", some, recolour),
         ("intensity", some, intensity), ("temperature", some, temperature),
@@ -272,9 +277,11 @@ def test_soak_ten_thousand_edits(renderer, tmp_path):
     seconds = time.perf_counter() - t0
     growth = memory[-1] - memory[1]
     block_growth = blocks[-1] - blocks[len(blocks) // 2]
-    print(f"\n{ROUNDS * EDITS} edits in {seconds:.1f} s ({', '.join(f'{k} {v:.1f} s' for k, v in timing.items())}); GL objects {gl_start} -> {gl_end} (program cache "
+    parts = ", ".join(f"{k} {v:.1f} s" for k, v in timing.items())
+    print(f"\n{ROUNDS * EDITS} edits in {seconds:.1f} s ({parts}); GL objects {gl_start} -> {gl_end} (program cache "
           f"{cache_start} -> {cache_end}), dropped unreleased {dropped}; traced memory after rounds (KiB): "
-          f"{[m // 1024 for m in memory]}; allocated blocks {blocks[0]} -> {blocks[len(blocks) // 2]} -> {blocks[-1]}")
+          f"{[m // 1024 for m in memory]}; allocated blocks {blocks[0]} -> {blocks[len(blocks) // 2]} "
+          f"-> {blocks[-1]}")
     assert sum(used.values()) == ROUNDS * EDITS and len(used) == len(kinds), used   # every kind ran
     assert gl_end == gl_start and dropped == 0
     assert growth < 64 * 1024, f"traced memory grew {growth / 1024:.0f} KiB over the last rounds"

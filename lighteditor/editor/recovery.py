@@ -276,7 +276,8 @@ class Recovery:
     def discard(found: Found) -> None:
         remove_quietly(found.file)
         if found.lock is not None:
-            found.lock.release(remove=not any(found.lock.path.parent.glob(f"{_session_of(found.file)}.*.json")))
+            others = found.lock.path.parent.glob(f"{_session_of(found.file)}.*.json")
+            found.lock.release(remove=not any(others))
             found.lock = None
 
     @staticmethod
@@ -351,7 +352,8 @@ class RecoveryPrompt:
         imgui.text(found.describe())
         choice = ""
         if found.error:
-            imgui.text_colored(imgui.ImVec4(1, 0.4, 0.35, 1), f"the recovery copy cannot be read: {found.error}")
+            imgui.text_colored(imgui.ImVec4(1, 0.4, 0.35, 1),
+                               f"the recovery copy cannot be read: {found.error}")
         else:
             if imgui.button("Restore (Enter)") or imgui.is_key_pressed(imgui.Key.enter):
                 choice = "restore"
