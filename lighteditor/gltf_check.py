@@ -113,11 +113,12 @@ def check_document(doc: dict, max_buffer_bytes: int | None = None) -> None:
     """Nodes, children and scenes refer to nodes that exist; no node is its own ancestor
     (no cycles) and none has two parents (the spec's strict tree); the buffers declare
     at most ``max_buffer_bytes`` in all."""
-    for key in ("asset", "extensions", "extras"):     # (extras: the spec allows any value; readers need objects)
+    for key in ("asset", "extensions", "extras"):     # (extras may be anything; readers need objects)
         if doc.get(key) is not None and not isinstance(doc[key], dict):
             raise GltfStructureError(f"{key}: must be an object")
     for key in ("extensionsUsed", "extensionsRequired"):
-        if doc.get(key) is not None and not (isinstance(doc[key], list) and all(isinstance(x, str) for x in doc[key])):
+        v = doc.get(key)
+        if v is not None and not (isinstance(v, list) and all(isinstance(x, str) for x in v)):
             raise GltfStructureError(f"{key}: must be a list of names")
     for key in _ARRAYS:
         for i, item in enumerate(_list(doc, key)):
