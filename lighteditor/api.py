@@ -444,17 +444,19 @@ def linear_to_srgb(rgb: Sequence[float]) -> tuple[float, float, float]:
 
 # ---- glTF (KHR_lights_punctual) ---------------------------------------------------------------
 class GltfImportWarning(UserWarning):
-    """What :func:`import_gltf` mapped or skipped: a ``range`` turned into an Ogre row, a
-    light of an unknown type, a node without a usable light."""
+    """What :func:`import_gltf` mapped or skipped: a light's photometry (intensity / pi,
+    inverse square, its range, the cone's edge), a light of an unknown type, a light on no
+    node, a node without a usable light."""
 
 
 def import_gltf(path: str | os.PathLike[str], into: Preset | None = None) -> Preset:
     """The lights of a .gltf or .glb file (KHR_lights_punctual) as a preset.
 
     Node transforms are applied (-Z forward), the extension's defaults used, glTF's
-    half-angles in radians turned into full opening angles in degrees, and ``range``
-    mapped to the Ogre row with the nearest distance. Each such mapping, and whatever is
-    skipped, is a :class:`GltfImportWarning`. With ``into`` the lights are added to a copy
+    half-angles in radians turned into full opening angles in degrees, intensities divided
+    by pi, the falloff made inverse square and ``range`` kept (docs/interop.md). Each such
+    mapping, and whatever is skipped, is a :class:`GltfImportWarning`; a file with no
+    usable light raises ``GltfError``. With ``into`` the lights are added to a copy
     of that preset; otherwise to a new preset named after the file. A file that cannot be
     read raises ``GltfError`` (``lighteditor.GltfError``, a ValueError).
     """
@@ -470,8 +472,9 @@ def import_gltf(path: str | os.PathLike[str], into: Preset | None = None) -> Pre
 
 def export_gltf(preset: Preset | Sequence[Light], path: str | os.PathLike[str]) -> Path:
     """Write a preset's lights (or a list of lights) as .gltf (JSON) or .glb (binary),
-    atomically; returns the path. Cones become half-angles in radians, ``range`` the
-    distance where a light falls below one 8-bit step, and the exact light goes in
+    atomically; returns the path. Cones become half-angles in radians, intensity and
+    ``range`` those a KHR viewer shows closest to ours (exact for inverse-square lights, a
+    fit for others: ``lighteditor.gltf_lights.export_report``), and the exact light goes in
     ``extras`` (ambient lights, which glTF lacks, in the asset's), so
     :func:`import_gltf` reads our own files back exactly."""
     from .gltf_lights import export_lights

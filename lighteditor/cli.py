@@ -320,6 +320,10 @@ def _export_gltf(args) -> int:
     skipped = sum(1 for x in preset.lights if x.type == "ambient")
     print(f"wrote {path}: {len(preset.lights) - skipped} lights"
           + (f" ({skipped} ambient kept in extras: glTF has no ambient lights)" if skipped else ""))
+    from .gltf_lights import export_report
+
+    for line in export_report(preset.lights):      # the fit of each light (docs/interop.md)
+        print(f"  {line}", file=sys.stderr)
     return 0
 
 

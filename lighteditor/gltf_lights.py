@@ -1,18 +1,24 @@
 """Lights in and out of glTF 2.0 with the KHR_lights_punctual extension (pygltflib).
 
+The photometry (lighteditor/interop.py, docs/interop.md): our intensity = glTF intensity / pi
+(candela for point and spot lights, lux for directional ones), a glTF light falls off as
+the inverse square, ours as 1 / (Kc + Kl d + Kq d^2).
+
 Export: directional, point and spot lights become nodes (translation, and a rotation
 taking the node's -Z to the light's direction) that use lights of the extension.
 Cones become half-angles in radians (ours are full opening angles in degrees); colours
-are linear in both formats; intensity is carried over as is. Our attenuation has no
-glTF field: ``range`` is the distance where the light's contribution falls below one
-step of 8 bits (sRGB), and the exact light, as in our preset format, goes in the light's
-``extras`` (ambient lights, which glTF lacks, in the asset's ``extras``), so a round
-trip through our own importer is exact.
+are linear in both formats. Intensity and ``range`` are those of :func:`interop.fit_light`:
+exact for an inverse-square light (Kl = 0), a least-squares fit of the picture for any
+other; :func:`export_report` says how far each is off. The exact light, as in our preset
+format, goes in the light's ``extras`` (ambient lights, which glTF lacks, in the asset's
+``extras``), so a round trip through our own importer is exact.
 
 Import: every node of the default scene (or all scenes) with a light, its world
 transform applied to position and direction (-Z forward), the extension's defaults for
-missing fields, ``range`` mapped to the Ogre row with the nearest distance (the
-messages say which), and a clear message for whatever is skipped.
+missing fields, intensity / pi, inverse square (Kc = interop.IMPORT_KC, Kl = 0, Kq = 1),
+``range`` kept, and a message naming every light that is not taken as written (the
+glTF-Validator's rules for the extension are the checklist). A file whose lights are all
+unusable, or that has none, is a :class:`GltfError`.
 """
 
 from __future__ import annotations
@@ -24,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from .attenuation import OGRE_TABLE, one_step_linear, reach
+from .interop import IMPORT_KC, Fit, cone_difference, fit_light, from_gltf_intensity
 from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from .gltf_check import GltfStructureError, check_document, read_document
 from .models import MAX_BYTES
@@ -87,25 +94,48 @@ def gltf_range(light) -> float | None:
     return r if math.isfinite(r) and r > 0 else None
 
 
-def to_gltf(lights: list[Light]):
-    """A pygltflib GLTF2 holding ``lights`` as KHR_lights_punctual nodes."""
+def export_fits(lights: list[Light]) -> list[Fit | None]:
+    """Per light, the glTF intensity and range it is exported with (None: ambient, not glTF)."""
+    return [None if isinstance(x, AmbientLight) else fit_light(x) for x in lights]
+
+
+def export_report(lights: list[Light], fits: list[Fit | None] | None = None) -> list[str]:
+    """One line per exported light: what it became and how far a KHR viewer's picture is off."""
+    fits = export_fits(lights) if fits is None else fits
+    out = []
+    for i, (light, f) in enumerate(zip(lights, fits)):
+        label = light.name or f"lights[{i}] ({light.type})"
+        if f is None:
+            out.append(f"{label}: ambient: glTF has no ambient light; kept in the asset's extras only")
+            continue
+        line = f"{label}: {f.describe()}"
+        if isinstance(light, SpotLight):
+            line += (f"; cone edge: glTF squares it, ours is linear (up to "
+                     f"{100 * cone_difference(light.inner_cone_deg, light.outer_cone_deg):.0f} % of the light darker mid-edge)")
+        out.append(line)
+    return out
+
+
+def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None):
+    """A pygltflib GLTF2 holding ``lights`` as KHR_lights_punctual nodes (``fits``: from
+    :func:`export_fits`, computed when not given)."""
     from pygltflib import GLTF2, Asset, Node, Scene
 
+    fits = export_fits(lights) if fits is None else fits
     g = GLTF2(asset=Asset(version="2.0", generator="lighteditor"))
     defs, nodes, ambient = [], [], []
-    for light in lights:
+    for light, fit in zip(lights, fits):
         if isinstance(light, AmbientLight):
             ambient.append(_light_dict(light))
             continue
         d = {"type": light.type, "color": [float(c) for c in light.color],
-             "intensity": float(light.intensity), "extras": {"lighteditor": _light_dict(light)}}
+             "intensity": float(fit.intensity), "extras": {"lighteditor": _light_dict(light)}}
         if light.name:
             d["name"] = light.name
         node = Node(name=light.name or light.type, extensions={EXT: {"light": len(defs)}})
         if isinstance(light, (PointLight, SpotLight)):
-            rng = gltf_range(light)
-            if rng is not None:
-                d["range"] = rng
+            if fit.range is not None:
+                d["range"] = float(fit.range)
             node.translation = [float(v) for v in light.position]
         if isinstance(light, (DirectionalLight, SpotLight)):
             node.rotation = quaternion_from_minus_z(light.direction)
@@ -183,6 +213,8 @@ def import_lights(path: str | os.PathLike) -> tuple[list[Light], list[str]]:
         raise GltfError(f"{p}: not a readable glTF file")
     try:
         return _import(g, p)
+    except GltfError:
+        raise
     except _Invalid as e:
         raise GltfError(f"{p}: {e}") from None
     except (TypeError, ValueError, AttributeError, KeyError, IndexError) as e:
@@ -194,11 +226,12 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
     msgs: list[str] = []
     ext = (g.extensions or {}).get(EXT)
     if ext is None:
-        msgs.append(f"{p.name}: no {EXT} lights in this file")
-        return [], msgs
+        raise GltfError(f"{p}: no {EXT} lights in this file")
     defs = ext.get("lights") if isinstance(ext, dict) else None
     if not isinstance(defs, list):
         raise _Invalid(f"extensions.{EXT}.lights", "must be a list")
+    if EXT not in (g.extensionsUsed or []):
+        msgs.append(f"extensionsUsed: does not name {EXT} (the glTF-Validator's error): read anyway")
     lights: list[Light] = []
     extras = (g.extras or {}).get("lighteditor", {}) if isinstance(g.extras, dict) else {}
     if not isinstance(extras, dict) or not isinstance(extras.get("ambient", []), list):
@@ -214,6 +247,8 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         roots = [i for i in range(len(nodes)) if i not in children]
     stack = [(i, np.eye(4)) for i in roots]
     seen = set()
+    used: set[int] = set()
+    taken = 0
     while stack:
         i, parent = stack.pop(0)
         if not (isinstance(i, int) and 0 <= i < len(nodes)):
@@ -233,76 +268,157 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         k = ref_.get("light") if isinstance(ref_, dict) else None
         where = f"nodes[{i}].extensions.{EXT}.light"
         if not isinstance(k, int) or isinstance(k, bool) or not (0 <= k < len(defs)):
-            msgs.append(f"{where}: no light {k!r}: node skipped")
+            msgs.append(f"{where}: no light {k!r} (an unresolved reference): node skipped")
             continue
-        light = _light_from(defs[k], f"extensions.{EXT}.lights[{k}]", world, node.name, msgs)
-        if light is not None:
-            lights.append(light)
+        used.add(k)
+        path = f"extensions.{EXT}.lights[{k}]"
+        try:
+            light = _light_from(defs[k], path, world, node.name, msgs)
+        except _Invalid as e:
+            name = defs[k].get("name") if isinstance(defs[k], dict) else None
+            msgs.append(f"{e}: {f'light {name!r} ' if isinstance(name, str) and name else ''}skipped")
+            continue
+        lights.append(light)
+        taken += 1
+    for k, d in enumerate(defs):
+        if k not in used:
+            msgs.append(f"{_label(d, f'extensions.{EXT}.lights[{k}]')}: on no node of the scene "
+                        f"(a light needs a node for its place): skipped")
+    if taken == 0 and not lights:
+        skipped = [m for m in msgs if m.endswith("skipped")]
+        why = "; ".join(skipped + [m for m in msgs if m not in skipped]) if msgs else "the file defines no lights"
+        raise GltfError(f"{p}: no light could be imported: {why}")
     return lights, msgs
 
 
-def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light | None:
-    """The light, checked as a preset's light would be (finite, within 1e15, cones)."""
+def _label(d, path: str) -> str:
+    name = d.get("name") if isinstance(d, dict) else None
+    return f"{path} ({name!r})" if isinstance(name, str) and name else path
+
+
+def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light:
+    """The light, checked as a preset's light would be (finite, within 1e15, cones);
+    raises _Invalid naming the field for a light that cannot be taken."""
     light = _light_from_gltf(d, path, world, node_name, msgs)
-    if light is not None and not getattr(light, "cast_shadows", False):   # (extras: parsed already)
-        _parse_light(_light_dict(light), path, VERSION)   # raises _Invalid naming the field
+    _parse_light(_light_dict(light), path, VERSION)   # raises _Invalid naming the field
     return light
 
 
-def _light_from_gltf(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light | None:
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _ours_agrees(ours: Light, d: dict, world: np.ndarray) -> str | None:
+    """None when the glTF fields are what we would export for ``ours`` (the file was not
+    edited elsewhere since), else what differs."""
+    if ours.type != d.get("type"):
+        return "type"
+    fit = fit_light(ours)
+    want = {"color": list(ours.color), "intensity": fit.intensity}
+    if not np.allclose(d.get("color", [1, 1, 1]), want["color"], rtol=1e-6, atol=1e-9):
+        return "color"
+    if not math.isclose(float(d.get("intensity", 1.0)), want["intensity"], rel_tol=1e-6, abs_tol=1e-12):
+        return "intensity"
+    if isinstance(ours, (PointLight, SpotLight)):
+        rng = d.get("range")
+        if (rng is None) != (fit.range is None) or (rng is not None and not math.isclose(rng, fit.range, rel_tol=1e-6)):
+            return "range"
+        scale = 1.0 + float(np.abs(ours.position).max())
+        if not np.allclose(world[:3, 3], ours.position, rtol=0, atol=1e-9 * scale):
+            return "position"
+    if isinstance(ours, (DirectionalLight, SpotLight)):
+        f = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
+        if np.linalg.norm(f) < 1e-12 or np.dot(f / np.linalg.norm(f), np.asarray(ours.direction) /
+                                                np.linalg.norm(ours.direction)) < 1 - 1e-9:
+            return "direction"
+    if isinstance(ours, SpotLight):
+        spot = d.get("spot") if isinstance(d.get("spot"), dict) else {}
+        if not math.isclose(spot.get("outerConeAngle", -1.0), math.radians(ours.outer_cone_deg) / 2, rel_tol=1e-6):
+            return "spot.outerConeAngle"
+        if not math.isclose(spot.get("innerConeAngle", -1.0), math.radians(ours.inner_cone_deg) / 2,
+                            rel_tol=1e-6, abs_tol=1e-9):
+            return "spot.innerConeAngle"
+    return None
+
+
+def _light_from_gltf(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light:
     if not isinstance(d, dict):
-        msgs.append(f"{path}: not an object: skipped")
-        return None
+        raise _Invalid(path, "not an object")
     ours = (d.get("extras") or {}).get("lighteditor") if isinstance(d.get("extras"), dict) else None
     if isinstance(ours, dict):
-        return _parse_light(ours, f"{path}.extras.lighteditor", VERSION)   # exact round trip
+        light = _parse_light(ours, f"{path}.extras.lighteditor", VERSION)   # exact round trip
+        try:
+            differs = _ours_agrees(light, d, world)
+        except (TypeError, ValueError):
+            differs = "a field of the wrong kind"
+        if differs is None:
+            return light
+        msgs.append(f"{_label(d, path)}: extras.lighteditor (our exact light) disagrees with the glTF "
+                    f"{differs} (edited elsewhere?): the glTF fields are used")
     kind = d.get("type")
+    if kind is None:
+        raise _Invalid(f"{path}.type", "missing (the light has no type)")
     if kind not in ("directional", "point", "spot"):
-        msgs.append(f"{path}: unknown light type {kind!r}: skipped")
-        return None
+        raise _Invalid(f"{path}.type", f"unknown light type {_brief(kind)}")
     name = d.get("name") or node_name or kind
     if not isinstance(name, str):
         name = kind
+    label = _label(d, path)
     color = d.get("color", [1.0, 1.0, 1.0])
-    if (not isinstance(color, list) or len(color) != 3
-            or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) and c >= 0
-                       for c in color)):
+    if not isinstance(color, list) or len(color) != 3 or not all(_finite(c) and c >= 0 for c in color):
         raise _Invalid(f"{path}.color", f"must be 3 finite numbers >= 0, got {_brief(color)}")
+    if max(color) > 1:
+        msgs.append(f"{label}: color {_brief(color)} is above 1 (glTF's colours are 0..1): taken as written")
     intensity = _number(d, "intensity", path, 1.0)
     if intensity < 0:
         raise _Invalid(f"{path}.intensity", "must be >= 0")
-    common = dict(color=tuple(float(c) for c in color), intensity=intensity, name=str(name))
+    common = dict(color=tuple(float(c) for c in color), intensity=from_gltf_intensity(intensity), name=str(name))
     position = tuple(float(v) for v in world[:3, 3])
     forward = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
     n = np.linalg.norm(forward)
-    if n < 1e-12:
-        msgs.append(f"{path}: the node's transform collapses its direction: skipped")
-        return None
+    if not n >= 1e-12:
+        raise _Invalid(path, "the node's transform collapses its direction")
     direction = tuple(float(v) for v in forward / n)
+    if kind != "spot" and "spot" in d:
+        msgs.append(f"{label}: a {kind} light with a spot object: the spot object is ignored")
+    unit = "lux" if kind == "directional" else "cd"
     if kind == "directional":
+        if "range" in d:
+            msgs.append(f"{label}: a directional light has no range (the glTF-Validator's rule): range ignored")
+        msgs.append(f"{name}: directional {intensity:g} {unit} -> intensity {common['intensity']:.6g} (lux / pi)")
         return DirectionalLight(direction=direction, **common)
     rng = d.get("range")
     if rng is not None:
         rng = _number(d, "range", path, 0.0)
         if rng <= 0:
             raise _Invalid(f"{path}.range", "must be > 0")
-    row = nearest_ogre(rng)
-    msgs.append(f"{name}: range {'undefined (infinite)' if rng is None else f'{rng:g}'} "
-                f"-> attenuation Ogre {row.distance} ({row.constant:g}, {row.linear:g}, {row.quadratic:g})")
-    att = Attenuation(row.constant, row.linear, row.quadratic)
+    att = Attenuation(IMPORT_KC, 0.0, 1.0)
+    mapped = (f"{name}: {kind} {intensity:g} {unit} -> intensity {common['intensity']:.6g} (cd / pi), inverse square "
+              f"(Kc {IMPORT_KC:g}, Kl 0, Kq 1), {'no range' if rng is None else f'range {rng:g}'}")
     if kind == "point":
-        return PointLight(position=position, attenuation=att, **common)
-    spot = d.get("spot") or {}
+        msgs.append(mapped)
+        return PointLight(position=position, attenuation=att, range=rng, **common)
+    spot = d.get("spot")
+    if spot is None:
+        msgs.append(f"{label}: a spot light without its spot object (the schema requires one): "
+                    f"the extension's defaults (innerConeAngle 0, outerConeAngle pi/4) used")
+        spot = {}
     if not isinstance(spot, dict):
         raise _Invalid(f"{path}.spot", "must be an object")
     outer = _number(spot, "outerConeAngle", f"{path}.spot", math.pi / 4)
     inner = _number(spot, "innerConeAngle", f"{path}.spot", 0.0)
     if not (0 <= inner <= outer <= math.pi / 2 and outer > 0):
-        raise _Invalid(f"{path}.spot", f"needs 0 <= innerConeAngle <= outerConeAngle <= pi/2, got {inner}, {outer}")
-    return SpotLight(position=position, direction=direction, attenuation=att,
-                     inner_cone_deg=min(180.0, math.degrees(2 * inner)),
-                     outer_cone_deg=min(180.0, math.degrees(2 * outer)), **common)
+        raise _Invalid(f"{path}.spot", f"needs 0 <= innerConeAngle < outerConeAngle <= pi/2, got {inner:g}, {outer:g}")
+    if inner == outer:
+        msgs.append(f"{label}: innerConeAngle = outerConeAngle (the validator wants inner < outer): a hard edge")
+    inner_deg, outer_deg = min(180.0, math.degrees(2 * inner)), min(180.0, math.degrees(2 * outer))
+    msgs.append(f"{mapped}; cone {inner_deg:.4g} to {outer_deg:.4g} degrees (full angles); its edge is linear here, "
+                f"squared in glTF: up to {100 * cone_difference(inner_deg, outer_deg):.0f} % of the light "
+                f"brighter mid-edge here")
+    return SpotLight(position=position, direction=direction, attenuation=att, range=rng,
+                     inner_cone_deg=inner_deg, outer_cone_deg=outer_deg, **common)
 
 
-__all__ = ["GltfError", "export_lights", "import_lights", "to_gltf", "nearest_ogre", "gltf_range",
+__all__ = ["GltfError", "export_lights", "import_lights", "to_gltf", "nearest_ogre", "gltf_range", "export_fits",
+           "export_report",
            "PresetError"]

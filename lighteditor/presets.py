@@ -32,7 +32,8 @@ from .reads import TooLarge, read_limited
 from .writes import WriteError, Written, atomic_write
 
 FORMAT = "lighteditor-preset"
-VERSION = 1
+VERSION = 2          # the newest version this build writes; it reads every version in VERSIONS
+VERSIONS = (1, 2)    # 2 adds "cast_shadows", "range", "material.model_colors"; a file is saved as the lowest version that holds it
 LARGEST = 1e15   # magnitude limit of every number: the GPU computes in float32 (d^2 stays finite)
 
 
@@ -195,6 +196,9 @@ _LIGHT_KEYS = {
     "point": _COMMON | {"position", "attenuation"},
     "spot": _COMMON | {"position", "direction", "attenuation", "inner_cone_deg", "outer_cone_deg"},
 }
+_V2_LIGHT_KEYS = {"cast_shadows"}   # directional, point and spot lights, from version 2
+_V2_RANGE = {"range"}               # point and spot lights, from version 2 (glTF's window)
+_V2_MATERIAL = {"model_colors"}     # from version 2: a model's own base colours
 
 
 def _parse_attenuation(obj: dict, path: str) -> Attenuation:
@@ -209,11 +213,22 @@ def _parse_attenuation(obj: dict, path: str) -> Attenuation:
     )
 
 
-def _parse_light(v: Any, path: str) -> Light:
+def _parse_light(v: Any, path: str, version: int = 1) -> Light:
     if not isinstance(v, dict):
         raise _Invalid(path, f"must be an object, got {_kind(v)}")
     kind = _string(v, "type", path, choices=tuple(_LIGHT_KEYS))
-    _object(v, path, _LIGHT_KEYS[kind])
+    if "cast_shadows" in v:
+        if kind == "ambient":
+            raise _Invalid(_join(path, "cast_shadows"), "ambient lights cast no shadows")
+        if version < 2:
+            raise _Invalid(_join(path, "cast_shadows"), f'needs "version": 2 (this file says {version})')
+    if "range" in v:
+        if kind not in ("point", "spot"):
+            raise _Invalid(_join(path, "range"), f"{kind} lights have no range (point and spot lights only)")
+        if version < 2:
+            raise _Invalid(_join(path, "range"), f'needs "version": 2 (this file says {version})')
+    _object(v, path, _LIGHT_KEYS[kind] | (_V2_LIGHT_KEYS if version >= 2 and kind != "ambient" else set())
+            | (_V2_RANGE if version >= 2 and kind in ("point", "spot") else set()))
     common = dict(
         color=_vec3(v, "color", path, non_negative=True),
         intensity=_number(v, "intensity", path, default=1.0, minimum=0.0),
@@ -224,10 +239,14 @@ def _parse_light(v: Any, path: str) -> Light:
         common["temperature_k"] = _number(v, "temperature_k", path, minimum=KELVIN_MIN, maximum=KELVIN_MAX)
     if kind == "ambient":
         return AmbientLight(**common)
+    if kind != "ambient":
+        common["cast_shadows"] = _bool(v, "cast_shadows", path, False)
     if kind == "directional":
         return DirectionalLight(direction=_vec3(v, "direction", path, non_zero=True), **common)
     position = _vec3(v, "position", path)
     att = _parse_attenuation(v, path)
+    if "range" in v:
+        common["range"] = _number(v, "range", path, minimum=0.0, exclusive_min=True)
     if kind == "point":
         return PointLight(position=position, attenuation=att, **common)
     inner = _number(v, "inner_cone_deg", path, minimum=0.0, maximum=180.0)
@@ -256,8 +275,10 @@ def _parse(data: Any) -> Preset:
         raise _Invalid("format", f"must be {FORMAT!r}, got {_brief(data['format'])}")
     if "version" not in data:
         raise _Invalid("version", f"missing (expected {VERSION})")
-    if not _is_number(data["version"]) or data["version"] != VERSION:
-        raise _Invalid("version", f"unsupported version {data['version']!r} (this build reads {VERSION})")
+    if not _is_number(data["version"]) or data["version"] not in VERSIONS:
+        raise _Invalid("version", f"unsupported version {_brief(data['version'])} (this build reads "
+                       f"{' and '.join(str(x) for x in VERSIONS)})")
+    version = int(data["version"])
     _object(data, "", _TOP)
     if "recovery" in data:                       # checked, not kept: see editor/recovery.py
         r = _object(data["recovery"], "recovery", _RECOVERY)
@@ -303,13 +324,16 @@ def _parse(data: Any) -> Preset:
             raise _Invalid("camera.up", "must not be parallel to the view direction")
         preset.camera = cam
     if "material" in data:
-        m = _object(data["material"], "material", _MATERIAL)
+        if isinstance(data["material"], dict) and "model_colors" in data["material"] and version < 2:
+            raise _Invalid("material.model_colors", f'needs "version": 2 (this file says {version})')
+        m = _object(data["material"], "material", _MATERIAL | (_V2_MATERIAL if version >= 2 else set()))
         d = Material()
         preset.material = Material(
             diffuse=_vec3(m, "diffuse", "material", default=d.diffuse, non_negative=True),
             specular=_vec3(m, "specular", "material", default=d.specular, non_negative=True),
             shininess=_number(m, "shininess", "material", default=d.shininess, minimum=0.0,
                               exclusive_min=True),
+            model_colors=_bool(m, "model_colors", "material", False),
         )
     if "output" in data:
         o = _object(data["output"], "output", {"encoding"})
@@ -317,7 +341,7 @@ def _parse(data: Any) -> Preset:
     if "lights" in data:
         if not isinstance(data["lights"], list):
             raise _Invalid("lights", f"must be a list, got {_kind(data['lights'])}")
-        preset.lights = [_parse_light(v, f"lights[{i}]") for i, v in enumerate(data["lights"])]
+        preset.lights = [_parse_light(v, f"lights[{i}]", version) for i, v in enumerate(data["lights"])]
     return preset
 
 
@@ -406,7 +430,20 @@ def _light_dict(light: Light) -> dict:
     if isinstance(light, SpotLight):
         d["inner_cone_deg"] = light.inner_cone_deg
         d["outer_cone_deg"] = light.outer_cone_deg
+    if getattr(light, "cast_shadows", False):
+        d["cast_shadows"] = True
+    if getattr(light, "range", None) is not None:
+        d["range"] = light.range
     return d
+
+
+def format_version(preset: Preset) -> int:
+    """The lowest format version that holds ``preset`` (1 unless a light casts shadows or
+    has a range, or the material takes a model's own colours), so that files without the
+    newer fields stay readable by older builds."""
+    v2 = preset.material.model_colors or any(getattr(x, "cast_shadows", False) or getattr(x, "range", None)
+                                             is not None for x in preset.lights)
+    return 2 if v2 else 1
 
 
 def _rebase_model(preset: Preset, folder: Path) -> Preset:
@@ -427,13 +464,13 @@ def preset_to_dict(preset: Preset) -> dict:
     c, m = preset.camera, preset.material
     return {
         "format": FORMAT,
-        "version": VERSION,
+        "version": format_version(preset),
         "name": preset.name,
         "scene": {"model": preset.model} if preset.scene == "model" else preset.scene,
         "camera": {"position": list(c.position), "target": list(c.target), "up": list(c.up),
                    "fov_y_deg": c.fov_y_deg, "near": c.near, "far": c.far},
         "material": {"diffuse": list(m.diffuse), "specular": list(m.specular),
-                     "shininess": m.shininess},
+                     "shininess": m.shininess, **({"model_colors": True} if m.model_colors else {})},
         "output": {"encoding": preset.encoding},
         "background": list(preset.background),
         "lights": [_light_dict(light) for light in preset.lights],

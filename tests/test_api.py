@@ -343,7 +343,8 @@ def test_gltf_round_trip_and_warnings(tmp_path, example_doc):
     with pytest.warns(le.GltfImportWarning) as record:
         got = le.import_gltf(f, into=p)
     messages = [str(w.message) for w in record]
-    assert any("Ogre 13" in m for m in messages) and any("'area'" in m and "skipped" in m for m in messages)
+    assert any("inverse square" in m and "range 12" in m for m in messages)
+    assert any("'area'" in m and "skipped" in m for m in messages)
     assert len(got.lights) == len(p.lights) + 1 and got.lights[-1].position == (1.0, 2.0, 3.0)
     assert len(p.lights) == 4                      # ``into`` itself is not changed
     bad = tmp_path / "bad.gltf"

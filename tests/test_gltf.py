@@ -32,8 +32,10 @@ def test_export_follows_the_extension(tmp_path):
     spot = defs[2]
     assert spot["spot"]["outerConeAngle"] == pytest.approx(math.radians(35) / 2)
     assert spot["spot"]["innerConeAngle"] == pytest.approx(math.radians(25) / 2)
-    # range: where Ogre 50 at intensity 1 falls below one 8-bit step of sRGB near black
-    assert 200 < defs[1]["range"] < 400
+    # intensity: the directional light's exactly pi times ours (lux); the Ogre 50 point light's
+    # fitted (candela, about pi / Kq times ours for the far field, less for the near field)
+    assert defs[0]["intensity"] == pytest.approx(math.pi * p.lights[1].intensity)
+    assert 0.3 * math.pi / 0.032 < defs[1]["intensity"] < math.pi / 0.032
     nodes = doc["nodes"]
     assert nodes[1]["translation"] == [2.0, 1.5, 1.0]
     # the spot node's rotation takes -Z to the spot's direction
@@ -81,13 +83,17 @@ def test_hand_written_rotated_spot(tmp_path):
     assert np.allclose(spot.direction, (0, 1, 0), atol=1e-12)
     assert spot.inner_cone_deg == pytest.approx(math.degrees(0.4))
     assert spot.outer_cone_deg == pytest.approx(math.degrees(1.2))
-    assert spot.color == (1.0, 0.5, 0.25) and spot.intensity == 3.0
-    assert (spot.attenuation.linear, spot.attenuation.quadratic) == (0.35, 0.44)     # Ogre 13 ~ 12
-    assert np.allclose(bulb.position, (11, 2, 3)) and bulb.intensity == 1.0 and bulb.color == (1, 1, 1)
-    assert bulb.attenuation.quadratic == 0.000007                                     # no range: Ogre 3250
-    assert any("range 12 -> attenuation Ogre 13" in m for m in messages)
-    assert any("undefined (infinite) -> attenuation Ogre 3250" in m for m in messages)
-    assert any("unknown light type 'area': skipped" in m for m in messages)
+    assert spot.color == (1.0, 0.5, 0.25) and spot.intensity == pytest.approx(3.0 / math.pi)    # cd / pi
+    # inverse square, as every glTF viewer shows it, and the file's own range
+    assert (spot.attenuation.constant, spot.attenuation.linear, spot.attenuation.quadratic) == (1e-4, 0.0, 1.0)
+    assert spot.range == 12.0
+    assert np.allclose(bulb.position, (11, 2, 3)) and bulb.intensity == pytest.approx(1 / math.pi)
+    assert bulb.color == (1, 1, 1) and bulb.range is None
+    assert any("spot 3 cd -> intensity 0.95493 (cd / pi), inverse square (Kc 0.0001, Kl 0, Kq 1), range 12" in m
+               for m in messages)
+    assert any("squared in glTF" in m for m in messages)
+    assert any("bulb: point 1 cd" in m and "no range" in m for m in messages)
+    assert any("lights[2].type: unknown light type 'area': skipped" in m for m in messages)
 
 
 def test_spot_defaults_and_bad_content(tmp_path):
@@ -97,9 +103,11 @@ def test_spot_defaults_and_bad_content(tmp_path):
     lights, messages = import_lights(_write(tmp_path, doc))
     assert lights[0].outer_cone_deg == pytest.approx(90.0) and lights[0].inner_cone_deg == 0.0
     assert np.allclose(lights[0].direction, (0, 0, -1))
-    assert any("nodes[1].extensions.KHR_lights_punctual.light: no light 9: node skipped" in m for m in messages)
+    assert any("nodes[1].extensions.KHR_lights_punctual.light: no light 9 (an unresolved reference): node skipped" in m
+               for m in messages)
+    assert any("a spot light without its spot object" in m for m in messages)
     doc["extensions"]["KHR_lights_punctual"]["lights"][0]["color"] = [1, -1, 0]
-    with pytest.raises(GltfError, match=r"scene.gltf: extensions.KHR_lights_punctual.lights\[0\].color"):
+    with pytest.raises(GltfError, match=r"scene.gltf: no light could be imported: extensions.KHR_lights_punctual.lights\[0\].color"):
         import_lights(_write(tmp_path, doc))
     (tmp_path / "bad.glb").write_bytes(b"not a glb")
     with pytest.raises(GltfError, match="bad.glb: not a readable glTF file"):

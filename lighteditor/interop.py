@@ -1,0 +1,264 @@
+"""Photometry between our lights and glTF's KHR_lights_punctual, written once.
+
+Our lights are the seed's: a unitless intensity I shown as ``kd * I * att(d) * spot``
+with ``att(d) = 1 / (Kc + Kl d + Kq d^2)``. A glTF (PBR) viewer shows a Lambert surface
+as ``kd / pi * E``, E the irradiance ``I_gltf * window(d) / d^2 * spot^2`` (candela for
+point and spot lights, lux for directional ones). So, both ways:
+
+* **intensity**: ``ours = gltf / pi`` (:func:`from_gltf_intensity`, :func:`to_gltf_intensity`);
+* **falloff**: a glTF light is inverse square, ours with ``Kl = 0, Kq = 1`` and the small
+  ``Kc = IMPORT_KC`` (1e-4, the clamp ``max(d^2, 1e-4)`` Filament and others use near a
+  light, so nothing is infinite at d = 0); a glTF ``range`` is kept as our ``range``;
+* **cone**: half-angles in radians there, full angles in degrees here; glTF squares its
+  smooth edge (:func:`khr_spot`), ours is linear (:func:`our_spot`): the one thing we cannot
+  say exactly.
+
+Export writes, for a light that is already inverse square (``Kl = 0``), the exact
+``I_gltf = pi * I / Kq`` and its own range; for any other light a fit (:func:`fit_light`):
+the glTF intensity and range that minimise the squared error, in 8-bit steps of the sRGB
+picture, between our falloff and the KHR spec's recommended one over the distances where
+the light shows (out to 1.25 times its reach). :class:`Fit` says how far off the result
+is. Numpy only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .attenuation import one_step_linear, reach
+
+IMPORT_KC = 1e-4          # Kc of an imported inverse-square light (world units squared)
+GLTF_PER_OURS = math.pi   # glTF intensity (cd, lux) per unit of ours
+STEP = 1.0 / 255.0        # one 8-bit step of the encoded picture
+
+
+def to_gltf_intensity(ours: float) -> float:
+    """glTF intensity (cd or lux) that a PBR viewer shows as bright as our ``ours``."""
+    return ours * GLTF_PER_OURS
+
+
+def from_gltf_intensity(gltf: float) -> float:
+    """Our intensity for a glTF intensity (cd or lux): ``gltf / pi``."""
+    return gltf / GLTF_PER_OURS
+
+
+# ---- the two models, side by side (numpy, d in world units) ----------------------------------
+def our_falloff(d, kc: float, kl: float, kq: float, range_: float | None = None):
+    """Our attenuation, windowed by ``clamp(1 - (d/range)^4, 0, 1)^2`` where there is a range."""
+    d = np.asarray(d, dtype=np.float64)
+    a = 1.0 / (kc + kl * d + kq * d * d)
+    if range_ is not None:
+        x = d / range_
+        a = a * np.clip(1.0 - x ** 4, 0.0, 1.0) ** 2
+    return a
+
+
+def khr_falloff(d, range_: float | None = None, d2_min: float = IMPORT_KC):
+    """The KHR spec's recommended falloff: ``max(min(1 - (d/range)^4, 1), 0) / d^2`` (no
+    square on the window; three.js and Filament square it, as we do), 1/d^2 without a range;
+    d^2 clamped at ``d2_min`` as viewers do near the light."""
+    d = np.asarray(d, dtype=np.float64)
+    a = 1.0 / np.maximum(d * d, d2_min)
+    if range_ is not None:
+        a = a * np.clip(1.0 - (d / range_) ** 4, 0.0, 1.0)
+    return a
+
+
+def our_spot(cos_theta, inner_deg: float, outer_deg: float):
+    """Our cone: linear in cos between cos(outer/2) and cos(inner/2) (full angles in degrees)."""
+    ci, co = math.cos(math.radians(inner_deg) / 2), math.cos(math.radians(outer_deg) / 2)
+    c = np.asarray(cos_theta, dtype=np.float64)
+    if ci - co < 1e-6:
+        return (c >= co).astype(np.float64)
+    return np.clip((c - co) / (ci - co), 0.0, 1.0)
+
+
+def khr_spot(cos_theta, inner_rad: float, outer_rad: float):
+    """The KHR spec's reference cone (half-angles in radians): the linear ramp, squared."""
+    scale = 1.0 / max(0.001, math.cos(inner_rad) - math.cos(outer_rad))
+    offset = -math.cos(outer_rad) * scale
+    t = np.clip(np.asarray(cos_theta, dtype=np.float64) * scale + offset, 0.0, 1.0)
+    return t * t
+
+
+def srgb8(linear):
+    """Clamp, encode as sRGB, in units of 8-bit steps (float, not rounded)."""
+    c = np.clip(np.asarray(linear, dtype=np.float64), 0.0, 1.0)
+    e = np.where(c < 0.0031308, c * 12.92, 1.055 * np.power(np.maximum(c, 0.0031308), 1 / 2.4) - 0.055)
+    return e * 255.0
+
+
+# ---- the fit ---------------------------------------------------------------------------------
+@dataclass
+class Fit:
+    """glTF intensity and range for one of our lights, and how far a KHR viewer's picture is
+    from ours: the largest and root-mean-square difference in 8-bit steps (sRGB), over
+    distances 0 to 1.25 times the light's reach, at kd = 1 and normal incidence (the brightest
+    a surface gets from it), for the light's brightest channel."""
+
+    intensity: float            # glTF: candela (point, spot) or lux (directional)
+    range: float | None         # glTF range (world units), None: infinite
+    max_steps: float
+    rms_steps: float
+    exact: bool                 # inverse square already: no fit was needed
+    method: str                 # "exact", "inverse square", "fit"
+
+    def describe(self) -> str:
+        rng = "no range" if self.range is None else f"range {self.range:.4g}"
+        return (f"{self.method}: intensity {self.intensity:.4g}, {rng}; a KHR viewer differs by up to "
+                f"{self.max_steps:.1f} steps (rms {self.rms_steps:.2f}) of 8 bits")
+
+
+def light_reach(kc, kl, kq, peak: float, range_: float | None = None) -> float:
+    """Distance where ``peak * att`` falls below one 8-bit step of sRGB (inf: never)."""
+    r = reach(kc, kl, kq, peak, one_step_linear("srgb"))
+    return min(r, range_) if range_ is not None else r
+
+
+def _distances(reach_: float) -> np.ndarray:
+    far = 1.25 * reach_ if math.isfinite(reach_) and reach_ > 0 else 1e4
+    return np.concatenate([np.linspace(0.0, far, 200)[1:], np.geomspace(1e-3, far, 60)])
+
+
+@functools.lru_cache(maxsize=4096)
+def _fit_cached(kc: float, kl: float, kq: float, peak: float, range_: float | None) -> Fit:
+    return _fit_falloff(kc, kl, kq, peak, range_)
+
+
+def fit_falloff(kc: float, kl: float, kq: float, peak: float, range_: float | None = None) -> Fit:
+    """glTF (intensity, range) for our falloff of brightest radiance ``peak`` (intensity times
+    the largest colour channel), in units of ``peak``: see :func:`fit_light`. Cached."""
+    f = _fit_cached(float(kc), float(kl), float(kq), float(peak), None if range_ is None else float(range_))
+    return dataclasses.replace(f)
+
+
+def _fit_falloff(kc: float, kl: float, kq: float, peak: float, range_: float | None = None) -> Fit:
+    r = light_reach(kc, kl, kq, peak, range_)
+    d = _distances(r)
+    ours = srgb8(peak * our_falloff(d, kc, kl, kq, range_))
+
+    def err(s, R):
+        theirs = srgb8(s[..., None] * khr_falloff(d, None if R is None else R[..., None]))
+        return theirs - ours
+
+    if kl == 0.0 and (kc <= IMPORT_KC * (1 + 1e-9) * kq or kc == 0.0):
+        s = peak / kq                      # 1 / (Kq d^2): exact, and the range is ours
+        e = err(np.array(s), None if range_ is None else np.array(range_))
+        method = "exact" if kc == IMPORT_KC * kq or kc == 0.0 else "inverse square"
+        return Fit(s, range_, float(np.abs(e).max()), float(np.sqrt(np.mean(e * e))), True, method)
+    # a grid in log intensity and log range (plus "no range"), refined three times around the best
+    far = peak / kq if kq > 0 else peak / max(kl, 1e-12)
+    base_r = r if math.isfinite(r) and r > 0 else 1e3
+    best = None
+    s_lo, s_hi, r_lo, r_hi = far * 1e-3, far * 10, base_r * 0.2, base_r * 20
+    for _ in range(4):
+        ss = np.geomspace(s_lo, s_hi, 32)
+        rr = np.geomspace(r_lo, r_hi, 32)
+        S, R = np.meshgrid(ss, rr, indexing="ij")
+        e = err(S.reshape(-1), R.reshape(-1))
+        cost = np.mean(e * e, axis=1)
+        k = int(np.argmin(cost))
+        cand = (float(cost[k]), float(S.reshape(-1)[k]), float(R.reshape(-1)[k]))
+        e_inf = err(ss, None)
+        c_inf = np.mean(e_inf * e_inf, axis=1)
+        j = int(np.argmin(c_inf))
+        if c_inf[j] < cand[0]:
+            cand = (float(c_inf[j]), float(ss[j]), None)
+        if best is None or cand[0] < best[0]:
+            best = cand
+        _, s0, r0 = best
+        ks = (s_hi / s_lo) ** (2.0 / 31)
+        s_lo, s_hi = s0 / ks, s0 * ks
+        if r0 is not None:
+            kr = (r_hi / r_lo) ** (2.0 / 31)
+            r_lo, r_hi = r0 / kr, r0 * kr
+    _, s, R = best
+    e = err(np.array([s]), None if R is None else np.array([R]))[0]
+    return Fit(s, R, float(np.abs(e).max()), float(np.sqrt(np.mean(e * e))), False, "fit")
+
+
+def fit_light(light) -> Fit:
+    """The glTF intensity and range of one of our directional, point or spot lights."""
+    peak_colour = max(light.color) if max(light.color) > 0 else 1.0
+    if light.type == "directional":
+        return Fit(to_gltf_intensity(light.intensity), None, 0.0, 0.0, True, "exact")
+    a = light.attenuation
+    peak = light.intensity * peak_colour
+    if peak <= 0:
+        # nothing shows: the intensity converts as an inverse-square light would
+        return Fit(to_gltf_intensity(light.intensity) / max(a.quadratic, 1e-12), light.range, 0.0, 0.0,
+                   a.linear == 0, "exact" if a.linear == 0 else "fit")
+    f = fit_falloff(a.constant, a.linear, a.quadratic, peak, light.range)
+    f.intensity = to_gltf_intensity(f.intensity / peak_colour)
+    return f
+
+
+def cone_difference(inner_deg: float, outer_deg: float) -> float:
+    """Largest difference between our linear cone edge and glTF's squared one (0..0.25)."""
+    c = np.cos(np.linspace(0.0, math.radians(outer_deg) / 2, 2001))
+    return float(np.abs(our_spot(c, inner_deg, outer_deg)
+                        - khr_spot(c, math.radians(inner_deg) / 2, math.radians(outer_deg) / 2)).max())
+
+
+# ---- an independent KHR viewer for plane scenes ------------------------------------------------
+def khr_plane_image(doc: dict, camera, width: int, height: int, kd, background, encoding: str = "srgb"):
+    """8-bit image of the plane y = 0 (|x|, |z| <= 50, normal +y) lit by a glTF document's
+    KHR_lights_punctual lights with the spec's recommended formulas: Lambert ``kd / pi * E``,
+    the windowed inverse square, the squared smooth cone. Reads only the glTF JSON (node
+    translations and rotations at the root, as our exporter writes them)."""
+    from .camera import basis      # the camera's rays only; no lighting code is shared
+
+    fwd_right_up = basis(camera)
+    right, up, back = fwd_right_up
+    E = np.asarray(camera.position, dtype=np.float64)
+    t = math.tan(math.radians(camera.fov_y_deg) / 2)
+    aspect = width / height
+    xs = ((np.arange(width) + 0.5) / width * 2 - 1) * t * aspect
+    ys = (1 - (np.arange(height) + 0.5) / height * 2) * t
+    D = (-back)[None, None] + xs[None, :, None] * right[None, None] + ys[:, None, None] * up[None, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tt = -E[1] / D[..., 1]
+    P = E + tt[..., None] * D
+    hit = (tt > 0) & (np.abs(P[..., 0]) <= 50) & (np.abs(P[..., 2]) <= 50)
+    N = np.array([0.0, 1.0, 0.0])
+    irr = np.zeros(P.shape)
+    defs = doc["extensions"]["KHR_lights_punctual"]["lights"]
+    for node in doc.get("nodes", []):
+        ref_ = (node.get("extensions") or {}).get("KHR_lights_punctual")
+        if ref_ is None:
+            continue
+        light = defs[ref_["light"]]
+        col = np.asarray(light.get("color", [1, 1, 1]), dtype=np.float64) * light.get("intensity", 1.0)
+        pos = np.asarray(node.get("translation", [0, 0, 0]), dtype=np.float64)
+        x, y, z, w = node.get("rotation", [0, 0, 0, 1])
+        fwd = -np.array([2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)])   # R @ (0,0,-1)
+        if light["type"] == "directional":
+            L = np.broadcast_to(-fwd, P.shape)
+            fall = np.ones(P.shape[:2])
+        else:
+            Lv = pos - P
+            dist = np.linalg.norm(Lv, axis=-1)
+            L = Lv / np.maximum(dist, 1e-30)[..., None]
+            fall = khr_falloff(dist, light.get("range"))
+            if light["type"] == "spot":
+                s = light.get("spot", {})
+                fall = fall * khr_spot(np.sum(-L * fwd, axis=-1), s.get("innerConeAngle", 0.0),
+                                       s.get("outerConeAngle", math.pi / 4))
+        cos = np.maximum(np.sum(L * N, axis=-1), 0.0)
+        irr += col * (fall * cos)[..., None]
+    linear = np.asarray(kd, dtype=np.float64) / math.pi * irr
+    linear = np.where(hit[..., None], linear, np.asarray(background, dtype=np.float64))
+    c = np.clip(linear, 0, 1)
+    if encoding == "srgb":
+        c = np.where(c < 0.0031308, c * 12.92, 1.055 * np.power(np.maximum(c, 0.0031308), 1 / 2.4) - 0.055)
+    return np.rint(c * 255).astype(np.uint8), hit
+
+
+__all__ = ["IMPORT_KC", "Fit", "fit_light", "fit_falloff", "to_gltf_intensity", "from_gltf_intensity",
+           "our_falloff", "khr_falloff", "our_spot", "khr_spot", "cone_difference", "khr_plane_image",
+           "light_reach"]
