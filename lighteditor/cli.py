@@ -341,10 +341,10 @@ def _import_gltf(args) -> int:
     preset = _load(args.into) if args.into else Preset(name=Path(args.gltf).stem)
     preset.lights += lights
     try:
-        save(preset, args.output)
+        written = save(preset, args.output)
     except PresetError as e:
         raise CliError(str(e)) from None
-    print(f"wrote {args.output}: {len(lights)} lights from {args.gltf}")
+    print(f"wrote {written.describe()}: {len(lights)} lights from {args.gltf}")
     return 0
 
 

@@ -252,3 +252,17 @@ def test_cli_export_into_a_folder_path_is_one_line(tmp_path, capsys):
     assert main(["export-gltf", str(ROOT / "presets" / "three_lights.json"), "-o", str(tmp_path / "out.gltf")]) == 1
     err = capsys.readouterr().err
     assert err == f"lighteditor: {tmp_path / 'out.gltf'}: cannot write: is a folder, not a file\n"
+
+
+def test_editor_save_says_it_wrote_through_a_symlink(tmp_path, example_doc):
+    from lighteditor.editor.state import EditorState
+
+    real = tmp_path / "real.json"
+    real.write_text(json.dumps(example_doc))
+    (tmp_path / "link.json").symlink_to(real)
+    st = EditorState(preset=None)     # type: ignore[arg-type]
+    assert st.open(tmp_path / "link.json")
+    st.edit("light intensity").lights[0].intensity = 3.0
+    assert st.save()
+    assert st.message == f"saved {tmp_path / 'link.json'} (through the symlink to {real.resolve()})"
+    assert (tmp_path / "link.json").is_symlink() and json.loads(real.read_text())["lights"][0]["intensity"] == 3.0

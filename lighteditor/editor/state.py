@@ -184,14 +184,14 @@ class EditorState:
             self.last_error = "no file name: use Save As"
             return False
         try:
-            presets.save(self.preset, target)
+            written = presets.save(self.preset, target)
         except presets.PresetError as e:
             self.last_error = str(e)
             return False
         self.path = target
         self.history.mark_saved()
         self.last_error = ""
-        self.message = f"saved {target}"
+        self.message = f"saved {written.describe()}"      # says so when through a symlink
         self.settings.add_recent(target)
         return True
 
