@@ -63,6 +63,8 @@ def read_document(data: bytes, binary: bool) -> dict:
         raise GltfStructureError(f"not valid JSON: {e.msg} (line {e.lineno}, column {e.colno})") from None
     if _too_deep(doc, MAX_DEPTH):
         raise GltfStructureError(f"the JSON is nested deeper than {MAX_DEPTH} levels")
+    if _huge_integer(doc):
+        raise GltfStructureError("the JSON has an integer beyond 2^63 (no glTF number is that large)")
     if not isinstance(doc, dict):
         raise GltfStructureError("the document must be a JSON object")
     return doc
@@ -94,6 +96,17 @@ def _brief(v: Any) -> str:
     r = reprlib.Repr()
     r.maxlevel, r.maxstring, r.maxother, r.maxlist, r.maxdict = 2, 30, 30, 4, 4
     return r.repr(v)
+
+
+def _huge_integer(data: Any) -> bool:
+    stack = [data]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, int) and not isinstance(v, bool) and abs(v) >= 2**63:
+            return True
+        if isinstance(v, (list, dict)):
+            stack.extend(v.values() if isinstance(v, dict) else v)
+    return False
 
 
 def _index(v: Any) -> bool:

@@ -71,6 +71,17 @@ def _join(path: str, key: str | int) -> str:
     return f"{path}.{key}" if path else key
 
 
+def _finite(v: float | int) -> bool:
+    """Finite; an int is (JSON integers have any number of digits: no float conversion)."""
+    return isinstance(v, int) or math.isfinite(v)
+
+
+def _big(v: float | int) -> str:
+    if isinstance(v, int):
+        return f"{v:g}" if abs(v) < 1e300 else f"an integer of {len(str(abs(v)))} digits"
+    return f"{v:g}"
+
+
 def _is_number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
@@ -85,10 +96,10 @@ def _number(obj: dict, key: str, path: str, *, default: Any = None, minimum: flo
     v = obj[key]
     if not _is_number(v):
         raise _Invalid(p, f"must be a number, got {_kind(v)}")
-    if not math.isfinite(v):
+    if not _finite(v):
         raise _Invalid(p, f"must be a finite number, got {v}")
     if abs(v) > LARGEST:
-        raise _Invalid(p, f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {v:g}")
+        raise _Invalid(p, f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {_big(v)}")
     v = float(v)
     if minimum is not None:
         if exclusive_min and v <= minimum:
@@ -129,10 +140,11 @@ def _vec3(obj: dict, key: str, path: str, *, default: Any = None, non_negative: 
     for i, c in enumerate(v):
         if not _is_number(c):
             raise _Invalid(_join(p, i), f"must be a number, got {_kind(c)}")
-        if not math.isfinite(c):
+        if not _finite(c):
             raise _Invalid(_join(p, i), f"must be a finite number, got {c}")
         if abs(c) > LARGEST:
-            raise _Invalid(_join(p, i), f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {c:g}")
+            raise _Invalid(_join(p, i), f"must be at most {LARGEST:g} in size (the GPU computes in float32), "
+                                        f"got {_big(c)}")
         if non_negative and c < 0:
             raise _Invalid(_join(p, i), "must be >= 0")
         out.append(float(c))

@@ -40,7 +40,8 @@ def one_line(e: Exception) -> None:
 
 # ---- JSON values ------------------------------------------------------------------------------
 numbers = st.one_of(st.integers(-10**20, 10**20), st.floats(allow_nan=True, allow_infinity=True),
-                    st.sampled_from([0, -0.0, 1, -1, 1e15, 1e16, 1e-300, 180, 1000, 40000, 0.5]))
+                    st.sampled_from([0, -0.0, 1, -1, 1e15, 1e16, 1e-300, 180, 1000, 40000, 0.5,
+                                     10**400, -10**30]))      # JSON integers of any size (found: OverflowError)
 scalars = st.one_of(st.none(), st.booleans(), numbers,
                     st.text(max_size=12), st.sampled_from(["point", "spot", "directional", "ambient",
                                                            "lighteditor-preset", "plane", "showcase",

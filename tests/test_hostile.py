@@ -27,6 +27,11 @@ def one_line_naming(message: str, path: Path) -> None:
 
 # ---- presets ---------------------------------------------------------------------------
 PRESET_CASES = {
+    "huge_integer.json": ('{"format": "lighteditor-preset", "version": 1, "background": [1' + "0" * 400 + ', 0, 0]}',
+                          "background[0]: must be at most 1e+15 in size (the GPU computes in float32), "
+                          "got an integer of 401 digits"),
+    "longer_integer.json": ('{"format": "lighteditor-preset", "version": 1, "name": 1' + "0" * 5000 + "}",
+                            "Exceeds the limit"),
     "deep.json": ("[" * 200_000, "nested deeper than 32 levels"),
     "deep_object.json": ('{"a":' * 100_000 + "1" + "}" * 100_000, "nested deeper than 32 levels"),
     "deep_in_light.json": (None, "nested deeper than 32 levels"),
@@ -232,6 +237,7 @@ GLTF_LIGHT_CASES = {
                      "nodes": [{"children": [2]}, {"children": [2]}, {}]}, "two parents"),
     "bad_scene": ({**_lights_doc(), "scene": 7}, "scene: no scene 7"),
     "bad_child": ({**_lights_doc(), "nodes": [{"children": [5]}]}, "no node 5"),
+    "huge_integer": (_lights_doc(intensity=10**400), "integer beyond 2^63"),
 }
 
 
