@@ -17,7 +17,7 @@ Export writes, for a light that is already inverse square (``Kl = 0``), the exac
 ``I_gltf = pi * I / Kq`` and its own range; for any other light a fit (:func:`fit_light`):
 the glTF intensity and range that minimise the squared error, in 8-bit steps of the sRGB
 picture, between our falloff and the KHR spec's recommended one over the distances where
-the light shows (out to 1.25 times its reach). :class:`Fit` says how far off the result
+the light shows (evenly spaced, out to 1.25 times its reach) and four surface responses. :class:`Fit` says how far off the result
 is. Numpy only.
 """
 
@@ -97,9 +97,9 @@ def srgb8(linear):
 @dataclass
 class Fit:
     """glTF intensity and range for one of our lights, and how far a KHR viewer's picture is
-    from ours: the largest and root-mean-square difference in 8-bit steps (sRGB), over
-    distances 0 to 1.25 times the light's reach, at kd = 1 and normal incidence (the brightest
-    a surface gets from it), for the light's brightest channel."""
+    from ours: the root-mean-square difference in 8-bit steps (sRGB) for the light's
+    brightest channel over evenly spaced distances from 0 to 1.25 times the light's reach
+    (what the fit minimises), and the largest also over log-spaced ones down to 1/10^4 of it, for surfaces whose kd * cos(incidence) is 1, 0.5, 0.25 and 0.1."""
 
     intensity: float            # glTF: candela (point, spot) or lux (directional)
     range: float | None         # glTF range (world units), None: infinite
@@ -120,9 +120,13 @@ def light_reach(kc, kl, kq, peak: float, range_: float | None = None) -> float:
     return min(r, range_) if range_ is not None else r
 
 
+RESPONSES = (1.0, 0.5, 0.25, 0.1)    # kd * cos(angle of incidence) the fit is measured at
+
+
 def _distances(reach_: float) -> np.ndarray:
+    """Evenly spaced distances (the light's reach counts as its near field does) out to 1.25 reach."""
     far = 1.25 * reach_ if math.isfinite(reach_) and reach_ > 0 else 1e4
-    return np.concatenate([np.linspace(0.0, far, 200)[1:], np.geomspace(1e-3, far, 60)])
+    return np.linspace(0.0, far, 161)[1:]
 
 
 @functools.lru_cache(maxsize=4096)
@@ -139,18 +143,28 @@ def fit_falloff(kc: float, kl: float, kq: float, peak: float, range_: float | No
 
 def _fit_falloff(kc: float, kl: float, kq: float, peak: float, range_: float | None = None) -> Fit:
     r = light_reach(kc, kl, kq, peak, range_)
-    d = _distances(r)
-    ours = srgb8(peak * our_falloff(d, kc, kl, kq, range_))
+    k = np.asarray(RESPONSES)
 
-    def err(s, R):
-        theirs = srgb8(s[..., None] * khr_falloff(d, None if R is None else R[..., None]))
-        return theirs - ours
+    def grid(d):
+        ours = srgb8(peak * np.outer(k, our_falloff(d, kc, kl, kq, range_)).reshape(-1))
+        return ours, np.tile(d, len(k)), np.repeat(k, len(d))
+
+    ours, dd, kk = grid(_distances(r))
+    far = 1.25 * r if math.isfinite(r) and r > 0 else 1e4
+    # the reported error also looks closely at the near field (log-spaced from far / 10^4)
+    r_ours, r_dd, r_kk = grid(np.concatenate([_distances(r), np.geomspace(far * 1e-4, far, 200)]))
+
+    def err(s, R, report=False):
+        o, d_, k_ = (r_ours, r_dd, r_kk) if report else (ours, dd, kk)
+        theirs = srgb8(s[..., None] * k_ * khr_falloff(d_, None if R is None else R[..., None]))
+        return theirs - o
 
     if kl == 0.0 and (kc <= IMPORT_KC * (1 + 1e-9) * kq or kc == 0.0):
         s = peak / kq                      # 1 / (Kq d^2): exact, and the range is ours
-        e = err(np.array(s), None if range_ is None else np.array(range_))
+        R0 = None if range_ is None else np.array(range_)
+        e, e_all = err(np.array(s), R0), err(np.array(s), R0, report=True)
         method = "exact" if kc == IMPORT_KC * kq or kc == 0.0 else "inverse square"
-        return Fit(s, range_, float(np.abs(e).max()), float(np.sqrt(np.mean(e * e))), True, method)
+        return Fit(s, range_, float(np.abs(e_all).max()), float(np.sqrt(np.mean(e * e))), True, method)
     # a grid in log intensity and log range (plus "no range"), refined three times around the best
     far = peak / kq if kq > 0 else peak / max(kl, 1e-12)
     base_r = r if math.isfinite(r) and r > 0 else 1e3
@@ -178,8 +192,9 @@ def _fit_falloff(kc: float, kl: float, kq: float, peak: float, range_: float | N
             kr = (r_hi / r_lo) ** (2.0 / 31)
             r_lo, r_hi = r0 / kr, r0 * kr
     _, s, R = best
-    e = err(np.array([s]), None if R is None else np.array([R]))[0]
-    return Fit(s, R, float(np.abs(e).max()), float(np.sqrt(np.mean(e * e))), False, "fit")
+    R1 = None if R is None else np.array([R])
+    e, e_all = err(np.array([s]), R1)[0], err(np.array([s]), R1, report=True)[0]
+    return Fit(s, R, float(np.abs(e_all).max()), float(np.sqrt(np.mean(e * e))), False, "fit")
 
 
 def fit_light(light) -> Fit:
@@ -262,3 +277,76 @@ def khr_plane_image(doc: dict, camera, width: int, height: int, kd, background, 
 __all__ = ["IMPORT_KC", "Fit", "fit_light", "fit_falloff", "to_gltf_intensity", "from_gltf_intensity",
            "our_falloff", "khr_falloff", "our_spot", "khr_spot", "cone_difference", "khr_plane_image",
            "light_reach"]
+
+
+# ---- curves for the panel's plots and the docs' figures ---------------------------------------
+@dataclass
+class FalloffCurves:
+    """One light's falloff against distance (world units), as our picture shows it
+    (``ours``: radiance at kd = 1, normal incidence, the brightest channel) and as a KHR
+    viewer will after export (``gltf``); the Ogre rows around its own; the distance where it
+    falls below one 8-bit step of the output encoding (``below_step``, inf: never)."""
+
+    d: np.ndarray
+    ours: np.ndarray
+    gltf: np.ndarray
+    rows: list            # [(label, radiance array)] for the Ogre rows nearest the light's falloff
+    below_step: float
+    step: float           # the linear radiance of one 8-bit step
+    fit: Fit
+
+
+def falloff_curves(light, encoding: str = "srgb", n: int = 256, far: float | None = None) -> FalloffCurves:
+    from .attenuation import OGRE_TABLE, match_row
+
+    a = light.attenuation
+    peak = light.intensity * max(max(light.color), 0.0)
+    step = one_step_linear(encoding)
+    below = reach(a.constant, a.linear, a.quadratic, peak, step) if peak > 0 else 0.0
+    if light.range is not None:
+        below = min(below, light.range)
+    top = far or (1.3 * below if math.isfinite(below) and below > 0 else 50.0)
+    d = np.linspace(0.0, top, n)
+    ours = peak * our_falloff(d, a.constant, a.linear, a.quadratic, light.range)
+    fit = fit_light(light)
+    colour = max(max(light.color), 1e-30)
+    gltf = from_gltf_intensity(fit.intensity) * colour * khr_falloff(d, fit.range)
+    row = match_row(a.constant, a.linear, a.quadratic)
+    dist = [abs(math.log(r.distance / max(below, 1e-9))) for r in OGRE_TABLE] if below > 0 else None
+    k = OGRE_TABLE.index(row) if row is not None else (int(np.argmin(dist)) if dist else 4)
+    rows = [(r.label, peak * our_falloff(d, r.constant, r.linear, r.quadratic, light.range))
+            for r in OGRE_TABLE[max(0, k - 1): k + 2] if r is not row]
+    return FalloffCurves(d, ours, gltf, rows, below, step, fit)
+
+
+def spot_profile(light, n: int = 256):
+    """(angle from the axis in degrees, our cone factor, glTF's squared one) over 0..outer/2 * 1.15."""
+    outer = light.outer_cone_deg / 2
+    ang = np.linspace(0.0, min(90.0, outer * 1.15), n)
+    c = np.cos(np.radians(ang))
+    inner_rad = math.radians(light.inner_cone_deg) / 2
+    outer_rad = math.radians(light.outer_cone_deg) / 2
+    return ang, our_spot(c, light.inner_cone_deg, light.outer_cone_deg), khr_spot(c, min(inner_rad, outer_rad * (1 - 1e-9)), outer_rad)
+
+
+def plane_comparison(lights, size=(320, 180), kd=(0.8, 0.8, 0.8), camera=None, image=None):
+    """Max, 99th percentile and mean difference (8-bit steps, sRGB) between our picture of the
+    plane scene lit by ``lights`` (diffuse only: glTF's specular is not Phong's) and a KHR
+    viewer's of the exported glTF (:func:`khr_plane_image`). ``image``: our 8-bit image
+    (the GPU's); the float64 reference's when not given."""
+    import json
+
+    from .gltf_lights import to_gltf
+    from .lights import Camera, Material, Preset
+
+    preset = Preset(scene="plane", camera=camera or Camera(position=(0.0, 6.0, 12.0)),
+                    material=Material(diffuse=tuple(kd), specular=(0.0, 0.0, 0.0)),
+                    background=(0.0, 0.0, 0.0), lights=list(lights))
+    if image is None:
+        from .reference import render_plane
+
+        image = render_plane(preset, *size).image8
+    doc = json.loads(to_gltf(preset.lights).gltf_to_json())
+    theirs, hit = khr_plane_image(doc, preset.camera, size[0], size[1], kd, preset.background)
+    diff = np.abs(image.astype(int) - theirs.astype(int)).max(axis=-1)[hit]
+    return float(diff.max()), float(np.percentile(diff, 99)), float(diff.mean()), preset
