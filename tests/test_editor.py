@@ -491,3 +491,27 @@ def test_unsaved_work_found_is_offered_in_the_editor(ed, tmp_path):
         ed.recovery.close()
         ed.recovery = own
         ed.state.open(ed.state.path)
+
+
+def test_falloff_plots_and_range(ed):
+    """The selected light's falloff and cone plots (ImPlot) draw and edit nothing; the range
+    checkbox gives a light glTF's window and undo takes it away."""
+    from lighteditor.editor import panel
+
+    spot = next(i for i, x in enumerate(ed.state.preset.lights) if x.type == "spot")
+    ed.state.selected = spot
+    panel.OPEN_PLOTS[0] = True
+    try:
+        before = ed.state.history.state_id
+        frames(ed, 3)
+        assert "falloff_plot" in panel.RECTS and "cone_plot" in panel.RECTS
+        assert ed.state.history.state_id == before          # the plots read the state only
+        panel.OPEN_PLOTS[0] = False
+        frames(ed, 2)
+        click(ed, f"light{spot}.range_on")
+        light = ed.state.preset.lights[spot]
+        assert light.range is not None and light.range > 0
+        ed.state.undo()
+        assert ed.state.preset.lights[spot].range is None
+    finally:
+        panel.OPEN_PLOTS[0] = False

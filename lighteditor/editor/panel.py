@@ -161,6 +161,8 @@ def _light_properties(state: EditorState, i: int) -> None:
         _attenuation(state, i, light, k)
     if isinstance(light, SpotLight):
         _cones(state, i, light, k)
+    if isinstance(light, (PointLight, SpotLight)):
+        _falloff_plots(state, light)
     if not isinstance(light, AmbientLight):
         changed, cast = imgui.checkbox("cast shadows", light.cast_shadows)
         RECTS["cast_shadows"] = _rect()
@@ -230,6 +232,95 @@ def _attenuation(state, i, light, k):
         att.constant = max(1e-4, float(v[0]))
         att.linear = max(0.0, float(v[1]))
         att.quadratic = max(0.0, float(v[2]))
+    _range(state, i, light, k)
+
+
+def _range(state, i, light, k):
+    """The light's optional range: glTF's window clamp(1 - (d/range)^4, 0, 1)^2 (format v2)."""
+    changed, on = imgui.checkbox("range", light.range is not None)
+    RECTS[f"{k}.range_on"] = _rect()
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("fades the light to exactly 0 at this distance:\n"
+                          "attenuation * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's range)")
+    if changed:
+        from ..interop import light_reach
+
+        a = light.attenuation
+        r = light_reach(a.constant, a.linear, a.quadratic, light.intensity * max(light.color))
+        state.edit("light range" if on else "no range", f"{k}.range_on").lights[i].range = (
+            (round(r, 3) if math.isfinite(r) and r > 0 else 10.0) if on else None)
+    if light.range is not None:
+        imgui.same_line()
+        imgui.set_next_item_width(imgui.calc_item_width() * 0.6)
+        changed, v = imgui.drag_float("##range", float(light.range), 0.05, 1e-3, 1e6, "%.3f",
+                                      imgui.SliderFlags_.always_clamp | imgui.SliderFlags_.logarithmic)
+        _track(state, f"{k}.range")
+        if changed and v > 0:
+            state.edit("light range", f"{k}.range").lights[i].range = float(max(v, 1e-3))
+
+
+_CURVES: dict[tuple, object] = {}
+OPEN_PLOTS = [False]  # True: hold the plots' header open (closed at first; tests and screenshots open it)
+
+
+def _curves(light, encoding: str):
+    """interop.falloff_curves of the light, kept while the light is unchanged (the export fit
+    costs tens of milliseconds)."""
+    from ..interop import falloff_curves
+
+    a = light.attenuation
+    key = (a.constant, a.linear, a.quadratic, light.intensity, tuple(light.color), light.range, encoding)
+    if key not in _CURVES:
+        if len(_CURVES) > 64:
+            _CURVES.clear()
+        _CURVES[key] = falloff_curves(light, encoding)
+    return _CURVES[key]
+
+
+def _falloff_plots(state: EditorState, light) -> None:
+    """ImPlot: the selected light's falloff against distance (ours, the Ogre rows around it,
+    one 8-bit step, what a glTF viewer shows after export) and a spot's angular profile.
+    The plots read the state; they never edit it."""
+    from imgui_bundle import implot
+
+    if implot.get_current_context() is None:
+        implot.create_context()
+    if OPEN_PLOTS[0]:
+        imgui.set_next_item_open(True, imgui.Cond_.always)
+    opened = imgui.collapsing_header("Falloff plots")
+    RECTS["falloff_header"] = _rect()
+    if not opened:
+        return
+    c = _curves(light, state.preset.encoding)
+    floor = c.step * 0.05
+    clip = lambda y: np.maximum(np.asarray(y, dtype=np.float64), floor)   # noqa: E731 (log axis)
+    width = imgui.get_content_region_avail().x
+    if implot.begin_plot("falloff##plot", imgui.ImVec2(width, 190)):
+        RECTS["falloff_plot"] = _rect()
+        implot.setup_axes("distance (world units)", "radiance, kd = 1")
+        implot.setup_axis_scale(implot.ImAxis_.y1, implot.Scale_.log10)
+        implot.setup_axes_limits(0.0, float(c.d[-1]), floor, max(2.0, float(c.ours.max()) * 1.5), imgui.Cond_.always)
+        for label, ys in c.rows:
+            implot.plot_line(label, c.d, clip(ys), implot.Spec(line_weight=1.0))
+        implot.plot_line("glTF viewer after export", c.d, clip(c.gltf), implot.Spec(line_weight=2.0))
+        implot.plot_line("this light", c.d, clip(c.ours), implot.Spec(line_weight=3.0))
+        implot.plot_inf_lines("one 8-bit step", np.array([c.step]), implot.Spec(flags=implot.InfLinesFlags_.horizontal))
+        if np.isfinite(c.below_step) and c.below_step > 0:
+            implot.plot_inf_lines(f"below one step at {c.below_step:.3g}", np.array([c.below_step]))
+        implot.end_plot()
+    imgui.text_disabled(f"export: {c.fit.describe()}")
+    if isinstance(light, SpotLight):
+        from ..interop import spot_profile
+
+        ang, ours, theirs = spot_profile(light)
+        if implot.begin_plot("cone##plot", imgui.ImVec2(width, 150)):
+            RECTS["cone_plot"] = _rect()
+            implot.setup_axes("angle from the axis (deg)", "spot factor")
+            implot.setup_axes_limits(0.0, float(ang[-1]), 0.0, 1.05, imgui.Cond_.always)
+            implot.plot_line("ours (linear)", ang, ours, implot.Spec(line_weight=3.0))
+            implot.plot_line("glTF (squared)", ang, theirs, implot.Spec(line_weight=2.0))
+            implot.plot_inf_lines("inner, outer", np.array([light.inner_cone_deg / 2, light.outer_cone_deg / 2]))
+            implot.end_plot()
 
 
 def _cones(state, i, light, k):
@@ -260,6 +351,13 @@ def _material(state: EditorState) -> None:
     _track(state, "material.shininess")
     if changed:
         state.edit("shininess", "material.shininess").material.shininess = max(0.01, s)
+    changed, own = imgui.checkbox("model's own colours", m.model_colors)
+    RECTS["model_colors"] = _rect()
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("a model's meshes use their base colour (glTF baseColorFactor and\n"
+                          "texture, OBJ Kd and map_Kd) as diffuse; meshes without one use diffuse")
+    if changed:
+        state.edit("model's own colours" if own else "preset diffuse").material.model_colors = own
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
     RECTS["encoding"] = _rect()
     if changed:
