@@ -403,3 +403,62 @@ def _msaa_frame(r: Renderer, preset: Preset, size, samples: int):
     out = r.offscreen_target(size)
     r.encode_to(out, preset.encoding)
     return out
+
+
+# ---- dragging one light ------------------------------------------------------------------------
+def drag_light_index(preset: Preset, light: int | None = None) -> int:
+    """The light a drag moves: ``light``, or the first enabled point or spot light."""
+    if light is not None:
+        if not 0 <= light < len(preset.lights) or not isinstance(preset.lights[light], (PointLight, SpotLight)):
+            raise ValueError(f"--light {light}: not a point or spot light of this preset "
+                             f"({len(preset.lights)} lights)")
+        return light
+    for i, x in enumerate(preset.lights):
+        if x.enabled and isinstance(x, (PointLight, SpotLight)):
+            return i
+    raise ValueError("the preset has no enabled point or spot light to drag")
+
+
+def drag_step(preset: Preset, index: int, frame: int, start) -> None:
+    """Light ``index`` at frame ``frame`` of a gizmo drag: a small circle (radius 0.4 world
+    units, 64 frames a turn) around where it started."""
+    a = 2.0 * math.pi * frame / 64.0
+    x0, y0, z0 = start
+    preset.lights[index].position = (x0 + 0.4 * math.sin(a), y0, z0 + 0.4 * (1.0 - math.cos(a)))
+
+
+def run_drag(renderer: Renderer, preset: Preset, size, frames: int = 30, light: int | None = None,
+             samples: int = 1):
+    """Time ``frames`` drag frames of one light: each moves it a step, then does what the
+    editor does for that edit (relight or re-render, encode, ``ctx.finish()``). The preset is
+    opened first (one untimed frame). Returns (first frame ms, per-frame ms list, the last
+    frame's RGB image, the preset as it was for that frame)."""
+    preset = preset.copy()
+    index = drag_light_index(preset, light)
+    start = tuple(preset.lights[index].position)
+    out = renderer.offscreen_target(size)
+
+    def frame():
+        if samples > 1:
+            renderer.draw_samples(preset, size, samples)
+        else:
+            renderer.draw_edit(preset, size, {index})      # the editor's commands say which light
+        renderer.encode_to(out, preset.encoding)
+        renderer.finish()
+
+    frame()                                    # the preset as opened
+    times = []
+    for i in range(frames + 1):
+        t0 = time.perf_counter()
+        drag_step(preset, index, i + 1, start)
+        frame()
+        times.append(time.perf_counter() - t0)
+    return 1000 * times[0], [1000 * t for t in times[1:]], read_rgb8(out), preset
+
+
+def only_light(preset: Preset, index: int, name: str = "") -> Preset:
+    """The preset holding only light ``index`` (the drag's one-light comparison)."""
+    one = preset.copy()
+    one.lights = [one.lights[index]]
+    one.name = name or f"{preset.name}: only the moved light"
+    return one

@@ -138,6 +138,7 @@ class LightLists:
 
     keep_point: np.ndarray
     keep_spot: np.ndarray
+    kept_low: np.ndarray | None = None   # (P,) lower bound of what each piece still evaluates
 
     @property
     def total(self) -> int:
@@ -292,8 +293,10 @@ class Culler:
         n_point, n_spot = len(points), len(spots)
         out_point = np.zeros((P, n_point), bool)
         out_spot = np.zeros((P, n_spot), bool)
+        kept_low_all = np.zeros(P)
         if not ups or not len(sub):
-            return LightLists(out_point, out_spot)
+            kept_low_all[visible] = low_total.min(axis=1) if len(sub) else 0.0
+            return LightLists(out_point, out_spot, kept_low_all)
         up = np.stack(ups, axis=1)                                  # (V, L) float32
         low = np.stack(lows, axis=1)
         low_all = low_total.min(axis=1) + low.sum(axis=1)           # (V,)
@@ -308,7 +311,75 @@ class Culler:
         keep = rank >= n_drop[:, None]                              # (V, L), lights in pack order
         out_point[visible] = keep[:, :n_point]
         out_spot[visible] = keep[:, n_point:]
-        return LightLists(out_point, out_spot)
+        final = np.where(n_drop > 0, kept_low[np.arange(len(n_drop)), np.maximum(n_drop - 1, 0)], low_all)
+        kept_low_all[visible] = final
+        return LightLists(out_point, out_spot, kept_low_all)
+
+
+class OneLightBounds:
+    """Upper bounds of one point or spot light over fixed pieces, for edit frames: the same
+    bounds as ``_bounds`` (distance, facing, the specular cone towards the eye, the spot
+    cone), with everything that does not depend on the light computed once per set of
+    pieces, material and eye, so an edit costs a few dozen array operations."""
+
+    def __init__(self, pieces: Pieces, material: Material, eye) -> None:
+        self.pieces = pieces
+        self.lo, self.hi, self.n = pieces.lo, pieces.hi, pieces.normal
+        self.flat = np.any(self.n != 0, axis=1)
+        self.hi_dot = np.sum(np.where(self.n > 0, self.n * self.lo, self.n * self.hi), axis=1)
+        self.c, self.r = pieces.centre, pieces.radius
+        self.kd = np.asarray(material.diffuse, dtype=np.float64)
+        self.ks = np.asarray(material.specular, dtype=np.float64)
+        self.shininess = material.shininess
+        ev = np.asarray(eye, dtype=np.float64)[None, :] - self.c
+        self.v_axis, self.v_half = _cone_of(ev, np.linalg.norm(ev, axis=1), self.r)
+
+    def up(self, light, kind: str) -> np.ndarray:
+        p = np.asarray(light.position, dtype=np.float64)
+        dmin = np.linalg.norm(p - np.clip(p, self.lo, self.hi), axis=1)
+        h_max = self.n @ p - self.hi_dot
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.where(dmin > 1e-12, np.clip(h_max / dmin, 0.0, 1.0), 1.0)
+        f_up = np.where(self.flat, np.where(h_max <= 0, 0.0, f), 1.0)
+        a = light.attenuation
+        att = _window(dmin, light_range(light)) / (a.constant + a.linear * dmin + a.quadratic * dmin * dmin)
+        # the specular peak: R within a cone around the mirrored axis to the light, V around the eye's
+        lv = p[None, :] - self.c
+        l_axis, l_half = _cone_of(lv, np.linalg.norm(lv, axis=1), self.r)
+        r_axis = 2.0 * np.sum(l_axis * self.n, axis=1)[:, None] * self.n - l_axis
+        cos_rv = np.clip(np.sum(r_axis * self.v_axis, axis=1), -1.0, 1.0)
+        gap = np.maximum(np.arccos(cos_rv) - l_half - self.v_half, 0.0)
+        peak = np.where(gap < math.pi / 2, np.power(np.cos(np.minimum(gap, math.pi / 2)), self.shininess), 0.0)
+        spec = np.where(self.flat, np.clip(peak * (1 + 1e-6) + 1e-9, 0.0, 1.0), 1.0)
+        spec = np.where(f_up > 0, spec, 0.0)
+        rad = np.multiply(light.color, light.intensity)
+        up = np.max((rad * self.kd)[None, :] * f_up[:, None] + (rad * self.ks)[None, :] * spec[:, None], axis=1)
+        up = up * att
+        if kind == "spot":
+            up = up * self._spot_up(p, unit(light.direction), light)
+        return up
+
+    def _spot_up(self, p, d, light) -> np.ndarray:
+        ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
+        v = self.c - p[None, :]
+        dist = np.linalg.norm(v, axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cos_c = (v @ d) / dist
+            half = np.arcsin(np.clip(self.r / dist, 0.0, 1.0))
+        theta = np.arccos(np.clip(np.nan_to_num(cos_c, nan=1.0), -1.0, 1.0))
+        inside = dist <= self.r * (1 + 1e-9)
+        cmax = np.cos(np.where(inside, 0.0, np.maximum(theta - half, 0.0)))
+        if hard:
+            return (cmax >= co - 1e-6).astype(float)
+        return np.clip((cmax + 1e-6 - co) / (ci - co), 0.0, 1.0)
+
+
+def keep_one(up: np.ndarray, kept_low: np.ndarray, encoding: str, budget: float) -> np.ndarray:
+    """Pieces where one light of upper bound ``up``, drawn on its own over lists that keep
+    ``kept_low``, must be evaluated for its dropped bound to stay within ``budget`` steps:
+    encode(kept_low + up) - encode(kept_low) > budget (never where ``up`` is 0)."""
+    err = (_encode(kept_low + up, encoding) - _encode(kept_low, encoding)) * 255.0
+    return (up > 0) & (err > budget)
 
 
 def cull(lights, material: Material, encoding: str, pieces: Pieces,

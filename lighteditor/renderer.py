@@ -136,6 +136,11 @@ class Stats:
     compiles: int = 0
     frames: int = 0
     shadow_builds: int = 0
+    full_frames: int = 0        # relighting: whole frames (a camera, material or scene change)
+    rebuilds: int = 0           # relighting: B drawn again (another light edited)
+    relights: int = 0           # relighting: the active light shaded on its own
+    relit_pixels: int = 0       # relighting: pixels inside the relights' scissors
+    unchanged: int = 0          # relighting: nothing that shows changed
     program_keys: list = field(default_factory=list)
 
 
@@ -229,6 +234,9 @@ class Renderer:
         self.budget = budget          # culling error budget, steps of 8 bits
         self.heatmap = False          # draw the lights each piece evaluates instead of light
         self.shadows = True           # False: every light passes through geometry (the View toggle)
+        self.light_textures = False   # the lights last prepared are in textures (beyond the block cap)
+        self.visible: np.ndarray | None = None   # pieces in view at the last cull
+        self._relighter = None
         self.lists: LightLists | None = None
         self.stats = Stats()
         self._programs: dict[tuple, moderngl.Program] = {}
@@ -277,25 +285,33 @@ class Renderer:
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
+        packed = self.prepare(preset, preset.lights, self.budget)
+        self._packed_key = key
+        self._dirty = False
+        return packed
+
+    def prepare(self, preset: Preset, lights, budget: float) -> PackedLights:
+        """Pack ``lights`` (of ``preset``'s scene), upload them and, when culling, their lists
+        for ``budget``; the next pass draws them. (The relighter draws a subset this way.)"""
         origin = self.scene_parts(preset).origin
-        packed = pack(preset.lights, origin, shadows=self.shadows)
+        packed = pack(lights, origin, shadows=self.shadows)
         if self.shadows and casts_shadows(packed):
-            _, dirs, points, spots = _live(preset.lights)
+            _, dirs, points, spots = _live(lights)
             md, mp, ms = shadows_mod.occluder_masks(self.scene_parts(preset), dirs, points, spots)
             packed.directional["color"][:, 3] = md
             packed.point["color"][:, 3] = mp
             packed.spot["color"][:, 3] = ms
         if self.strategy == "windowed":
-            _, _, points, spots = _live(preset.lights)
-            packed.point["att"][:, 3] = window_ranges(points)
-            packed.spot["att"][:, 3] = window_ranges(spots)
+            _, _, points, spots = _live(lights)
+            packed.point["att"][:, 3] = np.minimum(packed.point["att"][:, 3], window_ranges(points))
+            packed.spot["att"][:, 3] = np.minimum(packed.spot["att"][:, 3], window_ranges(spots))
         self.stats.packs += 1
+        self.light_textures = any(packed.counts[k] > self.max_lights(k) for k in DTYPES)
         for kind, arr in (("directional", packed.directional), ("point", packed.point),
                           ("spot", packed.spot)):
-            if len(arr) > self.max_lights(kind):
-                raise RenderError(
-                    f"{len(arr)} {kind} lights: this GPU holds at most {self.max_lights(kind)} "
-                    f"(GL_MAX_UNIFORM_BLOCK_SIZE = {self.limits['max_uniform_block_size']} bytes)")
+            if self.light_textures:
+                self._upload_light_texture(kind, arr)
+                continue
             cap = bucket(len(arr))
             if cap == 0:
                 continue
@@ -308,23 +324,40 @@ class Renderer:
             self.stats.uploads += 1
         self.lists = None
         if self.uses_lists(packed.counts):
-            self._cull(preset, packed)
+            self._cull(preset, packed, lights, budget)
         self._packed = packed
-        self._packed_key = key
-        self._dirty = False
+        self._packed_key = None
         return packed
 
-    def _cull(self, preset: Preset, packed: PackedLights) -> None:
+    def _upload_light_texture(self, kind: str, arr: np.ndarray) -> None:
+        """Records as RGBA32F texels (one vec4 field each), 1024 a row: no uniform-block cap."""
+        flat = np.ascontiguousarray(arr).view(np.float32).reshape(-1, 4)
+        rows = max(1, -(-len(flat) // TEX_WIDTH))
+        data = np.zeros((rows * TEX_WIDTH, 4), np.float32)
+        data[: len(flat)] = flat
+        name = f"lights_{kind}"
+        tex = self._list_tex.get(name)
+        if tex is None or tex.size != (TEX_WIDTH, rows):
+            if tex is not None:
+                tex.release()
+            tex = self.ctx.texture((TEX_WIDTH, rows), 4, dtype="f4")
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._list_tex[name] = tex
+        tex.write(data.tobytes())
+        self.stats.uploads += 1
+
+    def _cull(self, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
         """Per-piece light lists (lighteditor/culling.py), uploaded as two int textures."""
         parts = self.scene_parts(preset)
         c = preset.camera
         visible = visible_pieces(parts.pieces, cam.scene_view_proj(c, self._aspect, (0.0, 0.0, 0.0)))
         if self.strategy == "windowed":
-            lists = cull_windowed(preset.lights, parts.pieces)
+            lists = cull_windowed(lights, parts.pieces)
         else:
-            lists = self._culler.cull(preset.lights, preset.material, preset.encoding, parts.pieces,
-                                      self.budget, eye=c.position, visible=visible, shadows=self.shadows)
+            lists = self._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
+                                      budget, eye=c.position, visible=visible, shadows=self.shadows)
         self.lists = lists
+        self.visible = visible
         self._heat_max = int(max(1, lists.counts().max(initial=0)))
         p_off, p_cnt, p_idx = lists.csr("point")
         s_off, s_cnt, s_idx = lists.csr("spot")
@@ -354,19 +387,22 @@ class Renderer:
         return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: bool = False,
-                    impostor: bool = False) -> moderngl.Program:
+                    impostor: bool = False, gbuffer: bool = False) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
-        (some light casts), ``model_bvh`` the model's hierarchy, ``impostor`` the sphere pass."""
+        (some light casts), ``model_bvh`` the model's hierarchy, ``impostor`` the sphere pass,
+        ``gbuffer`` the deep framebuffer's outputs (relighting)."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
-               int(shadows), int(shadows and model_bvh), int(impostor))
+               int(shadows), int(shadows and model_bvh), int(impostor), int(gbuffer),
+               int(self.light_textures))
         prog = self._programs.get(key)
         if prog is None:
             prog = make_program(self.ctx, "phong.glsl",
                                 {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2],
                                  "CULLED": key[3], "WINDOWED": key[4], "HEATMAP": key[5],
                                  "SHADOWS": key[6], "MODEL_BVH": key[7], "IMPOSTOR": key[8],
+                                 "GBUFFER": key[9], "LIGHT_TEXTURES": key[10],
                                  "MODEL_ID": MODEL_ID, "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT})
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:
@@ -410,12 +446,47 @@ class Renderer:
             return self._shown
         self._aspect = size[0] / size[1]
         packed = self._update(preset)
+        tex, _, fbo = self._radiance_target(size)
+        return self.draw_pass(preset, packed, size, fbo, tex, offset)
+
+    def draw_edit(self, preset: Preset, size: tuple[int, int], changed=None) -> moderngl.Texture:
+        """The image after an edit, at pixel centres: with the culled and exact strategies
+        through incremental relighting (lighteditor/relight.py: only the edited light is
+        shaded, only where it matters), else a full pass. ``changed``: the indices of the
+        lights edited since the last call, where the caller knows them (None: find out).
+        Returns the linear radiance."""
+        if self.strategy in ("culled", "exact") and not self.heatmap and self._many_lights(preset):
+            if self._relighter is None:
+                from .relight import Relighter
+
+                self._relighter = Relighter(self)
+            return self._relighter.frame(preset, size, changed)
+        self.mark_dirty()                 # edits are made in place
+        return self.draw_radiance(preset, size)
+
+    @staticmethod
+    def _many_lights(preset: Preset) -> bool:
+        """Enough point and spot lights for relighting to pay (as for culling): with fewer, a
+        whole frame costs about what one light over the whole image does."""
+        n = 0
+        for x in preset.lights:
+            if x.enabled and x.type in ("point", "spot"):
+                n += 1
+                if n >= MIN_LIGHTS_TO_CULL:
+                    return True
+        return False
+
+    def draw_pass(self, preset: Preset, packed: PackedLights, size, fbo: moderngl.Framebuffer,
+                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False) -> moderngl.Texture:
+        """Draw the scene with the lights last prepared (``packed``) into ``fbo`` (whose first
+        attachment is ``tex``); with ``gbuffer`` its next two take P and N (relighting)."""
+        self._activate()
+        self._aspect = size[0] / size[1]
         parts = self.scene_parts(preset)
         shadows = casts_shadows(packed)
         model_bvh = shadows and parts.mesh is not None
         if model_bvh and shadows_mod.model_textures(self.ctx, parts):
             self.stats.shadow_builds += 1
-        tex, _, fbo = self._radiance_target(size)
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
@@ -428,7 +499,7 @@ class Renderer:
             impostor = item.sphere is not None
             prog = ready.get(impostor)
             if prog is None:
-                prog = self.program_for(packed.counts, shadows, model_bvh, impostor)
+                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer)
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
                 ready[impostor] = prog
                 # impostors are drawn from their boxes' back faces (the camera may be inside)
@@ -439,8 +510,7 @@ class Renderer:
                     ctx.disable(moderngl.CULL_FACE)
             if culled:
                 _set(prog, "u_piece", piece)
-            if shadows:
-                _set(prog, "u_self", item.occluder)
+            _set(prog, "u_self", item.occluder)
             if impostor:
                 c = np.asarray(item.sphere[0], dtype=np.float64) - np.asarray(parts.origin, dtype=np.float64)
                 _set(prog, "u_sphere", (float(c[0]), float(c[1]), float(c[2]), float(item.sphere[1])))
@@ -478,7 +548,12 @@ class Renderer:
             uname = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot"}[kind]
             if n:
                 _set(prog, uname, n)
-                self._ubos[kind].bind_to_uniform_block(binding)
+                if self.light_textures:
+                    self._list_tex[f"lights_{kind}"].use(5 + binding)
+                    _set(prog, {"directional": "u_dir_tex", "point": "u_point_tex", "spot": "u_spot_tex"}[kind],
+                         5 + binding)
+                else:
+                    self._ubos[kind].bind_to_uniform_block(binding)
         if self.uses_lists(packed.counts):
             self._list_tex["table"].use(1)
             self._list_tex["index"].use(2)

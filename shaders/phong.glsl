@@ -28,7 +28,16 @@ void main() {
 #include "include/light_terms.glsl"
 in vec3 v_pos;
 in vec3 v_normal;
-out vec4 f_color;
+layout(location = 0) out vec4 f_color;
+#if GBUFFER
+// the deep framebuffer of incremental relighting (lighteditor/relight.py): what the
+// shading of one more light needs per pixel, exactly as this pass had it
+layout(location = 1) out vec4 f_pos;      // xyz: P (origin-relative), w: occluder id + 2 (1: background)
+layout(location = 2) out vec4 f_normal;   // xyz: unit N, w: model face + 2 (1: none)
+#if !SHADOWS
+uniform int u_self;
+#endif
+#endif
 #if IMPOSTOR
 uniform vec4 u_sphere;      // origin-relative centre, radius
 uniform mat4 u_view_proj;
@@ -63,6 +72,13 @@ bool sphere_hit(out vec3 P, out vec3 N) {
 void main() {
     vec3 P = v_pos;
     vec3 N;
+#if SHADOWS || GBUFFER
+    int face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
+#endif
+#if SHADOWS
+    g_self = u_self;
+    g_face = face;
+#endif
 #if IMPOSTOR
     if (!sphere_hit(P, N)) {
         discard;
@@ -77,6 +93,10 @@ void main() {
     f_color = vec4(light_count_heat(P), 1.0);
 #else
     f_color = vec4(shade(P, N), 1.0);
+#endif
+#if GBUFFER
+    f_pos = vec4(P, float(u_self) + 2.0);
+    f_normal = vec4(N, float(face) + 2.0);
 #endif
 }
 #endif

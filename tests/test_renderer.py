@@ -205,14 +205,15 @@ def test_disabled_and_black_lights_are_not_uploaded(renderer):
     assert np.allclose(packed.ambient, [0.3, 0.1, 0.1])
 
 
-def test_too_many_lights_is_a_clear_error(gl_ctx):
+def test_lights_beyond_the_uniform_block_cap_render_from_textures(gl_ctx):
     from lighteditor.renderer import Renderer
 
-    r = Renderer(gl_ctx)
-    n = r.max_lights("spot") + 1
-    p = plane(*[SpotLight(position=(0, 1, 0)) for _ in range(n)])
-    with pytest.raises(RenderError, match=f"{n} spot lights: this GPU holds at most"):
-        r.render_image(p, SIZE)
+    for strategy in ("exact", "culled"):
+        r = Renderer(gl_ctx, strategy)
+        n = r.max_lights("spot") + 1
+        p = plane(*[SpotLight(color=(0.001, 0.001, 0.001), position=(0.01 * i - 5, 1, 0)) for i in range(n)])
+        check_against_reference(r, p)
+        assert r.light_textures
 
 
 def test_showcase_renders_all_shipped_presets(renderer):

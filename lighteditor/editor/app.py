@@ -16,6 +16,8 @@ import numpy as np
 
 from .. import camera as cam
 from ..resources import default_preset
+from ..samples import MAX_SAMPLES
+from .progressive import ProgressiveAA
 from .recovery import Recovery
 from .settings import Settings
 from .state import EditorState
@@ -163,6 +165,7 @@ class Editor:
         self.scene_draws = 0
         self.frames = 0
         self._drawn = None
+        self.aa = ProgressiveAA()
         self._last_input = time.monotonic()
         self.keys = window_keys(wnd)
         self._drag_mode: str | None = None
@@ -229,7 +232,8 @@ class Editor:
         """True after input (for a short while, so ImGui can settle) or when the view is stale."""
         idle = time.monotonic() - self._last_input
         waiting = self.native is not None and self.native.open
-        return idle < 0.5 or waiting or self._drawn != self._view_key()
+        return (idle < 0.5 or waiting or self._drawn != self._view_key()
+                or self.aa.pending(self.state.settings.samples))
 
     def _view_key(self):
         return (self.state.version, self.gl_viewport())
@@ -281,15 +285,19 @@ class Editor:
             t0 = time.perf_counter()
             self.renderer.budget = self.state.settings.budget
             self.renderer.heatmap = self.state.settings.heatmap
+            self.renderer.shadows = self.state.settings.shadows
             self.renderer.mark_dirty()
             try:
-                self.renderer.draw_radiance(preset, (w, h))
+                self.renderer.draw_edit(preset, (w, h), self.state.take_changed())   # relights what changed
                 self.ctx.finish()
             except Exception as e:  # noqa: BLE001 - RenderError: too many lights
                 self.state.last_error = str(e)
             self.frame_ms.append(1000 * (time.perf_counter() - t0))
             self.scene_draws += 1
             self._drawn = key
+            self.aa.restart()
+        elif self.aa.pending(self.state.settings.samples) and time.monotonic() - self._last_input > 0.15:
+            self.aa.step(self.renderer, preset, (w, h), self.state.settings.samples)
         screen = self.wnd.fbo
         screen.use()
         screen.viewport = (0, 0, W, H)
@@ -395,6 +403,18 @@ class Editor:
             for key, label in (("icons", "Light icons"), ("cones", "Spot cones"),
                                ("directions", "Directions"), ("ranges", "Point light reach (1 step of 8 bits)")):
                 clicked, g[key] = imgui.menu_item(label, "", g.get(key, True))
+            s = self.state.settings
+            clicked, shadows = imgui.menu_item("Shadows", "", s.shadows)
+            if clicked:
+                s.shadows = shadows
+                self.state.changed_view()
+            if imgui.begin_menu("Anti-aliasing"):
+                for n in (1, 2, 4, 8, 16):
+                    if imgui.menu_item(f"{n} sample{'s' if n > 1 else ''}" + (" (off)" if n == 1 else ""),
+                                       "", s.samples == n)[0]:
+                        s.samples = n
+                        self.state.changed_view()
+                imgui.end_menu()
             clicked, heat = imgui.menu_item("Heat map of lights per piece", "", self.state.settings.heatmap)
             if clicked:
                 self.state.settings.heatmap = heat
@@ -440,6 +460,9 @@ class Editor:
             self.file_dialog("folder", lambda p: setattr(s, "screenshot_dir", str(p)),
                              Path(s.screenshot_dir or Path.cwd()))
         _, self.screenshot_size = imgui.input_int2("size (0 = viewport)", self.screenshot_size)
+        changed, n = imgui.slider_int("anti-aliasing samples", int(s.screenshot_samples), 1, 16)
+        if changed:
+            s.screenshot_samples = max(1, min(MAX_SAMPLES, int(n)))
         if imgui.button("Save screenshot (F12)"):
             self.screenshot()
         if self.last_screenshot:
@@ -621,7 +644,8 @@ class Editor:
             path = folder / f"{name}-{n}.png"
             n += 1
         try:
-            image = self.renderer.render_image(self.state.render_preset(), size)
+            image = self.renderer.render_image(self.state.render_preset(), size,
+                                               samples=max(1, int(s.screenshot_samples)))
             save_png(image, path)
         except Exception as e:  # noqa: BLE001 - shown in the panel, nothing lost
             self.state.last_error = f"screenshot failed: {e}"

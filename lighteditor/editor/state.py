@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -17,6 +18,8 @@ from ..lights import (LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, Poin
                       SpotLight)
 from ..resources import data_dir, default_preset
 from .commands import History
+
+_LIGHT_KEY = re.compile(r"light(\d+)\.")    # an edit's merge key naming one light's field
 from .settings import Settings
 
 
@@ -35,6 +38,7 @@ class EditorState:
     last_error: str = ""
     message: str = ""
     version: int = 0            # bumps on every change the renderer must see
+    changed: set[int] | None = field(default_factory=set)   # lights edited since the last frame
     check_scene: Callable[[Preset], object] | None = None   # raises if a preset's model cannot load
 
     # ---- edits -------------------------------------------------------------------
@@ -42,11 +46,23 @@ class EditorState:
         """Record an undo step (merged by ``key``) and return the preset to change."""
         self.history.record(self.preset, label, key)
         self.version += 1
+        m = _LIGHT_KEY.match(key or "")
+        if m and self.changed is not None:
+            self.changed.add(int(m.group(1)))      # the renderer re-reads only this light
+        else:
+            self.changed = None
         return self.preset
+
+    def take_changed(self) -> set[int] | None:
+        """The lights edited (by index) since the last call; None when something else changed
+        too (undo, add, delete, reorder, solo, files): then the renderer finds out itself."""
+        out, self.changed = self.changed, set()
+        return out
 
     def changed_view(self) -> None:
         """Something that is not in the file changed (solo): redraw only."""
         self.version += 1
+        self.changed = None
 
     def undo(self) -> None:
         p = self.history.undo(self.preset)
@@ -62,6 +78,7 @@ class EditorState:
 
     def _replace(self, preset: Preset) -> None:
         self.preset = preset
+        self.changed = None
         n = len(preset.lights)
         if self.selected is not None and self.selected >= n:
             self.selected = n - 1 if n else None

@@ -75,8 +75,8 @@ vec3 shade(vec3 P, vec3 N) {
     vec3 c = u_ambient * u_kd;
 #if DIR_CAP > 0
     for (int i = 0; i < u_num_dir; ++i) {
-        c += shadowed(direct_light(u_dir[i].color.rgb, u_dir[i].L.xyz, N, V), u_dir[i].L.w, u_dir[i].color.w,
-                      P, u_dir[i].L.xyz, 3.0e38);
+        DirLight d = get_dir(i);
+        c += shadowed(direct_light(d.color.rgb, d.L.xyz, N, V), d.L.w, d.color.w, P, d.L.xyz, 3.0e38);
     }
 #endif
 #if CULLED
@@ -85,22 +85,22 @@ vec3 shade(vec3 P, vec3 N) {
 #if POINT_CAP > 0
 #if CULLED
     for (int k = 0; k < lists.y; ++k) {
-        c += point_light(u_point[light_index(lists.x + k)], P, N, V);
+        c += point_light(get_point(light_index(lists.x + k)), P, N, V);
     }
 #else
     for (int i = 0; i < u_num_point; ++i) {
-        c += point_light(u_point[i], P, N, V);
+        c += point_light(get_point(i), P, N, V);
     }
 #endif
 #endif
 #if SPOT_CAP > 0
 #if CULLED
     for (int k = 0; k < lists.w; ++k) {
-        c += spot_light(u_spot[light_index(lists.z + k)], P, N, V);
+        c += spot_light(get_spot(light_index(lists.z + k)), P, N, V);
     }
 #else
     for (int i = 0; i < u_num_spot; ++i) {
-        c += spot_light(u_spot[i], P, N, V);
+        c += spot_light(get_spot(i), P, N, V);
     }
 #endif
 #endif

@@ -26,15 +26,50 @@ uniform vec3 u_kd;
 uniform vec3 u_ks;
 uniform float u_shininess;
 
+#if LIGHT_TEXTURES
+// Beyond what a uniform block holds: the same records, one vec4 field a texel, in RGBA32F
+// textures 1024 texels wide (the limit is memory, not GL_MAX_UNIFORM_BLOCK_SIZE).
+uniform sampler2D u_dir_tex;
+uniform sampler2D u_point_tex;
+uniform sampler2D u_spot_tex;
+vec4 light_texel(sampler2D t, int i) {
+    return texelFetch(t, ivec2(i & 1023, i >> 10), 0);
+}
+DirLight get_dir(int i) {
+    return DirLight(light_texel(u_dir_tex, 2 * i), light_texel(u_dir_tex, 2 * i + 1));
+}
+PointLight get_point(int i) {
+    int b = 3 * i;
+    return PointLight(light_texel(u_point_tex, b), light_texel(u_point_tex, b + 1), light_texel(u_point_tex, b + 2));
+}
+SpotLight get_spot(int i) {
+    int b = 5 * i;
+    return SpotLight(light_texel(u_spot_tex, b), light_texel(u_spot_tex, b + 1), light_texel(u_spot_tex, b + 2),
+                     light_texel(u_spot_tex, b + 3), light_texel(u_spot_tex, b + 4));
+}
+#if DIR_CAP > 0
+uniform int u_num_dir;
+#endif
+#if POINT_CAP > 0
+uniform int u_num_point;
+#endif
+#if SPOT_CAP > 0
+uniform int u_num_spot;
+#endif
+#else
 #if DIR_CAP > 0
 layout(std140) uniform DirBlock { DirLight u_dir[DIR_CAP]; };
 uniform int u_num_dir;
+DirLight get_dir(int i) { return u_dir[i]; }
 #endif
 #if POINT_CAP > 0
 layout(std140) uniform PointBlock { PointLight u_point[POINT_CAP]; };
 uniform int u_num_point;
+PointLight get_point(int i) { return u_point[i]; }
 #endif
 #if SPOT_CAP > 0
 layout(std140) uniform SpotBlock { SpotLight u_spot[SPOT_CAP]; };
 uniform int u_num_spot;
+SpotLight get_spot(int i) { return u_spot[i]; }
+#endif
 #endif

@@ -5,13 +5,15 @@
 // ray against its direction for a directional light) meets geometry. Mirrored in
 // lighteditor/reference.py under the same names.
 //
-// The drawn object itself is skipped (u_self): the floor, boxes and spheres are convex, so
+// The drawn object itself is skipped (g_self): the floor, boxes and spheres are convex, so
 // where N.L > 0 the segment leaves them and cannot meet them again; the model skips only
 // the triangle being shaded (gl_PrimitiveID) and hits nearer than u_model_eps.
 #if SHADOWS
 #define MAX_BOXES 8
 #define MAX_SPHERES 8
 uniform int u_self;                    // occluder id of this draw (scenes.py)
+int g_self;                            // the shaded surface: its occluder id (u_self, or the G-buffer's)
+int g_face;                            // ... and its model face (gl_PrimitiveID), -1 elsewhere
 uniform vec4 u_floor;                  // x: half size, y: height (origin-relative), z: id (-1: none)
 uniform int u_num_boxes;
 uniform vec4 u_box_lo[MAX_BOXES];      // xyz: corner, w: occluder id
@@ -76,7 +78,7 @@ bool model_blocks(vec3 P, vec3 D, vec3 invD, float tmax) {
     int stack[32];
     int sp = 0;
     int node = 0;
-    int self_face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
+    int self_face = g_face;
     while (true) {
         vec4 a = texelFetch(u_bvh, shadow_tex_coord(2 * node), 0);
         vec4 b = texelFetch(u_bvh, shadow_tex_coord(2 * node + 1), 0);
@@ -133,18 +135,18 @@ bool model_blocks(vec3 P, vec3 D, vec3 invD, float tmax) {
 // occluders that can block this light at all (lighteditor/shadows.py, occluder_masks):
 // bit 0 the floor, 1 + k box k, 9 + k sphere k, 17 the model.
 float visibility(vec3 P, vec3 L, float dist, int mask) {
-    if ((mask & 1) != 0 && u_floor.z >= 0.0 && u_self != int(u_floor.z) && floor_blocks(P, L, dist)) {
+    if ((mask & 1) != 0 && u_floor.z >= 0.0 && g_self != int(u_floor.z) && floor_blocks(P, L, dist)) {
         return 0.0;
     }
     vec3 invL = safe_inverse(L);
     for (int i = 0; i < u_num_boxes; ++i) {
-        if (((mask >> (1 + i)) & 1) != 0 && int(u_box_lo[i].w) != u_self
+        if (((mask >> (1 + i)) & 1) != 0 && int(u_box_lo[i].w) != g_self
                 && box_blocks(u_box_lo[i].xyz, u_box_hi[i].xyz, P, invL, dist)) {
             return 0.0;
         }
     }
     for (int i = 0; i < u_num_spheres; ++i) {
-        if (((mask >> (9 + i)) & 1) != 0 && u_sphere_base + i != u_self
+        if (((mask >> (9 + i)) & 1) != 0 && u_sphere_base + i != g_self
                 && sphere_blocks(u_spheres[i], P, L, dist)) {
             return 0.0;
         }
