@@ -306,7 +306,7 @@ def falloff_curves(light, encoding: str = "srgb", n: int = 256, far: float | Non
     if light.range is not None:
         below = min(below, light.range)
     top = far or (1.3 * below if math.isfinite(below) and below > 0 else 50.0)
-    d = np.linspace(0.0, top, n)
+    d = np.geomspace(top * 1e-3, top, n)          # log-spaced: the near field shows too
     ours = peak * our_falloff(d, a.constant, a.linear, a.quadratic, light.range)
     fit = fit_light(light)
     colour = max(max(light.color), 1e-30)

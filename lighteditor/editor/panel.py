@@ -295,11 +295,14 @@ def _falloff_plots(state: EditorState, light) -> None:
     floor = c.step * 0.05
     clip = lambda y: np.maximum(np.asarray(y, dtype=np.float64), floor)   # noqa: E731 (log axis)
     width = imgui.get_content_region_avail().x
-    if implot.begin_plot("falloff##plot", imgui.ImVec2(width, 190)):
+    if implot.begin_plot("falloff##plot", imgui.ImVec2(width, 250)):
         RECTS["falloff_plot"] = _rect()
         implot.setup_axes("distance (world units)", "radiance, kd = 1")
+        implot.setup_axis_scale(implot.ImAxis_.x1, implot.Scale_.log10)
         implot.setup_axis_scale(implot.ImAxis_.y1, implot.Scale_.log10)
-        implot.setup_axes_limits(0.0, float(c.d[-1]), floor, max(2.0, float(c.ours.max()) * 1.5), imgui.Cond_.always)
+        implot.setup_legend(implot.Location_.south, implot.LegendFlags_.outside | implot.LegendFlags_.horizontal)
+        implot.setup_axes_limits(float(c.d[0]), float(c.d[-1]), floor, max(2.0, float(c.ours.max()) * 1.5),
+                                 imgui.Cond_.always)
         for label, ys in c.rows:
             implot.plot_line(label, c.d, clip(ys), implot.Spec(line_weight=1.0))
         implot.plot_line("glTF viewer after export", c.d, clip(c.gltf), implot.Spec(line_weight=2.0))
@@ -316,6 +319,7 @@ def _falloff_plots(state: EditorState, light) -> None:
         if implot.begin_plot("cone##plot", imgui.ImVec2(width, 150)):
             RECTS["cone_plot"] = _rect()
             implot.setup_axes("angle from the axis (deg)", "spot factor")
+            implot.setup_legend(implot.Location_.south_west)
             implot.setup_axes_limits(0.0, float(ang[-1]), 0.0, 1.05, imgui.Cond_.always)
             implot.plot_line("ours (linear)", ang, ours, implot.Spec(line_weight=3.0))
             implot.plot_line("glTF (squared)", ang, theirs, implot.Spec(line_weight=2.0))
