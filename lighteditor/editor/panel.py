@@ -358,8 +358,8 @@ def _material(state: EditorState) -> None:
     changed, own = imgui.checkbox("model's own colours", m.model_colors)
     RECTS["model_colors"] = _rect()
     if imgui.is_item_hovered():
-        imgui.set_tooltip("a model's meshes use their base colour (glTF baseColorFactor and\n"
-                          "texture, OBJ Kd and map_Kd) as diffuse; meshes without one use diffuse")
+        imgui.set_tooltip("saved in the preset (format v2); not drawn yet: the renderer\n"
+                          "still uses diffuse for every mesh")
     if changed:
         state.edit("model's own colours" if own else "preset diffuse").material.model_colors = own
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
