@@ -94,6 +94,11 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--scaling", action="store_true", help="frame time against the number of lights")
     b.add_argument("--precision", action="store_true",
                    help="error against the camera's distance (float32 range)")
+    b.add_argument("--drag", action="store_true",
+                   help="drag one light (--light K, default the first enabled point or spot light): "
+                        "every frame moves it a step and relights, as the editor does")
+    b.add_argument("--light", type=int, metavar="K", help="--drag: the light to move (index in the preset)")
+    b.add_argument("--out-preset", metavar="JSON", help="--drag: save the preset as it was for the last frame")
     b.add_argument("--aa", action="store_true",
                    help="anti-aliasing: jittered passes against hardware MSAA, time and outline error "
                         "(PRESET, default the shipped three_lights)")
@@ -151,6 +156,47 @@ def _renderer():
         return Renderer(_context())
     except (NoContextError, RenderError) as e:
         raise CliError(str(e)) from None
+
+
+def _bench_drag(args) -> int:
+    from . import bench
+    from .images import save_png
+    from .presets import save
+    from .renderer import RenderError
+
+    if args.preset is None:
+        raise CliError("bench --drag needs a PRESET")
+    for path in (args.out, args.out_preset):
+        if path and not Path(path).parent.is_dir():
+            raise CliError(f"{path}: output folder {Path(path).parent} does not exist")
+    preset = _load(args.preset)
+    r = _renderer()
+    r.strategy, r.budget = args.strategy, args.budget
+    try:
+        first, times, image, last = bench.run_drag(r, preset, args.size, args.frames, args.light, args.samples)
+    except ValueError as e:
+        raise CliError(f"{args.preset}: {e}") from None
+    except RenderError as e:
+        raise CliError(f"{args.preset}: {e}") from None
+    index = bench.drag_light_index(preset, args.light)
+    result = {"ms_per_frame": round(bench.median(times), 4), "first_frame_ms": round(first, 4),
+              "mean_ms": round(sum(times) / len(times), 4), "frames": args.frames, "size": list(args.size),
+              "strategy": args.strategy, "budget": args.budget, "samples": args.samples, "light": index,
+              "lights": len(preset.lights), "rebuilds": r.stats.rebuilds, "relights": r.stats.relights,
+              "relit_fraction": round(r.stats.relit_pixels / max(1, r.stats.relights * args.size[0] * args.size[1]), 4),
+              "renderer": r.ctx.info["GL_RENDERER"]}
+    stats = bench.error_stats(image, last, args.samples)
+    result["max_error_steps"] = stats.max_steps
+    result["psnr_db"] = None if stats.psnr == float("inf") else round(stats.psnr, 2)
+    print(json.dumps(result))
+    try:
+        if args.out:
+            save_png(image, args.out)
+        if args.out_preset:
+            save(last, args.out_preset)
+    except OSError as e:
+        raise CliError(str(e)) from None
+    return 0
 
 
 def _bench_aa(args) -> int:
@@ -381,6 +427,8 @@ def _bench(args) -> int:
         raise CliError(f"--budget must be > 0 steps, got {args.budget}")
     if args.aa:
         return _bench_aa(args)
+    if args.drag:
+        return _bench_drag(args)
     if args.suite or args.scaling or args.precision:
         return _bench_suite(args)
     if args.preset is None:
