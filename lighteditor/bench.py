@@ -130,6 +130,8 @@ def suite_scenes(quick: bool = False) -> list[Preset]:
     for path in shipped_presets():
         preset = load(path)
         scenes.append(preset)
+        if path.stem == "hundred_short":        # its drag against a scene of only the moved light
+            scenes.append(only_light(preset, drag_light_index(preset), f"{preset.name}: only the moved light"))
         if any(getattr(x, "cast_shadows", False) for x in preset.lights):
             off = preset.copy()
             off.name = f"{preset.name} (shadows off)"
@@ -184,33 +186,64 @@ def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bo
             image = read_rgb8(r.render_frame(preset, size))
             rows.append(Row(preset.name, strategy, budget, len(preset.lights), ms, seed_ms / ms,
                             error_stats(image, preset)))
+        rows += _drag_rows(ctx, preset, plans, size, frames, repeats)
     progress(done, total, "done")
     return rows
 
 
+def _drag_rows(ctx, preset: Preset, plans, size, frames: int, repeats: int) -> list[Row]:
+    """The drag scenario: each strategy drags the same light along the same path (seed
+    re-renders everything each frame, as it would); median drag frame, error of the last."""
+    try:
+        drag_light_index(preset)
+    except ValueError:
+        return []
+    renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in plans]
+    times: list[list[float]] = [[] for _ in plans]
+    last: list = [None] * len(plans)
+    for _ in range(repeats):
+        for k, r in enumerate(renderers):
+            _, t, image, moved = run_drag(r, preset, size, frames)
+            times[k] += t
+            last[k] = (image, moved)
+    seed_ms = median(times[0])
+    return [Row(f"{preset.name}: drag", strategy, budget, len(preset.lights), median(t), seed_ms / median(t),
+                error_stats(last[k][0], last[k][1]))
+            for k, ((strategy, budget), t) in enumerate(zip(plans, times))]
+
+
+SCALING_COUNTS = [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 10_000]
+EVERYWHERE_MOST = 2048    # exact and windowed shade every light on every pixel: timed up to here
+
+
 def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int = 2
                 ) -> dict[str, list[tuple[int, float]]]:
-    """Frame time against the number of lights, 1 to the most the GPU holds, per strategy
-    (strategies take turns within each repeat)."""
-    probe = Renderer(ctx)
-    most = min(probe.max_lights("spot"), probe.max_lights("point"), seed_max_lights(ctx))
-    if counts is None:
-        counts = [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024]
-    counts = [n for n in counts if n <= most] + ([most] if most not in counts else [])
+    """Frame time against the number of lights, per strategy (strategies take turns within
+    each repeat), and the drag frame of the culled renderer with relighting ("culled drag").
+    Lights beyond a uniform block's capacity live in textures, so culled goes to 10,000;
+    seed stops at what its uniform array holds, exact and windowed at EVERYWHERE_MOST."""
+    seed_most = seed_max_lights(ctx)
+    counts = SCALING_COUNTS if counts is None else counts
+    limits = {"culled": max(counts), "exact": EVERYWHERE_MOST, "windowed": EVERYWHERE_MOST, "seed": seed_most}
     renderers = {s: Renderer(ctx, s) for s in STRATEGIES}
     out: dict[str, list[tuple[int, float]]] = {s: [] for s in STRATEGIES}
+    out["culled drag"] = []
     total = len(counts) * repeats
     done = 0
     for n in counts:
         preset = generated_scene(n, (7, 13, 20), area=max(10.0, 4 * math.sqrt(n)), seed=n)
-        times: dict[str, list[float]] = {s: [] for s in STRATEGIES}
+        times: dict[str, list[float]] = {s: [] for s in out}
         for _ in range(repeats):
             progress(done, total, f"{n} lights")
             for s, r in renderers.items():
-                times[s] += time_frames(r, preset, size, frames)
+                if n <= limits[s]:
+                    times[s] += time_frames(r, preset, size, frames)
+            _, drag, _, _ = run_drag(Renderer(ctx, "culled"), preset, size, max(frames, 5))
+            times["culled drag"] += [t / 1000.0 for t in drag]
             done += 1
-        for s in STRATEGIES:
-            out[s].append((n, 1000 * median(times[s])))
+        for s, t in times.items():
+            if t:
+                out[s].append((n, 1000 * median(t)))
     progress(done, total, "done")
     return out
 

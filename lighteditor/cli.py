@@ -245,8 +245,11 @@ def _bench_suite(args) -> int:
         strategies = list(data)
         md += ["## Frame time against the number of lights (ms per edit frame, median)", "",
                "| lights | " + " | ".join(strategies) + " |", "|---:|" + "---:|" * len(strategies)]
-        for i, (n, _) in enumerate(data[strategies[0]]):
-            md.append(f"| {n} | " + " | ".join(f"{data[s][i][1]:.1f}" for s in strategies) + " |")
+        counts = sorted({n for pts in data.values() for n, _ in pts})
+        cell = {(s, n): ms for s, pts in data.items() for n, ms in pts}
+        for n in counts:
+            md.append(f"| {n} | " + " | ".join(f"{cell[(s, n)]:.1f}" if (s, n) in cell else "-"
+                                                for s in strategies) + " |")
         md += ["", "![scaling](scaling.png)", ""]
     if args.precision:
         rows = bench.run_precision(ctx, distances=(10, 1e3, 1e6) if args.quick else
