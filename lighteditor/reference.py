@@ -383,49 +383,46 @@ class TriangleTree:
         leave = np.maximum(t0, t1).min(axis=1)
         return (enter <= leave * (1 + 1e-12) + 1e-12) & (leave >= 0.0) & (enter <= tmax)
 
+    def _leaves(self, O, D, limit, done=None):
+        """Yield (rays, faces) for each leaf and the batch of rays that reach its box within
+        ``limit`` (read as the caller updates it); rays flagged in ``done`` stop early."""
+        stack = [(self.root, np.arange(len(O)))]
+        while stack:
+            node, rays = stack.pop()
+            if done is not None:
+                rays = rays[~done[rays]]
+            rays = rays[self._reach(node, O[rays], D[rays], limit[rays])]
+            if not len(rays):
+                continue
+            if node[3] is not None:
+                stack += [(node[3][0], rays), (node[3][1], rays)]
+                continue
+            yield rays, node[2]
+
     def nearest(self, O, D, accept):
         """Nearest hit per ray among those ``accept(rays, t)`` allows: (t, face, u, v)."""
         n = len(O)
         best = np.full(n, np.inf)
         face = np.full(n, -1)
         uv = np.zeros((n, 2))
-        stack = [(self.root, np.arange(n))]
-        while stack:
-            node, rays = stack.pop()
-            rays = rays[self._reach(node, O[rays], D[rays], best[rays])]
-            if not len(rays):
-                continue
-            if node[3] is not None:
-                stack += [(node[3][0], rays), (node[3][1], rays)]
-                continue
-            f = node[2]
+        for rays, f in self._leaves(O, D, best):
             t, u, v = _moller_trumbore(O[rays], D[rays], self.v0[f], self.e1[f], self.e2[f])
             t = np.where(accept(rays, t), t, np.inf)
             j = t.argmin(axis=1)
-            tj = t[np.arange(len(rays)), j]
+            rows = np.arange(len(rays))
+            tj = t[rows, j]
             better = tj < best[rays]
             r = rays[better]
             best[r] = tj[better]
             face[r] = f[j[better]]
-            uv[r, 0] = u[np.arange(len(rays)), j][better]
-            uv[r, 1] = v[np.arange(len(rays)), j][better]
+            uv[r, 0] = u[rows, j][better]
+            uv[r, 1] = v[rows, j][better]
         return best, face, uv
 
     def any_hit(self, O, D, tmin, tmax, self_face):
         """Rays meeting a triangle other than ``self_face`` at t in (tmin, tmax)."""
-        n = len(O)
-        out = np.zeros(n, bool)
-        stack = [(self.root, np.arange(n))]
-        while stack:
-            node, rays = stack.pop()
-            rays = rays[~out[rays]]
-            rays = rays[self._reach(node, O[rays], D[rays], tmax[rays])]
-            if not len(rays):
-                continue
-            if node[3] is not None:
-                stack += [(node[3][0], rays), (node[3][1], rays)]
-                continue
-            f = node[2]
+        out = np.zeros(len(O), bool)
+        for rays, f in self._leaves(O, D, tmax, out):
             t, _, _ = _moller_trumbore(O[rays], D[rays], self.v0[f], self.e1[f], self.e2[f])
             hit = (t > tmin) & (t < tmax[rays, None]) & (f[None] != self_face[rays, None])
             out[rays] |= hit.any(axis=1)

@@ -138,19 +138,15 @@ class Relighter:
         if self._targets is not None:
             for obj in self._targets + (self._base_only,):
                 obj.release()
+        from .renderer import float_texture
+
         ctx = self.ctx
-
-        def tex():
-            t = ctx.texture(size, 4, dtype="f4")
-            t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            return t
-
-        base, gpos, gnormal, shown = tex(), tex(), tex(), tex()
+        base, gpos, gnormal, shown, gkd = (float_texture(ctx, size) for _ in range(5))
         depth = ctx.depth_renderbuffer(size)
-        fbo_b = ctx.framebuffer(color_attachments=[base, gpos, gnormal], depth_attachment=depth)
+        fbo_b = ctx.framebuffer(color_attachments=[base, gpos, gnormal, gkd], depth_attachment=depth)
         fbo_c = ctx.framebuffer(color_attachments=[shown])
         self._base_only = ctx.framebuffer(color_attachments=[base])   # copies into B touch B alone
-        self._targets = (base, gpos, gnormal, shown, depth, fbo_b, fbo_c)
+        self._targets = (base, gpos, gnormal, shown, depth, fbo_b, fbo_c, gkd)
         self._size = size
         self._context = None
 
@@ -270,7 +266,7 @@ class Relighter:
         budget_b = max(r.budget - ACTIVE_SHARE, 0.5 * r.budget)
         r._aspect = size[0] / size[1]
         packed = r.prepare(preset, base_lights, budget_b)
-        base, _, _, _, _, fbo_b, fbo_c = self._targets
+        base, _, _, _, _, fbo_b, fbo_c, _ = self._targets
         r.draw_pass(preset, packed, size, fbo_b, base, gbuffer=True)
         self._kept_low = None if r.lists is None else r.lists.kept_low.copy()
         self._visible = None if r.visible is None else r.visible.copy()
@@ -298,7 +294,11 @@ class Relighter:
             self._low = self._kept_low[vis]
             vp = cam.scene_view_proj(preset.camera, w / h, (0.0, 0.0, 0.0))
             self._extents = box_extents(self._pieces.lo, self._pieces.hi, vp)
-            self._bounds = OneLightBounds(self._pieces, preset.material, preset.camera.position)
+            from .renderer import kd_range
+
+            kd = kd_range(preset, r.scene_parts(preset))
+            self._bounds = OneLightBounds(self._pieces, preset.material, preset.camera.position,
+                                          None if kd is None else kd[1])
         up = self._bounds.up(light, _kind(light))
         keep = keep_one(up, self._low, preset.encoding, max(0.0, r.budget - self._spent))
         if not keep.any():
@@ -337,7 +337,7 @@ class Relighter:
                 self._ubo.orphan(len(data))
             self._ubo.write(data)
             self._ubo.bind_to_uniform_block({"directional": 0, "point": 1, "spot": 2}[kind])
-        base, gpos, gnormal, _, _, _, fbo_c = self._targets
+        base, gpos, gnormal, _, _, _, fbo_c, gkd = self._targets
         origin = np.asarray(parts.origin, dtype=np.float64)
         m = preset.material
 
@@ -346,15 +346,16 @@ class Relighter:
                 prog[name].value = value
 
         put("u_eye", tuple(float(v) for v in np.asarray(preset.camera.position, dtype=np.float64) - origin))
-        put("u_kd", tuple(m.diffuse))
         put("u_ks", tuple(m.specular))
         put("u_shininess", float(m.shininess))
         base.use(0)
         gpos.use(1)
         gnormal.use(2)
+        gkd.use(9)
         put("u_base", 0)
         put("u_gpos", 1)
         put("u_gnormal", 2)
+        put("u_gkd", 9)
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
         ctx = self.ctx

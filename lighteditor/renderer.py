@@ -21,6 +21,7 @@ from . import shadows as shadows_mod
 from .culling import (DEFAULT_BUDGET, MIN_LIGHTS_TO_CULL, Culler, LightLists, Pieces, cull_windowed, floor_grid,
                       visible_pieces, window_ranges)
 from .lights import Preset
+from .models import TEXEL_SHIFT, TEXEL_WIDTH
 from .packing import DTYPES, PackedLights, bucket, casts_shadows, pack
 from .resources import data_dir
 from .samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
@@ -114,6 +115,7 @@ class SceneParts:
     mesh: object = None                     # the model's models.Mesh (for its shadow BVH)
     shadow_tex: tuple | None = None         # the model's BVH textures (nodes, triangles), built once
     model_eps: float = 0.0                  # model hits nearer than this are the surface itself
+    texels: object = None                   # the model's textures (RGBA8 sRGB texels, models.TEXEL_WIDTH a row)
     _matrices: list | None = None
 
     def matrices(self) -> list[tuple[bytes, bytes]]:
@@ -171,6 +173,11 @@ def _model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
         raise RenderError(f"scene.model: {e}") from None
     vao = VAO(f"model {path.name}")
     vao.buffer(np.hstack([mesh.positions, mesh.normals]).astype("f4"), "3f 3f", ["in_position", "in_normal"])
+    texels = None
+    if mesh.colors is not None:               # the model's own colours (drawn with VERTEX_KD)
+        vao.buffer(np.hstack([mesh.colors, mesh.uvs]).astype("f4"), "3f 2f", ["in_kd", "in_uv"])
+        vao.buffer(np.ascontiguousarray(mesh.tex, dtype="i4"), "4i", ["in_tex"])
+        texels = _texel_texture(ctx, mesh.texels)
     vao.index_buffer(mesh.indices, index_element_size=4)
     lo, hi = mesh.bounds
     item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi), occluder=MODEL_ID)
@@ -178,7 +185,37 @@ def _model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
     pieces = Pieces(np.array([lo - eps]), np.array([hi + eps]), np.zeros((1, 3)))
     centre = tuple(float(v) for v in 0.5 * (lo + hi))
     return SceneParts([item], pieces, [0], (1.0, 1), origin=centre, mesh=mesh,
-                      model_eps=model_shadow_eps(lo, hi))
+                      model_eps=model_shadow_eps(lo, hi), texels=texels)
+
+
+def _texel_texture(ctx: moderngl.Context, texels: np.ndarray | None) -> moderngl.Texture:
+    """Every texture of a model in one RGBA8 texture, TEXEL_WIDTH texels a row (1 texel
+    when there are none); the shader decodes sRGB and filters (shaders/include/model_kd.glsl)."""
+    from .models import TEXEL_WIDTH
+
+    n = 0 if texels is None else len(texels)
+    rows = max(1, -(-n // TEXEL_WIDTH))
+    data = np.zeros((rows * TEXEL_WIDTH, 4), np.uint8)
+    if n:
+        data[:n] = texels
+    tex = ctx.texture((TEXEL_WIDTH, rows), 4, data.tobytes(), dtype="f1")
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    tex.repeat_x = tex.repeat_y = False
+    return tex
+
+
+def vertex_kd(preset: Preset, parts: SceneParts) -> bool:
+    """Whether kd comes per fragment from the model's own colours (``material.model_colors``
+    and a model some of whose meshes have a material)."""
+    return bool(preset.material.model_colors and parts.mesh is not None and parts.mesh.colors is not None)
+
+
+def kd_range(preset: Preset, parts: SceneParts) -> tuple[np.ndarray, np.ndarray] | None:
+    """(smallest, largest) kd per channel where the model's own colours are drawn, else None
+    (every surface takes ``material.diffuse``): what the culling bounds use."""
+    if not vertex_kd(preset, parts):
+        return None
+    return parts.mesh.kd_bounds(preset.material.diffuse)
 
 
 def model_shadow_eps(lo, hi) -> float:
@@ -355,7 +392,8 @@ class Renderer:
             lists = cull_windowed(lights, parts.pieces)
         else:
             lists = self._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
-                                      budget, eye=c.position, visible=visible, shadows=self.shadows)
+                                      budget, eye=c.position, visible=visible, shadows=self.shadows,
+                                      kd_range=kd_range(preset, parts))
         self.lists = lists
         self.visible = visible
         self._heat_max = int(max(1, lists.counts().max(initial=0)))
@@ -387,23 +425,25 @@ class Renderer:
         return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: bool = False,
-                    impostor: bool = False, gbuffer: bool = False) -> moderngl.Program:
+                    impostor: bool = False, gbuffer: bool = False, vertex_kd: bool = False) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy, ``impostor`` the sphere pass,
-        ``gbuffer`` the deep framebuffer's outputs (relighting)."""
+        ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
+        model's own colours."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
                int(shadows), int(shadows and model_bvh), int(impostor), int(gbuffer),
-               int(self.light_textures))
+               int(self.light_textures), int(vertex_kd))
         prog = self._programs.get(key)
         if prog is None:
             prog = make_program(self.ctx, "phong.glsl",
                                 {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2],
                                  "CULLED": key[3], "WINDOWED": key[4], "HEATMAP": key[5],
                                  "SHADOWS": key[6], "MODEL_BVH": key[7], "IMPOSTOR": key[8],
-                                 "GBUFFER": key[9], "LIGHT_TEXTURES": key[10],
-                                 "MODEL_ID": MODEL_ID, "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT})
+                                 "GBUFFER": key[9], "LIGHT_TEXTURES": key[10], "VERTEX_KD": key[11],
+                                 "MODEL_ID": MODEL_ID, "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT,
+                                 "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT})
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:
                     prog[block].binding = binding
@@ -418,8 +458,7 @@ class Renderer:
             if self._radiance is not None:
                 for obj in self._radiance:
                     obj.release()
-            tex = self.ctx.texture(size, 4, dtype="f4")
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            tex = float_texture(self.ctx, size)
             depth = self.ctx.depth_renderbuffer(size)
             fbo = self.ctx.framebuffer(color_attachments=[tex], depth_attachment=depth)
             self._radiance = (tex, depth, fbo)
@@ -479,7 +518,7 @@ class Renderer:
     def draw_pass(self, preset: Preset, packed: PackedLights, size, fbo: moderngl.Framebuffer,
                   tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False) -> moderngl.Texture:
         """Draw the scene with the lights last prepared (``packed``) into ``fbo`` (whose first
-        attachment is ``tex``); with ``gbuffer`` its next two take P and N (relighting)."""
+        attachment is ``tex``); with ``gbuffer`` its next three take P, N and kd (relighting)."""
         self._activate()
         self._aspect = size[0] / size[1]
         parts = self.scene_parts(preset)
@@ -495,12 +534,16 @@ class Renderer:
         jitter = (-2.0 * offset[0] / size[0], 2.0 * offset[1] / size[1])
         ready: dict[bool, moderngl.Program] = {}
         culled = self.uses_lists(packed.counts)
+        own = vertex_kd(preset, parts)
         for item, piece, (model_rel, normal) in zip(parts.items, parts.piece_of, parts.matrices()):
             impostor = item.sphere is not None
             prog = ready.get(impostor)
             if prog is None:
-                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer)
+                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own)
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
+                if own:
+                    parts.texels.use(8)
+                    _set(prog, "u_texels", 8)
                 ready[impostor] = prog
                 # impostors are drawn from their boxes' back faces (the camera may be inside)
                 if impostor:
@@ -602,8 +645,7 @@ class Renderer:
             if self._accum is not None:
                 for obj in self._accum:
                     obj.release()
-            tex = self.ctx.texture(size, 4, dtype="f4")
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            tex = float_texture(self.ctx, size)
             self._accum = (tex, self.ctx.framebuffer(color_attachments=[tex]))
         return self._accum
 
@@ -785,6 +827,13 @@ class SeedRenderer:
             vao.render(prog)
         owner.stats.frames += 1
         return tex
+
+
+def float_texture(ctx: moderngl.Context, size: tuple[int, int]) -> moderngl.Texture:
+    """An RGBA32F target read texel by texel (nearest)."""
+    tex = ctx.texture(size, 4, dtype="f4")
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    return tex
 
 
 def read_rgb8(fbo: moderngl.Framebuffer) -> np.ndarray:

@@ -3,10 +3,7 @@
 // target (additive blending). The encode pass scales the sum to the mean.
 
 #if defined VERTEX_SHADER
-void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
+#include "include/fullscreen_vs.glsl"
 
 #elif defined FRAGMENT_SHADER
 uniform sampler2D u_radiance;

@@ -3,12 +3,7 @@
 // Done here, not with GL_FRAMEBUFFER_SRGB, so the UI can be drawn afterwards.
 
 #if defined VERTEX_SHADER
-out vec2 v_uv;
-void main() {
-    // one triangle covering the viewport
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
+#include "include/fullscreen_vs.glsl"
 
 #elif defined FRAGMENT_SHADER
 #include "include/encode_srgb.glsl"

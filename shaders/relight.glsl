@@ -1,15 +1,12 @@
 #version 330 core
 // Incremental relighting (lighteditor/relight.py): C = B + the one edited light, per pixel
 // of the scissor, from the deep framebuffer that the pass of all the other lights (B)
-// wrote: P, N and the surface's ids. The light is shaded by the same functions as in
+// wrote: P, N, kd and the surface's ids. The light is shaded by the same functions as in
 // phong.glsl (include/light_terms.glsl), shadows included, so C is what one pass of all
 // the lights would give, up to the order of the float sum.
 
 #if defined VERTEX_SHADER
-void main() {
-    vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
+#include "include/fullscreen_vs.glsl"
 
 #elif defined FRAGMENT_SHADER
 #include "include/lights_pars.glsl"
@@ -18,6 +15,7 @@ void main() {
 uniform sampler2D u_base;      // B: radiance of every other light
 uniform sampler2D u_gpos;      // xyz: P, w: occluder id + 2 (1: background)
 uniform sampler2D u_gnormal;   // xyz: N, w: model face + 2
+uniform sampler2D u_gkd;       // rgb: kd (the preset's diffuse or the model's own colour)
 out vec4 f_color;
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
@@ -30,6 +28,7 @@ void main() {
     vec4 gn = texelFetch(u_gnormal, px, 0);
     vec3 P = gp.xyz;
     vec3 N = gn.xyz;
+    g_kd = texelFetch(u_gkd, px, 0).rgb;
 #if SHADOWS
     g_self = int(gp.w) - 2;
     g_face = int(gn.w) - 2;
