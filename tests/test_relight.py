@@ -202,3 +202,30 @@ def test_bench_drag_prints_one_json_line(tmp_path, capsys):
     assert out.is_file()
     assert main(["bench", "presets/hundred_short.json", "--drag", "--light", "9999"]) == 1
     assert "--light 9999" in capsys.readouterr().err
+
+
+def test_relighting_a_model_with_shadows(gl_ctx, tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    ground = trimesh.creation.box(extents=(8, 0.2, 8))
+    ground.apply_translation((0, -0.1, 0))
+    ball = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+    ball.apply_translation((0, 1.0, 0))
+    trimesh.util.concatenate([ground, ball]).export(tmp_path / "m.glb")
+    p = scene(12, area=7.0)
+    p.scene, p.model = "model", str(tmp_path / "m.glb")
+    p.camera = Camera(position=(5.0, 6.0, 7.0), target=(0.0, 0.5, 0.0))
+    for k, x in enumerate(p.lights[1:]):
+        x.position = (x.position[0], x.position[1] + 1.5, x.position[2])
+        x.cast_shadows = k % 2 == 0
+    r = Renderer(gl_ctx)
+    r.draw_edit(p, SIZE)
+    k = bench.drag_light_index(p)
+    p.lights[k].cast_shadows = True
+    for i in range(1, 5):
+        bench.drag_step(p, k, i, p.lights[k].position)
+        r.draw_edit(p, SIZE, {k})
+    assert r.stats.rebuilds == 1 and r.stats.shadow_builds == 1
+    assert np.abs(shown(r, p).astype(int) - fresh(gl_ctx, p).astype(int)).max() <= 1
+    expected = ref.render_scene(p, *SIZE)
+    diff = np.abs(shown(r, p).astype(int) - expected.image8.astype(int)).max(axis=-1)
+    assert expected.reliable.mean() > 0.2 and diff[expected.reliable].max() <= 1
