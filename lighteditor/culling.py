@@ -211,11 +211,23 @@ def _window(d: np.ndarray, rng: np.ndarray) -> np.ndarray:
     return w * w
 
 
-def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, shadows: bool = False):
+def _kd(material: Material, kd_range) -> tuple[np.ndarray, np.ndarray]:
+    """(smallest, largest) kd per channel: ``kd_range`` where the surfaces' kd varies (a
+    model's own colours), else the material's diffuse for both."""
+    if kd_range is None:
+        kd = np.asarray(material.diffuse, dtype=np.float64)
+        return kd, kd
+    return np.asarray(kd_range[0], dtype=np.float64), np.asarray(kd_range[1], dtype=np.float64)
+
+
+def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, shadows: bool = False,
+            kd_range=None):
     """Scalar upper and lower bounds (L, P) of each light's contribution over each piece:
     upper = the largest channel, lower = the smallest channel (both conservative). A light
-    that casts shadows (with ``shadows``) may be blocked anywhere: its lower bound is 0."""
-    kd = np.asarray(material.diffuse, dtype=np.float64)
+    that casts shadows (with ``shadows``) may be blocked anywhere: its lower bound is 0.
+    ``kd_range``: (smallest, largest) kd per channel where kd varies over the surfaces
+    (upper bounds take the largest, lower bounds the smallest)."""
+    kd_lo, kd = _kd(material, kd_range)
     ks = np.asarray(material.specular, dtype=np.float64)
     pos = np.array([x.position for x in group], dtype=np.float64)
     rad = np.array([np.multiply(x.color, x.intensity) for x in group], dtype=np.float64)
@@ -239,7 +251,7 @@ def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, sha
     d_peak, s_peak = rad * kd, rad * ks                             # (L, 3)
     up = np.max(d_peak[:, None, :] * f_up[..., None] + s_peak[:, None, :] * spec[..., None], axis=2)
     up = up * a_up * s_up
-    low = d_peak.min(axis=1)[:, None] * f_low * a_low * s_low
+    low = (rad * kd_lo).min(axis=1)[:, None] * f_low * a_low * s_low
     if shadows:
         cast = np.array([x.cast_shadows for x in group], dtype=bool)
         low = np.where(cast[:, None], 0.0, low)
@@ -256,8 +268,10 @@ class Culler:
 
     def cull(self, lights, material: Material, encoding: str, pieces: Pieces,
              budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None,
-             shadows: bool = False) -> LightLists:
+             shadows: bool = False, kd_range=None) -> LightLists:
         """Light lists per piece that keep the output within ``budget`` steps of 8 bits.
+        ``kd_range``: (smallest, largest) kd per channel when the surfaces' kd varies (a
+        model's own colours; None: ``material.diffuse`` everywhere).
         With ``shadows``, lights that cast shadows count 0 towards the lower bound.
         With ``eye`` (world position of the camera) the specular peak is bounded by the
         view too; without it, by 1. Pieces outside ``visible`` get empty lists (never drawn)."""
@@ -265,13 +279,14 @@ class Culler:
         if visible is None:
             visible = np.ones(P, bool)
         eye = None if eye is None else np.asarray(eye, dtype=np.float64)
+        kd_lo, kd_hi = _kd(material, kd_range)
         context = (id(pieces), visible.tobytes(), tuple(material.diffuse), tuple(material.specular),
-                   material.shininess, None if eye is None else tuple(eye))
+                   material.shininess, None if eye is None else tuple(eye), kd_lo.tobytes(), kd_hi.tobytes())
         if context != self._context:
             self._context, self._rows = context, {}
         sub = Pieces(pieces.lo[visible], pieces.hi[visible], pieces.normal[visible])
         ambient, dirs, points, spots = live_lights(lights)
-        kd = np.asarray(material.diffuse, dtype=np.float64)
+        kd = kd_lo                                             # lower bounds: the smallest kd
         flat = np.any(sub.normal != 0, axis=1)[None]          # (1, V)
         low_total = np.tile(ambient * kd, (len(sub), 1))        # (V, 3)
         for d in dirs:
@@ -285,7 +300,8 @@ class Culler:
             keys = [_light_key(kind, x, shadows) for x in group]
             missing = [i for i, k in enumerate(keys) if k not in self._rows]
             if missing:
-                up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat, shadows)
+                up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat, shadows,
+                                  kd_range)
                 for j, i in enumerate(missing):
                     self._rows[keys[i]] = (up[j].astype(np.float32), low[j].astype(np.float32))
             ups += [self._rows[k][0] for k in keys]
@@ -322,13 +338,14 @@ class OneLightBounds:
     cone), with everything that does not depend on the light computed once per set of
     pieces, material and eye, so an edit costs a few dozen array operations."""
 
-    def __init__(self, pieces: Pieces, material: Material, eye) -> None:
+    def __init__(self, pieces: Pieces, material: Material, eye, kd_hi=None) -> None:
+        """``kd_hi``: the largest kd per channel where it varies (a model's own colours)."""
         self.pieces = pieces
         self.lo, self.hi, self.n = pieces.lo, pieces.hi, pieces.normal
         self.flat = np.any(self.n != 0, axis=1)
         self.hi_dot = np.sum(np.where(self.n > 0, self.n * self.lo, self.n * self.hi), axis=1)
         self.c, self.r = pieces.centre, pieces.radius
-        self.kd = np.asarray(material.diffuse, dtype=np.float64)
+        self.kd = np.asarray(material.diffuse if kd_hi is None else kd_hi, dtype=np.float64)
         self.ks = np.asarray(material.specular, dtype=np.float64)
         self.shininess = material.shininess
         ev = np.asarray(eye, dtype=np.float64)[None, :] - self.c
@@ -384,9 +401,9 @@ def keep_one(up: np.ndarray, kept_low: np.ndarray, encoding: str, budget: float)
 
 def cull(lights, material: Material, encoding: str, pieces: Pieces,
          budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None,
-         shadows: bool = False) -> LightLists:
+         shadows: bool = False, kd_range=None) -> LightLists:
     """One-off :meth:`Culler.cull` (no bounds kept between calls)."""
-    return Culler().cull(lights, material, encoding, pieces, budget, eye, visible, shadows)
+    return Culler().cull(lights, material, encoding, pieces, budget, eye, visible, shadows, kd_range)
 
 
 WINDOW_FRACTION = 0.012   # the windowed falloff reaches 0 where att falls to 1.2 % (Ogre's ranges)

@@ -45,8 +45,9 @@ def spot_factor(cos_theta: np.ndarray, inner_deg: float, outer_deg: float) -> np
 
 
 def direct_light(radiance: np.ndarray, L: np.ndarray, N: np.ndarray, V: np.ndarray,
-                 material: Material) -> np.ndarray:
-    """radiance: (..., 3) or (3,); L, N, V unit (..., 3). Returns (..., 3)."""
+                 material: Material, kd: np.ndarray | None = None) -> np.ndarray:
+    """radiance: (..., 3) or (3,); L, N, V unit (..., 3). Returns (..., 3). ``kd``: per point
+    (..., 3) where it varies (the GLSL's g_kd: a model's own colours), else the diffuse."""
     n_dot_l = _dot(N, L)
     R = 2.0 * n_dot_l[..., None] * N - L            # reflect(-L, N)
     r_dot_v = np.maximum(_dot(R, V), 0.0)
@@ -54,7 +55,7 @@ def direct_light(radiance: np.ndarray, L: np.ndarray, N: np.ndarray, V: np.ndarr
     with np.errstate(divide="ignore", invalid="ignore"):
         spec = np.where(lit & (r_dot_v > 0.0), np.power(r_dot_v, material.shininess), 0.0)
     diff = np.where(lit, n_dot_l, 0.0)
-    kd = np.asarray(material.diffuse, dtype=np.float64)
+    kd = np.asarray(material.diffuse if kd is None else kd, dtype=np.float64)
     ks = np.asarray(material.specular, dtype=np.float64)
     return radiance * (kd * diff[..., None] + ks * spec[..., None])
 
@@ -77,15 +78,15 @@ def _att(light, d: np.ndarray) -> np.ndarray:
     return np.where(near, 1.0 / light.attenuation.constant, attenuation(light.attenuation, d, light.range))
 
 
-def point_light(light: PointLight, P, N, V, material: Material) -> np.ndarray:
+def point_light(light: PointLight, P, N, V, material: Material, kd=None) -> np.ndarray:
     L, d = light_vector(light.position, P, N)
-    return direct_light(_radiance(light) * _att(light, d)[..., None], L, N, V, material)
+    return direct_light(_radiance(light) * _att(light, d)[..., None], L, N, V, material, kd)
 
 
-def spot_light(light: SpotLight, P, N, V, material: Material) -> np.ndarray:
+def spot_light(light: SpotLight, P, N, V, material: Material, kd=None) -> np.ndarray:
     L, d = light_vector(light.position, P, N)
     spot = spot_factor(_dot(-L, unit(light.direction)), light.inner_cone_deg, light.outer_cone_deg)
-    return direct_light(_radiance(light) * (_att(light, d) * spot)[..., None], L, N, V, material)
+    return direct_light(_radiance(light) * (_att(light, d) * spot)[..., None], L, N, V, material, kd)
 
 
 def shade(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray:
@@ -285,6 +286,7 @@ class Geometry:
     faces: np.ndarray | None = None      # (F, 3) int
     model_eps: float = 0.0
     tree: object = None                  # TriangleTree over the model's triangles
+    mesh: object = None                  # the models.Mesh (its own colours, for model_kd)
 
     @classmethod
     def of(cls, preset: Preset) -> Geometry:
@@ -300,7 +302,7 @@ class Geometry:
         eps = 1e-5 * float(np.linalg.norm(hi - lo) + 1e-30)
         vertices = mesh.positions.astype(np.float64)
         return cls(vertices=vertices, normals=mesh.normals.astype(np.float64), faces=faces, model_eps=eps,
-                   tree=TriangleTree(vertices, faces))
+                   tree=TriangleTree(vertices, faces), mesh=mesh)
 
 
 def _safe_inverse(D: np.ndarray) -> np.ndarray:
@@ -469,6 +471,7 @@ class Hits:
     N: np.ndarray          # (H, W, 3) unit shading normal
     obj: np.ndarray        # (H, W) occluder id (scenes.py), -1: background
     face: np.ndarray       # (H, W) model face, -1 elsewhere
+    kd: np.ndarray | None = None   # (H, W, 3) kd per pixel (a model's own colours), None: the diffuse
 
 
 def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
@@ -485,6 +488,7 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
     N = np.zeros(D.shape)
     obj = np.full(shape, -1)
     face = np.full(shape, -1)
+    kd_img = None
 
     def offer(t, normal, oid, fid=None):
         nonlocal best
@@ -553,24 +557,73 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
         N = np.where(hit[:, None], n, 0.0).reshape(D.shape)
         obj = np.where(hit, MODEL_ID, -1).reshape(shape)
         face = f_best.reshape(shape)
+        if preset.material.model_colors and geom.mesh is not None and geom.mesh.colors is not None:
+            kd = model_kd(geom.mesh, geom.faces[np.maximum(f_best, 0)], uv, preset.material.diffuse)
+            kd_img = np.where(hit[:, None], kd, 0.0).reshape(D.shape)
     covered = np.isfinite(best)
     P = np.where(covered[..., None], E + np.where(covered, best, 0.0)[..., None] * D, 0.0)
-    return Hits(P=P, N=N, obj=obj, face=face)
+    return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img)
+
+
+# ---- the model's own colours: shaders/include/model_kd.glsl ------------------------------
+def srgb_decode(c: np.ndarray) -> np.ndarray:
+    from .models import srgb_decode as decode
+
+    return decode(c)
+
+
+def texel(mesh, tex: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Linear RGB of texel (x, y) (y from the top row) of each point's texture."""
+    i = tex[:, 0] + y * tex[:, 1] + x
+    return srgb_decode(mesh.texels[i, :3] / 255.0)
+
+
+def wrap(i: np.ndarray, n: np.ndarray) -> np.ndarray:
+    return (i - n * np.floor(i / n)).astype(np.int64)
+
+
+def base_color_texture(mesh, uv: np.ndarray, tex: np.ndarray) -> np.ndarray:
+    """Bilinear (texel centres at half-integers, REPEAT) of the decoded texels, (R, 3)."""
+    w, h = tex[:, 1].astype(np.float64), tex[:, 2].astype(np.float64)
+    x = uv[:, 0] * w - 0.5
+    y = (1.0 - uv[:, 1]) * h - 0.5
+    fx, fy = np.floor(x), np.floor(y)
+    tx, ty = (x - fx)[:, None], (y - fy)[:, None]
+    x0, x1, y0, y1 = wrap(fx, w), wrap(fx + 1.0, w), wrap(fy, h), wrap(fy + 1.0, h)
+    top = texel(mesh, tex, x0, y0) * (1.0 - tx) + texel(mesh, tex, x1, y0) * tx
+    bottom = texel(mesh, tex, x0, y1) * (1.0 - tx) + texel(mesh, tex, x1, y1) * tx
+    return top * (1.0 - ty) + bottom * ty
+
+
+def model_kd(mesh, tri: np.ndarray, bary: np.ndarray, diffuse) -> np.ndarray:
+    """kd at points on triangles ``tri`` (R, 3) vertex indices with barycentrics ``bary``
+    (R, 2: the weights of the second and third vertex): the vertex colours and UVs
+    interpolated, the mesh's flags and texture from its first vertex (all equal)."""
+    w = np.stack([1.0 - bary[:, 0] - bary[:, 1], bary[:, 0], bary[:, 1]], axis=1)[..., None]
+    color = np.sum(w * mesh.colors[tri].astype(np.float64), axis=1)
+    uv = np.sum(w * mesh.uvs[tri].astype(np.float64), axis=1)
+    tex = mesh.tex[tri[:, 0]].astype(np.int64)
+    kd = np.where(tex[:, 3:4] != 0, color, np.asarray(diffuse, dtype=np.float64))
+    textured = tex[:, 1] > 0
+    if textured.any():
+        kd[textured] *= base_color_texture(mesh, uv[textured], tex[textured])
+    return kd
 
 
 def _light_terms(preset: Preset, light, P, N, V, geom: Geometry | None, hits: Hits | None):
     """(contribution, L, dist, shadow bit or None) of one direct light at P."""
     m = preset.material
+    kd = None if hits is None else hits.kd
     if isinstance(light, DirectionalLight):
         L = np.broadcast_to(-unit(light.direction), P.shape)
-        c = direct_light(_radiance(light), L, N, V, m)
+        c = direct_light(_radiance(light), L, N, V, m, kd)
         dist = np.full(P.shape[:-1], 3.0e38)
     elif isinstance(light, PointLight):
         L, dist = light_vector(light.position, P, N)
-        c = point_light(light, P, N, V, m)
+        c = point_light(light, P, N, V, m, kd)
     else:
         L, dist = light_vector(light.position, P, N)
-        c = spot_light(light, P, N, V, m)
+        c = spot_light(light, P, N, V, m, kd)
     vis = None
     if geom is not None and light.cast_shadows:
         vis = np.ones(P.shape[:-1])
@@ -594,7 +647,7 @@ def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None):
     dist = np.linalg.norm(Vv, axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):
         V = np.where((dist > 0)[..., None], Vv / np.where(dist > 0, dist, 1.0)[..., None], Nn)
-    kd = np.asarray(preset.material.diffuse, dtype=np.float64)
+    kd = np.asarray(preset.material.diffuse, dtype=np.float64) if hits.kd is None else hits.kd
     c = np.zeros(P.shape)
     bits = []
     for light in preset.lights:

@@ -5,7 +5,8 @@ kept as two float targets, as film relighting previewers keep a deep framebuffer
 Pellacini et al. 2005; Lightspeed, Ragan-Kelley et al. 2007):
 
 - **B**, the radiance of every light but the one being edited (the *active* light), with
-  the deep framebuffer its pass wrote: per pixel P, N and the surface's ids (for shadows);
+  the deep framebuffer its pass wrote: per pixel P, N, kd (the preset's diffuse or the
+  model's own colour) and the surface's ids (for shadows);
 - **C** = B + the active light, the image shown.
 
 An edit of the active light re-shades only it, from the deep framebuffer (a full-screen

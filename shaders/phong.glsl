@@ -13,7 +13,20 @@ uniform mat3 u_normal_matrix;
 uniform vec2 u_jitter;      // sub-pixel offset of this sample, in clip units (anti-aliasing)
 out vec3 v_pos;
 out vec3 v_normal;
+#if VERTEX_KD
+in vec3 in_kd;              // the mesh's base colour factor (linear)
+in vec2 in_uv;
+in ivec4 in_tex;            // first texel, width, height (0: no texture), 1: own colour
+out vec3 v_kd;
+out vec2 v_uv;
+flat out ivec4 v_tex;
+#endif
 void main() {
+#if VERTEX_KD
+    v_kd = in_kd;
+    v_uv = in_uv;
+    v_tex = in_tex;
+#endif
     vec4 p = u_model_rel * vec4(in_position, 1.0);
     v_pos = p.xyz;
     v_normal = u_normal_matrix * in_normal;
@@ -28,12 +41,19 @@ void main() {
 #include "include/light_terms.glsl"
 in vec3 v_pos;
 in vec3 v_normal;
+#if VERTEX_KD
+#include "include/model_kd.glsl"
+in vec3 v_kd;
+in vec2 v_uv;
+flat in ivec4 v_tex;
+#endif
 layout(location = 0) out vec4 f_color;
 #if GBUFFER
 // the deep framebuffer of incremental relighting (lighteditor/relight.py): what the
 // shading of one more light needs per pixel, exactly as this pass had it
 layout(location = 1) out vec4 f_pos;      // xyz: P (origin-relative), w: occluder id + 2 (1: background)
 layout(location = 2) out vec4 f_normal;   // xyz: unit N, w: model face + 2 (1: none)
+layout(location = 3) out vec4 f_kd;       // rgb: this fragment's kd
 #if !SHADOWS
 uniform int u_self;
 #endif
@@ -72,6 +92,11 @@ bool sphere_hit(out vec3 P, out vec3 N) {
 void main() {
     vec3 P = v_pos;
     vec3 N;
+#if VERTEX_KD
+    g_kd = model_kd(v_kd, v_uv, v_tex);
+#else
+    g_kd = u_kd;
+#endif
 #if SHADOWS || GBUFFER
     int face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
 #endif
@@ -97,6 +122,7 @@ void main() {
 #if GBUFFER
     f_pos = vec4(P, float(u_self) + 2.0);
     f_normal = vec4(N, float(face) + 2.0);
+    f_kd = vec4(g_kd, 1.0);
 #endif
 }
 #endif

@@ -28,7 +28,7 @@ vec3 direct_light(vec3 radiance, vec3 L, vec3 N, vec3 V) {
     vec3 R = reflect(-L, N);
     float r_dot_v = max(dot(R, V), 0.0);
     float spec = r_dot_v > 0.0 ? pow(r_dot_v, u_shininess) : 0.0;
-    return radiance * (u_kd * n_dot_l + u_ks * spec);
+    return radiance * (g_kd * n_dot_l + u_ks * spec);
 }
 
 // Unit vector to a positional light and its distance; L = N when the light is
@@ -72,7 +72,7 @@ vec3 shade(vec3 P, vec3 N) {
     vec3 to_eye = u_eye - P;
     float dist = length(to_eye);
     vec3 V = dist > 0.0 ? to_eye / dist : N;
-    vec3 c = u_ambient * u_kd;
+    vec3 c = u_ambient * g_kd;
 #if DIR_CAP > 0
     for (int i = 0; i < u_num_dir; ++i) {
         DirLight d = get_dir(i);

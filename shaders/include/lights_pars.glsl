@@ -1,6 +1,6 @@
 // Declarations: light records (std140, one vec4 per field, see lighteditor/packing.py)
 // and the uniform blocks. DIR_CAP, POINT_CAP, SPOT_CAP, CULLED, WINDOWED, HEATMAP, SHADOWS,
-// MODEL_BVH, IMPOSTOR and TEX_WIDTH are #defined by the loader; a type with capacity 0 compiles out.
+// MODEL_BVH, IMPOSTOR, VERTEX_KD, TEXEL_WIDTH and TEX_WIDTH are #defined by the loader; a type with capacity 0 compiles out.
 
 struct DirLight {
     vec4 color;      // rgb: linear colour * intensity, w: occluder mask (shadows.py)
@@ -22,7 +22,8 @@ struct SpotLight {
 
 uniform vec3 u_ambient;   // sum of ambient lights (linear rgb)
 uniform vec3 u_eye;       // camera position relative to the shading origin
-uniform vec3 u_kd;
+uniform vec3 u_kd;        // the preset's diffuse
+vec3 g_kd;                // this fragment's kd: u_kd, the model's own colour (VERTEX_KD) or the G-buffer's
 uniform vec3 u_ks;
 uniform float u_shininess;
 
