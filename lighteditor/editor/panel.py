@@ -358,8 +358,9 @@ def _material(state: EditorState) -> None:
     changed, own = imgui.checkbox("model's own colours", m.model_colors)
     RECTS["model_colors"] = _rect()
     if imgui.is_item_hovered():
-        imgui.set_tooltip("saved in the preset (format v2); not drawn yet: the renderer\n"
-                          "still uses diffuse for every mesh")
+        imgui.set_tooltip("a model's meshes take their own base colour as diffuse\n"
+                          "(glTF baseColorFactor/Texture, OBJ Kd/map_Kd; format v2);\n"
+                          "meshes without a material keep the diffuse above")
     if changed:
         state.edit("model's own colours" if own else "preset diffuse").material.model_colors = own
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
