@@ -121,13 +121,14 @@ def load_mesh(path: str | Path) -> Mesh:
             raise ModelError(f"{p}: too many triangles ({total:,}+; the limit is {MAX_TRIANGLES:,})")
         if len(faces) == 0:
             continue
-        if len(verts) == 0 or faces.ndim != 2 or faces.shape[1] != 3 or not np.issubdtype(faces.dtype, np.integer) \
-                or faces.min() < 0 or faces.max() >= len(verts):
+        if len(verts) == 0 or faces.ndim != 2 or faces.shape[1] != 3 \
+                or not np.issubdtype(faces.dtype, np.integer) or faces.min() < 0 or faces.max() >= len(verts):
             raise ModelError(f"{p}: the model has triangles whose vertex indices are out of range")
         if verts.ndim != 2 or verts.shape[1] != 3 or not np.all(np.isfinite(verts)):
             raise ModelError(f"{p}: the model has vertices that are not finite numbers")
         if np.abs(verts).max() > LARGEST:
-            raise ModelError(f"{p}: the model has coordinates beyond {LARGEST:g} (the GPU computes in float32)")
+            raise ModelError(f"{p}: the model has coordinates beyond {LARGEST:g} "
+                             "(the GPU computes in float32)")
     geoms = [g for g in geoms if len(g.faces)]
     if total == 0 or not geoms:
         raise ModelError(f"{p}: the model has no triangles")
@@ -169,7 +170,8 @@ def _tag_materials(data: bytes, binary: bool) -> tuple[bytes, list]:
             pbr = m.get("pbrMetallicRoughness")
             raw = pbr.get("baseColorFactor") if isinstance(pbr, dict) else None
             if isinstance(raw, list) and len(raw) == 4 and all(
-                    isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in raw):
+                    isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                    for v in raw):
                 f = tuple(min(max(float(v), 0.0), 1.0) for v in raw[:3])
             m["name"] = f"lighteditor-material-{i}"
         factors.append(f)
@@ -223,7 +225,8 @@ def _base_color(mesh, factors: list):
         kd = (getattr(mat, "kwargs", None) or {}).get("kd")
         image = _image_rgba(getattr(mat, "image", None))
         try:
-            factor = tuple(min(max(float(v), 0.0), 1.0) for v in np.asarray(kd, dtype=np.float64).reshape(-1)[:3])
+            values = np.asarray(kd, dtype=np.float64).reshape(-1)[:3]
+            factor = tuple(min(max(float(v), 0.0), 1.0) for v in values)
             if len(factor) != 3 or not all(math.isfinite(v) for v in factor):
                 factor = None
         except (TypeError, ValueError):

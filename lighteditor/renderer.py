@@ -425,7 +425,8 @@ class Renderer:
         return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: bool = False,
-                    impostor: bool = False, gbuffer: bool = False, vertex_kd: bool = False) -> moderngl.Program:
+                    impostor: bool = False, gbuffer: bool = False,
+                    vertex_kd: bool = False) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy, ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the

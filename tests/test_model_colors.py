@@ -32,7 +32,8 @@ def preset_doc(model: str, own: bool = True, **extra) -> dict:
                        {"type": "point", "color": [1, 0.9, 0.8], "position": [-2, 4, 1], "cast_shadows": True,
                         "attenuation": {"constant": 1, "linear": 0.09, "quadratic": 0.032}},
                        {"type": "directional", "color": [0.3, 0.3, 0.4], "direction": [0.5, -1, -0.3]},
-                       {"type": "spot", "color": [0.3, 0.5, 1], "position": [3, 4, 3], "direction": [-0.5, -1, -0.5],
+                       {"type": "spot", "color": [0.3, 0.5, 1], "position": [3, 4, 3],
+                        "direction": [-0.5, -1, -0.5],
                         "inner_cone_deg": 30, "outer_cone_deg": 50}], **extra}
 
 
@@ -90,7 +91,8 @@ def folder(tmp_path_factory):
     lines.append("usemtl red")
     lines += [f"f {a + 5} {b + 5} {c + 5}" for a, b, c in ball.faces]
     (f / "tex.obj").write_text("\n".join(lines) + "\n")
-    (f / "tex.mtl").write_text("newmtl checks\nKd 0.9 0.8 1.0\nmap_Kd checks.png\nnewmtl red\nKd 0.7 0.2 0.1\n")
+    (f / "tex.mtl").write_text("newmtl checks\nKd 0.9 0.8 1.0\nmap_Kd checks.png\n"
+                               "newmtl red\nKd 0.7 0.2 0.1\n")
     # no materials at all, and one mesh with a material beside one without
     bare_ground, bare_ball = ground_and_ball()
     trimesh.Scene([bare_ground, bare_ball]).export(f / "bare.glb")
