@@ -126,6 +126,7 @@ class Relighter:
         self._kept_low = None              # per piece, B's lower bound (None: B has no lists)
         self.last_rect = None              # the scissor of the last relight (tests, bench)
         self._ambient = None
+        self._vertex_kd = False
         self._index_keys = None            # per light of the last preset seen, its key
         self._cur: Counter = Counter()     # the direct lights' keys C holds
         self._keys_of = None
@@ -137,14 +138,15 @@ class Relighter:
         if self._size == size:
             return
         if self._targets is not None:
-            for obj in self._targets + (self._base_only,):
+            for obj in self._targets + (self._base_only, self._fbo_b_kd):
                 obj.release()
         from .renderer import float_texture
 
         ctx = self.ctx
         base, gpos, gnormal, shown, gkd = (float_texture(ctx, size) for _ in range(5))
         depth = ctx.depth_renderbuffer(size)
-        fbo_b = ctx.framebuffer(color_attachments=[base, gpos, gnormal, gkd], depth_attachment=depth)
+        fbo_b = ctx.framebuffer(color_attachments=[base, gpos, gnormal], depth_attachment=depth)
+        self._fbo_b_kd = ctx.framebuffer(color_attachments=[base, gpos, gnormal, gkd], depth_attachment=depth)
         fbo_c = ctx.framebuffer(color_attachments=[shown])
         self._base_only = ctx.framebuffer(color_attachments=[base])   # copies into B touch B alone
         self._targets = (base, gpos, gnormal, shown, depth, fbo_b, fbo_c, gkd)
@@ -238,6 +240,25 @@ class Relighter:
         self._split(preset, size, new)                          # another light edited
         return self._show()
 
+    def prime(self, preset, size, index: int) -> bool:
+        """Make light ``index`` the active one now (B without it), so that its first edit is
+        a relight rather than a rebuild: the editor calls this at rest for the selected light.
+        The image shown stays (C is drawn again, the same within the budget). True when B was drawn."""
+        light = preset.lights[index] if 0 <= index < len(preset.lights) else None
+        if light is None or isinstance(light, AmbientLight) or not contributes(light):
+            return False
+        r = self.r
+        shown = r._shown, r._shown_scale
+        try:
+            self.frame(preset, size)                 # up to date first (usually: nothing to do)
+            key = light_key(light)
+            if self._mode == "split" and self._active is not None and self._active[0] == key:
+                return False
+            self._split(preset, size, (key, light))
+            return True
+        finally:
+            r._shown, r._shown_scale = shown
+
     def _show(self) -> moderngl.Texture:
         self.r._shown, self.r._shown_scale = self.shown, 1.0
         return self.shown
@@ -268,7 +289,11 @@ class Relighter:
         r._aspect = size[0] / size[1]
         packed = r.prepare(preset, base_lights, budget_b)
         base, _, _, _, _, fbo_b, fbo_c, _ = self._targets
-        r.draw_pass(preset, packed, size, fbo_b, base, gbuffer=True)
+        from .renderer import vertex_kd
+
+        self._vertex_kd = vertex_kd(preset, r.scene_parts(preset))
+        # kd per pixel only with the model's own colours (else it is the material's: less to write)
+        r.draw_pass(preset, packed, size, self._fbo_b_kd if self._vertex_kd else fbo_b, base, gbuffer=True)
         self._kept_low = None if r.lists is None else r.lists.kept_low.copy()
         self._visible = None if r.visible is None else r.visible.copy()
         self._pieces = None
@@ -324,7 +349,7 @@ class Relighter:
         model_bvh = shadows and parts.mesh is not None
         if model_bvh and shadows_mod.model_textures(self.ctx, parts):
             r.stats.shadow_builds += 1
-        prog = self._program(kind, shadows, model_bvh)
+        prog = self._program(kind, shadows, model_bvh, self._vertex_kd)
         if packed is not None:
             arr = getattr(packed, kind)
             if shadows:
@@ -347,6 +372,7 @@ class Relighter:
                 prog[name].value = value
 
         put("u_eye", tuple(float(v) for v in np.asarray(preset.camera.position, dtype=np.float64) - origin))
+        put("u_kd", tuple(m.diffuse))
         put("u_ks", tuple(m.specular))
         put("u_shininess", float(m.shininess))
         base.use(0)
@@ -368,8 +394,8 @@ class Relighter:
         finally:
             ctx.scissor = None
 
-    def _program(self, kind, shadows: bool, model_bvh: bool) -> moderngl.Program:
-        key = (kind, shadows, model_bvh)
+    def _program(self, kind, shadows: bool, model_bvh: bool, vertex_kd: bool) -> moderngl.Program:
+        key = (kind, shadows, model_bvh, vertex_kd)
         prog = self._programs.get(key)
         if prog is None:
             from .renderer import TEX_SHIFT, TEX_WIDTH, make_program
@@ -378,7 +404,8 @@ class Relighter:
             defines = {"DIR_CAP": int(kind == "directional"), "POINT_CAP": int(kind == "point"),
                        "SPOT_CAP": int(kind == "spot"), "CULLED": 0, "WINDOWED": 0, "HEATMAP": 0,
                        "SHADOWS": int(shadows), "MODEL_BVH": int(model_bvh), "IMPOSTOR": 0, "GBUFFER": 0,
-                       "LIGHT_TEXTURES": 0, "MODEL_ID": MODEL_ID, "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT}
+                       "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "MODEL_ID": MODEL_ID,
+                       "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT}
             prog = make_program(self.ctx, "relight.glsl", defines)
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:

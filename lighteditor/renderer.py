@@ -504,6 +504,17 @@ class Renderer:
         self.mark_dirty()                 # edits are made in place
         return self.draw_radiance(preset, size)
 
+    def prime_edit(self, preset: Preset, size: tuple[int, int], index: int) -> bool:
+        """Prepare relighting for an edit of light ``index`` (draw the other lights once,
+        now, not on the edit's first frame); the image shown is unchanged. True when it drew."""
+        if not (self.strategy in ("culled", "exact") and not self.heatmap and self._many_lights(preset)):
+            return False
+        if self._relighter is None:
+            from .relight import Relighter
+
+            self._relighter = Relighter(self)
+        return self._relighter.prime(preset, size, index)
+
     @staticmethod
     def _many_lights(preset: Preset) -> bool:
         """Enough point and spot lights for relighting to pay (as for culling): with fewer, a

@@ -53,7 +53,9 @@ layout(location = 0) out vec4 f_color;
 // shading of one more light needs per pixel, exactly as this pass had it
 layout(location = 1) out vec4 f_pos;      // xyz: P (origin-relative), w: occluder id + 2 (1: background)
 layout(location = 2) out vec4 f_normal;   // xyz: unit N, w: model face + 2 (1: none)
-layout(location = 3) out vec4 f_kd;       // rgb: this fragment's kd
+#if VERTEX_KD
+layout(location = 3) out vec4 f_kd;       // rgb: this fragment's kd (the model's own colours only)
+#endif
 #if !SHADOWS
 uniform int u_self;
 #endif
@@ -122,7 +124,9 @@ void main() {
 #if GBUFFER
     f_pos = vec4(P, float(u_self) + 2.0);
     f_normal = vec4(N, float(face) + 2.0);
+#if VERTEX_KD
     f_kd = vec4(g_kd, 1.0);
+#endif
 #endif
 }
 #endif

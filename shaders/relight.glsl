@@ -15,7 +15,9 @@
 uniform sampler2D u_base;      // B: radiance of every other light
 uniform sampler2D u_gpos;      // xyz: P, w: occluder id + 2 (1: background)
 uniform sampler2D u_gnormal;   // xyz: N, w: model face + 2
-uniform sampler2D u_gkd;       // rgb: kd (the preset's diffuse or the model's own colour)
+#if VERTEX_KD
+uniform sampler2D u_gkd;       // rgb: kd per pixel (the model's own colours)
+#endif
 out vec4 f_color;
 void main() {
     ivec2 px = ivec2(gl_FragCoord.xy);
@@ -28,7 +30,11 @@ void main() {
     vec4 gn = texelFetch(u_gnormal, px, 0);
     vec3 P = gp.xyz;
     vec3 N = gn.xyz;
+#if VERTEX_KD
     g_kd = texelFetch(u_gkd, px, 0).rgb;
+#else
+    g_kd = u_kd;
+#endif
 #if SHADOWS
     g_self = int(gp.w) - 2;
     g_face = int(gn.w) - 2;

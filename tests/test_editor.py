@@ -178,9 +178,9 @@ def settle(app, limit=40):
     app._last_input = -1e9
     for _ in range(limit):
         frames(app)
-        if not app.aa.pending(app.state.settings.samples):
+        app._last_input = -1e9
+        if not app.needs_frame():
             break
-    app._last_input = -1e9
 
 
 def test_viewport_refines_to_the_anti_aliased_image_at_rest(ed):
@@ -515,3 +515,18 @@ def test_falloff_plots_and_range(ed):
         assert ed.state.preset.lights[spot].range is None
     finally:
         panel.OPEN_PLOTS[0] = False
+
+
+def test_selected_light_is_primed_at_rest_so_its_drag_starts_with_a_relight(ed):
+    lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
+    for k in range(10):                                   # enough lights for relighting
+        ed.state.edit("add").lights.append(type(ed.state.preset.lights[lamp])(
+            color=(0.2, 0.2, 0.2), position=(k - 5.0, 1.0, 2.0)))
+    ed.state.selected = lamp
+    settle(ed)
+    stats = ed.renderer.stats
+    rebuilds = stats.rebuilds
+    assert rebuilds >= 1                                  # primed while at rest
+    ed.state.edit("move light", f"light{lamp}.position").lights[lamp].position = (2.5, 1.5, 1.0)
+    frames(ed)
+    assert stats.rebuilds == rebuilds and stats.relights >= 1

@@ -229,3 +229,20 @@ def test_relighting_a_model_with_shadows(gl_ctx, tmp_path):
     expected = ref.render_scene(p, *SIZE)
     diff = np.abs(shown(r, p).astype(int) - expected.image8.astype(int)).max(axis=-1)
     assert expected.reliable.mean() > 0.2 and diff[expected.reliable].max() <= 1
+
+
+def test_priming_the_selected_light_makes_its_first_drag_frame_a_relight(gl_ctx):
+    r = Renderer(gl_ctx)
+    p = scene(30, area=30.0)
+    k = bench.drag_light_index(p)
+    r.draw_edit(p, SIZE)
+    before = shown(r, p)
+    assert r.prime_edit(p, SIZE, k)                 # at rest, after the selection
+    assert np.abs(shown(r, p).astype(int) - before.astype(int)).max() <= 1   # the same image, within 1
+    assert not r.prime_edit(p, SIZE, k)             # once
+    rebuilds = r.stats.rebuilds
+    bench.drag_step(p, k, 1, p.lights[k].position)
+    r.draw_edit(p, SIZE, {k})
+    assert r.stats.rebuilds == rebuilds             # the first drag frame relights
+    assert np.abs(shown(r, p).astype(int) - fresh(gl_ctx, p).astype(int)).max() <= 1
+

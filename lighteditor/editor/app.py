@@ -233,7 +233,8 @@ class Editor:
         idle = time.monotonic() - self._last_input
         waiting = self.native is not None and self.native.open
         return (idle < 0.5 or waiting or self._drawn != self._view_key()
-                or self.aa.pending(self.state.settings.samples))
+                or self.aa.pending(self.state.settings.samples)
+                or self.aa.prime_due(self.state, self._view_key(), idle))
 
     def _view_key(self):
         return (self.state.version, self.gl_viewport())
@@ -298,6 +299,8 @@ class Editor:
             self.aa.restart()
         elif self.aa.pending(self.state.settings.samples) and time.monotonic() - self._last_input > 0.15:
             self.aa.step(self.renderer, preset, (w, h), self.state.settings.samples)
+        elif self.aa.prime_due(self.state, key, time.monotonic() - self._last_input):
+            self.aa.prime(self.renderer, self.state, preset, key, (w, h))   # its first drag: a relight
         screen = self.wnd.fbo
         screen.use()
         screen.viewport = (0, 0, W, H)
