@@ -352,23 +352,29 @@ class OneLightBounds:
         self.v_axis, self.v_half = _cone_of(ev, np.linalg.norm(ev, axis=1), self.r)
 
     def up(self, light, kind: str) -> np.ndarray:
+        # the operations of _positional_bounds, _facing, _spec_bound and _bounds for one light,
+        # with np.minimum/np.maximum for np.clip (a tenth of its call overhead at this size)
+        mn, mx = np.minimum, np.maximum
         p = np.asarray(light.position, dtype=np.float64)
-        dmin = np.linalg.norm(p - np.clip(p, self.lo, self.hi), axis=1)
+        gap_to_box = p - mn(mx(p, self.lo), self.hi)
+        dmin = np.sqrt(np.einsum("ij,ij->i", gap_to_box, gap_to_box))
         h_max = self.n @ p - self.hi_dot
         with np.errstate(divide="ignore", invalid="ignore"):
-            f = np.where(dmin > 1e-12, np.clip(h_max / dmin, 0.0, 1.0), 1.0)
-        f_up = np.where(self.flat, np.where(h_max <= 0, 0.0, f), 1.0)
-        a = light.attenuation
-        att = _window(dmin, light_range(light)) / (a.constant + a.linear * dmin + a.quadratic * dmin * dmin)
-        # the specular peak: R within a cone around the mirrored axis to the light, V around the eye's
-        lv = p[None, :] - self.c
-        l_axis, l_half = _cone_of(lv, np.linalg.norm(lv, axis=1), self.r)
-        r_axis = 2.0 * np.sum(l_axis * self.n, axis=1)[:, None] * self.n - l_axis
-        cos_rv = np.clip(np.sum(r_axis * self.v_axis, axis=1), -1.0, 1.0)
-        gap = np.maximum(np.arccos(cos_rv) - l_half - self.v_half, 0.0)
-        peak = np.where(gap < math.pi / 2, np.power(np.cos(np.minimum(gap, math.pi / 2)), self.shininess), 0.0)
-        spec = np.where(self.flat, np.clip(peak * (1 + 1e-6) + 1e-9, 0.0, 1.0), 1.0)
-        spec = np.where(f_up > 0, spec, 0.0)
+            f = np.where(dmin > 1e-12, mn(mx(h_max / dmin, 0.0), 1.0), 1.0)
+            f_up = np.where(self.flat, np.where(h_max <= 0, 0.0, f), 1.0)
+            a = light.attenuation
+            att = _window(dmin, light_range(light)) / (a.constant + a.linear * dmin + a.quadratic * dmin * dmin)
+            # the specular peak: R within a cone around the mirrored axis to the light, V around the eye's
+            lv = p[None, :] - self.c
+            dist = np.sqrt(np.einsum("ij,ij->i", lv, lv))
+            l_axis = lv / dist[:, None]
+            l_axis = np.where(np.isfinite(l_axis), l_axis, 0.0)
+            l_half = np.where(dist > self.r, np.arcsin(mn(self.r / dist, 1.0)), math.pi)
+            r_axis = 2.0 * np.einsum("ij,ij->i", l_axis, self.n)[:, None] * self.n - l_axis
+            cos_rv = mn(mx(np.einsum("ij,ij->i", r_axis, self.v_axis), -1.0), 1.0)
+            gap = mx(np.arccos(cos_rv) - l_half - self.v_half, 0.0)
+            peak = np.where(gap < math.pi / 2, np.power(np.cos(mn(gap, math.pi / 2)), self.shininess), 0.0)
+        spec = np.where(self.flat & (f_up > 0), mn(peak * (1 + 1e-6) + 1e-9, 1.0), np.where(f_up > 0, 1.0, 0.0))
         rad = np.multiply(light.color, light.intensity)
         up = np.max((rad * self.kd)[None, :] * f_up[:, None] + (rad * self.ks)[None, :] * spec[:, None], axis=1)
         up = up * att
