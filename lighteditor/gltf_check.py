@@ -14,6 +14,8 @@ import json
 import struct
 from typing import Any
 
+from .presets import _too_deep       # one nesting check for every JSON we read
+
 GLB_MAGIC = b"glTF"
 CHUNK_JSON = 0x4E4F534A
 MAX_DEPTH = 64      # JSON nesting; extensions and extras nest a little, never this deep
@@ -70,15 +72,6 @@ def read_document(data: bytes, binary: bool) -> dict:
     return doc
 
 
-def _too_deep(data: Any, limit: int) -> bool:
-    stack = [(data, 1)]
-    while stack:
-        v, depth = stack.pop()
-        if isinstance(v, (list, dict)):
-            if depth > limit:
-                return True
-            stack.extend((c, depth + 1) for c in (v.values() if isinstance(v, dict) else v))
-    return False
 
 
 _ARRAYS = ("accessors", "animations", "buffers", "bufferViews", "cameras", "images", "materials", "meshes",

@@ -675,13 +675,8 @@ class SceneImage:
     encoding: str
     samples: int = 1
 
-    @property
-    def encoded(self) -> np.ndarray:
-        return encode(self.linear, self.encoding)
-
-    @property
-    def image8(self) -> np.ndarray:
-        return to_8bit(self.encoded)
+    encoded = PlaneImage.encoded
+    image8 = PlaneImage.image8
 
 
 def _edges(a: np.ndarray) -> np.ndarray:
