@@ -36,6 +36,7 @@ What each change costs (``Stats``: ``relights``, ``rebuilds``, ``full_frames``):
 from __future__ import annotations
 
 import math
+import weakref
 from collections import Counter
 
 import moderngl
@@ -111,7 +112,7 @@ class Relighter:
     """Keeps B, C and the deep framebuffer for one renderer; see the module's docstring."""
 
     def __init__(self, renderer) -> None:
-        self.r = renderer
+        self.r = weakref.proxy(renderer)   # the renderer owns this: no cycle keeping both alive
         self.ctx: moderngl.Context = renderer.ctx
         self._size = None
         self._targets = None

@@ -207,7 +207,8 @@ def test_soak_ten_thousand_edits(renderer, tmp_path):
     st = EditorState(preset=None)     # type: ignore[arg-type]
     ctx = renderer.ctx
     old_gc_mode = ctx.gc_mode
-    ctx.gc_mode = "context_gc"        # a GL object dropped without release() lands in ctx.objects
+    gc.collect()                      # other tests' renderers (cycles: renderer <-> relighter) go first,
+    ctx.gc_mode = "context_gc"        # then a GL object dropped without release() lands in ctx.objects
     ctx.objects.clear()
     used: dict[str, int] = {}
     memory: list[int] = []            # bytes traced at the end of each traced round
