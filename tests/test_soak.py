@@ -21,6 +21,7 @@ import tracemalloc
 from pathlib import Path
 
 import moderngl
+import pytest
 
 from lighteditor import presets
 from lighteditor.attenuation import OGRE_TABLE
@@ -199,7 +200,19 @@ def edits():
     ]
 
 
-def test_soak_ten_thousand_edits(renderer, tmp_path):
+@pytest.fixture
+def own_renderer(gl_ctx):
+    """A renderer on a context of its own: objects other tests drop in the shared context
+    (their garbage is collected whenever Python's cycle collector runs) are not counted."""
+    from lighteditor.renderer import Renderer, create_headless_context
+
+    ctx = create_headless_context()
+    yield Renderer(ctx)
+    gl_ctx.__enter__()                # the shared context is current again for later tests
+
+
+def test_soak_ten_thousand_edits(own_renderer, tmp_path):
+    renderer = own_renderer
     rng = random.Random(11)
     src = tmp_path / "soak.json"
     shutil.copy(ROOT / "presets" / "three_lights.json", src)
@@ -207,8 +220,7 @@ def test_soak_ten_thousand_edits(renderer, tmp_path):
     st = EditorState(preset=None)     # type: ignore[arg-type]
     ctx = renderer.ctx
     old_gc_mode = ctx.gc_mode
-    gc.collect()                      # other tests' renderers (cycles: renderer <-> relighter) go first,
-    ctx.gc_mode = "context_gc"        # then a GL object dropped without release() lands in ctx.objects
+    ctx.gc_mode = "context_gc"        # a GL object dropped without release() lands in ctx.objects
     ctx.objects.clear()
     used: dict[str, int] = {}
     memory: list[int] = []            # bytes traced at the end of each traced round
