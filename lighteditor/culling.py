@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .lights import Material
-from .packing import cone_cosines, light_range, live_lights, unit
+from .packing import cone_cosines, light_key, light_range, live_lights, unit
 
 DEFAULT_BUDGET = 0.9   # steps of 8 bits: below 1, so after rounding every pixel stays within 1 step
 
@@ -195,15 +195,6 @@ def visible_pieces(pieces: Pieces, view_proj_world: np.ndarray) -> np.ndarray:
     return ~outside
 
 
-def _light_key(kind: str, x, shadows: bool) -> tuple:
-    a = x.attenuation
-    key = (kind, tuple(x.position), tuple(x.color), x.intensity, a.constant, a.linear, a.quadratic,
-           shadows and x.cast_shadows, x.range)
-    if kind == "spot":
-        key += (tuple(x.direction), x.inner_cone_deg, x.outer_cone_deg)
-    return key
-
-
 def _window(d: np.ndarray, rng: np.ndarray) -> np.ndarray:
     """glTF's range window clamp(1 - (d/range)^4, 0, 1)^2 (decreasing in d), as the shader's."""
     x = d / rng
@@ -297,7 +288,7 @@ class Culler:
             low_total += np.where(flat[0][:, None], ndl[:, None] * rad * kd, 0.0)
         ups, lows = [], []
         for kind, group in (("point", points), ("spot", spots)):
-            keys = [_light_key(kind, x, shadows) for x in group]
+            keys = [(light_key(x), shadows and x.cast_shadows) for x in group]
             missing = [i for i, k in enumerate(keys) if k not in self._rows]
             if missing:
                 up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat, shadows,

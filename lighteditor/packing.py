@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .lights import AmbientLight, DirectionalLight, Light, PointLight, SpotLight
+from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 
 HARD_EDGE_EPS = 1e-6   # ci - co below this: a hard spot edge (model definition)
 NEAR_LIGHT_EPS = 1e-5  # a light this close to the surface uses L = N, att = 1/Kc
@@ -28,6 +28,20 @@ assert DIR_DTYPE.itemsize == 32
 assert POINT_DTYPE.itemsize == 48
 assert SPOT_DTYPE.itemsize == 80
 DTYPES = {"directional": DIR_DTYPE, "point": POINT_DTYPE, "spot": SPOT_DTYPE}
+
+
+_SKIP = {"name", "temperature_k"}     # fields that do not change the image
+
+
+def light_key(light: Light) -> tuple:
+    """Every field of a light that changes the image, as a hashable tuple: what culling's
+    per-light bounds and relighting's record of what is drawn are keyed on."""
+    out = [type(light).__name__]
+    for k, v in vars(light).items():
+        if k in _SKIP:
+            continue
+        out.append((v.constant, v.linear, v.quadratic) if isinstance(v, Attenuation) else v)
+    return tuple(out)
 
 
 def contributes(light: Light) -> bool:

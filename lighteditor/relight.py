@@ -45,23 +45,10 @@ import numpy as np
 from . import camera as cam
 from . import shadows as shadows_mod
 from .culling import OneLightBounds, Pieces, keep_one
-from .lights import AmbientLight, Attenuation, DirectionalLight, PointLight, SpotLight
-from .packing import DTYPES, casts_shadows, contributes, pack
+from .lights import AmbientLight, DirectionalLight, PointLight, SpotLight
+from .packing import DTYPES, casts_shadows, contributes, light_key, pack
 
 ACTIVE_SHARE = 0.2      # steps of the budget kept for the active light
-_SKIP = {"name", "temperature_k"}     # fields that do not change the image
-
-
-def light_key(light) -> tuple:
-    """What of a light changes the image, as a hashable tuple."""
-    out = [type(light).__name__]
-    for k, v in vars(light).items():
-        if k in _SKIP:
-            continue
-        out.append((v.constant, v.linear, v.quadratic) if isinstance(v, Attenuation) else v)
-    return tuple(out)
-
-
 def _kind(light) -> str:
     return {DirectionalLight: "directional", PointLight: "point", SpotLight: "spot"}[type(light)]
 

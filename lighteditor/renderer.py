@@ -191,8 +191,6 @@ def _model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
 def _texel_texture(ctx: moderngl.Context, texels: np.ndarray | None) -> moderngl.Texture:
     """Every texture of a model in one RGBA8 texture, TEXEL_WIDTH texels a row (1 texel
     when there are none); the shader decodes sRGB and filters (shaders/include/model_kd.glsl)."""
-    from .models import TEXEL_WIDTH
-
     n = 0 if texels is None else len(texels)
     rows = max(1, -(-n // TEXEL_WIDTH))
     data = np.zeros((rows * TEXEL_WIDTH, 4), np.uint8)
@@ -346,8 +344,10 @@ class Renderer:
         self.light_textures = any(packed.counts[k] > self.max_lights(k) for k in DTYPES)
         for kind, arr in (("directional", packed.directional), ("point", packed.point),
                           ("spot", packed.spot)):
-            if self.light_textures:
-                self._upload_light_texture(kind, arr)
+            if self.light_textures:     # records one vec4 field a texel: no uniform-block cap
+                self._upload_rows(f"lights_{kind}", np.ascontiguousarray(arr).view(np.float32).reshape(-1, 4),
+                                  4, "f4")
+                self.stats.uploads += 1
                 continue
             cap = bucket(len(arr))
             if cap == 0:
@@ -366,23 +366,6 @@ class Renderer:
         self._packed_key = None
         return packed
 
-    def _upload_light_texture(self, kind: str, arr: np.ndarray) -> None:
-        """Records as RGBA32F texels (one vec4 field each), 1024 a row: no uniform-block cap."""
-        flat = np.ascontiguousarray(arr).view(np.float32).reshape(-1, 4)
-        rows = max(1, -(-len(flat) // TEX_WIDTH))
-        data = np.zeros((rows * TEX_WIDTH, 4), np.float32)
-        data[: len(flat)] = flat
-        name = f"lights_{kind}"
-        tex = self._list_tex.get(name)
-        if tex is None or tex.size != (TEX_WIDTH, rows):
-            if tex is not None:
-                tex.release()
-            tex = self.ctx.texture((TEX_WIDTH, rows), 4, dtype="f4")
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._list_tex[name] = tex
-        tex.write(data.tobytes())
-        self.stats.uploads += 1
-
     def _cull(self, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
         """Per-piece light lists (lighteditor/culling.py), uploaded as two int textures."""
         parts = self.scene_parts(preset)
@@ -400,19 +383,21 @@ class Renderer:
         p_off, p_cnt, p_idx = lists.csr("point")
         s_off, s_cnt, s_idx = lists.csr("spot")
         table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
-        self._upload_int("table", table, 4)
-        self._upload_int("index", np.concatenate([p_idx, s_idx]).astype(np.int32), 1)
+        self._upload_rows("table", table, 4)
+        self._upload_rows("index", np.concatenate([p_idx, s_idx]).astype(np.int32), 1)
         self.stats.culls += 1
 
-    def _upload_int(self, name: str, data: np.ndarray, components: int) -> None:
+    def _upload_rows(self, name: str, data: np.ndarray, components: int, dtype: str = "i4") -> None:
+        """``data`` as a texture of ``components`` channels, TEX_WIDTH texels a row (int32
+        light lists, or float32 light records one vec4 field a texel), kept under ``name``."""
         rows = max(1, -(-len(data) // TEX_WIDTH))
-        flat = np.zeros((rows * TEX_WIDTH, components), np.int32)
+        flat = np.zeros((rows * TEX_WIDTH, components), np.dtype(dtype))
         flat[: len(data)] = data.reshape(len(data), components)
         tex = self._list_tex.get(name)
         if tex is None or tex.size != (TEX_WIDTH, rows):
             if tex is not None:
                 tex.release()
-            tex = self.ctx.texture((TEX_WIDTH, rows), components, dtype="i4")
+            tex = self.ctx.texture((TEX_WIDTH, rows), components, dtype=dtype)
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._list_tex[name] = tex
         tex.write(flat.tobytes())
@@ -495,25 +480,27 @@ class Renderer:
         shaded, only where it matters), else a full pass. ``changed``: the indices of the
         lights edited since the last call, where the caller knows them (None: find out).
         Returns the linear radiance."""
-        if self.strategy in ("culled", "exact") and not self.heatmap and self._many_lights(preset):
-            if self._relighter is None:
-                from .relight import Relighter
-
-                self._relighter = Relighter(self)
-            return self._relighter.frame(preset, size, changed)
+        relighter = self._relighter_for(preset)
+        if relighter is not None:
+            return relighter.frame(preset, size, changed)
         self.mark_dirty()                 # edits are made in place
         return self.draw_radiance(preset, size)
 
     def prime_edit(self, preset: Preset, size: tuple[int, int], index: int) -> bool:
         """Prepare relighting for an edit of light ``index`` (draw the other lights once,
         now, not on the edit's first frame); the image shown is unchanged. True when it drew."""
+        relighter = self._relighter_for(preset)
+        return relighter is not None and relighter.prime(preset, size, index)
+
+    def _relighter_for(self, preset: Preset):
+        """The relighter, where relighting pays (culled or exact, no heat map, enough lights)."""
         if not (self.strategy in ("culled", "exact") and not self.heatmap and self._many_lights(preset)):
-            return False
+            return None
         if self._relighter is None:
             from .relight import Relighter
 
             self._relighter = Relighter(self)
-        return self._relighter.prime(preset, size, index)
+        return self._relighter
 
     @staticmethod
     def _many_lights(preset: Preset) -> bool:

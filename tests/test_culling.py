@@ -161,3 +161,32 @@ def test_one_more_light_does_not_recompile(gl_ctx):
         r.mark_dirty()
         r.render_image(p, (32, 18))
     assert r.stats.compiles <= n + 1
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_one_light_bounds_are_the_culling_bounds(seed):
+    # relighting's OneLightBounds re-states _bounds for one light (for speed): they must agree
+    import random
+
+    from lighteditor.culling import OneLightBounds
+    from lighteditor.lights import SpotLight
+
+    rng = random.Random(seed)
+    pieces = floor_grid(20.0, 16)
+    material = Material(diffuse=(0.7, 0.5, 0.3), specular=(0.4, 0.4, 0.6), shininess=rng.choice([1.0, 32.0, 400.0]))
+    eye = (rng.uniform(-10, 10), rng.uniform(2, 15), rng.uniform(-10, 10))
+    one = OneLightBounds(pieces, material, eye)
+    flat = np.any(pieces.normal != 0, axis=1)[None]
+    for _ in range(20):
+        pos = (rng.uniform(-15, 15), rng.uniform(-1, 6), rng.uniform(-15, 15))
+        att = Attenuation(1.0, rng.uniform(0, 0.7), rng.uniform(0, 1.8))
+        rng_ = rng.choice([None, rng.uniform(0.5, 20)])
+        if rng.random() < 0.5:
+            light = PointLight(color=(1.0, 0.8, 0.6), position=pos, attenuation=att, range=rng_)
+        else:
+            inner = rng.uniform(0, 90)
+            light = SpotLight(color=(0.6, 0.8, 1.0), intensity=2.0, position=pos, attenuation=att, range=rng_,
+                              direction=(rng.uniform(-1, 1), -1.0, rng.uniform(-1, 1)), inner_cone_deg=inner,
+                              outer_cone_deg=inner + rng.choice([0.0, 20.0]))
+        want = _bounds(light.type, [light], pieces, material, np.asarray(eye), flat)[0][0]
+        np.testing.assert_allclose(one.up(light, light.type), want, rtol=1e-12, atol=1e-300)
