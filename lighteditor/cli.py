@@ -158,6 +158,15 @@ def _renderer():
         raise CliError(str(e)) from None
 
 
+def _error_fields(stats) -> dict:
+    """The JSON fields of an image's error against the reference (bench.ErrorStats)."""
+    out = {"max_error_steps": stats.max_steps,
+           "psnr_db": None if stats.psnr == float("inf") else round(stats.psnr, 2)}
+    if stats.flip is not None:
+        out["flip_mean"] = round(stats.flip, 6)
+    return out
+
+
 def _bench_drag(args) -> int:
     from . import bench
     from .images import save_png
@@ -172,6 +181,7 @@ def _bench_drag(args) -> int:
     preset = _load(args.preset)
     r = _renderer()
     r.strategy, r.budget = args.strategy, args.budget
+    before = (r.stats.rebuilds, r.stats.relights, r.stats.relit_pixels)    # the renderer is shared
     try:
         first, times, image, last = bench.run_drag(r, preset, args.size, args.frames, args.light, args.samples)
     except ValueError as e:
@@ -182,12 +192,12 @@ def _bench_drag(args) -> int:
     result = {"ms_per_frame": round(bench.median(times), 4), "first_frame_ms": round(first, 4),
               "mean_ms": round(sum(times) / len(times), 4), "frames": args.frames, "size": list(args.size),
               "strategy": args.strategy, "budget": args.budget, "samples": args.samples, "light": index,
-              "lights": len(preset.lights), "rebuilds": r.stats.rebuilds, "relights": r.stats.relights,
-              "relit_fraction": round(r.stats.relit_pixels / max(1, r.stats.relights * args.size[0] * args.size[1]), 4),
-              "renderer": r.ctx.info["GL_RENDERER"]}
-    stats = bench.error_stats(image, last, args.samples)
-    result["max_error_steps"] = stats.max_steps
-    result["psnr_db"] = None if stats.psnr == float("inf") else round(stats.psnr, 2)
+              "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
+    rebuilds, relights, pixels = (now - then for now, then in
+                                  zip((r.stats.rebuilds, r.stats.relights, r.stats.relit_pixels), before))
+    result.update({"rebuilds": rebuilds, "relights": relights,
+                   "relit_fraction": round(pixels / max(1, relights * args.size[0] * args.size[1]), 4)})
+    result.update(_error_fields(bench.error_stats(image, last, args.samples)))
     print(json.dumps(result))
     try:
         if args.out:
@@ -428,6 +438,8 @@ def _bench(args) -> int:
         raise CliError(f"--frames must be >= 1, got {args.frames}")
     if not args.budget > 0:
         raise CliError(f"--budget must be > 0 steps, got {args.budget}")
+    if not 1 <= args.samples <= MAX_SAMPLES:
+        raise CliError(f"--samples must be between 1 and {MAX_SAMPLES}, got {args.samples}")
     if args.aa:
         return _bench_aa(args)
     if args.drag:
@@ -442,8 +454,6 @@ def _bench(args) -> int:
     r = _renderer()
     r.strategy, r.budget = args.strategy, args.budget
     try:
-        if not 1 <= args.samples <= MAX_SAMPLES:
-            raise CliError(f"--samples must be between 1 and {MAX_SAMPLES}, got {args.samples}")
         times = bench.time_frames(r, preset, args.size, args.frames, warmup=1, samples=args.samples)
         fbo = r.render_frame(preset, args.size, args.samples)
     except RenderError as e:
@@ -454,12 +464,7 @@ def _bench(args) -> int:
               "samples": args.samples,
               "shadows": sum(1 for x in preset.lights if getattr(x, "cast_shadows", False) and x.enabled),
               "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
-    stats = bench.error_stats(read_rgb8(fbo), preset, args.samples)
-    if stats is not None:
-        result["max_error_steps"] = stats.max_steps
-        result["psnr_db"] = None if stats.psnr == float("inf") else round(stats.psnr, 2)
-        if stats.flip is not None:
-            result["flip_mean"] = round(stats.flip, 6)
+    result.update(_error_fields(bench.error_stats(read_rgb8(fbo), preset, args.samples)))
     print(json.dumps(result))
     if args.out:
         try:

@@ -200,6 +200,9 @@ def test_bench_drag_prints_one_json_line(tmp_path, capsys):
     moved = load(out_preset)
     assert moved.lights[d["light"]].position != load("presets/hundred_short.json").lights[d["light"]].position
     assert out.is_file()
+    assert main(["bench", "presets/hundred_short.json", "--drag", "--frames", "4", "--size", "160x90"]) == 0
+    again = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert again["rebuilds"] == 1 and again["relights"] == 5     # this run's counts (the renderer is shared)
     assert main(["bench", "presets/hundred_short.json", "--drag", "--light", "9999"]) == 1
     assert "--light 9999" in capsys.readouterr().err
 
