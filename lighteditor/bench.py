@@ -425,14 +425,10 @@ def _msaa_frame(r: Renderer, preset: Preset, size, samples: int):
         depth = r.ctx.depth_renderbuffer(size, samples=samples)
         r._msaa = r.ctx.framebuffer(color_attachments=[colour], depth_attachment=depth)
         r._msaa_key = key
-    tex, depth, single = r._radiance_target(size)
-    original = r._radiance_target
-    r._radiance_target = lambda s: (tex, depth, r._msaa)
-    try:
-        r.draw_radiance(preset, size)
-    finally:
-        r._radiance_target = original
-    r.ctx.copy_framebuffer(single, r._msaa)
+    tex, _, single = r._radiance_target(size)
+    r._aspect = size[0] / size[1]
+    r.draw_pass(preset, r._update(preset), size, r._msaa, tex)     # the usual pass, multisampled
+    r.ctx.copy_framebuffer(single, r._msaa)                         # resolve into the float target
     out = r.offscreen_target(size)
     r.encode_to(out, preset.encoding)
     return out
