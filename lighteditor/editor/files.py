@@ -13,6 +13,16 @@ from ..resources import shipped_presets
 from .panel import RECTS, _rect
 
 
+def begin_modal(owner, title: str, flags: int = imgui.WindowFlags_.always_auto_resize) -> bool:
+    """Begin the modal ``title``, opening it the first time ``owner`` draws it since it was
+    asked for (``owner._opened``); True while it shows (then call ``imgui.end_popup``)."""
+    if not owner._opened:
+        imgui.open_popup(title)
+        owner._opened = True
+    opened, _ = imgui.begin_popup_modal(title, None, flags)
+    return opened
+
+
 @dataclass
 class FileBrowser:
     """A modal that picks a .json file to open or a name to save as."""
@@ -41,13 +51,8 @@ class FileBrowser:
     def draw(self) -> None:
         if not self.mode:
             return
-        title = self.title
-        if not self._opened:
-            imgui.open_popup(title)
-            self._opened = True
         imgui.set_next_window_size(imgui.ImVec2(560, 420), imgui.Cond_.appearing)
-        opened, _ = imgui.begin_popup_modal(title, None)
-        if not opened:
+        if not begin_modal(self, self.title, 0):
             return
         imgui.text(str(self.folder))
         if imgui.button("Up") and self.folder.parent != self.folder:
@@ -136,12 +141,7 @@ class Confirm:
     def draw(self, save: Callable[[], bool]) -> None:
         if self.action is None:
             return
-        title = "Unsaved changes"
-        if not self._opened:
-            imgui.open_popup(title)
-            self._opened = True
-        opened, _ = imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)
-        if not opened:
+        if not begin_modal(self, "Unsaved changes"):
             return
         imgui.text(f"Save your changes before you {self.label}?")
         if imgui.button("Save"):

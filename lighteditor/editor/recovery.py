@@ -340,13 +340,10 @@ class RecoveryPrompt:
 
         from .panel import RECTS, _rect
 
+        from .files import begin_modal
+
         found = self.pending[0]
-        title = "Unsaved work found"
-        if not self._opened:
-            imgui.open_popup(title)
-            self._opened = True
-        opened, _ = imgui.begin_popup_modal(title, None, imgui.WindowFlags_.always_auto_resize)
-        if not opened:
+        if not begin_modal(self, "Unsaved work found"):
             return
         imgui.text("lighteditor was closed without saving:")
         imgui.text(found.describe())
