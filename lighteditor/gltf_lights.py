@@ -35,7 +35,7 @@ from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLig
 from .gltf_check import GltfStructureError, check_document, read_document
 from .models import MAX_BYTES
 from .presets import VERSION, PresetError, _Invalid, _brief, _light_dict, _parse_light, one_line
-from .reads import TooLarge, read_limited
+from .reads import read_or_fail
 from .writes import WriteError, atomic_write
 
 EXT = "KHR_lights_punctual"
@@ -190,16 +190,7 @@ def import_lights(path: str | os.PathLike) -> tuple[list[Light], list[str]]:
     from pygltflib import GLTF2
 
     p = Path(path)
-    try:
-        data = read_limited(p, MAX_BYTES, "glTF file")
-    except FileNotFoundError:
-        raise GltfError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise GltfError(f"{p}: is a folder, not a glTF file") from None
-    except TooLarge as e:
-        raise GltfError(str(e)) from None
-    except OSError as e:
-        raise GltfError(f"{p}: cannot read: {e.strerror or e}") from None
+    data = read_or_fail(p, MAX_BYTES, "glTF file", GltfError, "glTF file")
     binary = p.suffix.lower() == ".glb" or data[:4] == b"glTF"
     try:
         check_document(read_document(data, binary))      # before pygltflib walks it

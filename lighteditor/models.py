@@ -15,7 +15,7 @@ import numpy as np
 
 from .gltf_check import GltfStructureError, check_document, read_document
 from .presets import one_line
-from .reads import TooLarge, read_limited
+from .reads import TooLarge, read_limited, read_or_fail
 
 MODEL_SUFFIXES = (".glb", ".gltf", ".obj")
 
@@ -76,16 +76,7 @@ def load_mesh(path: str | Path) -> Mesh:
     p = Path(path)
     if p.suffix.lower() not in MODEL_SUFFIXES:
         raise ModelError(f"{p}: not a model file (use {', '.join(MODEL_SUFFIXES)})")
-    try:
-        data = read_limited(p, MAX_BYTES, "model")
-    except FileNotFoundError:
-        raise ModelError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise ModelError(f"{p}: is a folder, not a model file") from None
-    except TooLarge as e:
-        raise ModelError(str(e)) from None
-    except OSError as e:
-        raise ModelError(f"{p}: cannot read: {e.strerror or e}") from None
+    data = read_or_fail(p, MAX_BYTES, "model", ModelError, "model file")
     if p.suffix.lower() in (".glb", ".gltf"):
         try:
             check_document(read_document(data, p.suffix.lower() == ".glb"), MAX_BYTES)

@@ -28,7 +28,7 @@ from .lights import (
     Preset,
     SpotLight,
 )
-from .reads import TooLarge, read_limited
+from .reads import read_or_fail
 from .writes import WriteError, Written, atomic_write
 
 FORMAT = "lighteditor-preset"
@@ -401,16 +401,7 @@ def loads(text: str, source: str = "<string>") -> Preset:
 def load(path: str | os.PathLike) -> Preset:
     """Read and validate a preset file. Never partially applies anything."""
     p = Path(path)
-    try:
-        raw = read_limited(p, MAX_BYTES, "preset")
-    except FileNotFoundError:
-        raise PresetError(f"{p}: no such file") from None
-    except IsADirectoryError:
-        raise PresetError(f"{p}: is a folder, not a preset file") from None
-    except TooLarge as e:
-        raise PresetError(str(e)) from None
-    except OSError as e:
-        raise PresetError(f"{p}: cannot read: {e.strerror or e}") from None
+    raw = read_or_fail(p, MAX_BYTES, "preset", PresetError, "preset file")
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:

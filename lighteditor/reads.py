@@ -42,4 +42,20 @@ def read_limited(path: str | os.PathLike, limit: int, what: str) -> bytes:
     return data
 
 
-__all__ = ["TooLarge", "check_size", "read_limited", "regular_file"]
+def read_or_fail(path: str | os.PathLike, limit: int, what: str, error: type[Exception], noun: str) -> bytes:
+    """:func:`read_limited`, with every failure one ``error`` naming the file: missing, a
+    folder (``is a folder, not a <noun>``), too large, or unreadable."""
+    p = Path(path)
+    try:
+        return read_limited(p, limit, what)
+    except FileNotFoundError:
+        raise error(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise error(f"{p}: is a folder, not a {noun}") from None
+    except TooLarge as e:
+        raise error(str(e)) from None
+    except OSError as e:
+        raise error(f"{p}: cannot read: {e.strerror or e}") from None
+
+
+__all__ = ["TooLarge", "check_size", "read_limited", "read_or_fail", "regular_file"]
