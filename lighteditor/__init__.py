@@ -61,7 +61,7 @@ __all__ = [
 
 # name -> the submodule that defines it, imported on first use so that ``import lighteditor``
 # loads neither numpy nor moderngl (PEP 562)
-_LAZY = {name: "gltf_lights" if name == "GltfError" else "api" for name in __all__[1:]}
+_LAZY = {name: "io.gltf_lights" if name == "GltfError" else "api" for name in __all__[1:]}
 
 if TYPE_CHECKING:
     from .api import (
@@ -104,7 +104,7 @@ if TYPE_CHECKING:
         srgb_to_linear,
         validate,
     )
-    from .gltf_lights import GltfError
+    from .io.gltf_lights import GltfError
 
 
 if not TYPE_CHECKING:      # type checkers see the imports above; typos stay errors for them

@@ -26,10 +26,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from . import presets as _presets
-from .attenuation import OGRE_TABLE, OgreRow, match_row, row_for_distance
-from .colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
-from .lights import (
+from .io import preset_files as _files
+from .scene import presets as _presets
+from .scene.attenuation import OGRE_TABLE, OgreRow, match_row, row_for_distance
+from .scene.colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
+from .scene.lights import (
     AmbientLight,
     Attenuation,
     Camera,
@@ -40,7 +41,7 @@ from .lights import (
     Preset,
     SpotLight,
 )
-from .presets import PresetError
+from .scene.presets import PresetError
 
 if TYPE_CHECKING:
     import moderngl
@@ -75,7 +76,7 @@ def load(path: str | os.PathLike[str]) -> Preset:
     ``scene.json: lights[2].attenuation.linear: must be >= 0``. A relative model path
     (``scene: {"model": ...}``) is relative to the file's folder.
     """
-    return _presets.load(path)
+    return _files.load(path)
 
 
 def loads(text: str, source: str = "<string>") -> Preset:
@@ -96,7 +97,7 @@ def dumps(preset: Preset) -> str:
 def save(preset: Preset, path: str | os.PathLike[str]) -> None:
     """Write the preset atomically (temporary file, fsync, rename); refuses an invalid one
     with :class:`PresetError`. A model's path is rewritten relative to the new folder."""
-    _presets.save(preset, path)
+    _files.save(preset, path)
 
 
 def validate(preset: Preset) -> None:
@@ -112,7 +113,7 @@ def validate(preset: Preset) -> None:
 
 def shipped_presets() -> list[Path]:
     """The presets that come with the package (``three_lights.json``, ...), sorted."""
-    from .resources import shipped_presets as _shipped
+    from .io.resources import shipped_presets as _shipped
 
     return _shipped()
 
@@ -149,8 +150,8 @@ def _context() -> moderngl.Context:
     with _lock:
         if _ctx is None:
             try:
-                from .renderer import RenderError as _GpuError
-                from .renderer import create_headless_context
+                from .gpu.renderer import RenderError as _GpuError
+                from .gpu.renderer import create_headless_context
             except ImportError as e:
                 raise NoContextError(f"cannot load the OpenGL bindings (moderngl): {e}") from None
             try:
@@ -166,7 +167,7 @@ def _renderer():
     global _shared
     with _lock:
         if _shared is None:
-            from .renderer import Renderer
+            from .gpu.renderer import Renderer
 
             _shared = Renderer(_context())
         return _shared
@@ -186,7 +187,7 @@ def _check_size(size: Sequence[int]) -> tuple[int, int]:
 
 
 def _default_samples() -> int:
-    from . import renderer as _renderer_module
+    from .gpu import renderer as _renderer_module
 
     return int(getattr(_renderer_module, "DEFAULT_SAMPLES", 1))
 
@@ -201,7 +202,7 @@ def _check_samples(samples: int | None) -> int:
 
 def _check_budget(budget: float | None) -> float:
     if budget is None:
-        from .culling import DEFAULT_BUDGET
+        from .gpu.culling import DEFAULT_BUDGET
 
         return float(DEFAULT_BUDGET)
     try:
@@ -227,7 +228,7 @@ def _draw(method_name: str, preset: Preset, size: Sequence[int], samples: int | 
     wh = _check_size(size)
     n = _check_samples(samples)
     b = _check_budget(budget)
-    from .renderer import RenderError as _GpuError
+    from .gpu.renderer import RenderError as _GpuError
 
     with _lock:
         r = _renderer()
@@ -279,7 +280,7 @@ def save_png(image: np.ndarray, path: str | os.PathLike[str]) -> Path:
     atomically; returns the path. OSError names a missing folder."""
     import numpy as np
 
-    from .images import save_png as _save_png
+    from .io.images import save_png as _save_png
 
     a = np.asarray(image)
     if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 3:
@@ -460,7 +461,7 @@ def import_gltf(path: str | os.PathLike[str], into: Preset | None = None) -> Pre
     of that preset; otherwise to a new preset named after the file. A file that cannot be
     read raises ``GltfError`` (``lighteditor.GltfError``, a ValueError).
     """
-    from .gltf_lights import import_lights
+    from .io.gltf_lights import import_lights
 
     lights, messages = import_lights(path)
     for m in messages:
@@ -474,10 +475,10 @@ def export_gltf(preset: Preset | Sequence[Light], path: str | os.PathLike[str]) 
     """Write a preset's lights (or a list of lights) as .gltf (JSON) or .glb (binary),
     atomically; returns the path. Cones become half-angles in radians, intensity and
     ``range`` those a KHR viewer shows closest to ours (exact for inverse-square lights, a
-    fit for others: ``lighteditor.gltf_lights.export_report``), and the exact light goes in
+    fit for others: ``lighteditor.io.gltf_lights.export_report``), and the exact light goes in
     ``extras`` (ambient lights, which glTF lacks, in the asset's), so
     :func:`import_gltf` reads our own files back exactly."""
-    from .gltf_lights import export_lights
+    from .io.gltf_lights import export_lights
 
     lights = preset.lights if isinstance(preset, Preset) else list(preset)
     return export_lights(lights, path)

@@ -18,9 +18,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import reference as ref
-from .lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight, Preset,
-                     SpotLight)
-from .renderer import STRATEGIES, Renderer, read_rgb8
+from .gpu.renderer import STRATEGIES, Renderer, read_rgb8
+from .scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
 
 BUDGETS = (0.9, 2.0, 4.0, 8.0)
 
@@ -117,8 +125,8 @@ def few_lights(n: int) -> Preset:
 
 
 def suite_scenes(quick: bool = False) -> list[Preset]:
-    from .presets import load
-    from .resources import shipped_presets
+    from .io.preset_files import load
+    from .io.resources import shipped_presets
 
     scenes = [few_lights(1), few_lights(4),
               generated_scene(100, (7, 13, 20), name="100 short-range (Ogre 7-20), dark"),
@@ -249,7 +257,7 @@ def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int
 
 
 def seed_max_lights(ctx) -> int:
-    from .renderer import SeedRenderer
+    from .gpu.seed import SeedRenderer
 
     return SeedRenderer.max_lights(ctx)
 

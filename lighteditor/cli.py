@@ -150,7 +150,7 @@ def _load(path: str):
 def _renderer():
     """A renderer of its own (bench sets its strategy) on the API's shared headless context."""
     from .api import NoContextError, _context
-    from .renderer import Renderer, RenderError
+    from .gpu.renderer import Renderer, RenderError
 
     try:
         return Renderer(_context())
@@ -169,9 +169,9 @@ def _error_fields(stats) -> dict:
 
 def _bench_drag(args) -> int:
     from . import bench
-    from .images import save_png
-    from .presets import save
-    from .renderer import RenderError
+    from .gpu.renderer import RenderError
+    from .io.images import save_png
+    from .io.preset_files import save
 
     if args.preset is None:
         raise CliError("bench --drag needs a PRESET")
@@ -211,7 +211,7 @@ def _bench_drag(args) -> int:
 
 def _bench_aa(args) -> int:
     from . import bench
-    from .resources import default_preset
+    from .io.resources import default_preset
 
     preset = _load(args.preset or str(default_preset()))
     ctx = _renderer().ctx
@@ -270,7 +270,7 @@ def _bench_suite(args) -> int:
         md += [f"| {d:g} | {s} | {a} | {b} | {f:.1%} |" for d, s, a, b, f in rows]
         md += [""]
     text = "\n".join(md)
-    from .writes import WriteError, atomic_write
+    from .io.writes import WriteError, atomic_write
 
     try:
         atomic_write(out / "results.md", text + "\n")
@@ -283,7 +283,7 @@ def _bench_suite(args) -> int:
 def _render(args) -> int:
     from . import api
     from .bench import progress
-    from .images import save_png
+    from .io.images import save_png
 
     out = Path(args.output)
     many = len(args.presets) > 1 or args.turntable is not None
@@ -334,7 +334,7 @@ def _render(args) -> int:
 
 def _check_models(presets) -> None:
     """Load each preset's model once before any output: a broken one writes nothing."""
-    from .models import ModelError, load_mesh
+    from .io.models import ModelError, load_mesh
 
     seen = set()
     for path, preset in presets:
@@ -369,7 +369,7 @@ def turntable(preset, n: int) -> list:
 
 def _export_gltf(args) -> int:
     from .api import export_gltf
-    from .gltf_lights import GltfError
+    from .io.gltf_lights import GltfError
 
     preset = _load(args.preset)
     try:
@@ -379,7 +379,7 @@ def _export_gltf(args) -> int:
     skipped = sum(1 for x in preset.lights if x.type == "ambient")
     print(f"wrote {path}: {len(preset.lights) - skipped} lights"
           + (f" ({skipped} ambient kept in extras: glTF has no ambient lights)" if skipped else ""))
-    from .gltf_lights import export_report
+    from .io.gltf_lights import export_report
 
     for line in export_report(preset.lights):      # the fit of each light (docs/interop.md)
         print(f"  {line}", file=sys.stderr)
@@ -387,9 +387,10 @@ def _export_gltf(args) -> int:
 
 
 def _import_gltf(args) -> int:
-    from .gltf_lights import GltfError, import_lights
-    from .lights import Preset
-    from .presets import PresetError, save
+    from .io.gltf_lights import GltfError, import_lights
+    from .io.preset_files import save
+    from .scene.lights import Preset
+    from .scene.presets import PresetError
 
     try:
         lights, messages = import_lights(args.gltf)
@@ -409,7 +410,7 @@ def _import_gltf(args) -> int:
 
 def _check(args) -> int:
     from .api import PresetError, load
-    from .models import ModelError, load_mesh
+    from .io.models import ModelError, load_mesh
 
     bad = 0
     for path in args.presets:
@@ -431,8 +432,8 @@ def _check(args) -> int:
 
 def _bench(args) -> int:
     from . import bench
-    from .images import save_png
-    from .renderer import MAX_SAMPLES, RenderError, read_rgb8
+    from .gpu.renderer import MAX_SAMPLES, RenderError, read_rgb8
+    from .io.images import save_png
 
     if args.frames < 1:
         raise CliError(f"--frames must be >= 1, got {args.frames}")

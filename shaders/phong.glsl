@@ -1,8 +1,8 @@
 #version 330 core
 // Forward Phong: one pass, all lights, output linear radiance (unclamped) to a
-// float target. Positions are relative to the shading origin (lighteditor/camera.py).
+// float target. Positions are relative to the shading origin (lighteditor/scene/camera.py).
 // With IMPOSTOR the draw is a sphere's bounding box (back faces), and each fragment
-// ray-casts the exact sphere: its point, normal and depth (lighteditor/scenes.py).
+// ray-casts the exact sphere: its point, normal and depth (lighteditor/scene/builtin.py).
 
 #if defined VERTEX_SHADER
 in vec3 in_position;
@@ -49,7 +49,7 @@ flat in ivec4 v_tex;
 #endif
 layout(location = 0) out vec4 f_color;
 #if GBUFFER
-// the deep framebuffer of incremental relighting (lighteditor/relight.py): what the
+// the deep framebuffer of incremental relighting (lighteditor/gpu/relight.py): what the
 // shading of one more light needs per pixel, exactly as this pass had it
 layout(location = 1) out vec4 f_pos;      // xyz: P (origin-relative), w: occluder id + 2 (1: background)
 layout(location = 2) out vec4 f_normal;   // xyz: unit N, w: model face + 2 (1: none)

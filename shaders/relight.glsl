@@ -1,5 +1,5 @@
 #version 330 core
-// Incremental relighting (lighteditor/relight.py): C = B + the one edited light, per pixel
+// Incremental relighting (lighteditor/gpu/relight.py): C = B + the one edited light, per pixel
 // of the scissor, from the deep framebuffer that the pass of all the other lights (B)
 // wrote: P, N, kd and the surface's ids. The light is shaded by the same functions as in
 // phong.glsl (include/light_terms.glsl), shadows included, so C is what one pass of all

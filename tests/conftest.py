@@ -45,7 +45,7 @@ def write_json(tmp_path):
 
 @pytest.fixture(scope="session")
 def gl_ctx():
-    from lighteditor.renderer import RenderError, create_headless_context
+    from lighteditor.gpu.renderer import RenderError, create_headless_context
 
     try:
         ctx = create_headless_context()
@@ -56,6 +56,6 @@ def gl_ctx():
 
 @pytest.fixture(scope="session")
 def renderer(gl_ctx):
-    from lighteditor.renderer import Renderer
+    from lighteditor.gpu.renderer import Renderer
 
     return Renderer(gl_ctx)

@@ -53,7 +53,7 @@ def test_every_public_name_resolves_and_is_documented():
         assert f"`{name}" in doc, f"docs/api.md does not list {name}"
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         le.nope  # noqa: B018
-    assert le.Preset is le.lights.Preset and le.PresetError is le.presets.PresetError
+    assert le.Preset is le.scene.lights.Preset and le.PresetError is le.scene.presets.PresetError
 
 
 def test_help_reads_as_documentation():
@@ -136,7 +136,7 @@ def test_render_is_the_cli_image(gl, tmp_path):
 def test_render_matches_a_fresh_renderer(gl):
     import inspect
 
-    from lighteditor import renderer as rmod
+    from lighteditor.gpu import renderer as rmod
 
     preset = le.load(le.shipped_preset("spot_stage"))
     fresh = rmod.Renderer(rmod.create_headless_context())
@@ -196,7 +196,7 @@ def test_gpu_errors_are_render_errors(gl, tmp_path):
 
 
 def test_no_gl_is_a_clear_error(monkeypatch):
-    from lighteditor import renderer as rmod
+    from lighteditor.gpu import renderer as rmod
 
     def fail():
         raise rmod.RenderError("no OpenGL 3.3 context available (EGL: none)")

@@ -1,6 +1,6 @@
 import pytest
 
-from lighteditor.attenuation import OGRE_TABLE, match_row, row_for_distance
+from lighteditor.scene.attenuation import OGRE_TABLE, match_row, row_for_distance
 
 
 def test_table_has_the_seed_rows():

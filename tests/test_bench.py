@@ -20,7 +20,7 @@ def test_small_suite_writes_table_and_plots(tmp_path, capsys):
 
 def test_single_bench_reports_error_for_plane_scenes(tmp_path, capsys):
     from lighteditor.bench import generated_scene
-    from lighteditor.presets import save
+    from lighteditor.io.preset_files import save
 
     f = tmp_path / "p.json"
     save(generated_scene(10), f)

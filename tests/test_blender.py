@@ -15,9 +15,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lighteditor.gltf_lights import export_fits, export_lights, import_lights
-from lighteditor.interop import IMPORT_KC, from_gltf_intensity
-from lighteditor.lights import Attenuation, DirectionalLight, PointLight, SpotLight
+from lighteditor.io.gltf_lights import export_fits, export_lights, import_lights
+from lighteditor.io.photometry import IMPORT_KC, from_gltf_intensity
+from lighteditor.scene.lights import Attenuation, DirectionalLight, PointLight, SpotLight
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = Path(__file__).resolve().parent / "blender" / "roundtrip.py"

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from lighteditor.cli import main
-from lighteditor.resources import shipped_presets
+from lighteditor.io.resources import shipped_presets
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -96,7 +96,7 @@ def test_non_editable_install_finds_shaders_and_presets(tmp_path):
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     env = dict(os.environ, PYTHONPATH=str(target))
-    code = ("import lighteditor.resources as r, lighteditor.cli as c, sys; "
+    code = ("import lighteditor.io.resources as r, lighteditor.cli as c, sys; "
             "assert str(r.data_dir('shaders')).startswith(sys.argv[1]), r.data_dir('shaders'); "
             "sys.exit(c.main(['render', str(r.default_preset()), '-o', 'o.png', '--size', '32x18']))")
     r = subprocess.run([sys.executable, "-c", code, str(target)], cwd=elsewhere, env=env,

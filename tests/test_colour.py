@@ -1,6 +1,6 @@
 import pytest
 
-from lighteditor.colour import kelvin_to_linear_srgb, linear_to_srgb, srgb_to_linear
+from lighteditor.scene.colour import kelvin_to_linear_srgb, linear_to_srgb, srgb_to_linear
 
 
 def test_black_body_colours():

@@ -9,12 +9,19 @@ from hypothesis import strategies as st
 
 from lighteditor import reference as ref
 from lighteditor.bench import generated_scene
-from lighteditor.culling import Culler, Pieces, cull, floor_grid, _bounds, live_lights
-from lighteditor.lights import (AmbientLight, Attenuation, Camera, Material, PointLight, Preset,
-                                SpotLight)
-from lighteditor.presets import load
-from lighteditor.renderer import Renderer
-from lighteditor.resources import data_dir
+from lighteditor.gpu.culling import Culler, Pieces, _bounds, cull, floor_grid, live_lights
+from lighteditor.gpu.renderer import Renderer
+from lighteditor.io.preset_files import load
+from lighteditor.io.resources import data_dir
+from lighteditor.scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
 
 
 def max_error(renderer, preset, size):
@@ -94,7 +101,7 @@ def test_saturated_pieces_drop_everything():
 
 
 def test_culler_rebounds_only_what_changed(monkeypatch):
-    import lighteditor.culling as culling
+    import lighteditor.gpu.culling as culling
 
     p = generated_scene(20)
     grid = floor_grid(50.0, 8)
@@ -134,7 +141,8 @@ def test_windowed_is_the_inexact_fast_end(gl_ctx):
 
 
 def test_seed_design_refuses_too_many_lights(gl_ctx):
-    from lighteditor.renderer import RenderError, SeedRenderer
+    from lighteditor.gpu.renderer import RenderError
+    from lighteditor.gpu.seed import SeedRenderer
 
     most = SeedRenderer.max_lights(gl_ctx)
     p = generated_scene(most + 1)
@@ -168,8 +176,8 @@ def test_one_light_bounds_are_the_culling_bounds(seed):
     # relighting's OneLightBounds re-states _bounds for one light (for speed): they must agree
     import random
 
-    from lighteditor.culling import OneLightBounds
-    from lighteditor.lights import SpotLight
+    from lighteditor.gpu.culling import OneLightBounds
+    from lighteditor.scene.lights import SpotLight
 
     rng = random.Random(seed)
     pieces = floor_grid(20.0, 16)

@@ -132,8 +132,8 @@ def test_slider_drag_is_one_undo_step(ed):
 
 
 def test_pick_ogre_row_fills_coefficients(ed):
-    from lighteditor.attenuation import row_for_distance
     from lighteditor.editor.panel import ATT_ITEMS
+    from lighteditor.scene.attenuation import row_for_distance
 
     lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
     click(ed, f"row{lamp}")
@@ -147,10 +147,9 @@ def test_pick_ogre_row_fills_coefficients(ed):
     assert (att.constant, att.linear, att.quadratic) == row_for_distance(7).coefficients
     key(ed, "Z", ctrl=True)
     assert ed.state.preset.lights[lamp].attenuation.linear == 0.09
-    from lighteditor.attenuation import match_row
-
     # editing a coefficient by hand shows "custom" (no row matches)
     from lighteditor.editor.panel import RECTS
+    from lighteditor.scene.attenuation import match_row
 
     x0, _, x1, _ = RECTS[f"light{lamp}.coefficients"]
     drag(ed, f"light{lamp}.coefficients", 30, start_dx=x0 + 15 - (x0 + x1) / 2)   # the Kc field
@@ -161,7 +160,7 @@ def test_pick_ogre_row_fills_coefficients(ed):
 
 
 def test_save_and_reload_round_trip(ed):
-    from lighteditor.presets import load
+    from lighteditor.io.preset_files import load
 
     click(ed, "add.point")
     assert ed.state.dirty and ed.state.title.startswith("* ")
@@ -253,7 +252,7 @@ def test_delete_duplicate_reorder_solo_and_shortcuts(ed):
 
 
 def test_colour_picker_is_perceptual_file_is_linear(ed):
-    from lighteditor.colour import linear_to_srgb, srgb_to_linear
+    from lighteditor.scene.colour import linear_to_srgb, srgb_to_linear
 
     assert abs(linear_to_srgb(0.2140) - 0.5) < 1e-3
     assert abs(srgb_to_linear(linear_to_srgb(0.37)) - 0.37) < 1e-12
@@ -274,7 +273,7 @@ def test_quit_with_unsaved_changes_asks(ed):
 def test_screenshot_has_no_gizmos(ed, tmp_path):
     from PIL import Image
 
-    from lighteditor.renderer import Renderer
+    from lighteditor.gpu.renderer import Renderer
 
     path = ed.screenshot()
     assert path is not None and path.parent == tmp_path and path.name.startswith("lighteditor-")
@@ -321,8 +320,8 @@ def test_orbit_is_one_undo_step(ed):
 
 
 def test_shipped_preset_saves_as_through_the_browser(ed, tmp_path):
-    from lighteditor.presets import load
-    from lighteditor.resources import data_dir
+    from lighteditor.io.preset_files import load
+    from lighteditor.io.resources import data_dir
 
     shipped = data_dir("presets") / "spot_stage.json"
     before = shipped.read_bytes()
@@ -405,8 +404,8 @@ def test_open_model_and_a_broken_one(ed, tmp_path):
 
 
 def test_import_gltf_lights_into_the_editor(ed, tmp_path):
-    from lighteditor.gltf_lights import export_lights
-    from lighteditor.presets import load
+    from lighteditor.io.gltf_lights import export_lights
+    from lighteditor.io.preset_files import load
 
     stage = load(ROOT / "presets" / "spot_stage.json")
     export_lights(stage.lights, tmp_path / "l.gltf")
@@ -419,7 +418,7 @@ def test_import_gltf_lights_into_the_editor(ed, tmp_path):
 
 
 def test_colour_by_temperature(ed):
-    from lighteditor.colour import kelvin_to_linear_srgb
+    from lighteditor.scene.colour import kelvin_to_linear_srgb
 
     lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
     click(ed, f"row{lamp}")
@@ -433,7 +432,7 @@ def test_colour_by_temperature(ed):
     assert light.color == kelvin_to_linear_srgb(light.temperature_k)
     path = ed.state.path
     key(ed, "S", ctrl=True)
-    from lighteditor.presets import load
+    from lighteditor.io.preset_files import load
 
     assert load(path).lights[lamp].temperature_k == light.temperature_k
 

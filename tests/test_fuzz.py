@@ -18,9 +18,10 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from lighteditor.gltf_lights import GltfError, export_lights, import_lights
-from lighteditor.models import Mesh, ModelError, load_mesh
-from lighteditor.presets import PresetError, load, loads, preset_from_dict
+from lighteditor.io.gltf_lights import GltfError, export_lights, import_lights
+from lighteditor.io.models import Mesh, ModelError, load_mesh
+from lighteditor.io.preset_files import load
+from lighteditor.scene.presets import PresetError, loads, preset_from_dict
 from tests.conftest import EXAMPLE
 
 SCALE = int(os.environ.get("LIGHTEDITOR_FUZZ", "0") or 0)
@@ -128,8 +129,8 @@ def test_preset_from_random_bytes(tmp_path_factory, data):
 
 # ---- glTF lights ------------------------------------------------------------------------------
 def _valid_gltf() -> dict:
-    from lighteditor.gltf_lights import to_gltf
-    from lighteditor.presets import preset_from_dict as parse
+    from lighteditor.io.gltf_lights import to_gltf
+    from lighteditor.scene.presets import preset_from_dict as parse
 
     g = to_gltf(parse(EXAMPLE).lights)
     doc = json.loads(g.gltf_to_json())
@@ -193,7 +194,7 @@ def test_gltf_json_mutations(tmp_path_factory, doc):
 
 @pytest.fixture(scope="module")
 def glb_bytes(tmp_path_factory) -> bytes:
-    from lighteditor.presets import preset_from_dict as parse
+    from lighteditor.scene.presets import preset_from_dict as parse
 
     f = tmp_path_factory.mktemp("glb") / "l.glb"
     export_lights(parse(EXAMPLE).lights, f)

@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 
 from lighteditor.cli import main
-from lighteditor.gltf_lights import GltfError, export_lights, import_lights
-from lighteditor.models import MAX_BYTES as MODEL_LIMIT
-from lighteditor.models import ModelError, load_mesh
-from lighteditor.presets import MAX_BYTES, PresetError, load, loads
+from lighteditor.io.gltf_lights import GltfError, export_lights, import_lights
+from lighteditor.io.models import MAX_BYTES as MODEL_LIMIT
+from lighteditor.io.models import ModelError, load_mesh
+from lighteditor.io.preset_files import load
+from lighteditor.scene.presets import MAX_BYTES, PresetError, loads
 
 ROOT = Path(__file__).resolve().parent.parent
 TRIANGLE = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
@@ -112,7 +113,8 @@ def test_control_characters_in_keys_stay_on_one_line(example_doc):
 
 
 def test_saved_presets_put_short_arrays_on_one_line(example_doc, tmp_path):
-    from lighteditor.presets import dumps, save
+    from lighteditor.io.preset_files import save
+    from lighteditor.scene.presets import dumps
 
     p = loads(json.dumps(example_doc))
     p.lights[0].name = "[\n 1,\n 2\n]"           # looks like an array; is a string

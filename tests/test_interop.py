@@ -1,5 +1,5 @@
 """Photometry against glTF: the conventions, the export fit, and our picture against an
-independent KHR viewer (lighteditor.interop.khr_plane_image, the spec's recommended formulas)."""
+independent KHR viewer (lighteditor.reference.khr_viewer.khr_plane_image, the spec's recommended formulas)."""
 
 from __future__ import annotations
 
@@ -9,10 +9,11 @@ import math
 import numpy as np
 import pytest
 
-from lighteditor import interop
-from lighteditor.gltf_lights import export_lights, import_lights, to_gltf
-from lighteditor.interop import IMPORT_KC, fit_light, plane_comparison
-from lighteditor.lights import Attenuation, DirectionalLight, PointLight, SpotLight
+from lighteditor.io import photometry as interop
+from lighteditor.io.gltf_lights import export_lights, import_lights, to_gltf
+from lighteditor.io.photometry import IMPORT_KC, fit_light
+from lighteditor.reference.khr_viewer import plane_comparison
+from lighteditor.scene.lights import Attenuation, DirectionalLight, PointLight, SpotLight
 
 SIZE = (240, 135)
 INV_SQ = Attenuation(IMPORT_KC, 0.0, 1.0)
@@ -80,7 +81,7 @@ def test_khr_viewer_against_our_picture(renderer, name):
     of the light) for such a spot; for fitted Ogre lights the figures are measured and kept
     in docs/interop.md (the inverse square cannot show Kc's plateau near the light), and here
     the fit's report must be honest: its rms no smaller than a tenth of the image's mean."""
-    from lighteditor.lights import Camera, Material, Preset
+    from lighteditor.scene.lights import Camera, Material, Preset
 
     lights, bound = SCENES[name]
     preset = Preset(scene="plane", camera=Camera(position=(0.0, 6.0, 12.0)),

@@ -11,11 +11,10 @@ import numpy as np
 import pytest
 
 from lighteditor import reference as ref
-from lighteditor.lights import AmbientLight, Attenuation, PointLight, SpotLight
-from lighteditor.models import load_mesh, srgb_decode
-from lighteditor.presets import load
-from lighteditor.renderer import Renderer, read_rgb8
-
+from lighteditor.gpu.renderer import Renderer, read_rgb8
+from lighteditor.io.models import load_mesh, srgb_decode
+from lighteditor.io.preset_files import load
+from lighteditor.scene.lights import AmbientLight, Attenuation, PointLight, SpotLight
 from tests.test_shadows import compare
 
 trimesh = pytest.importorskip("trimesh")
@@ -201,8 +200,8 @@ def test_relighting_uses_the_colours_of_the_deep_framebuffer(gl_ctx, folder):
 
 
 def test_bounds_take_the_largest_kd_up_and_the_smallest_down():
-    from lighteditor.culling import Culler, OneLightBounds, _bounds, floor_grid
-    from lighteditor.lights import Material
+    from lighteditor.gpu.culling import Culler, OneLightBounds, _bounds, floor_grid
+    from lighteditor.scene.lights import Material
 
     pieces = floor_grid(4.0, 4)
     m = Material(diffuse=(0.5, 0.5, 0.5))

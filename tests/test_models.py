@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from lighteditor.cli import main
-from lighteditor.presets import PresetError, load, loads, save
+from lighteditor.io.preset_files import load, save
+from lighteditor.scene.presets import PresetError, loads
 
 ROOT = Path(__file__).resolve().parent.parent
 CUBE_OBJ = """v -1 0 -1\nv 1 0 -1\nv 1 2 -1\nv -1 2 -1\nv -1 0 1\nv 1 0 1\nv 1 2 1\nv -1 2 1

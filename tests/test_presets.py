@@ -3,10 +3,11 @@ import os
 
 import pytest
 
-from lighteditor import presets
-from lighteditor.lights import Attenuation, PointLight, SpotLight
-from lighteditor.presets import PresetError, dumps, load, loads, save
-from lighteditor.resources import shipped_presets
+from lighteditor.io import preset_files
+from lighteditor.io.preset_files import load, save
+from lighteditor.io.resources import shipped_presets
+from lighteditor.scene.lights import Attenuation, PointLight, SpotLight
+from lighteditor.scene.presets import PresetError, dumps, loads
 
 
 def _set(doc, path, value):
@@ -167,10 +168,10 @@ def test_atomic_save_keeps_old_file_on_failure(example_doc, tmp_path, monkeypatc
     def boom(fd):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(presets.os, "fsync", boom)
+    monkeypatch.setattr(preset_files.os, "fsync", boom)
     with pytest.raises(PresetError, match="scene.json: cannot save: No space left on device"):
         save(p, target)
-    monkeypatch.setattr(presets.os, "fsync", real_fsync)
+    monkeypatch.setattr(preset_files.os, "fsync", real_fsync)
     assert target.read_bytes() == before
     assert sorted(x.name for x in tmp_path.iterdir()) == ["scene.json"]   # no temp file left
 

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import pytest
 
-from lighteditor import presets
 from lighteditor.editor.recovery import Recovery, RecoveryPrompt, read_found
 from lighteditor.editor.state import EditorState
+from lighteditor.io import preset_files
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -80,7 +80,7 @@ def test_recovery_file_is_a_valid_preset_naming_its_source(tmp_path, doc):
     r.write()
     data = json.loads(r.file.read_text())
     assert data["recovery"]["source"] == str(doc.resolve()) and data["recovery"]["saved_at"]
-    assert presets.load(r.file) == st.preset               # loads as a preset, the edit in it
+    assert preset_files.load(r.file) == st.preset               # loads as a preset, the edit in it
     assert r.file.parent == tmp_path / "rec" and r.file.name.endswith(".scene.json")
     assert r.file.name.startswith(f"{os.getpid()}-")
     found = read_found(r.file)
@@ -124,7 +124,7 @@ def test_windows_and_files_do_not_overwrite_each_other(tmp_path, doc, example_do
         edit(s, 10.0 + value)
         r.write()
     assert len({ra.file, rb.file, rc.file}) == 3
-    assert [presets.load(r.file).lights[0].intensity for r in (ra, rb, rc)] == [10.0, 11.0, 12.0]
+    assert [preset_files.load(r.file).lights[0].intensity for r in (ra, rb, rc)] == [10.0, 11.0, 12.0]
     # running editors' files are not offered to a new one
     assert Recovery(opened(doc), folder=tmp_path / "rec").find() == []
 
@@ -171,9 +171,9 @@ def test_killed_editor_is_offered_back_and_restored_unsaved(tmp_path, doc):
     assert st.preset.lights[0].intensity == 7.25 and st.dirty and st.path == doc.resolve()
     assert "restored unsaved work" in st.message
     assert not left.exists() and r.file.is_file()                      # ours replaces it
-    assert presets.load(r.file).lights[0].intensity == 7.25
+    assert preset_files.load(r.file).lights[0].intensity == 7.25
     assert st.save() and not st.dirty
-    assert presets.load(doc).lights[0].intensity == 7.25
+    assert preset_files.load(doc).lights[0].intensity == 7.25
 
 
 def test_open_saved_or_discard(tmp_path, doc):
@@ -186,7 +186,7 @@ def test_open_saved_or_discard(tmp_path, doc):
     prompt = RecoveryPrompt(r)
     assert prompt.open and len(prompt.pending) == 2
     prompt.choose("open")                                  # the saved file, the copy dropped
-    assert st.preset == presets.load(doc) and not st.dirty and len(prompt.pending) == 1
+    assert st.preset == preset_files.load(doc) and not st.dirty and len(prompt.pending) == 1
     prompt.choose("discard")
     assert not prompt.open and list(folder.glob("*.json")) == []
     assert list(folder.glob("*.lock")) == []
@@ -225,7 +225,7 @@ def test_model_path_survives_the_move(tmp_path, example_doc):
     edit(st, 2.0)
     r = Recovery(st, folder=tmp_path / "config" / "recovery")
     r.write()
-    copy = presets.load(r.file)
+    copy = preset_files.load(r.file)
     assert copy.model_path() == (tmp_path / "models" / "t.obj").resolve()
     st2 = opened(src)
     r2 = Recovery(st2, folder=tmp_path / "config" / "recovery")

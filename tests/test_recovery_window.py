@@ -32,7 +32,7 @@ def wait_for(predicate, seconds: float) -> float:
 
 @needs_x
 def test_sigkill_then_restore(display, tmp_path):  # noqa: F811 - the fixture
-    from lighteditor.presets import load
+    from lighteditor.io.preset_files import load
 
     preset = tmp_path / "scene.json"
     shutil.copy(ROOT / "presets" / "three_lights.json", preset)

@@ -6,9 +6,17 @@ import numpy as np
 import pytest
 
 from lighteditor import reference as ref
-from lighteditor.attenuation import OGRE_TABLE
-from lighteditor.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material,
-                                PointLight, Preset, SpotLight)
+from lighteditor.scene.attenuation import OGRE_TABLE
+from lighteditor.scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
 
 P0 = np.array([[0.0, 0.0, 0.0]])
 N0 = np.array([[0.0, 1.0, 0.0]])

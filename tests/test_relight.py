@@ -1,4 +1,4 @@
-"""Incremental relighting (lighteditor/relight.py): cheap paths, no drift, the error bound,
+"""Incremental relighting (lighteditor/gpu/relight.py): cheap paths, no drift, the error bound,
 lights beyond the uniform-block cap, and the drag benchmark."""
 
 from __future__ import annotations
@@ -11,10 +11,18 @@ import pytest
 
 from lighteditor import bench
 from lighteditor import reference as ref
-from lighteditor.attenuation import OGRE_TABLE
-from lighteditor.lights import AmbientLight, Attenuation, Camera, DirectionalLight, PointLight, Preset, SpotLight
-from lighteditor.presets import load
-from lighteditor.renderer import Renderer, read_rgb8
+from lighteditor.gpu.renderer import Renderer, read_rgb8
+from lighteditor.io.preset_files import load
+from lighteditor.scene.attenuation import OGRE_TABLE
+from lighteditor.scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    PointLight,
+    Preset,
+    SpotLight,
+)
 
 SIZE = (120, 72)
 

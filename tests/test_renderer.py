@@ -10,11 +10,20 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from lighteditor import reference as ref
-from lighteditor.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material,
-                                PointLight, Preset, SpotLight)
-from lighteditor.presets import PresetError, load, loads, preset_from_dict, preset_to_dict
-from lighteditor.renderer import RenderError
-from lighteditor.resources import shipped_presets
+from lighteditor.gpu.renderer import RenderError
+from lighteditor.io.preset_files import load
+from lighteditor.io.resources import shipped_presets
+from lighteditor.scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
+from lighteditor.scene.presets import PresetError, loads, preset_from_dict, preset_to_dict
 
 SIZE = (160, 96)
 
@@ -162,7 +171,7 @@ def test_random_presets_match_reference(renderer, preset):
 
 
 def test_programs_cached_by_bucketed_counts(gl_ctx):
-    from lighteditor.renderer import Renderer
+    from lighteditor.gpu.renderer import Renderer
 
     r = Renderer(gl_ctx)
     p = plane(*[PointLight(position=(i, 1, 0)) for i in range(3)])
@@ -179,7 +188,7 @@ def test_programs_cached_by_bucketed_counts(gl_ctx):
 
 
 def test_nothing_repacked_when_nothing_changed(gl_ctx):
-    from lighteditor.renderer import Renderer
+    from lighteditor.gpu.renderer import Renderer
 
     r = Renderer(gl_ctx)
     p = plane(ONE_OF_EACH["point"], ONE_OF_EACH["spot"])
@@ -196,7 +205,7 @@ def test_nothing_repacked_when_nothing_changed(gl_ctx):
 
 
 def test_disabled_and_black_lights_are_not_uploaded(renderer):
-    from lighteditor.packing import pack
+    from lighteditor.gpu.packing import pack
 
     lights = [PointLight(enabled=False), PointLight(color=(0, 0, 0)), PointLight(intensity=0),
               PointLight(), AmbientLight(color=(0.1, 0.1, 0.1)), AmbientLight(color=(0.2, 0, 0))]
@@ -206,7 +215,7 @@ def test_disabled_and_black_lights_are_not_uploaded(renderer):
 
 
 def test_lights_beyond_the_uniform_block_cap_render_from_textures(gl_ctx):
-    from lighteditor.renderer import Renderer
+    from lighteditor.gpu.renderer import Renderer
 
     for strategy in ("exact", "culled"):
         r = Renderer(gl_ctx, strategy)
@@ -234,7 +243,7 @@ def test_any_size(renderer):
 
 def test_a_new_preset_repacks_even_at_a_reused_address(gl_ctx):
     """A fresh preset object is never confused with a freed one that had the same id."""
-    from lighteditor.renderer import Renderer
+    from lighteditor.gpu.renderer import Renderer
 
     r = Renderer(gl_ctx)
     seen = []

@@ -11,11 +11,20 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from lighteditor import reference as ref
-from lighteditor.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight,
-                                Preset, SpotLight)
-from lighteditor.presets import PresetError, dumps, load, loads
-from lighteditor.renderer import Renderer
-from lighteditor.resources import shipped_presets
+from lighteditor.gpu.renderer import Renderer
+from lighteditor.io.preset_files import load
+from lighteditor.io.resources import shipped_presets
+from lighteditor.scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
+from lighteditor.scene.presets import PresetError, dumps, loads
 
 SIZE = (160, 96)
 

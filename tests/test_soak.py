@@ -23,11 +23,11 @@ from pathlib import Path
 import moderngl
 import pytest
 
-from lighteditor import presets
-from lighteditor.attenuation import OGRE_TABLE
-from lighteditor.colour import kelvin_to_linear_srgb
 from lighteditor.editor.state import EditorState, from_yaw_pitch, order_cones
-from lighteditor.lights import PointLight
+from lighteditor.scene import presets
+from lighteditor.scene.attenuation import OGRE_TABLE
+from lighteditor.scene.colour import kelvin_to_linear_srgb
+from lighteditor.scene.lights import PointLight
 
 ROOT = Path(__file__).resolve().parent.parent
 ROUNDS, EDITS = 25, 400            # 10,000 edits
@@ -204,7 +204,7 @@ def edits():
 def own_renderer(gl_ctx):
     """A renderer on a context of its own: objects other tests drop in the shared context
     (their garbage is collected whenever Python's cycle collector runs) are not counted."""
-    from lighteditor.renderer import Renderer, create_headless_context
+    from lighteditor.gpu.renderer import Renderer, create_headless_context
 
     ctx = create_headless_context()
     yield Renderer(ctx)

@@ -10,8 +10,16 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from lighteditor import reference as ref
-from lighteditor.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight,
-                                Preset, SpotLight)
+from lighteditor.scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
 
 SIZE = (64, 48)
 

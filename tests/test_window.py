@@ -161,7 +161,7 @@ def test_window_close_button_and_unsaved_question(display, tmp_path):
         time.sleep(0.5)
         send_wm_delete(display, wid)
         assert proc.wait(20) == 0
-        from lighteditor.presets import load
+        from lighteditor.io.preset_files import load
 
         assert load(preset).camera.position != (0.0, 6.0, 12.0)      # the orbit was saved
 

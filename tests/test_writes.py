@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lighteditor import writes
-from lighteditor.writes import WriteError, atomic_write
+from lighteditor.io import writes
+from lighteditor.io.writes import WriteError, atomic_write
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -208,9 +208,10 @@ def test_real_disk_full(tmp_path):
 
 def test_every_writer_goes_through_the_helper(tmp_path, example_doc):
     """presets, PNGs, glTF and settings keep a replaced file's mode: they all use atomic_write."""
-    from lighteditor.gltf_lights import export_lights
-    from lighteditor.images import save_png
-    from lighteditor.presets import loads, save
+    from lighteditor.io.gltf_lights import export_lights
+    from lighteditor.io.images import save_png
+    from lighteditor.io.preset_files import save
+    from lighteditor.scene.presets import loads
 
     preset = loads(json.dumps(example_doc))
     jobs = {"p.json": lambda p: save(preset, p), "i.png": lambda p: save_png(np.zeros((2, 2, 3), np.uint8), p),
@@ -231,7 +232,8 @@ def test_every_writer_goes_through_the_helper(tmp_path, example_doc):
 
 
 def test_preset_save_says_symlink_and_one_line_errors(tmp_path, example_doc):
-    from lighteditor.presets import PresetError, loads, save
+    from lighteditor.io.preset_files import save
+    from lighteditor.scene.presets import PresetError, loads
 
     preset = loads(json.dumps(example_doc))
     real = tmp_path / "real.json"

@@ -13,9 +13,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests"))
-from lighteditor.interop import falloff_curves, fit_light, plane_comparison, spot_profile  # noqa: E402
-from lighteditor.lights import Attenuation, SpotLight  # noqa: E402
 from test_interop import SCENES  # noqa: E402
+
+from lighteditor.io.photometry import falloff_curves, fit_light, spot_profile  # noqa: E402
+from lighteditor.reference.khr_viewer import plane_comparison  # noqa: E402
+from lighteditor.scene.lights import Attenuation, SpotLight  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-from ..lights import Preset
+from ..scene.lights import Preset
 
 
 @dataclass

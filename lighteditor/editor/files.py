@@ -9,7 +9,7 @@ from typing import Callable
 
 from imgui_bundle import imgui
 
-from ..resources import shipped_presets
+from ..io.resources import shipped_presets
 from .panel import RECTS, _rect
 
 

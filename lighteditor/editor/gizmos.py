@@ -1,7 +1,7 @@
 """Light gizmos as line lists (numpy only), and picking lights on screen.
 
 Lines are camera-relative world positions (x, y, z) with an RGBA colour per vertex,
-drawn by :class:`lighteditor.renderer.GizmoDrawer` after the encode pass, so they
+drawn by :class:`lighteditor.editor.viewport.GizmoDrawer` after the encode pass, so they
 never reach an exported screenshot.
 """
 
@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 
-from ..attenuation import one_step_linear, reach
-from ..lights import DirectionalLight, PointLight, Preset, SpotLight
-from ..packing import unit
+from ..scene.attenuation import one_step_linear, reach
+from ..scene.lighting import unit
+from ..scene.lights import DirectionalLight, PointLight, Preset, SpotLight
 
 SELECTED = (1.0, 0.85, 0.1, 1.0)
 

@@ -13,9 +13,17 @@ import math
 import numpy as np
 from imgui_bundle import imgui
 
-from ..attenuation import OGRE_TABLE, match_row
-from ..colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
-from ..lights import ENCODINGS, LIGHT_TYPES, SCENES, AmbientLight, DirectionalLight, PointLight, SpotLight
+from ..scene.attenuation import OGRE_TABLE, match_row
+from ..scene.colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
+from ..scene.lights import (
+    ENCODINGS,
+    LIGHT_TYPES,
+    SCENES,
+    AmbientLight,
+    DirectionalLight,
+    PointLight,
+    SpotLight,
+)
 from .state import EditorState, from_yaw_pitch, light_label, order_cones, yaw_pitch
 
 RECTS: dict[str, tuple[float, float, float, float]] = {}
@@ -243,7 +251,7 @@ def _range(state, i, light, k):
         imgui.set_tooltip("fades the light to exactly 0 at this distance:\n"
                           "attenuation * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's range)")
     if changed:
-        from ..interop import light_reach
+        from ..io.photometry import light_reach
 
         a = light.attenuation
         r = light_reach(a.constant, a.linear, a.quadratic, light.intensity * max(light.color))
@@ -266,7 +274,7 @@ OPEN_PLOTS = [False]  # True: hold the plots' header open (closed at first; test
 def _curves(light, encoding: str):
     """interop.falloff_curves of the light, kept while the light is unchanged (the export fit
     costs tens of milliseconds)."""
-    from ..interop import falloff_curves
+    from ..io.photometry import falloff_curves
 
     a = light.attenuation
     key = (a.constant, a.linear, a.quadratic, light.intensity, tuple(light.color), light.range, encoding)
@@ -313,7 +321,7 @@ def _falloff_plots(state: EditorState, light) -> None:
         implot.end_plot()
     imgui.text_disabled(f"export: {c.fit.describe()}")
     if isinstance(light, SpotLight):
-        from ..interop import spot_profile
+        from ..io.photometry import spot_profile
 
         ang, ours, theirs = spot_profile(light)
         if implot.begin_plot("cone##plot", imgui.ImVec2(width, 150)):

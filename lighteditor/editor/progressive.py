@@ -3,18 +3,18 @@ and priming the selected light's relighting.
 
 After an edit the viewport shows one pass at pixel centres: the exact image, as fast as
 a frame can be, so a drag stays interactive. While nothing changes, each frame adds one
-more jittered pass (lighteditor/samples.py) to the renderer's accumulation target and
+more jittered pass (lighteditor/scene/samples.py) to the renderer's accumulation target and
 the viewport shows the running mean; after ``samples`` passes it is the image a
 screenshot or ``lighteditor render --samples N`` gives, and the editor goes idle.
 
 Then, once per selection, the renderer draws every light but the selected one
 (``Renderer.prime_edit``), so that dragging it starts with a relight instead of redrawing
-the other lights on the drag's first frame (lighteditor/relight.py).
+the other lights on the drag's first frame (lighteditor/gpu/relight.py).
 """
 
 from __future__ import annotations
 
-from ..samples import sample_offsets
+from ..scene.samples import sample_offsets
 
 
 class ProgressiveAA:

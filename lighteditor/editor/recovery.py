@@ -4,7 +4,7 @@ While the document has unsaved changes, :class:`Recovery` writes it to
 ``$LIGHTEDITOR_CONFIG_DIR/recovery/`` (``~/.config/lighteditor/recovery/``) a couple of
 seconds after the last edit: debounced (:data:`DELAY_S`, and at least every
 :data:`MAX_WAIT_S` while edits keep coming), never per frame, atomically
-(:func:`lighteditor.writes.atomic_write`). The file is a valid preset whose
+(:func:`lighteditor.io.writes.atomic_write`). The file is a valid preset whose
 ``recovery`` object names the file it came from and when it was written. A save, an
 undo back to the saved state, opening another file or a clean quit removes it.
 
@@ -28,8 +28,9 @@ from datetime import datetime
 from pathlib import Path
 from typing import Callable
 
-from .. import presets
-from ..writes import WriteError, atomic_write, remove_quietly
+from ..io import preset_files
+from ..io.writes import WriteError, atomic_write, remove_quietly
+from ..scene import presets
 from .settings import config_dir
 
 DELAY_S = 2.0       # quiet time after the last edit before the copy is written
@@ -247,7 +248,7 @@ class Recovery:
         """Make the recovered preset the document (unsaved, its path the original file);
         our own recovery copy is written before the old one goes."""
         try:
-            preset = presets.load(found.file)
+            preset = preset_files.load(found.file)
         except presets.PresetError as e:
             self.state.last_error = str(e)
             return False
@@ -314,7 +315,7 @@ def read_found(file: Path, lock: _Lock | None = None) -> Found:
         source = Path(info["source"]) if info.get("source") else None
         if info.get("saved_at"):
             when = datetime.fromisoformat(info["saved_at"]).astimezone().replace(tzinfo=None)
-        presets.load(file)
+        preset_files.load(file)
         return Found(file, source, when, str(doc.get("name", "")), lock=lock)
     except (OSError, ValueError, TypeError, AttributeError, KeyError, presets.PresetError) as e:
         return Found(file, None, when, file.name, error=presets.one_line(str(e)), lock=lock)
@@ -338,9 +339,8 @@ class RecoveryPrompt:
             return
         from imgui_bundle import imgui
 
-        from .panel import RECTS, _rect
-
         from .files import begin_modal
+        from .panel import RECTS, _rect
 
         found = self.pending[0]
         if not begin_modal(self, "Unsaved work found"):

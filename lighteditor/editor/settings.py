@@ -11,7 +11,7 @@ import os
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from ..writes import atomic_write
+from ..io.writes import atomic_write
 
 
 def config_dir() -> Path:

@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from .. import presets
-from ..lights import (LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, PointLight, Preset,
-                      SpotLight)
-from ..resources import data_dir, default_preset
+from ..io import preset_files
+from ..io.resources import data_dir, default_preset
+from ..scene import presets
+from ..scene.lights import LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, PointLight, Preset, SpotLight
 from .commands import History
 
 _LIGHT_KEY = re.compile(r"light(\d+)\.")    # an edit's merge key naming one light's field
@@ -161,7 +161,7 @@ class EditorState:
     def open(self, path: str | Path) -> bool:
         """Load ``path``; on error keep everything as it was and show the message."""
         try:
-            preset = presets.load(path)
+            preset = preset_files.load(path)
             if self.check_scene is not None and preset.scene == "model":
                 self.check_scene(preset)
         except presets.PresetError as e:
@@ -183,7 +183,7 @@ class EditorState:
 
     def new(self) -> None:
         try:
-            self.preset = presets.load(default_preset())
+            self.preset = preset_files.load(default_preset())
         except presets.PresetError:
             self.preset = Preset()
         self.preset.name = "Untitled"
@@ -201,7 +201,7 @@ class EditorState:
             self.last_error = "no file name: use Save As"
             return False
         try:
-            written = presets.save(self.preset, target)
+            written = preset_files.save(self.preset, target)
         except presets.PresetError as e:
             self.last_error = str(e)
             return False

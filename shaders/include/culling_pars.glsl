@@ -1,4 +1,4 @@
-// Per-piece light lists (lighteditor/culling.py): a table with, per piece, the offset
+// Per-piece light lists (lighteditor/gpu/culling.py): a table with, per piece, the offset
 // and count of its point and spot lights in an index texture. Floor fragments find
 // their piece from their position on a grid; objects are one piece per draw.
 #if CULLED

@@ -1,5 +1,5 @@
 // Attenuation, the spot cone and the Phong terms. Mirrored function by function,
-// with the same names, in lighteditor/reference.py.
+// with the same names, in lighteditor/reference/light_terms.py.
 
 const float NEAR_LIGHT_EPS = 1e-5;
 

@@ -1,4 +1,4 @@
-// Declarations: light records (std140, one vec4 per field, see lighteditor/packing.py)
+// Declarations: light records (std140, one vec4 per field, see lighteditor/gpu/packing.py)
 // and the uniform blocks. DIR_CAP, POINT_CAP, SPOT_CAP, CULLED, WINDOWED, HEATMAP, SHADOWS,
 // MODEL_BVH, IMPOSTOR, VERTEX_KD, TEXEL_WIDTH and TEX_WIDTH are #defined by the loader; a type with capacity 0 compiles out.
 

@@ -1,8 +1,8 @@
-// The model's own colours (VERTEX_KD, lighteditor/models.py): kd per fragment from its
+// The model's own colours (VERTEX_KD, lighteditor/io/models.py): kd per fragment from its
 // mesh's base colour factor, times its base colour texture where it has one, sampled
 // bilinearly (texel centres at half-integers, wrapping: glTF's default REPEAT) from the
 // sRGB bytes, each texel decoded to linear before it is weighted. Mirrored function by
-// function in lighteditor/reference.py.
+// function in lighteditor/reference/model_kd.py.
 
 uniform sampler2D u_texels;   // RGBA8, every texture one after another, TEXEL_WIDTH texels a row
 

@@ -1,9 +1,9 @@
-// Hard shadows, ray-traced against the scene's own geometry (lighteditor/scenes.py):
+// Hard shadows, ray-traced against the scene's own geometry (lighteditor/scene/builtin.py):
 // the floor square, the boxes and the spheres exactly (analytic), and the user's model
-// through a bounding-volume hierarchy of its triangles (lighteditor/bvh.py). A light
+// through a bounding-volume hierarchy of its triangles (lighteditor/gpu/bvh.py). A light
 // that casts shadows contributes nothing at P when the segment from P towards it (the
 // ray against its direction for a directional light) meets geometry. Mirrored in
-// lighteditor/reference.py under the same names.
+// lighteditor/reference/shadows.py under the same names.
 //
 // The drawn object itself is skipped (g_self): the floor, boxes and spheres are convex, so
 // where N.L > 0 the segment leaves them and cannot meet them again; the model skips only
@@ -132,7 +132,7 @@ bool model_blocks(vec3 P, vec3 D, vec3 invD, float tmax) {
 #endif
 
 // 1 where the segment from P along unit L, of length dist, is free, else 0. ``mask``: the
-// occluders that can block this light at all (lighteditor/shadows.py, occluder_masks):
+// occluders that can block this light at all (lighteditor/gpu/shadows.py, occluder_masks):
 // bit 0 the floor, 1 + k box k, 9 + k sphere k, 17 the model.
 float visibility(vec3 P, vec3 L, float dist, int mask) {
     if ((mask & 1) != 0 && u_floor.z >= 0.0 && g_self != int(u_floor.z) && floor_blocks(P, L, dist)) {

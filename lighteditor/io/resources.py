@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-_PKG = Path(__file__).resolve().parent
+_PKG = Path(__file__).resolve().parent.parent   # lighteditor/ (this file is lighteditor/io/resources.py)
 
 
 def data_dir(name: str) -> Path:

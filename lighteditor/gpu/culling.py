@@ -22,8 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .lights import Material
-from .packing import cone_cosines, light_key, light_range, live_lights, unit
+from ..scene.lighting import cone_cosines, unit
+from ..scene.lights import Material
+from .packing import light_key, light_range, live_lights
 
 DEFAULT_BUDGET = 0.9   # steps of 8 bits: below 1, so after rounding every pixel stays within 1 step
 
@@ -411,7 +412,7 @@ def window_ranges(group) -> np.ndarray:
     """Range (world units) of each light's windowed falloff, the inexact fast end: where
     the seed's attenuation falls to 1.2 % of its value at the light, about the nominal
     distance of the Ogre row."""
-    from .attenuation import reach
+    from ..scene.attenuation import reach
 
     out = []
     for x in group:

@@ -42,11 +42,12 @@ from collections import Counter
 import moderngl
 import numpy as np
 
-from . import camera as cam
+from ..scene import camera as cam
+from ..scene.lighting import contributes
+from ..scene.lights import AmbientLight, DirectionalLight, PointLight, SpotLight
 from . import shadows as shadows_mod
 from .culling import OneLightBounds, Pieces, keep_one
-from .lights import AmbientLight, DirectionalLight, PointLight, SpotLight
-from .packing import DTYPES, casts_shadows, contributes, light_key, pack
+from .packing import DTYPES, casts_shadows, light_key, pack
 
 ACTIVE_SHARE = 0.2      # steps of the budget kept for the active light
 def _kind(light) -> str:
@@ -128,7 +129,7 @@ class Relighter:
         if self._targets is not None:
             for obj in self._targets + (self._base_only, self._fbo_b_kd):
                 obj.release()
-        from .renderer import float_texture
+        from .passes import float_texture
 
         ctx = self.ctx
         base, gpos, gnormal, shown, gkd = (float_texture(ctx, size) for _ in range(5))
@@ -191,7 +192,7 @@ class Relighter:
         r._activate()
         self._ensure_targets(size)
         c, m = preset.camera, preset.material
-        from .renderer import scene_key
+        from .geometry import scene_key
 
         context = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), tuple(m.diffuse), tuple(m.specular),
                    m.shininess, scene_key(preset), preset.encoding, tuple(preset.background), size, r.budget,
@@ -277,7 +278,7 @@ class Relighter:
         r._aspect = size[0] / size[1]
         packed = r.prepare(preset, base_lights, budget_b)
         base, _, _, _, _, fbo_b, fbo_c, _ = self._targets
-        from .renderer import vertex_kd
+        from .geometry import vertex_kd
 
         self._vertex_kd = vertex_kd(preset, r.scene_parts(preset))
         # kd per pixel only with the model's own colours (else it is the material's: less to write)
@@ -308,7 +309,7 @@ class Relighter:
             self._low = self._kept_low[vis]
             vp = cam.scene_view_proj(preset.camera, w / h, (0.0, 0.0, 0.0))
             self._extents = box_extents(self._pieces.lo, self._pieces.hi, vp)
-            from .renderer import kd_range
+            from .geometry import kd_range
 
             kd = kd_range(preset, r.scene_parts(preset))
             self._bounds = OneLightBounds(self._pieces, preset.material, preset.camera.position,
@@ -386,8 +387,8 @@ class Relighter:
         key = (kind, shadows, model_bvh, vertex_kd)
         prog = self._programs.get(key)
         if prog is None:
-            from .renderer import TEX_SHIFT, TEX_WIDTH, make_program
-            from .scenes import MODEL_ID
+            from ..scene.builtin import MODEL_ID
+            from .programs import TEX_SHIFT, TEX_WIDTH, make_program
 
             defines = {"DIR_CAP": int(kind == "directional"), "POINT_CAP": int(kind == "point"),
                        "SPOT_CAP": int(kind == "spot"), "CULLED": 0, "WINDOWED": 0, "HEATMAP": 0,

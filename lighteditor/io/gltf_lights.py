@@ -1,6 +1,6 @@
 """Lights in and out of glTF 2.0 with the KHR_lights_punctual extension (pygltflib).
 
-The photometry (lighteditor/interop.py, docs/interop.md): our intensity = glTF intensity / pi
+The photometry (lighteditor/io/photometry.py, docs/interop.md): our intensity = glTF intensity / pi
 (candela for point and spot lights, lux for directional ones), a glTF light falls off as
 the inverse square, ours as 1 / (Kc + Kl d + Kq d^2).
 
@@ -29,12 +29,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .attenuation import OGRE_TABLE, one_step_linear, reach
-from .interop import IMPORT_KC, Fit, cone_difference, fit_light, from_gltf_intensity
-from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from ..scene.attenuation import OGRE_TABLE, one_step_linear, reach
+from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from ..scene.presets import VERSION, PresetError, _brief, _Invalid, _light_dict, _parse_light, one_line
 from .gltf_check import GltfStructureError, check_document, read_document
 from .models import MAX_BYTES
-from .presets import VERSION, PresetError, _Invalid, _brief, _light_dict, _parse_light, one_line
+from .photometry import IMPORT_KC, Fit, cone_difference, fit_light, from_gltf_intensity
 from .reads import read_or_fail
 from .writes import WriteError, atomic_write
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO, Callable
 
-log = logging.getLogger("lighteditor.writes")
+log = logging.getLogger("lighteditor.io.writes")
 
 Content = bytes | str | Callable[[BinaryIO], object]
 

@@ -2,8 +2,8 @@
 and, per light, which of them can block it. The renderer is the conductor: it asks for
 the occluder uniforms once per program and frame, and for the masks when it packs lights.
 
-Occluders are the built-in scene's floor, boxes and spheres (lighteditor/scenes.py) or the
-user's model through its bounding-volume hierarchy (lighteditor/bvh.py, built once per
+Occluders are the built-in scene's floor, boxes and spheres (lighteditor/scene/builtin.py) or the
+user's model through its bounding-volume hierarchy (lighteditor/gpu/bvh.py, built once per
 model, the first time a light casts on it: a light's edit never rebuilds it).
 
 Per light, a bit mask of the occluders that can block any point it lights (bit 0: the
@@ -24,7 +24,7 @@ import math
 import moderngl
 import numpy as np
 
-from .scenes import FLOOR_ID
+from ..scene.builtin import FLOOR_ID
 
 MAX_OCCLUDERS = 8       # boxes, and spheres, the shader holds (MAX_BOXES, MAX_SPHERES)
 MODEL_BIT = 17
@@ -118,7 +118,7 @@ def _in_cone(apex, axis, cos_half, centre, radius) -> bool:
 
 def occluder_masks(parts, dirs, points, spots) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per light of each list (directional, point, spot), the occluder bits it is traced against."""
-    from .packing import cone_cosines, unit
+    from ..scene.lighting import cone_cosines, unit
 
     full = _all_bits(parts)
     desc = parts.builtin

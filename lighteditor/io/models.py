@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..scene.presets import one_line
 from .gltf_check import GltfStructureError, check_document, read_document
-from .presets import one_line
 from .reads import TooLarge, read_limited, read_or_fail
 
 MODEL_SUFFIXES = (".glb", ".gltf", ".obj")

@@ -1,4 +1,6 @@
-"""Preset format v1: strict validation, loading and atomic saving.
+"""The preset format (JSON, versions 1 and 2): strict validation of text or parsed JSON
+into a :class:`~lighteditor.scene.lights.Preset`, and back to indented JSON. Files are read
+and written by lighteditor/io/preset_files.py.
 
 The format is documented in docs/preset-format.md. Every error is a
 :class:`PresetError` whose message names the file and the path of the bad value,
@@ -9,9 +11,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
-from pathlib import Path
 from typing import Any
 
 from .colour import KELVIN_MAX, KELVIN_MIN
@@ -28,8 +28,6 @@ from .lights import (
     Preset,
     SpotLight,
 )
-from .reads import read_or_fail
-from .writes import WriteError, Written, atomic_write
 
 FORMAT = "lighteditor-preset"
 VERSION = 2          # the newest version this build writes; it reads every version in VERSIONS
@@ -398,19 +396,6 @@ def loads(text: str, source: str = "<string>") -> Preset:
         raise PresetError(f"{source}: {e}") from None
 
 
-def load(path: str | os.PathLike) -> Preset:
-    """Read and validate a preset file. Never partially applies anything."""
-    p = Path(path)
-    raw = read_or_fail(p, MAX_BYTES, "preset", PresetError, "preset file")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise PresetError(f"{p}: not valid JSON: the file is not UTF-8 text") from None
-    preset = loads(text, str(p))
-    preset.base_dir = p.resolve().parent
-    return preset
-
-
 def _light_dict(light: Light) -> dict:
     d: dict[str, Any] = {"type": light.type}
     if light.name:
@@ -449,20 +434,6 @@ def format_version(preset: Preset) -> int:
     return 2 if v2 else 1
 
 
-def _rebase_model(preset: Preset, folder: Path) -> Preset:
-    """A copy whose model path is relative to ``folder`` (absolute if on another drive)."""
-    target = preset.model_path()
-    if target is None or not target.is_absolute():
-        return preset
-    out = preset.copy()
-    try:
-        out.model = Path(os.path.relpath(target, folder)).as_posix()
-    except ValueError:
-        out.model = str(target)
-    out.base_dir = folder
-    return out
-
-
 def preset_to_dict(preset: Preset) -> dict:
     c, m = preset.camera, preset.material
     return {
@@ -497,23 +468,3 @@ def dumps(preset: Preset) -> str:
     # Refuse to write what we could not read back.
     preset_from_dict(json.loads(text))
     return text + "\n"
-
-
-def save(preset: Preset, path: str | os.PathLike) -> Written:
-    """Write atomically (:func:`lighteditor.writes.atomic_write`: temporary file beside the
-    target, fsync, rename; the mode of a replaced file is kept, a symlink written through).
-    A model's path is written relative to the new file's folder (where it can be)."""
-    p = Path(path)
-    rebased = _rebase_model(preset, p.resolve().parent) if p.parent.is_dir() else preset
-    try:
-        text = dumps(rebased)
-    except (PresetError, ValueError) as e:
-        raise PresetError(f"{p}: refusing to save an invalid preset: {e}") from None
-    if not p.parent.is_dir():
-        raise PresetError(f"{p}: cannot save: folder {p.parent} does not exist")
-    try:
-        written = atomic_write(p, text, verb="cannot save")
-    except WriteError as e:
-        raise PresetError(str(e)) from None
-    preset.model, preset.base_dir = rebased.model, p.resolve().parent
-    return written

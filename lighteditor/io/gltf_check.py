@@ -14,7 +14,7 @@ import json
 import struct
 from typing import Any
 
-from .presets import _too_deep       # one nesting check for every JSON we read
+from ..scene.presets import _too_deep  # one nesting check for every JSON we read
 
 GLB_MAGIC = b"glTF"
 CHUNK_JSON = 0x4E4F534A

@@ -8,15 +8,13 @@ Each record is a std140 struct of vec4s; its byte size is asserted.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from ..scene.lighting import cone_cosines, contributes, unit
+from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 
-HARD_EDGE_EPS = 1e-6   # ci - co below this: a hard spot edge (model definition)
-NEAR_LIGHT_EPS = 1e-5  # a light this close to the surface uses L = N, att = 1/Kc
 NO_RANGE = 1e30        # att.w of a light without a range: (d / 1e30)^4 is 0 in float32 and float64
 
 DIR_DTYPE = np.dtype([("color", "<f4", 4), ("L", "<f4", 4)])
@@ -44,26 +42,10 @@ def light_key(light: Light) -> tuple:
     return tuple(out)
 
 
-def contributes(light: Light) -> bool:
-    return light.enabled and light.intensity > 0 and max(light.color) > 0
-
-
-def cone_cosines(inner_deg: float, outer_deg: float) -> tuple[float, float, bool]:
-    """(cos_inner, cos_outer, hard) for full opening angles in degrees."""
-    ci = math.cos(math.radians(inner_deg) / 2.0)
-    co = math.cos(math.radians(outer_deg) / 2.0)
-    return ci, co, (ci - co) < HARD_EDGE_EPS
-
-
 def light_range(light) -> float:
     """The light's range for ``att.w`` (world units); :data:`NO_RANGE` where it has none."""
     r = getattr(light, "range", None)
     return NO_RANGE if r is None else float(r)
-
-
-def unit(v) -> np.ndarray:
-    a = np.asarray(v, dtype=np.float64)
-    return a / np.linalg.norm(a)
 
 
 @dataclass

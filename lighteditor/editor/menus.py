@@ -1,0 +1,115 @@
+"""The main menu bar and the help window (F1) with the table of shortcuts."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .files import preset_menu
+
+__all__ = ["SHORTCUTS", "draw_help", "draw_menu"]
+
+SHORTCUTS = [
+    ("Ctrl+N", "new preset"), ("Ctrl+O", "open"), ("Ctrl+S", "save"), ("Ctrl+Shift+S", "save as"),
+    ("Ctrl+Z", "undo"), ("Ctrl+Y / Ctrl+Shift+Z", "redo"), ("Ctrl+D", "duplicate the selected light"),
+    ("Delete", "delete the selected light"), ("F", "frame the scene"), ("F12", "screenshot"),
+    ("F1", "this help"), ("Ctrl+Q", "quit"),
+    ("left drag", "orbit (on empty viewport) / move the selected light (on its gizmo)"),
+    ("middle drag or Shift+left drag", "pan"), ("wheel", "zoom"), ("click a gizmo", "select its light"),
+]
+
+
+def draw_menu(editor) -> None:
+    """The main menu bar: File, Edit, View, Help and the file's name (* when unsaved)."""
+    imgui = editor.imgui
+    if not imgui.begin_main_menu_bar():
+        return
+    editor.menu_height = imgui.get_window_size().y
+    if imgui.begin_menu("File"):
+        if imgui.menu_item_simple("New", "Ctrl+N"):
+            editor.new()
+        if imgui.menu_item_simple("Open...", "Ctrl+O"):
+            editor.open_dialog()
+        preset_menu(editor.state.settings.user_presets, editor.open_path)
+        if imgui.begin_menu("Open recent", bool(editor.state.settings.recent)):
+            for r in editor.state.settings.recent:
+                if imgui.menu_item_simple(r):
+                    editor.open_path(Path(r))
+            imgui.end_menu()
+        imgui.separator()
+        if imgui.menu_item_simple("Save", "Ctrl+S"):
+            editor.save()
+        if imgui.menu_item_simple("Save As...", "Ctrl+Shift+S"):
+            editor.save_as_dialog()
+        imgui.separator()
+        if imgui.menu_item_simple("Open Model..."):
+            editor.open_model_dialog()
+        if imgui.menu_item_simple("Import glTF lights..."):
+            editor.import_gltf_dialog()
+        if imgui.menu_item_simple("Export glTF lights..."):
+            editor.export_gltf_dialog()
+        imgui.separator()
+        if imgui.menu_item_simple("Screenshot", "F12"):
+            editor.screenshot()
+        imgui.separator()
+        if imgui.menu_item_simple("Quit", "Ctrl+Q"):
+            editor.request_quit()
+        imgui.end_menu()
+    if imgui.begin_menu("Edit"):
+        h = editor.state.history
+        if imgui.menu_item_simple(f"Undo {h.undo_label}", "Ctrl+Z", False, h.can_undo()):
+            editor.state.undo()
+        if imgui.menu_item_simple(f"Redo {h.redo_label}", "Ctrl+Y", False, h.can_redo()):
+            editor.state.redo()
+        has = editor.state.selected is not None
+        if imgui.menu_item_simple("Duplicate light", "Ctrl+D", False, has):
+            editor.state.duplicate_light(editor.state.selected)
+        if imgui.menu_item_simple("Delete light", "Delete", False, has):
+            editor.state.remove_light(editor.state.selected)
+        imgui.end_menu()
+    if imgui.begin_menu("View"):
+        g = editor.state.settings.gizmos
+        for key, label in (("icons", "Light icons"), ("cones", "Spot cones"),
+                           ("directions", "Directions"), ("ranges", "Point light reach (1 step of 8 bits)")):
+            clicked, g[key] = imgui.menu_item(label, "", g.get(key, True))
+        s = editor.state.settings
+        clicked, shadows = imgui.menu_item("Shadows", "", s.shadows)
+        if clicked:
+            s.shadows = shadows
+            editor.state.changed_view()
+        if imgui.begin_menu("Anti-aliasing"):
+            for n in (1, 2, 4, 8, 16):
+                if imgui.menu_item(f"{n} sample{'s' if n > 1 else ''}" + (" (off)" if n == 1 else ""),
+                                   "", s.samples == n)[0]:
+                    s.samples = n
+                    editor.state.changed_view()
+            imgui.end_menu()
+        clicked, heat = imgui.menu_item("Heat map of lights per piece", "", editor.state.settings.heatmap)
+        if clicked:
+            editor.state.settings.heatmap = heat
+            editor.state.changed_view()
+        if imgui.menu_item_simple("Frame scene", "F"):
+            editor.frame_scene()
+        imgui.end_menu()
+    if imgui.begin_menu("Help"):
+        if imgui.menu_item_simple("Shortcuts", "F1"):
+            editor.show_help = True
+        imgui.end_menu()
+    mark = " *" if editor.state.dirty else ""
+    imgui.text_disabled(f"   {editor.state.path.name if editor.state.path else 'untitled'}{mark}")
+    imgui.end_main_menu_bar()
+
+
+def draw_help(editor) -> None:
+    """F1's window: every shortcut."""
+    imgui = editor.imgui
+    imgui.set_next_window_size(imgui.ImVec2(640, 0), imgui.Cond_.appearing)
+    _, editor.show_help = imgui.begin("Help", True)
+    if imgui.begin_table("shortcuts", 2, imgui.TableFlags_.row_bg):
+        for keys, what in SHORTCUTS:
+            imgui.table_next_row()
+            imgui.table_next_column()
+            imgui.text(keys)
+            imgui.table_next_column()
+            imgui.text_disabled(what)
+        imgui.end_table()
+    imgui.end()

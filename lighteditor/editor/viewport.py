@@ -1,0 +1,116 @@
+"""The viewport: the encoded image with the gizmo lines over it (drawn on the GPU), the
+ImGuizmo translate handle of the selected light, and what a click in it selects."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from ..gpu.programs import make_program, write_matrix
+from ..scene import camera as cam
+from ..scene.lights import PointLight, SpotLight
+from .gizmos import build_lines, pick
+
+__all__ = ["GizmoDrawer", "GizmoLines", "click", "translate_gizmo"]
+
+
+class GizmoDrawer:
+    """Draws gizmo line lists (from lighteditor.editor.gizmos) over the encoded image."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.prog = make_program(ctx, "gizmo.glsl")
+        self.buf = ctx.buffer(reserve=7 * 4 * 64, dynamic=True)
+        self.vao = ctx.vertex_array(self.prog, [(self.buf, "3f 4f", "in_position", "in_color")])
+
+    def draw(self, fbo: moderngl.Framebuffer, lines: np.ndarray, view_proj: np.ndarray,
+             viewport: tuple[int, int, int, int]) -> None:
+        if len(lines) == 0:
+            return
+        data = np.ascontiguousarray(lines, dtype="f4").tobytes()
+        if len(data) > self.buf.size:
+            self.buf.orphan(len(data))
+        self.buf.write(data)
+        fbo.use()
+        fbo.viewport = viewport
+        self.ctx.disable(moderngl.DEPTH_TEST)
+        self.ctx.enable(moderngl.BLEND)
+        self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        write_matrix(self.prog, "u_view_proj", view_proj)
+        smooth = _line_smoothing(True)         # anti-aliased lines (coverage into alpha)
+        self.vao.render(moderngl.LINES, vertices=len(lines))
+        if smooth:
+            _line_smoothing(False)
+        self.ctx.disable(moderngl.BLEND)
+
+
+def _line_smoothing(on: bool) -> bool:
+    """GL_LINE_SMOOTH (moderngl has no flag for it); False where GL refuses it."""
+    try:
+        from OpenGL import GL
+
+        (GL.glEnable if on else GL.glDisable)(GL.GL_LINE_SMOOTH)
+        GL.glHint(GL.GL_LINE_SMOOTH_HINT, GL.GL_NICEST)
+        return True
+    except Exception:  # noqa: BLE001 - no PyOpenGL or a context without it: plain lines
+        return False
+
+
+class GizmoLines:
+    """The gizmos' line list, rebuilt only when the scene, the selection or the toggles
+    change (100 lights: ~40 ms to build)."""
+
+    def __init__(self) -> None:
+        self._key = None
+        self._lines = None
+
+    def get(self, state) -> np.ndarray:
+        key = (state.version, state.selected, tuple(state.settings.gizmos.items()))
+        if key != self._key:
+            self._key = key
+            self._lines = build_lines(state.preset, state.selected, state.settings.gizmos)
+        return self._lines
+
+
+def translate_gizmo(state, imgui, rect: tuple[int, int, int, int]) -> bool:
+    """ImGuizmo's translate handle on the selected point or spot light (``rect``: the
+    viewport, window coordinates); a drag is one undo step. True while the handle is in use
+    or under the mouse (the viewport then ignores the press)."""
+    from imgui_bundle import imguizmo
+
+    gz = imguizmo.im_guizmo
+    gz.begin_frame()
+    st = state
+    if st.selected is None or st.selected >= len(st.preset.lights):
+        return False
+    light = st.preset.lights[st.selected]
+    if not isinstance(light, (PointLight, SpotLight)):
+        return False
+    x, y, w, h = rect
+    gz.set_drawlist(imgui.get_background_draw_list())
+    gz.set_rect(x, y, w, h)
+    view = gz.Matrix16(cam.view_relative(st.preset.camera).astype(np.float32).ravel().tolist())
+    proj = gz.Matrix16(cam.projection(st.preset.camera, w / h).astype(np.float32).ravel().tolist())
+    rel = np.asarray(light.position) - np.asarray(st.preset.camera.position)
+    obj = gz.Matrix16([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float(rel[0]), float(rel[1]), float(rel[2]), 1])
+    key = f"light{st.selected}.position"
+    if gz.manipulate(view, proj, gz.OPERATION.translate, gz.MODE.world, obj):
+        t = np.asarray(obj.values[12:15], dtype=np.float64) + np.asarray(st.preset.camera.position)
+        st.edit("move light", key).lights[st.selected].position = tuple(float(x) for x in t)
+    active = False
+    if gz.is_using():
+        st.history.hold(key)
+        active = True
+    return active or gz.is_over()
+
+
+def click(state, view_proj: np.ndarray, rect: tuple[int, int, int, int], x: float, y: float) -> bool:
+    """A left click at window (x, y) inside the viewport ``rect``: selects the light whose
+    gizmo is there and returns True, else False (the press starts an orbit)."""
+    vx, vy, w, h = rect
+    hit = pick(state.preset, view_proj, (w, h), x - vx, y - vy)
+    if hit is None:
+        return False
+    state.selected = hit
+    state.changed_view()
+    return True

@@ -1,0 +1,95 @@
+"""The full-screen passes after the Phong pass and their targets: accumulating clamped
+jittered samples (anti-aliasing) into a float target, and encoding linear radiance into
+8 bits (sRGB or linear) in an RGBA8 target or the window; reading an RGBA8 target back."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from .programs import make_program
+
+__all__ = ["FullScreenPasses", "float_texture", "read_rgb8"]
+
+
+def float_texture(ctx: moderngl.Context, size: tuple[int, int]) -> moderngl.Texture:
+    """An RGBA32F target read texel by texel (nearest)."""
+    tex = ctx.texture(size, 4, dtype="f4")
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    return tex
+
+
+def read_rgb8(fbo: moderngl.Framebuffer) -> np.ndarray:
+    """(H, W, 3) uint8 of an RGBA8 framebuffer, top row first."""
+    w, h = fbo.size
+    data = fbo.read(components=3, alignment=1)
+    return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
+
+
+def _release(fbo: moderngl.Framebuffer) -> None:
+    for a in fbo.color_attachments:
+        a.release()
+    fbo.release()
+
+
+class FullScreenPasses:
+    """encode.glsl and accumulate.glsl with the accumulation and offscreen targets."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self._encode = make_program(ctx, "encode.glsl")
+        self._encode_vao = ctx.vertex_array(self._encode, [])
+        self._accumulate = make_program(ctx, "accumulate.glsl")
+        self._accumulate_vao = ctx.vertex_array(self._accumulate, [])
+        self._accum: tuple[moderngl.Texture, moderngl.Framebuffer] | None = None
+        self._out: moderngl.Framebuffer | None = None
+
+    def accumulate(self, tex: moderngl.Texture, clear: bool) -> moderngl.Texture:
+        """Add ``clamp(tex, 0, 1)`` into the accumulation target (cleared first with
+        ``clear``); returns the target (its sum)."""
+        acc_tex, acc_fbo = self._accum_target(tex.size)
+        acc_fbo.use()
+        if clear:
+            acc_fbo.clear(0.0, 0.0, 0.0, 0.0)
+        ctx = self.ctx
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_func = moderngl.ONE, moderngl.ONE
+        tex.use(0)
+        self._accumulate["u_radiance"].value = 0
+        self._accumulate_vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.disable(moderngl.BLEND)
+        return acc_tex
+
+    def _accum_target(self, size: tuple[int, int]):
+        if self._accum is None or self._accum[0].size != size:
+            if self._accum is not None:
+                for obj in self._accum:
+                    obj.release()
+            tex = float_texture(self.ctx, size)
+            self._accum = (tex, self.ctx.framebuffer(color_attachments=[tex]))
+        return self._accum
+
+    def encode(self, tex: moderngl.Texture, scale: float, fbo: moderngl.Framebuffer, encoding: str,
+               viewport: tuple[int, int, int, int] | None = None) -> None:
+        """``tex`` times ``scale``, clamped and encoded, into ``fbo`` (whole, or the viewport)."""
+        self._encode["u_scale"].value = float(scale)
+        fbo.use()
+        vp = viewport or (0, 0, tex.size[0], tex.size[1])
+        fbo.viewport = vp
+        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        tex.use(0)
+        self._encode["u_radiance"].value = 0
+        self._encode["u_offset"].value = (vp[0], vp[1])
+        self._encode["u_encoding"].value = 1 if encoding == "srgb" else 0
+        self._encode_vao.render(moderngl.TRIANGLES, vertices=3)
+
+    def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
+        """The RGBA8 target images are encoded into before they are read back."""
+        cur = self._out
+        if cur is None or cur.size != size:
+            if cur is not None:
+                _release(cur)
+            cur = self.ctx.framebuffer(color_attachments=[self.ctx.texture(size, 4)])
+            self._out = cur
+        return cur

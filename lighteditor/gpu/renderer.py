@@ -1,0 +1,428 @@
+"""The renderer: conducts a frame (pack and upload the lights, cull, draw the Phong pass,
+accumulate samples, encode, read back), calling one module per concern.
+
+Pipeline: a forward Phong pass writes linear radiance into an RGBA32F texture; an encode
+pass clamps it, applies the output encoding and writes the target (an RGBA8 texture for
+images, or the window). UI and gizmos go on after (lighteditor/editor/viewport.py).
+Programs: programs.py; geometry: geometry.py; lights on the GPU: uploads.py; culling:
+culling.py; shadows: shadows.py; relighting: relight.py; full-screen passes: passes.py;
+the seed design's baseline: seed.py.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from ..scene import camera as cam
+from ..scene.lights import Preset
+from ..scene.samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
+from . import shadows as shadows_mod
+from .context import RenderError, activate, create_headless_context
+from .culling import (
+    DEFAULT_BUDGET,
+    MIN_LIGHTS_TO_CULL,
+    Culler,
+    LightLists,
+    cull_windowed,
+    visible_pieces,
+    window_ranges,
+)
+from .geometry import SceneParts, builtin_parts, kd_range, model_parts, scene_key, vertex_kd
+from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
+from .passes import FullScreenPasses, float_texture, read_rgb8
+from .programs import phong_program, set_bytes, set_uniform
+from .uploads import LightUploads
+
+STRATEGIES = ("culled", "exact", "windowed", "seed")
+__all__ = ["DEFAULT_SAMPLES", "MAX_SAMPLES", "STRATEGIES", "RenderError", "Renderer", "Stats",
+           "create_headless_context", "read_rgb8"]
+
+
+@dataclass
+class Stats:
+    """Counters that tests and benchmarks read."""
+
+    packs: int = 0
+    culls: int = 0
+    uploads: int = 0
+    compiles: int = 0
+    frames: int = 0
+    shadow_builds: int = 0
+    full_frames: int = 0        # relighting: whole frames (a camera, material or scene change)
+    rebuilds: int = 0           # relighting: B drawn again (another light edited)
+    relights: int = 0           # relighting: the active light shaded on its own
+    relit_pixels: int = 0       # relighting: pixels inside the relights' scissors
+    unchanged: int = 0          # relighting: nothing that shows changed
+    program_keys: list = field(default_factory=list)
+
+
+class Renderer:
+    """Draws a :class:`Preset` with moderngl. Call :meth:`mark_dirty` after edits."""
+
+    def __init__(self, ctx: moderngl.Context, strategy: str = "culled",
+                 budget: float = DEFAULT_BUDGET) -> None:
+        if strategy not in STRATEGIES:
+            raise ValueError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
+        self.ctx = ctx
+        self._activate()
+        self.strategy = strategy
+        self.budget = budget          # culling error budget, steps of 8 bits
+        self.heatmap = False          # draw the lights each piece evaluates instead of light
+        self.shadows = True           # False: every light passes through geometry (the View toggle)
+        self.visible: np.ndarray | None = None   # pieces in view at the last cull
+        self._relighter = None
+        self.lists: LightLists | None = None
+        self.stats = Stats()
+        self._programs: dict[tuple, moderngl.Program] = {}
+        self._seed = None
+        self._aspect = 1.0
+        self._culler = Culler()
+        self._heat_max = 1
+        self._vp_key: tuple | None = None
+        self._vp_bytes = b""
+        self._passes = FullScreenPasses(ctx)
+        self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or a sum of passes
+        self._shown_scale = 1.0                        # ... times this (1 / the passes summed)
+        self._accumulated = 0
+        self._uploads = LightUploads(ctx)
+        self._scenes: dict[str, SceneParts] = {}
+        self._packed: PackedLights | None = None
+        self._packed_key: tuple | None = None
+        self._dirty = True
+        self._radiance: tuple[moderngl.Texture, moderngl.Renderbuffer, moderngl.Framebuffer] | None = None
+
+    # ---- lights -------------------------------------------------------------
+    def max_lights(self, kind: str) -> int:
+        """Most lights of one type the GPU's uniform blocks hold (power-of-two capacity)."""
+        return self._uploads.max_lights(kind)
+
+    @property
+    def light_textures(self) -> bool:
+        """The lights last prepared are in textures (beyond the uniform blocks' capacity)."""
+        return self._uploads.light_textures
+
+    def mark_dirty(self) -> None:
+        """Something in the lights or camera changed: re-pack and upload next frame."""
+        self._dirty = True
+
+    def _update(self, preset: Preset) -> PackedLights:
+        # A different preset object or a moved camera re-packs by itself; edits made
+        # in place to the same preset need mark_dirty().
+        # the preset itself is kept (not its id, which Python reuses once it is freed)
+        c = preset.camera
+        key = (preset, (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), scene_key(preset),
+               self.budget, self.strategy, self._aspect, self.shadows)
+        if (not self._dirty and self._packed is not None and self._packed_key is not None
+                and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
+            return self._packed
+        packed = self.prepare(preset, preset.lights, self.budget)
+        self._packed_key = key
+        self._dirty = False
+        return packed
+
+    def prepare(self, preset: Preset, lights, budget: float) -> PackedLights:
+        """Pack ``lights`` (of ``preset``'s scene), upload them and, when culling, their lists
+        for ``budget``; the next pass draws them. (The relighter draws a subset this way.)"""
+        origin = self.scene_parts(preset).origin
+        packed = pack(lights, origin, shadows=self.shadows)
+        if self.shadows and casts_shadows(packed):
+            _, dirs, points, spots = live_lights(lights)
+            md, mp, ms = shadows_mod.occluder_masks(self.scene_parts(preset), dirs, points, spots)
+            packed.directional["color"][:, 3] = md
+            packed.point["color"][:, 3] = mp
+            packed.spot["color"][:, 3] = ms
+        if self.strategy == "windowed":
+            _, _, points, spots = live_lights(lights)
+            packed.point["att"][:, 3] = np.minimum(packed.point["att"][:, 3], window_ranges(points))
+            packed.spot["att"][:, 3] = np.minimum(packed.spot["att"][:, 3], window_ranges(spots))
+        self.stats.packs += 1
+        self.stats.uploads += self._uploads.upload(packed)
+        self.lists = None
+        if self.uses_lists(packed.counts):
+            self._cull(preset, packed, lights, budget)
+        self._packed = packed
+        self._packed_key = None
+        return packed
+
+    def _cull(self, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
+        """Per-piece light lists (lighteditor/gpu/culling.py), uploaded as two int textures."""
+        parts = self.scene_parts(preset)
+        c = preset.camera
+        visible = visible_pieces(parts.pieces, cam.scene_view_proj(c, self._aspect, (0.0, 0.0, 0.0)))
+        if self.strategy == "windowed":
+            lists = cull_windowed(lights, parts.pieces)
+        else:
+            lists = self._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
+                                      budget, eye=c.position, visible=visible, shadows=self.shadows,
+                                      kd_range=kd_range(preset, parts))
+        self.lists = lists
+        self.visible = visible
+        self._heat_max = int(max(1, lists.counts().max(initial=0)))
+        p_off, p_cnt, p_idx = lists.csr("point")
+        s_off, s_cnt, s_idx = lists.csr("spot")
+        table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
+        self._uploads.upload_lists(table, np.concatenate([p_idx, s_idx]).astype(np.int32))
+        self.stats.culls += 1
+
+    def uses_lists(self, counts: dict[str, int]) -> bool:
+        """Whether this frame evaluates per-piece light lists (culled and windowed with
+        enough lights; a handful of lights is cheaper to evaluate everywhere, exactly)."""
+        if self.strategy == "windowed":
+            return True
+        return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
+
+    def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: bool = False,
+                    impostor: bool = False, gbuffer: bool = False,
+                    vertex_kd: bool = False) -> moderngl.Program:
+        """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
+        (some light casts), ``model_bvh`` the model's hierarchy, ``impostor`` the sphere pass,
+        ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
+        model's own colours."""
+        culled = self.uses_lists(counts)
+        key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
+               int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
+               int(shadows), int(shadows and model_bvh), int(impostor), int(gbuffer),
+               int(self.light_textures), int(vertex_kd))
+        prog = self._programs.get(key)
+        if prog is None:
+            prog = phong_program(self.ctx, key)
+            self._programs[key] = prog
+            self.stats.compiles += 1
+            self.stats.program_keys.append(key[:3])
+        return prog
+
+    # ---- targets --------------------------------------------------------------
+    def _radiance_target(self, size: tuple[int, int]):
+        if self._radiance is None or self._radiance[0].size != size:
+            if self._radiance is not None:
+                for obj in self._radiance:
+                    obj.release()
+            tex = float_texture(self.ctx, size)
+            depth = self.ctx.depth_renderbuffer(size)
+            fbo = self.ctx.framebuffer(color_attachments=[tex], depth_attachment=depth)
+            self._radiance = (tex, depth, fbo)
+        return self._radiance
+
+    @property
+    def radiance_texture(self) -> moderngl.Texture | None:
+        return None if self._radiance is None else self._radiance[0]
+
+    # ---- drawing --------------------------------------------------------------
+    def view_proj(self, preset: Preset, size: tuple[int, int]) -> np.ndarray:
+        """Clip-space matrix for camera-relative positions (gizmos, picking)."""
+        return cam.scene_view_proj(preset.camera, size[0] / size[1], preset.camera.position)
+
+    def draw_radiance(self, preset: Preset, size: tuple[int, int],
+                      offset: tuple[float, float] = (0.0, 0.0)) -> moderngl.Texture:
+        """The Phong pass into the float target; returns its texture (linear, unclamped).
+        ``offset``: where in each pixel the sample lies, in pixels from its centre (x right,
+        y down), for anti-aliasing; (0, 0) samples pixel centres."""
+        # moderngl-window's VAOs make their vertex arrays in its active context: ours
+        self._activate()
+        if self.strategy == "seed":
+            self._shown, self._shown_scale = self._seed_renderer().draw(preset, size), 1.0
+            return self._shown
+        self._aspect = size[0] / size[1]
+        packed = self._update(preset)
+        tex, _, fbo = self._radiance_target(size)
+        return self.draw_pass(preset, packed, size, fbo, tex, offset)
+
+    def draw_edit(self, preset: Preset, size: tuple[int, int], changed=None) -> moderngl.Texture:
+        """The image after an edit, at pixel centres: with the culled and exact strategies
+        through incremental relighting (lighteditor/gpu/relight.py: only the edited light is
+        shaded, only where it matters), else a full pass. ``changed``: the indices of the
+        lights edited since the last call, where the caller knows them (None: find out).
+        Returns the linear radiance."""
+        relighter = self._relighter_for(preset)
+        if relighter is not None:
+            return relighter.frame(preset, size, changed)
+        self.mark_dirty()                 # edits are made in place
+        return self.draw_radiance(preset, size)
+
+    def prime_edit(self, preset: Preset, size: tuple[int, int], index: int) -> bool:
+        """Prepare relighting for an edit of light ``index`` (draw the other lights once,
+        now, not on the edit's first frame); the image shown is unchanged. True when it drew."""
+        relighter = self._relighter_for(preset)
+        return relighter is not None and relighter.prime(preset, size, index)
+
+    def _relighter_for(self, preset: Preset):
+        """The relighter, where relighting pays (culled or exact, no heat map, enough lights)."""
+        if not (self.strategy in ("culled", "exact") and not self.heatmap and self._many_lights(preset)):
+            return None
+        if self._relighter is None:
+            from .relight import Relighter
+
+            self._relighter = Relighter(self)
+        return self._relighter
+
+    @staticmethod
+    def _many_lights(preset: Preset) -> bool:
+        """Enough point and spot lights for relighting to pay (as for culling): with fewer, a
+        whole frame costs about what one light over the whole image does."""
+        n = 0
+        for x in preset.lights:
+            if x.enabled and x.type in ("point", "spot"):
+                n += 1
+                if n >= MIN_LIGHTS_TO_CULL:
+                    return True
+        return False
+
+    def draw_pass(self, preset: Preset, packed: PackedLights, size, fbo: moderngl.Framebuffer,
+                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False) -> moderngl.Texture:
+        """Draw the scene with the lights last prepared (``packed``) into ``fbo`` (whose first
+        attachment is ``tex``); with ``gbuffer`` its next three take P, N and kd (relighting)."""
+        self._activate()
+        self._aspect = size[0] / size[1]
+        parts = self.scene_parts(preset)
+        shadows = casts_shadows(packed)
+        model_bvh = shadows and parts.mesh is not None
+        if model_bvh and shadows_mod.model_textures(self.ctx, parts):
+            self.stats.shadow_builds += 1
+        fbo.use()
+        bg = preset.background
+        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+        ctx = self.ctx
+        ctx.enable_only(moderngl.DEPTH_TEST)
+        jitter = (-2.0 * offset[0] / size[0], 2.0 * offset[1] / size[1])
+        ready: dict[bool, moderngl.Program] = {}
+        culled = self.uses_lists(packed.counts)
+        own = vertex_kd(preset, parts)
+        for item, piece, (model_rel, normal) in zip(parts.items, parts.piece_of, parts.matrices()):
+            impostor = item.sphere is not None
+            prog = ready.get(impostor)
+            if prog is None:
+                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own)
+                self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
+                if own:
+                    parts.texels.use(8)
+                    set_uniform(prog, "u_texels", 8)
+                ready[impostor] = prog
+                # impostors are drawn from their boxes' back faces (the camera may be inside)
+                if impostor:
+                    ctx.enable(moderngl.CULL_FACE)
+                    ctx.cull_face = "front"
+                else:
+                    ctx.disable(moderngl.CULL_FACE)
+            if culled:
+                set_uniform(prog, "u_piece", piece)
+            set_uniform(prog, "u_self", item.occluder)
+            if impostor:
+                c = np.asarray(item.sphere[0], dtype=np.float64) - np.asarray(parts.origin, dtype=np.float64)
+                set_uniform(prog, "u_sphere", (float(c[0]), float(c[1]), float(c[2]), float(item.sphere[1])))
+            set_bytes(prog, "u_model_rel", model_rel)
+            set_bytes(prog, "u_normal_matrix", normal)
+            item.vao.render(prog)
+        ctx.disable(moderngl.CULL_FACE)
+        ctx.cull_face = "back"
+        self.stats.frames += 1
+        self._shown, self._shown_scale = tex, 1.0
+        return tex
+
+    def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
+                    shadows: bool) -> None:
+        """Set what every draw of this frame shares: material, camera, lights, lists, occluders."""
+        m = preset.material
+        set_uniform(prog, "u_ambient", tuple(float(x) for x in packed.ambient))
+        set_uniform(prog, "u_kd", tuple(m.diffuse))
+        set_uniform(prog, "u_ks", tuple(m.specular))
+        set_uniform(prog, "u_shininess", float(m.shininess))
+        origin = np.asarray(parts.origin, dtype=np.float64)
+        eye = np.asarray(preset.camera.position, dtype=np.float64)
+        c = preset.camera
+        vp_key = (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far, size, parts.origin)
+        if self._vp_key != vp_key:
+            vp = cam.scene_view_proj(c, size[0] / size[1], origin)
+            self._vp_key, self._vp_bytes = vp_key, np.ascontiguousarray(vp, dtype="f4").tobytes()
+        set_bytes(prog, "u_view_proj", self._vp_bytes)
+        set_uniform(prog, "u_jitter", (float(jitter[0]), float(jitter[1])))
+        set_uniform(prog, "u_eye", tuple(float(v) for v in eye - origin))
+        set_uniform(prog, "u_forward", tuple(float(v) for v in -cam.basis(c)[2]))
+        set_uniform(prog, "u_near", float(c.near))
+        self._uploads.bind_lights(prog, packed)
+        if self.uses_lists(packed.counts):
+            self._uploads.bind_lists(prog)
+            half, n = parts.grid
+            set_uniform(prog, "u_grid", (float(-half - origin[0]), float(-half - origin[2]), n / (2.0 * half), float(n)))
+            set_uniform(prog, "u_grid_base", 0)
+            set_uniform(prog, "u_heat_max", self._heat_max)
+        if shadows:
+            shadows_mod.bind_occluders(prog, parts)
+
+    def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Texture:
+        """The image's linear radiance: one pass at pixel centres (unclamped) for
+        ``samples`` = 1, else the mean of ``samples`` jittered passes, each clamped to
+        [0, 1] first (lighteditor/scene/samples.py has the positions)."""
+        if samples <= 1:
+            return self.draw_radiance(preset, size)
+        for k, off in enumerate(sample_offsets(samples)):
+            acc = self.accumulate(self.draw_radiance(preset, size, off), clear=k == 0)
+        return acc
+
+    def accumulate(self, tex: moderngl.Texture, clear: bool) -> moderngl.Texture:
+        """Add ``clamp(tex, 0, 1)`` into the accumulation target (cleared first with
+        ``clear``) and show the mean of what it holds; returns the target (its sum). The
+        editor's progressive anti-aliasing adds one pass a frame this way."""
+        acc_tex = self._passes.accumulate(tex, clear)
+        self._accumulated = 1 if clear else self._accumulated + 1
+        self._shown, self._shown_scale = acc_tex, 1.0 / self._accumulated
+        return acc_tex
+
+    def scene_parts(self, preset: Preset) -> SceneParts:
+        """The preset's geometry and pieces, built once per scene (or model file)."""
+        key = scene_key(preset)
+        if key not in self._scenes:
+            self._activate()
+            if key[0] == "model":
+                self._scenes[key] = model_parts(self.ctx, Path(key[1]))
+            else:
+                self._scenes[key] = builtin_parts(key[0])
+        return self._scenes[key]
+
+    def _seed_renderer(self):
+        if self._seed is None:
+            from .seed import SeedRenderer
+
+            self._seed = SeedRenderer(self)
+        return self._seed
+
+    def _activate(self) -> None:
+        """Make our GL context current, and moderngl-window's active one (context.activate)."""
+        activate(self.ctx)
+
+    def encode_to(self, fbo: moderngl.Framebuffer, encoding: str,
+                  viewport: tuple[int, int, int, int] | None = None) -> None:
+        """Encode the last image drawn (a pass or a mean of passes) into ``fbo``
+        (whole, or the given viewport)."""
+        tex = self._shown if self._shown is not None else self._radiance[0]
+        self._passes.encode(tex, self._shown_scale, fbo, encoding, viewport)
+
+    # ---- offscreen ------------------------------------------------------------
+    def render_frame(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Framebuffer:
+        """Draw and encode into the offscreen RGBA8 target; returns it (not read back)."""
+        self.draw_samples(preset, size, samples)
+        fbo = self.offscreen_target(size)
+        self.encode_to(fbo, preset.encoding)
+        return fbo
+
+    def render_image(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> np.ndarray:
+        """Render offscreen; returns (H, W, 3) uint8, top row first. No UI, no gizmos.
+        ``samples`` > 1 anti-aliases (the mean of that many jittered passes)."""
+        return read_rgb8(self.render_frame(preset, size, samples))
+
+    def render_float(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> np.ndarray:
+        """Linear radiance from the float32 target, (H, W, 3) float32, top row first
+        (unclamped with one sample; the mean of clamped samples with more)."""
+        tex = self.draw_samples(preset, size, samples)
+        data = np.frombuffer(tex.read(), np.float32).reshape(size[1], size[0], 4)[::-1, :, :3]
+        return data * np.float32(self._shown_scale)
+
+    def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
+        """The RGBA8 target render_frame encodes into."""
+        return self._passes.offscreen_target(size)
+
+    def finish(self) -> None:
+        self.ctx.finish()

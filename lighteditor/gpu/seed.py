@@ -1,0 +1,105 @@
+"""The seed course's design, kept as the baseline every figure is compared with (``bench
+--strategy seed``): one Light struct array and one loop with a branch on the type."""
+
+from __future__ import annotations
+
+import moderngl
+from moderngl_window import geometry
+
+from ..scene import camera as cam
+from ..scene.lighting import cone_cosines
+from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
+from .context import RenderError
+from .packing import bucket
+from .programs import make_program, set_uniform, write_matrix
+
+__all__ = ["SeedRenderer"]
+
+
+class SeedRenderer:
+    """The seed course's design, kept as the baseline every figure is compared with: one
+    Light struct array, one loop over every light with a branch on its type, and every
+    uniform set by name, field by field, each frame. Same lighting model (exact)."""
+
+    COMPONENTS_PER_LIGHT = 20   # int + 3 vec3 + 5 floats, each vec3 rounded up to 4
+
+    @classmethod
+    def max_lights(cls, ctx: moderngl.Context) -> int:
+        """Most lights the course's uniform array holds here (power of two), from the GL limit."""
+        n = max(1, (ctx.info["GL_MAX_FRAGMENT_UNIFORM_COMPONENTS"] - 64) // cls.COMPONENTS_PER_LIGHT)
+        return 1 << (n.bit_length() - 1)
+
+    def __init__(self, owner) -> None:
+        self.owner = owner
+        self.ctx = owner.ctx
+        self._programs: dict[int, moderngl.Program] = {}
+        self._sphere = None
+
+    def program(self, n: int) -> moderngl.Program:
+        most = self.max_lights(self.ctx)
+        if n > most:
+            raise RenderError(f"{n} lights: the seed design holds at most {most} here "
+                              f"(GL_MAX_FRAGMENT_UNIFORM_COMPONENTS = "
+                              f"{self.ctx.info['GL_MAX_FRAGMENT_UNIFORM_COMPONENTS']})")
+        cap = max(1, bucket(n))
+        prog = self._programs.get(cap)
+        if prog is None:
+            prog = make_program(self.ctx, "seed.glsl", {"MAX_LIGHTS": cap})
+            self._programs[cap] = prog
+            self.owner.stats.compiles += 1
+        return prog
+
+    def set_uniforms(self, prog: moderngl.Program, preset: Preset) -> int:
+        """Every light's every field by name, as the course's setMaterialUniforms does."""
+        lights = [x for x in preset.lights if x.enabled]
+        for i, light in enumerate(lights):
+            name = f"u_lights[{i}]"
+            kind = {AmbientLight: 0, DirectionalLight: 1, PointLight: 2, SpotLight: 3}[type(light)]
+            set_uniform(prog, f"{name}.type", kind)
+            set_uniform(prog, f"{name}.color", tuple(float(c) * light.intensity for c in light.color))
+            if isinstance(light, (PointLight, SpotLight)):
+                set_uniform(prog, f"{name}.position", tuple(float(v) for v in light.position))
+                a = light.attenuation
+                set_uniform(prog, f"{name}.constant", float(a.constant))
+                set_uniform(prog, f"{name}.linear", float(a.linear))
+                set_uniform(prog, f"{name}.quadratic", float(a.quadratic))
+            if isinstance(light, (DirectionalLight, SpotLight)):
+                set_uniform(prog, f"{name}.direction", tuple(float(v) for v in light.direction))
+            if isinstance(light, SpotLight):
+                ci, co, _ = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
+                set_uniform(prog, f"{name}.cos_inner", float(ci))
+                set_uniform(prog, f"{name}.cos_outer", float(co))
+        set_uniform(prog, "u_num_lights", len(lights))
+        return len(lights)
+
+    def draw(self, preset: Preset, size: tuple[int, int]) -> moderngl.Texture:
+        owner = self.owner
+        n = sum(1 for x in preset.lights if x.enabled)
+        prog = self.program(n)
+        self.set_uniforms(prog, preset)
+        owner.stats.packs += 1
+        tex, _, fbo = owner._radiance_target(size)
+        fbo.use()
+        bg = preset.background
+        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        m = preset.material
+        set_uniform(prog, "u_kd", tuple(m.diffuse))
+        set_uniform(prog, "u_ks", tuple(m.specular))
+        set_uniform(prog, "u_shininess", float(m.shininess))
+        set_uniform(prog, "u_eye", tuple(float(v) for v in preset.camera.position))
+        # the course works in world space: model matrix as is, world-to-clip view
+        world_to_clip = cam.scene_view_proj(preset.camera, size[0] / size[1], (0.0, 0.0, 0.0))
+        for item in owner.scene_parts(preset).items:
+            vao, model = item.vao, item.model
+            if item.sphere is not None:      # the course draws tessellated spheres
+                if self._sphere is None:
+                    self._sphere = geometry.sphere(radius=1.0, sectors=64, rings=32, uvs=False)
+                vao = self._sphere
+                model = cam.scale((item.sphere[1],) * 3) @ cam.translation(item.sphere[0])
+            write_matrix(prog, "u_model", model)
+            write_matrix(prog, "u_normal_matrix", cam.normal_matrix(model))
+            write_matrix(prog, "u_view_proj", world_to_clip)
+            vao.render(prog)
+        owner.stats.frames += 1
+        return tex

@@ -1,0 +1,103 @@
+"""The Phong terms of one light: attenuation, spot cone, direct light, the light vector
+(with the near-light rule), and ``shade``, every light of a preset at points P with normals N.
+Mirrors shaders/include/light_terms.glsl function by function, with the same names."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..scene.lighting import NEAR_LIGHT_EPS, cone_cosines, contributes, unit
+from ..scene.lights import AmbientLight, DirectionalLight, Material, PointLight, Preset, SpotLight
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.sum(a * b, axis=-1)
+
+
+def attenuation(att, d: np.ndarray, range_: float | None = None) -> np.ndarray:
+    """1 / (Kc + Kl d + Kq d^2), times glTF's window clamp(1 - (d/range)^4, 0, 1)^2 where the
+    light has a range (the GLSL packs "none" as 1e30, where the window is exactly 1)."""
+    kc, kl, kq = att.constant, att.linear, att.quadratic
+    a = 1.0 / (kc + kl * d + kq * d * d)
+    if range_ is None:
+        return a
+    x = d / range_
+    w = np.clip(1.0 - x * x * x * x, 0.0, 1.0)
+    return a * (w * w)
+
+
+def spot_factor(cos_theta: np.ndarray, inner_deg: float, outer_deg: float) -> np.ndarray:
+    ci, co, hard = cone_cosines(inner_deg, outer_deg)
+    if hard:
+        return (cos_theta >= co).astype(np.float64)
+    return np.clip((cos_theta - co) / (ci - co), 0.0, 1.0)
+
+
+def direct_light(radiance: np.ndarray, L: np.ndarray, N: np.ndarray, V: np.ndarray,
+                 material: Material, kd: np.ndarray | None = None) -> np.ndarray:
+    """radiance: (..., 3) or (3,); L, N, V unit (..., 3). Returns (..., 3). ``kd``: per point
+    (..., 3) where it varies (the GLSL's g_kd: a model's own colours), else the diffuse."""
+    n_dot_l = _dot(N, L)
+    R = 2.0 * n_dot_l[..., None] * N - L            # reflect(-L, N)
+    r_dot_v = np.maximum(_dot(R, V), 0.0)
+    lit = n_dot_l > 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        spec = np.where(lit & (r_dot_v > 0.0), np.power(r_dot_v, material.shininess), 0.0)
+    diff = np.where(lit, n_dot_l, 0.0)
+    kd = np.asarray(material.diffuse if kd is None else kd, dtype=np.float64)
+    ks = np.asarray(material.specular, dtype=np.float64)
+    return radiance * (kd * diff[..., None] + ks * spec[..., None])
+
+
+def light_vector(light_pos, P: np.ndarray, N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    Lv = np.asarray(light_pos, dtype=np.float64) - P
+    d = np.linalg.norm(Lv, axis=-1)
+    near = d < NEAR_LIGHT_EPS
+    with np.errstate(divide="ignore", invalid="ignore"):
+        L = np.where(near[..., None], N, Lv / np.where(near, 1.0, d)[..., None])
+    return L, d
+
+
+def _radiance(light) -> np.ndarray:
+    return light.intensity * np.asarray(light.color, dtype=np.float64)
+
+
+def _att(light, d: np.ndarray) -> np.ndarray:
+    near = d < NEAR_LIGHT_EPS
+    return np.where(near, 1.0 / light.attenuation.constant, attenuation(light.attenuation, d, light.range))
+
+
+def point_light(light: PointLight, P, N, V, material: Material, kd=None) -> np.ndarray:
+    L, d = light_vector(light.position, P, N)
+    return direct_light(_radiance(light) * _att(light, d)[..., None], L, N, V, material, kd)
+
+
+def spot_light(light: SpotLight, P, N, V, material: Material, kd=None) -> np.ndarray:
+    L, d = light_vector(light.position, P, N)
+    spot = spot_factor(_dot(-L, unit(light.direction)), light.inner_cone_deg, light.outer_cone_deg)
+    return direct_light(_radiance(light) * (_att(light, d) * spot)[..., None], L, N, V, material, kd)
+
+
+def shade(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray:
+    """Linear radiance (unclamped) at world points P with unit normals N."""
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    Vv = E - P
+    dist = np.linalg.norm(Vv, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        V = np.where((dist > 0)[..., None], Vv / np.where(dist > 0, dist, 1.0)[..., None], N)
+    m = preset.material
+    kd = np.asarray(m.diffuse, dtype=np.float64)
+    c = np.zeros(np.broadcast_shapes(P.shape, N.shape), dtype=np.float64)
+    for light in preset.lights:
+        if not contributes(light):
+            continue
+        if isinstance(light, AmbientLight):
+            c = c + _radiance(light) * kd
+        elif isinstance(light, DirectionalLight):
+            L = np.broadcast_to(-unit(light.direction), c.shape)
+            c = c + direct_light(_radiance(light), L, N, V, m)
+        elif isinstance(light, PointLight):
+            c = c + point_light(light, P, N, V, m)
+        elif isinstance(light, SpotLight):
+            c = c + spot_light(light, P, N, V, m)
+    return c

@@ -1,0 +1,156 @@
+"""The plane scene without shadows, ray-cast at pixel centres as GL rasterisation samples
+it (``render_plane``), and the mask of pixels whose 8-bit value is stable under a
+sub-pixel shift (``smooth_mask``)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..scene.camera import basis
+from ..scene.lighting import cone_cosines, contributes, unit
+from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
+from .encode import encode, to_8bit
+from .light_terms import _att, _dot, light_vector, shade
+
+PLANE_HALF = 50.0
+
+
+@dataclass
+class PlaneImage:
+    """Reference of the plane scene, rows top to bottom."""
+
+    linear: np.ndarray      # (H, W, 3) float64 radiance on the plane, background elsewhere
+    covered: np.ndarray     # (H, W) bool: the pixel centre sees the plane
+    reliable: np.ndarray    # (H, W) bool: away from the plane's edges and hard spot edges
+    encoding: str
+
+    @property
+    def encoded(self) -> np.ndarray:
+        return encode(self.linear, self.encoding)
+
+    @property
+    def image8(self) -> np.ndarray:
+        return to_8bit(self.encoded)
+
+
+def pixel_rays(preset: Preset, width: int, height: int, jitter: tuple[float, float] = (0.0, 0.0)):
+    """World-space ray directions (H, W, 3) through pixel centres, top row first."""
+    r, u, b = basis(preset.camera)
+    t = math.tan(math.radians(preset.camera.fov_y_deg) / 2.0)
+    aspect = width / height
+    xs = (np.arange(width) + 0.5 + jitter[0]) / width * 2.0 - 1.0
+    ys = 1.0 - (np.arange(height) + 0.5 + jitter[1]) / height * 2.0
+    X, Y = np.meshgrid(xs * t * aspect, ys * t)
+    return X[..., None] * r + Y[..., None] * u - b
+
+
+def _hit_plane(preset: Preset, rays: np.ndarray):
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    _, _, b = basis(preset.camera)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = -E[1] / rays[..., 1]
+    P = E + t[..., None] * rays
+    depth = t * _dot(rays, -b)                     # distance along the view axis
+    cam = preset.camera
+    ok = (np.isfinite(t) & (t > 0) & (np.abs(P[..., 0]) <= PLANE_HALF)
+          & (np.abs(P[..., 2]) <= PLANE_HALF) & (depth >= cam.near) & (depth <= cam.far))
+    return P, ok
+
+
+def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
+    rays = pixel_rays(preset, width, height)
+    P, covered = _hit_plane(preset, rays)
+    # a pixel whose coverage changes under a tiny shift of its centre is on an edge
+    all_covered, any_covered = covered.copy(), covered.copy()
+    for jit in ((0.02, 0.0), (-0.02, 0.0), (0.0, 0.02), (0.0, -0.02)):
+        _, c2 = _hit_plane(preset, pixel_rays(preset, width, height, jit))
+        all_covered &= c2
+        any_covered |= c2
+    reliable = all_covered | ~any_covered
+    N = np.broadcast_to(np.array([0.0, 1.0, 0.0]), P.shape)
+    Ps = np.where(covered[..., None], P, 0.0)
+    lit = shade(preset, Ps, N)
+    reliable &= ~_discontinuities(preset, Ps, N)
+    bg = np.asarray(preset.background, dtype=np.float64)
+    linear = np.where(covered[..., None], lit, bg)
+    return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=preset.encoding)
+
+
+def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray:
+    """Where the model itself jumps, so float32 noise on either side is not an error:
+    a hard spot edge, grazing light (N.L = 0) where the specular term, which the
+    model switches on at N.L > 0, is visible, and R.V = 0 when shininess < 1."""
+    out = np.zeros(P.shape[:-1], dtype=bool)
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    V = E - P
+    V /= np.maximum(np.linalg.norm(V, axis=-1), 1e-300)[..., None]
+    ks = max(preset.material.specular)
+    for light in preset.lights:
+        if not contributes(light) or isinstance(light, AmbientLight):
+            continue
+        if isinstance(light, DirectionalLight):
+            L = np.broadcast_to(-unit(light.direction), P.shape)
+            scale = np.ones(P.shape[:-1])
+        else:
+            L, d = light_vector(light.position, P, N)
+            scale = _att(light, d)
+            if isinstance(light, SpotLight):
+                ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
+                cos_theta = _dot(-L, unit(light.direction))
+                if hard:
+                    out |= np.abs(cos_theta - co) < 1e-4
+                scale = scale * np.clip((cos_theta - co) / max(ci - co, 1e-6) + 1.0, 0.0, 1.0)
+        n_dot_l = _dot(N, L)
+        R = 2.0 * n_dot_l[..., None] * N - L
+        r_dot_v = _dot(R, V)
+        s = preset.material.shininess
+        with np.errstate(under="ignore"):
+            spec = np.power(np.maximum(r_dot_v, 0.0), s)
+        radiance = light.intensity * max(light.color) * ks * scale
+        # 1e-4 linear: a third of a step near black in sRGB
+        out |= (np.abs(n_dot_l) < 1e-5) & (radiance * spec > 1e-4)
+        # with s < 1, pow(x, s) jumps from 0 at R.V = 0 to visible values just above it
+        out |= (n_dot_l > 0) & (np.abs(r_dot_v) < 1e-4) & (radiance * 1e-4**s > 1e-4)
+    return out
+
+
+def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4,
+                tolerance_steps: float = 0.25) -> np.ndarray:
+    """Pixels where the reference is smooth at the scale of float32 positions.
+
+    Two perturbations, each of a few float32 ulps: the sample moves by ``jitter_px``
+    pixels across the surface, and off the surface along N by 2^-21 of its distance to
+    the shading origin plus the light's (float32 positions relative to the origin carry
+    that error; a light closer to a surface than that cannot be resolved). Where either
+    changes the 8-bit value by ``tolerance_steps`` or more, the reference is not smooth."""
+    base = render_plane(preset, width, height)
+    enc = base.encoded
+    ok = base.reliable.copy()
+    N = np.array([0.0, 1.0, 0.0])
+    bg = np.asarray(preset.background)
+    for jit in ((jitter_px, 0.0), (-jitter_px, 0.0), (0.0, jitter_px), (0.0, -jitter_px)):
+        P, covered = _hit_plane(preset, pixel_rays(preset, width, height, jit))
+        lit = shade(preset, np.where(covered[..., None], P, 0.0), np.broadcast_to(N, P.shape))
+        moved = encode(np.where(covered[..., None], lit, bg), preset.encoding)
+        ok &= (np.abs(moved - enc).max(axis=-1) * 255.0 < tolerance_steps) & (covered == base.covered)
+    P, covered = _hit_plane(preset, pixel_rays(preset, width, height))
+    P = np.where(covered[..., None], P, 0.0)
+    Nb = np.broadcast_to(N, P.shape)
+    O = np.zeros(3)   # the shading origin of the built-in scenes
+    to_origin = np.linalg.norm(P - O, axis=-1)
+    for light in preset.lights:
+        if not contributes(light) or isinstance(light, AmbientLight):
+            continue
+        one = Preset(scene=preset.scene, camera=preset.camera, material=preset.material,
+                     encoding=preset.encoding, lights=[light])
+        reach = to_origin + (np.linalg.norm(np.asarray(light.position) - O)
+                          if isinstance(light, (PointLight, SpotLight)) else 0.0)
+        delta = (2.0 ** -21 * reach)[..., None] * N
+        here = encode(shade(one, P, Nb), preset.encoding)
+        for sign in (1.0, -1.0):
+            moved = encode(shade(one, P + sign * delta, Nb), preset.encoding)
+            ok &= ~covered | (np.abs(moved - here).max(axis=-1) * 255.0 < tolerance_steps)
+    return ok

@@ -1,0 +1,117 @@
+"""Primary rays: the nearest hit per pixel against the floor, boxes, impostor spheres (as
+shaders/phong.glsl draws them) or the model's triangles, with the interpolated normal."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..scene.camera import basis
+from ..scene.lights import Preset
+from .light_terms import _dot
+from .model_kd import model_kd
+from .plane import pixel_rays
+from .shadows import Geometry, _safe_inverse
+
+
+@dataclass
+class Hits:
+    """Primary rays: per pixel the nearest surface in [near, far] of the view depth."""
+
+    P: np.ndarray          # (H, W, 3) world point (0 where nothing is hit)
+    N: np.ndarray          # (H, W, 3) unit shading normal
+    obj: np.ndarray        # (H, W) occluder id (scenes.py), -1: background
+    face: np.ndarray       # (H, W) model face, -1 elsewhere
+    kd: np.ndarray | None = None   # (H, W, 3) kd per pixel (a model's own colours), None: the diffuse
+
+
+def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
+                 offset: tuple[float, float] = (0.0, 0.0)) -> Hits:
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    _, _, back = basis(preset.camera)
+    fwd = -back
+    rays = pixel_rays(preset, width, height, offset)
+    D = rays / np.linalg.norm(rays, axis=-1, keepdims=True)
+    cos_f = _dot(D, fwd)                                   # view depth per unit t
+    near, far = preset.camera.near, preset.camera.far
+    shape = D.shape[:-1]
+    best = np.full(shape, np.inf)
+    N = np.zeros(D.shape)
+    obj = np.full(shape, -1)
+    face = np.full(shape, -1)
+    kd_img = None
+
+    def offer(t, normal, oid, fid=None):
+        nonlocal best
+        depth = t * cos_f
+        ok = np.isfinite(t) & (depth >= near) & (depth <= far) & (t < best)
+        best = np.where(ok, t, best)
+        N[ok] = np.broadcast_to(normal, D.shape)[ok]
+        obj[ok] = oid
+        if fid is not None:
+            face[ok] = fid[ok]
+
+    desc = geom.builtin
+    if desc is not None:
+        from ..scene.builtin import FLOOR_ID
+
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = -E[1] / D[..., 1]
+        P = E + t[..., None] * D
+        inside = (t > 0) & (np.abs(P[..., 0]) <= desc.floor_half) & (np.abs(P[..., 2]) <= desc.floor_half)
+        offer(np.where(inside, t, np.inf), np.array([0.0, 1.0, 0.0]), FLOOR_ID)
+        invD = _safe_inverse(D)
+        for k, box in enumerate(desc.boxes):
+            t0 = (np.asarray(box.lo) - E) * invD
+            t1 = (np.asarray(box.hi) - E) * invD
+            tn, tf = np.minimum(t0, t1), np.maximum(t0, t1)
+            enter, leave = tn.max(axis=-1), tf.min(axis=-1)
+            hit = enter <= leave
+            ax_in, ax_out = tn.argmax(axis=-1), tf.argmin(axis=-1)
+            for t_face, ax, sign in ((enter, ax_in, -1.0), (leave, ax_out, 1.0)):
+                normal = np.zeros(D.shape)
+                np.put_along_axis(normal, ax[..., None],
+                                  (sign * np.sign(np.take_along_axis(D, ax[..., None], -1))), axis=-1)
+                # the outward normal of the face: -sign(D) where the ray enters, +sign(D) where it leaves
+                offer(np.where(hit, t_face, np.inf), normal, desc.box_id(k))
+        for k, sph in enumerate(desc.spheres):
+            C = np.asarray(sph.centre, dtype=np.float64)
+            h = C - E
+            tca = _dot(h, D)
+            q = h - tca[..., None] * D
+            d2 = _dot(q, q)
+            miss = d2 >= sph.radius ** 2
+            thc = np.sqrt(np.maximum(sph.radius ** 2 - d2, 0.0))
+            for t_s in (tca - thc, tca + thc):      # the nearer in front of the near plane, else the farther
+                t_s = np.where(miss, np.inf, t_s)
+                Ps = E + t_s[..., None] * D
+                normal = (Ps - C) / sph.radius
+                offer(t_s, np.where(np.isfinite(Ps), normal, 0.0), desc.sphere_id(k))
+    else:
+        from ..scene.builtin import MODEL_ID
+
+        flatD = D.reshape(-1, 3)
+        O = np.ascontiguousarray(np.broadcast_to(E, flatD.shape))
+        cf = cos_f.reshape(-1)
+
+        def in_view(rays, t):
+            depth = t * cf[rays, None]
+            return (depth >= near) & (depth <= far)
+
+        t_best, f_best, uv = geom.tree.nearest(O, flatD, in_view)
+        hit = f_best >= 0
+        nv = geom.normals[geom.faces[np.maximum(f_best, 0)]]           # (R, 3, 3)
+        n = (1.0 - uv[:, 0] - uv[:, 1])[:, None] * nv[:, 0] + uv[:, 0:1] * nv[:, 1] + uv[:, 1:2] * nv[:, 2]
+        length = np.linalg.norm(n, axis=1, keepdims=True)
+        n = np.where(length > 0, n / np.where(length > 0, length, 1.0), [0.0, 1.0, 0.0])
+        best = np.where(hit, t_best, np.inf).reshape(shape)
+        N = np.where(hit[:, None], n, 0.0).reshape(D.shape)
+        obj = np.where(hit, MODEL_ID, -1).reshape(shape)
+        face = f_best.reshape(shape)
+        if preset.material.model_colors and geom.mesh is not None and geom.mesh.colors is not None:
+            kd = model_kd(geom.mesh, geom.faces[np.maximum(f_best, 0)], uv, preset.material.diffuse)
+            kd_img = np.where(hit[:, None], kd, 0.0).reshape(D.shape)
+    covered = np.isfinite(best)
+    P = np.where(covered[..., None], E + np.where(covered, best, 0.0)[..., None] * D, 0.0)
+    return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img)

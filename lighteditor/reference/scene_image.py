@@ -1,0 +1,189 @@
+"""The whole scene's reference image: primary rays, every light's terms with shadow rays,
+anti-aliasing over the renderer's sample positions, and the mask of pixels to compare
+(away from outlines, shadow boundaries, hard spot edges and the model's folds)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..scene.lighting import cone_cosines, contributes, unit
+from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
+from .light_terms import _dot, _radiance, direct_light, light_vector, point_light, spot_light
+from .plane import PlaneImage, _discontinuities
+from .rays import Hits, primary_hits
+from .shadows import SHADOW_VISIBLE, Geometry, visibility
+
+
+def _light_terms(preset: Preset, light, P, N, V, geom: Geometry | None, hits: Hits | None):
+    """(contribution, L, dist, shadow bit or None) of one direct light at P."""
+    m = preset.material
+    kd = None if hits is None else hits.kd
+    if isinstance(light, DirectionalLight):
+        L = np.broadcast_to(-unit(light.direction), P.shape)
+        c = direct_light(_radiance(light), L, N, V, m, kd)
+        dist = np.full(P.shape[:-1], 3.0e38)
+    elif isinstance(light, PointLight):
+        L, dist = light_vector(light.position, P, N)
+        c = point_light(light, P, N, V, m, kd)
+    else:
+        L, dist = light_vector(light.position, P, N)
+        c = spot_light(light, P, N, V, m, kd)
+    vis = None
+    if geom is not None and light.cast_shadows:
+        vis = np.ones(P.shape[:-1])
+        need = (c.max(axis=-1) > 0.0) & (hits.obj >= 0)
+        if need.any():
+            vis[need] = visibility(geom, P[need], L[need], dist[need], hits.obj[need], hits.face[need])
+        visible = c.max(axis=-1) > SHADOW_VISIBLE
+        c = c * vis[..., None]
+        vis = np.where(visible, vis, 1.0)     # for the boundary mask: only shadows that show
+    return c, L, dist, vis
+
+
+def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None):
+    """Linear radiance at the hit points (background elsewhere), with shadows where
+    ``geom`` is given, and per casting light its visibility (for the boundary mask)."""
+    P, N = hits.P, hits.N
+    covered = hits.obj >= 0
+    Nn = np.where(covered[..., None], N, [0.0, 1.0, 0.0])
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    Vv = E - P
+    dist = np.linalg.norm(Vv, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        V = np.where((dist > 0)[..., None], Vv / np.where(dist > 0, dist, 1.0)[..., None], Nn)
+    kd = np.asarray(preset.material.diffuse, dtype=np.float64) if hits.kd is None else hits.kd
+    c = np.zeros(P.shape)
+    bits = []
+    for light in preset.lights:
+        if not contributes(light):
+            continue
+        if isinstance(light, AmbientLight):
+            c = c + _radiance(light) * kd
+            continue
+        term, _, _, vis = _light_terms(preset, light, P, Nn, V, geom, hits)
+        c = c + term
+        if vis is not None:
+            bits.append(vis)
+    bg = np.asarray(preset.background, dtype=np.float64)
+    return np.where(covered[..., None], c, bg), bits
+
+
+@dataclass
+class SceneImage:
+    """Reference of any scene (rows top to bottom); with several samples, ``linear`` is the
+    mean of the samples' radiance clamped to [0, 1]."""
+
+    linear: np.ndarray
+    covered: np.ndarray     # (H, W) the pixel centre sees geometry
+    reliable: np.ndarray    # (H, W) where the test compares (see render_scene)
+    encoding: str
+    samples: int = 1
+
+    encoded = PlaneImage.encoded
+    image8 = PlaneImage.image8
+
+
+def _edges(a: np.ndarray) -> np.ndarray:
+    """Pixels whose value differs from a 4-neighbour's."""
+    out = np.zeros(a.shape[:2], bool)
+    dx = np.any((a[:, 1:] != a[:, :-1]).reshape(a.shape[0], a.shape[1] - 1, -1), axis=-1)
+    dy = np.any((a[1:] != a[:-1]).reshape(a.shape[0] - 1, a.shape[1], -1), axis=-1)
+    out[:, 1:] |= dx
+    out[:, :-1] |= dx
+    out[1:] |= dy
+    out[:-1] |= dy
+    return out
+
+
+def _dilate(mask: np.ndarray, r: int) -> np.ndarray:
+    h, w = mask.shape
+    out = mask.copy()
+    for dy in range(-r, r + 1):
+        for dx in range(-r, r + 1):
+            shifted = np.zeros_like(mask)
+            ys = slice(max(0, dy), h + min(0, dy))
+            xs = slice(max(0, dx), w + min(0, dx))
+            yd = slice(max(0, -dy), h + min(0, -dy))
+            xd = slice(max(0, -dx), w + min(0, -dx))
+            shifted[yd, xd] = mask[ys, xs]
+            out |= shifted
+    return out
+
+
+def _fold_lines(hits: Hits, width: int) -> np.ndarray:
+    """Within one object, neighbours on different surfaces (a model occluding itself):
+    the neighbour's point lies far off this pixel's tangent plane."""
+    P, N = hits.P, hits.N
+    out = np.zeros(P.shape[:2], bool)
+    for axis in (0, 1):
+        a = [slice(None)] * 2
+        b = [slice(None)] * 2
+        a[axis], b[axis] = slice(1, None), slice(None, -1)
+        d = P[tuple(a)] - P[tuple(b)]
+        dist = np.linalg.norm(d, axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            off = np.maximum(np.abs(_dot(d, N[tuple(a)])), np.abs(_dot(d, N[tuple(b)]))) / dist
+        both = (hits.obj[tuple(a)] >= 0) & (hits.obj[tuple(b)] >= 0)
+        fold = both & (dist > 0) & (off > 0.3)
+        out[tuple(a)] |= fold
+        out[tuple(b)] |= fold
+    return out
+
+
+def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shadows: bool = True,
+                 margin_px: int = 2) -> SceneImage:
+    """Ray-cast the whole scene (floor, boxes, spheres or the model) with shadow rays.
+
+    With one sample: ``reliable`` excludes pixels within ``margin_px`` of an object's
+    outline, of a shadow's boundary and of a hard spot edge, and where the model itself is
+    discontinuous (see ``_discontinuities``). With several, ``linear`` is the mean over
+    the same sample positions as the renderer (lighteditor/scene/samples.py) of the clamped
+    radiance, and ``reliable`` excludes only pixels where a sample lies within 0.02 px of
+    an outline or shadow boundary, or on a discontinuity (outlines themselves are compared)."""
+    from ..scene.samples import sample_offsets
+
+    geom = Geometry.of(preset)
+    shadow_geom = geom if shadows else None
+    offsets = sample_offsets(samples)
+    acc = np.zeros((height, width, 3))
+    reliable = np.ones((height, width), bool)
+    covered = None
+    for off in offsets:
+        hits = primary_hits(preset, geom, width, height, off)
+        linear, bits = shade_scene(preset, hits, shadow_geom)
+        bad = _discontinuities(preset, np.where((hits.obj >= 0)[..., None], hits.P, 0.0),
+                               np.where((hits.obj >= 0)[..., None], hits.N, [0.0, 1.0, 0.0])) & (hits.obj >= 0)
+        if samples == 1:
+            ident = np.stack([hits.obj] + [b for b in bits], axis=-1)
+            edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)
+            reliable = ~_dilate(edge | bad, margin_px)
+            covered = hits.obj >= 0
+            return SceneImage(linear, covered, reliable, preset.encoding, 1)
+        acc += np.clip(linear, 0.0, 1.0)
+        if covered is None:
+            covered = hits.obj >= 0
+        reliable &= ~bad
+        for jit in ((0.02, 0.0), (-0.02, 0.0), (0.0, 0.02), (0.0, -0.02)):
+            h2 = primary_hits(preset, geom, width, height, (off[0] + jit[0], off[1] + jit[1]))
+            _, bits2 = shade_scene(preset, h2, shadow_geom)
+            same = h2.obj == hits.obj
+            for b1, b2 in zip(bits, bits2):
+                same &= b1 == b2
+            reliable &= same
+    return SceneImage(acc / len(offsets), covered, reliable, preset.encoding, samples)
+
+
+def _spot_edges(preset: Preset, hits: Hits) -> np.ndarray:
+    """Pixels on either side of a hard spot edge (the cone's inside bit changes)."""
+    bits = []
+    for light in preset.lights:
+        if isinstance(light, SpotLight) and contributes(light):
+            _, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
+            if hard:
+                L, _ = light_vector(light.position, hits.P, hits.N)
+                bits.append(_dot(-L, unit(light.direction)) >= co)
+    if not bits:
+        return np.zeros(hits.obj.shape, bool)
+    return _edges(np.stack(bits, axis=-1))

@@ -1,0 +1,160 @@
+"""The package's layout holds: dependencies run one way (scene <- io <- gpu, reference
+<- editor, bench, api <- cli), no import cycles anywhere (lazy imports inside functions
+included), no module over 500 lines, and each subpackage says what it holds and may import.
+docs/architecture.md describes the same layers."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PKG = Path(__file__).resolve().parent.parent / "lighteditor"
+MAX_LINES = 500
+
+# A group (the first name under lighteditor) may import only groups of a lower layer, or
+# itself. Groups of one layer are siblings and never import each other: gpu and
+# reference stay independent (the check must not share the code it checks), as do the
+# three doors editor, bench and api. io sits under gpu and reference: both read models.
+LAYERS = {"scene": 0, "io": 1, "gpu": 2, "reference": 2, "editor": 3, "bench": 3, "api": 3,
+          "cli": 4, "__main__": 5, "": 5}
+
+
+def module_name(path: Path) -> str:
+    parts = ["lighteditor", *path.relative_to(PKG).with_suffix("").parts]
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def modules() -> dict[str, Path]:
+    return {module_name(p): p for p in sorted(PKG.rglob("*.py"))}
+
+
+def imports_of(path: Path, known: set[str]) -> set[str]:
+    """Every lighteditor module ``path`` imports, at the top or inside a function (a name
+    imported from a package that is itself a module counts as that module)."""
+    mod = module_name(path)
+    package = mod if path.name == "__init__.py" else mod.rsplit(".", 1)[0]
+    out: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - (node.level - 1)]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            # ``from pkg import mod`` imports the module; ``from mod import name``, the module
+            targets = [f"{target}.{a.name}" if f"{target}.{a.name}" in known else target for a in node.names]
+        else:
+            continue
+        for t in targets:
+            while t and t not in known:
+                t = t.rpartition(".")[0]
+            if t and t != mod:
+                out.add(t)
+    return out
+
+
+def graph() -> dict[str, set[str]]:
+    mods = modules()
+    known = set(mods)
+    return {m: imports_of(p, known) for m, p in mods.items()}
+
+
+def group(mod: str) -> str:
+    parts = mod.split(".")
+    return parts[1] if len(parts) > 1 else ""
+
+
+def against_layers(g: dict[str, set[str]]) -> list[str]:
+    bad = []
+    for a, targets in g.items():
+        for b in targets:
+            ga, gb = group(a), group(b)
+            if ga == gb:
+                continue
+            if gb == "" and a.startswith("lighteditor."):
+                # ``from lighteditor import __version__``: the package's own metadata, no module
+                continue
+            if LAYERS[ga] <= LAYERS[gb]:
+                bad.append(f"{a} imports {b} ({ga} may not import {gb})")
+    return sorted(bad)
+
+
+def cycles(g: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components of more than one module (Tarjan), or self-loops."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on: set[str] = set()
+    out: list[list[str]] = []
+    counter = [0]
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in sorted(g.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1 or v in g.get(v, ()):
+                out.append(sorted(comp))
+
+    for v in sorted(g):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_every_group_has_a_layer():
+    assert {group(m) for m in modules()} <= set(LAYERS)
+
+
+def test_dependencies_run_one_way():
+    assert against_layers(graph()) == []
+
+
+def test_no_import_cycles():
+    assert cycles(graph()) == []
+
+
+def test_the_checks_can_fail():
+    """The checker sees what it is for: a back edge, a sibling edge, a cycle."""
+    g = {"lighteditor.scene.lights": {"lighteditor.gpu.packing"},
+         "lighteditor.gpu.packing": {"lighteditor.reference.plane"},
+         "lighteditor.reference.plane": {"lighteditor.scene.lights"}}
+    bad = against_layers(g)
+    assert any("scene may not import gpu" in b for b in bad)
+    assert any("gpu may not import reference" in b for b in bad)
+    assert cycles(g) == [sorted(g)]
+    real = graph()
+    assert "lighteditor.gpu.geometry" in real["lighteditor.gpu.renderer"]     # lazy ones too:
+    assert "lighteditor.gpu.relight" in real["lighteditor.gpu.renderer"]       # inside a method
+
+
+@pytest.mark.parametrize("path", sorted(PKG.rglob("*.py")), ids=lambda p: str(p.relative_to(PKG)))
+def test_no_module_over_500_lines(path):
+    n = len(path.read_text(encoding="utf-8").splitlines())
+    assert n <= MAX_LINES, f"{path.relative_to(PKG)}: {n} lines (split it by concern)"
+
+
+@pytest.mark.parametrize("sub", sorted(p.parent.name for p in PKG.glob("*/__init__.py")))
+def test_each_subpackage_says_what_it_holds_and_may_import(sub):
+    doc = ast.get_docstring(ast.parse((PKG / sub / "__init__.py").read_text(encoding="utf-8")))
+    assert doc and "May import" in doc, f"lighteditor/{sub}/__init__.py needs its docstring"
