@@ -19,16 +19,8 @@ import numpy as np
 
 from . import reference as ref
 from .gpu.renderer import STRATEGIES, Renderer, read_rgb8
-from .scene.lights import (
-    AmbientLight,
-    Attenuation,
-    Camera,
-    DirectionalLight,
-    Material,
-    PointLight,
-    Preset,
-    SpotLight,
-)
+from .scene.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight, Preset,
+                           SpotLight)
 
 BUDGETS = (0.9, 2.0, 4.0, 8.0)
 

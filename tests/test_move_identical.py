@@ -1,7 +1,9 @@
 """The restructure into subpackages (issue 15) changed nothing for users: every shipped
-preset, and a model scene with shadows, renders byte-identical to the last commit before
-the move, through the command line, single-sample and anti-aliased; glTF export, preset
-saving and ``check`` write the same bytes and print the same lines.
+preset renders byte-identical to the last commit before the move, through the command
+line, single-sample and anti-aliased; glTF export and import and ``check`` write the same
+bytes and print the same lines. (At the move's own commit, fc7e9db, a model scene with
+shadows was compared too; since issue 16 models are drawn with the normals their files
+hold, which the old loader threw away, so models are no longer the same, on purpose.)
 
 The old code is recomputed here, not stored: ``git archive`` of BEFORE_MOVE into a
 temporary folder, run in its own process beside the current tree's, on the same machine
@@ -10,7 +12,6 @@ and GL. Where the clone has no git or not that commit (a shallow clone), the tes
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import subprocess
@@ -21,50 +22,6 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 BEFORE_MOVE = "31141f9"      # main before issue 15: 27 modules side by side in lighteditor/
-
-MODEL_OBJ = """# two boxes, one on top of the other's corner (written by hand for this test)
-v -1 0 -1
-v 1 0 -1
-v 1 0 1
-v -1 0 1
-v -1 1 -1
-v 1 1 -1
-v 1 1 1
-v -1 1 1
-v 0.5 1 0.5
-v 1.5 1 0.5
-v 1.5 1 1.5
-v 0.5 1 1.5
-v 0.5 2 0.5
-v 1.5 2 0.5
-v 1.5 2 1.5
-v 0.5 2 1.5
-f 1 3 2
-f 1 4 3
-f 5 6 7
-f 5 7 8
-f 1 2 6
-f 1 6 5
-f 2 3 7
-f 2 7 6
-f 3 4 8
-f 3 8 7
-f 4 1 5
-f 4 5 8
-f 9 11 10
-f 9 12 11
-f 13 14 15
-f 13 15 16
-f 9 10 14
-f 9 14 13
-f 10 11 15
-f 10 15 14
-f 11 12 16
-f 11 16 15
-f 12 9 13
-f 12 13 16
-"""
-
 
 def _old_tree(tmp: Path) -> Path:
     if shutil.which("git") is None or not (ROOT / ".git").exists():
@@ -114,18 +71,7 @@ def _outputs(tree: Path, work: Path, presets: list[Path]) -> dict[str, bytes]:
 
 def test_every_image_and_file_is_as_before_the_move(tmp_path):
     old = _old_tree(tmp_path)
-    model_dir = tmp_path / "model"
-    model_dir.mkdir()
-    (model_dir / "boxes.obj").write_text(MODEL_OBJ, encoding="utf-8")
-    doc = json.loads((ROOT / "presets" / "spot_stage.json").read_text(encoding="utf-8"))
-    doc.update(version=2, scene={"model": "boxes.obj"}, name="boxes")
-    doc["camera"].update(position=[4.0, 5.0, 7.0], target=[0.3, 0.8, 0.3])
-    for light in doc["lights"]:
-        if light["type"] != "ambient":
-            light["cast_shadows"] = True
-    (model_dir / "boxes.json").write_text(json.dumps(doc), encoding="utf-8")
-    presets = sorted((ROOT / "presets").glob("*.json")) + [model_dir / "boxes.json"]
-
+    presets = sorted((ROOT / "presets").glob("*.json"))
     before = _outputs(old, tmp_path / "before", presets)
     after = _outputs(ROOT, tmp_path / "after", presets)
     assert sorted(before) == sorted(after)

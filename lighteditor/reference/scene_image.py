@@ -141,7 +141,8 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     discontinuous (see ``_discontinuities``). With several, ``linear`` is the mean over
     the same sample positions as the renderer (lighteditor/scene/samples.py) of the clamped
     radiance, and ``reliable`` excludes only pixels where a sample lies within 0.02 px of
-    an outline or shadow boundary, or on a discontinuity (outlines themselves are compared)."""
+    an outline, a shadow boundary or a crease of the model (where its normal jumps), or on
+    a discontinuity (outlines themselves are compared)."""
     from ..scene.samples import sample_offsets
 
     geom = Geometry.of(preset)
@@ -169,6 +170,8 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
             h2 = primary_hits(preset, geom, width, height, (off[0] + jit[0], off[1] + jit[1]))
             _, bits2 = shade_scene(preset, h2, shadow_geom)
             same = h2.obj == hits.obj
+            # a model's crease (flat faces, authored hard edges): the normal jumps there
+            same &= np.abs(h2.N - hits.N).max(axis=-1) < 1e-3
             for b1, b2 in zip(bits, bits2):
                 same &= b1 == b2
             reliable &= same

@@ -1,0 +1,334 @@
+"""The triangles of a glTF 2.0 file (``.gltf`` or ``.glb``) as its file describes them,
+read with numpy views of its buffers (no per-vertex Python):
+
+- every node of the scene (``scene``, else the first, else every root node) with a mesh,
+  its world matrix the product of its ancestors' (``matrix`` or T * R * S); positions
+  transformed by it, ``NORMAL`` by its inverse transpose and renormalised; a node whose
+  matrix mirrors (negative determinant) has its triangles' winding reversed (the spec);
+- vertices exactly as the file has them: never merged, never re-derived;
+- a primitive without ``NORMAL`` gets flat face normals (the spec's MUST); zero-length or
+  non-finite normals fall back to their face's normal, counted in a note;
+- triangle lists, strips and fans (points and lines are skipped, said in a note);
+- each primitive's material: ``baseColorFactor`` (exact floats) and ``baseColorTexture``
+  (its image and its ``TEXCOORD_n``, v flipped to point up).
+
+Errors are ModelError naming the file and the glTF path of the bad value."""
+
+from __future__ import annotations
+
+import base64
+import io
+import math
+import struct
+from urllib.parse import unquote
+
+import numpy as np
+
+from ..scene.presets import one_line
+from .gltf_check import CHUNK_JSON, glb_json_chunk
+from .mesh_common import FormatError as _Bad
+from .mesh_common import split_bad_normals
+
+__all__ = ["gltf_parts"]
+
+CHUNK_BIN = 0x004E4942
+_COMPONENT = {5120: np.int8, 5121: np.uint8, 5122: np.int16, 5123: np.uint16, 5125: np.uint32,
+              5126: np.float32}
+_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
+
+
+def _int(v, path: str, minimum: int = 0) -> int:
+    if not isinstance(v, int) or isinstance(v, bool) or v < minimum:
+        raise _Bad(f"{path}: must be a whole number >= {minimum}, got {one_line(repr(v), 40)}")
+    return v
+
+
+def _item(doc: dict, key: str, i, path: str) -> dict:
+    items = doc.get(key) or []
+    if not isinstance(i, int) or isinstance(i, bool) or not 0 <= i < len(items):
+        raise _Bad(f"{path}: no {key}[{one_line(repr(i), 30)}]")
+    return items[i]
+
+
+class Buffers:
+    """The document's buffers, read on first use: the GLB's BIN chunk, ``data:`` URIs,
+    or files beside the model (``read_file(uri)``, which guards where and how much)."""
+
+    def __init__(self, doc: dict, glb: bytes | None, read_file) -> None:
+        self.doc, self.read_file = doc, read_file
+        self._bin = _bin_chunk(glb) if glb is not None else None
+        self._cache: dict[int, bytes] = {}
+
+    def get(self, i: int) -> bytes:
+        if i not in self._cache:
+            buf = _item(self.doc, "buffers", i, f"buffers[{i}]")
+            uri = buf.get("uri")
+            if uri is None:
+                if self._bin is None:
+                    raise _Bad(f"buffers[{i}]: no uri and no GLB binary chunk")
+                data = self._bin
+            else:
+                data = self.uri(uri, f"buffers[{i}].uri")
+            if len(data) < buf.get("byteLength", 0):
+                raise _Bad(f"buffers[{i}]: {len(data)} bytes, shorter than its byteLength "
+                           f"({buf.get('byteLength')})")
+            self._cache[i] = data
+        return self._cache[i]
+
+    def uri(self, uri, path: str) -> bytes:
+        if not isinstance(uri, str):
+            raise _Bad(f"{path}: must be a string")
+        if uri.startswith("data:"):
+            head, _, body = uri.partition(",")
+            try:
+                return base64.b64decode(body, validate=False) if head.endswith(";base64") \
+                    else unquote(body).encode("latin-1")
+            except (ValueError, UnicodeEncodeError):
+                raise _Bad(f"{path}: a data URI that does not decode") from None
+        return self.read_file(unquote(uri))
+
+    def view(self, i: int, path: str) -> tuple[bytes, int, int, int | None]:
+        """(buffer, start, length, byteStride) of bufferViews[i], its bounds checked."""
+        v = _item(self.doc, "bufferViews", i, path)
+        vp = f"bufferViews[{i}]"
+        data = self.get(_int(v.get("buffer"), f"{vp}.buffer"))
+        start = _int(v.get("byteOffset", 0), f"{vp}.byteOffset")
+        length = _int(v.get("byteLength"), f"{vp}.byteLength", 1)
+        if start + length > len(data):
+            raise _Bad(f"{vp}: runs past the end of its buffer ({start} + {length} > {len(data)} bytes)")
+        stride = v.get("byteStride")
+        if stride is not None:
+            stride = _int(stride, f"{vp}.byteStride", 4)
+        return data, start, length, stride
+
+
+def _bin_chunk(glb: bytes) -> bytes | None:
+    at = 20 + len(glb_json_chunk(glb))
+    if at + 8 > len(glb):
+        return None
+    length, kind = struct.unpack_from("<II", glb, at)
+    if kind == CHUNK_JSON or kind != CHUNK_BIN:
+        return None
+    if at + 8 + length > len(glb):
+        raise _Bad(f"truncated GLB: its binary chunk ({length} bytes) runs past the end")
+    return glb[at + 8: at + 8 + length]
+
+
+def _typed(buffers: Buffers, view: int, offset: int, count: int, width: int, dtype, path: str,
+           attribute: bool) -> np.ndarray:
+    """(count, width) of ``dtype`` from a buffer view, through its stride, copied."""
+    data, start, length, stride = buffers.view(view, path)
+    item = np.dtype(dtype).itemsize
+    size = width * item
+    step = stride if (stride and attribute) else size
+    need = offset + step * (count - 1) + size if count else 0
+    if need > length:
+        raise _Bad(f"{path}: {count} elements from byte {offset} run past the end of bufferViews[{view}] "
+                   f"({need} > {length} bytes)")
+    if count == 0:
+        return np.zeros((0, width), dtype)
+    raw = np.frombuffer(data, np.uint8, count=need - offset, offset=start + offset)
+    if step == size:
+        return raw[: count * size].view(dtype).reshape(count, width).copy() if (start + offset) % item == 0 \
+            else np.frombuffer(raw[: count * size].tobytes(), dtype).reshape(count, width)
+    rows = np.lib.stride_tricks.as_strided(raw, shape=(count, size), strides=(step, 1))
+    return np.ascontiguousarray(rows).view(dtype).reshape(count, width)
+
+
+def accessor(doc: dict, buffers: Buffers, i, path: str, attribute: bool = True) -> np.ndarray:
+    """accessors[i] as (count, width): float64 for floats and normalized integers (the
+    spec's conversion), int64 for indices; sparse substitution applied."""
+    a = _item(doc, "accessors", i, path)
+    ap = f"accessors[{i}]"
+    ctype = a.get("componentType")
+    if ctype not in _COMPONENT:
+        raise _Bad(f"{ap}.componentType: {one_line(repr(ctype), 30)} is not a glTF component type")
+    width = _WIDTH.get(a.get("type"))
+    if width is None:
+        raise _Bad(f"{ap}.type: {one_line(repr(a.get('type')), 30)} is not a glTF accessor type")
+    count = _int(a.get("count"), f"{ap}.count", 1)
+    dtype = _COMPONENT[ctype]
+    if a.get("bufferView") is None:
+        out = np.zeros((count, width), dtype)
+    else:
+        out = _typed(buffers, a["bufferView"], _int(a.get("byteOffset", 0), f"{ap}.byteOffset"), count, width,
+                     dtype, ap, attribute)
+    sparse = a.get("sparse")
+    if isinstance(sparse, dict):
+        n = _int(sparse.get("count"), f"{ap}.sparse.count", 1)
+        ind, val = sparse.get("indices") or {}, sparse.get("values") or {}
+        itype = _COMPONENT.get(ind.get("componentType"))
+        if itype not in (np.uint8, np.uint16, np.uint32):
+            raise _Bad(f"{ap}.sparse.indices.componentType: must be an unsigned integer type")
+        idx = _typed(buffers, ind.get("bufferView"), _int(ind.get("byteOffset", 0), f"{ap}.sparse.indices"),
+                     n, 1, itype, f"{ap}.sparse.indices", False).reshape(-1).astype(np.int64)
+        vals = _typed(buffers, val.get("bufferView"), _int(val.get("byteOffset", 0), f"{ap}.sparse.values"),
+                      n, width, dtype, f"{ap}.sparse.values", False)
+        if len(idx) and (idx.min() < 0 or idx.max() >= count):
+            raise _Bad(f"{ap}.sparse.indices: an index beyond count ({count})")
+        out = out.copy()
+        out[idx] = vals
+    if dtype == np.float32:
+        return out.astype(np.float64)
+    if a.get("normalized"):
+        info = np.iinfo(dtype)
+        return np.maximum(out.astype(np.float64) / info.max, -1.0)
+    return out.astype(np.int64)
+
+
+def _local(node: dict) -> np.ndarray:
+    """A node's local matrix (column vectors: p' = M @ p)."""
+    if node.get("matrix") is not None:
+        return np.array(node["matrix"], dtype=np.float64).reshape(4, 4).T
+    t = np.eye(4)
+    t[:3, 3] = node.get("translation", (0.0, 0.0, 0.0))
+    x, y, z, w = node.get("rotation", (0.0, 0.0, 0.0, 1.0))
+    n = math.sqrt(x * x + y * y + z * z + w * w) or 1.0
+    x, y, z, w = x / n, y / n, z / n, w / n
+    r = np.eye(4)
+    r[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                 [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                 [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+    s = np.diag([*node.get("scale", (1.0, 1.0, 1.0)), 1.0])
+    return t @ r @ s
+
+
+def mesh_nodes(doc: dict):
+    """(node index, world matrix) of every node with a mesh, depth first in file order."""
+    nodes = doc.get("nodes") or []
+    scenes = doc.get("scenes") or []
+    if scenes:
+        roots = scenes[doc.get("scene", 0)].get("nodes") or []
+    else:
+        children = {c for n in nodes for c in (n.get("children") or [])}
+        roots = [i for i in range(len(nodes)) if i not in children]
+    stack = [(r, np.eye(4)) for r in reversed(roots)]
+    while stack:
+        i, parent = stack.pop()
+        node = nodes[i]
+        world = parent @ _local(node)
+        if node.get("mesh") is not None:
+            yield i, world
+        stack.extend((c, world) for c in reversed(node.get("children") or []))
+
+
+def _triangles(idx: np.ndarray, mode: int) -> np.ndarray | None:
+    if mode == 4:
+        return idx[: len(idx) // 3 * 3].reshape(-1, 3)
+    if mode == 5 and len(idx) >= 3:      # strip: every other triangle reversed
+        k = np.arange(len(idx) - 2)
+        even = (k % 2) == 0
+        return np.stack([idx[k], np.where(even, idx[k + 1], idx[k + 2]), np.where(even, idx[k + 2], idx[k + 1])], 1)
+    if mode == 6 and len(idx) >= 3:      # fan
+        k = np.arange(1, len(idx) - 1)
+        return np.stack([np.full(len(k), idx[0]), idx[k], idx[k + 1]], 1)
+    return None
+
+
+def _image(doc: dict, buffers: Buffers, tex_index, path: str):
+    """The RGBA uint8 pixels (sRGB bytes) of textures[i]'s image, or None if unreadable."""
+    from PIL import Image
+
+    tex = _item(doc, "textures", tex_index, path)
+    src = tex.get("source")
+    if src is None:
+        return None
+    img = _item(doc, "images", src, f"textures[{tex_index}].source")
+    if img.get("bufferView") is not None:
+        data, start, length, _ = buffers.view(img["bufferView"], f"images[{src}].bufferView")
+        raw = data[start: start + length]
+    elif img.get("uri") is not None:
+        raw = buffers.uri(img["uri"], f"images[{src}].uri")
+    else:
+        return None
+    try:
+        with Image.open(io.BytesIO(raw)) as im:
+            arr = np.asarray(im.convert("RGBA"), dtype=np.uint8)
+    except Exception:  # noqa: BLE001 - an image Pillow cannot read: the factor alone
+        return None
+    return arr if arr.ndim == 3 and arr.shape[0] and arr.shape[1] else None
+
+
+def _material(doc: dict, buffers: Buffers, prim: dict, path: str):
+    """(factor or None, image or None, texCoord) of a primitive: no material, None."""
+    if prim.get("material") is None:
+        return None, None, 0
+    mat = _item(doc, "materials", prim["material"], f"{path}.material")
+    pbr = mat.get("pbrMetallicRoughness") or {}
+    raw = pbr.get("baseColorFactor")
+    factor = (1.0, 1.0, 1.0)
+    if isinstance(raw, list) and len(raw) == 4 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in raw):
+        factor = tuple(min(max(float(v), 0.0), 1.0) for v in raw[:3])
+    image, coord = None, 0
+    info = pbr.get("baseColorTexture")
+    if isinstance(info, dict) and info.get("index") is not None:
+        image = _image(doc, buffers, info["index"], f"{path}.material.baseColorTexture")
+        coord = info.get("texCoord", 0) if isinstance(info.get("texCoord", 0), int) else 0
+    return factor, image, coord
+
+
+def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> list[tuple]:
+    """Every primitive drawn, as (positions, normals, triangles, (factor, image, uv)),
+    world space, float64; ``doc`` was checked by gltf_check.check_document."""
+    buffers = Buffers(doc, glb, read_file)
+    parts, bad_normals, skipped = [], 0, 0
+    try:
+        for node, world in mesh_nodes(doc):
+            m = _item(doc, "meshes", doc["nodes"][node]["mesh"], f"nodes[{node}].mesh")
+            linear = world[:3, :3]
+            det = float(np.linalg.det(linear))
+            normal_matrix = np.linalg.pinv(linear).T
+            prims = m.get("primitives") or []
+            for k, prim in enumerate(prims if isinstance(prims, list) else []):
+                path = f"meshes[{doc['nodes'][node]['mesh']}].primitives[{k}]"
+                attrs = prim.get("attributes") or {}
+                if not isinstance(prim, dict) or "POSITION" not in attrs:
+                    continue
+                pos = accessor(doc, buffers, attrs["POSITION"], f"{path}.attributes.POSITION")
+                if pos.shape[1] != 3:
+                    raise _Bad(f"{path}.attributes.POSITION: must be VEC3")
+                if prim.get("indices") is not None:
+                    idx = accessor(doc, buffers, prim["indices"], f"{path}.indices", attribute=False).reshape(-1)
+                    if len(idx) and (idx.min() < 0 or idx.max() >= len(pos)):
+                        raise _Bad(f"{path}.indices: vertex index {int(idx.max())} out of range "
+                                   f"({len(pos)} vertices)")
+                else:
+                    idx = np.arange(len(pos))
+                tri = _triangles(idx, prim.get("mode", 4))
+                if tri is None:
+                    skipped += 1
+                    continue
+                if len(tri) == 0:
+                    continue
+                if det < 0:
+                    tri = tri[:, ::-1]
+                nrm = None
+                if "NORMAL" in attrs:
+                    nrm = accessor(doc, buffers, attrs["NORMAL"], f"{path}.attributes.NORMAL")
+                    if nrm.shape != pos.shape:
+                        raise _Bad(f"{path}.attributes.NORMAL: must be VEC3, one per position")
+                    nrm = nrm @ normal_matrix.T
+                pos = pos @ linear.T + world[:3, 3]
+                factor, image, coord = _material(doc, buffers, prim, path)
+                extra = []
+                if image is not None and f"TEXCOORD_{coord}" in attrs:
+                    uv = accessor(doc, buffers, attrs[f"TEXCOORD_{coord}"], f"{path}.attributes.TEXCOORD_{coord}")
+                    if uv.shape == (len(pos), 2) and np.all(np.isfinite(uv)):
+                        extra = [np.stack([uv[:, 0], 1.0 - uv[:, 1]], 1)]     # glTF's v points down
+                if not extra:
+                    image = None                          # a texture without coordinates: the factor
+                pos, nrm, tri, extra, bad = split_bad_normals(pos, nrm, tri, extra)
+                bad_normals += bad
+                parts.append((pos, nrm, tri, (factor, image, extra[0] if extra else None)))
+    except _Bad:
+        raise
+    except (KeyError, TypeError, IndexError, AttributeError) as e:
+        raise _Bad(f"not a glTF this reader understands ({one_line(type(e).__name__ + ': ' + str(e), 120)})") \
+            from None
+    if bad_normals:
+        notes.append(f"{bad_normals:,} normals were zero or not finite: their faces' normals are used there")
+    if skipped:
+        notes.append(f"{skipped} primitives of points or lines are not drawn")
+    return parts
+

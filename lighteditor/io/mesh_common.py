@@ -1,0 +1,47 @@
+"""What the model readers share: the error they raise (load_mesh names the file), face
+normals, and the rule for corners without a usable normal."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["FormatError", "face_normals", "split_bad_normals"]
+
+
+class FormatError(Exception):
+    """A problem in a model file, with where in it; load_mesh prefixes the file."""
+
+
+def face_normals(pos: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """Unit normals of triangles (counter-clockwise front), (0, 0, 0) where degenerate."""
+    n = np.cross(pos[tri[:, 1]] - pos[tri[:, 0]], pos[tri[:, 2]] - pos[tri[:, 0]])
+    length = np.linalg.norm(n, axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(length > 0, n / np.where(length > 0, length, 1.0), 0.0)
+
+
+def split_bad_normals(pos, nrm, tri, extra: list[np.ndarray], authored: np.ndarray | None = None):
+    """Give every corner whose vertex normal is ``None`` (all corners: flat), zero-length
+    or not finite a vertex of its own with its face's normal. ``extra``: other per-vertex
+    arrays (uvs) carried along. Returns (pos, nrm, tri, extra, number of bad normals among
+    the ``authored`` vertices: those whose normal the file wrote; default all)."""
+    fn = face_normals(pos, tri)
+    if nrm is None:
+        corners = tri.reshape(-1)
+        out = [a[corners] for a in extra]
+        return pos[corners], np.repeat(fn, 3, axis=0), np.arange(len(corners)).reshape(-1, 3), out, 0
+    length = np.linalg.norm(nrm, axis=1)
+    bad = ~(np.isfinite(length) & (length > 1e-30))
+    if not bad.any():
+        return pos, nrm / length[:, None], tri, extra, 0
+    nrm = np.where(bad[:, None], 0.0, nrm / np.where(bad, 1.0, length)[:, None])
+    flat = tri.reshape(-1)
+    which = np.flatnonzero(bad[flat])                 # corners on a bad vertex
+    new = len(pos) + np.arange(len(which))
+    pos = np.concatenate([pos, pos[flat[which]]])
+    nrm = np.concatenate([nrm, fn[which // 3]])
+    extra = [np.concatenate([a, a[flat[which]]]) for a in extra]
+    flat = flat.copy()
+    flat[which] = new
+    count = int(bad.sum() if authored is None else (bad & authored).sum())
+    return pos, nrm, flat.reshape(-1, 3), extra, count

@@ -1,0 +1,265 @@
+"""The triangles of a Wavefront OBJ file as its file describes them:
+
+- ``v``, ``vt``, ``vn`` and ``f`` (``v``, ``v/vt``, ``v//vn``, ``v/vt/vn``, negative
+  indices counting back, a backslash continuing a line), polygons split into fans;
+- a corner with ``vn`` takes that normal as written: a position used with two normals
+  becomes two GPU vertices; vertices are never merged;
+- a corner without ``vn`` is flat (its face's normal), except in a smoothing group
+  (``s N``, N not ``off`` or 0): there it takes the average of the normals of the faces of
+  that group that use the same position (``v`` index), each weighted by its face's area
+  (and turned to the corner's own side: a double-sided sheet does not cancel out);
+- zero-length or non-finite ``vn`` fall back to the face's normal, counted in a note;
+- ``usemtl`` materials from the ``mtllib`` files: ``Kd`` and ``map_Kd``.
+
+Lines are read one by one (the face syntax leaves no shortcut); the numbers of ``v``,
+``vt`` and ``vn`` lines are converted by numpy in one go where every line of a kind has
+the same length."""
+
+from __future__ import annotations
+
+import io
+import math
+
+import numpy as np
+
+from .mesh_common import FormatError, face_normals, split_bad_normals
+
+__all__ = ["obj_parts"]
+
+# map_Kd options and how many values follow each (the file name is what remains)
+_MAP_OPTIONS = {b"-blendu": 1, b"-blendv": 1, b"-bm": 1, b"-boost": 1, b"-cc": 1, b"-clamp": 1,
+                b"-imfchan": 1, b"-mm": 2, b"-o": 3, b"-s": 3, b"-t": 3, b"-texres": 1}
+
+
+def _numbers(lines: list[bytes], width: int, what: str, first_line: list[int]) -> np.ndarray:
+    """(len(lines), width) float64 of ``what`` lines (``v 1 2 3``): the first ``width``
+    numbers of each; extra numbers (``w``, vertex colours) are ignored."""
+    if not lines:
+        return np.zeros((0, width))
+    rows = [ln.split()[1:width + 1] for ln in lines]
+    try:
+        if any(len(r) != width for r in rows):
+            raise ValueError("too few numbers")
+        return np.array(rows, dtype=np.bytes_).astype(np.float64)
+    except ValueError:
+        for n, r in enumerate(rows):
+            try:
+                if len(r) != width:
+                    raise ValueError
+                [float(x) for x in r]
+            except ValueError:
+                raise FormatError(f"line {first_line[n]}: a {what} line needs {width} numbers, got "
+                                  f"{lines[n].decode('utf-8', 'replace')[:60]!r}") from None
+        raise
+
+
+def _mtl(data: bytes, read_file, notes: list[str]) -> dict[bytes, dict]:
+    """newmtl name -> {"Kd": (r, g, b)?, "map_Kd": file name?}."""
+    mats: dict[bytes, dict] = {}
+    cur = None
+    for raw in data.splitlines():
+        t = raw.strip().split()
+        if not t or t[0].startswith(b"#"):
+            continue
+        key = t[0]
+        if key == b"newmtl":
+            cur = mats.setdefault(b" ".join(t[1:]), {})
+        elif cur is None:
+            continue
+        elif key in (b"Kd", b"Ks") and len(t) >= 4:
+            try:
+                cur[key.decode()] = tuple(float(x) for x in t[1:4])
+            except ValueError:
+                pass
+        elif key == b"Ns" and len(t) >= 2:
+            try:
+                cur["Ns"] = float(t[1])
+            except ValueError:
+                pass
+        elif key == b"map_Kd" and len(t) >= 2:
+            rest, i = t[1:], 0
+            while i < len(rest) and rest[i] in _MAP_OPTIONS:
+                i += 1 + _MAP_OPTIONS[rest[i]]
+            name = raw.strip()[len(b"map_Kd"):].strip()
+            if i:                                   # options first: the name is what follows them
+                name = b" ".join(rest[i:])
+            cur["map_Kd"] = name.decode("utf-8", "replace")
+    return mats
+
+
+def _texture(name: str, read_file, notes: list[str]):
+    from PIL import Image
+
+    try:
+        raw = read_file(name)
+        with Image.open(io.BytesIO(raw)) as im:
+            arr = np.asarray(im.convert("RGBA"), dtype=np.uint8)
+    except FormatError:
+        raise
+    except Exception as e:  # noqa: BLE001 - an unreadable texture: the factor alone, said
+        notes.append(f"texture {name!r} not read ({type(e).__name__}): the colour factor alone is used")
+        return None
+    return arr if arr.ndim == 3 and arr.shape[0] and arr.shape[1] else None
+
+
+def _material(mat: dict | None, read_file, notes, cache: dict):
+    """(factor, image) of a material; (None, None): none (the preset's diffuse)."""
+    if mat is None:
+        return None, None
+    kd = mat.get("Kd")
+    factor = None
+    if kd is not None and all(math.isfinite(v) for v in kd):
+        factor = tuple(min(max(v, 0.0), 1.0) for v in kd)
+    image = None
+    if mat.get("map_Kd"):
+        name = mat["map_Kd"]
+        if name not in cache:
+            cache[name] = _texture(name, read_file, notes)
+        image = cache[name]
+    if factor is None and image is None:
+        return None, None
+    return factor if factor is not None else (1.0, 1.0, 1.0), image
+
+
+def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
+    """One part per material used, as (positions, normals, triangles, (factor, image, uv))."""
+    v_lines, vt_lines, vn_lines = [], [], []
+    v_at, vt_at, vn_at = [], [], []
+    corners: list[int] = []          # (v, vt, vn) per corner, flattened, 1-based, 0: none
+    sizes, face_mtl, face_group, face_line = [], [], [], []
+    mtl_names: dict[bytes, int] = {}
+    groups: dict[bytes, int] = {}
+    libs: list[str] = []
+    mtl, group = -1, 0
+    pending = b""
+    for no, raw in enumerate(data.splitlines(), 1):
+        line = raw.strip()
+        if pending:                                  # the line before ended in a backslash
+            line, pending = pending + b" " + line, b""
+        if line.endswith(b"\\"):
+            pending = line[:-1]
+            continue
+        if not line or line[:1] == b"#":
+            continue
+        head = line.split(None, 1)[0]
+        if head == b"v":
+            v_lines.append(line)
+            v_at.append(no)
+        elif head == b"vn":
+            vn_lines.append(line)
+            vn_at.append(no)
+        elif head == b"vt":
+            vt_lines.append(line)
+            vt_at.append(no)
+        elif head == b"f":
+            toks = line.split()[1:]
+            if len(toks) < 3:
+                continue
+            nv, nt, nn = len(v_lines), len(vt_lines), len(vn_lines)
+            try:
+                for tok in toks:
+                    p = tok.split(b"/")
+                    a = int(p[0])
+                    b = int(p[1]) if len(p) > 1 and p[1] else 0
+                    c = int(p[2]) if len(p) > 2 and p[2] else 0
+                    corners += (a + nv + 1 if a < 0 else a, b + nt + 1 if b < 0 else b, c + nn + 1 if c < 0 else c)
+            except ValueError:
+                raise FormatError(f"line {no}: a face corner that is not a number: "
+                                  f"{line.decode('utf-8', 'replace')[:60]!r}") from None
+            sizes.append(len(toks))
+            face_mtl.append(mtl)
+            face_group.append(group)
+            face_line.append(no)
+        elif head == b"usemtl":
+            mtl = mtl_names.setdefault(line[6:].strip(), len(mtl_names))
+        elif head == b"s":
+            arg = line[1:].strip()
+            group = 0 if arg in (b"off", b"0", b"") else groups.setdefault(arg, len(groups) + 1)
+        elif head == b"mtllib":
+            libs.append(line[6:].strip().decode("utf-8", "replace"))
+    if not sizes:
+        return []
+    pos = _numbers(v_lines, 3, "vertex", v_at)
+    uvs = _numbers(vt_lines, 2, "texture coordinate", vt_at) if vt_lines else np.zeros((0, 2))
+    nrm_in = _numbers(vn_lines, 3, "normal", vn_at) if vn_lines else np.zeros((0, 3))
+    c = np.array(corners, dtype=np.int64).reshape(-1, 3)
+    sizes_a = np.array(sizes, dtype=np.int64)
+    for col, n, what in ((0, len(pos), "vertex"), (1, len(uvs), "texture coordinate"), (2, len(nrm_in), "normal")):
+        lo = 1 if col == 0 else 0
+        bad = (c[:, col] < lo) | (c[:, col] > n)
+        if bad.any():
+            face = int(np.searchsorted(np.cumsum(sizes_a), np.flatnonzero(bad)[0], side="right"))
+            raise FormatError(f"line {face_line[face]}: a face refers to {what} {int(c[bad, col][0])}, "
+                              f"which does not exist (the file has {n} before it)")
+    # fans: polygon with k corners from offset o -> (o, o+i, o+i+1), i = 1..k-2
+    start = np.concatenate([[0], np.cumsum(sizes_a)[:-1]])
+    ntri = sizes_a - 2
+    face_of = np.repeat(np.arange(len(sizes_a)), ntri)
+    i = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri) + 1
+    o = start[face_of]
+    tri_corner = np.stack([o, o + i, o + i + 1], axis=1)                 # into c
+    tri_v = c[tri_corner, 0] - 1
+    fn_raw = np.cross(pos[tri_v[:, 1]] - pos[tri_v[:, 0]], pos[tri_v[:, 2]] - pos[tri_v[:, 0]])
+    tri_group = np.array(face_group, dtype=np.int64)[face_of]
+    # per corner: (v, vt, vn, smoothing group or 0, own triangle or -1)
+    cv, ct, cn = (c[tri_corner, k].reshape(-1) for k in range(3))
+    g = np.repeat(tri_group, 3)
+    flat_tri = np.repeat(np.arange(len(tri_v)), 3)
+    smooth = (cn == 0) & (g > 0)
+    flat = (cn == 0) & (g == 0)
+    key_group = np.where(smooth, g, 0)
+    key_tri = np.where(flat, flat_tri, -1)
+    # smoothed normals: area-weighted sums per (group, position), each face's normal first
+    # turned to the side of the first face there (a double-sided sheet, every face twice
+    # with both windings, keeps one normal per side instead of cancelling to noise)
+    sm_normal = None
+    if smooth.any():
+        sel = np.flatnonzero(smooth)
+        gv, first, inv = np.unique(np.stack([key_group[sel], cv[sel]], 1), axis=0, return_index=True,
+                                   return_inverse=True)
+        inv = inv.reshape(-1)
+        fn_c = fn_raw[sel // 3]
+        side = np.where(np.einsum("ij,ij->i", fn_c, fn_c[first][inv]) < 0, -1.0, 1.0)
+        acc = np.zeros((len(gv), 3))
+        np.add.at(acc, inv, fn_c * side[:, None])
+        sm_normal = np.zeros((len(cv), 3))
+        sm_normal[sel] = acc[inv] * side[:, None]
+        key_group[sel] = 2 * key_group[sel] + (side < 0)
+    mats = {}
+    for lib in libs:
+        try:
+            mats.update(_mtl(read_file(lib), read_file, notes))
+        except FormatError as e:
+            notes.append(f"material file {lib!r} not read ({e}): the preset's diffuse is used")
+    names = {i: n for n, i in mtl_names.items()}
+    tri_mtl = np.array(face_mtl, dtype=np.int64)[face_of]
+    parts, bad_total, cache = [], 0, {}
+    for m in np.unique(tri_mtl):
+        tris = np.flatnonzero(tri_mtl == m)
+        cs = (tris[:, None] * 3 + np.arange(3)).reshape(-1)
+        keys = np.stack([cv[cs], ct[cs], cn[cs], key_group[cs], key_tri[cs]], 1)
+        uniq, first, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+        first = cs[first]
+        vpos = pos[cv[first] - 1]
+        vnrm = np.zeros((len(uniq), 3))
+        has_vn = cn[first] > 0
+        vnrm[has_vn] = nrm_in[cn[first][has_vn] - 1]
+        if sm_normal is not None:
+            is_sm = smooth[first]
+            vnrm[is_sm] = sm_normal[first[is_sm]]
+        is_flat = flat[first]
+        vnrm[is_flat] = face_normals(pos, tri_v)[flat_tri[first[is_flat]]]
+        tri = inv.reshape(-1, 3)
+        factor, image = _material(mats.get(names.get(int(m))), read_file, notes, cache) if m >= 0 else (None, None)
+        extra = []
+        if image is not None:
+            if (ct[first] > 0).all():
+                extra = [uvs[ct[first] - 1]]
+            else:
+                image = None                                  # a texture without coordinates: the factor
+        vpos, vnrm, tri, extra, bad = split_bad_normals(vpos, vnrm, tri, extra, authored=has_vn)
+        bad_total += bad
+        parts.append((vpos, vnrm, tri, (factor, image, extra[0] if extra else None)))
+    if bad_total:
+        notes.append(f"{bad_total:,} normals were zero or not finite: their faces' normals are used there")
+    return parts
