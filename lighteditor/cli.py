@@ -102,6 +102,10 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--aa", action="store_true",
                    help="anti-aliasing: jittered passes against hardware MSAA, time and outline error "
                         "(PRESET, default the shipped three_lights)")
+    b.add_argument("--model", metavar="FILE", help="open a model (glTF, GLB or OBJ): load, BVH and first "
+                   "frames without and with shadows, one JSON line (--write-sphere N writes FILE first)")
+    b.add_argument("--write-sphere", type=int, metavar="N", help="--model: first write FILE as a GLB sphere "
+                   "of about N triangles with authored normals")
     b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
     b.add_argument("--repeats", type=int, default=3, help="suite: repeats of --frames (default 3)")
     b.add_argument("--out-dir", default=".", help="suite/scaling: folder for the table and plots")
@@ -343,9 +347,11 @@ def _check_models(presets) -> None:
             continue
         seen.add(model)
         try:
-            load_mesh(model)
+            mesh = load_mesh(model)
         except ModelError as e:
             raise CliError(f"{path}: scene.model: {e}") from None
+        for note in mesh.notes:
+            print(f"lighteditor: note: {model}: {note}", file=sys.stderr)
 
 
 def turntable(preset, n: int) -> list:
@@ -421,6 +427,8 @@ def _check(args) -> int:
                 mesh = load_mesh(p.model_path())
                 extra = f", model {p.model}: {len(mesh.indices) // 3} triangles"
             print(f"{path}: ok ({len(p.lights)} lights{extra})")
+            for note in mesh.notes if p.scene == "model" else ():
+                print(f"{path}: note: {p.model}: {note}")
         except PresetError as e:
             print(f"lighteditor: {e}", file=sys.stderr)
             bad += 1
@@ -428,6 +436,19 @@ def _check(args) -> int:
             print(f"lighteditor: {path}: scene.model: {e}", file=sys.stderr)
             bad += 1
     return 1 if bad else 0
+
+
+def _bench_model(args) -> int:
+    from . import bench_model
+    from .io.models import ModelError
+
+    if args.write_sphere:
+        bench_model.sphere_glb(args.model, args.write_sphere)
+    try:
+        print(json.dumps(bench_model.model_bench(_renderer().ctx, args.model, args.size)))
+    except ModelError as e:
+        raise CliError(str(e)) from None
+    return 0
 
 
 def _bench(args) -> int:
@@ -443,6 +464,8 @@ def _bench(args) -> int:
         raise CliError(f"--samples must be between 1 and {MAX_SAMPLES}, got {args.samples}")
     if args.aa:
         return _bench_aa(args)
+    if args.model:
+        return _bench_model(args)
     if args.drag:
         return _bench_drag(args)
     if args.suite or args.scaling or args.precision:

@@ -4,6 +4,8 @@
 from __future__ import annotations
 
 import json
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -267,3 +269,38 @@ def test_cast_shadows_format(example_doc):
     example_doc["lights"][1]["cast_shadows"] = "yes"
     with pytest.raises(PresetError, match=r"lights\[1\].cast_shadows"):
         loads(json.dumps(example_doc))
+
+
+# ---- the linear BVH (models over bvh.SAH_LIMIT triangles) --------------------------------
+def test_linear_bvh_is_a_valid_hierarchy():
+    from lighteditor.bench_model import sphere_glb
+    from lighteditor.gpu import bvh
+    from lighteditor.io.models import load_mesh
+
+    with tempfile.TemporaryDirectory() as d:
+        mesh = load_mesh(sphere_glb(Path(d) / "s.glb", 20_000))
+    faces = mesh.indices.reshape(-1, 3).astype(np.int64)
+    tree = bvh.build_linear(mesh.positions, faces)
+    assert sorted(tree.order.tolist()) == list(range(len(faces)))
+    leaves = np.flatnonzero(tree.count > 0)
+    cover = np.zeros(len(faces), int)
+    for a, n in zip(tree.first[leaves], tree.count[leaves]):
+        cover[a:a + n] += 1
+    assert (cover == 1).all() and tree.count.max() <= bvh.LEAF and tree.depth <= bvh.MAX_DEPTH
+    for node in leaves:
+        tri = mesh.positions[faces[tree.order[tree.first[node]:tree.first[node] + tree.count[node]]]].reshape(-1, 3)
+        assert (tri >= tree.lo[node]).all() and (tri <= tree.hi[node]).all()
+    inner = np.flatnonzero(tree.count == 0)
+    for k in (tree.first[inner], tree.first[inner] + 1):
+        assert (tree.lo[k] >= tree.lo[inner]).all() and (tree.hi[k] <= tree.hi[inner]).all()
+
+
+def test_model_shadows_through_the_linear_bvh_match(gl_ctx, model_scene, monkeypatch):
+    from lighteditor.gpu import bvh
+    from lighteditor.gpu.renderer import Renderer
+
+    monkeypatch.setattr(bvh, "SAH_LIMIT", 0)             # this small model through the linear build
+    r = Renderer(gl_ctx)
+    compare(r, load(model_scene), size=(120, 72))
+    assert r.stats.shadow_builds == 1
+

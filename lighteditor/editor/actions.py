@@ -82,7 +82,7 @@ class FileActions:
             p.base_dir = st.path.resolve().parent
         self.frame_scene(parts, record=False)
         st.last_error = ""
-        st.message = f"lighting {Path(path).name}"
+        st.message = "\n".join([f"lighting {Path(path).name}"] + (parts.mesh.notes if parts.mesh else []))
         return True
 
     def import_gltf_dialog(self) -> None:

@@ -1,9 +1,13 @@
 """A bounding-volume hierarchy over a model's triangles, for shadow rays on the GPU
 (shaders/include/shadows.glsl, ``model_blocks``). Numpy only; built once per model.
 
-Split on the longest axis of the triangle centroids where the surface-area heuristic is
-least (a full sweep), at most ``LEAF`` triangles per leaf. Nodes are stored depth-first with a node's two children side by side, so an
-inner node needs only its first child's index. The shader's stack holds 32 entries;
+Up to ``SAH_LIMIT`` triangles: split on the longest axis of the triangle centroids where
+the surface-area heuristic is least (a full sweep), node by node. Larger models (a
+million triangles): a linear BVH, built level by level with whole-array numpy: the
+centroids' 30-bit Morton codes are sorted once, and each node's range splits where its
+codes' highest differing bit changes (the middle where they are all equal). At most
+``LEAF`` triangles per leaf either way. A node's two children are stored side by side, so
+an inner node needs only its first child's index. The shader's stack holds 32 entries;
 the build stops splitting at depth ``MAX_DEPTH`` (a leaf may then hold more triangles).
 """
 
@@ -15,6 +19,7 @@ import numpy as np
 
 LEAF = 4
 MAX_DEPTH = 30
+SAH_LIMIT = 50_000  # triangles; above, the linear BVH (about 20x faster to build at 100,000)
 TEX_WIDTH = 1024    # texels per row of the node and triangle textures (shadow_tex_coord)
 
 
@@ -35,9 +40,12 @@ class BVH:
         return int(depth.max(initial=0))
 
 
-def build(vertices: np.ndarray, faces: np.ndarray) -> BVH:
+def build(vertices: np.ndarray, faces: np.ndarray, sah_limit: int | None = None) -> BVH:
     """``vertices`` (V, 3), ``faces`` (F, 3) int. Boxes are padded by a relative hair so
-    that float32 rounding on the GPU never lets a segment slip between two boxes."""
+    that float32 rounding on the GPU never lets a segment slip between two boxes.
+    ``sah_limit``: the most triangles built with the SAH sweep (default ``SAH_LIMIT``)."""
+    if len(faces) > (SAH_LIMIT if sah_limit is None else sah_limit):
+        return build_linear(vertices, faces)
     tri = vertices[faces].astype(np.float64)                    # (F, 3, 3)
     t_lo, t_hi = tri.min(axis=1), tri.max(axis=1)
     cent = tri.mean(axis=1)
@@ -68,6 +76,76 @@ def build(vertices: np.ndarray, faces: np.ndarray) -> BVH:
         tasks.append((left + 1, a + mid, b, depth + 1))
         tasks.append((left, a, a + mid, depth + 1))
     return BVH(np.array(lo), np.array(hi), np.array(first), np.array(count), order)
+
+
+def _spread(x: np.ndarray) -> np.ndarray:
+    """10-bit integers with two zero bits after each bit (Morton interleaving)."""
+    x = x.astype(np.uint64) & 0x3FF
+    x = (x | (x << 16)) & 0x30000FF
+    x = (x | (x << 8)) & 0x300F00F
+    x = (x | (x << 4)) & 0x30C30C3
+    return (x | (x << 2)) & 0x9249249
+
+
+def build_linear(vertices: np.ndarray, faces: np.ndarray) -> BVH:
+    """The linear BVH (see the module's docstring): one sort, then each level of nodes
+    split at once."""
+    v = np.asarray(vertices)                              # the GPU's float32 vertices: exact bounds
+    a, b, c = v[faces[:, 0]], v[faces[:, 1]], v[faces[:, 2]]
+    t_lo, t_hi = np.minimum(np.minimum(a, b), c), np.maximum(np.maximum(a, b), c)
+    del a, b, c
+    pad = 1e-6 * (1.0 + max(float(np.abs(t_lo).max()), float(np.abs(t_hi).max())))
+    lo_c = np.array([float(t_lo[:, k].min()) for k in range(3)])
+    hi_c = np.array([float(t_hi[:, k].max()) for k in range(3)])
+    scale = 1023.0 / np.maximum(hi_c - lo_c, 1e-300)
+    q = np.clip(((0.5 * (t_lo.astype(np.float64) + t_hi)) - lo_c) * scale, 0, 1023).astype(np.int64)
+    codes = (_spread(q[:, 0]) << 2) | (_spread(q[:, 1]) << 1) | _spread(q[:, 2])
+    order = np.argsort(codes, kind="stable")
+    codes = codes[order].astype(np.int64)
+    n = len(faces)
+    # the frontier: each node's range [a, b) of ``order``, and its id; ``levels`` keeps the ids
+    a, b, ids, next_id, depth = np.zeros(1, np.int64), np.array([n], np.int64), np.zeros(1, np.int64), 1, 0
+    first_all = np.zeros(2 * n + 1, np.int64)
+    count_all = np.zeros(2 * n + 1, np.int64)
+    count_all[0] = n
+    levels = [ids]
+    while len(ids):
+        split = (b - a > LEAF) & (depth < MAX_DEPTH)
+        leaf = ~split
+        first_all[ids[leaf]] = a[leaf]
+        count_all[ids[leaf]] = b[leaf] - a[leaf]
+        a, b, ids = a[split], b[split], ids[split]
+        if not len(ids):
+            break
+        x = codes[a] ^ codes[b - 1]
+        same = x == 0
+        bit = np.where(same, 0, np.floor(np.log2(np.maximum(x, 1))).astype(np.int64))
+        target = (codes[b - 1] >> bit) << bit
+        mid = np.searchsorted(codes, target, side="left")
+        mid = np.where(same | (mid <= a) | (mid >= b), (a + b) // 2, mid)
+        kids = next_id + 2 * np.arange(len(ids))
+        next_id += 2 * len(ids)
+        first_all[ids] = kids
+        count_all[ids] = 0
+        a, b, ids = np.concatenate([a, mid]), np.concatenate([mid, b]), np.concatenate([kids, kids + 1])
+        depth += 1
+        levels.append(ids)
+    total = next_id
+    first_all, count_all = first_all[:total], count_all[:total]
+    lo = np.empty((total, 3))
+    hi = np.empty((total, 3))
+    leaves = np.flatnonzero(count_all > 0)
+    by_start = leaves[np.argsort(first_all[leaves])]
+    starts = first_all[by_start]
+    for k in range(3):                            # one contiguous column at a time (fast reduceat)
+        lo[by_start, k] = np.minimum.reduceat(np.ascontiguousarray(t_lo[:, k])[order], starts)
+        hi[by_start, k] = np.maximum.reduceat(np.ascontiguousarray(t_hi[:, k])[order], starts)
+    for ids in reversed(levels):                  # inner nodes, deepest first
+        inner = ids[count_all[ids] == 0]
+        k = first_all[inner]
+        lo[inner] = np.minimum(lo[k], lo[k + 1])
+        hi[inner] = np.maximum(hi[k], hi[k + 1])
+    return BVH(lo - pad, hi + pad, first_all, count_all, order)
 
 
 def _area(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -110,11 +188,12 @@ def triangle_texels(bvh: BVH, vertices: np.ndarray, faces: np.ndarray, origin) -
     """RGBA32F texels, 3 per stored triangle: (v0 - origin, face id), (v1 - v0), (v2 - v0),
     with the edges taken in float64 from the float32 vertices the mesh draws."""
     o = np.asarray(origin, dtype=np.float64)
-    tri = vertices[faces[bvh.order]].astype(np.float64)
-    n = len(tri)
+    f = faces[bvh.order]
+    v0 = vertices[f[:, 0]].astype(np.float64)
+    n = len(f)
     out = np.zeros((_rows(3 * n) * TEX_WIDTH, 4), np.float32)
-    out[0:3 * n:3, :3] = tri[:, 0] - o
+    out[0:3 * n:3, :3] = v0 - o
     out[0:3 * n:3, 3] = bvh.order
-    out[1:3 * n:3, :3] = tri[:, 1] - tri[:, 0]
-    out[2:3 * n:3, :3] = tri[:, 2] - tri[:, 0]
+    out[1:3 * n:3, :3] = vertices[f[:, 1]] - v0
+    out[2:3 * n:3, :3] = vertices[f[:, 2]] - v0
     return out

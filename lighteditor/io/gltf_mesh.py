@@ -27,7 +27,7 @@ import numpy as np
 from ..scene.presets import one_line
 from .gltf_check import CHUNK_JSON, glb_json_chunk
 from .mesh_common import FormatError as _Bad
-from .mesh_common import split_bad_normals
+from .mesh_common import bad_normals_note, split_bad_normals
 
 __all__ = ["gltf_parts"]
 
@@ -327,7 +327,7 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
         raise _Bad(f"not a glTF this reader understands ({one_line(type(e).__name__ + ': ' + str(e), 120)})") \
             from None
     if bad_normals:
-        notes.append(f"{bad_normals:,} normals were zero or not finite: their faces' normals are used there")
+        notes.append(bad_normals_note(bad_normals))
     if skipped:
         notes.append(f"{skipped} primitives of points or lines are not drawn")
     return parts

@@ -5,11 +5,16 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["FormatError", "face_normals", "split_bad_normals"]
+__all__ = ["FormatError", "bad_normals_note", "face_normals", "split_bad_normals"]
 
 
 class FormatError(Exception):
     """A problem in a model file, with where in it; load_mesh prefixes the file."""
+
+
+def bad_normals_note(n: int) -> str:
+    return (f"{n:,} normal{'s were' if n != 1 else ' was'} zero or not finite: "
+            f"{'their faces' if n != 1 else 'its face'}' normal{'s are' if n != 1 else ' is'} used there")
 
 
 def face_normals(pos: np.ndarray, tri: np.ndarray) -> np.ndarray:
@@ -25,12 +30,12 @@ def split_bad_normals(pos, nrm, tri, extra: list[np.ndarray], authored: np.ndarr
     or not finite a vertex of its own with its face's normal. ``extra``: other per-vertex
     arrays (uvs) carried along. Returns (pos, nrm, tri, extra, number of bad normals among
     the ``authored`` vertices: those whose normal the file wrote; default all)."""
-    fn = face_normals(pos, tri)
     if nrm is None:
         corners = tri.reshape(-1)
         out = [a[corners] for a in extra]
-        return pos[corners], np.repeat(fn, 3, axis=0), np.arange(len(corners)).reshape(-1, 3), out, 0
-    length = np.linalg.norm(nrm, axis=1)
+        return (pos[corners], np.repeat(face_normals(pos, tri), 3, axis=0), np.arange(len(corners)).reshape(-1, 3),
+                out, 0)
+    length = np.sqrt(np.einsum("ij,ij->i", nrm, nrm))
     bad = ~(np.isfinite(length) & (length > 1e-30))
     if not bad.any():
         return pos, nrm / length[:, None], tri, extra, 0
@@ -39,7 +44,7 @@ def split_bad_normals(pos, nrm, tri, extra: list[np.ndarray], authored: np.ndarr
     which = np.flatnonzero(bad[flat])                 # corners on a bad vertex
     new = len(pos) + np.arange(len(which))
     pos = np.concatenate([pos, pos[flat[which]]])
-    nrm = np.concatenate([nrm, fn[which // 3]])
+    nrm = np.concatenate([nrm, face_normals(pos, tri[which // 3])])
     extra = [np.concatenate([a, a[flat[which]]]) for a in extra]
     flat = flat.copy()
     flat[which] = new

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from .mesh_common import FormatError, face_normals, split_bad_normals
+from .mesh_common import FormatError, bad_normals_note, face_normals, split_bad_normals
 
 __all__ = ["obj_parts"]
 
@@ -261,5 +261,5 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
         bad_total += bad
         parts.append((vpos, vnrm, tri, (factor, image, extra[0] if extra else None)))
     if bad_total:
-        notes.append(f"{bad_total:,} normals were zero or not finite: their faces' normals are used there")
+        notes.append(bad_normals_note(bad_total))
     return parts

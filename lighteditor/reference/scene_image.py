@@ -132,20 +132,59 @@ def _fold_lines(hits: Hits, width: int) -> np.ndarray:
     return out
 
 
+def _creases(hits: Hits, geom: Geometry) -> np.ndarray:
+    """Pixels next to a crease of the model (an edge its normals do not share: flat faces,
+    authored hard edges), where a pixel centre on the edge itself may take either face:
+    neighbours on different faces whose second face's normals, interpolated at the first
+    pixel's point, differ from its own normal."""
+    out = np.zeros(hits.obj.shape, bool)
+    if geom is None or geom.faces is None:
+        return out
+    V, Nv, F = geom.vertices, geom.normals, geom.faces
+    for axis in (0, 1):
+        a = [slice(None)] * 2
+        b = [slice(None)] * 2
+        a[axis], b[axis] = slice(1, None), slice(None, -1)
+        fa, fb = hits.face[tuple(a)], hits.face[tuple(b)]
+        pick = (fa >= 0) & (fb >= 0) & (fa != fb)
+        if not pick.any():
+            continue
+        P = hits.P[tuple(a)][pick]
+        tri = F[fb[pick]]
+        v0, v1, v2 = V[tri[:, 0]], V[tri[:, 1]], V[tri[:, 2]]
+        e1, e2, d = v1 - v0, v2 - v0, P - v0
+        d11, d12, d22 = _dot(e1, e1), _dot(e1, e2), _dot(e2, e2)
+        d1, d2 = _dot(d, e1), _dot(d, e2)
+        den = d11 * d22 - d12 * d12
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = (d22 * d1 - d12 * d2) / den
+            v = (d11 * d2 - d12 * d1) / den
+            n = (1 - u - v)[:, None] * Nv[tri[:, 0]] + u[:, None] * Nv[tri[:, 1]] + v[:, None] * Nv[tri[:, 2]]
+            n /= np.linalg.norm(n, axis=-1, keepdims=True)
+        jump = ~(np.abs(n - hits.N[tuple(a)][pick]).max(axis=-1) < 1e-3)
+        hit = np.zeros(pick.shape, bool)
+        hit[pick] = jump
+        out[tuple(a)] |= hit
+        out[tuple(b)] |= hit
+    return out
+
+
 def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shadows: bool = True,
-                 margin_px: int = 2) -> SceneImage:
+                 margin_px: int = 2, geometry: Geometry | None = None) -> SceneImage:
     """Ray-cast the whole scene (floor, boxes, spheres or the model) with shadow rays.
 
     With one sample: ``reliable`` excludes pixels within ``margin_px`` of an object's
-    outline, of a shadow's boundary and of a hard spot edge, and where the model itself is
-    discontinuous (see ``_discontinuities``). With several, ``linear`` is the mean over
+    outline, of a shadow's boundary and of a hard spot edge, where the model itself is
+    discontinuous (see ``_discontinuities``), and next to a crease (``_creases``). With several, ``linear`` is the mean over
     the same sample positions as the renderer (lighteditor/scene/samples.py) of the clamped
     radiance, and ``reliable`` excludes only pixels where a sample lies within 0.02 px of
     an outline, a shadow boundary or a crease of the model (where its normal jumps), or on
-    a discontinuity (outlines themselves are compared)."""
+    a discontinuity (outlines themselves are compared). ``geometry``: what the rays meet,
+    where the caller read the model itself (:meth:`Geometry.of_triangles`); by default the
+    preset's scene or model file."""
     from ..scene.samples import sample_offsets
 
-    geom = Geometry.of(preset)
+    geom = geometry if geometry is not None else Geometry.of(preset)
     shadow_geom = geom if shadows else None
     offsets = sample_offsets(samples)
     acc = np.zeros((height, width, 3))
@@ -159,7 +198,7 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
         if samples == 1:
             ident = np.stack([hits.obj] + [b for b in bits], axis=-1)
             edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)
-            reliable = ~_dilate(edge | bad, margin_px)
+            reliable = ~_dilate(edge | bad, margin_px) & ~_creases(hits, geom)
             covered = hits.obj >= 0
             return SceneImage(linear, covered, reliable, preset.encoding, 1)
         acc += np.clip(linear, 0.0, 1.0)

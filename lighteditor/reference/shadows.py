@@ -42,11 +42,18 @@ class Geometry:
         from ..io.models import load_mesh
 
         mesh = load_mesh(preset.model_path())
-        faces = mesh.indices.reshape(-1, 3).astype(np.int64)
-        lo, hi = mesh.bounds
+        return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh)
+
+    @classmethod
+    def of_triangles(cls, vertices, normals, faces, mesh=None) -> Geometry:
+        """A model given by its triangles (world space): tests build it from their own
+        reading of a file, so that the reference does not share the loader it checks.
+        ``mesh``: the models.Mesh whose own colours model_kd reads (None: the preset's)."""
+        vertices = np.asarray(vertices, dtype=np.float64)
+        faces = np.asarray(faces).reshape(-1, 3).astype(np.int64)
+        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
         eps = 1e-5 * float(np.linalg.norm(hi - lo) + 1e-30)
-        vertices = mesh.positions.astype(np.float64)
-        return cls(vertices=vertices, normals=mesh.normals.astype(np.float64), faces=faces, model_eps=eps,
+        return cls(vertices=vertices, normals=np.asarray(normals, dtype=np.float64), faces=faces, model_eps=eps,
                    tree=TriangleTree(vertices, faces), mesh=mesh)
 
 

@@ -1,0 +1,99 @@
+"""Benchmarks of opening a user's model (``lighteditor bench --model FILE``): reading the
+file, building the shadow hierarchy, and the first frames without and with a shadow-
+casting light, each timed on its own (a cold read: the loader's cache is emptied first).
+``sphere_glb`` writes a test model of any size (a UV sphere with authored normals)."""
+
+from __future__ import annotations
+
+import json
+import math
+import struct
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .gpu import shadows as shadows_mod
+from .gpu.renderer import Renderer
+from .io import models
+from .scene.lights import AmbientLight, Camera, DirectionalLight, Preset
+
+__all__ = ["model_bench", "sphere_glb"]
+
+
+def sphere_glb(path: str | Path, triangles: int) -> Path:
+    """A GLB of a UV sphere of about ``triangles`` triangles (radius 1, exact normals
+    authored, indexed), written with numpy and struct only."""
+    n_lon = max(4, int(round(math.sqrt(triangles))))
+    n_lat = max(2, int(round(triangles / (2 * n_lon))))
+    th = np.linspace(0.0, math.pi, n_lat + 1)
+    ph = np.linspace(0.0, 2 * math.pi, n_lon + 1)
+    t, p = np.meshgrid(th, ph, indexing="ij")
+    pos = np.stack([np.sin(t) * np.cos(p), np.cos(t), np.sin(t) * np.sin(p)], -1).reshape(-1, 3).astype("<f4")
+    i, j = np.meshgrid(np.arange(n_lat), np.arange(n_lon), indexing="ij")
+    a = (i * (n_lon + 1) + j).reshape(-1)
+    b = a + n_lon + 1
+    idx = np.stack([a, a + 1, b, a + 1, b + 1, b], -1).reshape(-1).astype("<u4")
+    blob = pos.tobytes() + pos.tobytes() + idx.tobytes()
+    n = len(pos)
+    doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+           "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
+           "accessors": [{"bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3",
+                          "min": [-1, -1, -1], "max": [1, 1, 1]},
+                         {"bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3"},
+                         {"bufferView": 2, "componentType": 5125, "count": len(idx), "type": "SCALAR"}],
+           "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 12 * n},
+                           {"buffer": 0, "byteOffset": 12 * n, "byteLength": 12 * n},
+                           {"buffer": 0, "byteOffset": 24 * n, "byteLength": 4 * len(idx)}],
+           "buffers": [{"byteLength": len(blob)}]}
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    blob += b"\0" * (-len(blob) % 4)
+    body = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(blob), 0x004E4942) + blob
+    out = Path(path)
+    out.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+    return out
+
+
+def _preset(path: Path, mesh, shadows: bool) -> Preset:
+    lo, hi = mesh.bounds
+    c = 0.5 * (lo + hi)
+    r = 0.5 * float(np.linalg.norm(hi - lo))
+    eye = c + 2.5 * r * np.array([0.5, 0.45, 0.74])
+    return Preset(scene="model", model=str(path.resolve()),
+                  camera=Camera(position=tuple(eye), target=tuple(c), near=r / 100, far=r * 100),
+                  lights=[AmbientLight(color=(0.05, 0.05, 0.05)),
+                          DirectionalLight(color=(0.8, 0.8, 0.8), direction=(-0.3, -1.0, -0.5),
+                                           cast_shadows=shadows)])
+
+
+def model_bench(ctx, path: str | Path, size: tuple[int, int]) -> dict:
+    """One JSON-ready row: ``load_ms`` (read and check the file), ``first_frame_ms`` (GPU
+    geometry, draw, read back; no shadows), ``open_ms`` (the two), ``bvh_ms`` (the shadow
+    hierarchy and its textures) and ``first_shadow_frame_ms`` (the first frame with a
+    shadow-casting light, the hierarchy included), wall clock around ``ctx.finish()``."""
+    p = Path(path)
+    models._CACHE.clear()
+    t0 = time.perf_counter()
+    mesh = models.load_mesh(p)
+    load = time.perf_counter() - t0
+    r = Renderer(ctx)
+    t0 = time.perf_counter()
+    r.render_image(_preset(p, mesh, False), size)
+    r.finish()
+    first = time.perf_counter() - t0
+    parts = r.scene_parts(_preset(p, mesh, False))
+    t0 = time.perf_counter()
+    shadows_mod.model_textures(ctx, parts)
+    ctx.finish()
+    bvh = time.perf_counter() - t0
+    parts.shadow_tex = None                      # built again inside the timed shadow frame
+    t0 = time.perf_counter()
+    r.render_image(_preset(p, mesh, True), size)
+    r.finish()
+    shadow_frame = time.perf_counter() - t0
+    return {"model": str(p), "triangles": len(mesh.indices) // 3, "vertices": len(mesh.positions),
+            "load_ms": round(1000 * load, 1), "first_frame_ms": round(1000 * first, 1),
+            "open_ms": round(1000 * (load + first), 1), "bvh_ms": round(1000 * bvh, 1),
+            "first_shadow_frame_ms": round(1000 * shadow_frame, 1), "size": list(size),
+            "renderer": ctx.info["GL_RENDERER"]}
