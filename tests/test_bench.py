@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from lighteditor.cli import main
 
 
@@ -35,3 +37,16 @@ def test_bench_needs_a_preset_or_a_suite(capsys):
     assert "bench needs a PRESET" in capsys.readouterr().err
     assert main(["bench", "x.json", "--budget", "0"]) == 1
     assert "--budget must be > 0" in capsys.readouterr().err
+
+
+def test_bench_model_prints_its_timings(tmp_path, capsys):
+    from lighteditor.cli import main
+
+    model = tmp_path / "sphere.glb"
+    assert main(["bench", "--model", str(model), "--write-sphere", "3000", "--size", "64x48"]) == 0
+    row = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert 2500 <= row["triangles"] <= 3500
+    for key in ("load_ms", "first_frame_ms", "open_ms", "bvh_ms", "first_shadow_frame_ms"):
+        assert row[key] > 0
+    assert row["open_ms"] == pytest.approx(row["load_ms"] + row["first_frame_ms"], abs=0.2)
+    assert main(["bench", "--model", str(tmp_path / "missing.glb")]) == 1

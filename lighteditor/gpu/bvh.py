@@ -101,12 +101,13 @@ def build_linear(vertices: np.ndarray, faces: np.ndarray) -> BVH:
     q = np.clip(((0.5 * (t_lo.astype(np.float64) + t_hi)) - lo_c) * scale, 0, 1023).astype(np.int64)
     codes = (_spread(q[:, 0]) << 2) | (_spread(q[:, 1]) << 1) | _spread(q[:, 2])
     order = np.argsort(codes, kind="stable")
-    codes = codes[order].astype(np.int64)
+    codes = codes[order].astype(np.int32)                 # 30 bits
     n = len(faces)
     # the frontier: each node's range [a, b) of ``order``, and its id; ``levels`` keeps the ids
-    a, b, ids, next_id, depth = np.zeros(1, np.int64), np.array([n], np.int64), np.zeros(1, np.int64), 1, 0
-    first_all = np.zeros(2 * n + 1, np.int64)
-    count_all = np.zeros(2 * n + 1, np.int64)
+    i32 = np.int32 if 2 * n + 1 < 2**31 else np.int64
+    a, b, ids, next_id, depth = np.zeros(1, i32), np.array([n], i32), np.zeros(1, i32), 1, 0
+    first_all = np.zeros(2 * n + 1, i32)
+    count_all = np.zeros(2 * n + 1, i32)
     count_all[0] = n
     levels = [ids]
     while len(ids):
@@ -119,11 +120,11 @@ def build_linear(vertices: np.ndarray, faces: np.ndarray) -> BVH:
             break
         x = codes[a] ^ codes[b - 1]
         same = x == 0
-        bit = np.where(same, 0, np.floor(np.log2(np.maximum(x, 1))).astype(np.int64))
+        bit = np.where(same, 0, np.floor(np.log2(np.maximum(x, 1)))).astype(np.int32)
         target = (codes[b - 1] >> bit) << bit
-        mid = np.searchsorted(codes, target, side="left")
+        mid = np.searchsorted(codes, target, side="left").astype(i32)
         mid = np.where(same | (mid <= a) | (mid >= b), (a + b) // 2, mid)
-        kids = next_id + 2 * np.arange(len(ids))
+        kids = (next_id + 2 * np.arange(len(ids))).astype(i32)
         next_id += 2 * len(ids)
         first_all[ids] = kids
         count_all[ids] = 0
@@ -145,7 +146,7 @@ def build_linear(vertices: np.ndarray, faces: np.ndarray) -> BVH:
         k = first_all[inner]
         lo[inner] = np.minimum(lo[k], lo[k + 1])
         hi[inner] = np.maximum(hi[k], hi[k + 1])
-    return BVH(lo - pad, hi + pad, first_all, count_all, order)
+    return BVH(lo - pad, hi + pad, first_all.astype(np.int64), count_all.astype(np.int64), order)
 
 
 def _area(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -189,11 +190,13 @@ def triangle_texels(bvh: BVH, vertices: np.ndarray, faces: np.ndarray, origin) -
     with the edges taken in float64 from the float32 vertices the mesh draws."""
     o = np.asarray(origin, dtype=np.float64)
     f = faces[bvh.order]
-    v0 = vertices[f[:, 0]].astype(np.float64)
+    v = np.asarray(vertices)
+    v0 = v[f[:, 0]]
     n = len(f)
     out = np.zeros((_rows(3 * n) * TEX_WIDTH, 4), np.float32)
     out[0:3 * n:3, :3] = v0 - o
     out[0:3 * n:3, 3] = bvh.order
-    out[1:3 * n:3, :3] = vertices[f[:, 1]] - v0
-    out[2:3 * n:3, :3] = vertices[f[:, 2]] - v0
+    # float32 - float32 rounds the exact difference once: the same as float64 then float32
+    out[1:3 * n:3, :3] = v[f[:, 1]] - v0
+    out[2:3 * n:3, :3] = v[f[:, 2]] - v0
     return out

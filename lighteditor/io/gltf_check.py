@@ -1,6 +1,6 @@
 """Structural checks of a glTF 2.0 document before any library walks it.
 
-Both the model loader (trimesh) and the light importer (pygltflib) read glTF; neither
+Both the model reader (gltf_mesh.py) and the light importer (pygltflib) read glTF; neither
 says clearly what is wrong with an empty or truncated GLB, and a node graph whose
 children form a cycle can send a walker round forever. :func:`read_document` parses the
 JSON (of a ``.gltf``, or the first chunk of a ``.glb``) and :func:`check_document`
