@@ -17,15 +17,18 @@ out vec3 v_normal;
 in vec3 in_kd;              // the mesh's base colour factor (linear)
 in vec2 in_uv;
 in ivec4 in_tex;            // first texel, width, height (0: no texture), 1: own colour
+in vec4 in_spec;            // the mesh's own ks (rgb) and exponent (w); -1: the preset's
 out vec3 v_kd;
 out vec2 v_uv;
 flat out ivec4 v_tex;
+flat out vec4 v_spec;
 #endif
 void main() {
 #if VERTEX_KD
     v_kd = in_kd;
     v_uv = in_uv;
     v_tex = in_tex;
+    v_spec = in_spec;
 #endif
     vec4 p = u_model_rel * vec4(in_position, 1.0);
     v_pos = p.xyz;
@@ -46,6 +49,7 @@ in vec3 v_normal;
 in vec3 v_kd;
 in vec2 v_uv;
 flat in ivec4 v_tex;
+flat in vec4 v_spec;
 #endif
 layout(location = 0) out vec4 f_color;
 #if GBUFFER
@@ -55,6 +59,7 @@ layout(location = 1) out vec4 f_pos;      // xyz: P (origin-relative), w: occlud
 layout(location = 2) out vec4 f_normal;   // xyz: unit N, w: model face + 2 (1: none)
 #if VERTEX_KD
 layout(location = 3) out vec4 f_kd;       // rgb: this fragment's kd (the model's own colours only)
+layout(location = 4) out vec4 f_spec;     // the mesh's own ks and exponent, as model_specular reads them
 #endif
 #if !SHADOWS
 uniform int u_self;
@@ -96,8 +101,11 @@ void main() {
     vec3 N;
 #if VERTEX_KD
     g_kd = model_kd(v_kd, v_uv, v_tex);
+    model_specular(v_spec);
 #else
     g_kd = u_kd;
+    g_ks = u_ks;
+    g_shininess = u_shininess;
 #endif
 #if SHADOWS || GBUFFER
     int face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
@@ -126,6 +134,7 @@ void main() {
     f_normal = vec4(N, float(face) + 2.0);
 #if VERTEX_KD
     f_kd = vec4(g_kd, 1.0);
+    f_spec = v_spec;
 #endif
 #endif
 }

@@ -1,7 +1,7 @@
 #version 330 core
 // Incremental relighting (lighteditor/gpu/relight.py): C = B + the one edited light, per pixel
 // of the scissor, from the deep framebuffer that the pass of all the other lights (B)
-// wrote: P, N, kd and the surface's ids. The light is shaded by the same functions as in
+// wrote: P, N, kd, ks and the exponent, and the surface's ids. The light is shaded by the same functions as in
 // phong.glsl (include/light_terms.glsl), shadows included, so C is what one pass of all
 // the lights would give, up to the order of the float sum.
 
@@ -16,7 +16,9 @@ uniform sampler2D u_base;      // B: radiance of every other light
 uniform sampler2D u_gpos;      // xyz: P, w: occluder id + 2 (1: background)
 uniform sampler2D u_gnormal;   // xyz: N, w: model face + 2
 #if VERTEX_KD
+#include "include/model_specular.glsl"
 uniform sampler2D u_gkd;       // rgb: kd per pixel (the model's own colours)
+uniform sampler2D u_gspec;     // the model's own ks and exponent per pixel (model_specular)
 #endif
 out vec4 f_color;
 void main() {
@@ -32,8 +34,11 @@ void main() {
     vec3 N = gn.xyz;
 #if VERTEX_KD
     g_kd = texelFetch(u_gkd, px, 0).rgb;
+    model_specular(texelFetch(u_gspec, px, 0));
 #else
     g_kd = u_kd;
+    g_ks = u_ks;
+    g_shininess = u_shininess;
 #endif
 #if SHADOWS
     g_self = int(gp.w) - 2;

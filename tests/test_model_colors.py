@@ -67,6 +67,8 @@ def folder(tmp_path_factory):
     for m in doc.materials:
         q = np.asarray(m.pbrMetallicRoughness.baseColorFactor[:3])
         m.pbrMetallicRoughness.baseColorFactor = [*(GREEN if abs(q[0] - GREEN[0]) < 0.01 else RED), 1.0]
+        m.pbrMetallicRoughness.metallicFactor = 0.0      # dielectrics (trimesh leaves glTF's default, metal)
+        m.pbrMetallicRoughness.roughnessFactor = 0.5
     doc.save(str(f / "two.glb"))
     # OBJ + MTL: the same two meshes by material, Kd
     ground.visual = trimesh.visual.ColorVisuals(ground)
@@ -99,6 +101,10 @@ def folder(tmp_path_factory):
     half.visual = trimesh.visual.TextureVisuals(
         material=trimesh.visual.material.PBRMaterial(baseColorFactor=[0.2, 0.4, 0.9, 1.0]))
     trimesh.Scene([bare_ground, half]).export(f / "half.glb")
+    doc = pygltflib.GLTF2().load(str(f / "half.glb"))
+    for m in doc.materials:
+        m.pbrMetallicRoughness.metallicFactor = 0.0
+    doc.save(str(f / "half.glb"))
     return f
 
 

@@ -366,9 +366,9 @@ def _material(state: EditorState) -> None:
     changed, own = imgui.checkbox("model's own colours", m.model_colors)
     RECTS["model_colors"] = _rect()
     if imgui.is_item_hovered():
-        imgui.set_tooltip("a model's meshes take their own base colour as diffuse\n"
-                          "(glTF baseColorFactor/Texture, OBJ Kd/map_Kd; format v2);\n"
-                          "meshes without a material keep the diffuse above")
+        imgui.set_tooltip("a model's meshes take their own material (format v2):\n"
+                          "OBJ Kd/map_Kd, Ks, Ns; glTF base colour and metallic-roughness\n"
+                          "mapped to Phong; what a mesh lacks comes from the values above")
     if changed:
         state.edit("model's own colours" if own else "preset diffuse").material.model_colors = own
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))

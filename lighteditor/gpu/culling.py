@@ -213,14 +213,16 @@ def _kd(material: Material, kd_range) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, shadows: bool = False,
-            kd_range=None):
+            kd_range=None, ks_hi=None):
     """Scalar upper and lower bounds (L, P) of each light's contribution over each piece:
     upper = the largest channel, lower = the smallest channel (both conservative). A light
     that casts shadows (with ``shadows``) may be blocked anywhere: its lower bound is 0.
     ``kd_range``: (smallest, largest) kd per channel where kd varies over the surfaces
-    (upper bounds take the largest, lower bounds the smallest)."""
+    (upper bounds take the largest, lower bounds the smallest). ``ks_hi``: the largest ks
+    per channel where it varies (a model's own specular; a model's piece is not flat, so its
+    specular bound does not use the exponent)."""
     kd_lo, kd = _kd(material, kd_range)
-    ks = np.asarray(material.specular, dtype=np.float64)
+    ks = np.asarray(material.specular if ks_hi is None else ks_hi, dtype=np.float64)
     pos = np.array([x.position for x in group], dtype=np.float64)
     rad = np.array([np.multiply(x.color, x.intensity) for x in group], dtype=np.float64)
     att = np.array([(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic)
@@ -260,7 +262,7 @@ class Culler:
 
     def cull(self, lights, material: Material, encoding: str, pieces: Pieces,
              budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None,
-             shadows: bool = False, kd_range=None) -> LightLists:
+             shadows: bool = False, kd_range=None, ks_hi=None) -> LightLists:
         """Light lists per piece that keep the output within ``budget`` steps of 8 bits.
         ``kd_range``: (smallest, largest) kd per channel when the surfaces' kd varies (a
         model's own colours; None: ``material.diffuse`` everywhere).
@@ -273,7 +275,8 @@ class Culler:
         eye = None if eye is None else np.asarray(eye, dtype=np.float64)
         kd_lo, kd_hi = _kd(material, kd_range)
         context = (id(pieces), visible.tobytes(), tuple(material.diffuse), tuple(material.specular),
-                   material.shininess, None if eye is None else tuple(eye), kd_lo.tobytes(), kd_hi.tobytes())
+                   material.shininess, None if eye is None else tuple(eye), kd_lo.tobytes(), kd_hi.tobytes(),
+                   None if ks_hi is None else np.asarray(ks_hi, dtype=np.float64).tobytes())
         if context != self._context:
             self._context, self._rows = context, {}
         sub = Pieces(pieces.lo[visible], pieces.hi[visible], pieces.normal[visible])
@@ -293,7 +296,7 @@ class Culler:
             missing = [i for i, k in enumerate(keys) if k not in self._rows]
             if missing:
                 up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat, shadows,
-                                  kd_range)
+                                  kd_range, ks_hi)
                 for j, i in enumerate(missing):
                     self._rows[keys[i]] = (up[j].astype(np.float32), low[j].astype(np.float32))
             ups += [self._rows[k][0] for k in keys]
@@ -330,15 +333,16 @@ class OneLightBounds:
     cone), with everything that does not depend on the light computed once per set of
     pieces, material and eye, so an edit costs a few dozen array operations."""
 
-    def __init__(self, pieces: Pieces, material: Material, eye, kd_hi=None) -> None:
-        """``kd_hi``: the largest kd per channel where it varies (a model's own colours)."""
+    def __init__(self, pieces: Pieces, material: Material, eye, kd_hi=None, ks_hi=None) -> None:
+        """``kd_hi``, ``ks_hi``: the largest kd and ks per channel where they vary (a model's
+        own colours and specular)."""
         self.pieces = pieces
         self.lo, self.hi, self.n = pieces.lo, pieces.hi, pieces.normal
         self.flat = np.any(self.n != 0, axis=1)
         self.hi_dot = np.sum(np.where(self.n > 0, self.n * self.lo, self.n * self.hi), axis=1)
         self.c, self.r = pieces.centre, pieces.radius
         self.kd = np.asarray(material.diffuse if kd_hi is None else kd_hi, dtype=np.float64)
-        self.ks = np.asarray(material.specular, dtype=np.float64)
+        self.ks = np.asarray(material.specular if ks_hi is None else ks_hi, dtype=np.float64)
         self.shininess = material.shininess
         ev = np.asarray(eye, dtype=np.float64)[None, :] - self.c
         self.v_axis, self.v_half = _cone_of(ev, np.linalg.norm(ev, axis=1), self.r)

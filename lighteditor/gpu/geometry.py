@@ -18,7 +18,7 @@ from ..scene.lights import Preset
 from .context import RenderError
 from .culling import Pieces, floor_grid
 
-__all__ = ["DrawItem", "SceneParts", "builtin_parts", "kd_range", "model_parts", "model_shadow_eps",
+__all__ = ["DrawItem", "SceneParts", "builtin_parts", "kd_range", "ks_bound", "model_parts", "model_shadow_eps",
            "scene_key", "vertex_kd"]
 
 
@@ -97,6 +97,7 @@ def model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
     if mesh.colors is not None:               # the model's own colours (drawn with VERTEX_KD)
         vao.buffer(np.hstack([mesh.colors, mesh.uvs]).astype("f4"), "3f 2f", ["in_kd", "in_uv"])
         vao.buffer(np.ascontiguousarray(mesh.tex, dtype="i4"), "4i", ["in_tex"])
+        vao.buffer(np.ascontiguousarray(mesh.spec, dtype="f4"), "4f", ["in_spec"])
         texels = texel_texture(ctx, mesh.texels)
     vao.index_buffer(mesh.indices, index_element_size=4)
     lo, hi = mesh.bounds
@@ -134,6 +135,14 @@ def kd_range(preset: Preset, parts: SceneParts) -> tuple[np.ndarray, np.ndarray]
     if not vertex_kd(preset, parts):
         return None
     return parts.mesh.kd_bounds(preset.material.diffuse)
+
+
+def ks_bound(preset: Preset, parts: SceneParts) -> np.ndarray | None:
+    """The largest ks per channel where the model's own specular is drawn, else None
+    (every surface takes ``material.specular``): what the culling bounds use."""
+    if not vertex_kd(preset, parts):
+        return None
+    return parts.mesh.ks_bound(preset.material.specular)
 
 
 def model_shadow_eps(lo, hi) -> float:

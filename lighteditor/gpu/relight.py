@@ -132,13 +132,14 @@ class Relighter:
         from .passes import float_texture
 
         ctx = self.ctx
-        base, gpos, gnormal, shown, gkd = (float_texture(ctx, size) for _ in range(5))
+        base, gpos, gnormal, shown, gkd, gspec = (float_texture(ctx, size) for _ in range(6))
         depth = ctx.depth_renderbuffer(size)
         fbo_b = ctx.framebuffer(color_attachments=[base, gpos, gnormal], depth_attachment=depth)
-        self._fbo_b_kd = ctx.framebuffer(color_attachments=[base, gpos, gnormal, gkd], depth_attachment=depth)
+        self._fbo_b_kd = ctx.framebuffer(color_attachments=[base, gpos, gnormal, gkd, gspec],
+                                         depth_attachment=depth)
         fbo_c = ctx.framebuffer(color_attachments=[shown])
         self._base_only = ctx.framebuffer(color_attachments=[base])   # copies into B touch B alone
-        self._targets = (base, gpos, gnormal, shown, depth, fbo_b, fbo_c, gkd)
+        self._targets = (base, gpos, gnormal, shown, depth, fbo_b, fbo_c, gkd, gspec)
         self._size = size
         self._context = None
 
@@ -277,7 +278,7 @@ class Relighter:
         budget_b = max(r.budget - ACTIVE_SHARE, 0.5 * r.budget)
         r._aspect = size[0] / size[1]
         packed = r.prepare(preset, base_lights, budget_b)
-        base, _, _, _, _, fbo_b, fbo_c, _ = self._targets
+        base, _, _, _, _, fbo_b, fbo_c, _, _ = self._targets
         from .geometry import vertex_kd
 
         self._vertex_kd = vertex_kd(preset, r.scene_parts(preset))
@@ -309,11 +310,11 @@ class Relighter:
             self._low = self._kept_low[vis]
             vp = cam.scene_view_proj(preset.camera, w / h, (0.0, 0.0, 0.0))
             self._extents = box_extents(self._pieces.lo, self._pieces.hi, vp)
-            from .geometry import kd_range
+            from .geometry import kd_range, ks_bound
 
             kd = kd_range(preset, r.scene_parts(preset))
             self._bounds = OneLightBounds(self._pieces, preset.material, preset.camera.position,
-                                          None if kd is None else kd[1])
+                                          None if kd is None else kd[1], ks_bound(preset, r.scene_parts(preset)))
         up = self._bounds.up(light, _kind(light))
         keep = keep_one(up, self._low, preset.encoding, max(0.0, r.budget - self._spent))
         if not keep.any():
@@ -352,7 +353,7 @@ class Relighter:
                 self._ubo.orphan(len(data))
             self._ubo.write(data)
             self._ubo.bind_to_uniform_block({"directional": 0, "point": 1, "spot": 2}[kind])
-        base, gpos, gnormal, _, _, _, fbo_c, gkd = self._targets
+        base, gpos, gnormal, _, _, _, fbo_c, gkd, gspec = self._targets
         origin = np.asarray(parts.origin, dtype=np.float64)
         m = preset.material
 
@@ -368,10 +369,12 @@ class Relighter:
         gpos.use(1)
         gnormal.use(2)
         gkd.use(9)
+        gspec.use(10)
         put("u_base", 0)
         put("u_gpos", 1)
         put("u_gnormal", 2)
         put("u_gkd", 9)
+        put("u_gspec", 10)
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
         ctx = self.ctx

@@ -31,7 +31,7 @@ from .culling import (
     visible_pieces,
     window_ranges,
 )
-from .geometry import SceneParts, builtin_parts, kd_range, model_parts, scene_key, vertex_kd
+from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts, scene_key, vertex_kd
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
@@ -158,7 +158,7 @@ class Renderer:
         else:
             lists = self._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
                                       budget, eye=c.position, visible=visible, shadows=self.shadows,
-                                      kd_range=kd_range(preset, parts))
+                                      kd_range=kd_range(preset, parts), ks_hi=ks_bound(preset, parts))
         self.lists = lists
         self.visible = visible
         self._heat_max = int(max(1, lists.counts().max(initial=0)))

@@ -249,23 +249,46 @@ def _image(doc: dict, buffers: Buffers, tex_index, path: str):
     return arr if arr.ndim == 3 and arr.shape[0] and arr.shape[1] else None
 
 
+def _unit_number(v, default: float) -> float:
+    ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+    return min(max(float(v), 0.0), 1.0) if ok else default
+
+
+def phong_from_pbr(base, metallic: float, roughness: float) -> tuple[tuple, tuple, float]:
+    """(kd, ks, shininess) of glTF's metallic-roughness (docs/lighting-model.md): the
+    spec's diffuse colour base * (1 - metallic) and F0 = mix(0.04, base, metallic) as ks;
+    the exponent from roughness through GGX alpha = roughness^2: Blinn-Phong's
+    2 / alpha^2 - 2 (Karis 2013), a quarter of it for Phong's R.V (Giesen 2009), within
+    [1, MAX_SHININESS]."""
+    kd = tuple(float(c) * (1.0 - metallic) for c in base)
+    ks = tuple(0.04 * (1.0 - metallic) + float(c) * metallic for c in base)
+    alpha = max(roughness * roughness, 1e-4)
+    return kd, ks, min(max((2.0 / (alpha * alpha) - 2.0) / 4.0, 1.0), MAX_SHININESS)
+
+
+MAX_SHININESS = 10_000.0
+
+
 def _material(doc: dict, buffers: Buffers, prim: dict, path: str):
-    """(factor or None, image or None, texCoord) of a primitive: no material, None."""
+    """(kd factor or None, image or None, texCoord, (ks, shininess) or None) of a
+    primitive: no material, Nones (the preset's material)."""
     if prim.get("material") is None:
-        return None, None, 0
+        return None, None, 0, None
     mat = _item(doc, "materials", prim["material"], f"{path}.material")
     pbr = mat.get("pbrMetallicRoughness") or {}
     raw = pbr.get("baseColorFactor")
-    factor = (1.0, 1.0, 1.0)
+    base = (1.0, 1.0, 1.0)
     if isinstance(raw, list) and len(raw) == 4 and all(
             isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in raw):
-        factor = tuple(min(max(float(v), 0.0), 1.0) for v in raw[:3])
+        base = tuple(min(max(float(v), 0.0), 1.0) for v in raw[:3])
+    factor, ks, shininess = phong_from_pbr(base, _unit_number(pbr.get("metallicFactor", 1.0), 1.0),
+                                           _unit_number(pbr.get("roughnessFactor", 1.0), 1.0))
     image, coord = None, 0
     info = pbr.get("baseColorTexture")
     if isinstance(info, dict) and info.get("index") is not None:
         image = _image(doc, buffers, info["index"], f"{path}.material.baseColorTexture")
         coord = info.get("texCoord", 0) if isinstance(info.get("texCoord", 0), int) else 0
-    return factor, image, coord
+    return factor, image, coord, (ks, shininess)
 
 
 def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> list[tuple]:
@@ -310,7 +333,7 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
                         raise _Bad(f"{path}.attributes.NORMAL: must be VEC3, one per position")
                     nrm = nrm @ normal_matrix.T
                 pos = pos @ linear.T + world[:3, 3]
-                factor, image, coord = _material(doc, buffers, prim, path)
+                factor, image, coord, spec = _material(doc, buffers, prim, path)
                 extra = []
                 if image is not None and f"TEXCOORD_{coord}" in attrs:
                     uv = accessor(doc, buffers, attrs[f"TEXCOORD_{coord}"], f"{path}.attributes.TEXCOORD_{coord}")
@@ -320,7 +343,7 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
                     image = None                          # a texture without coordinates: the factor
                 pos, nrm, tri, extra, bad = split_bad_normals(pos, nrm, tri, extra)
                 bad_normals += bad
-                parts.append((pos, nrm, tri, (factor, image, extra[0] if extra else None)))
+                parts.append((pos, nrm, tri, (factor, image, extra[0] if extra else None, spec)))
     except _Bad:
         raise
     except (KeyError, TypeError, IndexError, AttributeError) as e:

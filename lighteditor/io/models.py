@@ -50,6 +50,10 @@ class Mesh:
     kd_lo: np.ndarray | None = None    # (3,) smallest kd per channel of the meshes with their own colour
     kd_hi: np.ndarray | None = None    # (3,) largest (factor times the texture's brightest texel)
     fallback: bool = True              # some mesh has no material (takes the preset's diffuse)
+    spec: np.ndarray | None = None     # (N, 4) float32: the mesh's own ks (rgb) and exponent (w),
+                                       # -1 where it has none (the preset's specular, shininess)
+    ks_hi: np.ndarray | None = None    # (3,) largest own ks per channel (None: no mesh has its own)
+    ks_fallback: bool = True           # some mesh takes the preset's specular
     notes: list = field(default_factory=list)   # what the reader noted (normals replaced, parts skipped)
 
     def kd_bounds(self, diffuse) -> tuple[np.ndarray, np.ndarray]:
@@ -61,6 +65,14 @@ class Mesh:
         if not self.fallback:
             return self.kd_lo.copy(), self.kd_hi.copy()
         return np.minimum(self.kd_lo, d), np.maximum(self.kd_hi, d)
+
+    def ks_bound(self, specular) -> np.ndarray:
+        """The largest ks per channel over the model, linear RGB, where meshes with their
+        own specular take it and the others ``specular``."""
+        s = np.asarray(specular, dtype=np.float64)
+        if self.ks_hi is None:
+            return s
+        return np.maximum(self.ks_hi, s) if self.ks_fallback else self.ks_hi.astype(np.float64)
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -191,7 +203,7 @@ def _assemble(p: Path, parts) -> Mesh:
     ok = np.isfinite(length) & (length > 0)
     normals = np.where(ok, normals / np.where(ok, length, 1.0), [0.0, 1.0, 0.0])
     out = Mesh(verts.astype(np.float32), normals.astype(np.float32), faces.reshape(-1).astype(np.uint32))
-    if all(x[3][0] is None for x in parts):
+    if all(x[3][0] is None and x[3][3] is None for x in parts):
         return out
     n = len(verts)
     colors = np.ones((n, 3), np.float32)
@@ -201,9 +213,19 @@ def _assemble(p: Path, parts) -> Mesh:
     lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
     fallback = False
     start = 0
-    for v, _, _, (factor, image, uv) in parts:
+    spec = np.full((n, 4), -1.0, np.float32)
+    ks_hi, ks_fallback = np.full(3, -np.inf), False
+    for v, _, _, (factor, image, uv, own_spec) in parts:
         sl = slice(start, start + len(v))
         start += len(v)
+        ks, shininess = own_spec if own_spec is not None else (None, None)
+        if ks is not None:
+            spec[sl, :3] = ks
+            ks_hi = np.maximum(ks_hi, ks)
+        else:
+            ks_fallback = True
+        if shininess is not None:
+            spec[sl, 3] = shininess
         if factor is None:
             fallback = True
             continue
@@ -226,7 +248,11 @@ def _assemble(p: Path, parts) -> Mesh:
             uvs[sl] = uv
             k_lo, k_hi = f * t_lo, f * t_hi
         lo, hi = np.minimum(lo, k_lo), np.maximum(hi, k_hi)
-    out.colors, out.uvs, out.tex = colors, uvs, tex
+    out.colors, out.uvs, out.tex, out.spec = colors, uvs, tex, spec
     out.texels = np.concatenate(texels) if texels else None
-    out.kd_lo, out.kd_hi, out.fallback = lo, hi, fallback
+    if np.isfinite(lo).all():
+        out.kd_lo, out.kd_hi = lo, hi
+    out.fallback = fallback
+    out.ks_hi = ks_hi if np.isfinite(ks_hi).all() else None
+    out.ks_fallback = ks_fallback
     return out

@@ -9,7 +9,8 @@
   that group that use the same position (``v`` index), each weighted by its face's area
   (and turned to the corner's own side: a double-sided sheet does not cancel out);
 - zero-length or non-finite ``vn`` fall back to the face's normal, counted in a note;
-- ``usemtl`` materials from the ``mtllib`` files: ``Kd`` and ``map_Kd``.
+- ``usemtl`` materials from the ``mtllib`` files: ``Kd`` and ``map_Kd`` (kd), ``Ks`` and
+  ``Ns`` (ks and the exponent, ``Ns`` within [1, 10000]), each the preset's where absent.
 
 Lines are read one by one (the face syntax leaves no shortcut); the numbers of ``v``,
 ``vt`` and ``vn`` lines are converted by numpy in one go where every line of a kind has
@@ -102,10 +103,26 @@ def _texture(name: str, read_file, notes: list[str]):
     return arr if arr.ndim == 3 and arr.shape[0] and arr.shape[1] else None
 
 
+MAX_SHININESS = 10_000.0
+
+
+def _specular(mat: dict):
+    """(ks or None, shininess or None) of a material: ``Ks`` as written (clamped to [0, 1]),
+    ``Ns`` as written within [1, MAX_SHININESS]; None where the file has none (the preset's)."""
+    ks = mat.get("Ks")
+    if ks is not None and all(math.isfinite(v) for v in ks):
+        ks = tuple(min(max(v, 0.0), 1.0) for v in ks)
+    else:
+        ks = None
+    ns = mat.get("Ns")
+    ns = min(max(ns, 1.0), MAX_SHININESS) if ns is not None and math.isfinite(ns) else None
+    return None if ks is None and ns is None else (ks, ns)
+
+
 def _material(mat: dict | None, read_file, notes, cache: dict):
-    """(factor, image) of a material; (None, None): none (the preset's diffuse)."""
+    """(factor, image, specular) of a material; (None, None, None): none (the preset's)."""
     if mat is None:
-        return None, None
+        return None, None, None
     kd = mat.get("Kd")
     factor = None
     if kd is not None and all(math.isfinite(v) for v in kd):
@@ -116,9 +133,10 @@ def _material(mat: dict | None, read_file, notes, cache: dict):
         if name not in cache:
             cache[name] = _texture(name, read_file, notes)
         image = cache[name]
-    if factor is None and image is None:
-        return None, None
-    return factor if factor is not None else (1.0, 1.0, 1.0), image
+    spec = _specular(mat)
+    if factor is None and image is not None:
+        factor = (1.0, 1.0, 1.0)                     # a texture alone: factor 1
+    return factor, image, spec
 
 
 def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
@@ -250,7 +268,8 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
         is_flat = flat[first]
         vnrm[is_flat] = face_normals(pos, tri_v)[flat_tri[first[is_flat]]]
         tri = inv.reshape(-1, 3)
-        factor, image = _material(mats.get(names.get(int(m))), read_file, notes, cache) if m >= 0 else (None, None)
+        factor, image, spec = (_material(mats.get(names.get(int(m))), read_file, notes, cache) if m >= 0
+                               else (None, None, None))
         extra = []
         if image is not None:
             if (ct[first] > 0).all():
@@ -259,7 +278,7 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
                 image = None                                  # a texture without coordinates: the factor
         vpos, vnrm, tri, extra, bad = split_bad_normals(vpos, vnrm, tri, extra, authored=has_vn)
         bad_total += bad
-        parts.append((vpos, vnrm, tri, (factor, image, extra[0] if extra else None)))
+        parts.append((vpos, vnrm, tri, (factor, image, extra[0] if extra else None, spec)))
     if bad_total:
         notes.append(bad_normals_note(bad_total))
     return parts

@@ -34,18 +34,21 @@ def spot_factor(cos_theta: np.ndarray, inner_deg: float, outer_deg: float) -> np
 
 
 def direct_light(radiance: np.ndarray, L: np.ndarray, N: np.ndarray, V: np.ndarray,
-                 material: Material, kd: np.ndarray | None = None) -> np.ndarray:
-    """radiance: (..., 3) or (3,); L, N, V unit (..., 3). Returns (..., 3). ``kd``: per point
-    (..., 3) where it varies (the GLSL's g_kd: a model's own colours), else the diffuse."""
+                 material: Material, kd: np.ndarray | None = None, ks: np.ndarray | None = None,
+                 shininess: np.ndarray | None = None) -> np.ndarray:
+    """radiance: (..., 3) or (3,); L, N, V unit (..., 3). Returns (..., 3). ``kd``, ``ks``
+    (..., 3) and ``shininess`` (...): per point where they vary (the GLSL's g_kd, g_ks,
+    g_shininess: a model's own colours and specular), else the material's."""
     n_dot_l = _dot(N, L)
     R = 2.0 * n_dot_l[..., None] * N - L            # reflect(-L, N)
     r_dot_v = np.maximum(_dot(R, V), 0.0)
     lit = n_dot_l > 0.0
     with np.errstate(divide="ignore", invalid="ignore"):
-        spec = np.where(lit & (r_dot_v > 0.0), np.power(r_dot_v, material.shininess), 0.0)
+        s = material.shininess if shininess is None else shininess
+        spec = np.where(lit & (r_dot_v > 0.0), np.power(r_dot_v, s), 0.0)
     diff = np.where(lit, n_dot_l, 0.0)
     kd = np.asarray(material.diffuse if kd is None else kd, dtype=np.float64)
-    ks = np.asarray(material.specular, dtype=np.float64)
+    ks = np.asarray(material.specular if ks is None else ks, dtype=np.float64)
     return radiance * (kd * diff[..., None] + ks * spec[..., None])
 
 
@@ -67,15 +70,16 @@ def _att(light, d: np.ndarray) -> np.ndarray:
     return np.where(near, 1.0 / light.attenuation.constant, attenuation(light.attenuation, d, light.range))
 
 
-def point_light(light: PointLight, P, N, V, material: Material, kd=None) -> np.ndarray:
+def point_light(light: PointLight, P, N, V, material: Material, kd=None, ks=None, shininess=None) -> np.ndarray:
     L, d = light_vector(light.position, P, N)
-    return direct_light(_radiance(light) * _att(light, d)[..., None], L, N, V, material, kd)
+    return direct_light(_radiance(light) * _att(light, d)[..., None], L, N, V, material, kd, ks, shininess)
 
 
-def spot_light(light: SpotLight, P, N, V, material: Material, kd=None) -> np.ndarray:
+def spot_light(light: SpotLight, P, N, V, material: Material, kd=None, ks=None, shininess=None) -> np.ndarray:
     L, d = light_vector(light.position, P, N)
     spot = spot_factor(_dot(-L, unit(light.direction)), light.inner_cone_deg, light.outer_cone_deg)
-    return direct_light(_radiance(light) * (_att(light, d) * spot)[..., None], L, N, V, material, kd)
+    return direct_light(_radiance(light) * (_att(light, d) * spot)[..., None], L, N, V, material, kd, ks,
+                        shininess)
 
 
 def shade(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray:

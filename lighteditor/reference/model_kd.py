@@ -35,6 +35,14 @@ def base_color_texture(mesh, uv: np.ndarray, tex: np.ndarray) -> np.ndarray:
     return top * (1.0 - ty) + bottom * ty
 
 
+def model_specular(mesh, tri: np.ndarray, specular, shininess: float) -> tuple[np.ndarray, np.ndarray]:
+    """(ks (R, 3), exponent (R,)) on triangles ``tri``: the mesh's own where it has them
+    (spec rgb >= 0, w > 0, from the first vertex: all three are equal), else the preset's."""
+    spec = mesh.spec[tri[:, 0]].astype(np.float64)
+    ks = np.where(spec[:, :1] >= 0.0, spec[:, :3], np.asarray(specular, dtype=np.float64))
+    return ks, np.where(spec[:, 3] > 0.0, spec[:, 3], float(shininess))
+
+
 def model_kd(mesh, tri: np.ndarray, bary: np.ndarray, diffuse) -> np.ndarray:
     """kd at points on triangles ``tri`` (R, 3) vertex indices with barycentrics ``bary``
     (R, 2: the weights of the second and third vertex): the vertex colours and UVs

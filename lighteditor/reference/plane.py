@@ -79,15 +79,16 @@ def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
     return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=preset.encoding)
 
 
-def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray:
+def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray, ks_max: float | None = None) -> np.ndarray:
     """Where the model itself jumps, so float32 noise on either side is not an error:
     a hard spot edge, grazing light (N.L = 0) where the specular term, which the
-    model switches on at N.L > 0, is visible, and R.V = 0 when shininess < 1."""
+    model switches on at N.L > 0, is visible, and R.V = 0 when shininess < 1. ``ks_max``:
+    the largest ks where it varies (a model's own specular, whose exponents are >= 1)."""
     out = np.zeros(P.shape[:-1], dtype=bool)
     E = np.asarray(preset.camera.position, dtype=np.float64)
     V = E - P
     V /= np.maximum(np.linalg.norm(V, axis=-1), 1e-300)[..., None]
-    ks = max(preset.material.specular)
+    ks = max(max(preset.material.specular), ks_max or 0.0)
     for light in preset.lights:
         if not contributes(light) or isinstance(light, AmbientLight):
             continue

@@ -10,7 +10,7 @@ import numpy as np
 from ..scene.camera import basis
 from ..scene.lights import Preset
 from .light_terms import _dot
-from .model_kd import model_kd
+from .model_kd import model_kd, model_specular
 from .plane import pixel_rays
 from .shadows import Geometry, _safe_inverse
 
@@ -24,6 +24,8 @@ class Hits:
     obj: np.ndarray        # (H, W) occluder id (scenes.py), -1: background
     face: np.ndarray       # (H, W) model face, -1 elsewhere
     kd: np.ndarray | None = None   # (H, W, 3) kd per pixel (a model's own colours), None: the diffuse
+    ks: np.ndarray | None = None   # (H, W, 3) ks per pixel (a model's own specular), None: the preset's
+    shininess: np.ndarray | None = None   # (H, W) the exponent per pixel, None: the preset's
 
 
 def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
@@ -40,7 +42,7 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
     N = np.zeros(D.shape)
     obj = np.full(shape, -1)
     face = np.full(shape, -1)
-    kd_img = None
+    kd_img = ks_img = s_img = None
 
     def offer(t, normal, oid, fid=None):
         nonlocal best
@@ -110,8 +112,12 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
         obj = np.where(hit, MODEL_ID, -1).reshape(shape)
         face = f_best.reshape(shape)
         if preset.material.model_colors and geom.mesh is not None and geom.mesh.colors is not None:
-            kd = model_kd(geom.mesh, geom.faces[np.maximum(f_best, 0)], uv, preset.material.diffuse)
+            tri = geom.faces[np.maximum(f_best, 0)]
+            kd = model_kd(geom.mesh, tri, uv, preset.material.diffuse)
             kd_img = np.where(hit[:, None], kd, 0.0).reshape(D.shape)
+            ks, s = model_specular(geom.mesh, tri, preset.material.specular, preset.material.shininess)
+            ks_img = np.where(hit[:, None], ks, 0.0).reshape(D.shape)
+            s_img = np.where(hit, s, 1.0).reshape(shape)
     covered = np.isfinite(best)
     P = np.where(covered[..., None], E + np.where(covered, best, 0.0)[..., None] * D, 0.0)
-    return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img)
+    return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img, ks=ks_img, shininess=s_img)

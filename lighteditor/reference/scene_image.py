@@ -19,17 +19,17 @@ from .shadows import SHADOW_VISIBLE, Geometry, visibility
 def _light_terms(preset: Preset, light, P, N, V, geom: Geometry | None, hits: Hits | None):
     """(contribution, L, dist, shadow bit or None) of one direct light at P."""
     m = preset.material
-    kd = None if hits is None else hits.kd
+    kd, ks, s = (None, None, None) if hits is None else (hits.kd, hits.ks, hits.shininess)
     if isinstance(light, DirectionalLight):
         L = np.broadcast_to(-unit(light.direction), P.shape)
-        c = direct_light(_radiance(light), L, N, V, m, kd)
+        c = direct_light(_radiance(light), L, N, V, m, kd, ks, s)
         dist = np.full(P.shape[:-1], 3.0e38)
     elif isinstance(light, PointLight):
         L, dist = light_vector(light.position, P, N)
-        c = point_light(light, P, N, V, m, kd)
+        c = point_light(light, P, N, V, m, kd, ks, s)
     else:
         L, dist = light_vector(light.position, P, N)
-        c = spot_light(light, P, N, V, m, kd)
+        c = spot_light(light, P, N, V, m, kd, ks, s)
     vis = None
     if geom is not None and light.cast_shadows:
         vis = np.ones(P.shape[:-1])
@@ -193,8 +193,10 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     for off in offsets:
         hits = primary_hits(preset, geom, width, height, off)
         linear, bits = shade_scene(preset, hits, shadow_geom)
+        ks_max = None if hits.ks is None else float(hits.ks.max(initial=0.0))
         bad = _discontinuities(preset, np.where((hits.obj >= 0)[..., None], hits.P, 0.0),
-                               np.where((hits.obj >= 0)[..., None], hits.N, [0.0, 1.0, 0.0])) & (hits.obj >= 0)
+                               np.where((hits.obj >= 0)[..., None], hits.N, [0.0, 1.0, 0.0]),
+                               ks_max) & (hits.obj >= 0)
         if samples == 1:
             ident = np.stack([hits.obj] + [b for b in bits], axis=-1)
             edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)

@@ -27,8 +27,8 @@ vec3 direct_light(vec3 radiance, vec3 L, vec3 N, vec3 V) {
     }
     vec3 R = reflect(-L, N);
     float r_dot_v = max(dot(R, V), 0.0);
-    float spec = r_dot_v > 0.0 ? pow(r_dot_v, u_shininess) : 0.0;
-    return radiance * (g_kd * n_dot_l + u_ks * spec);
+    float spec = r_dot_v > 0.0 ? pow(r_dot_v, g_shininess) : 0.0;
+    return radiance * (g_kd * n_dot_l + g_ks * spec);
 }
 
 // Unit vector to a positional light and its distance; L = N when the light is

@@ -24,8 +24,10 @@ uniform vec3 u_ambient;   // sum of ambient lights (linear rgb)
 uniform vec3 u_eye;       // camera position relative to the shading origin
 uniform vec3 u_kd;        // the preset's diffuse
 vec3 g_kd;                // this fragment's kd: u_kd, the model's own colour (VERTEX_KD) or the G-buffer's
-uniform vec3 u_ks;
+uniform vec3 u_ks;        // the preset's specular
 uniform float u_shininess;
+vec3 g_ks;                // this fragment's ks and exponent: the preset's, the model's own
+float g_shininess;        // (VERTEX_KD: model_specular) or the G-buffer's
 
 #if LIGHT_TEXTURES
 // Beyond what a uniform block holds: the same records, one vec4 field a texel, in RGBA32F

@@ -4,6 +4,8 @@
 // sRGB bytes, each texel decoded to linear before it is weighted. Mirrored function by
 // function in lighteditor/reference/model_kd.py.
 
+#include "include/model_specular.glsl"
+
 uniform sampler2D u_texels;   // RGBA8, every texture one after another, TEXEL_WIDTH texels a row
 
 vec3 srgb_decode(vec3 c) {
