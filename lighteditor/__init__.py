@@ -57,6 +57,8 @@ __all__ = [
     "srgb_to_linear", "linear_to_srgb",
     # glTF
     "import_gltf", "export_gltf", "GltfImportWarning", "GltfError",
+    # placing lights by their effect
+    "place_light",
 ]
 
 # name -> the submodule that defines it, imported on first use so that ``import lighteditor``
@@ -92,6 +94,7 @@ if TYPE_CHECKING:
         linear_to_srgb,
         load,
         loads,
+        place_light,
         ogre_match,
         ogre_row,
         render,

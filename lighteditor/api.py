@@ -61,6 +61,8 @@ __all__ = [
     "srgb_to_linear", "linear_to_srgb",
     # glTF
     "import_gltf", "export_gltf", "GltfImportWarning",
+    # placing lights by their effect
+    "place_light",
 ]
 
 DEFAULT_SIZE = (1280, 720)        # pixels, as ``lighteditor render``
@@ -482,3 +484,12 @@ def export_gltf(preset: Preset | Sequence[Light], path: str | os.PathLike[str]) 
 
     lights = preset.lights if isinstance(preset, Preset) else list(preset)
     return export_lights(lights, path)
+
+
+def place_light(preset: Preset, index: int, mode: str, at, size: tuple[int, int]) -> Preset:
+    """A new preset with light ``index`` placed by its effect at pixel ``at`` of an image of
+    ``size`` from the preset's camera: ``mode`` "target", "specular", "diffuse" or "shadow"
+    (``at`` = (occluder pixel, shadow pixel)); docs/api.md, lighteditor/placement/tools.py."""
+    from .placement.tools import place_light as _place
+
+    return _place(preset, index, mode, at, size)

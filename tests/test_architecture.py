@@ -16,9 +16,10 @@ MAX_LINES = 500
 # A group (the first name under lighteditor) may import only groups of a lower layer, or
 # itself. Groups of one layer are siblings and never import each other: gpu and
 # reference stay independent (the check must not share the code it checks), as do the
-# three doors editor, bench and api. io sits under gpu and reference: both read models.
-LAYERS = {"scene": 0, "io": 1, "gpu": 2, "reference": 2, "editor": 3, "bench": 3, "bench_model": 3, "api": 3,
-          "cli": 4, "__main__": 5, "": 5}
+# three doors editor, bench and api. io sits under gpu and reference: both read models;
+# placement (picking, the placement tools) sits on gpu for the model's BVH (numpy only).
+LAYERS = {"scene": 0, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "editor": 3, "bench": 3,
+          "bench_model": 3, "api": 3, "cli": 4, "__main__": 5, "": 5}
 
 
 def module_name(path: Path) -> str:

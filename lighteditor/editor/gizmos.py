@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from ..placement.tools import directional_anchor
 from ..scene.attenuation import one_step_linear, reach
 from ..scene.lighting import unit
 from ..scene.lights import DirectionalLight, PointLight, Preset, SpotLight
@@ -110,9 +111,7 @@ def anchor(light, preset: Preset) -> np.ndarray | None:
     if isinstance(light, (PointLight, SpotLight)):
         return np.asarray(light.position, dtype=np.float64)
     if isinstance(light, DirectionalLight):
-        eye = np.asarray(preset.camera.position, dtype=np.float64)
-        target = np.asarray(preset.camera.target, dtype=np.float64)
-        return target - unit(light.direction) * 0.15 * np.linalg.norm(target - eye) * 2.0
+        return directional_anchor(light, preset)
     return None
 
 
