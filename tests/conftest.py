@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import copy
 import json
+import os
+import shutil
 from pathlib import Path
 
 import pytest
@@ -59,3 +61,29 @@ def renderer(gl_ctx):
     from lighteditor.gpu.renderer import Renderer
 
     return Renderer(gl_ctx)
+
+
+# ---- the editor in a headless window (tests/test_editor.py, tests/test_editor_tools.py) ----
+@pytest.fixture(scope="session")
+def app(tmp_path_factory, gl_ctx):
+    os.environ["LIGHTEDITOR_CONFIG_DIR"] = str(tmp_path_factory.mktemp("config"))
+    os.environ["LIGHTEDITOR_DIALOGS"] = "imgui"      # the same dialogs on every machine
+    from lighteditor.editor.app import create_app
+
+    a = create_app(None, window="headless", size=(1280, 1000))   # tall: the whole panel shows
+    yield a
+
+
+@pytest.fixture
+def ed(app, tmp_path):
+    """The app on a fresh copy of the seed preset, in a temporary folder."""
+    src = ROOT / "presets" / "three_lights.json"
+    path = tmp_path / "scene.json"
+    shutil.copy(src, path)
+    assert app.state.open(path)
+    app.browser.close()
+    app.confirm.action = None
+    app.state.settings.screenshot_dir = str(tmp_path)
+    for _ in range(3):
+        app.wnd.render(0.0, 1 / 60)
+    return app

@@ -3,38 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
 import shutil
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope="module")
-def app(tmp_path_factory, gl_ctx):
-    os.environ["LIGHTEDITOR_CONFIG_DIR"] = str(tmp_path_factory.mktemp("config"))
-    os.environ["LIGHTEDITOR_DIALOGS"] = "imgui"      # the same dialogs on every machine
-    from lighteditor.editor.app import create_app
-
-    a = create_app(None, window="headless", size=(1280, 1000))   # tall: the whole panel shows
-    yield a
-
-
-@pytest.fixture
-def ed(app, tmp_path):
-    """The app on a fresh copy of the seed preset, in a temporary folder."""
-    src = ROOT / "presets" / "three_lights.json"
-    path = tmp_path / "scene.json"
-    shutil.copy(src, path)
-    assert app.state.open(path)
-    app.browser.close()
-    app.confirm.action = None
-    app.state.settings.screenshot_dir = str(tmp_path)
-    frames(app, 3)
-    return app
 
 
 def frames(app, n=1):

@@ -3,6 +3,7 @@ editor, draws the viewport with the renderer, and renders only when something ch
 
 from __future__ import annotations
 
+import copy
 import logging
 import os
 import sys
@@ -13,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io.resources import default_preset
-from . import navigation
+from . import look_through, navigation
 from .actions import FileActions
 from .input import Input
 from .menus import SHORTCUTS, draw_help, draw_menu
@@ -22,6 +23,7 @@ from .recovery import Recovery
 from .screenshots import screenshot_window, take_screenshot
 from .settings import Settings
 from .state import EditorState
+from .tools import Tools
 from .viewport import GizmoDrawer, GizmoLines, translate_gizmo
 
 __all__ = ["SHORTCUTS", "Editor", "create_app", "run_editor"]
@@ -178,9 +180,11 @@ class Editor(FileActions, Input):
         self._last_title = ""
         self.panel_width = 380.0
         self._pending_press = None
+        self._pending_release = None
         self._pending_wheel = 0.0
         self._veto_close = False
         self._gizmo_lines = GizmoLines()
+        self.tools = Tools()
         self._keep_escape(wnd)
         self.menu_height = 20.0
 
@@ -276,7 +280,7 @@ class Editor(FileActions, Input):
         if W <= 0 or H <= 0:
             return
         vx, vy, w, h = self.gl_viewport()
-        preset = self.state.render_preset()
+        preset = self.view_preset()
         key = self._view_key()
         if self._drawn != key:
             t0 = time.perf_counter()
@@ -303,8 +307,8 @@ class Editor(FileActions, Input):
         screen.clear(0.1, 0.1, 0.11, 1.0)
         if self.renderer.radiance_texture is not None:
             self.renderer.encode_to(screen, preset.encoding, (vx, vy, w, h))
-        view_proj = self.renderer.view_proj(self.state.preset, (w, h))
-        self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state), view_proj, (vx, vy, w, h))
+        view_proj = self.renderer.view_proj(preset, (w, h))
+        self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h))
         screen.viewport = (0, 0, W, H)
         imgui.new_frame()
         self._draw_ui()
@@ -330,7 +334,10 @@ class Editor(FileActions, Input):
 
         self.panel_width = draw_panel(self.state, self.menu_height, H, status)
         screenshot_window(self)
-        self._gizmo_active = translate_gizmo(self.state, self.imgui, self.viewport())
+        self.tools.toolbar(self)
+        looking = self.state.look_through is not None and self.state.look_through == self.state.selected
+        self._gizmo_active = not looking and translate_gizmo(self.state, self.imgui, self.viewport(),
+                                                             self.view_preset().camera)
         if self.show_help:
             draw_help(self)
         self.browser.draw()
@@ -339,9 +346,36 @@ class Editor(FileActions, Input):
         self.confirm.draw(self.save)
         self.recovery.draw()
 
-    # ---- delegates: screenshots and navigation ---------------------------------------
+    # ---- delegates: screenshots, navigation, looking through a light ------------------
     def screenshot(self) -> Path | None:
         return take_screenshot(self)
+
+    def view_preset(self):
+        """What the viewport shows: the state's render preset, through the light it looks
+        through, if any (the preset's own camera is never changed)."""
+        p = self.state.render_preset()
+        i = self.state.look_through
+        if i is None:
+            return p
+        lights = self.state.preset.lights
+        if not (0 <= i < len(lights)) or not look_through.can_look_through(lights[i]):
+            self.state.look_through = None
+            return p
+        view = copy.copy(p)
+        view.camera = look_through.light_camera(lights[i], self.state.preset)
+        return view
+
+    def toggle_look_through(self) -> None:
+        st = self.state
+        if st.look_through is not None:
+            st.look_through = None
+            st.message = "the viewport's camera is back"
+        elif st.selected is not None and look_through.can_look_through(st.preset.lights[st.selected]):
+            st.look_through = st.selected
+            st.message = "looking through the light: orbit, pan and zoom steer it (View to leave)"
+        else:
+            st.message = "Look through: select a spot or directional light first"
+        st.changed_view()
 
     def frame_scene(self, parts=None, record: bool = True) -> None:
         """Fit the scene in view (navigation.frame_scene); a model's bounds come from the
@@ -355,10 +389,19 @@ class Editor(FileActions, Input):
         navigation.frame_scene(self.state, parts, record)
 
     def orbit(self, dx: float, dy: float) -> None:
-        navigation.orbit(self.state, dx, dy)
+        if self.state.look_through is not None:
+            look_through.steer(self.state, self.state.look_through, "orbit", dx, dy)
+        else:
+            navigation.orbit(self.state, dx, dy)
 
     def pan(self, dx: float, dy: float) -> None:
-        navigation.pan(self.state, dx, dy, self.viewport()[3])
+        if self.state.look_through is not None:
+            look_through.steer(self.state, self.state.look_through, "pan", dx, dy, self.viewport()[3])
+        else:
+            navigation.pan(self.state, dx, dy, self.viewport()[3])
 
     def zoom(self, steps: float) -> None:
-        navigation.zoom(self.state, steps)
+        if self.state.look_through is not None:
+            look_through.steer(self.state, self.state.look_through, "zoom", steps)
+        else:
+            navigation.zoom(self.state, steps)

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import time
 
+from .tools import TOOL_KEYS
 from .viewport import click
 
 __all__ = ["Input"]
@@ -67,6 +68,9 @@ class Input:
             actions = {k.F1: lambda: setattr(self, "show_help", not self.show_help)}
         elif not typing:
             actions = {k.F: self.frame_scene}
+            for name, tool in TOOL_KEYS.items():
+                actions[getattr(k, name)] = (lambda t=tool: self.tools.set_tool(self, t))
+            actions[k.L] = self.toggle_look_through
             if st.selected is not None:
                 actions[k.DELETE] = lambda: st.remove_light(st.selected)
         fn = actions.get(key)
@@ -90,38 +94,54 @@ class Input:
         b = {1: 0, 2: 1, 3: 2}.get(button, 0)
         io.add_mouse_button_event(b, down)
         if not down:
-            if self._drag_mode is not None:
-                self.state.history.close()
-            self._drag_mode = None
-            self._pending_press = None
+            if self._pending_press is not None:    # a click within one frame: the press goes first
+                self._pending_release = (x, y)
+                return
+            self._release(x, y)
             return
         # decided in the next frame, once ImGui has seen the mouse at (x, y)
         self._pending_press = (x, y, b, bool(self.wnd.modifiers.shift))
 
+    def _release(self, x, y) -> None:
+        if self._drag_mode == "tool":
+            self.tools.release(self, x, y)
+        elif self._drag_mode is not None:
+            self.state.history.close()
+        self._drag_mode = None
+        self._pending_press = None
+
     def _viewport_input(self) -> None:
         press, self._pending_press = self._pending_press, None
+        release, self._pending_release = self._pending_release, None
         wheel, self._pending_wheel = self._pending_wheel, 0.0
-        if self.io.want_capture_mouse or self._gizmo_active:
-            return
-        if wheel:
-            self.zoom(wheel)
-        if press is not None:
-            self._press(*press)
+        if not (self.io.want_capture_mouse or self._gizmo_active):
+            if wheel:
+                self.zoom(wheel)
+            if press is not None:
+                self._press(*press)
+        if release is not None:
+            self._release(*release)
 
     def _press(self, x, y, b, shift) -> None:
         vx, vy, w, h = self.viewport()
         if not (vx <= x < vx + w and vy <= y < vy + h):
             return
         if b == 0 and not shift:
-            vp = self.renderer.view_proj(self.state.preset, (w, h))
-            self._drag_mode = None if click(self.state, vp, (vx, vy, w, h), x, y) else "orbit"
+            if self.tools.press(self, x, y):         # a placement tool, or the aim handle
+                self._drag_mode = "tool"
+                return
+            view = self.view_preset()
+            vp = self.renderer.view_proj(view, (w, h))
+            self._drag_mode = None if click(self.state, vp, (vx, vy, w, h), x, y, view) else "orbit"
         elif b == 2 or (b == 0 and shift):
             self._drag_mode = "pan"
 
     def on_mouse_drag(self, x, y, dx, dy) -> None:
         self._touch()
         self.io.add_mouse_pos_event(float(x), float(y))
-        if self._drag_mode == "orbit":
+        if self._drag_mode == "tool":
+            self.tools.drag(self, x, y)
+        elif self._drag_mode == "orbit":
             self.orbit(dx, dy)
         elif self._drag_mode == "pan":
             self.pan(dx, dy)

@@ -15,6 +15,13 @@ SHORTCUTS = [
     ("F1", "this help"), ("Ctrl+Q", "quit"),
     ("left drag", "orbit (on empty viewport) / move the selected light (on its gizmo)"),
     ("middle drag or Shift+left drag", "pan"), ("wheel", "zoom"), ("click a gizmo", "select its light"),
+    ("drag the aim handle", "aim the selected spot or directional light at what is under the cursor"),
+    ("Esc", "Select tool"), ("T", "Target tool: click a point, the light aims at it"),
+    ("H", "Specular tool: click a point, the highlight peaks there (hold and move to slide it)"),
+    ("N", "Diffuse tool: click a point, the light shines down its normal"),
+    ("B", "Shadow tool: press on an object, release where its shadow should fall"),
+    ("L (View > Look through selected light)", "the viewport looks through the selected spot or "
+     "directional light; orbit, pan, zoom steer it; L again gives the camera back"),
 ]
 
 
@@ -89,6 +96,8 @@ def draw_menu(editor) -> None:
             editor.state.changed_view()
         if imgui.menu_item_simple("Frame scene", "F"):
             editor.frame_scene()
+        if imgui.menu_item("Look through selected light", "L", editor.state.look_through is not None)[0]:
+            editor.toggle_look_through()
         imgui.end_menu()
     if imgui.begin_menu("Help"):
         if imgui.menu_item_simple("Shortcuts", "F1"):

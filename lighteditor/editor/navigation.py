@@ -1,5 +1,7 @@
-"""Camera navigation on the editor state: orbit, pan and zoom (each merges into the
-history's open "camera" step), and framing the scene."""
+"""Camera navigation: orbit, pan and zoom as functions of a camera (``orbited``,
+``panned``, ``zoomed``: the new position, target and up), applied to the editor's camera
+(``orbit``, ``pan``, ``zoom``: each merges into the history's open "camera" step) or, when
+looking through a light, to the light (editor/look_through.py); and framing the scene."""
 
 from __future__ import annotations
 
@@ -8,52 +10,68 @@ import math
 import numpy as np
 
 from ..scene import camera as cam
-from ..scene.lights import PointLight, SpotLight
+from ..scene.lights import Camera, PointLight, SpotLight
 from .state import EditorState
 
-__all__ = ["frame_scene", "orbit", "pan", "zoom"]
+__all__ = ["frame_scene", "orbit", "orbited", "pan", "panned", "zoom", "zoomed"]
 
 
-def orbit(state: EditorState, dx: float, dy: float) -> None:
-    """Turn the camera about its target: 0.4 degrees per pixel, pitch within +-89 degrees."""
-    c = state.preset.camera
+def _t(v) -> tuple[float, float, float]:
+    return tuple(float(x) for x in v)
+
+
+def orbited(c: Camera, dx: float, dy: float) -> Camera:
+    """The camera turned about its target: 0.4 degrees per pixel, pitch within +-89 degrees."""
     off = np.asarray(c.position) - np.asarray(c.target)
     dist = np.linalg.norm(off)
     yaw = math.degrees(math.atan2(off[0], off[2])) - dx * 0.4
     pitch = math.degrees(math.asin(max(-1.0, min(1.0, off[1] / dist)))) + dy * 0.4
     pitch = max(-89.0, min(89.0, pitch))
-    camera = state.edit("orbit camera", "camera").camera
-    camera.position = tuple(float(x) for x in cam.orbit_position(c.target, yaw, pitch, dist))
-    camera.up = (0.0, 1.0, 0.0)
+    return Camera(position=_t(cam.orbit_position(c.target, yaw, pitch, dist)), target=c.target,
+                  up=(0.0, 1.0, 0.0), fov_y_deg=c.fov_y_deg, near=c.near, far=c.far)
 
 
-def pan(state: EditorState, dx: float, dy: float, height: int) -> None:
-    """Move camera and target across the view so the target's plane follows the mouse
+def panned(c: Camera, dx: float, dy: float, height: int) -> Camera:
+    """Camera and target moved across the view so the target's plane follows the mouse
     (``height``: the viewport's height in pixels)."""
-    c = state.preset.camera
     r, u, _ = cam.basis(c)
     dist = np.linalg.norm(np.asarray(c.position) - np.asarray(c.target))
     k = 2 * dist * math.tan(math.radians(c.fov_y_deg) / 2) / max(height, 1)
     move = (-dx * r + dy * u) * k
+    return Camera(position=_t(np.asarray(c.position) + move), target=_t(np.asarray(c.target) + move),
+                  up=c.up, fov_y_deg=c.fov_y_deg, near=c.near, far=c.far)
+
+
+def zoomed(c: Camera, steps: float) -> Camera | None:
+    """The camera moved towards its target, 0.88 of the distance per wheel step (None: too
+    near the target or beyond 0.9 of the far plane)."""
+    t = np.asarray(c.target)
+    new = (np.asarray(c.position) - t) * 0.88 ** steps
+    if np.linalg.norm(new) < 1e-3 or np.linalg.norm(new) > 0.9 * c.far:
+        return None
+    return Camera(position=_t(t + new), target=c.target, up=c.up, fov_y_deg=c.fov_y_deg, near=c.near, far=c.far)
+
+
+def orbit(state: EditorState, dx: float, dy: float) -> None:
+    c = orbited(state.preset.camera, dx, dy)
+    camera = state.edit("orbit camera", "camera").camera
+    camera.position, camera.up = c.position, c.up
+
+
+def pan(state: EditorState, dx: float, dy: float, height: int) -> None:
+    c = panned(state.preset.camera, dx, dy, height)
     camera = state.edit("pan camera", "camera").camera
-    camera.position = tuple(float(x) for x in np.asarray(c.position) + move)
-    camera.target = tuple(float(x) for x in np.asarray(c.target) + move)
+    camera.position, camera.target = c.position, c.target
 
 
 def zoom(state: EditorState, steps: float) -> None:
-    """Move the camera towards its target, 0.88 of the distance per wheel step."""
-    c = state.preset.camera
-    t = np.asarray(c.target)
-    off = np.asarray(c.position) - t
-    f = 0.88 ** steps
-    new = off * f
-    if np.linalg.norm(new) < 1e-3 or np.linalg.norm(new) > 0.9 * c.far:
-        return
-    state.edit("zoom camera", "camera").camera.position = tuple(float(x) for x in t + new)
+    c = zoomed(state.preset.camera, steps)
+    if c is not None:
+        state.edit("zoom camera", "camera").camera.position = c.position
 
 
 def frame_scene(state: EditorState, parts=None, record: bool = True) -> None:
-    """Fit the geometry (``parts``: a model's render.geometry.SceneParts; for the built-in
+    """Fit the geometry (``parts``: a model's gpu.geometry.SceneParts; for the built-in
     scenes, the positional lights and the floor's middle) in view; ``record=False`` when it
     is part of an edit already recorded."""
     p = state.preset
@@ -70,6 +88,6 @@ def frame_scene(state: EditorState, parts=None, record: bool = True) -> None:
     fwd /= np.linalg.norm(fwd)
     dist = radius / math.sin(math.radians(c.fov_y_deg) / 2)
     camera = state.edit("frame scene").camera if record else state.preset.camera
-    camera.target = tuple(float(x) for x in centre)
-    camera.position = tuple(float(x) for x in centre - fwd * dist)
+    camera.target = _t(centre)
+    camera.position = _t(centre - fwd * dist)
     camera.far = max(camera.far, 4 * dist)

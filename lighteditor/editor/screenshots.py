@@ -31,7 +31,7 @@ def take_screenshot(editor) -> Path | None:
         else tuple(editor.gl_viewport()[2:])
     path = screenshot_path(folder)
     try:
-        image = editor.renderer.render_image(editor.state.render_preset(), size,
+        image = editor.renderer.render_image(editor.view_preset(), size,
                                              samples=max(1, int(s.screenshot_samples)))
         save_png(image, path)
     except Exception as e:  # noqa: BLE001 - shown in the panel, nothing lost

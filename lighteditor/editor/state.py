@@ -33,6 +33,7 @@ class EditorState:
     path: Path | None = None
     selected: int | None = None
     solo: int | None = None
+    look_through: int | None = None   # the light the viewport looks through (editor/look_through.py)
     history: History = field(default_factory=History)
     settings: Settings = field(default_factory=Settings)
     last_error: str = ""
@@ -84,6 +85,8 @@ class EditorState:
             self.selected = n - 1 if n else None
         if self.solo is not None and self.solo >= n:
             self.solo = None
+        if self.look_through is not None and self.look_through >= n:
+            self.look_through = None
         self.version += 1
 
     @property
@@ -124,6 +127,7 @@ class EditorState:
         del p.lights[index]
         if self.solo is not None:
             self.solo = None if self.solo == index else self.solo - (self.solo > index)
+        self.look_through = None
         n = len(p.lights)
         self.selected = None if n == 0 else min(index, n - 1)
 
@@ -144,6 +148,7 @@ class EditorState:
             self.selected = j
         if self.solo in (index, j):
             self.solo = j if self.solo == index else index
+        self.look_through = None
 
     def toggle_solo(self, index: int) -> None:
         self.solo = None if self.solo == index else index
@@ -174,6 +179,7 @@ class EditorState:
         self.path = Path(path)
         self.selected = 0 if preset.lights else None
         self.solo = None
+        self.look_through = None
         self.history.reset()
         self.last_error = ""
         self.message = f"opened {self.path}"
@@ -190,6 +196,7 @@ class EditorState:
         self.path = None
         self.selected = 0 if self.preset.lights else None
         self.solo = None
+        self.look_through = None
         self.history.reset()
         # a new document is unsaved until written
         self.history.state_id, self.history.saved_id = -1, 0

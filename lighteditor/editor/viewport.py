@@ -3,6 +3,8 @@ ImGuizmo translate handle of the selected light, and what a click in it selects.
 
 from __future__ import annotations
 
+import copy
+
 import moderngl
 import numpy as np
 
@@ -56,6 +58,16 @@ def _line_smoothing(on: bool) -> bool:
         return False
 
 
+def with_camera(preset, camera):
+    """A shallow copy of ``preset`` seen from ``camera`` (every light of the preset: gizmos
+    show the lights a solo view hides, too)."""
+    if camera is preset.camera:
+        return preset
+    out = copy.copy(preset)
+    out.camera = camera
+    return out
+
+
 class GizmoLines:
     """The gizmos' line list, rebuilt only when the scene, the selection or the toggles
     change (100 lights: ~40 ms to build)."""
@@ -64,18 +76,22 @@ class GizmoLines:
         self._key = None
         self._lines = None
 
-    def get(self, state) -> np.ndarray:
-        key = (state.version, state.selected, tuple(state.settings.gizmos.items()))
+    def get(self, state, view=None) -> np.ndarray:
+        """The lines of ``state``'s lights seen from ``view``'s camera (default the preset's)."""
+        view = state.preset if view is None else view
+        key = (state.version, state.selected, tuple(state.settings.gizmos.items()), view.camera)
         if key != self._key:
             self._key = key
-            self._lines = build_lines(state.preset, state.selected, state.settings.gizmos)
+            self._lines = build_lines(with_camera(state.preset, view.camera), state.selected,
+                                      state.settings.gizmos)
         return self._lines
 
 
-def translate_gizmo(state, imgui, rect: tuple[int, int, int, int]) -> bool:
+def translate_gizmo(state, imgui, rect: tuple[int, int, int, int], camera=None) -> bool:
     """ImGuizmo's translate handle on the selected point or spot light (``rect``: the
     viewport, window coordinates); a drag is one undo step. True while the handle is in use
-    or under the mouse (the viewport then ignores the press)."""
+    or under the mouse (the viewport then ignores the press). ``camera``: the viewport's
+    (default the preset's)."""
     from imgui_bundle import imguizmo
 
     gz = imguizmo.im_guizmo
@@ -87,15 +103,16 @@ def translate_gizmo(state, imgui, rect: tuple[int, int, int, int]) -> bool:
     if not isinstance(light, (PointLight, SpotLight)):
         return False
     x, y, w, h = rect
+    camera = st.preset.camera if camera is None else camera
     gz.set_drawlist(imgui.get_background_draw_list())
     gz.set_rect(x, y, w, h)
-    view = gz.Matrix16(cam.view_relative(st.preset.camera).astype(np.float32).ravel().tolist())
-    proj = gz.Matrix16(cam.projection(st.preset.camera, w / h).astype(np.float32).ravel().tolist())
-    rel = np.asarray(light.position) - np.asarray(st.preset.camera.position)
+    view = gz.Matrix16(cam.view_relative(camera).astype(np.float32).ravel().tolist())
+    proj = gz.Matrix16(cam.projection(camera, w / h).astype(np.float32).ravel().tolist())
+    rel = np.asarray(light.position) - np.asarray(camera.position)
     obj = gz.Matrix16([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float(rel[0]), float(rel[1]), float(rel[2]), 1])
     key = f"light{st.selected}.position"
     if gz.manipulate(view, proj, gz.OPERATION.translate, gz.MODE.world, obj):
-        t = np.asarray(obj.values[12:15], dtype=np.float64) + np.asarray(st.preset.camera.position)
+        t = np.asarray(obj.values[12:15], dtype=np.float64) + np.asarray(camera.position)
         st.edit("move light", key).lights[st.selected].position = tuple(float(x) for x in t)
     active = False
     if gz.is_using():
@@ -104,11 +121,13 @@ def translate_gizmo(state, imgui, rect: tuple[int, int, int, int]) -> bool:
     return active or gz.is_over()
 
 
-def click(state, view_proj: np.ndarray, rect: tuple[int, int, int, int], x: float, y: float) -> bool:
+def click(state, view_proj: np.ndarray, rect: tuple[int, int, int, int], x: float, y: float, view=None) -> bool:
     """A left click at window (x, y) inside the viewport ``rect``: selects the light whose
-    gizmo is there and returns True, else False (the press starts an orbit)."""
+    gizmo is there and returns True, else False (the press starts an orbit). ``view``: the
+    preset the viewport shows (its camera; default the state's preset)."""
     vx, vy, w, h = rect
-    hit = pick(state.preset, view_proj, (w, h), x - vx, y - vy)
+    shown = state.preset if view is None else with_camera(state.preset, view.camera)
+    hit = pick(shown, view_proj, (w, h), x - vx, y - vy)
     if hit is None:
         return False
     state.selected = hit

@@ -15,7 +15,7 @@ from ..scene import camera as cam
 from ..scene.builtin import BUILTIN, FLOOR_ID, MODEL_ID
 from ..scene.lights import Preset
 
-__all__ = ["Hit", "pick", "pixel_ray"]
+__all__ = ["Hit", "cast", "pick", "pixel_ray"]
 
 
 @dataclass(frozen=True)
@@ -46,10 +46,12 @@ def pick(preset: Preset, x: float, y: float, size: tuple[int, int]) -> Hit | Non
     return cast(preset, origin, d)
 
 
-def cast(preset: Preset, origin: np.ndarray, d: np.ndarray) -> Hit | None:
-    """The first surface along a ray (unit ``d``) beyond the near plane of the camera."""
-    fwd = -cam.basis(preset.camera)[2]
-    t_min = preset.camera.near / max(float(np.dot(d, fwd)), 1e-12)
+def cast(preset: Preset, origin: np.ndarray, d: np.ndarray, t_min: float | None = None) -> Hit | None:
+    """The first surface along a ray (unit ``d``) beyond ``t_min`` (default: the camera's
+    near plane, for rays from the camera)."""
+    if t_min is None:
+        fwd = -cam.basis(preset.camera)[2]
+        t_min = preset.camera.near / max(float(np.dot(d, fwd)), 1e-12)
     best: Hit | None = None
 
     def offer(t: float, normal, oid: int) -> None:

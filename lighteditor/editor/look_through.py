@@ -1,0 +1,73 @@
+"""Looking through a light (View > Look through selected light): the viewport's camera is
+the selected spot or directional light (a spot at its position with its outer cone as the
+field of view; a directional light from its gizmo's anchor), and orbit, pan and zoom move
+and aim the light instead of the camera, each drag one undo step. The preset's camera is
+never touched, so leaving the mode gives it back as it was."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..placement.picking import cast
+from ..placement.tools import directional_anchor
+from ..scene.lighting import unit
+from ..scene.lights import Camera, DirectionalLight, Preset, SpotLight
+from . import navigation
+
+__all__ = ["aim_point", "can_look_through", "light_camera", "steer"]
+
+
+def can_look_through(light) -> bool:
+    return isinstance(light, (SpotLight, DirectionalLight))
+
+
+def _origin(light, preset: Preset) -> np.ndarray:
+    if isinstance(light, SpotLight):
+        return np.asarray(light.position, dtype=np.float64)
+    return directional_anchor(light, preset)
+
+
+def aim_point(light, preset: Preset) -> np.ndarray:
+    """Where the light's axis meets the scene, or a fixed distance along it (the camera's
+    distance to its target) where it meets nothing: the aim handle and the steering pivot."""
+    o, d = _origin(light, preset), unit(light.direction)
+    hit = cast(preset, o, d, t_min=1e-9)
+    if hit is not None:
+        return hit.point
+    c = preset.camera
+    return o + d * max(float(np.linalg.norm(np.asarray(c.target) - np.asarray(c.position))), 1e-3)
+
+
+def light_camera(light, preset: Preset) -> Camera:
+    """The camera that looks through ``light``."""
+    o, d = _origin(light, preset), unit(light.direction)
+    up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.999 else (0.0, 0.0, -1.0)
+    c = preset.camera
+    fov = min(max(light.outer_cone_deg, 1.0), 170.0) if isinstance(light, SpotLight) else c.fov_y_deg
+    target = aim_point(light, preset)
+    return Camera(position=tuple(float(x) for x in o), target=tuple(float(x) for x in target), up=up,
+                  fov_y_deg=fov, near=c.near, far=c.far)
+
+
+def steer(state, index: int, kind: str, *args) -> None:
+    """Orbit, pan or zoom (``kind``) the light ``index`` as a camera (the same motions as the
+    camera's, editor/navigation.py): a spot moves and keeps aiming at its pivot; a
+    directional light turns (pan and zoom do not move it)."""
+    preset = state.preset
+    light = preset.lights[index]
+    c = light_camera(light, preset)
+    if kind == "orbit":
+        new = navigation.orbited(c, *args)
+    elif kind == "pan":
+        new = navigation.panned(c, *args)
+    else:
+        new = navigation.zoomed(c, *args)
+    if new is None or (isinstance(light, DirectionalLight) and kind != "orbit"):
+        return
+    key = f"light{index}.look"
+    state.history.hold(key)
+    placed = state.edit(f"{kind} light", key).lights[index]
+    d = np.asarray(new.target, dtype=np.float64) - np.asarray(new.position, dtype=np.float64)
+    placed.direction = tuple(float(x) for x in unit(d))
+    if isinstance(placed, SpotLight):
+        placed.position = new.position

@@ -1,0 +1,216 @@
+"""The editor's placement tools, aim handle and look-through mode (issue 17), driven through
+the headless window's input as a user would: each gesture is one undo step, and the editor
+places lights with the same code as lighteditor.place_light."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import lighteditor as le
+from lighteditor.placement.picking import pick
+from tests.test_editor import frames, key
+
+
+@pytest.fixture(autouse=True)
+def _select_tool_after(app):
+    yield
+    app.tools.set_tool(app, "select")
+    app.state.look_through = None
+
+
+def _unit(v):
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v)
+
+
+def _index(st, kind):
+    return [i for i, x in enumerate(st.preset.lights) if x.type == kind][0]
+
+
+def press_drag_release(app, start, end=None, steps=4):
+    x, y = start
+    app.on_mouse_move(x, y, 0, 0)
+    frames(app)
+    app.on_mouse_button(x, y, 1, True)
+    frames(app)
+    ex, ey = end or start
+    for i in range(1, steps + 1):
+        px, py = x + (ex - x) * i / steps, y + (ey - y) * i / steps
+        app.on_mouse_drag(px, py, (ex - x) / steps, (ey - y) / steps)
+        frames(app)
+    app.on_mouse_button(ex, ey, 1, False)
+    frames(app, 2)
+
+
+def _surface_pixel(ed, want_object=None, avoid=()):
+    """A window pixel of the viewport over a surface (of ``want_object`` if given)."""
+    vx, vy, w, h = ed.viewport()
+    view = ed.view_preset()
+    for fy in np.linspace(0.3, 0.9, 13):
+        for fx in np.linspace(0.2, 0.8, 13):
+            x, y = vx + fx * w, vy + fy * h
+            hit = pick(view, x - vx, y - vy, (w, h))
+            if hit is not None and (want_object is None or hit.object_id == want_object) \
+                    and hit.object_id not in avoid:
+                return x, y, hit
+    raise AssertionError("no such surface in view")
+
+
+def test_specular_tool_click_and_slide_is_one_undo_step(ed):
+    st = ed.state
+    lamp = _index(st, "point")
+    st.selected = lamp
+    before = st.preset.lights[lamp].position
+    key(ed, "H")
+    assert ed.tools.tool == "specular"
+    x, y, _ = _surface_pixel(ed, want_object=0)
+    press_drag_release(ed, (x, y), (x + 30, y + 10))
+    vx, vy, w, h = ed.viewport()
+    expected = le.place_light(st.preset.copy(), lamp, "specular", (x + 30 - vx, y + 10 - vy), (w, h))
+    # placing again where the slide ended changes nothing: the light is already there
+    assert np.allclose(st.preset.lights[lamp].position, expected.lights[lamp].position, atol=1e-9)
+    assert st.preset.lights[lamp].position != before
+    key(ed, "Z", ctrl=True)
+    assert st.preset.lights[lamp].position == before
+    key(ed, "ESCAPE")
+    assert ed.tools.tool == "select"
+
+
+def test_diffuse_and_target_tools(ed):
+    st = ed.state
+    s = _index(st, "spot")
+    st.selected = s
+    key(ed, "T")
+    x, y, hit = _surface_pixel(ed)
+    press_drag_release(ed, (x, y), steps=1)
+    light = st.preset.lights[s]
+    assert np.abs(_unit(light.direction) - _unit(hit.point - np.asarray(light.position))).max() < 1e-9
+    key(ed, "N")
+    press_drag_release(ed, (x, y), steps=1)
+    light = st.preset.lights[s]
+    assert np.abs(_unit(np.asarray(light.position) - hit.point) - hit.normal).max() < 1e-9
+    assert np.abs(_unit(light.direction) + hit.normal).max() < 1e-9
+    assert st.history.undo_label.endswith("placement")
+    key(ed, "ESCAPE")
+
+
+def test_shadow_tool_press_on_the_occluder_release_on_the_floor(ed):
+    st = ed.state
+    lamp = _index(st, "point")
+    st.selected = lamp
+    key(ed, "B")
+    ox, oy, O = _surface_pixel(ed, avoid=(0,))                     # a box or sphere
+    sx, sy, S = _surface_pixel(ed, want_object=0)                  # the floor
+    before = st.preset.lights[lamp].position
+    press_drag_release(ed, (ox, oy), (sx, sy))
+    p = np.asarray(st.preset.lights[lamp].position)
+    a, b = p - O.point, S.point - O.point
+    assert np.linalg.norm(np.cross(_unit(a), _unit(b))) < 1e-9 and np.dot(a, b) < 0
+    key(ed, "Z", ctrl=True)
+    assert st.preset.lights[lamp].position == before
+    key(ed, "ESCAPE")
+
+
+def test_a_tool_on_nothing_or_an_ambient_light_says_so(ed):
+    st = ed.state
+    st.selected = _index(st, "ambient")
+    key(ed, "H")
+    before = st.preset.copy()
+    x, y, _ = _surface_pixel(ed)
+    press_drag_release(ed, (x, y), steps=1)
+    assert "ambient" in st.message and st.preset == before
+    st.selected = _index(st, "point")
+    vx, vy, w, h = ed.viewport()
+    st.preset.camera.target = (0.0, 60.0, -500.0)          # look at the sky
+    st.changed_view()
+    frames(ed)
+    press_drag_release(ed, (vx + w / 2, vy + 80), steps=1)
+    assert "nothing under the cursor" in st.message
+    key(ed, "ESCAPE")
+
+
+def test_aim_handle_drag_reaims_the_spot_in_one_step(ed):
+    st = ed.state
+    s = _index(st, "spot")
+    st.selected = s
+    st.changed_view()
+    frames(ed, 2)
+    handle = ed.tools.handle(ed)
+    assert handle is not None
+    (hx, hy), _ = handle
+    before = st.preset.lights[s].direction
+    position = st.preset.lights[s].position
+    press_drag_release(ed, (hx, hy), (hx + 60, hy + 20))
+    light = st.preset.lights[s]
+    assert light.position == position and light.direction != before
+    vx, vy, w, h = ed.viewport()
+    hit = pick(ed.view_preset(), hx + 60 - vx, hy + 20 - vy, (w, h))
+    if hit is not None:                                      # aimed at what is under the cursor
+        assert np.abs(_unit(light.direction) - _unit(hit.point - np.asarray(position))).max() < 1e-9
+    key(ed, "Z", ctrl=True)
+    assert st.preset.lights[s].direction == before
+
+
+def test_look_through_a_spot_and_steer_it(ed):
+    st = ed.state
+    s = _index(st, "spot")
+    st.selected = s
+    camera = st.preset.camera
+    ed.toggle_look_through()
+    frames(ed, 2)
+    view = ed.view_preset().camera
+    light = st.preset.lights[s]
+    assert view.position == tuple(light.position) and view.fov_y_deg == light.outer_cone_deg
+    before = (light.position, light.direction)
+    vx, vy, w, h = ed.viewport()
+    x, y = vx + w - 60, vy + h - 60
+    ed.on_mouse_move(x, y, 0, 0)
+    frames(ed)
+    ed.on_mouse_button(x, y, 1, True)
+    for i in range(5):
+        ed.on_mouse_drag(x - 10 * i, y, -10, 0)
+        frames(ed)
+    ed.on_mouse_button(x - 50, y, 1, False)
+    frames(ed)
+    light = st.preset.lights[s]
+    assert (light.position, light.direction) != before
+    assert st.preset.camera == camera                          # the camera stays as it was
+    key(ed, "Z", ctrl=True)                                   # the whole orbit: one step
+    assert (st.preset.lights[s].position, st.preset.lights[s].direction) == before
+    ed.toggle_look_through()
+    frames(ed)
+    assert ed.view_preset().camera == camera and st.look_through is None
+
+
+def test_look_through_needs_a_spot_or_directional_light(ed):
+    st = ed.state
+    st.selected = _index(st, "point")
+    ed.toggle_look_through()
+    assert st.look_through is None and "select a spot or directional light" in st.message
+
+
+@pytest.mark.parametrize("tool", ["T", "H", "N", "B"])
+def test_tools_are_in_the_help_table(tool):
+    from lighteditor.editor.menus import SHORTCUTS
+
+    assert any(k == tool for k, _ in SHORTCUTS)
+
+
+def test_a_click_within_one_frame_still_places(ed):
+    """Press and release before the next frame (a slow frame, a quick click): the press is
+    decided first, then the release, as if a frame had come between."""
+    st = ed.state
+    lamp = _index(st, "point")
+    st.selected = lamp
+    key(ed, "H")
+    x, y, _ = _surface_pixel(ed, want_object=0)
+    before = st.preset.lights[lamp].position
+    ed.on_mouse_move(x, y, 0, 0)
+    frames(ed)
+    ed.on_mouse_button(x, y, 1, True)
+    ed.on_mouse_button(x, y, 1, False)
+    frames(ed, 2)
+    assert st.preset.lights[lamp].position != before and ed._drag_mode is None
+    key(ed, "Z", ctrl=True)
+    assert st.preset.lights[lamp].position == before
