@@ -214,3 +214,121 @@ def test_a_click_within_one_frame_still_places(ed):
     assert st.preset.lights[lamp].position != before and ed._drag_mode is None
     key(ed, "Z", ctrl=True)
     assert st.preset.lights[lamp].position == before
+
+
+# ---- one gesture, one undo step, however slow the frames (issue 18) -----------------------
+@pytest.fixture
+def slow_frames(monkeypatch):
+    """Every history record happens 1.2 s after the one before (the frames are that slow,
+    more than the 0.5 s merge window): only holding a gesture's key can merge its edits."""
+    import lighteditor.editor.commands as commands
+
+    clock = {"t": 1000.0}
+
+    class Slow:
+        @staticmethod
+        def monotonic():
+            clock["t"] += 1.2
+            return clock["t"]
+
+    monkeypatch.setattr(commands, "time", Slow)
+
+
+def _drag_in_viewport(ed, button=1, shift=False, steps=6):
+    vx, vy, w, h = ed.viewport()
+    x, y = vx + w - 80, vy + h - 80
+    ed.on_mouse_move(x, y, 0, 0)
+    frames(ed)
+    ed.wnd.modifiers.shift = shift
+    ed.on_mouse_button(x, y, button, True)
+    frames(ed)
+    for i in range(1, steps + 1):
+        ed.on_mouse_drag(x - 8 * i, y - 3 * i, -8, -3)
+        frames(ed)
+    ed.on_mouse_button(x - 8 * steps, y - 3 * steps, button, False)
+    ed.wnd.modifiers.shift = False
+    frames(ed)
+
+
+@pytest.mark.parametrize("gesture", ["orbit", "pan", "wheel", "look-through orbit"])
+def test_navigation_gestures_are_one_step_with_slow_frames(ed, slow_frames, gesture):
+    st = ed.state
+    if gesture == "look-through orbit":
+        st.selected = _index(st, "spot")
+        ed.toggle_look_through()
+        frames(ed)
+    before = st.preset.copy()
+    if gesture == "orbit" or gesture == "look-through orbit":
+        _drag_in_viewport(ed)
+    elif gesture == "pan":
+        _drag_in_viewport(ed, button=3)
+    else:
+        vx, vy, w, h = ed.viewport()
+        ed.on_mouse_move(vx + w / 2, vy + h / 2, 0, 0)
+        frames(ed)
+        for _ in range(4):
+            ed.on_scroll(0, 1.0)
+            frames(ed)
+    assert st.preset != before
+    key(ed, "Z", ctrl=True)
+    assert st.preset == before, gesture
+
+
+def test_two_wheel_gestures_are_two_steps(ed, monkeypatch):
+    import lighteditor.editor.input as input_mod
+
+    st = ed.state
+    wall = {"t": 50.0}
+    monkeypatch.setattr(input_mod.time, "monotonic", lambda: wall["t"])
+    vx, vy, w, h = ed.viewport()
+    ed.on_mouse_move(vx + w / 2, vy + h / 2, 0, 0)
+    frames(ed)
+    start = st.preset.camera.position
+    for _ in range(3):
+        wall["t"] += 0.1
+        ed.on_scroll(0, 1.0)
+        frames(ed)
+    middle = st.preset.camera.position
+    wall["t"] += 2.0                                   # a pause: a new gesture
+    for _ in range(3):
+        wall["t"] += 0.1
+        ed.on_scroll(0, 1.0)
+        frames(ed)
+    monkeypatch.undo()
+    assert st.preset.camera.position != middle
+    key(ed, "Z", ctrl=True)
+    assert st.preset.camera.position == middle
+    key(ed, "Z", ctrl=True)
+    assert st.preset.camera.position == start
+
+
+def test_editing_gestures_are_one_step_with_slow_frames(ed, slow_frames):
+    from tests.test_editor import click, drag
+
+    st = ed.state
+    click(ed, "add.spot")
+    n = len(st.preset.lights) - 1
+    frames(ed, 2)
+    before = st.preset.copy()
+    drag(ed, f"light{n}.outer", 60, steps=8)                 # a slider
+    assert st.preset != before
+    key(ed, "Z", ctrl=True)
+    assert st.preset == before
+    lamp = _index(st, "point")                               # a placement slide
+    st.selected = lamp
+    key(ed, "H")
+    x, y, _ = _surface_pixel(ed, want_object=0)
+    press_drag_release(ed, (x, y), (x + 40, y + 15), steps=6)
+    assert st.preset != before
+    key(ed, "Z", ctrl=True)
+    assert st.preset == before
+    key(ed, "ESCAPE")
+    s = _index(st, "spot")                                   # the aim handle
+    st.selected = s
+    st.changed_view()
+    frames(ed, 2)
+    (hx, hy), _ = ed.tools.handle(ed)
+    press_drag_release(ed, (hx, hy), (hx + 50, hy + 25), steps=6)
+    assert st.preset != before
+    key(ed, "Z", ctrl=True)
+    assert st.preset == before

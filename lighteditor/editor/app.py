@@ -182,6 +182,8 @@ class Editor(FileActions, Input):
         self._pending_press = None
         self._pending_release = None
         self._pending_wheel = 0.0
+        self._wheel_gesture = 0
+        self._last_wheel = -1e9
         self._veto_close = False
         self._gizmo_lines = GizmoLines()
         self.tools = Tools()
@@ -400,8 +402,8 @@ class Editor(FileActions, Input):
         else:
             navigation.pan(self.state, dx, dy, self.viewport()[3])
 
-    def zoom(self, steps: float) -> None:
+    def zoom(self, steps: float, key: str = "camera") -> None:
         if self.state.look_through is not None:
-            look_through.steer(self.state, self.state.look_through, "zoom", steps)
+            look_through.steer(self.state, self.state.look_through, "zoom", steps, key=key)
         else:
-            navigation.zoom(self.state, steps)
+            navigation.zoom(self.state, steps, key)

@@ -9,7 +9,9 @@ import time
 from .tools import TOOL_KEYS
 from .viewport import click
 
-__all__ = ["Input"]
+__all__ = ["Input", "WHEEL_PAUSE"]
+
+WHEEL_PAUSE = 0.5      # seconds of wall time between wheel events that end a zoom gesture
 
 
 class Input:
@@ -116,7 +118,11 @@ class Input:
         wheel, self._pending_wheel = self._pending_wheel, 0.0
         if not (self.io.want_capture_mouse or self._gizmo_active):
             if wheel:
-                self.zoom(wheel)
+                # one wheel gesture (events without a pause of WHEEL_PAUSE s of wall time between
+                # them, however slow the frames): one undo step
+                key = f"camera.zoom{self._wheel_gesture}"
+                self.state.history.hold(key)
+                self.zoom(wheel, key)
             if press is not None:
                 self._press(*press)
         if release is not None:
@@ -135,6 +141,10 @@ class Input:
             self._drag_mode = None if click(self.state, vp, (vx, vy, w, h), x, y, view) else "orbit"
         elif b == 2 or (b == 0 and shift):
             self._drag_mode = "pan"
+        if self._drag_mode in ("orbit", "pan"):      # the whole drag, press to release: one step
+            self.state.history.close()
+            self.state.history.hold("camera" if self.state.look_through is None
+                                    else f"light{self.state.look_through}.look")
 
     def on_mouse_drag(self, x, y, dx, dy) -> None:
         self._touch()
@@ -147,6 +157,10 @@ class Input:
             self.pan(dx, dy)
 
     def on_scroll(self, dx, dy) -> None:
+        now = time.monotonic()
+        if now - self._last_wheel > WHEEL_PAUSE:
+            self._wheel_gesture += 1
+        self._last_wheel = now
         self._touch()
         self.io.add_mouse_wheel_event(float(dx), float(dy))
         self._pending_wheel += dy

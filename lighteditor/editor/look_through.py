@@ -49,10 +49,11 @@ def light_camera(light, preset: Preset) -> Camera:
                   fov_y_deg=fov, near=c.near, far=c.far)
 
 
-def steer(state, index: int, kind: str, *args) -> None:
+def steer(state, index: int, kind: str, *args, key: str | None = None) -> None:
     """Orbit, pan or zoom (``kind``) the light ``index`` as a camera (the same motions as the
     camera's, editor/navigation.py): a spot moves and keeps aiming at its pivot; a
-    directional light turns (pan and zoom do not move it)."""
+    directional light turns (pan and zoom do not move it). ``key``: the gesture's history
+    key (default one per light: a drag holds it from press to release)."""
     preset = state.preset
     light = preset.lights[index]
     c = light_camera(light, preset)
@@ -64,7 +65,7 @@ def steer(state, index: int, kind: str, *args) -> None:
         new = navigation.zoomed(c, *args)
     if new is None or (isinstance(light, DirectionalLight) and kind != "orbit"):
         return
-    key = f"light{index}.look"
+    key = f"light{index}.look" if key is None or key == "camera" else f"light{index}.look.{key}"
     state.history.hold(key)
     placed = state.edit(f"{kind} light", key).lights[index]
     d = np.asarray(new.target, dtype=np.float64) - np.asarray(new.position, dtype=np.float64)

@@ -64,10 +64,11 @@ def pan(state: EditorState, dx: float, dy: float, height: int) -> None:
     camera.position, camera.target = c.position, c.target
 
 
-def zoom(state: EditorState, steps: float) -> None:
+def zoom(state: EditorState, steps: float, key: str = "camera") -> None:
+    """``key``: the history key of the wheel gesture (editor/input.py), one undo step."""
     c = zoomed(state.preset.camera, steps)
     if c is not None:
-        state.edit("zoom camera", "camera").camera.position = c.position
+        state.edit("zoom camera", key).camera.position = c.position
 
 
 def frame_scene(state: EditorState, parts=None, record: bool = True) -> None:
