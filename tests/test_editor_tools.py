@@ -332,3 +332,78 @@ def test_editing_gestures_are_one_step_with_slow_frames(ed, slow_frames):
     assert st.preset != before
     key(ed, "Z", ctrl=True)
     assert st.preset == before
+
+
+# ---- adaptive resolution while the view moves (issue 18) -----------------------------------
+def test_scaler_holds_the_budget_and_never_drops_when_it_fits():
+    from lighteditor.gpu.resolution import MIN_SCALE, ResolutionScaler
+
+    s = ResolutionScaler(budget_ms=33.0)
+    assert s.choose((800, 600)) == 1.0                      # nothing measured yet: full
+    s.record(132.0, (800, 600))                             # 4x over the budget at full size
+    assert s.choose((800, 600)) == 0.5                      # half the pixels per side
+    for _ in range(6):
+        s.record(2.0, (800, 600))
+    assert s.choose((800, 600)) == 1.0                      # frames that fit: never lower
+    s.ms_per_pixel = 1.0
+    assert s.choose((800, 600)) == MIN_SCALE
+
+
+def test_orbit_draws_smaller_and_rest_is_the_exact_image(ed):
+    st = ed.state
+    s = st.settings
+    old = (s.frame_budget_ms, s.samples, dict(s.gizmos))
+    s.frame_budget_ms, s.samples = 0.5, 1                     # every full frame is over budget
+    s.gizmos.update({k: False for k in s.gizmos})
+    try:
+        vx, vy, w, h = ed.viewport()
+        x, y = vx + w - 80, vy + h - 80
+        ed.on_mouse_move(x, y, 0, 0)
+        frames(ed)
+        ed.on_mouse_button(x, y, 1, True)
+        frames(ed)
+        scales = []
+        for i in range(1, 6):
+            ed.on_mouse_drag(x - 6 * i, y, -6, 0)
+            frames(ed)
+            scales.append(ed.scale)
+            assert ed.renderer.radiance_texture.size[0] <= ed.gl_viewport()[2]
+        ed.on_mouse_button(x - 30, y, 1, False)
+        assert min(scales) < 1.0 and ed.renderer.radiance_texture.size[0] < ed.gl_viewport()[2]
+        ed._last_input -= 5.0                                 # at rest
+        frames(ed, 2)
+        assert ed.scale == 1.0
+        gx, gy, gw, gh = ed.gl_viewport()
+        assert ed.renderer.radiance_texture.size == (gw, gh)
+        from tests.test_editor import screen
+
+        shown = screen(ed)
+        H = shown.shape[0]
+        exact = ed.renderer.render_image(ed.view_preset(), (gw, gh), samples=1)
+        region = (slice(gh // 2, gh - 10), slice(60, gw - 60))    # below the tool bar and windows
+        top = H - (gy + gh)
+        got = shown[top:top + gh, gx:gx + gw][region]
+        assert np.array_equal(got, exact[region])
+    finally:
+        s.frame_budget_ms, s.samples = old[0], old[1]
+        s.gizmos.clear()
+        s.gizmos.update(old[2])
+
+
+def test_a_budget_the_frames_fit_keeps_full_resolution(ed):
+    st = ed.state
+    st.settings.frame_budget_ms = 1e6
+    try:
+        vx, vy, w, h = ed.viewport()
+        x, y = vx + w - 80, vy + h - 80
+        ed.on_mouse_move(x, y, 0, 0)
+        frames(ed)
+        ed.on_mouse_button(x, y, 1, True)
+        for i in range(1, 4):
+            ed.on_mouse_drag(x - 6 * i, y, -6, 0)
+            frames(ed)
+            assert ed.scale == 1.0
+        ed.on_mouse_button(x - 18, y, 1, False)
+        frames(ed)
+    finally:
+        st.settings.frame_budget_ms = 33.0

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..gpu.resolution import ResolutionScaler, scaled_size
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
@@ -187,6 +188,8 @@ class Editor(FileActions, Input):
         self._veto_close = False
         self._gizmo_lines = GizmoLines()
         self.tools = Tools()
+        self.scaler = ResolutionScaler(settings.frame_budget_ms)
+        self.scale = 1.0                  # the resolution scale of the image shown (1: full, exact)
         self._keep_escape(wnd)
         self.menu_height = 20.0
 
@@ -234,9 +237,21 @@ class Editor(FileActions, Input):
         """True after input (for a short while, so ImGui can settle) or when the view is stale."""
         idle = time.monotonic() - self._last_input
         waiting = self.native is not None and self.native.open
-        return (idle < 0.5 or waiting or self._drawn != self._view_key()
+        return (idle < 0.5 or waiting or self._drawn != self._view_key() or self.scale < 1.0
                 or self.aa.pending(self.state.settings.samples)
                 or self.aa.prime_due(self.state, self._view_key(), idle))
+
+    def _moving(self, changed, idle: float) -> bool:
+        """A full-frame change under way: the camera moving (orbit, pan, zoom, steering a
+        light looked through) or a repeated edit that is not one light's (a material slider)."""
+        if idle > 0.15:
+            return False
+        dragging = self._drag_mode in ("orbit", "pan") or time.monotonic() - self._last_wheel < 0.5
+        try:
+            dragging = dragging or self.imgui.is_any_item_active()
+        except Exception:  # noqa: BLE001 - outside an ImGui frame
+            pass
+        return dragging and (changed is None or self.state.look_through is not None)
 
     def _view_key(self):
         return (self.state.version, self.gl_viewport())
@@ -284,18 +299,30 @@ class Editor(FileActions, Input):
         vx, vy, w, h = self.gl_viewport()
         preset = self.view_preset()
         key = self._view_key()
+        idle = time.monotonic() - self._last_input
+        if self._drawn == key and self.scale < 1.0 and idle > 0.15:
+            self._drawn = None                   # at rest after moving: full resolution, exact
         if self._drawn != key:
             t0 = time.perf_counter()
             self.renderer.budget = self.state.settings.budget
             self.renderer.heatmap = self.state.settings.heatmap
             self.renderer.shadows = self.state.settings.shadows
             self.renderer.mark_dirty()
+            changed = self.state.take_changed()
+            s = self.state.settings
+            self.scaler.budget_ms = s.frame_budget_ms
+            self.scale = self.scaler.choose((w, h)) if s.adaptive and self._moving(changed, idle) else 1.0
+            size = scaled_size((w, h), self.scale) if self.scale < 1.0 else (w, h)
+            relit = self.renderer.stats.relights + self.renderer.stats.unchanged
             try:
-                self.renderer.draw_edit(preset, (w, h), self.state.take_changed())   # relights what changed
+                self.renderer.draw_edit(preset, size, changed)   # relights what changed
                 self.ctx.finish()
             except Exception as e:  # noqa: BLE001 - RenderError: too many lights
                 self.state.last_error = str(e)
-            self.frame_ms.append(1000 * (time.perf_counter() - t0))
+            ms = 1000 * (time.perf_counter() - t0)
+            if self.renderer.stats.relights + self.renderer.stats.unchanged == relit:
+                self.scaler.record(ms, size)      # a full frame: what the next moving one costs
+            self.frame_ms.append(ms)
             self.scene_draws += 1
             self._drawn = key
             self.aa.restart()
@@ -332,6 +359,8 @@ class Editor(FileActions, Input):
         W, H = self.wnd.size
         def status():
             draw_status(self.state, np.array(self.frame_ms), self.ctx.info["GL_RENDERER"])
+            if self.scale < 1.0:
+                self.imgui.text_disabled(f"moving: {self.scale:.0%} resolution (View > Navigation)")
             draw_quality(self.state, self.renderer.lists)
 
         self.panel_width = draw_panel(self.state, self.menu_height, H, status)

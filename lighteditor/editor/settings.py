@@ -34,6 +34,8 @@ class Settings:
     shadows: bool = True         # View > Shadows: off draws every light through geometry (faster)
     samples: int = 4             # anti-aliasing samples of the viewport at rest (1: off)
     screenshot_samples: int = 4  # anti-aliasing samples of screenshots
+    frame_budget_ms: float = 33.0  # View > Navigation: while the view moves, hold frames to this
+    adaptive: bool = True        # ... by drawing at reduced resolution (off: always full)
     gizmos: dict[str, bool] = field(default_factory=lambda: {
         "icons": True, "cones": True, "directions": True, "ranges": False})
 

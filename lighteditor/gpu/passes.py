@@ -72,17 +72,25 @@ class FullScreenPasses:
 
     def encode(self, tex: moderngl.Texture, scale: float, fbo: moderngl.Framebuffer, encoding: str,
                viewport: tuple[int, int, int, int] | None = None) -> None:
-        """``tex`` times ``scale``, clamped and encoded, into ``fbo`` (whole, or the viewport)."""
+        """``tex`` times ``scale``, clamped and encoded, into ``fbo`` (whole, or the viewport);
+        a ``tex`` smaller than the viewport (reduced resolution) is upscaled bilinearly."""
         self._encode["u_scale"].value = float(scale)
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        upscale = tuple(tex.size) != (vp[2], vp[3])
+        if upscale:
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         tex.use(0)
         self._encode["u_radiance"].value = 0
         self._encode["u_offset"].value = (vp[0], vp[1])
         self._encode["u_encoding"].value = 1 if encoding == "srgb" else 0
+        if "u_upscale" in self._encode:
+            self._encode["u_upscale"].value = (float(vp[2]), float(vp[3]), 1.0 if upscale else 0.0)
         self._encode_vao.render(moderngl.TRIANGLES, vertices=3)
+        if upscale:
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
 
     def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         """The RGBA8 target images are encoded into before they are read back."""
