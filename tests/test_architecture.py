@@ -19,7 +19,7 @@ MAX_LINES = 500
 # three doors editor, bench and api. io sits under gpu and reference: both read models;
 # placement (picking, the placement tools) sits on gpu for the model's BVH (numpy only).
 LAYERS = {"scene": 0, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "editor": 3, "bench": 3,
-          "bench_model": 3, "api": 3, "cli": 4, "__main__": 5, "": 5}
+          "api": 3, "cli": 4, "__main__": 5, "": 5}
 
 
 def module_name(path: Path) -> str:
@@ -159,3 +159,13 @@ def test_no_module_over_500_lines(path):
 def test_each_subpackage_says_what_it_holds_and_may_import(sub):
     doc = ast.get_docstring(ast.parse((PKG / sub / "__init__.py").read_text(encoding="utf-8")))
     assert doc and "May import" in doc, f"lighteditor/{sub}/__init__.py needs its docstring"
+
+
+def test_every_subpackage_is_installed():
+    """pyproject.toml lists each package folder, so `pip install .` ships every module."""
+    import tomllib
+
+    listed = set(tomllib.loads((PKG.parent / "pyproject.toml").read_text(encoding="utf-8"))
+                 ["tool"]["setuptools"]["packages"])
+    folders = {module_name(p) for p in PKG.rglob("__init__.py")}
+    assert folders - listed == set()

@@ -50,3 +50,17 @@ def test_bench_model_prints_its_timings(tmp_path, capsys):
         assert row[key] > 0
     assert row["open_ms"] == pytest.approx(row["load_ms"] + row["first_frame_ms"], abs=0.2)
     assert main(["bench", "--model", str(tmp_path / "missing.glb")]) == 1
+
+
+def test_bench_orbit_prints_moving_and_rest_figures(tmp_path, capsys):
+    from lighteditor.cli import main
+
+    out, preset = tmp_path / "rest.png", tmp_path / "rest.json"
+    assert main(["bench", "presets/hundred_short.json", "--orbit", "--frames", "4", "--size", "96x54",
+                 "--frame-budget", "1", "--out", str(out), "--out-preset", str(preset)]) == 0
+    row = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    for k in ("ms_per_frame", "scale", "rest_ms", "drag_ms_per_frame", "orbit_over_drag", "max_error_steps"):
+        assert k in row
+    assert row["scale"] < 1.0 and row["max_error_steps"] <= 1          # moving: smaller; at rest: exact
+    assert out.is_file() and json.loads(preset.read_text())["format"] == "lighteditor-preset"
+    assert main(["bench", "--orbit"]) == 1

@@ -198,3 +198,27 @@ def test_one_light_bounds_are_the_culling_bounds(seed):
                               outer_cone_deg=inner + rng.choice([0.0, 20.0]))
         want = _bounds(light.type, [light], pieces, material, np.asarray(eye), flat)[0][0]
         np.testing.assert_allclose(one.up(light, light.type), want, rtol=1e-12, atol=1e-300)
+
+
+def test_navigating_lists_ignore_the_camera_and_stay_within_budget(gl_ctx):
+    """While the view moves the renderer bounds lights without the camera (looser, fixed):
+    the image is still within the budget of the reference, and moving re-bounds nothing."""
+    from lighteditor.gpu import culling
+
+    from lighteditor.io.resources import shipped_presets
+
+    p = load([f for f in shipped_presets() if f.stem == "hundred_short"][0])
+    r = Renderer(gl_ctx)
+    r.navigating = True
+    img = r.render_image(p, (160, 90))
+    expected = ref.render_scene(p, 160, 90)
+    assert np.abs(img.astype(int) - expected.image8.astype(int)).max(axis=-1)[expected.reliable].max() <= 1
+    calls = []
+    real = culling._bounds
+    culling._bounds = lambda *a, **k: calls.append(1) or real(*a, **k)
+    try:
+        p.camera.position = (p.camera.position[0] + 0.5, p.camera.position[1], p.camera.position[2])
+        r.render_image(p, (160, 90))
+    finally:
+        culling._bounds = real
+    assert calls == []

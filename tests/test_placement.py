@@ -176,7 +176,7 @@ def test_specular_highlight_lands_on_the_clicked_pixel(renderer):
 
 
 def test_placement_on_a_model(tmp_path):
-    from lighteditor.bench_model import sphere_glb
+    from lighteditor.bench.model import sphere_glb
 
     sphere_glb(tmp_path / "ball.glb", 4000)
     p = le.Preset(scene="model", model=str(tmp_path / "ball.glb"),

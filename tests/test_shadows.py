@@ -273,7 +273,7 @@ def test_cast_shadows_format(example_doc):
 
 # ---- the linear BVH (models over bvh.SAH_LIMIT triangles) --------------------------------
 def test_linear_bvh_is_a_valid_hierarchy():
-    from lighteditor.bench_model import sphere_glb
+    from lighteditor.bench.model import sphere_glb
     from lighteditor.gpu import bvh
     from lighteditor.io.models import load_mesh
 

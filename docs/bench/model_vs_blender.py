@@ -39,7 +39,7 @@ def main() -> int:
     ap.add_argument("--bpy", default=os.environ.get("LIGHTEDITOR_BPY_PYTHON", str(ROOT / ".ci/bpy-venv/bin/python")))
     args = ap.parse_args()
     sys.path.insert(0, str(ROOT))
-    from lighteditor.bench_model import sphere_glb
+    from lighteditor.bench.model import sphere_glb
 
     work = Path(tempfile.mkdtemp())
     model = sphere_glb(work / "sphere.glb", args.triangles)

@@ -247,10 +247,9 @@ class Editor(FileActions, Input):
         if idle > 0.15:
             return False
         dragging = self._drag_mode in ("orbit", "pan") or time.monotonic() - self._last_wheel < 0.5
-        try:
-            dragging = dragging or self.imgui.is_any_item_active()
-        except Exception:  # noqa: BLE001 - outside an ImGui frame
-            pass
+        # a material or background slider held (not the quality controls: their effect is the point)
+        held = self.state.history.held or ""
+        dragging = dragging or held.startswith(("material.", "background"))
         return dragging and (changed is None or self.state.look_through is not None)
 
     def _view_key(self):
@@ -313,6 +312,7 @@ class Editor(FileActions, Input):
             self.scaler.budget_ms = s.frame_budget_ms
             self.scale = self.scaler.choose((w, h)) if s.adaptive and self._moving(changed, idle) else 1.0
             size = scaled_size((w, h), self.scale) if self.scale < 1.0 else (w, h)
+            self.renderer.navigating = self.scale < 1.0
             relit = self.renderer.stats.relights + self.renderer.stats.unchanged
             try:
                 self.renderer.draw_edit(preset, size, changed)   # relights what changed

@@ -57,6 +57,11 @@ class History:
         """While a widget or drag with ``key`` is held, its edits merge regardless of time."""
         self._open_key = key
 
+    @property
+    def held(self) -> str | None:
+        """The key of the widget or drag held now (None: none)."""
+        return self._open_key
+
     def close(self) -> None:
         """End any merging: the next edit starts a new step."""
         self._open_key = None

@@ -73,6 +73,10 @@ class Renderer:
         self.budget = budget          # culling error budget, steps of 8 bits
         self.heatmap = False          # draw the lights each piece evaluates instead of light
         self.shadows = True           # False: every light passes through geometry (the View toggle)
+        # the view is moving (frames at reduced resolution): light lists are bounded without the
+        # camera (the specular peak by 1, every piece), looser but fixed, so a moving camera
+        # re-culls nothing; still within the budget
+        self.navigating = False
         self.visible: np.ndarray | None = None   # pieces in view at the last cull
         self._relighter = None
         self.lists: LightLists | None = None
@@ -152,12 +156,16 @@ class Renderer:
         """Per-piece light lists (lighteditor/gpu/culling.py), uploaded as two int textures."""
         parts = self.scene_parts(preset)
         c = preset.camera
-        visible = visible_pieces(parts.pieces, cam.scene_view_proj(c, self._aspect, (0.0, 0.0, 0.0)))
+        if self.navigating:
+            visible, eye = np.ones(len(parts.pieces), bool), None
+        else:
+            visible = visible_pieces(parts.pieces, cam.scene_view_proj(c, self._aspect, (0.0, 0.0, 0.0)))
+            eye = c.position
         if self.strategy == "windowed":
             lists = cull_windowed(lights, parts.pieces)
         else:
             lists = self._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
-                                      budget, eye=c.position, visible=visible, shadows=self.shadows,
+                                      budget, eye=eye, visible=visible, shadows=self.shadows,
                                       kd_range=kd_range(preset, parts), ks_hi=ks_bound(preset, parts))
         self.lists = lists
         self.visible = visible

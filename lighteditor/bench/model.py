@@ -13,10 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .gpu import shadows as shadows_mod
-from .gpu.renderer import Renderer
-from .io import models
-from .scene.lights import AmbientLight, Camera, DirectionalLight, Preset
+from ..gpu import shadows as shadows_mod
+from ..gpu.renderer import Renderer
+from ..io import models
+from ..scene.lights import AmbientLight, Camera, DirectionalLight, Preset
 
 __all__ = ["model_bench", "sphere_glb"]
 

@@ -4,6 +4,11 @@ Every figure comes from running: frames are timed with a wall clock around
 ``ctx.finish()`` (GL timer queries read wrong on llvmpipe), after a warm-up, with
 several repeats, and reported as medians. Each timed frame does what the editor does
 after an edit: one light changes, then re-pack (and re-cull), upload, draw, encode.
+``model`` times opening a user's model; ``orbit`` navigating with adaptive resolution.
+
+May import: ``scene``, ``io``, ``gpu``, ``reference`` (the error fields) and ``placement``;
+never ``editor`` or ``api`` (``orbit`` moves the camera as editor/navigation.py does, with
+its own few lines).
 """
 
 from __future__ import annotations
@@ -17,9 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import reference as ref
-from .gpu.renderer import STRATEGIES, Renderer, read_rgb8
-from .scene.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight, Preset,
+from .. import reference as ref
+from ..gpu.renderer import STRATEGIES, Renderer, read_rgb8
+from ..scene.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight, Preset,
                            SpotLight)
 
 BUDGETS = (0.9, 2.0, 4.0, 8.0)
@@ -117,8 +122,8 @@ def few_lights(n: int) -> Preset:
 
 
 def suite_scenes(quick: bool = False) -> list[Preset]:
-    from .io.preset_files import load
-    from .io.resources import shipped_presets
+    from ..io.preset_files import load
+    from ..io.resources import shipped_presets
 
     scenes = [few_lights(1), few_lights(4),
               generated_scene(100, (7, 13, 20), name="100 short-range (Ogre 7-20), dark"),
@@ -249,7 +254,7 @@ def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int
 
 
 def seed_max_lights(ctx) -> int:
-    from .gpu.seed import SeedRenderer
+    from ..gpu.seed import SeedRenderer
 
     return SeedRenderer.max_lights(ctx)
 

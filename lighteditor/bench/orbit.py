@@ -1,0 +1,76 @@
+"""``lighteditor bench PRESET --orbit``: navigating a scene as the editor does while the
+camera is dragged: each frame orbits the camera a little about its target, draws at the
+resolution scale that holds the frame budget (gpu/resolution.py, as the editor's
+viewport), upscales into the full-size target and finishes; then the frame at rest, full
+resolution and one sample (exactly ``render_image``). A drag of one light in the same run
+is the yardstick."""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import numpy as np
+
+from ..gpu.renderer import Renderer, read_rgb8
+from ..gpu.resolution import ResolutionScaler, scaled_size
+from ..scene import camera as cam
+from ..scene.lights import Preset
+
+__all__ = ["orbit_step", "run_orbit"]
+
+DEGREES_PER_FRAME = 1.2      # about 3 pixels of mouse at the editor's 0.4 degrees a pixel
+
+
+def orbit_step(preset: Preset, degrees: float = DEGREES_PER_FRAME) -> None:
+    """Turn the camera about its target by ``degrees`` of yaw (the editor's orbit)."""
+    c = preset.camera
+    off = np.asarray(c.position, dtype=np.float64) - np.asarray(c.target, dtype=np.float64)
+    dist = float(np.linalg.norm(off))
+    yaw = math.degrees(math.atan2(off[0], off[2])) - degrees
+    pitch = math.degrees(math.asin(max(-1.0, min(1.0, off[1] / dist))))
+    c.position = tuple(float(x) for x in cam.orbit_position(c.target, yaw, pitch, dist))
+
+
+def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget_ms: float = 33.0):
+    """(per-frame ms, the scales used, ms of the frame at rest, its RGB image, the preset as
+    it was then). The first frame is at full resolution (nothing is measured yet), as in the
+    editor, and is not timed."""
+    preset = preset.copy()
+    scaler = ResolutionScaler(budget_ms)
+    out = renderer.offscreen_target(size)
+
+    def frame() -> float:
+        t0 = time.perf_counter()
+        scale = scaler.choose(size)
+        drawn = scaled_size(size, scale) if scale < 1.0 else tuple(size)
+        renderer.draw_edit(preset, drawn)
+        renderer.encode_to(out, preset.encoding, (0, 0, size[0], size[1]))
+        renderer.finish()
+        ms = 1000 * (time.perf_counter() - t0)
+        scaler.record(ms, drawn)
+        return ms
+
+    frame()
+    times, scales = [], []
+    renderer.navigating = True
+    try:
+        for _ in range(frames):
+            orbit_step(preset)
+            times.append(frame())
+            scales.append(scaler.scale)
+    finally:
+        renderer.navigating = False
+    renderer.mark_dirty()
+    t0 = time.perf_counter()
+    renderer.draw_edit(preset, tuple(size))                # at rest: full resolution, exact
+    renderer.encode_to(out, preset.encoding)
+    renderer.finish()
+    rest = 1000 * (time.perf_counter() - t0)
+    return times, scales, rest, read_rgb8(out), preset
+
+
+def summary(times, scales, rest) -> dict:
+    return {"ms_per_frame": round(statistics.median(times), 4), "scale": round(statistics.median(scales), 4),
+            "rest_ms": round(rest, 4)}
