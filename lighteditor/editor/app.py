@@ -3,7 +3,6 @@ editor, draws the viewport with the renderer, and renders only when something ch
 
 from __future__ import annotations
 
-import copy
 import logging
 import os
 import sys
@@ -382,31 +381,11 @@ class Editor(FileActions, Input):
         return take_screenshot(self)
 
     def view_preset(self):
-        """What the viewport shows: the state's render preset, through the light it looks
-        through, if any (the preset's own camera is never changed)."""
-        p = self.state.render_preset()
-        i = self.state.look_through
-        if i is None:
-            return p
-        lights = self.state.preset.lights
-        if not (0 <= i < len(lights)) or not look_through.can_look_through(lights[i]):
-            self.state.look_through = None
-            return p
-        view = copy.copy(p)
-        view.camera = look_through.light_camera(lights[i], self.state.preset)
-        return view
+        """What the viewport shows (editor/look_through.py: through a light, if it looks through one)."""
+        return look_through.view_preset(self.state)
 
     def toggle_look_through(self) -> None:
-        st = self.state
-        if st.look_through is not None:
-            st.look_through = None
-            st.message = "the viewport's camera is back"
-        elif st.selected is not None and look_through.can_look_through(st.preset.lights[st.selected]):
-            st.look_through = st.selected
-            st.message = "looking through the light: orbit, pan and zoom steer it (View to leave)"
-        else:
-            st.message = "Look through: select a spot or directional light first"
-        st.changed_view()
+        look_through.toggle(self.state)
 
     def frame_scene(self, parts=None, record: bool = True) -> None:
         """Fit the scene in view (navigation.frame_scene); a model's bounds come from the

@@ -6,6 +6,8 @@ never touched, so leaving the mode gives it back as it was."""
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 
 from ..placement.picking import cast
@@ -14,7 +16,7 @@ from ..scene.lighting import unit
 from ..scene.lights import Camera, DirectionalLight, Preset, SpotLight
 from . import navigation
 
-__all__ = ["aim_point", "can_look_through", "light_camera", "steer"]
+__all__ = ["aim_point", "can_look_through", "light_camera", "steer", "toggle", "view_preset"]
 
 
 def can_look_through(light) -> bool:
@@ -47,6 +49,35 @@ def light_camera(light, preset: Preset) -> Camera:
     target = aim_point(light, preset)
     return Camera(position=tuple(float(x) for x in o), target=tuple(float(x) for x in target), up=up,
                   fov_y_deg=fov, near=c.near, far=c.far)
+
+
+def view_preset(state) -> Preset:
+    """What the viewport shows: the state's render preset, seen through the light it looks
+    through, if any (the preset's own camera is never changed)."""
+    p = state.render_preset()
+    i = state.look_through
+    if i is None:
+        return p
+    lights = state.preset.lights
+    if not (0 <= i < len(lights)) or not can_look_through(lights[i]):
+        state.look_through = None
+        return p
+    view = copy.copy(p)
+    view.camera = light_camera(lights[i], state.preset)
+    return view
+
+
+def toggle(state) -> None:
+    """Look through the selected spot or directional light, or give the camera back."""
+    if state.look_through is not None:
+        state.look_through = None
+        state.message = "the viewport's camera is back"
+    elif state.selected is not None and can_look_through(state.preset.lights[state.selected]):
+        state.look_through = state.selected
+        state.message = "looking through the light: orbit, pan and zoom steer it (L to leave)"
+    else:
+        state.message = "Look through: select a spot or directional light first"
+    state.changed_view()
 
 
 def steer(state, index: int, kind: str, *args, key: str | None = None) -> None:
