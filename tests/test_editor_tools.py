@@ -163,16 +163,7 @@ def test_look_through_a_spot_and_steer_it(ed):
     light = st.preset.lights[s]
     assert view.position == tuple(light.position) and view.fov_y_deg == light.outer_cone_deg
     before = (light.position, light.direction)
-    vx, vy, w, h = ed.viewport()
-    x, y = vx + w - 60, vy + h - 60
-    ed.on_mouse_move(x, y, 0, 0)
-    frames(ed)
-    ed.on_mouse_button(x, y, 1, True)
-    for i in range(5):
-        ed.on_mouse_drag(x - 10 * i, y, -10, 0)
-        frames(ed)
-    ed.on_mouse_button(x - 50, y, 1, False)
-    frames(ed)
+    _drag_in_viewport(ed)
     light = st.preset.lights[s]
     assert (light.position, light.direction) != before
     assert st.preset.camera == camera                          # the camera stays as it was

@@ -184,20 +184,24 @@ def test_culling_many_lights_within_budget(gl_ctx, folder):
     assert r.lists is not None and r.stats.culls >= 1
 
 
+def relit_drag(gl_ctx, p, k: int, steps: int):
+    """Drag light ``k`` ``steps`` times through relighting; (the renderer, the image shown)."""
+    r = Renderer(gl_ctx)
+    r.draw_edit(p, SIZE)
+    x0 = p.lights[k].position
+    for i in range(1, steps + 1):
+        p.lights[k].position = (x0[0] + 0.3 * i, x0[1], x0[2] - 0.2 * i)
+        r.draw_edit(p, SIZE, {k})
+    out = r.offscreen_target(SIZE)
+    r.encode_to(out, p.encoding)
+    return r, read_rgb8(out)
+
+
 def test_relighting_uses_the_colours_of_the_deep_framebuffer(gl_ctx, folder):
     p = write(folder, "tex.obj")
     p.lights = many_lights(24, seed=2)
-    r = Renderer(gl_ctx)
-    r.draw_edit(p, SIZE)
-    k = 5
-    x0 = p.lights[k].position
-    for i in range(1, 6):
-        p.lights[k].position = (x0[0] + 0.3 * i, x0[1], x0[2] - 0.2 * i)
-        r.draw_edit(p, SIZE, {k})
+    r, relit = relit_drag(gl_ctx, p, 5, 5)
     assert r.stats.relights >= 5 and r.stats.rebuilds == 1
-    out = r.offscreen_target(SIZE)
-    r.encode_to(out, p.encoding)
-    relit = read_rgb8(out)
     full = Renderer(gl_ctx).render_image(p, SIZE)
     assert np.abs(relit.astype(int) - full.astype(int)).max() <= 1
     expected = ref.render_scene(p, *SIZE)

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from lighteditor import reference as ref
-from lighteditor.gpu.renderer import Renderer, read_rgb8
+from lighteditor.gpu.renderer import Renderer
 from lighteditor.io.models import load_mesh
-from tests.test_model_colors import SIZE, ground_and_ball, many_lights, write
+from tests.test_model_colors import SIZE, ground_and_ball, many_lights, relit_drag, write
 from tests.test_shadows import compare
 
 trimesh = pytest.importorskip("trimesh")
@@ -126,17 +126,8 @@ def test_culling_with_own_specular_within_budget(gl_ctx, folder):
 def test_relighting_with_own_specular(gl_ctx, folder):
     p = write(folder, "pbr.glb")
     p.lights = many_lights(24, seed=4)
-    r = Renderer(gl_ctx)
-    r.draw_edit(p, SIZE)
-    k = 2
-    x0 = p.lights[k].position
-    for i in range(1, 5):
-        p.lights[k].position = (x0[0] + 0.3 * i, x0[1], x0[2] - 0.2 * i)
-        r.draw_edit(p, SIZE, {k})
+    r, relit = relit_drag(gl_ctx, p, 2, 4)
     assert r.stats.relights >= 4
-    out = r.offscreen_target(SIZE)
-    r.encode_to(out, p.encoding)
-    relit = read_rgb8(out)
     assert np.abs(relit.astype(int) - Renderer(gl_ctx).render_image(p, SIZE).astype(int)).max() <= 1
     expected = ref.render_scene(p, *SIZE)
     diff = np.abs(relit.astype(int) - expected.image8.astype(int)).max(axis=-1)
