@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ..placement.tools import directional_anchor
+from ..placement.tools import light_origin as anchor   # the world point a light is drawn at
 from ..scene.attenuation import one_step_linear, reach
 from ..scene.lighting import unit
 from ..scene.lights import DirectionalLight, PointLight, Preset, SpotLight
@@ -104,15 +104,6 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
         rows[:, 3:] = colour
         out.append(rows)
     return np.concatenate(out).astype(np.float32)
-
-
-def anchor(light, preset: Preset) -> np.ndarray | None:
-    """World point that represents a light on screen (None for ambient)."""
-    if isinstance(light, (PointLight, SpotLight)):
-        return np.asarray(light.position, dtype=np.float64)
-    if isinstance(light, DirectionalLight):
-        return directional_anchor(light, preset)
-    return None
 
 
 def project(point: np.ndarray, preset: Preset, view_proj: np.ndarray,

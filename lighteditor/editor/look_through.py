@@ -11,7 +11,7 @@ import copy
 import numpy as np
 
 from ..placement.picking import cast
-from ..placement.tools import directional_anchor
+from ..placement.tools import light_origin
 from ..scene.lighting import unit
 from ..scene.lights import Camera, DirectionalLight, Preset, SpotLight
 from . import navigation
@@ -23,16 +23,10 @@ def can_look_through(light) -> bool:
     return isinstance(light, (SpotLight, DirectionalLight))
 
 
-def _origin(light, preset: Preset) -> np.ndarray:
-    if isinstance(light, SpotLight):
-        return np.asarray(light.position, dtype=np.float64)
-    return directional_anchor(light, preset)
-
-
 def aim_point(light, preset: Preset) -> np.ndarray:
     """Where the light's axis meets the scene, or a fixed distance along it (the camera's
     distance to its target) where it meets nothing: the aim handle and the steering pivot."""
-    o, d = _origin(light, preset), unit(light.direction)
+    o, d = light_origin(light, preset), unit(light.direction)
     hit = cast(preset, o, d, t_min=1e-9)
     if hit is not None:
         return hit.point
@@ -42,7 +36,7 @@ def aim_point(light, preset: Preset) -> np.ndarray:
 
 def light_camera(light, preset: Preset) -> Camera:
     """The camera that looks through ``light``."""
-    o, d = _origin(light, preset), unit(light.direction)
+    o, d = light_origin(light, preset), unit(light.direction)
     up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.999 else (0.0, 0.0, -1.0)
     c = preset.camera
     fov = min(max(light.outer_cone_deg, 1.0), 170.0) if isinstance(light, SpotLight) else c.fov_y_deg

@@ -16,9 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..placement.picking import Hit, pick, pixel_ray
-from ..placement.tools import apply, check, directional_anchor
+from ..placement.tools import apply, check, light_origin
 from ..scene.lighting import unit
-from ..scene.lights import SpotLight
 from .gizmos import project
 from .look_through import aim_point, can_look_through
 
@@ -42,6 +41,8 @@ class Tools:
     def __init__(self) -> None:
         self.tool = "select"
         self.gesture: dict | None = None
+        self._aim_key = None
+        self._aim_value = None
 
     # ---- drawing ------------------------------------------------------------------
     def toolbar(self, editor) -> None:
@@ -87,6 +88,13 @@ class Tools:
 
     def handle(self, editor):
         """((x, y) of the aim handle, (x, y) of the light), window pixels, or None."""
+        aim = self._aim(editor)
+        return None if aim is None else aim[0]
+
+    def _aim(self, editor):
+        """(the handle's and the light's window pixels, the light's origin, its aim point) of
+        the selected spot or directional light, or None; computed again only when the scene,
+        the selection or the view changed (on a model the aim point is a ray through its BVH)."""
         st = editor.state
         if self.tool != "select" or st.selected is None or st.selected >= len(st.preset.lights):
             return None
@@ -94,13 +102,16 @@ class Tools:
         if not can_look_through(light) or st.look_through == st.selected:
             return None
         view = editor.view_preset()
-        vx, vy, w, h = editor.viewport()
-        vp = editor.renderer.view_proj(view, (w, h))
-        origin = np.asarray(light.position) if isinstance(light, SpotLight) else directional_anchor(light, st.preset)
-        a, b = project(aim_point(light, st.preset), view, vp, (w, h)), project(origin, view, vp, (w, h))
-        if a is None or b is None:
-            return None
-        return (vx + a[0], vy + a[1]), (vx + b[0], vy + b[1])
+        rect = editor.viewport()
+        key = (st.version, st.selected, view.camera, rect)
+        if key != self._aim_key:
+            vx, vy, w, h = rect
+            vp = editor.renderer.view_proj(view, (w, h))
+            origin, pivot = light_origin(light, st.preset), aim_point(light, st.preset)
+            a, b = project(pivot, view, vp, (w, h)), project(origin, view, vp, (w, h))
+            screen = None if a is None or b is None else ((vx + a[0], vy + a[1]), (vx + b[0], vy + b[1]))
+            self._aim_key, self._aim_value = key, (None if screen is None else (screen, origin, pivot))
+        return self._aim_value
 
     # ---- gestures -----------------------------------------------------------------
     def _pick(self, editor, x, y) -> Hit | None:
@@ -111,13 +122,10 @@ class Tools:
         """A left press in the viewport; True when a tool or the aim handle took it."""
         st = editor.state
         if self.tool == "select":
-            handle = self.handle(editor)
-            if handle is None or np.hypot(handle[0][0] - x, handle[0][1] - y) > HANDLE_PX:
+            aim = self._aim(editor)
+            if aim is None or np.hypot(aim[0][0][0] - x, aim[0][0][1] - y) > HANDLE_PX:
                 return False
-            light = st.preset.lights[st.selected]
-            origin = np.asarray(light.position) if isinstance(light, SpotLight) \
-                else directional_anchor(light, st.preset)
-            pivot = aim_point(light, st.preset)
+            _, origin, pivot = aim
             eye = np.asarray(editor.view_preset().camera.position, dtype=np.float64)
             self.gesture = {"kind": "aim", "index": st.selected, "origin": origin,
                             "depth": float(np.linalg.norm(pivot - eye)), "key": f"light{st.selected}.aim"}

@@ -22,7 +22,7 @@ from ..scene.lighting import unit
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
 from .picking import Hit, pick
 
-__all__ = ["MODES", "apply", "check", "directional_anchor", "place_from_hits", "place_light"]
+__all__ = ["MODES", "apply", "check", "directional_anchor", "light_origin", "place_from_hits", "place_light"]
 
 MODES = ("target", "specular", "diffuse", "shadow")
 _FITS = {"target": (SpotLight, DirectionalLight), "specular": (PointLight, SpotLight, DirectionalLight),
@@ -48,6 +48,16 @@ def directional_anchor(light: DirectionalLight, preset: Preset) -> np.ndarray:
     return target - unit(light.direction) * 0.3 * np.linalg.norm(target - eye)
 
 
+def light_origin(light, preset: Preset) -> np.ndarray | None:
+    """The world point a light is drawn at and aimed from: a point or spot light's position,
+    a directional light's anchor; None for an ambient light."""
+    if isinstance(light, (PointLight, SpotLight)):
+        return np.asarray(light.position, dtype=np.float64)
+    if isinstance(light, DirectionalLight):
+        return directional_anchor(light, preset)
+    return None
+
+
 def check(preset: Preset, index: int, mode: str):
     """The light to place; ValueError if there is none, it is ambient, or the mode does not fit."""
     if mode not in MODES:
@@ -68,9 +78,7 @@ def apply(preset: Preset, light, mode: str, hit: Hit, shadow_at: Hit | None = No
     P = hit.point
     scale = float(np.linalg.norm(cam.eye(preset.camera) - P))
     if mode == "target":
-        origin = np.asarray(light.position, dtype=np.float64) if isinstance(light, SpotLight) \
-            else directional_anchor(light, preset)
-        return None, unit(P - origin)
+        return None, unit(P - light_origin(light, preset))
     if mode == "specular":
         V = unit(cam.eye(preset.camera) - P)
         N = hit.normal
