@@ -222,3 +222,20 @@ def test_navigating_lists_ignore_the_camera_and_stay_within_budget(gl_ctx):
     finally:
         culling._bounds = real
     assert calls == []
+
+
+def test_leaving_navigation_culls_again_for_the_same_view(gl_ctx):
+    """The lists bounded without the camera are not kept once the view is at rest, even
+    when nothing else changed (no mark_dirty needed)."""
+    from lighteditor.io.resources import shipped_presets
+
+    p = load([f for f in shipped_presets() if f.stem == "hundred_short"][0])
+    r = Renderer(gl_ctx)
+    r.navigating = True
+    moving = r.render_image(p, (160, 90))
+    culls = r.stats.culls
+    r.navigating = False
+    still = r.render_image(p, (160, 90))
+    assert r.stats.culls == culls + 1
+    assert np.array_equal(still, Renderer(gl_ctx).render_image(p, (160, 90)))
+    assert moving.shape == still.shape

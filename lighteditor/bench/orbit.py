@@ -62,7 +62,6 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
             scales.append(scaler.scale)
     finally:
         renderer.navigating = False
-    renderer.mark_dirty()
     t0 = time.perf_counter()
     renderer.draw_edit(preset, tuple(size))                # at rest: full resolution, exact
     renderer.encode_to(out, preset.encoding)

@@ -119,7 +119,7 @@ class Renderer:
         # the preset itself is kept (not its id, which Python reuses once it is freed)
         c = preset.camera
         key = (preset, (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), scene_key(preset),
-               self.budget, self.strategy, self._aspect, self.shadows)
+               self.budget, self.strategy, self._aspect, self.shadows, self.navigating)
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
