@@ -64,3 +64,13 @@ def test_bench_orbit_prints_moving_and_rest_figures(tmp_path, capsys):
     assert row["scale"] < 1.0 and row["max_error_steps"] <= 1          # moving: smaller; at rest: exact
     assert out.is_file() and json.loads(preset.read_text())["format"] == "lighteditor-preset"
     assert main(["bench", "--orbit"]) == 1
+
+
+def test_bench_orbit_refuses_an_output_folder_that_does_not_exist(tmp_path, capsys):
+    from lighteditor.cli import main
+
+    for flag in ("--out", "--out-preset"):
+        assert main(["bench", "presets/three_lights.json", "--orbit", "--frames", "1", "--size", "32x18",
+                     flag, str(tmp_path / "nowhere" / "x")]) == 1
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "output folder" in err and "does not exist" in err

@@ -73,17 +73,38 @@ def _error_fields(stats) -> dict:
     return out
 
 
-def _bench_drag(args) -> int:
-    from .. import bench
-    from ..gpu.renderer import RenderError
-    from ..io.images import save_png
-    from ..io.preset_files import save
-
-    if args.preset is None:
-        raise CliError("bench --drag needs a PRESET")
+def _check_outputs(args) -> None:
+    """--out and --out-preset name files in folders that exist (checked before any frame)."""
     for path in (args.out, args.out_preset):
         if path and not Path(path).parent.is_dir():
             raise CliError(f"{path}: output folder {Path(path).parent} does not exist")
+
+
+def _report(result: dict, image, last, samples: int, args) -> int:
+    """Print the JSON line with the image's error fields; write --out and --out-preset."""
+    from .. import bench
+    from ..io.images import save_png
+    from ..io.preset_files import save
+
+    result.update(_error_fields(bench.error_stats(image, last, samples)))
+    print(json.dumps(result))
+    try:
+        if args.out:
+            save_png(image, args.out)
+        if args.out_preset:
+            save(last, args.out_preset)
+    except OSError as e:
+        raise CliError(str(e)) from None
+    return 0
+
+
+def _bench_drag(args) -> int:
+    from .. import bench
+    from ..gpu.renderer import RenderError
+
+    if args.preset is None:
+        raise CliError("bench --drag needs a PRESET")
+    _check_outputs(args)
     preset = load_preset(args.preset)
     r = renderer()
     r.strategy, r.budget = args.strategy, args.budget
@@ -103,16 +124,7 @@ def _bench_drag(args) -> int:
                                   zip((r.stats.rebuilds, r.stats.relights, r.stats.relit_pixels), before))
     result.update({"rebuilds": rebuilds, "relights": relights,
                    "relit_fraction": round(pixels / max(1, relights * args.size[0] * args.size[1]), 4)})
-    result.update(_error_fields(bench.error_stats(image, last, args.samples)))
-    print(json.dumps(result))
-    try:
-        if args.out:
-            save_png(image, args.out)
-        if args.out_preset:
-            save(last, args.out_preset)
-    except OSError as e:
-        raise CliError(str(e)) from None
-    return 0
+    return _report(result, image, last, args.samples, args)
 
 
 def _bench_aa(args) -> int:
@@ -190,11 +202,10 @@ def _bench_orbit(args) -> int:
     from .. import bench
     from ..bench import orbit
     from ..gpu.renderer import RenderError
-    from ..io.images import save_png
-    from ..io.preset_files import save
 
     if args.preset is None:
         raise CliError("bench --orbit needs a PRESET")
+    _check_outputs(args)
     preset = load_preset(args.preset)
     r = renderer()
     try:
@@ -207,16 +218,7 @@ def _bench_orbit(args) -> int:
     result.update({"drag_ms_per_frame": round(drag_ms, 4), "orbit_over_drag": round(result["ms_per_frame"] / drag_ms, 3),
                    "frames": args.frames, "size": list(args.size), "frame_budget_ms": args.frame_budget,
                    "renderer": r.ctx.info["GL_RENDERER"]})
-    result.update(_error_fields(bench.error_stats(image, last, 1)))
-    print(json.dumps(result))
-    try:
-        if args.out:
-            save_png(image, args.out)
-        if args.out_preset:
-            save(last, args.out_preset)
-    except OSError as e:
-        raise CliError(str(e)) from None
-    return 0
+    return _report(result, image, last, 1, args)
 
 
 def _bench_model(args) -> int:
