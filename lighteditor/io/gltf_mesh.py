@@ -128,9 +128,8 @@ def _typed(buffers: Buffers, view: int, offset: int, count: int, width: int, dty
     if count == 0:
         return np.zeros((0, width), dtype)
     raw = np.frombuffer(data, np.uint8, count=need - offset, offset=start + offset)
-    if step == size:
-        return raw[: count * size].view(dtype).reshape(count, width).copy() if (start + offset) % item == 0 \
-            else np.frombuffer(raw[: count * size].tobytes(), dtype).reshape(count, width)
+    if step == size:                # tightly packed (numpy views unaligned bytes too; the copy aligns)
+        return raw[: count * size].view(dtype).reshape(count, width).copy()
     rows = np.lib.stride_tricks.as_strided(raw, shape=(count, size), strides=(step, 1))
     return np.ascontiguousarray(rows).view(dtype).reshape(count, width)
 
