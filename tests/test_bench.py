@@ -74,3 +74,14 @@ def test_bench_orbit_refuses_an_output_folder_that_does_not_exist(tmp_path, caps
                      flag, str(tmp_path / "nowhere" / "x")]) == 1
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and "output folder" in err and "does not exist" in err
+
+
+def test_bench_model_bad_arguments_are_one_line(tmp_path, capsys):
+    from lighteditor.cli import main
+
+    for argv, expected in ((["--write-sphere", "-5"], "--write-sphere must be at least 1 triangle"),
+                           (["--write-sphere", "100"], "cannot write")):
+        target = tmp_path / "nowhere" / "s.glb" if expected == "cannot write" else tmp_path / "s.glb"
+        assert main(["bench", "--model", str(target), *argv]) == 1
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and expected in err

@@ -225,8 +225,13 @@ def _bench_model(args) -> int:
     from ..bench import model as bench_model
     from ..io.models import ModelError
 
-    if args.write_sphere:
-        bench_model.sphere_glb(args.model, args.write_sphere)
+    if args.write_sphere is not None:
+        if args.write_sphere < 1:
+            raise CliError(f"--write-sphere must be at least 1 triangle, got {args.write_sphere}")
+        try:
+            bench_model.sphere_glb(args.model, args.write_sphere)
+        except OSError as e:
+            raise CliError(f"{args.model}: cannot write: {e.strerror or e}") from None
     try:
         print(json.dumps(bench_model.model_bench(renderer().ctx, args.model, args.size)))
     except ModelError as e:
