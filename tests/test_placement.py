@@ -204,5 +204,7 @@ def test_clear_errors():
         le.place_light(p, 1, "glow", (80.5, 60.5), SIZE)
     with pytest.raises(ValueError, match="no light 5"):
         le.place_light(p, 5, "diffuse", (80.5, 60.5), SIZE)
+    with pytest.raises(ValueError, match=r"size must be \(width, height\) in whole pixels > 0"):
+        le.place_light(p, 1, "diffuse", (80.5, 60.5), (0, 90))
     with pytest.raises(ValueError, match="shadow: at must be"):
         le.place_light(p, 1, "shadow", (80.5, 60.5), SIZE)

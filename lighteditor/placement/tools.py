@@ -15,6 +15,8 @@ copy. Errors are ValueError saying which light, which mode and why."""
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 from ..scene import camera as cam
@@ -128,6 +130,8 @@ def place_light(preset: Preset, index: int, mode: str, at, size: tuple[int, int]
     "shadow"). A pixel that hits nothing, an ambient light or a mode that does not fit the
     light raises ValueError saying which."""
     check(preset, index, mode)
+    if not (len(size) == 2 and all(isinstance(v, numbers.Integral) and not isinstance(v, bool) and v > 0 for v in size)):
+        raise ValueError(f"size must be (width, height) in whole pixels > 0, got {size!r}")
     pixels = list(at) if mode == "shadow" else [at]
     if mode == "shadow" and (len(pixels) != 2 or any(not hasattr(q, "__len__") or len(q) != 2 for q in pixels)):
         raise ValueError("shadow: at must be ((x_occluder, y_occluder), (x_shadow, y_shadow))")
