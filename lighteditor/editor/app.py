@@ -16,7 +16,7 @@ from ..gpu.resolution import ResolutionScaler, scaled_size
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
-from .input import Input
+from .input import WHEEL_PAUSE, Input
 from .menus import SHORTCUTS, draw_help, draw_menu
 from .progressive import ProgressiveAA
 from .recovery import Recovery
@@ -27,6 +27,8 @@ from .tools import Tools
 from .viewport import GizmoDrawer, GizmoLines, translate_gizmo
 
 __all__ = ["SHORTCUTS", "Editor", "create_app", "run_editor"]
+
+AT_REST = 0.15      # seconds without input: the view refines (full resolution, then anti-aliasing)
 
 
 def has_display() -> bool:
@@ -243,9 +245,9 @@ class Editor(FileActions, Input):
     def _moving(self, changed, idle: float) -> bool:
         """A full-frame change under way: the camera moving (orbit, pan, zoom, steering a
         light looked through) or a repeated edit that is not one light's (a material slider)."""
-        if idle > 0.15:
+        if idle > AT_REST:
             return False
-        dragging = self._drag_mode in ("orbit", "pan") or time.monotonic() - self._last_wheel < 0.5
+        dragging = self._drag_mode in ("orbit", "pan") or time.monotonic() - self._last_wheel < WHEEL_PAUSE
         # a material or background slider held (not the quality controls: their effect is the point)
         held = self.state.history.held or ""
         dragging = dragging or held.startswith(("material.", "background"))
@@ -298,7 +300,7 @@ class Editor(FileActions, Input):
         preset = self.view_preset()
         key = self._view_key()
         idle = time.monotonic() - self._last_input
-        if self._drawn == key and self.scale < 1.0 and idle > 0.15:
+        if self._drawn == key and self.scale < 1.0 and idle > AT_REST:
             self._drawn = None                   # at rest after moving: full resolution, exact
         if self._drawn != key:
             t0 = time.perf_counter()
@@ -325,9 +327,9 @@ class Editor(FileActions, Input):
             self.scene_draws += 1
             self._drawn = key
             self.aa.restart()
-        elif self.aa.pending(self.state.settings.samples) and time.monotonic() - self._last_input > 0.15:
+        elif self.aa.pending(self.state.settings.samples) and idle > AT_REST:
             self.aa.step(self.renderer, preset, (w, h), self.state.settings.samples)
-        elif self.aa.prime_due(self.state, key, time.monotonic() - self._last_input):
+        elif self.aa.prime_due(self.state, key, idle):
             self.aa.prime(self.renderer, self.state, preset, key, (w, h))   # its first drag: a relight
         screen = self.wnd.fbo
         screen.use()
