@@ -304,3 +304,19 @@ def test_model_shadows_through_the_linear_bvh_match(gl_ctx, model_scene, monkeyp
     compare(r, load(model_scene), size=(120, 72))
     assert r.stats.shadow_builds == 1
 
+
+
+def test_model_shadows_through_textures_match(gl_ctx, model_scene, monkeypatch):
+    # the GL 3.3 path: the hierarchy in float textures instead of shader storage buffers
+    from lighteditor.gpu import shadows as shadows_mod
+    from lighteditor.gpu.programs import BVH_BUFFERS, BVH_TEXTURES
+    from lighteditor.gpu.renderer import Renderer
+
+    p = load(model_scene)
+    kinds = []
+    for use in (True, False):
+        monkeypatch.setattr(shadows_mod, "USE_BUFFERS", use)
+        r = Renderer(gl_ctx)
+        compare(r, p, size=(120, 72))
+        kinds.append(r.scene_parts(p).shadow_tex[2])
+    assert kinds == [BVH_BUFFERS if gl_ctx.version_code >= 430 else BVH_TEXTURES, BVH_TEXTURES]

@@ -51,7 +51,7 @@ class SceneParts:
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)   # shading origin: the geometry's centre
     builtin: object = None                  # the scenes.BuiltinScene, or None for a model
     mesh: object = None                     # the model's models.Mesh (for its shadow BVH)
-    shadow_tex: tuple | None = None         # the model's BVH textures (nodes, triangles), built once
+    shadow_tex: tuple | None = None         # the model's hierarchy (nodes, triangles, kind), built once
     model_eps: float = 0.0                  # model hits nearer than this are the surface itself
     texels: object = None                   # the model's textures (RGBA8 sRGB texels, models.TEXEL_WIDTH a row)
     _matrices: list | None = None

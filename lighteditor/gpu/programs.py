@@ -14,11 +14,13 @@ from ..io.resources import data_dir
 from ..scene.builtin import MODEL_ID
 from .context import RenderError
 
-__all__ = ["PHONG_FLAGS", "TEX_SHIFT", "TEX_WIDTH", "make_program", "phong_program", "set_bytes",
-           "set_uniform", "shader_source", "write_matrix"]
+__all__ = ["BVH_BUFFERS", "BVH_TEXTURES", "PHONG_FLAGS", "TEX_SHIFT", "TEX_WIDTH", "make_program",
+           "phong_program", "set_bytes", "set_uniform", "shader_source", "write_matrix"]
 
 TEX_SHIFT = 10
 TEX_WIDTH = 1 << TEX_SHIFT        # row length of the light-list textures
+
+BVH_TEXTURES, BVH_BUFFERS = 1, 2  # MODEL_BVH: how the model's hierarchy reaches the shader
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 
@@ -39,6 +41,8 @@ def shader_source(name: str, defines: dict[str, int] | None = None) -> str:
 
     src = expand(name, ())
     lines = src.split("\n", 1)
+    if (defines or {}).get("MODEL_BVH") == BVH_BUFFERS:   # shader storage buffers: GLSL 4.30
+        lines[0] = lines[0].replace("#version 330", "#version 430")
     defs = "".join(f"#define {k} {v}\n" for k, v in (defines or {}).items())
     return lines[0] + "\n" + defs + (lines[1] if len(lines) > 1 else "")
 

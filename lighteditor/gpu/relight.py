@@ -336,9 +336,9 @@ class Relighter:
         kind = None if light is None else _kind(light)
         packed = pack([light], parts.origin, shadows=r.shadows) if light is not None else None
         shadows = packed is not None and casts_shadows(packed)
-        model_bvh = shadows and parts.mesh is not None
-        if model_bvh and shadows_mod.model_textures(self.ctx, parts):
-            r.stats.shadow_builds += 1
+        built = shadows and parts.mesh is not None and parts.shadow_tex is None
+        model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
+        r.stats.shadow_builds += int(built)
         prog = self._program(kind, shadows, model_bvh, self._vertex_kd)
         if packed is not None:
             arr = getattr(packed, kind)
@@ -386,7 +386,7 @@ class Relighter:
         finally:
             ctx.scissor = None
 
-    def _program(self, kind, shadows: bool, model_bvh: bool, vertex_kd: bool) -> moderngl.Program:
+    def _program(self, kind, shadows: bool, model_bvh: int, vertex_kd: bool) -> moderngl.Program:
         key = (kind, shadows, model_bvh, vertex_kd)
         prog = self._programs.get(key)
         if prog is None:
@@ -395,7 +395,7 @@ class Relighter:
 
             defines = {"DIR_CAP": int(kind == "directional"), "POINT_CAP": int(kind == "point"),
                        "SPOT_CAP": int(kind == "spot"), "CULLED": 0, "WINDOWED": 0, "HEATMAP": 0,
-                       "SHADOWS": int(shadows), "MODEL_BVH": int(model_bvh), "IMPOSTOR": 0, "GBUFFER": 0,
+                       "SHADOWS": int(shadows), "MODEL_BVH": model_bvh, "IMPOSTOR": 0, "GBUFFER": 0,
                        "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "MODEL_ID": MODEL_ID,
                        "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT}
             prog = make_program(self.ctx, "relight.glsl", defines)

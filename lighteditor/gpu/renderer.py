@@ -183,17 +183,17 @@ class Renderer:
             return True
         return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
 
-    def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: bool = False,
+    def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
                     vertex_kd: bool = False) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
-        (some light casts), ``model_bvh`` the model's hierarchy, ``impostor`` the sphere pass,
+        (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
         model's own colours."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
-               int(shadows), int(shadows and model_bvh), int(impostor), int(gbuffer),
+               int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
                int(self.light_textures), int(vertex_kd))
         prog = self._programs.get(key)
         if prog is None:
@@ -287,9 +287,9 @@ class Renderer:
         self._aspect = size[0] / size[1]
         parts = self.scene_parts(preset)
         shadows = casts_shadows(packed)
-        model_bvh = shadows and parts.mesh is not None
-        if model_bvh and shadows_mod.model_textures(self.ctx, parts):
-            self.stats.shadow_builds += 1
+        built = shadows and parts.mesh is not None and parts.shadow_tex is None
+        model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
+        self.stats.shadow_builds += int(built)
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)

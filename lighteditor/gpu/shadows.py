@@ -25,9 +25,11 @@ import moderngl
 import numpy as np
 
 from ..scene.builtin import FLOOR_ID
+from .programs import BVH_BUFFERS, BVH_TEXTURES
 
 MAX_OCCLUDERS = 8       # boxes, and spheres, the shader holds (MAX_BOXES, MAX_SPHERES)
 MODEL_BIT = 17
+USE_BUFFERS = True      # shader storage buffers where the context has GL 4.3 (tests turn it off)
 
 
 def _uniform(prog, name, value) -> None:
@@ -68,15 +70,22 @@ def bind_occluders(prog: moderngl.Program, parts) -> None:
         _bytes(prog, "u_spheres", sph.tobytes())
         _uniform(prog, "u_sphere_base", desc.sphere_id(0))
     if parts.shadow_tex is not None:
-        parts.shadow_tex[0].use(3)
-        parts.shadow_tex[1].use(4)
-        _uniform(prog, "u_bvh", 3)
-        _uniform(prog, "u_tris", 4)
+        nodes, tris, kind = parts.shadow_tex
+        if kind == BVH_BUFFERS:
+            nodes.bind_to_storage_buffer(3)
+            tris.bind_to_storage_buffer(4)
+        else:
+            nodes.use(3)
+            tris.use(4)
+            _uniform(prog, "u_bvh", 3)
+            _uniform(prog, "u_tris", 4)
         _uniform(prog, "u_model_eps", float(parts.model_eps))
 
 
 def model_textures(ctx: moderngl.Context, parts) -> bool:
-    """Build the model's hierarchy as two float textures, once; True when it was built now."""
+    """Build the model's hierarchy once, as (nodes, triangles, kind): shader storage buffers
+    (``BVH_BUFFERS``) on GL 4.3 or later, else float textures (``BVH_TEXTURES``), the
+    shader's MODEL_BVH. True when it was built now."""
     if parts.shadow_tex is not None:
         return False
     from . import bvh
@@ -84,13 +93,26 @@ def model_textures(ctx: moderngl.Context, parts) -> bool:
     mesh = parts.mesh
     faces = mesh.indices.reshape(-1, 3).astype(np.int64)
     tree = bvh.build(mesh.positions, faces)
-    textures = []
+    kind = BVH_BUFFERS if USE_BUFFERS and ctx.version_code >= 430 else BVH_TEXTURES
+    stored = []
     for data in (bvh.node_texels(tree, parts.origin), bvh.triangle_texels(tree, mesh.positions, faces, parts.origin)):
+        if kind == BVH_BUFFERS:
+            stored.append(ctx.buffer(data.tobytes()))
+            continue
         t = ctx.texture((bvh.TEX_WIDTH, len(data) // bvh.TEX_WIDTH), 4, data.tobytes(), dtype="f4")
         t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        textures.append(t)
-    parts.shadow_tex = tuple(textures)
+        stored.append(t)
+    parts.shadow_tex = (stored[0], stored[1], kind)
     return True
+
+
+def model_storage(ctx: moderngl.Context, parts) -> int:
+    """The MODEL_BVH a frame casting shadows on ``parts`` compiles: 0 without a model, else
+    the kind its hierarchy is stored as (built here the first time)."""
+    if parts.mesh is None:
+        return 0
+    model_textures(ctx, parts)
+    return parts.shadow_tex[2]
 
 
 def _all_bits(parts) -> int:

@@ -22,8 +22,21 @@ uniform int u_num_spheres;
 uniform vec4 u_spheres[MAX_SPHERES];   // xyz: centre, w: radius
 uniform int u_sphere_base;             // occluder id of sphere 0
 #if MODEL_BVH
-uniform sampler2D u_bvh;               // 2 texels per node: (lo, first child or triangle), (hi, count)
-uniform sampler2D u_tris;              // 3 texels per triangle: (v0, face id), (v1 - v0), (v2 - v0)
+// The hierarchy: 2 vec4 per node, (lo, first child or triangle), (hi, count); 3 per
+// triangle, (v0, face id), (v1 - v0), (v2 - v0) (lighteditor/gpu/bvh.py). MODEL_BVH 2:
+// shader storage buffers (GL 4.3; llvmpipe reads them about 1.5x faster than textures);
+// MODEL_BVH 1: float textures, TEX_WIDTH texels a row (any GL 3.3).
+#if MODEL_BVH == 2
+layout(std430, binding = 3) readonly buffer BvhNodes { vec4 bvh_nodes[]; };
+layout(std430, binding = 4) readonly buffer BvhTris { vec4 bvh_tris[]; };
+#define BVH_NODE(i) bvh_nodes[i]
+#define BVH_TRI(i) bvh_tris[i]
+#else
+uniform sampler2D u_bvh;
+uniform sampler2D u_tris;
+#define BVH_NODE(i) texelFetch(u_bvh, shadow_tex_coord(i), 0)
+#define BVH_TRI(i) texelFetch(u_tris, shadow_tex_coord(i), 0)
+#endif
 uniform float u_model_eps;             // hits nearer than this along the segment are the surface itself
 #endif
 
@@ -74,50 +87,83 @@ bool floor_blocks(vec3 P, vec3 D, float tmax) {
 }
 
 #if MODEL_BVH
+// Where the segment P + t D, t in (0, tmax), enters the box [lo, hi]; BVH_MISS if it misses.
+const float BVH_MISS = 3.4e38;
+float box_entry(vec4 lo, vec4 hi, vec3 P, vec3 invD, float tmax) {
+    vec3 t0 = (lo.xyz - P) * invD;
+    vec3 t1 = (hi.xyz - P) * invD;
+    vec3 tn = min(t0, t1);
+    vec3 tf = max(t0, t1);
+    float enter = max(max(tn.x, tn.y), tn.z);
+    float leave = min(min(tf.x, tf.y), tf.z);
+    return enter <= leave && leave > 0.0 && enter < tmax ? enter : BVH_MISS;
+}
+
+// Whether triangle k (stored order) meets the segment, the shaded face itself excepted.
+bool triangle_blocks(int k, int self_face, vec3 P, vec3 D, float tmax) {
+    vec4 v0 = BVH_TRI(3 * k);
+    if (int(v0.w) == self_face) {
+        return false;
+    }
+    vec3 e1 = BVH_TRI(3 * k + 1).xyz;
+    vec3 e2 = BVH_TRI(3 * k + 2).xyz;
+    // Moller-Trumbore
+    vec3 pv = cross(D, e2);
+    float det = dot(e1, pv);
+    if (det == 0.0) {
+        return false;
+    }
+    float inv = 1.0 / det;
+    vec3 tv = P - v0.xyz;
+    float u = dot(tv, pv) * inv;
+    if (u < 0.0 || u > 1.0) {
+        return false;
+    }
+    vec3 qv = cross(tv, e1);
+    float v = dot(D, qv) * inv;
+    if (v < 0.0 || u + v > 1.0) {
+        return false;
+    }
+    float t = dot(e2, qv) * inv;
+    return t > u_model_eps && t < tmax;
+}
+
+// Any hit: the first triangle found that meets the segment ends the walk. Both children's
+// boxes are tested at their parent (the two are stored side by side), only those the
+// segment meets are visited, the nearer first and the other kept on the stack.
 bool model_blocks(vec3 P, vec3 D, vec3 invD, float tmax) {
+    vec4 lo = BVH_NODE(0);
+    vec4 hi = BVH_NODE(1);
+    if (box_entry(lo, hi, P, invD, tmax) == BVH_MISS) {
+        return false;
+    }
     int stack[32];
     int sp = 0;
-    int node = 0;
     int self_face = g_face;
+    int first = int(lo.w);
+    int count = int(hi.w);
     while (true) {
-        vec4 a = texelFetch(u_bvh, shadow_tex_coord(2 * node), 0);
-        vec4 b = texelFetch(u_bvh, shadow_tex_coord(2 * node + 1), 0);
-        if (box_blocks(a.xyz, b.xyz, P, invD, tmax)) {
-            int count = int(b.w);
-            int first = int(a.w);
-            if (count == 0) {
-                if (sp < 32) {
-                    stack[sp++] = first + 1;
+        if (count == 0) {
+            vec4 lo_a = BVH_NODE(2 * first);
+            vec4 hi_a = BVH_NODE(2 * first + 1);
+            vec4 lo_b = BVH_NODE(2 * first + 2);
+            vec4 hi_b = BVH_NODE(2 * first + 3);
+            float ta = box_entry(lo_a, hi_a, P, invD, tmax);
+            float tb = box_entry(lo_b, hi_b, P, invD, tmax);
+            if (ta != BVH_MISS || tb != BVH_MISS) {
+                bool a_first = ta <= tb;
+                if (ta != BVH_MISS && tb != BVH_MISS && sp < 32) {
+                    stack[sp++] = a_first ? first + 1 : first;
                 }
-                node = first;
+                vec4 l = a_first ? lo_a : lo_b;
+                vec4 h = a_first ? hi_a : hi_b;
+                first = int(l.w);
+                count = int(h.w);
                 continue;
             }
+        } else {
             for (int k = first; k < first + count; ++k) {
-                vec4 v0 = texelFetch(u_tris, shadow_tex_coord(3 * k), 0);
-                if (int(v0.w) == self_face) {
-                    continue;
-                }
-                vec3 e1 = texelFetch(u_tris, shadow_tex_coord(3 * k + 1), 0).xyz;
-                vec3 e2 = texelFetch(u_tris, shadow_tex_coord(3 * k + 2), 0).xyz;
-                // Moller-Trumbore
-                vec3 pv = cross(D, e2);
-                float det = dot(e1, pv);
-                if (det == 0.0) {
-                    continue;
-                }
-                float inv = 1.0 / det;
-                vec3 tv = P - v0.xyz;
-                float u = dot(tv, pv) * inv;
-                if (u < 0.0 || u > 1.0) {
-                    continue;
-                }
-                vec3 qv = cross(tv, e1);
-                float v = dot(D, qv) * inv;
-                if (v < 0.0 || u + v > 1.0) {
-                    continue;
-                }
-                float t = dot(e2, qv) * inv;
-                if (t > u_model_eps && t < tmax) {
+                if (triangle_blocks(k, self_face, P, D, tmax)) {
                     return true;
                 }
             }
@@ -125,7 +171,9 @@ bool model_blocks(vec3 P, vec3 D, vec3 invD, float tmax) {
         if (sp == 0) {
             break;
         }
-        node = stack[--sp];
+        int node = stack[--sp];
+        first = int(BVH_NODE(2 * node).w);
+        count = int(BVH_NODE(2 * node + 1).w);
     }
     return false;
 }
