@@ -15,6 +15,9 @@ def test_small_suite_writes_table_and_plots(tmp_path, capsys):
     assert "| scene | lights | strategy |" in text and "seed" in text and "windowed" in text
     assert "Frame time against the number of lights" in text and "camera distance" in text
     assert "llvmpipe" in text or "GL:" in text
+    orbit = text.split("## Orbiting the camera", 1)[1].split("##", 1)[0]
+    rows = [line for line in orbit.splitlines() if line.startswith("| ") and "scene" not in line]
+    assert len(rows) == 2 and all(line.endswith("| 1 |") or line.endswith("| 0 |") for line in rows)
     for png in ("error_vs_time.png", "scaling.png"):
         assert (tmp_path / png).stat().st_size > 1000
     assert "[" in out.err and "done" in out.err            # the progress bar

@@ -239,3 +239,31 @@ def test_leaving_navigation_culls_again_for_the_same_view(gl_ctx):
     assert r.stats.culls == culls + 1
     assert np.array_equal(still, Renderer(gl_ctx).render_image(p, (160, 90)))
     assert moving.shape == still.shape
+
+
+def test_a_camera_move_while_navigating_packs_nothing_again(gl_ctx):
+    """Moving the view with nothing else edited (draw_edit with changed=set()): no re-pack,
+    no re-cull, no relighter's deep framebuffer; an edited light re-packs; at rest the
+    image is the exact one again."""
+    from lighteditor.bench.orbit import orbit_step
+    from lighteditor.io.resources import shipped_presets
+
+    p = load([f for f in shipped_presets() if f.stem == "hundred_short"][0])
+    r = Renderer(gl_ctx)
+    r.navigating = True
+    r.draw_edit(p, (160, 90), changed=None)
+    packs, culls, rebuilds = r.stats.packs, r.stats.culls, r.stats.rebuilds
+    for _ in range(4):
+        orbit_step(p, 5.0)
+        r.draw_edit(p, (160, 90), changed=set())
+    assert (r.stats.packs, r.stats.culls, r.stats.rebuilds) == (packs, culls, rebuilds)
+    p.lights[3].position = (p.lights[3].position[0] + 0.3, p.lights[3].position[1], p.lights[3].position[2])
+    r.draw_edit(p, (160, 90), changed={3})
+    assert r.stats.packs == packs + 1
+    r.navigating = False
+    r.draw_edit(p, (160, 90), changed=set())
+    from lighteditor.gpu.renderer import read_rgb8
+
+    out = r.offscreen_target((160, 90))
+    r.encode_to(out, p.encoding)
+    assert np.array_equal(read_rgb8(out), Renderer(gl_ctx).render_image(p, (160, 90)))

@@ -13,9 +13,7 @@ its own few lines).
 
 from __future__ import annotations
 
-import colorsys
 import math
-import random
 import sys
 import time
 from dataclasses import dataclass
@@ -24,8 +22,11 @@ import numpy as np
 
 from .. import reference as ref
 from ..gpu.renderer import STRATEGIES, Renderer, read_rgb8
-from ..scene.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight, Preset,
-                           SpotLight)
+from ..scene.lights import AmbientLight, Attenuation, Camera, Material, PointLight, Preset, SpotLight
+from .scenes import drag_light_index, few_lights, generated_scene, only_light, suite_scenes
+
+__all__ = ["drag_light_index", "few_lights", "generated_scene", "only_light", "run_drag", "run_suite",
+           "suite_scenes", "time_frames"]
 
 BUDGETS = (0.9, 2.0, 4.0, 8.0)
 
@@ -84,67 +85,6 @@ def error_stats(image: np.ndarray, preset: Preset, samples: int = 1, shadows: bo
     except ImportError:
         pass
     return ErrorStats(max_steps, psnr, flip)
-
-
-# ---- scenes -------------------------------------------------------------------------------
-def generated_scene(n: int, rows=(7, 13, 20), area: float = 40.0, ambient: float = 0.0,
-                    seed: int = 1, name: str = "") -> Preset:
-    """n point and spot lights (alternating) with Ogre ``rows`` over an area x area region
-    of the plane, seen from above; ``ambient`` adds a grey ambient light (bright scenes)."""
-    rng = random.Random(seed)
-    lights = [AmbientLight(color=(ambient,) * 3, name="fill")] if ambient > 0 else []
-    h = area / 2
-    for i in range(n):
-        c = colorsys.hsv_to_rgb(rng.random(), 0.6, 1.0)
-        pos = (rng.uniform(-h, h), rng.uniform(0.5, 2.0), rng.uniform(-h, h))
-        att = Attenuation.ogre(rng.choice(rows))
-        if i % 2:
-            lights.append(SpotLight(color=c, position=(pos[0], pos[1] + 1.5, pos[2]), attenuation=att,
-                                    direction=(rng.uniform(-0.4, 0.4), -1.0, rng.uniform(-0.4, 0.4)),
-                                    inner_cone_deg=30, outer_cone_deg=60, name=f"spot {i}"))
-        else:
-            lights.append(PointLight(color=c, position=pos, attenuation=att, name=f"point {i}"))
-    height = area * 1.1
-    return Preset(name=name or f"{n} lights, Ogre {rows[0]}-{rows[-1]}", scene="plane",
-                  camera=Camera(position=(0.0, height, 0.01), target=(0, 0, 0), up=(0, 0, -1),
-                                fov_y_deg=50.0, far=10 * height),
-                  material=Material(diffuse=(0.7, 0.7, 0.7), specular=(0.3, 0.3, 0.3), shininess=32),
-                  background=(0.0, 0.0, 0.0), lights=lights)
-
-
-def few_lights(n: int) -> Preset:
-    kinds = [DirectionalLight(color=(0.5, 0.5, 0.45), direction=(-0.3, -1, -0.2), name="sun"),
-             PointLight(color=(1, 0.6, 0.3), position=(2, 1.5, 1), name="lamp"),
-             SpotLight(color=(0.3, 0.6, 1), position=(-2, 5, -1), direction=(0.3, -1, 0.1), name="spot"),
-             AmbientLight(color=(0.05, 0.05, 0.05), name="fill")]
-    return Preset(name=f"{n} light{'s' if n > 1 else ''} (seed-like)", scene="plane",
-                  camera=Camera(position=(0, 6, 12)), lights=kinds[:n])
-
-
-def suite_scenes(quick: bool = False) -> list[Preset]:
-    from ..io.preset_files import load
-    from ..io.resources import shipped_presets
-
-    scenes = [few_lights(1), few_lights(4),
-              generated_scene(100, (7, 13, 20), name="100 short-range (Ogre 7-20), dark"),
-              generated_scene(100, (7, 13, 20), ambient=0.2, seed=2, name="100 short-range, bright ambient"),
-              generated_scene(64, (100, 160, 200), seed=3, name="64 long-range (Ogre 100-200)"),
-              generated_scene(32, (13, 20, 32), area=20.0, seed=4, name="32 mid-range, dense")]
-    if quick:
-        return [few_lights(2), generated_scene(12, (7, 13), area=20.0, name="12 short-range")]
-    for path in shipped_presets():
-        preset = load(path)
-        scenes.append(preset)
-        if path.stem == "hundred_short":        # its drag against a scene of only the moved light
-            scenes.append(only_light(preset, drag_light_index(preset), f"{preset.name}: only the moved light"))
-        if any(getattr(x, "cast_shadows", False) for x in preset.lights):
-            off = preset.copy()
-            off.name = f"{preset.name} (shadows off)"
-            for x in off.lights:
-                if hasattr(x, "cast_shadows"):
-                    x.cast_shadows = False
-            scenes.append(off)
-    return scenes
 
 
 # ---- runs -----------------------------------------------------------------------------------
@@ -440,19 +380,6 @@ def _msaa_frame(r: Renderer, preset: Preset, size, samples: int):
 
 
 # ---- dragging one light ------------------------------------------------------------------------
-def drag_light_index(preset: Preset, light: int | None = None) -> int:
-    """The light a drag moves: ``light``, or the first enabled point or spot light."""
-    if light is not None:
-        if not 0 <= light < len(preset.lights) or not isinstance(preset.lights[light], (PointLight, SpotLight)):
-            raise ValueError(f"--light {light}: not a point or spot light of this preset "
-                             f"({len(preset.lights)} lights)")
-        return light
-    for i, x in enumerate(preset.lights):
-        if x.enabled and isinstance(x, (PointLight, SpotLight)):
-            return i
-    raise ValueError("the preset has no enabled point or spot light to drag")
-
-
 def drag_step(preset: Preset, index: int, frame: int, start) -> None:
     """Light ``index`` at frame ``frame`` of a gizmo drag: a small circle (radius 0.4 world
     units, 64 frames a turn) around where it started."""
@@ -488,11 +415,3 @@ def run_drag(renderer: Renderer, preset: Preset, size, frames: int = 30, light: 
         frame()
         times.append(time.perf_counter() - t0)
     return 1000 * times[0], [1000 * t for t in times[1:]], read_rgb8(out), preset
-
-
-def only_light(preset: Preset, index: int, name: str = "") -> Preset:
-    """The preset holding only light ``index`` (the drag's one-light comparison)."""
-    one = preset.copy()
-    one.lights = [one.lights[index]]
-    one.name = name or f"{preset.name}: only the moved light"
-    return one

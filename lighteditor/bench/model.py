@@ -21,9 +21,32 @@ from ..scene.lights import AmbientLight, Camera, DirectionalLight, Preset
 __all__ = ["model_bench", "sphere_glb"]
 
 
-def sphere_glb(path: str | Path, triangles: int) -> Path:
+def _slab(half: float, y0: float, y1: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A box [-half, half] x [y0, y1] x [-half, half]: 24 vertices (flat normals), 12 triangles."""
+    pos, nrm, idx = [], [], []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            n = np.zeros(3)
+            n[axis] = sign
+            u, v = [k for k in range(3) if k != axis]
+            base = len(pos)
+            for a, b in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                c = np.zeros(3)
+                c[axis] = sign
+                c[u], c[v] = 2 * a - 1, 2 * b - 1
+                pos.append((c[0] * half, y0 if c[1] < 0 else y1, c[2] * half))
+                nrm.append(n)
+            quad = [base, base + 1, base + 2, base, base + 2, base + 3]
+            # counter-clockwise seen from outside
+            idx += quad if np.dot(np.cross(np.subtract(pos[base + 1], pos[base]),
+                                           np.subtract(pos[base + 2], pos[base])), n) > 0 else quad[::-1]
+    return np.array(pos, "<f4"), np.array(nrm, "<f4"), np.array(idx, "<u4")
+
+
+def sphere_glb(path: str | Path, triangles: int, ground: bool = False) -> Path:
     """A GLB of a UV sphere of about ``triangles`` triangles (radius 1, exact normals
-    authored, indexed), written with numpy and struct only."""
+    authored, indexed), written with numpy and struct only; ``ground`` adds a slab under it
+    (6 x 6, 0.2 thick, its top 0.25 below the sphere: 12 more triangles)."""
     n_lon = max(4, int(round(math.sqrt(triangles))))
     n_lat = max(2, int(round(triangles / (2 * n_lon))))
     th = np.linspace(0.0, math.pi, n_lat + 1)
@@ -34,12 +57,17 @@ def sphere_glb(path: str | Path, triangles: int) -> Path:
     a = (i * (n_lon + 1) + j).reshape(-1)
     b = a + n_lon + 1
     idx = np.stack([a, a + 1, b, a + 1, b + 1, b], -1).reshape(-1).astype("<u4")
-    blob = pos.tobytes() + pos.tobytes() + idx.tobytes()
+    nrm = pos
+    if ground:
+        g_pos, g_nrm, g_idx = _slab(3.0, -1.45, -1.25)
+        idx = np.concatenate([idx, g_idx + len(pos)]).astype("<u4")
+        pos, nrm = np.concatenate([pos, g_pos]), np.concatenate([nrm, g_nrm])
+    blob = pos.tobytes() + nrm.tobytes() + idx.tobytes()
     n = len(pos)
     doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
            "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2}]}],
            "accessors": [{"bufferView": 0, "componentType": 5126, "count": n, "type": "VEC3",
-                          "min": [-1, -1, -1], "max": [1, 1, 1]},
+                          "min": pos.min(axis=0).tolist(), "max": pos.max(axis=0).tolist()},
                          {"bufferView": 1, "componentType": 5126, "count": n, "type": "VEC3"},
                          {"bufferView": 2, "componentType": 5125, "count": len(idx), "type": "SCALAR"}],
            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 12 * n},

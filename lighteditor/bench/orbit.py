@@ -45,7 +45,7 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
         t0 = time.perf_counter()
         scale = scaler.choose(size)
         drawn = scaled_size(size, scale) if scale < 1.0 else tuple(size)
-        renderer.draw_edit(preset, drawn)
+        renderer.draw_edit(preset, drawn, changed=set())    # only the camera moved
         renderer.encode_to(out, preset.encoding, (0, 0, size[0], size[1]))
         renderer.finish()
         ms = 1000 * (time.perf_counter() - t0)
@@ -63,7 +63,8 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
     finally:
         renderer.navigating = False
     t0 = time.perf_counter()
-    renderer.draw_edit(preset, tuple(size))                # at rest: full resolution, exact
+    renderer.mark_dirty()                                  # at rest: a whole frame, full resolution, exact
+    renderer.draw_radiance(preset, tuple(size))            # (as render_image: not the last moving frame reused)
     renderer.encode_to(out, preset.encoding)
     renderer.finish()
     rest = 1000 * (time.perf_counter() - t0)
@@ -73,3 +74,34 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
 def summary(times, scales, rest) -> dict:
     return {"ms_per_frame": round(statistics.median(times), 4), "scale": round(statistics.median(scales), 4),
             "rest_ms": round(rest, 4)}
+
+
+def run_orbit_rows(ctx, scenes, size, frames: int = 20, budget_ms: float = 33.0) -> list[dict]:
+    """The suite's orbit rows: per scene with a light to drag, the culled renderer orbits at
+    the resolution that holds ``budget_ms`` and drags one light in the same run; the
+    at-rest frame's error against the reference."""
+    from . import drag_light_index, error_stats, median, run_drag
+
+    rows = []
+    for preset in scenes:
+        try:
+            drag_light_index(preset)
+        except ValueError:
+            continue
+        r = Renderer(ctx, "culled")
+        _, drag, _, _ = run_drag(r, preset, size, frames)
+        times, scales, rest, image, last = run_orbit(r, preset, size, frames, budget_ms)
+        row = summary(times, scales, rest)
+        row.update({"scene": preset.name, "drag_ms": median(drag), "error": error_stats(image, last)})
+        rows.append(row)
+    return rows
+
+
+def orbit_table(rows: list[dict], budget_ms: float) -> str:
+    lines = [f"| scene | orbit ms (median) | resolution scale | at rest ms | drag ms | orbit / drag | "
+             f"at-rest max error (steps) |", "|---|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['scene']} | {r['ms_per_frame']:.1f} | {r['scale']:.2f} | {r['rest_ms']:.1f} | "
+                     f"{r['drag_ms']:.1f} | {r['ms_per_frame'] / r['drag_ms']:.2f}x | {r['error'].max_steps} |")
+    return "\n".join(lines + ["", f"Frame budget {budget_ms:g} ms: the orbit draws at the scale that holds it "
+                              "(1.00: full resolution), upscaled; at rest full resolution, one sample."])

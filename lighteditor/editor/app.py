@@ -307,8 +307,9 @@ class Editor(FileActions, Input):
             self.renderer.budget = self.state.settings.budget
             self.renderer.heatmap = self.state.settings.heatmap
             self.renderer.shadows = self.state.settings.shadows
-            self.renderer.mark_dirty()
             changed = self.state.take_changed()
+            if changed is None or changed:
+                self.renderer.mark_dirty()       # edited in place (a camera move re-packs by itself)
             s = self.state.settings
             self.scaler.budget_ms = s.frame_budget_ms
             self.scale = self.scaler.choose((w, h)) if s.adaptive and self._moving(changed, idle) else 1.0

@@ -1,8 +1,8 @@
 """A bounding-volume hierarchy over a model's triangles, for shadow rays on the GPU
 (shaders/include/shadows.glsl, ``model_blocks``). Numpy only; built once per model.
 
-Up to ``SAH_LIMIT`` triangles: split on the longest axis of the triangle centroids where
-the surface-area heuristic is least (a full sweep), node by node. Larger models (a
+Up to ``SAH_LIMIT`` triangles: split where the surface-area heuristic is least (a full
+sweep of the triangle centroids along each axis), node by node. Larger models (a
 million triangles): a linear BVH, built level by level with whole-array numpy: the
 centroids' 30-bit Morton codes are sorted once, and each node's range splits where its
 codes' highest differing bit changes (the middle where they are all equal). At most
@@ -64,8 +64,11 @@ def build(vertices: np.ndarray, faces: np.ndarray, sah_limit: int | None = None)
             first[node], count[node] = a, b - a
             continue
         c = cent[idx]
-        axis = int(np.argmax(c.max(axis=0) - c.min(axis=0)))
-        mid, part = _sah_split(c[:, axis], t_lo[idx], t_hi[idx])
+        # every axis along which the centroids spread: the least cost of the three (a large
+        # floor under a small object splits off along y, not along its own long axes)
+        extent = c.max(axis=0) - c.min(axis=0)
+        axes = [k for k in range(3) if extent[k] > 0] or [0]
+        _, mid, part = min((_sah_split(c[:, k], t_lo[idx], t_hi[idx]) for k in axes), key=lambda x: x[0])
         order[a:b] = idx[part]
         left = len(lo)
         lo += [None, None]
@@ -154,10 +157,11 @@ def _area(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return e[..., 0] * e[..., 1] + e[..., 1] * e[..., 2] + e[..., 2] * e[..., 0]
 
 
-def _sah_split(key: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[int, np.ndarray]:
-    """The split of triangles sorted along ``key`` (centroids on the longest axis) with the
-    least surface-area cost: left area * left count + right area * right count. A scene
-    of large and small triangles (a floor under a detailed object) gets tight boxes."""
+def _sah_split(key: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[float, int, np.ndarray]:
+    """(cost, count on the left, order) of the split of triangles sorted along ``key``
+    (centroids on one axis) with the least surface-area cost: left area * left count +
+    right area * right count. A scene of large and small triangles (a floor under a
+    detailed object) gets tight boxes."""
     part = np.argsort(key, kind="stable")
     lo, hi = lo[part], hi[part]
     n = len(key)
@@ -165,8 +169,8 @@ def _sah_split(key: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[int, np
     right = _area(np.minimum.accumulate(lo[::-1])[::-1], np.maximum.accumulate(hi[::-1])[::-1])[1:]
     counts = np.arange(1, n)
     cost = left * counts + right * (n - counts)
-    mid = int(np.argmin(cost)) + 1
-    return mid, part
+    best = int(np.argmin(cost))
+    return float(cost[best]), best + 1, part
 
 
 def _rows(n_texels: int) -> int:

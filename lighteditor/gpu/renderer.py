@@ -117,9 +117,11 @@ class Renderer:
         # A different preset object or a moved camera re-packs by itself; edits made
         # in place to the same preset need mark_dirty().
         # the preset itself is kept (not its id, which Python reuses once it is freed)
+        # while navigating the lists are culled without the camera (_cull), so a camera move
+        # alone packs nothing again
         c = preset.camera
-        key = (preset, (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), scene_key(preset),
-               self.budget, self.strategy, self._aspect, self.shadows, self.navigating)
+        view = None if self.navigating else ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), self._aspect)
+        key = (preset, view, scene_key(preset), self.budget, self.strategy, self.shadows, self.navigating)
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
@@ -243,12 +245,16 @@ class Renderer:
         """The image after an edit, at pixel centres: with the culled and exact strategies
         through incremental relighting (lighteditor/gpu/relight.py: only the edited light is
         shaded, only where it matters), else a full pass. ``changed``: the indices of the
-        lights edited since the last call, where the caller knows them (None: find out).
+        lights edited since the last call, where the caller knows them (None: find out;
+        empty: no light, material or scene edit, only the camera may have moved).
         Returns the linear radiance."""
-        relighter = self._relighter_for(preset)
+        # navigating, every frame has another camera: the relighter's deep framebuffer would
+        # be drawn for one frame only
+        relighter = None if self.navigating else self._relighter_for(preset)
         if relighter is not None:
             return relighter.frame(preset, size, changed)
-        self.mark_dirty()                 # edits are made in place
+        if changed is None or changed:    # edits are made in place (a camera move is in _update's key)
+            self.mark_dirty()
         return self.draw_radiance(preset, size)
 
     def prime_edit(self, preset: Preset, size: tuple[int, int], index: int) -> bool:
