@@ -375,7 +375,7 @@ def _msaa_frame(r: Renderer, preset: Preset, size, samples: int):
     r.draw_pass(preset, r._update(preset), size, r._msaa, tex)     # the usual pass, multisampled
     r.ctx.copy_framebuffer(single, r._msaa)                         # resolve into the float target
     out = r.offscreen_target(size)
-    r.encode_to(out, preset.encoding)
+    r.encode_to(out, preset.encoding, exposure_ev=preset.exposure_ev)
     return out
 
 
@@ -404,7 +404,7 @@ def run_drag(renderer: Renderer, preset: Preset, size, frames: int = 30, light: 
             renderer.draw_samples(preset, size, samples)
         else:
             renderer.draw_edit(preset, size, {index})      # the editor's commands say which light
-        renderer.encode_to(out, preset.encoding)
+        renderer.encode_to(out, preset.encoding, exposure_ev=preset.exposure_ev)
         renderer.finish()
 
     frame()                                    # the preset as opened

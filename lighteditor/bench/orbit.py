@@ -46,7 +46,7 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
         scale = scaler.choose(size)
         drawn = scaled_size(size, scale) if scale < 1.0 else tuple(size)
         renderer.draw_edit(preset, drawn, changed=set())    # only the camera moved
-        renderer.encode_to(out, preset.encoding, (0, 0, size[0], size[1]))
+        renderer.encode_to(out, preset.encoding, (0, 0, size[0], size[1]), preset.exposure_ev)
         renderer.finish()
         ms = 1000 * (time.perf_counter() - t0)
         scaler.record(ms, drawn)
@@ -65,7 +65,7 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
     t0 = time.perf_counter()
     renderer.mark_dirty()                                  # at rest: a whole frame, full resolution, exact
     renderer.draw_radiance(preset, tuple(size))            # (as render_image: not the last moving frame reused)
-    renderer.encode_to(out, preset.encoding)
+    renderer.encode_to(out, preset.encoding, exposure_ev=preset.exposure_ev)
     renderer.finish()
     rest = 1000 * (time.perf_counter() - t0)
     return times, scales, rest, read_rgb8(out), preset

@@ -63,8 +63,9 @@ def floor_grid(half: float, n: int, y: float = 0.0) -> Pieces:
     return Pieces(lo, hi, normal)
 
 
-def _encode(c: np.ndarray, encoding: str) -> np.ndarray:
-    c = np.clip(c, 0.0, 1.0)
+def _encode(c: np.ndarray, encoding: str, exposure: float = 1.0) -> np.ndarray:
+    """The 8-bit output's encoding of radiance ``c`` (times ``exposure``, 2^exposure_ev)."""
+    c = np.clip(c * exposure, 0.0, 1.0)
     if encoding != "srgb":
         return c
     return np.where(c < 0.0031308, c * 12.92, 1.055 * np.power(np.maximum(c, 0.0031308), 1 / 2.4) - 0.055)
@@ -262,8 +263,9 @@ class Culler:
 
     def cull(self, lights, material: Material, encoding: str, pieces: Pieces,
              budget: float = DEFAULT_BUDGET, eye=None, visible: np.ndarray | None = None,
-             shadows: bool = False, kd_range=None, ks_hi=None) -> LightLists:
-        """Light lists per piece that keep the output within ``budget`` steps of 8 bits.
+             shadows: bool = False, kd_range=None, ks_hi=None, exposure: float = 1.0) -> LightLists:
+        """Light lists per piece that keep the output within ``budget`` steps of 8 bits
+        (of radiance times ``exposure``, 2^exposure_ev, encoded).
         ``kd_range``: (smallest, largest) kd per channel when the surfaces' kd varies (a
         model's own colours; None: ``material.diffuse`` everywhere).
         With ``shadows``, lights that cast shadows count 0 towards the lower bound.
@@ -314,7 +316,7 @@ class Culler:
         order = np.argsort(up, axis=1, kind="stable")               # smallest bound first
         dropped = np.cumsum(np.take_along_axis(up, order, axis=1), axis=1)   # dropping the first k+1
         kept_low = np.maximum(low_all[:, None] - np.cumsum(np.take_along_axis(low, order, axis=1), axis=1), 0.0)
-        err = (_encode(kept_low + dropped, encoding) - _encode(kept_low, encoding)) * 255.0
+        err = (_encode(kept_low + dropped, encoding, exposure) - _encode(kept_low, encoding, exposure)) * 255.0
         ok = err <= budget
         n_drop = np.where(ok.all(axis=1), up.shape[1], np.argmin(ok, axis=1))   # first failing prefix
         rank = np.empty_like(order)
@@ -393,11 +395,13 @@ class OneLightBounds:
         return np.clip((cmax + 1e-6 - co) / (ci - co), 0.0, 1.0)
 
 
-def keep_one(up: np.ndarray, kept_low: np.ndarray, encoding: str, budget: float) -> np.ndarray:
+def keep_one(up: np.ndarray, kept_low: np.ndarray, encoding: str, budget: float,
+             exposure: float = 1.0) -> np.ndarray:
     """Pieces where one light of upper bound ``up``, drawn on its own over lists that keep
     ``kept_low``, must be evaluated for its dropped bound to stay within ``budget`` steps:
-    encode(kept_low + up) - encode(kept_low) > budget (never where ``up`` is 0)."""
-    err = (_encode(kept_low + up, encoding) - _encode(kept_low, encoding)) * 255.0
+    encode(kept_low + up) - encode(kept_low) > budget (never where ``up`` is 0), radiance
+    times ``exposure`` before the encoding."""
+    err = (_encode(kept_low + up, encoding, exposure) - _encode(kept_low, encoding, exposure)) * 255.0
     return (up > 0) & (err > budget)
 
 

@@ -28,7 +28,7 @@ assert SPOT_DTYPE.itemsize == 80
 DTYPES = {"directional": DIR_DTYPE, "point": POINT_DTYPE, "spot": SPOT_DTYPE}
 
 
-_SKIP = {"name", "temperature_k"}     # fields that do not change the image
+_SKIP = {"name", "temperature_k", "group"}     # fields that do not change the image
 
 
 def light_key(light: Light) -> tuple:

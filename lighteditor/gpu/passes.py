@@ -44,8 +44,8 @@ class FullScreenPasses:
         self._accum: tuple[moderngl.Texture, moderngl.Framebuffer] | None = None
         self._out: moderngl.Framebuffer | None = None
 
-    def accumulate(self, tex: moderngl.Texture, clear: bool) -> moderngl.Texture:
-        """Add ``clamp(tex, 0, 1)`` into the accumulation target (cleared first with
+    def accumulate(self, tex: moderngl.Texture, clear: bool, clamp_max: float = 1.0) -> moderngl.Texture:
+        """Add ``clamp(tex, 0, clamp_max)`` into the accumulation target (cleared first with
         ``clear``); returns the target (its sum)."""
         acc_tex, acc_fbo = self._accum_target(tex.size)
         acc_fbo.use()
@@ -57,6 +57,7 @@ class FullScreenPasses:
         ctx.blend_func = moderngl.ONE, moderngl.ONE
         tex.use(0)
         self._accumulate["u_radiance"].value = 0
+        self._accumulate["u_clamp_max"].value = float(clamp_max)
         self._accumulate_vao.render(moderngl.TRIANGLES, vertices=3)
         ctx.disable(moderngl.BLEND)
         return acc_tex
@@ -71,10 +72,13 @@ class FullScreenPasses:
         return self._accum
 
     def encode(self, tex: moderngl.Texture, scale: float, fbo: moderngl.Framebuffer, encoding: str,
-               viewport: tuple[int, int, int, int] | None = None) -> None:
-        """``tex`` times ``scale``, clamped and encoded, into ``fbo`` (whole, or the viewport);
-        a ``tex`` smaller than the viewport (reduced resolution) is upscaled bilinearly."""
+               viewport: tuple[int, int, int, int] | None = None, clipping: bool = False) -> None:
+        """``tex`` times ``scale`` (the exposure's 2^EV over the passes summed), clamped and
+        encoded, into ``fbo`` (whole, or the viewport); a ``tex`` smaller than the viewport
+        (reduced resolution) is upscaled bilinearly. ``clipping`` marks the pixels whose
+        8-bit value clips in magenta and black stripes."""
         self._encode["u_scale"].value = float(scale)
+        self._encode["u_clipping"].value = int(clipping)
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp

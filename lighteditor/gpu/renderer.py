@@ -77,6 +77,7 @@ class Renderer:
         # camera (the specular peak by 1, every piece), looser but fixed, so a moving camera
         # re-culls nothing; still within the budget
         self.navigating = False
+        self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
         self.visible: np.ndarray | None = None   # pieces in view at the last cull
         self._relighter = None
         self.lists: LightLists | None = None
@@ -121,7 +122,8 @@ class Renderer:
         # alone packs nothing again
         c = preset.camera
         view = None if self.navigating else ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), self._aspect)
-        key = (preset, view, scene_key(preset), self.budget, self.strategy, self.shadows, self.navigating)
+        key = (preset, view, scene_key(preset), self.budget, self.strategy, self.shadows, self.navigating,
+               preset.encoding, preset.exposure_ev)
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
@@ -168,7 +170,8 @@ class Renderer:
         else:
             lists = self._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
                                       budget, eye=eye, visible=visible, shadows=self.shadows,
-                                      kd_range=kd_range(preset, parts), ks_hi=ks_bound(preset, parts))
+                                      kd_range=kd_range(preset, parts), ks_hi=ks_bound(preset, parts),
+                                      exposure=2.0 ** preset.exposure_ev)
         self.lists = lists
         self.visible = visible
         self._heat_max = int(max(1, lists.counts().max(initial=0)))
@@ -366,21 +369,24 @@ class Renderer:
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
 
-    def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Texture:
+    def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1,
+                     clamp: bool = True) -> moderngl.Texture:
         """The image's linear radiance: one pass at pixel centres (unclamped) for
-        ``samples`` = 1, else the mean of ``samples`` jittered passes, each clamped to
-        [0, 1] first (lighteditor/scene/samples.py has the positions)."""
+        ``samples`` = 1, else the mean of ``samples`` jittered passes, each clamped first
+        to where its 8-bit value clips, [0, 2^-exposure_ev] (unclamped without ``clamp``:
+        linear HDR output); lighteditor/scene/samples.py has the positions."""
         if samples <= 1:
             return self.draw_radiance(preset, size)
+        limit = 2.0 ** -preset.exposure_ev if clamp else 3.0e38
         for k, off in enumerate(sample_offsets(samples)):
-            acc = self.accumulate(self.draw_radiance(preset, size, off), clear=k == 0)
+            acc = self.accumulate(self.draw_radiance(preset, size, off), clear=k == 0, clamp_max=limit)
         return acc
 
-    def accumulate(self, tex: moderngl.Texture, clear: bool) -> moderngl.Texture:
-        """Add ``clamp(tex, 0, 1)`` into the accumulation target (cleared first with
-        ``clear``) and show the mean of what it holds; returns the target (its sum). The
-        editor's progressive anti-aliasing adds one pass a frame this way."""
-        acc_tex = self._passes.accumulate(tex, clear)
+    def accumulate(self, tex: moderngl.Texture, clear: bool, clamp_max: float = 1.0) -> moderngl.Texture:
+        """Add ``clamp(tex, 0, clamp_max)`` into the accumulation target (cleared first
+        with ``clear``) and show the mean of what it holds; returns the target (its sum).
+        The editor's progressive anti-aliasing adds one pass a frame this way."""
+        acc_tex = self._passes.accumulate(tex, clear, clamp_max)
         self._accumulated = 1 if clear else self._accumulated + 1
         self._shown, self._shown_scale = acc_tex, 1.0 / self._accumulated
         return acc_tex
@@ -408,18 +414,18 @@ class Renderer:
         activate(self.ctx)
 
     def encode_to(self, fbo: moderngl.Framebuffer, encoding: str,
-                  viewport: tuple[int, int, int, int] | None = None) -> None:
-        """Encode the last image drawn (a pass or a mean of passes) into ``fbo``
-        (whole, or the given viewport)."""
+                  viewport: tuple[int, int, int, int] | None = None, exposure_ev: float = 0.0) -> None:
+        """Encode the last image drawn (a pass or a mean of passes), times 2^``exposure_ev``,
+        into ``fbo`` (whole, or the given viewport); ``clipping`` marks what clips."""
         tex = self._shown if self._shown is not None else self._radiance[0]
-        self._passes.encode(tex, self._shown_scale, fbo, encoding, viewport)
+        self._passes.encode(tex, self._shown_scale * 2.0 ** exposure_ev, fbo, encoding, viewport, self.clipping)
 
     # ---- offscreen ------------------------------------------------------------
     def render_frame(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Framebuffer:
         """Draw and encode into the offscreen RGBA8 target; returns it (not read back)."""
         self.draw_samples(preset, size, samples)
         fbo = self.offscreen_target(size)
-        self.encode_to(fbo, preset.encoding)
+        self.encode_to(fbo, preset.encoding, exposure_ev=preset.exposure_ev)
         return fbo
 
     def render_image(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> np.ndarray:
@@ -427,10 +433,13 @@ class Renderer:
         ``samples`` > 1 anti-aliases (the mean of that many jittered passes)."""
         return read_rgb8(self.render_frame(preset, size, samples))
 
-    def render_float(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> np.ndarray:
+    def render_float(self, preset: Preset, size: tuple[int, int], samples: int = 1,
+                     clamp: bool = True) -> np.ndarray:
         """Linear radiance from the float32 target, (H, W, 3) float32, top row first
-        (unclamped with one sample; the mean of clamped samples with more)."""
-        tex = self.draw_samples(preset, size, samples)
+        (unclamped with one sample; with more, the mean of samples clamped where their
+        exposed 8-bit value clips, or of unclamped ones without ``clamp``). The exposure
+        is not applied."""
+        tex = self.draw_samples(preset, size, samples, clamp)
         data = np.frombuffer(tex.read(), np.float32).reshape(size[1], size[0], 4)[::-1, :, :3]
         return data * np.float32(self._shown_scale)
 

@@ -26,10 +26,11 @@ class PlaneImage:
     covered: np.ndarray     # (H, W) bool: the pixel centre sees the plane
     reliable: np.ndarray    # (H, W) bool: away from the plane's edges and hard spot edges
     encoding: str
+    exposure: float = 1.0   # 2^exposure_ev: radiance times this before the encoding
 
     @property
     def encoded(self) -> np.ndarray:
-        return encode(self.linear, self.encoding)
+        return encode(self.linear * self.exposure, self.encoding)
 
     @property
     def image8(self) -> np.ndarray:
@@ -76,7 +77,8 @@ def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
     reliable &= ~_discontinuities(preset, Ps, N)
     bg = np.asarray(preset.background, dtype=np.float64)
     linear = np.where(covered[..., None], lit, bg)
-    return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=preset.encoding)
+    return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=preset.encoding,
+                      exposure=2.0 ** preset.exposure_ev)
 
 
 def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray, ks_max: float | None = None) -> np.ndarray:
@@ -135,7 +137,7 @@ def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4
     for jit in ((jitter_px, 0.0), (-jitter_px, 0.0), (0.0, jitter_px), (0.0, -jitter_px)):
         P, covered = _hit_plane(preset, pixel_rays(preset, width, height, jit))
         lit = shade(preset, np.where(covered[..., None], P, 0.0), np.broadcast_to(N, P.shape))
-        moved = encode(np.where(covered[..., None], lit, bg), preset.encoding)
+        moved = encode(np.where(covered[..., None], lit, bg) * base.exposure, preset.encoding)
         ok &= (np.abs(moved - enc).max(axis=-1) * 255.0 < tolerance_steps) & (covered == base.covered)
     P, covered = _hit_plane(preset, pixel_rays(preset, width, height))
     P = np.where(covered[..., None], P, 0.0)
@@ -150,8 +152,8 @@ def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4
         reach = to_origin + (np.linalg.norm(np.asarray(light.position) - O)
                           if isinstance(light, (PointLight, SpotLight)) else 0.0)
         delta = (2.0 ** -21 * reach)[..., None] * N
-        here = encode(shade(one, P, Nb), preset.encoding)
+        here = encode(shade(one, P, Nb) * base.exposure, preset.encoding)
         for sign in (1.0, -1.0):
-            moved = encode(shade(one, P + sign * delta, Nb), preset.encoding)
+            moved = encode(shade(one, P + sign * delta, Nb) * base.exposure, preset.encoding)
             ok &= ~covered | (np.abs(moved - here).max(axis=-1) * 255.0 < tolerance_steps)
     return ok

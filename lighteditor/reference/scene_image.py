@@ -80,6 +80,7 @@ class SceneImage:
     reliable: np.ndarray    # (H, W) where the test compares (see render_scene)
     encoding: str
     samples: int = 1
+    exposure: float = 1.0   # 2^exposure_ev: radiance times this before the encoding
 
     encoded = PlaneImage.encoded
     image8 = PlaneImage.image8
@@ -170,7 +171,7 @@ def _creases(hits: Hits, geom: Geometry) -> np.ndarray:
 
 
 def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shadows: bool = True,
-                 margin_px: int = 2, geometry: Geometry | None = None) -> SceneImage:
+                 margin_px: int = 2, geometry: Geometry | None = None, clamp: bool = True) -> SceneImage:
     """Ray-cast the whole scene (floor, boxes, spheres or the model) with shadow rays.
 
     With one sample: ``reliable`` excludes pixels within ``margin_px`` of an object's
@@ -179,7 +180,9 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     the same sample positions as the renderer (lighteditor/scene/samples.py) of the clamped
     radiance, and ``reliable`` excludes only pixels where a sample lies within 0.02 px of
     an outline, a shadow boundary or a crease of the model (where its normal jumps), or on
-    a discontinuity (outlines themselves are compared). ``geometry``: what the rays meet,
+    a discontinuity (outlines themselves are compared); each sample is clamped where its
+    exposed value (times 2^exposure_ev) leaves [0, 1], unless ``clamp`` is False (linear
+    HDR output: the plain mean). ``geometry``: what the rays meet,
     where the caller read the model itself (:meth:`Geometry.of_triangles`); by default the
     preset's scene or model file."""
     from ..scene.samples import sample_offsets
@@ -187,6 +190,7 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     geom = geometry if geometry is not None else Geometry.of(preset)
     shadow_geom = geom if shadows else None
     offsets = sample_offsets(samples)
+    k = 2.0 ** preset.exposure_ev
     acc = np.zeros((height, width, 3))
     reliable = np.ones((height, width), bool)
     covered = None
@@ -202,8 +206,8 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
             edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)
             reliable = ~_dilate(edge | bad, margin_px) & ~_creases(hits, geom)
             covered = hits.obj >= 0
-            return SceneImage(linear, covered, reliable, preset.encoding, 1)
-        acc += np.clip(linear, 0.0, 1.0)
+            return SceneImage(linear, covered, reliable, preset.encoding, 1, k)
+        acc += np.clip(linear, 0.0, 1.0 / k) if clamp else linear
         if covered is None:
             covered = hits.obj >= 0
         reliable &= ~bad
@@ -216,7 +220,7 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
             for b1, b2 in zip(bits, bits2):
                 same &= b1 == b2
             reliable &= same
-    return SceneImage(acc / len(offsets), covered, reliable, preset.encoding, samples)
+    return SceneImage(acc / len(offsets), covered, reliable, preset.encoding, samples, k)
 
 
 def _spot_edges(preset: Preset, hits: Hits) -> np.ndarray:

@@ -57,6 +57,7 @@ class AmbientLight:
     name: str = ""
     enabled: bool = True
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
+    group: str = ""                   # its light group in render passes (format v3); "": a group of its own
     type: Literal["ambient"] = field(default="ambient", init=False, repr=False)
 
 
@@ -71,6 +72,7 @@ class DirectionalLight:
     enabled: bool = True
     cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
+    group: str = ""                   # its light group in render passes (format v3); "": a group of its own
     type: Literal["directional"] = field(default="directional", init=False, repr=False)
 
 
@@ -86,6 +88,7 @@ class PointLight:
     enabled: bool = True
     cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
+    group: str = ""                   # its light group in render passes (format v3); "": a group of its own
     range: float | None = None        # world units: att * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's window); None: none
     type: Literal["point"] = field(default="point", init=False, repr=False)
 
@@ -109,6 +112,7 @@ class SpotLight:
     enabled: bool = True
     cast_shadows: bool = False        # blocked by scene geometry: hard shadows (format v2)
     temperature_k: float | None = None   # the black-body temperature ``color`` came from
+    group: str = ""                   # its light group in render passes (format v3); "": a group of its own
     range: float | None = None        # world units: att * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's window); None: none
     type: Literal["spot"] = field(default="spot", init=False, repr=False)
 
@@ -153,6 +157,7 @@ class Preset:
     camera: Camera = field(default_factory=Camera)
     material: Material = field(default_factory=Material)
     encoding: str = "srgb"
+    exposure_ev: float = 0.0       # radiance times 2^EV before the 8-bit encoding (format v3)
     background: Vec3 = (0.05, 0.05, 0.07)
     lights: list[Light] = field(default_factory=list)
     model: str | None = None       # scene == "model": the file, as written (relative to base_dir)

@@ -1,4 +1,4 @@
-"""The preset format (JSON, versions 1 and 2): strict validation of text or parsed JSON
+"""The preset format (JSON, versions 1 to 3): strict validation of text or parsed JSON
 into a :class:`~lighteditor.scene.lights.Preset`, and back to indented JSON. Files are read
 and written by lighteditor/io/preset_files.py.
 
@@ -15,6 +15,23 @@ import re
 from typing import Any
 
 from .colour import KELVIN_MAX, KELVIN_MIN
+from .groups import group_problem
+from .preset_fields import (
+    LARGEST,  # noqa: F401 - part of the format (docs/preset-format.md)
+    PresetError,
+    _bool,
+    _brief,
+    _fmt,
+    _Invalid,
+    _is_number,
+    _join,
+    _kind,
+    _number,
+    _object,
+    _string,
+    _vec3,
+    one_line,
+)
 from .lights import (
     ENCODINGS,
     SCENES,
@@ -30,167 +47,13 @@ from .lights import (
 )
 
 FORMAT = "lighteditor-preset"
-VERSION = 2          # the newest version this build writes; it reads every version in VERSIONS
-VERSIONS = (1, 2)    # 2 adds "cast_shadows", "range", "material.model_colors"; a file is saved as the lowest version that holds it
-LARGEST = 1e15   # magnitude limit of every number: the GPU computes in float32 (d^2 stays finite)
-
-
-class PresetError(ValueError):
-    """A preset that cannot be read or written; the message names file and field."""
-
-
-class _Invalid(Exception):
-    def __init__(self, path: str, message: str) -> None:
-        super().__init__(one_line(f"{path}: {message}" if path else message))
+VERSION = 3          # the newest version this build writes; it reads every version in VERSIONS
+VERSIONS = (1, 2, 3)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group" and
+                      # "output.exposure_ev"; a file is saved as the lowest version that holds it
 
 
 MAX_BYTES = 16 * 1024 * 1024   # the largest preset file read (the biggest shipped one is ~30 KB)
 MAX_DEPTH = 32                 # JSON nesting limit (a preset needs 4: lights[i].attenuation.linear)
-
-
-def one_line(text: str, limit: int = 300) -> str:
-    """``text`` with control characters escaped, shortened in the middle past ``limit``."""
-    text = "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
-    return text if len(text) <= limit else f"{text[: limit - 60]} ... {text[-50:]}"
-
-
-def _brief(v: Any) -> str:
-    """A short repr of a value from the file, for messages (deep or huge values cut)."""
-    import reprlib
-
-    r = reprlib.Repr()
-    r.maxlevel, r.maxstring, r.maxother, r.maxlist, r.maxdict = 2, 40, 40, 4, 4
-    return r.repr(v)
-
-
-def _join(path: str, key: str | int) -> str:
-    if isinstance(key, int):
-        return f"{path}[{key}]"
-    return f"{path}.{key}" if path else key
-
-
-def _finite(v: float | int) -> bool:
-    """Finite; an int is (JSON integers have any number of digits: no float conversion)."""
-    return isinstance(v, int) or math.isfinite(v)
-
-
-def _big(v: float | int) -> str:
-    if isinstance(v, int):
-        return f"{v:g}" if abs(v) < 1e300 else f"an integer of {len(str(abs(v)))} digits"
-    return f"{v:g}"
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def _number(obj: dict, key: str, path: str, *, default: Any = None, minimum: float | None = None,
-            exclusive_min: bool = False, maximum: float | None = None) -> float:
-    p = _join(path, key)
-    if key not in obj:
-        if default is None:
-            raise _Invalid(p, "missing")
-        return default
-    v = obj[key]
-    if not _is_number(v):
-        raise _Invalid(p, f"must be a number, got {_kind(v)}")
-    if not _finite(v):
-        raise _Invalid(p, f"must be a finite number, got {v}")
-    if abs(v) > LARGEST:
-        raise _Invalid(p, f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {_big(v)}")
-    v = float(v)
-    if minimum is not None:
-        if exclusive_min and v <= minimum:
-            raise _Invalid(p, f"must be > {_fmt(minimum)}")
-        if not exclusive_min and v < minimum:
-            raise _Invalid(p, f"must be >= {_fmt(minimum)}")
-    if maximum is not None and v > maximum:
-        raise _Invalid(p, f"must be <= {_fmt(maximum)}")
-    return v
-
-
-def _fmt(x: float) -> str:
-    return str(int(x)) if float(x).is_integer() else str(x)
-
-
-def _kind(v: Any) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return "a boolean"
-    return {str: "a string", list: "a list", dict: "an object", int: "a number",
-            float: "a number"}.get(type(v), type(v).__name__)
-
-
-def _vec3(obj: dict, key: str, path: str, *, default: Any = None, non_negative: bool = False,
-          non_zero: bool = False) -> tuple[float, float, float]:
-    p = _join(path, key)
-    if key not in obj:
-        if default is None:
-            raise _Invalid(p, "missing")
-        return default
-    v = obj[key]
-    if not isinstance(v, list):
-        raise _Invalid(p, f"must be a list of 3 numbers, got {_kind(v)}")
-    if len(v) != 3:
-        raise _Invalid(p, f"must have 3 components, got {len(v)}")
-    out = []
-    for i, c in enumerate(v):
-        if not _is_number(c):
-            raise _Invalid(_join(p, i), f"must be a number, got {_kind(c)}")
-        if not _finite(c):
-            raise _Invalid(_join(p, i), f"must be a finite number, got {c}")
-        if abs(c) > LARGEST:
-            raise _Invalid(_join(p, i), f"must be at most {LARGEST:g} in size (the GPU computes in float32), "
-                                        f"got {_big(c)}")
-        if non_negative and c < 0:
-            raise _Invalid(_join(p, i), "must be >= 0")
-        out.append(float(c))
-    if non_zero and math.sqrt(sum(c * c for c in out)) < 1e-12:
-        raise _Invalid(p, "must not be a zero-length vector")
-    return (out[0], out[1], out[2])
-
-
-def _string(obj: dict, key: str, path: str, default: str | None = None,
-            choices: tuple[str, ...] | None = None) -> str:
-    p = _join(path, key)
-    if key not in obj:
-        if default is None:
-            raise _Invalid(p, "missing")
-        return default
-    v = obj[key]
-    if not isinstance(v, str):
-        raise _Invalid(p, f"must be a string, got {_kind(v)}")
-    if choices is not None and v not in choices:
-        raise _Invalid(p, f"must be one of {', '.join(repr(c) for c in choices)}, got {_brief(v)}")
-    return v
-
-
-def _bool(obj: dict, key: str, path: str, default: bool) -> bool:
-    if key not in obj:
-        return default
-    v = obj[key]
-    if not isinstance(v, bool):
-        raise _Invalid(_join(path, key), f"must be true or false, got {_kind(v)}")
-    return v
-
-
-def _object(v: Any, path: str, allowed: set[str]) -> dict:
-    if not isinstance(v, dict):
-        raise _Invalid(path, f"must be an object, got {_kind(v)}")
-    unknown = sorted(set(v) - allowed)
-    if unknown:
-        key = unknown[0]
-        hint = _close_match(key, allowed)
-        raise _Invalid(_join(path, key), "unknown key" + (f" (did you mean {hint!r}?)" if hint else ""))
-    return v
-
-
-def _close_match(key: str, allowed: set[str]) -> str | None:
-    import difflib
-
-    m = difflib.get_close_matches(key, sorted(allowed), n=1, cutoff=0.6)
-    return m[0] if m else None
 
 
 _TOP = {"format", "version", "name", "scene", "camera", "material", "output", "background", "lights",
@@ -209,6 +72,10 @@ _LIGHT_KEYS = {
 _V2_LIGHT_KEYS = {"cast_shadows"}   # directional, point and spot lights, from version 2
 _V2_RANGE = {"range"}               # point and spot lights, from version 2 (glTF's window)
 _V2_MATERIAL = {"model_colors"}     # from version 2: a model's own base colours
+_V3_LIGHT_KEYS = {"group"}          # every light, from version 3: its light group (scene/groups.py)
+_OUTPUT = {"encoding"}
+_V3_OUTPUT = {"exposure_ev"}        # from version 3
+EXPOSURE_LIMIT = 32.0               # |exposure_ev| at most: 2^32 keeps float32 radiance finite
 
 
 def _parse_attenuation(obj: dict, path: str) -> Attenuation:
@@ -237,14 +104,22 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
             raise _Invalid(_join(path, "range"), f"{kind} lights have no range (point and spot lights only)")
         if version < 2:
             raise _Invalid(_join(path, "range"), f'needs "version": 2 (this file says {version})')
+    if "group" in v and version < 3:
+        raise _Invalid(_join(path, "group"), f'needs "version": 3 (this file says {version})')
     _object(v, path, _LIGHT_KEYS[kind] | (_V2_LIGHT_KEYS if version >= 2 and kind != "ambient" else set())
-            | (_V2_RANGE if version >= 2 and kind in ("point", "spot") else set()))
+            | (_V2_RANGE if version >= 2 and kind in ("point", "spot") else set())
+            | (_V3_LIGHT_KEYS if version >= 3 else set()))
     common = dict(
         color=_vec3(v, "color", path, non_negative=True),
         intensity=_number(v, "intensity", path, default=1.0, minimum=0.0),
         name=_string(v, "name", path, default=""),
         enabled=_bool(v, "enabled", path, True),
     )
+    if "group" in v:
+        common["group"] = _string(v, "group", path)
+        problem = group_problem(common["group"])
+        if problem:
+            raise _Invalid(_join(path, "group"), problem)
     if "temperature_k" in v:
         common["temperature_k"] = _number(v, "temperature_k", path, minimum=KELVIN_MIN, maximum=KELVIN_MAX)
     if kind == "ambient":
@@ -346,8 +221,12 @@ def _parse(data: Any) -> Preset:
             model_colors=_bool(m, "model_colors", "material", False),
         )
     if "output" in data:
-        o = _object(data["output"], "output", {"encoding"})
+        if isinstance(data["output"], dict) and "exposure_ev" in data["output"] and version < 3:
+            raise _Invalid("output.exposure_ev", f'needs "version": 3 (this file says {version})')
+        o = _object(data["output"], "output", _OUTPUT | (_V3_OUTPUT if version >= 3 else set()))
         preset.encoding = _string(o, "encoding", "output", default="srgb", choices=ENCODINGS)
+        preset.exposure_ev = _number(o, "exposure_ev", "output", default=0.0, minimum=-EXPOSURE_LIMIT,
+                                     maximum=EXPOSURE_LIMIT)
     if "lights" in data:
         if not isinstance(data["lights"], list):
             raise _Invalid("lights", f"must be a list, got {_kind(data['lights'])}")
@@ -422,13 +301,18 @@ def _light_dict(light: Light) -> dict:
         d["cast_shadows"] = True
     if getattr(light, "range", None) is not None:
         d["range"] = light.range
+    if light.group:
+        d["group"] = light.group
     return d
 
 
 def format_version(preset: Preset) -> int:
-    """The lowest format version that holds ``preset`` (1 unless a light casts shadows or
-    has a range, or the material takes a model's own colours), so that files without the
-    newer fields stay readable by older builds."""
+    """The lowest format version that holds ``preset`` (3 with a light group or an
+    exposure; else 1 unless a light casts shadows or has a range, or the material takes a
+    model's own colours), so that files without the newer fields stay readable by older
+    builds."""
+    if preset.exposure_ev != 0.0 or any(x.group for x in preset.lights):
+        return 3
     v2 = preset.material.model_colors or any(getattr(x, "cast_shadows", False) or getattr(x, "range", None)
                                              is not None for x in preset.lights)
     return 2 if v2 else 1
@@ -445,7 +329,7 @@ def preset_to_dict(preset: Preset) -> dict:
                    "fov_y_deg": c.fov_y_deg, "near": c.near, "far": c.far},
         "material": {"diffuse": list(m.diffuse), "specular": list(m.specular),
                      "shininess": m.shininess, **({"model_colors": True} if m.model_colors else {})},
-        "output": {"encoding": preset.encoding},
+        "output": {"encoding": preset.encoding, **({"exposure_ev": preset.exposure_ev} if preset.exposure_ev else {})},
         "background": list(preset.background),
         "lights": [_light_dict(light) for light in preset.lights],
     }

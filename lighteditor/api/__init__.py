@@ -10,6 +10,9 @@ Units and spaces, everywhere: colours are linear RGB (not sRGB; see
 of any non-zero length (the way the light travels), cone angles are FULL opening angles
 in degrees, the camera's field of view is vertical in degrees, images are (height,
 width, 3) arrays with the top row first.
+
+May import: ``scene``, ``io``, ``gpu``, ``reference`` and ``placement`` (mostly inside
+functions); never ``editor``, ``bench`` or ``cli``. ``gltf`` holds the glTF doors.
 """
 
 from __future__ import annotations
@@ -20,17 +23,16 @@ import math
 import numbers
 import os
 import threading
-import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from .io import preset_files as _files
-from .scene import presets as _presets
-from .scene.attenuation import OGRE_TABLE, OgreRow, match_row, row_for_distance
-from .scene.colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
-from .scene.lights import (
+from ..io import preset_files as _files
+from ..scene import presets as _presets
+from ..scene.attenuation import OGRE_TABLE, OgreRow, match_row, row_for_distance
+from ..scene.colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
+from ..scene.lights import (
     AmbientLight,
     Attenuation,
     Camera,
@@ -41,7 +43,8 @@ from .scene.lights import (
     Preset,
     SpotLight,
 )
-from .scene.presets import PresetError
+from ..scene.presets import PresetError
+from .gltf import GltfImportWarning, export_gltf, import_gltf  # glTF's doors: api/gltf.py
 
 if TYPE_CHECKING:
     import moderngl
@@ -115,7 +118,7 @@ def validate(preset: Preset) -> None:
 
 def shipped_presets() -> list[Path]:
     """The presets that come with the package (``three_lights.json``, ...), sorted."""
-    from .io.resources import shipped_presets as _shipped
+    from ..io.resources import shipped_presets as _shipped
 
     return _shipped()
 
@@ -152,8 +155,8 @@ def _context() -> moderngl.Context:
     with _lock:
         if _ctx is None:
             try:
-                from .gpu.renderer import RenderError as _GpuError
-                from .gpu.renderer import create_headless_context
+                from ..gpu.renderer import RenderError as _GpuError
+                from ..gpu.renderer import create_headless_context
             except ImportError as e:
                 raise NoContextError(f"cannot load the OpenGL bindings (moderngl): {e}") from None
             try:
@@ -169,7 +172,7 @@ def _renderer():
     global _shared
     with _lock:
         if _shared is None:
-            from .gpu.renderer import Renderer
+            from ..gpu.renderer import Renderer
 
             _shared = Renderer(_context())
         return _shared
@@ -189,7 +192,7 @@ def _check_size(size: Sequence[int]) -> tuple[int, int]:
 
 
 def _default_samples() -> int:
-    from .gpu import renderer as _renderer_module
+    from ..gpu import renderer as _renderer_module
 
     return int(getattr(_renderer_module, "DEFAULT_SAMPLES", 1))
 
@@ -204,7 +207,7 @@ def _check_samples(samples: int | None) -> int:
 
 def _check_budget(budget: float | None) -> float:
     if budget is None:
-        from .gpu.culling import DEFAULT_BUDGET
+        from ..gpu.culling import DEFAULT_BUDGET
 
         return float(DEFAULT_BUDGET)
     try:
@@ -230,7 +233,7 @@ def _draw(method_name: str, preset: Preset, size: Sequence[int], samples: int | 
     wh = _check_size(size)
     n = _check_samples(samples)
     b = _check_budget(budget)
-    from .gpu.renderer import RenderError as _GpuError
+    from ..gpu.renderer import RenderError as _GpuError
 
     with _lock:
         r = _renderer()
@@ -282,7 +285,7 @@ def save_png(image: np.ndarray, path: str | os.PathLike[str]) -> Path:
     atomically; returns the path. OSError names a missing folder."""
     import numpy as np
 
-    from .io.images import save_png as _save_png
+    from ..io.images import save_png as _save_png
 
     a = np.asarray(image)
     if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 3:
@@ -336,7 +339,7 @@ def render_reference(preset: Preset, size: Sequence[int] = DEFAULT_SIZE, *,
     NotImplementedError for a scene the reference of this build does not cover."""
     import numpy as np
 
-    from . import reference as _ref
+    from .. import reference as _ref
 
     validate(preset)
     w, h = _check_size(size)
@@ -445,51 +448,10 @@ def linear_to_srgb(rgb: Sequence[float]) -> tuple[float, float, float]:
     return (r, g, b)
 
 
-# ---- glTF (KHR_lights_punctual) ---------------------------------------------------------------
-class GltfImportWarning(UserWarning):
-    """What :func:`import_gltf` mapped or skipped: a light's photometry (intensity / pi,
-    inverse square, its range, the cone's edge), a light of an unknown type, a light on no
-    node, a node without a usable light."""
-
-
-def import_gltf(path: str | os.PathLike[str], into: Preset | None = None) -> Preset:
-    """The lights of a .gltf or .glb file (KHR_lights_punctual) as a preset.
-
-    Node transforms are applied (-Z forward), the extension's defaults used, glTF's
-    half-angles in radians turned into full opening angles in degrees, intensities divided
-    by pi, the falloff made inverse square and ``range`` kept (docs/interop.md). Each such
-    mapping, and whatever is skipped, is a :class:`GltfImportWarning`; a file with no
-    usable light raises ``GltfError``. With ``into`` the lights are added to a copy
-    of that preset; otherwise to a new preset named after the file. A file that cannot be
-    read raises ``GltfError`` (``lighteditor.GltfError``, a ValueError).
-    """
-    from .io.gltf_lights import import_lights
-
-    lights, messages = import_lights(path)
-    for m in messages:
-        warnings.warn(m, GltfImportWarning, stacklevel=2)
-    preset = into.copy() if into is not None else Preset(name=Path(path).stem)
-    preset.lights += lights
-    return preset
-
-
-def export_gltf(preset: Preset | Sequence[Light], path: str | os.PathLike[str]) -> Path:
-    """Write a preset's lights (or a list of lights) as .gltf (JSON) or .glb (binary),
-    atomically; returns the path. Cones become half-angles in radians, intensity and
-    ``range`` those a KHR viewer shows closest to ours (exact for inverse-square lights, a
-    fit for others: ``lighteditor.io.gltf_lights.export_report``), and the exact light goes in
-    ``extras`` (ambient lights, which glTF lacks, in the asset's), so
-    :func:`import_gltf` reads our own files back exactly."""
-    from .io.gltf_lights import export_lights
-
-    lights = preset.lights if isinstance(preset, Preset) else list(preset)
-    return export_lights(lights, path)
-
-
 def place_light(preset: Preset, index: int, mode: str, at, size: tuple[int, int]) -> Preset:
     """A new preset with light ``index`` placed by its effect at pixel ``at`` of an image of
     ``size`` from the preset's camera: ``mode`` "target", "specular", "diffuse" or "shadow"
     (``at`` = (occluder pixel, shadow pixel)); docs/api.md, lighteditor/placement/tools.py."""
-    from .placement.tools import place_light as _place
+    from ..placement.tools import place_light as _place
 
     return _place(preset, index, mode, at, size)
