@@ -50,7 +50,7 @@ __all__ = [
     "Preset", "AmbientLight", "DirectionalLight", "PointLight", "SpotLight", "Attenuation",
     "Material", "Camera", "Light",
     # images
-    "render", "render_linear", "render_reference", "compare", "save_png", "Reference", "Comparison",
+    "render", "render_linear", "render_passes", "render_reference", "compare", "save_png", "Reference", "Comparison",
     "RenderError", "NoContextError",
     # tables and conversions
     "OGRE_TABLE", "OgreRow", "ogre_row", "ogre_match", "kelvin_to_rgb", "KELVIN_MIN", "KELVIN_MAX",
@@ -99,6 +99,7 @@ if TYPE_CHECKING:
         ogre_row,
         render,
         render_linear,
+        render_passes,
         render_reference,
         save,
         save_png,

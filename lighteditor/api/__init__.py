@@ -57,7 +57,7 @@ __all__ = [
     "Preset", "AmbientLight", "DirectionalLight", "PointLight", "SpotLight", "Attenuation",
     "Material", "Camera", "Light",
     # images
-    "render", "render_linear", "render_reference", "compare", "save_png", "Reference", "Comparison",
+    "render", "render_linear", "render_passes", "render_reference", "compare", "save_png", "Reference", "Comparison",
     "RenderError", "NoContextError",
     # tables and conversions
     "OGRE_TABLE", "OgreRow", "ogre_row", "ogre_match", "kelvin_to_rgb", "KELVIN_MIN", "KELVIN_MAX",
@@ -227,7 +227,7 @@ def _accepts_samples(method) -> bool:
     return "samples" in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
 
 
-def _draw(method_name: str, preset: Preset, size: Sequence[int], samples: int | None,
+def _draw(method_name, preset: Preset, size: Sequence[int], samples: int | None,
           budget: float | None):
     validate(preset)
     wh = _check_size(size)
@@ -239,7 +239,7 @@ def _draw(method_name: str, preset: Preset, size: Sequence[int], samples: int | 
         r = _renderer()
         r.budget = b
         r.mark_dirty()                     # the preset may have been edited in place
-        method = getattr(r, method_name)
+        method = getattr(r, method_name) if isinstance(method_name, str) else method_name.__get__(r)
         try:
             if _accepts_samples(method):
                 return method(preset, wh, samples=n)
@@ -278,6 +278,20 @@ def render_linear(preset: Preset, size: Sequence[int] = DEFAULT_SIZE, *, samples
     """Render linear radiance: (height, width, 3) float32, linear RGB, not clamped nor
     encoded, top row first. Arguments and errors as :func:`render`."""
     return _draw("render_float", preset, size, samples, budget)
+
+
+def render_passes(preset: Preset, size: Sequence[int] = DEFAULT_SIZE, *, samples: int | None = None,
+                  budget: float | None = None) -> dict[str, np.ndarray]:
+    """Linear radiance per light group, for compositing: ``{"beauty": ..., <group>: ...,
+    "background": ...}``, each (height, width, 3) float32, top row first, unclamped (with
+    several samples, their plain mean), the exposure not applied. A light's ``group`` names
+    its group; a light without one is a group of its own named after it
+    (``lighteditor.scene.groups``). The beauty is the sum of the others (to float32
+    rounding) and within the culling budget of the whole scene; each group within it of
+    the scene of only that group's lights. Arguments and errors as :func:`render`."""
+    from ..gpu.light_groups import render_passes as _passes
+
+    return _draw(_passes, preset, size, samples, budget)
 
 
 def save_png(image: np.ndarray, path: str | os.PathLike[str]) -> Path:

@@ -337,6 +337,7 @@ class Editor(FileActions, Input):
         screen.viewport = (0, 0, W, H)
         screen.clear(0.1, 0.1, 0.11, 1.0)
         if self.renderer.radiance_texture is not None:
+            self.renderer.clipping = self.state.settings.clipping
             self.renderer.encode_to(screen, preset.encoding, (vx, vy, w, h), preset.exposure_ev)
         view_proj = self.renderer.view_proj(preset, (w, h))
         self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h))

@@ -90,6 +90,12 @@ def draw_menu(editor) -> None:
                     s.samples = n
                     editor.state.changed_view()
             imgui.end_menu()
+        clicked, clip = imgui.menu_item("Clipping", "", s.clipping)
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("magenta and black stripes where the 8-bit output clips\n"
+                              "(a channel at 255 before the clamp): lower the exposure there")
+        if clicked:
+            s.clipping = clip
         clicked, heat = imgui.menu_item("Heat map of lights per piece", "", editor.state.settings.heatmap)
         if clicked:
             editor.state.settings.heatmap = heat

@@ -15,6 +15,7 @@ from imgui_bundle import imgui
 
 from ..scene.attenuation import OGRE_TABLE, match_row
 from ..scene.colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
+from ..scene.groups import group_problem
 from ..scene.lights import (
     ENCODINGS,
     LIGHT_TYPES,
@@ -140,6 +141,34 @@ def _rect():
     return (a.x, a.y, b.x, b.y)
 
 
+def _group(state: EditorState, i: int, light, k: str) -> None:
+    """The light's group (render passes): typed, or one of the groups already named."""
+    changed, text = imgui.input_text("group", light.group)
+    _track(state, f"{k}.group")
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("its light group in EXR passes (format v3);\nempty: a group of its own, named after it")
+    if changed:
+        _set_group(state, i, k, text)
+    names = sorted({x.group for x in state.preset.lights if x.group} - {light.group})
+    if names:
+        imgui.same_line()
+        if imgui.begin_combo("##groups", "", imgui.ComboFlags_.no_preview):
+            for n in names:
+                if imgui.selectable(n, False)[0]:
+                    _set_group(state, i, k, n)
+            imgui.end_combo()
+
+
+def _set_group(state: EditorState, i: int, k: str, text: str) -> None:
+    name = text.strip()
+    problem = group_problem(name) if name else None
+    if problem:
+        state.last_error = f"lights[{i}].group: {problem}"
+        return
+    if name != state.preset.lights[i].group:
+        state.edit("light group", f"{k}.group").lights[i].group = name
+
+
 def _light_properties(state: EditorState, i: int) -> None:
     light = state.preset.lights[i]
     imgui.push_id(f"light{i}")
@@ -149,6 +178,7 @@ def _light_properties(state: EditorState, i: int) -> None:
     _track(state, f"{k}.name")
     if changed:
         state.edit("rename light", f"{k}.name").lights[i].name = name
+    _group(state, i, light, k)
     changed, c = _colour_widget(state, "colour", light.color, f"{k}.color")
     if changed:
         lt = state.edit("light colour", f"{k}.color").lights[i]
@@ -375,6 +405,14 @@ def _material(state: EditorState) -> None:
     RECTS["encoding"] = _rect()
     if changed:
         state.edit("output encoding").encoding = ENCODINGS[idx]
+    changed, ev = imgui.slider_float("exposure", p.exposure_ev, -10.0, 10.0, "%+.2f EV")
+    _track(state, "output.exposure_ev")
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("radiance times 2^EV before the 8-bit encoding (PNG, the view);\n"
+                          "EXR files record it and leave the radiance as it is.\n"
+                          "View > Clipping shows what clips; double-click to type")
+    if changed:
+        state.edit("exposure", "output.exposure_ev").exposure_ev = max(-32.0, min(32.0, float(ev)))
     changed, c = _colour_widget(state, "background", p.background, "background")
     if changed:
         state.edit("background", "background").background = c

@@ -34,6 +34,9 @@ class Settings:
     shadows: bool = True         # View > Shadows: off draws every light through geometry (faster)
     samples: int = 4             # anti-aliasing samples of the viewport at rest (1: off)
     screenshot_samples: int = 4  # anti-aliasing samples of screenshots
+    screenshot_format: str = "png"   # "png" (8-bit, as shown) or "exr" (linear radiance)
+    screenshot_passes: bool = False  # EXR: a layer per light group beside the beauty
+    clipping: bool = False       # View > Clipping: mark the pixels an 8-bit output clips
     frame_budget_ms: float = 33.0  # View > Navigation: while the view moves, hold frames to this
     adaptive: bool = True        # ... by drawing at reduced resolution (off: always full)
     gizmos: dict[str, bool] = field(default_factory=lambda: {
