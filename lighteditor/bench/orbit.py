@@ -98,8 +98,8 @@ def run_orbit_rows(ctx, scenes, size, frames: int = 20, budget_ms: float = 33.0)
 
 
 def orbit_table(rows: list[dict], budget_ms: float) -> str:
-    lines = [f"| scene | orbit ms (median) | resolution scale | at rest ms | drag ms | orbit / drag | "
-             f"at-rest max error (steps) |", "|---|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| scene | orbit ms (median) | resolution scale | at rest ms | drag ms | orbit / drag | "
+             "at-rest max error (steps) |", "|---|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         lines.append(f"| {r['scene']} | {r['ms_per_frame']:.1f} | {r['scale']:.2f} | {r['rest_ms']:.1f} | "
                      f"{r['drag_ms']:.1f} | {r['ms_per_frame'] / r['drag_ms']:.2f}x | {r['error'].max_steps} |")

@@ -86,6 +86,9 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+GROUND_NOT_EXPORTED = "the ground under the model is not exported: it is not the model's geometry"
+
+
 def _export_gltf(args) -> int:
     from ..api import export_gltf
     from ..io.gltf_lights import GltfError
@@ -102,6 +105,8 @@ def _export_gltf(args) -> int:
 
     for line in export_report(preset.lights):      # the fit of each light (docs/interop.md)
         print(f"  {line}", file=sys.stderr)
+    if preset.scene == "model" and preset.ground:
+        print(f"  {GROUND_NOT_EXPORTED}", file=sys.stderr)
     return 0
 
 

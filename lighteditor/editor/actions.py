@@ -70,14 +70,14 @@ class FileActions:
         """Light the user's model; a model that fails to load leaves the scene as it was."""
         st = self.state
         trial = st.preset.copy()
-        trial.scene, trial.model = "model", str(Path(path).resolve())
+        trial.scene, trial.model, trial.ground = "model", str(Path(path).resolve()), True
         try:
             parts = self.renderer.scene_parts(trial)
         except Exception as e:  # noqa: BLE001 - RenderError with the file and the reason
             st.last_error = str(e)
             return False
         p = st.edit("open model")
-        p.scene, p.model = "model", trial.model
+        p.scene, p.model, p.ground = "model", trial.model, True     # on a ground (scene/ground.py)
         if st.path is not None:
             p.base_dir = st.path.resolve().parent
         self.frame_scene(parts, record=False)
@@ -113,7 +113,10 @@ class FileActions:
         except GltfError as e:
             self.state.last_error = str(e)
             return False
-        self.state.message = f"exported the lights to {path}"
+        p = self.state.preset
+        self.state.message = f"exported the lights to {path}" + (
+            "\nthe ground under the model is not exported: it is not the model's geometry"
+            if p.scene == "model" and p.ground else "")
         return True
 
     def request_quit(self) -> None:

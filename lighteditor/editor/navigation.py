@@ -76,7 +76,9 @@ def frame_scene(state: EditorState, parts=None, record: bool = True) -> None:
     scenes, the positional lights and the floor's middle) in view; ``record=False`` when it
     is part of an edit already recorded."""
     p = state.preset
-    if parts is not None:
+    if parts is not None and parts.mesh is not None:
+        pts = np.array(parts.mesh.bounds)          # the model itself, not the ground around it
+    elif parts is not None:
         pts = np.concatenate([parts.pieces.lo, parts.pieces.hi])
     else:
         pts = [np.asarray(x.position) for x in p.lights if isinstance(x, (PointLight, SpotLight))]
@@ -92,3 +94,6 @@ def frame_scene(state: EditorState, parts=None, record: bool = True) -> None:
     camera.target = _t(centre)
     camera.position = _t(centre - fwd * dist)
     camera.far = max(camera.far, 4 * dist)
+    ground = getattr(parts, "ground", None)
+    if ground is not None:                          # its far corners stay in view
+        camera.far = max(camera.far, dist + 3.0 * ground.half)

@@ -401,6 +401,15 @@ def _material(state: EditorState) -> None:
                           "mapped to Phong; what a mesh lacks comes from the values above")
     if changed:
         state.edit("model's own colours" if own else "preset diffuse").material.model_colors = own
+    if p.scene == "model":
+        imgui.same_line()
+        changed, ground = imgui.checkbox("ground", p.ground)
+        RECTS["ground"] = _rect()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("a square under the model, at its lowest point, that catches its\n"
+                              "shadows (format v3; the preset's material)")
+        if changed:
+            state.edit("ground" if ground else "no ground").ground = ground
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
     RECTS["encoding"] = _rect()
     if changed:

@@ -49,16 +49,20 @@ class Pieces:
         return 0.5 * np.linalg.norm(self.hi - self.lo, axis=1)
 
 
-def floor_grid(half: float, n: int, y: float = 0.0) -> Pieces:
-    """n x n patches of the square |x|, |z| <= half on y = 0, normal +y, row-major in z
-    then x (index = iz * n + ix). Patches are widened by a hair so that a fragment a
-    float32 rounding outside its own patch is still inside the patch it is lit with."""
-    edges = np.linspace(-half, half, n + 1)
-    eps = 1e-4 * (2 * half / n) + 1e-6 * half
+def floor_grid(half: float, n: int, y: float = 0.0, centre: tuple[float, float] = (0.0, 0.0)) -> Pieces:
+    """n x n patches of the square |x - cx|, |z - cz| <= half on the height y, normal +y,
+    row-major in z then x (index = iz * n + ix). Patches are widened by a hair so that a
+    fragment a float32 rounding outside its own patch is still inside the patch it is lit
+    with."""
+    cx, cz = centre
+    edges_x = cx + np.linspace(-half, half, n + 1)
+    edges_z = cz + np.linspace(-half, half, n + 1)
+    eps = 1e-4 * (2 * half / n) + 1e-6 * (half + abs(cx) + abs(cz))
+    eps_y = eps + 1e-6 * abs(y)
     iz, ix = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
     ix, iz = ix.ravel(), iz.ravel()
-    lo = np.stack([edges[ix] - eps, np.full(ix.shape, y - eps), edges[iz] - eps], axis=1)
-    hi = np.stack([edges[ix + 1] + eps, np.full(ix.shape, y + eps), edges[iz + 1] + eps], axis=1)
+    lo = np.stack([edges_x[ix] - eps, np.full(ix.shape, y - eps_y), edges_z[iz] - eps], axis=1)
+    hi = np.stack([edges_x[ix + 1] + eps, np.full(ix.shape, y + eps_y), edges_z[iz + 1] + eps], axis=1)
     normal = np.tile([0.0, 1.0, 0.0], (len(lo), 1))
     return Pieces(lo, hi, normal)
 

@@ -54,6 +54,8 @@ class SceneParts:
     shadow_tex: tuple | None = None         # the model's hierarchy (nodes, triangles, kind), built once
     model_eps: float = 0.0                  # model hits nearer than this are the surface itself
     texels: object = None                   # the model's textures (RGBA8 sRGB texels, models.TEXEL_WIDTH a row)
+    ground: object = None                   # scene/ground.py Ground under the model, or None
+    grid_centre: tuple[float, float] = (0.0, 0.0)   # world (x, z) of the floor grid's centre
     _matrices: list | None = None
 
     def matrices(self) -> list[tuple[bytes, bytes]]:
@@ -67,7 +69,8 @@ class SceneParts:
 
 
 def scene_key(preset: Preset) -> tuple:
-    """Built-in scenes by name; a model by its absolute path and modification time."""
+    """Built-in scenes by name; a model by its absolute path, modification time and
+    whether a ground is under it."""
     if preset.scene != "model":
         return (preset.scene,)
     path = preset.model_path()
@@ -78,11 +81,16 @@ def scene_key(preset: Preset) -> tuple:
         mtime = path.stat().st_mtime_ns
     except OSError:
         raise RenderError(f"scene.model: {path}: no such file") from None
-    return ("model", str(path), mtime)
+    return ("model", str(path), mtime, bool(preset.ground))
 
 
-def model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
-    """The user's model as one draw and one piece, shaded relative to its centre."""
+GROUND_CELLS = 16       # the ground's culling patches per side
+
+
+def model_parts(ctx: moderngl.Context, path: Path, ground: bool = False) -> SceneParts:
+    """The user's model as one draw and one piece, shaded relative to its centre; with
+    ``ground``, the ground square under it (scene/ground.py) first, as a floor: drawn with
+    the preset's material, its culling patches a grid, receiving the model's shadows."""
     from moderngl_window.opengl.vao import VAO
 
     from ..io.models import ModelError, load_mesh
@@ -105,8 +113,37 @@ def model_parts(ctx: moderngl.Context, path: Path) -> SceneParts:
     eps = 1e-4 * (1.0 + float(np.abs(lo).max()) + float(np.abs(hi).max()))
     pieces = Pieces(np.array([lo - eps]), np.array([hi + eps]), np.zeros((1, 3)))
     centre = tuple(float(v) for v in 0.5 * (lo + hi))
-    return SceneParts([item], pieces, [0], (1.0, 1), origin=centre, mesh=mesh,
-                      model_eps=model_shadow_eps(lo, hi), texels=texels)
+    parts = SceneParts([item], pieces, [0], (1.0, 1), origin=centre, mesh=mesh,
+                       model_eps=model_shadow_eps(lo, hi), texels=texels)
+    return _with_ground(parts, mesh) if ground else parts
+
+
+def _with_ground(parts: SceneParts, mesh) -> SceneParts:
+    """``parts`` with the ground square drawn first and its patches first among the pieces."""
+    from moderngl_window.opengl.vao import VAO
+
+    from ..scene.ground import ground_under
+
+    g = ground_under(*mesh.bounds)
+    (cx, cz), y, h = g.centre, g.y, g.half
+    pos = np.array([[cx - h, y, cz - h], [cx + h, y, cz - h], [cx + h, y, cz + h], [cx - h, y, cz + h]])
+    vao = VAO("ground")
+    vao.buffer(np.hstack([pos, np.tile([0.0, 1.0, 0.0], (4, 1))]).astype("f4"), "3f 3f",
+               ["in_position", "in_normal"])
+    if mesh.colors is not None:          # drawn by the model's program: "no material of its own"
+        vao.buffer(np.zeros((4, 5), "f4"), "3f 2f", ["in_kd", "in_uv"])
+        vao.buffer(np.zeros((4, 4), "i4"), "4i", ["in_tex"])          # tex.w = 0: the preset's kd
+        vao.buffer(np.tile(np.array([-1.0, -1.0, -1.0, 0.0], "f4"), (4, 1)), "4f", ["in_spec"])
+    vao.index_buffer(np.array([0, 2, 1, 0, 3, 2], "u4"), index_element_size=4)
+    item = DrawItem(vao, np.eye(4), (cx - h, y, cz - h), (cx + h, y, cz + h), grid=(h, GROUND_CELLS),
+                    occluder=FLOOR_ID)
+    grid = floor_grid(h, GROUND_CELLS, y, (cx, cz))
+    pieces = Pieces(np.concatenate([grid.lo, parts.pieces.lo]), np.concatenate([grid.hi, parts.pieces.hi]),
+                    np.concatenate([grid.normal, parts.pieces.normal]))
+    parts.items = [item, *parts.items]
+    parts.pieces, parts.piece_of = pieces, [-1, len(grid)]
+    parts.grid, parts.grid_centre, parts.ground = (h, GROUND_CELLS), (cx, cz), g
+    return parts
 
 
 def texel_texture(ctx: moderngl.Context, texels: np.ndarray | None) -> moderngl.Texture:

@@ -363,7 +363,9 @@ class Renderer:
         if self.uses_lists(packed.counts):
             self._uploads.bind_lists(prog)
             half, n = parts.grid
-            set_uniform(prog, "u_grid", (float(-half - origin[0]), float(-half - origin[2]), n / (2.0 * half), float(n)))
+            gx, gz = parts.grid_centre
+            set_uniform(prog, "u_grid", (float(gx - half - origin[0]), float(gz - half - origin[2]), n / (2.0 * half),
+                                         float(n)))
             set_uniform(prog, "u_grid_base", 0)
             set_uniform(prog, "u_heat_max", self._heat_max)
         if shadows:
@@ -397,7 +399,7 @@ class Renderer:
         if key not in self._scenes:
             self._activate()
             if key[0] == "model":
-                self._scenes[key] = model_parts(self.ctx, Path(key[1]))
+                self._scenes[key] = model_parts(self.ctx, Path(key[1]), ground=key[3])
             else:
                 self._scenes[key] = builtin_parts(key[0])
         return self._scenes[key]

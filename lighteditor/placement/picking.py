@@ -1,7 +1,8 @@
 """Picking: the first surface a pixel's ray meets, in float64, against the geometry that is
 drawn: the floor square (y = 0, normal +y), the showcase's boxes (face normals) and spheres
 (exact), or the user's model (its triangles through a BVH of them, the normal interpolated
-from the vertex normals the GPU draws). Only hits beyond the camera's near plane count."""
+from the vertex normals the GPU draws) and the ground under it (scene/ground.py). Only hits
+beyond the camera's near plane count."""
 
 from __future__ import annotations
 
@@ -62,6 +63,15 @@ def cast(preset: Preset, origin: np.ndarray, d: np.ndarray, t_min: float | None 
     if preset.scene == "model":
         for t, n in _model_hits(preset, origin, d, t_min):
             offer(t, n, MODEL_ID)
+        if preset.ground and abs(d[1]) > 1e-300:          # the ground square under it
+            from ..io.models import load_mesh
+            from ..scene.ground import ground_under
+
+            g = ground_under(*load_mesh(preset.model_path()).bounds)
+            t = (g.y - origin[1]) / d[1]
+            p = origin + t * d
+            if g.contains(p[0], p[2]):
+                offer(t, (0.0, 1.0, 0.0), FLOOR_ID)
         return best
     scene = BUILTIN[preset.scene]
     if abs(d[1]) > 1e-300:

@@ -118,6 +118,25 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
             ks, s = model_specular(geom.mesh, tri, preset.material.specular, preset.material.shininess)
             ks_img = np.where(hit[:, None], ks, 0.0).reshape(D.shape)
             s_img = np.where(hit, s, 1.0).reshape(shape)
+        if geom.ground is not None:           # the ground square: the preset's material, normal +y
+            from ..scene.builtin import FLOOR_ID
+
+            gx, gz, gy, half = geom.ground
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (gy - E[1]) / D[..., 1]
+            Pg = E + np.where(np.isfinite(t), t, 0.0)[..., None] * D
+            depth = t * cos_f
+            on = (np.isfinite(t) & (t > 0) & (np.abs(Pg[..., 0] - gx) <= half) & (np.abs(Pg[..., 2] - gz) <= half)
+                  & (depth >= near) & (depth <= far) & (t < best))
+            best = np.where(on, t, best)
+            N = np.where(on[..., None], [0.0, 1.0, 0.0], N)
+            obj = np.where(on, FLOOR_ID, obj)
+            face = np.where(on, -1, face)
+            m = preset.material
+            if kd_img is not None:
+                kd_img = np.where(on[..., None], m.diffuse, kd_img)
+                ks_img = np.where(on[..., None], m.specular, ks_img)
+                s_img = np.where(on, m.shininess, s_img)
     covered = np.isfinite(best)
     P = np.where(covered[..., None], E + np.where(covered, best, 0.0)[..., None] * D, 0.0)
     return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img, ks=ks_img, shininess=s_img)

@@ -32,6 +32,7 @@ class Geometry:
     model_eps: float = 0.0
     tree: object = None                  # TriangleTree over the model's triangles
     mesh: object = None                  # the models.Mesh (its own colours, for model_kd)
+    ground: tuple | None = None          # (centre x, centre z, y, half size) of the ground square
 
     @classmethod
     def of(cls, preset: Preset) -> Geometry:
@@ -42,19 +43,26 @@ class Geometry:
         from ..io.models import load_mesh
 
         mesh = load_mesh(preset.model_path())
-        return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh)
+        return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh, preset.ground)
 
     @classmethod
-    def of_triangles(cls, vertices, normals, faces, mesh=None) -> Geometry:
+    def of_triangles(cls, vertices, normals, faces, mesh=None, ground: bool = False) -> Geometry:
         """A model given by its triangles (world space): tests build it from their own
         reading of a file, so that the reference does not share the loader it checks.
-        ``mesh``: the models.Mesh whose own colours model_kd reads (None: the preset's)."""
+        ``mesh``: the models.Mesh whose own colours model_kd reads (None: the preset's).
+        ``ground``: the square under it, as docs/preset-format.md defines it (computed
+        here from these vertices: the lowest y, centred under the box's centre, half-size 5
+        times the larger of its x and z extents, at least 1e-3)."""
         vertices = np.asarray(vertices, dtype=np.float64)
         faces = np.asarray(faces).reshape(-1, 3).astype(np.int64)
         lo, hi = vertices.min(axis=0), vertices.max(axis=0)
         eps = 1e-5 * float(np.linalg.norm(hi - lo) + 1e-30)
+        square = None
+        if ground:
+            square = (0.5 * (lo[0] + hi[0]), 0.5 * (lo[2] + hi[2]), lo[1],
+                      max(5.0 * max(hi[0] - lo[0], hi[2] - lo[2]), 1e-3))
         return cls(vertices=vertices, normals=np.asarray(normals, dtype=np.float64), faces=faces, model_eps=eps,
-                   tree=TriangleTree(vertices, faces), mesh=mesh)
+                   tree=TriangleTree(vertices, faces), mesh=mesh, ground=square)
 
 
 def _safe_inverse(D: np.ndarray) -> np.ndarray:

@@ -161,6 +161,7 @@ class Preset:
     background: Vec3 = (0.05, 0.05, 0.07)
     lights: list[Light] = field(default_factory=list)
     model: str | None = None       # scene == "model": the file, as written (relative to base_dir)
+    ground: bool = False           # scene == "model": a ground under it (scene/ground.py; format v3)
     base_dir: Path | None = field(default=None, compare=False, repr=False)   # the preset's folder
 
     def copy(self) -> Preset:

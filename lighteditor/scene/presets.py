@@ -48,8 +48,8 @@ from .lights import (
 
 FORMAT = "lighteditor-preset"
 VERSION = 3          # the newest version this build writes; it reads every version in VERSIONS
-VERSIONS = (1, 2, 3)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group" and
-                      # "output.exposure_ev"; a file is saved as the lowest version that holds it
+VERSIONS = (1, 2, 3)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
+                      # "output.exposure_ev" and "scene.ground"; a file is saved as the lowest version that holds it
 
 
 MAX_BYTES = 16 * 1024 * 1024   # the largest preset file read (the biggest shipped one is ~30 KB)
@@ -162,7 +162,7 @@ def _parse(data: Any) -> Preset:
         raise _Invalid("version", f"missing (expected {VERSION})")
     if not _is_number(data["version"]) or data["version"] not in VERSIONS:
         raise _Invalid("version", f"unsupported version {_brief(data['version'])} (this build reads "
-                       f"{' and '.join(str(x) for x in VERSIONS)})")
+                       f"{', '.join(str(x) for x in VERSIONS[:-1])} and {VERSIONS[-1]})")
     version = int(data["version"])
     _object(data, "", _TOP)
     if "recovery" in data:                       # checked, not kept: see editor/recovery.py
@@ -175,11 +175,14 @@ def _parse(data: Any) -> Preset:
         background=_vec3(data, "background", "", default=(0.05, 0.05, 0.07), non_negative=True),
     )
     if isinstance(data.get("scene"), dict):
-        sc = _object(data["scene"], "scene", {"model"})
+        if "ground" in data["scene"] and version < 3:
+            raise _Invalid("scene.ground", f'needs "version": 3 (this file says {version})')
+        sc = _object(data["scene"], "scene", {"model"} | ({"ground"} if version >= 3 else set()))
         model = _string(sc, "model", "scene")
         if not model.strip():
             raise _Invalid("scene.model", "must name a model file")
         preset.scene, preset.model = "model", model
+        preset.ground = _bool(sc, "ground", "scene", False)
     else:
         preset.scene = _string(data, "scene", "", default="showcase", choices=SCENES)
     if "camera" in data:
@@ -307,15 +310,19 @@ def _light_dict(light: Light) -> dict:
 
 
 def format_version(preset: Preset) -> int:
-    """The lowest format version that holds ``preset`` (3 with a light group or an
-    exposure; else 1 unless a light casts shadows or has a range, or the material takes a
+    """The lowest format version that holds ``preset`` (3 with a light group, an exposure
+    or a ground under the model; else 1 unless a light casts shadows or has a range, or the material takes a
     model's own colours), so that files without the newer fields stay readable by older
     builds."""
-    if preset.exposure_ev != 0.0 or any(x.group for x in preset.lights):
+    if preset.exposure_ev != 0.0 or any(x.group for x in preset.lights) or _has_ground(preset):
         return 3
     v2 = preset.material.model_colors or any(getattr(x, "cast_shadows", False) or getattr(x, "range", None)
                                              is not None for x in preset.lights)
     return 2 if v2 else 1
+
+
+def _has_ground(preset: Preset) -> bool:
+    return preset.scene == "model" and preset.ground
 
 
 def preset_to_dict(preset: Preset) -> dict:
@@ -324,7 +331,8 @@ def preset_to_dict(preset: Preset) -> dict:
         "format": FORMAT,
         "version": format_version(preset),
         "name": preset.name,
-        "scene": {"model": preset.model} if preset.scene == "model" else preset.scene,
+        "scene": ({"model": preset.model, **({"ground": True} if preset.ground else {})}
+                  if preset.scene == "model" else preset.scene),
         "camera": {"position": list(c.position), "target": list(c.target), "up": list(c.up),
                    "fov_y_deg": c.fov_y_deg, "near": c.near, "far": c.far},
         "material": {"diffuse": list(m.diffuse), "specular": list(m.specular),
