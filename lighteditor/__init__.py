@@ -56,7 +56,7 @@ __all__ = [
     "OGRE_TABLE", "OgreRow", "ogre_row", "ogre_match", "kelvin_to_rgb", "KELVIN_MIN", "KELVIN_MAX",
     "srgb_to_linear", "linear_to_srgb",
     # glTF
-    "import_gltf", "export_gltf", "GltfImportWarning", "GltfError",
+    "import_gltf", "export_gltf", "open_gltf", "GltfImportWarning", "GltfError",
     # placing lights by their effect
     "place_light",
 ]
@@ -90,6 +90,7 @@ if TYPE_CHECKING:
         dumps,
         export_gltf,
         import_gltf,
+        open_gltf,
         kelvin_to_rgb,
         linear_to_srgb,
         load,

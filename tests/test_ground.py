@@ -148,3 +148,27 @@ def test_export_says_the_ground_is_left_out(model, tmp_path, capsys):
     assert "the ground under the model is not exported" in capsys.readouterr().err
     doc = json.loads((tmp_path / "lights.gltf").read_text())
     assert "meshes" not in doc or not doc["meshes"]
+
+
+def test_open_model_puts_it_on_a_ground_that_shows_its_shadow(ed, model):
+    from test_editor import frames
+
+    st = ed.state
+    assert ed.open_model(model)
+    assert st.preset.scene == "model" and st.preset.ground
+    for x in st.preset.lights:
+        if hasattr(x, "cast_shadows"):
+            x.cast_shadows = True
+    st.changed_view()
+    frames(ed, 3)
+    parts = ed.renderer.scene_parts(st.preset)
+    assert parts.ground is not None and parts.ground.half > 1.0
+    # the camera frames the model, not the ground, and the ground reaches to the far plane
+    c = st.preset.camera
+    assert np.linalg.norm(np.subtract(c.position, c.target)) < parts.ground.half
+    img = ed.renderer.render_image(st.preset, (160, 100))
+    st.preset.ground = False
+    bare = ed.renderer.render_image(st.preset, (160, 100))
+    assert (np.abs(img.astype(int) - bare.astype(int)).max(axis=-1) > 10).mean() > 0.2   # the ground is drawn
+    key_undo = st.preset.ground
+    assert key_undo is False

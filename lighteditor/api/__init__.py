@@ -44,7 +44,7 @@ from ..scene.lights import (
     SpotLight,
 )
 from ..scene.presets import PresetError
-from .gltf import GltfImportWarning, export_gltf, import_gltf  # glTF's doors: api/gltf.py
+from .gltf import GltfImportWarning, export_gltf, import_gltf, open_gltf  # glTF doors: api/gltf.py
 
 if TYPE_CHECKING:
     import moderngl
@@ -63,7 +63,7 @@ __all__ = [
     "OGRE_TABLE", "OgreRow", "ogre_row", "ogre_match", "kelvin_to_rgb", "KELVIN_MIN", "KELVIN_MAX",
     "srgb_to_linear", "linear_to_srgb",
     # glTF
-    "import_gltf", "export_gltf", "GltfImportWarning",
+    "import_gltf", "export_gltf", "open_gltf", "GltfImportWarning",
     # placing lights by their effect
     "place_light",
 ]

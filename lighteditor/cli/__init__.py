@@ -9,23 +9,26 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from .. import __version__
 from .bench import add_bench_parser, run_bench
-from .common import CliError, load_preset
+from .common import CliError
+from .gltf import add_gltf_parsers, export_gltf_command, import_gltf_command
 from .render import add_render_parser, run_render
 
 EXAMPLES = """\
 examples:
   lighteditor                                 open the editor on the default preset
   lighteditor my_scene.json                   open the editor on a preset
+  lighteditor scene.glb                       open a glTF scene whole: its model, camera and lights
   lighteditor render presets/three_lights.json -o out.png --size 1280x720
   lighteditor render presets/*.json -o renders/          several presets into a folder
   lighteditor render presets/spot_stage.json -o turn/ --turntable 36
   lighteditor render scene.json -o scene.exr --passes      linear EXR, a layer per light group
   lighteditor export-gltf presets/spot_stage.json -o lights.gltf
   lighteditor import-gltf scene.glb -o imported.json
+  lighteditor import-gltf scene.glb -o scene.json --scene   the whole scene as a preset
+  lighteditor export-gltf scene.json --into scene.glb -o lit.glb   the lights back into the file
   lighteditor check presets/*.json
   lighteditor bench presets/many_lights.json --size 640x360 --frames 30
 """
@@ -41,15 +44,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"lighteditor {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     e = sub.add_parser("edit", help="open the editor (the default command)")
-    e.add_argument("preset", nargs="?", help="preset file to open (default: the shipped one)")
+    e.add_argument("preset", nargs="?", help="preset file, or glTF scene (.gltf/.glb), to open "
+                   "(default: the shipped preset)")
+    e.add_argument("--camera", metavar="NAME", help="a glTF scene: look through its camera of this name "
+                   "(default: its first)")
     add_render_parser(sub, EXAMPLES)
-    g = sub.add_parser("export-gltf", help="write a preset's lights as glTF (KHR_lights_punctual)")
-    g.add_argument("preset")
-    g.add_argument("-o", "--output", required=True, help=".gltf or .glb file")
-    gi = sub.add_parser("import-gltf", help="read the lights of a .gltf/.glb into a preset")
-    gi.add_argument("gltf")
-    gi.add_argument("-o", "--output", required=True, help="preset file to write")
-    gi.add_argument("--into", help="add the lights to this preset (default: a new preset)")
+    add_gltf_parsers(sub)
     c = sub.add_parser("check", help="validate preset files")
     c.add_argument("presets", nargs="+")
     add_bench_parser(sub)
@@ -70,13 +70,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "bench":
             return run_bench(args)
         if args.command == "export-gltf":
-            return _export_gltf(args)
+            return export_gltf_command(args)
         if args.command == "import-gltf":
-            return _import_gltf(args)
+            return import_gltf_command(args)
         if args.command == "edit":
             from ..editor.app import run_editor
 
-            return run_editor(args.preset)
+            return run_editor(args.preset, camera=args.camera)
         _parser().print_help()
         return 2
     except CliError as e:
@@ -84,52 +84,6 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
-
-
-GROUND_NOT_EXPORTED = "the ground under the model is not exported: it is not the model's geometry"
-
-
-def _export_gltf(args) -> int:
-    from ..api import export_gltf
-    from ..io.gltf_lights import GltfError
-
-    preset = load_preset(args.preset)
-    try:
-        path = export_gltf(preset, args.output)
-    except GltfError as e:
-        raise CliError(str(e)) from None
-    skipped = sum(1 for x in preset.lights if x.type == "ambient")
-    print(f"wrote {path}: {len(preset.lights) - skipped} lights"
-          + (f" ({skipped} ambient kept in extras: glTF has no ambient lights)" if skipped else ""))
-    from ..io.gltf_lights import export_report
-
-    for line in export_report(preset.lights):      # the fit of each light (docs/interop.md)
-        print(f"  {line}", file=sys.stderr)
-    if preset.scene == "model" and preset.ground:
-        print(f"  {GROUND_NOT_EXPORTED}", file=sys.stderr)
-    return 0
-
-
-def _import_gltf(args) -> int:
-    from ..io.gltf_lights import GltfError, import_lights
-    from ..io.preset_files import save
-    from ..scene.lights import Preset
-    from ..scene.presets import PresetError
-
-    try:
-        lights, messages = import_lights(args.gltf)
-    except GltfError as e:
-        raise CliError(str(e)) from None
-    for m in messages:
-        print(f"  {m}", file=sys.stderr)
-    preset = load_preset(args.into) if args.into else Preset(name=Path(args.gltf).stem)
-    preset.lights += lights
-    try:
-        written = save(preset, args.output)
-    except PresetError as e:
-        raise CliError(str(e)) from None
-    print(f"wrote {written.describe()}: {len(lights)} lights from {args.gltf}")
-    return 0
 
 
 def _check(args) -> int:

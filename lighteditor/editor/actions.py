@@ -31,7 +31,8 @@ class FileActions:
     def open_dialog(self) -> None:
         folder = self.state.path.parent if self.state.path else Path.cwd()
         self.guarded("open another file",
-                     lambda: self.file_dialog("open", self.state.open, folder))
+                     lambda: self.file_dialog("open", self.state.open, folder, suffixes=(".json", ".gltf", ".glb"),
+                                              title="Open a preset or a glTF scene"))
 
     def save(self) -> bool:
         """Save in place; untitled documents and shipped presets go to Save As."""
@@ -106,6 +107,28 @@ class FileActions:
         name = (self.state.path.stem if self.state.path else "lights") + ".gltf"
         self.file_dialog("save", self.export_gltf, self._folder(), name, suffixes=(".gltf", ".glb"),
                          title="Export glTF lights")
+
+    def export_into_dialog(self) -> None:
+        """File > Export lights into...: a copy of the model's glTF with these lights."""
+        p = self.state.preset
+        src = p.model_path() if p.scene == "model" else None
+        if src is None or src.suffix.lower() not in (".gltf", ".glb"):
+            self.state.last_error = "Export lights into: the scene must be a glTF model (File > Open a .glb/.gltf)"
+            return
+        self.file_dialog("save", lambda path: self.export_into(src, path), src.parent,
+                         f"{src.stem}_lit{src.suffix.lower()}", suffixes=(src.suffix.lower(),),
+                         title=f"Export lights into a copy of {src.name}")
+
+    def export_into(self, src: Path, path: Path) -> bool:
+        from ..io.gltf_into import write_lights_into
+
+        try:
+            report = write_lights_into(self.state.preset.lights, src, path, in_place=True)
+        except GltfError as e:
+            self.state.last_error = str(e)
+            return False
+        self.state.message = "\n".join([f"wrote the lights into {path}"] + report[-1:])
+        return True
 
     def export_gltf(self, path: Path) -> bool:
         try:

@@ -37,19 +37,20 @@ def has_display() -> bool:
     return True
 
 
-def run_editor(preset_path: str | None, window: str = "pyglet") -> int:
-    """Open the editor (blocking). Returns the exit status."""
+def run_editor(preset_path: str | None, window: str = "pyglet", camera: str | None = None) -> int:
+    """Open the editor (blocking) on a preset or a glTF scene (``camera``: the file's
+    camera of that name). Returns the exit status."""
     if window != "headless" and not has_display():
         print("lighteditor: no display: use `lighteditor render`, or set DISPLAY", file=sys.stderr)
         return 1
-    app = create_app(preset_path, window=window)
+    app = create_app(preset_path, window=window, camera=camera)
     if app.state.last_error and preset_path:
         print(f"lighteditor: {app.state.last_error}", file=sys.stderr)
     app.run()
     return 0
 
 
-def create_app(preset_path: str | None = None, window: str = "pyglet", size=None):
+def create_app(preset_path: str | None = None, window: str = "pyglet", size=None, camera: str | None = None):
     """Create the window and the editor (tests use window="headless")."""
     if window == "headless":
         os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
@@ -70,7 +71,7 @@ def create_app(preset_path: str | None = None, window: str = "pyglet", size=None
 
         def __init__(self, **kwargs):
             super().__init__(**kwargs)
-            self.editor = Editor(self.wnd, self.ctx, settings, preset_path, Renderer, GizmoDrawer)
+            self.editor = Editor(self.wnd, self.ctx, settings, preset_path, Renderer, GizmoDrawer, camera)
 
         def on_render(self, t, dt):
             self.editor.frame()
@@ -132,7 +133,7 @@ class Editor(FileActions, Input):
     and one frame here; file actions (actions.py), input (input.py), the viewport's gizmos
     (viewport.py), navigation, menus and screenshots in modules of their own."""
 
-    def __init__(self, wnd, ctx, settings: Settings, preset_path, renderer_cls, gizmo_cls):
+    def __init__(self, wnd, ctx, settings: Settings, preset_path, renderer_cls, gizmo_cls, camera=None):
         from imgui_bundle import imgui
         from imgui_bundle.python_backends.opengl_backend_programmable import ProgrammablePipelineRenderer
 
@@ -154,7 +155,7 @@ class Editor(FileActions, Input):
         self.state.new()
         self.state.path = None
         path = preset_path or str(default_preset())
-        if not self.state.open(path) and preset_path is None:
+        if not self.state.open(path, camera) and preset_path is None:
             self.state.new()
         self.recovery = Recovery.start(self.state)      # autosave; offers what a crash left
         self.browser = FileBrowser()

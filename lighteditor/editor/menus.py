@@ -54,6 +54,11 @@ def draw_menu(editor) -> None:
             editor.import_gltf_dialog()
         if imgui.menu_item_simple("Export glTF lights..."):
             editor.export_gltf_dialog()
+        if imgui.menu_item_simple("Export lights into..."):
+            editor.export_into_dialog()
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("a copy of the model's own glTF with its lights replaced by these;\n"
+                              "everything else in it kept as it was")
         imgui.separator()
         if imgui.menu_item_simple("Screenshot", "F12"):
             editor.screenshot()

@@ -84,16 +84,10 @@ def frame_scene(state: EditorState, parts=None, record: bool = True) -> None:
         pts = [np.asarray(x.position) for x in p.lights if isinstance(x, (PointLight, SpotLight))]
         extent = 6.0 if p.scene == "showcase" else 20.0
         pts = np.array(pts + [np.array([-extent, 0, -extent]), np.array([extent, 2, extent])])
-    centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
-    radius = 0.5 * np.linalg.norm(pts.max(axis=0) - pts.min(axis=0))
-    c = p.camera
-    fwd = np.asarray(c.target) - np.asarray(c.position)
-    fwd /= np.linalg.norm(fwd)
-    dist = radius / math.sin(math.radians(c.fov_y_deg) / 2)
+    position, target, far = cam.frame_box(p.camera, pts.min(axis=0), pts.max(axis=0))
     camera = state.edit("frame scene").camera if record else state.preset.camera
-    camera.target = _t(centre)
-    camera.position = _t(centre - fwd * dist)
-    camera.far = max(camera.far, 4 * dist)
+    camera.target, camera.position, camera.far = target, position, far
     ground = getattr(parts, "ground", None)
     if ground is not None:                          # its far corners stay in view
+        dist = float(np.linalg.norm(np.subtract(position, target)))
         camera.far = max(camera.far, dist + 3.0 * ground.half)

@@ -163,8 +163,11 @@ class EditorState:
         return view
 
     # ---- files ---------------------------------------------------------------------
-    def open(self, path: str | Path) -> bool:
-        """Load ``path``; on error keep everything as it was and show the message."""
+    def open(self, path: str | Path, camera: str | None = None) -> bool:
+        """Load ``path`` (a preset, or a glTF scene whole: ``open_scene``); on error keep
+        everything as it was and show the message."""
+        if Path(path).suffix.lower() in (".gltf", ".glb"):
+            return self.open_scene(path, camera)
         try:
             preset = preset_files.load(path)
             if self.check_scene is not None and preset.scene == "model":
@@ -184,6 +187,34 @@ class EditorState:
         self.last_error = ""
         self.message = f"opened {self.path}"
         self.settings.add_recent(self.path)
+        self.version += 1
+        return True
+
+    def open_scene(self, path: str | Path, camera: str | None = None) -> bool:
+        """A glTF scene as a new, unsaved preset (io/gltf_scene.py: its model, camera and
+        lights); what was mapped, and the exposure chosen, in the status line."""
+        from ..io.gltf_lights import GltfError
+        from ..io.gltf_scene import open_scene
+
+        try:
+            preset, notes = open_scene(path, camera)
+            if self.check_scene is not None:
+                self.check_scene(preset)
+        except GltfError as e:
+            self.last_error = str(e)
+            return False
+        except Exception as e:  # noqa: BLE001 - the renderer's error naming the model file
+            self.last_error = f"{path}: {e}"
+            return False
+        self.preset = preset
+        self.path = None                          # saved as a preset with Save As
+        self.selected = 0 if preset.lights else None
+        self.solo = None
+        self.look_through = None
+        self.history.reset()
+        self.history.state_id, self.history.saved_id = -1, 0     # unsaved until written
+        self.last_error = ""
+        self.message = "\n".join([f"opened the scene {Path(path).name}"] + notes)
         self.version += 1
         return True
 

@@ -114,7 +114,6 @@ def _spot_bounds(pos, dirs, cones, pieces: Pieces):
     theta = np.arccos(np.clip(np.nan_to_num(cos_c, nan=1.0), -1.0, 1.0))
     inside = dist <= r * (1 + 1e-9)
     tmin = np.where(inside, 0.0, np.maximum(theta - half, 0.0))
-    tmax = np.where(inside, math.pi, np.minimum(theta + half, math.pi))
     ci, co, hard = cones[:, 0:1], cones[:, 1:2], cones[:, 2:3] > 0.5
     cmax = np.cos(tmin)
     # the angle to the axis is quasiconvex where it is below 90 degrees, so over a box its

@@ -229,6 +229,13 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         raise _Invalid("extras.lighteditor", "must be an object with a list of ambient lights")
     for i, d in enumerate(extras.get("ambient", [])):
         lights.append(_parse_light(d, f"extras.lighteditor.ambient[{i}]", VERSION))
+    # lights written into a user's file (io/gltf_into.py) keep ambient ones in the extension's extras
+    inner = ext.get("extras") if isinstance(ext.get("extras"), dict) else {}
+    inner = inner.get("lighteditor", {})
+    if not isinstance(inner, dict) or not isinstance(inner.get("ambient", []), list):
+        raise _Invalid(f"extensions.{EXT}.extras.lighteditor", "must be an object with a list of ambient lights")
+    for i, d in enumerate(inner.get("ambient", [])):
+        lights.append(_parse_light(d, f"extensions.{EXT}.extras.lighteditor.ambient[{i}]", VERSION))
     nodes = g.nodes or []
     if g.scenes:
         scene_ids = [g.scene] if g.scene is not None else list(range(len(g.scenes)))

@@ -192,8 +192,8 @@ def _local(node: dict) -> np.ndarray:
     return t @ r @ s
 
 
-def mesh_nodes(doc: dict):
-    """(node index, world matrix) of every node with a mesh, depth first in file order."""
+def scene_nodes(doc: dict):
+    """(node index, world matrix) of every node of the default scene, depth first in file order."""
     nodes = doc.get("nodes") or []
     scenes = doc.get("scenes") or []
     if scenes:
@@ -204,11 +204,17 @@ def mesh_nodes(doc: dict):
     stack = [(r, np.eye(4)) for r in reversed(roots)]
     while stack:
         i, parent = stack.pop()
-        node = nodes[i]
-        world = parent @ _local(node)
-        if node.get("mesh") is not None:
+        world = parent @ _local(nodes[i])
+        yield i, world
+        stack.extend((c, world) for c in reversed(nodes[i].get("children") or []))
+
+
+def mesh_nodes(doc: dict):
+    """(node index, world matrix) of every node with a mesh, depth first in file order."""
+    nodes = doc.get("nodes") or []
+    for i, world in scene_nodes(doc):
+        if nodes[i].get("mesh") is not None:
             yield i, world
-        stack.extend((c, world) for c in reversed(node.get("children") or []))
 
 
 def _triangles(idx: np.ndarray, mode: int) -> np.ndarray | None:

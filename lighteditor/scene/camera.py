@@ -85,3 +85,17 @@ def orbit_position(target, yaw_deg: float, pitch_deg: float, distance: float) ->
     y, p = math.radians(yaw_deg), math.radians(pitch_deg)
     offset = np.array([math.cos(p) * math.sin(y), math.sin(p), math.cos(p) * math.cos(y)])
     return np.asarray(target, dtype=np.float64) + distance * offset
+
+
+def frame_box(camera: Camera, lo, hi) -> tuple[tuple, tuple, float]:
+    """(position, target, far) that fit the box [lo, hi] in view along the camera's present
+    direction: the target at the box's centre, the distance where its bounding sphere
+    fills the vertical field of view, far at least 4 times that distance."""
+    lo, hi = np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
+    centre = 0.5 * (lo + hi)
+    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 1e-6)
+    fwd = np.asarray(camera.target, dtype=np.float64) - np.asarray(camera.position, dtype=np.float64)
+    fwd /= np.linalg.norm(fwd)
+    dist = radius / math.sin(math.radians(camera.fov_y_deg) / 2)
+    pos = centre - fwd * dist
+    return tuple(float(v) for v in pos), tuple(float(v) for v in centre), max(camera.far, 4 * dist)
