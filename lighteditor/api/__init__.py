@@ -345,31 +345,23 @@ class Reference:
 
 
 def render_reference(preset: Preset, size: Sequence[int] = DEFAULT_SIZE, *,
-                     samples: int | None = None) -> Reference:
+                     samples: int | None = None, progress: bool = False) -> Reference:
     """The float64 reference image of a preset, to check :func:`render` against
     (:func:`compare`). ``size`` is (width, height) in pixels; ``samples`` per pixel as
     :func:`render` (None: the same default), at the renderer's sample positions, so that
     ``compare(render(p, size), render_reference(p, size))`` compares like with like.
-    NotImplementedError for a scene the reference of this build does not cover."""
+    ``progress``: a bar on stderr while it works, once it has taken 2 s (thousands of
+    lights take a while: lighteditor/reference/blocked.py)."""
     import numpy as np
 
     from .. import reference as _ref
+    from ..io.progress import ProgressBar
 
     validate(preset)
     w, h = _check_size(size)
     n = _check_samples(samples)
-    whole = getattr(_ref, "render_scene", None)
-    if whole is not None:
-        out = whole(preset, w, h, samples=n) if _accepts_samples(whole) else whole(preset, w, h)
-        if n != 1 and not _accepts_samples(whole):
-            raise ValueError(f"samples={n}: this build's reference samples pixel centres only (samples=1)")
-    elif preset.scene != "plane":
-        raise NotImplementedError(
-            f"the float64 reference of this build covers the 'plane' scene, not {preset.scene!r}")
-    elif n != 1:
-        raise ValueError(f"samples={n}: this build's reference samples pixel centres only (samples=1)")
-    else:
-        out = _ref.render_plane(preset, w, h)
+    out = _ref.render_scene(preset, w, h, samples=n,
+                            progress=ProgressBar(f"reference of {preset.name}") if progress else None)
     return Reference(linear=np.asarray(out.linear, dtype=np.float64),
                      image=np.asarray(out.image8, dtype=np.uint8),
                      reliable=np.asarray(out.reliable, dtype=bool))

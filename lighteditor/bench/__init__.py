@@ -63,13 +63,20 @@ class ErrorStats:
     max_steps: int
     psnr: float
     flip: float | None
+    reference_ms: float = 0.0     # what the float64 reference took (wall clock)
 
 
 def error_stats(image: np.ndarray, preset: Preset, samples: int = 1, shadows: bool = True) -> ErrorStats:
     """Against the float64 reference of the whole scene (ray-cast, with shadows), over the
-    pixels it can check (away from outlines, shadow boundaries and hard spot edges)."""
+    pixels it can check (away from outlines, shadow boundaries and hard spot edges). A
+    reference that takes more than 2 s shows a progress bar on stderr."""
+    from ..io.progress import ProgressBar
+
     h, w = image.shape[:2]
-    expected = ref.render_scene(preset, w, h, samples=samples, shadows=shadows)
+    t0 = time.perf_counter()
+    expected = ref.render_scene(preset, w, h, samples=samples, shadows=shadows,
+                                progress=ProgressBar(f"reference of {preset.name}"))
+    reference_ms = 1000 * (time.perf_counter() - t0)
     diff = np.abs(image.astype(int) - expected.image8.astype(int)).max(axis=2)
     mask = expected.reliable
     max_steps = int(diff[mask].max()) if mask.any() else 0
@@ -84,7 +91,7 @@ def error_stats(image: np.ndarray, preset: Preset, samples: int = 1, shadows: bo
         flip = float(flip)
     except ImportError:
         pass
-    return ErrorStats(max_steps, psnr, flip)
+    return ErrorStats(max_steps, psnr, flip, reference_ms)
 
 
 # ---- runs -----------------------------------------------------------------------------------

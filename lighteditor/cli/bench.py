@@ -57,6 +57,8 @@ def add_bench_parser(sub) -> None:
     b.add_argument("--orbit", action="store_true",
                    help="orbit the camera a little each frame at the resolution that holds "
                         "--frame-budget, then the frame at rest (exact); beside a --drag of one light")
+    b.add_argument("--no-error", action="store_true",
+                   help="time only: skip the float64 reference behind the error fields (says so in the JSON)")
     b.add_argument("--frame-budget", type=float, default=33.0, metavar="MS",
                    help="--orbit: the frame budget in ms (default 33, the editor's)")
     b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
@@ -67,10 +69,18 @@ def add_bench_parser(sub) -> None:
 def _error_fields(stats) -> dict:
     """The JSON fields of an image's error against the reference (bench.ErrorStats)."""
     out = {"max_error_steps": stats.max_steps,
-           "psnr_db": None if stats.psnr == float("inf") else round(stats.psnr, 2)}
+           "psnr_db": None if stats.psnr == float("inf") else round(stats.psnr, 2),
+           "reference_ms": round(stats.reference_ms, 1)}
     if stats.flip is not None:
         out["flip_mean"] = round(stats.flip, 6)
     return out
+
+
+def _errors(args, stats) -> dict:
+    """The error fields, or (--no-error) a field saying they were not computed."""
+    if getattr(args, "no_error", False):
+        return {"error_fields": "not computed (--no-error)"}
+    return _error_fields(stats())
 
 
 def _check_outputs(args) -> None:
@@ -86,7 +96,7 @@ def _report(result: dict, image, last, samples: int, args) -> int:
     from ..io.images import save_png
     from ..io.preset_files import save
 
-    result.update(_error_fields(bench.error_stats(image, last, samples)))
+    result.update(_errors(args, lambda: bench.error_stats(image, last, samples)))
     print(json.dumps(result))
     try:
         if args.out:
@@ -284,7 +294,7 @@ def run_bench(args) -> int:
               "samples": args.samples,
               "shadows": sum(1 for x in preset.lights if getattr(x, "cast_shadows", False) and x.enabled),
               "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
-    result.update(_error_fields(bench.error_stats(read_rgb8(fbo), preset, args.samples)))
+    result.update(_errors(args, lambda: bench.error_stats(read_rgb8(fbo), preset, args.samples)))
     print(json.dumps(result))
     if args.out:
         try:

@@ -10,10 +10,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..scene.camera import basis
-from ..scene.lighting import cone_cosines, contributes, unit
-from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
+from ..scene.lighting import contributes
+from ..scene.lights import AmbientLight, PointLight, Preset, SpotLight
 from .encode import encode, to_8bit
-from .light_terms import _att, _dot, light_vector, shade
+from .light_terms import _dot, shade
 
 PLANE_HALF = 50.0
 
@@ -86,38 +86,11 @@ def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray, ks_max: float
     a hard spot edge, grazing light (N.L = 0) where the specular term, which the
     model switches on at N.L > 0, is visible, and R.V = 0 when shininess < 1. ``ks_max``:
     the largest ks where it varies (a model's own specular, whose exponents are >= 1)."""
-    out = np.zeros(P.shape[:-1], dtype=bool)
-    E = np.asarray(preset.camera.position, dtype=np.float64)
-    V = E - P
-    V /= np.maximum(np.linalg.norm(V, axis=-1), 1e-300)[..., None]
-    ks = max(max(preset.material.specular), ks_max or 0.0)
-    for light in preset.lights:
-        if not contributes(light) or isinstance(light, AmbientLight):
-            continue
-        if isinstance(light, DirectionalLight):
-            L = np.broadcast_to(-unit(light.direction), P.shape)
-            scale = np.ones(P.shape[:-1])
-        else:
-            L, d = light_vector(light.position, P, N)
-            scale = _att(light, d)
-            if isinstance(light, SpotLight):
-                ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
-                cos_theta = _dot(-L, unit(light.direction))
-                if hard:
-                    out |= np.abs(cos_theta - co) < 1e-4
-                scale = scale * np.clip((cos_theta - co) / max(ci - co, 1e-6) + 1.0, 0.0, 1.0)
-        n_dot_l = _dot(N, L)
-        R = 2.0 * n_dot_l[..., None] * N - L
-        r_dot_v = _dot(R, V)
-        s = preset.material.shininess
-        with np.errstate(under="ignore"):
-            spec = np.power(np.maximum(r_dot_v, 0.0), s)
-        radiance = light.intensity * max(light.color) * ks * scale
-        # 1e-4 linear: a third of a step near black in sRGB
-        out |= (np.abs(n_dot_l) < 1e-5) & (radiance * spec > 1e-4)
-        # with s < 1, pow(x, s) jumps from 0 at R.V = 0 to visible values just above it
-        out |= (n_dot_l > 0) & (np.abs(r_dot_v) < 1e-4) & (radiance * 1e-4**s > 1e-4)
-    return out
+    from .blocked import discontinuities
+
+    flat = discontinuities(preset.lights, P.reshape(-1, 3), N.reshape(-1, 3), preset.camera.position,
+                           preset.material, ks_max)
+    return flat.reshape(P.shape[:-1])
 
 
 def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4,

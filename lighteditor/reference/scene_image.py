@@ -10,6 +10,7 @@ import numpy as np
 
 from ..scene.lighting import cone_cosines, contributes, unit
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
+from .blocked import direct_sum
 from .light_terms import _dot, _radiance, direct_light, light_vector, point_light, spot_light
 from .plane import PlaneImage, _discontinuities
 from .rays import Hits, primary_hits
@@ -42,7 +43,7 @@ def _light_terms(preset: Preset, light, P, N, V, geom: Geometry | None, hits: Hi
     return c, L, dist, vis
 
 
-def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None):
+def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None):
     """Linear radiance at the hit points (background elsewhere), with shadows where
     ``geom`` is given, and per casting light its visibility (for the boundary mask)."""
     P, N = hits.P, hits.N
@@ -53,15 +54,24 @@ def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None):
     dist = np.linalg.norm(Vv, axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):
         V = np.where((dist > 0)[..., None], Vv / np.where(dist > 0, dist, 1.0)[..., None], Nn)
-    kd = np.asarray(preset.material.diffuse, dtype=np.float64) if hits.kd is None else hits.kd
+    m = preset.material
+    kd = np.asarray(m.diffuse, dtype=np.float64) if hits.kd is None else hits.kd
     c = np.zeros(P.shape)
     bits = []
     for light in preset.lights:
-        if not contributes(light):
-            continue
-        if isinstance(light, AmbientLight):
+        if contributes(light) and isinstance(light, AmbientLight):
             c = c + _radiance(light) * kd
-            continue
+    # every light that casts no shadow here: in blocks of lights against blocks of pixels
+    casting = [x for x in preset.lights if contributes(x) and geom is not None and getattr(x, "cast_shadows", False)]
+    plain = [x for x in preset.lights if contributes(x) and not isinstance(x, AmbientLight) and x not in casting]
+    if plain and covered.any():
+        pick = covered.reshape(-1)
+        flat = lambda a: a.reshape(-1, *a.shape[2:])[pick]          # noqa: E731
+        ks = np.asarray(m.specular, dtype=np.float64) if hits.ks is None else flat(hits.ks)
+        s = m.shininess if hits.shininess is None else flat(hits.shininess)
+        kd_p = kd if hits.kd is None else flat(hits.kd)
+        c.reshape(-1, 3)[pick] += direct_sum(plain, flat(P), flat(Nn), flat(V), kd_p, ks, s, progress)
+    for light in casting:                       # each with its shadow rays, where it reaches
         term, _, _, vis = _light_terms(preset, light, P, Nn, V, geom, hits)
         c = c + term
         if vis is not None:
@@ -171,7 +181,8 @@ def _creases(hits: Hits, geom: Geometry) -> np.ndarray:
 
 
 def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shadows: bool = True,
-                 margin_px: int = 2, geometry: Geometry | None = None, clamp: bool = True) -> SceneImage:
+                 margin_px: int = 2, geometry: Geometry | None = None, clamp: bool = True,
+                 progress=None) -> SceneImage:
     """Ray-cast the whole scene (floor, boxes, spheres or the model) with shadow rays.
 
     With one sample: ``reliable`` excludes pixels within ``margin_px`` of an object's
@@ -184,7 +195,8 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     exposed value (times 2^exposure_ev) leaves [0, 1], unless ``clamp`` is False (linear
     HDR output: the plain mean). ``geometry``: what the rays meet,
     where the caller read the model itself (:meth:`Geometry.of_triangles`); by default the
-    preset's scene or model file."""
+    preset's scene or model file. ``progress``: called with (blocks done, blocks in all)
+    as the lights are summed (io/progress.py draws a bar of it)."""
     from ..scene.samples import sample_offsets
 
     geom = geometry if geometry is not None else Geometry.of(preset)
@@ -194,9 +206,10 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     acc = np.zeros((height, width, 3))
     reliable = np.ones((height, width), bool)
     covered = None
-    for off in offsets:
+    for j, off in enumerate(offsets):
         hits = primary_hits(preset, geom, width, height, off)
-        linear, bits = shade_scene(preset, hits, shadow_geom)
+        linear, bits = shade_scene(preset, hits, shadow_geom,
+                                   None if progress is None else _per_sample(progress, j, len(offsets)))
         ks_max = None if hits.ks is None else float(hits.ks.max(initial=0.0))
         bad = _discontinuities(preset, np.where((hits.obj >= 0)[..., None], hits.P, 0.0),
                                np.where((hits.obj >= 0)[..., None], hits.N, [0.0, 1.0, 0.0]),
@@ -221,6 +234,10 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
                 same &= b1 == b2
             reliable &= same
     return SceneImage(acc / len(offsets), covered, reliable, preset.encoding, samples, k)
+
+
+def _per_sample(progress, k: int, n: int):
+    return lambda done, total: progress(k * total + done, n * total)
 
 
 def _spot_edges(preset: Preset, hits: Hits) -> np.ndarray:
