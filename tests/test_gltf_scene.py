@@ -258,3 +258,17 @@ def test_blender_scene_round_trip(tmp_path):
     bulb = next(v for v in lights.values() if v["light"] == "POINT")
     assert np.allclose(np.array(bulb["matrix"])[:3, 3], (-0.5, 2.0, 0.5), atol=1e-5)
     assert np.allclose(bulb["color"], (1.0, 0.5, 0.25), atol=1e-6)
+
+
+def test_the_editor_writes_the_lights_back_into_a_copy(ed, scene, tmp_path):
+    st = ed.state
+    assert ed.state.open(scene)
+    st.edit("move lamp", "light0.position").lights[0].position = (0.0, 5.0, 0.0)
+    out = tmp_path / "lit.glb"
+    assert ed.export_into(scene.resolve(), out), st.last_error
+    assert "wrote the lights into" in st.message
+    assert glb_parts(out)[1] == glb_parts(scene)[1]
+    assert np.allclose(le.import_gltf(out).lights[0].position, (0.0, 5.0, 0.0))
+    st.preset.scene = "plane"                          # not a glTF model: said, nothing written
+    ed.export_into_dialog()
+    assert "must be a glTF model" in st.last_error

@@ -66,17 +66,25 @@ class ErrorStats:
     reference_ms: float = 0.0     # what the float64 reference took (wall clock)
 
 
+_REFERENCE: list = [None, None, 0.0]     # the last reference: (key, image, ms)
+
+
 def error_stats(image: np.ndarray, preset: Preset, samples: int = 1, shadows: bool = True) -> ErrorStats:
     """Against the float64 reference of the whole scene (ray-cast, with shadows), over the
     pixels it can check (away from outlines, shadow boundaries and hard spot edges). A
     reference that takes more than 2 s shows a progress bar on stderr."""
     from ..io.progress import ProgressBar
 
+    from ..scene.presets import dumps
+
     h, w = image.shape[:2]
-    t0 = time.perf_counter()
-    expected = ref.render_scene(preset, w, h, samples=samples, shadows=shadows,
-                                progress=ProgressBar(f"reference of {preset.name}"))
-    reference_ms = 1000 * (time.perf_counter() - t0)
+    key = (dumps(preset), str(preset.model_path()), w, h, samples, shadows)
+    if _REFERENCE[0] != key:            # every strategy's image of one scene: one reference
+        t0 = time.perf_counter()
+        expected = ref.render_scene(preset, w, h, samples=samples, shadows=shadows,
+                                    progress=ProgressBar(f"reference of {preset.name}"))
+        _REFERENCE[:] = [key, expected, 1000 * (time.perf_counter() - t0)]
+    expected, reference_ms = _REFERENCE[1], _REFERENCE[2]
     diff = np.abs(image.astype(int) - expected.image8.astype(int)).max(axis=2)
     mask = expected.reliable
     max_steps = int(diff[mask].max()) if mask.any() else 0
@@ -168,18 +176,21 @@ SCALING_COUNTS = [1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 10_00
 EVERYWHERE_MOST = 2048    # exact and windowed shade every light on every pixel: timed up to here
 
 
-def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int = 2
+def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int = 2, reference: bool = True
                 ) -> dict[str, list[tuple[int, float]]]:
     """Frame time against the number of lights, per strategy (strategies take turns within
     each repeat), and the drag frame of the culled renderer with relighting ("culled drag").
     Lights beyond a uniform block's capacity live in textures, so culled goes to 10,000;
-    seed stops at what its uniform array holds, exact and windowed at EVERYWHERE_MOST."""
+    seed stops at what its uniform array holds, exact and windowed at EVERYWHERE_MOST.
+    With ``reference``, the float64 reference's time of each scene too ("reference")."""
     seed_most = seed_max_lights(ctx)
     counts = SCALING_COUNTS if counts is None else counts
     limits = {"culled": max(counts), "exact": EVERYWHERE_MOST, "windowed": EVERYWHERE_MOST, "seed": seed_most}
     renderers = {s: Renderer(ctx, s) for s in STRATEGIES}
     out: dict[str, list[tuple[int, float]]] = {s: [] for s in STRATEGIES}
     out["culled drag"] = []
+    if reference:
+        out["reference"] = []
     total = len(counts) * repeats
     done = 0
     for n in counts:
@@ -196,6 +207,10 @@ def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int
         for s, t in times.items():
             if t:
                 out[s].append((n, 1000 * median(t)))
+        if reference:                 # the float64 reference of the same scene, once
+            t0 = time.perf_counter()
+            ref.render_scene(preset, size[0], size[1])
+            out["reference"].append((n, 1000 * (time.perf_counter() - t0)))
     progress(done, total, "done")
     return out
 
@@ -266,7 +281,7 @@ def plot_scaling(data: dict[str, list[tuple[int, float]]], path) -> None:
     ax.set_xscale("log", base=2)
     ax.set_yscale("log")
     ax.set_xlabel("lights")
-    ax.set_ylabel("ms per edit frame (median)")
+    ax.set_ylabel("ms per edit frame (median); the reference: once")
     ax.set_title("Frame time against the number of lights")
     ax.legend()
     fig.tight_layout()

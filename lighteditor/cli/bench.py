@@ -187,7 +187,8 @@ def _bench_suite(args) -> int:
                                  counts=[1, 2, 4, 8, 16] if args.quick else None)
         bench.plot_scaling(data, out / "scaling.png")
         strategies = list(data)
-        md += ["## Frame time against the number of lights (ms per edit frame, median)", "",
+        md += ["## Frame time against the number of lights (ms per edit frame, median; \"reference\": "
+               "the float64 reference of the same scene, once, wall clock)", "",
                "| lights | " + " | ".join(strategies) + " |", "|---:|" + "---:|" * len(strategies)]
         counts = sorted({n for pts in data.values() for n, _ in pts})
         cell = {(s, n): ms for s, pts in data.items() for n, ms in pts}

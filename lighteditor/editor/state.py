@@ -164,57 +164,38 @@ class EditorState:
 
     # ---- files ---------------------------------------------------------------------
     def open(self, path: str | Path, camera: str | None = None) -> bool:
-        """Load ``path`` (a preset, or a glTF scene whole: ``open_scene``); on error keep
-        everything as it was and show the message."""
-        if Path(path).suffix.lower() in (".gltf", ".glb"):
-            return self.open_scene(path, camera)
+        """Load ``path`` (a preset, or a glTF scene whole: io/gltf_scene.py, as a new and
+        unsaved preset, ``camera`` naming the file's camera); on error keep everything as
+        it was and show the message."""
+        scene = Path(path).suffix.lower() in (".gltf", ".glb")
         try:
-            preset = preset_files.load(path)
+            if scene:
+                from ..io.gltf_scene import open_scene
+
+                preset, notes = open_scene(path, camera)
+            else:
+                preset, notes = preset_files.load(path), []
             if self.check_scene is not None and preset.scene == "model":
                 self.check_scene(preset)
-        except presets.PresetError as e:
+        except (presets.PresetError, ValueError) as e:          # GltfError is a ValueError
             self.last_error = str(e)
             return False
         except Exception as e:  # noqa: BLE001 - the renderer's error naming the model file
             self.last_error = f"{path}: {e}"
             return False
         self.preset = preset
-        self.path = Path(path)
+        self.path = None if scene else Path(path)   # a scene is saved as a preset with Save As
         self.selected = 0 if preset.lights else None
         self.solo = None
         self.look_through = None
         self.history.reset()
         self.last_error = ""
-        self.message = f"opened {self.path}"
-        self.settings.add_recent(self.path)
-        self.version += 1
-        return True
-
-    def open_scene(self, path: str | Path, camera: str | None = None) -> bool:
-        """A glTF scene as a new, unsaved preset (io/gltf_scene.py: its model, camera and
-        lights); what was mapped, and the exposure chosen, in the status line."""
-        from ..io.gltf_lights import GltfError
-        from ..io.gltf_scene import open_scene
-
-        try:
-            preset, notes = open_scene(path, camera)
-            if self.check_scene is not None:
-                self.check_scene(preset)
-        except GltfError as e:
-            self.last_error = str(e)
-            return False
-        except Exception as e:  # noqa: BLE001 - the renderer's error naming the model file
-            self.last_error = f"{path}: {e}"
-            return False
-        self.preset = preset
-        self.path = None                          # saved as a preset with Save As
-        self.selected = 0 if preset.lights else None
-        self.solo = None
-        self.look_through = None
-        self.history.reset()
-        self.history.state_id, self.history.saved_id = -1, 0     # unsaved until written
-        self.last_error = ""
-        self.message = "\n".join([f"opened the scene {Path(path).name}"] + notes)
+        if scene:
+            self.history.state_id, self.history.saved_id = -1, 0     # unsaved until written
+            self.message = "\n".join([f"opened the scene {Path(path).name}"] + notes)
+        else:
+            self.message = f"opened {self.path}"
+            self.settings.add_recent(self.path)
         self.version += 1
         return True
 
