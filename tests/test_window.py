@@ -196,3 +196,72 @@ def test_window_geometry_and_layout_persist(display, tmp_path):
         assert "1100x700" in out                       # the next run opens at the saved size
         press(env, wid, "ctrl+q")
         assert proc.wait(20) == 0
+
+
+def _ground_scene(tmp_path: Path) -> Path:
+    """A cube over nothing, as a GLB (tests/test_normals.py), and a preset that stands it
+    on its ground under a shadow-casting sun."""
+    import json
+
+    from test_normals import cube_authored, write_glb
+
+    write_glb(tmp_path / "cube.glb", [cube_authored()], [{"mesh": 0, "translation": [0, 0.5, 0]}], [0])
+    doc = {"format": "lighteditor-preset", "version": 3, "name": "cube on its ground",
+           "scene": {"model": "cube.glb", "ground": True},
+           "camera": {"position": [2.6, 2.2, 3.4], "target": [0.3, 0.2, -0.2], "near": 0.05, "far": 100},
+           "background": [0.02, 0.02, 0.03],
+           "lights": [{"type": "ambient", "color": [0.05, 0.05, 0.05]},
+                      {"type": "directional", "color": [0.9, 0.85, 0.8], "direction": [-0.6, -1.0, -0.8],
+                       "cast_shadows": True}]}
+    (tmp_path / "scene.json").write_text(json.dumps(doc))
+    return tmp_path / "scene.json"
+
+
+@needs_x
+def test_a_model_stands_on_a_ground_that_shows_its_shadow(display, tmp_path):
+    preset = _ground_scene(tmp_path)
+    proc, wid, env = start(display, tmp_path, str(preset))
+    try:
+        img = grab(env, tmp_path / "ground.png")
+        shutil.copy(tmp_path / "ground.png", ROOT / "docs" / "bench" / "editor_ground.png") \
+            if os.environ.get("LIGHTEDITOR_KEEP_SHOTS") else None
+        view = img[120:780, 420:1380].astype(int)
+        lum = view.mean(axis=-1)
+        lit = lum > 120                                 # the sunlit ground
+        shade = (lum > 6) & (lum < 60)                  # its shadow: ambient only, darker than the cube's sides
+        assert lit.mean() > 0.2, f"no lit ground ({lit.mean():.2f})"
+        assert shade.mean() > 0.01, f"no shadow on the ground ({shade.mean():.3f})"
+    finally:
+        proc.kill()
+
+
+@needs_x
+def test_a_gltf_scene_opens_through_its_own_camera(display, tmp_path):
+    import json
+    import struct
+
+    from test_normals import cube_authored, write_glb
+
+    f = write_glb(tmp_path / "shot.glb", [cube_authored()], [{"mesh": 0}], [0])
+    data = f.read_bytes()
+    n = struct.unpack_from("<I", data, 12)[0]
+    doc = json.loads(data[20:20 + n])
+    doc["nodes"].append({"name": "cam", "camera": 0, "translation": [0.0, 0.0, 3.0]})
+    doc["scenes"][0]["nodes"].append(1)
+    doc["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.5, "znear": 0.1, "zfar": 20}}]
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    body = struct.pack("<II", len(text), 0x4E4F534A) + text + data[20 + n:]
+    f.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+    proc, wid, env = start(display, tmp_path, str(f))
+    try:
+        title = subprocess.run(["xdotool", "getwindowname", str(wid)], env=env, capture_output=True,
+                               text=True, check=False).stdout.strip()
+        assert title == "* untitled - lighteditor"           # a new, unsaved preset of the scene
+        img = grab(env, tmp_path / "scene.png")
+        view = img[120:780, 420:1380].astype(int)
+        # head-on through the file's camera: the cube's front face, one flat colour, fills the middle
+        mid = view[250:400, 380:580]
+        assert mid.mean() > 30 and mid.std(axis=(0, 1)).max() < 8
+    finally:
+        proc.kill()

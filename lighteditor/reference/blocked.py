@@ -28,8 +28,8 @@ import numpy as np
 from ..scene.lighting import NEAR_LIGHT_EPS, cone_cosines, contributes, unit
 from ..scene.lights import DirectionalLight, PointLight, SpotLight
 
-LIGHTS = 128          # lights per block
-PIXELS = 2048         # pixels per block
+LIGHTS = 64           # lights per block: 64 x 512 float64 is 256 KiB an array (cache sized)
+PIXELS = 512          # pixels per block
 NO_RANGE = 1e300      # a light without a range: its window (d / 1e300)^4 underflows, exactly 1
 
 
@@ -62,24 +62,40 @@ def _blocks(lights, kind) -> list[LightBlock]:
 
 def _terms(b: LightBlock, P, N, V, ndv, shininess):
     """(A, B): per light and pixel, att * spot * diffuse and att * spot * specular, with the
-    near-light rule: L = N and att = 1 / Kc within NEAR_LIGHT_EPS of the light."""
+    near-light rule: L = N and att = 1 / Kc within NEAR_LIGHT_EPS of the light. The dot
+    products of L with N and V come from matrix products (lp.N - P.N: float64 keeps
+    their difference to 1e-14 of the coordinates' size), the distance from the differences."""
     dx = b.pos[:, 0:1] - P[None, :, 0]
     dy = b.pos[:, 1:2] - P[None, :, 1]
     dz = b.pos[:, 2:3] - P[None, :, 2]
-    d2 = dx * dx + dy * dy + dz * dz
+    d2 = dx * dx
+    d2 += dy * dy
+    d2 += dz * dz
     d = np.sqrt(d2)
     near = d < NEAR_LIGHT_EPS
     with np.errstate(divide="ignore", invalid="ignore"):
-        inv = 1.0 / d
-        ndl = (dx * N[None, :, 0] + dy * N[None, :, 1] + dz * N[None, :, 2]) * inv
-        ldv = (dx * V[None, :, 0] + dy * V[None, :, 1] + dz * V[None, :, 2]) * inv
-        att = 1.0 / (b.kc + b.kl * d + b.kq * d2)
+        inv = np.divide(1.0, d)
+        ndl = b.pos @ N.T
+        ndl -= np.einsum("ij,ij->i", P, N)[None, :]
+        ndl *= inv
+        ldv = b.pos @ V.T
+        ldv -= np.einsum("ij,ij->i", P, V)[None, :]
+        ldv *= inv
+        att = b.kl * d
+        att += b.kc
+        att += b.kq * d2
+        np.divide(1.0, att, out=att)
         if b.has_range:
             x = d / b.rng
-            w = np.clip(1.0 - x * x * x * x, 0.0, 1.0)
-            att = att * (w * w)
+            x *= x
+            x *= x
+            w = np.clip(1.0 - x, 0.0, 1.0, out=x)
+            w *= w
+            att *= w
         if b.spot:
-            cos = -(dx * b.axis[:, 0:1] + dy * b.axis[:, 1:2] + dz * b.axis[:, 2:3]) * inv
+            cos = b.axis @ P.T
+            cos -= (b.pos * b.axis).sum(axis=1)[:, None]       # -(lp - P).axis
+            cos *= inv
     if near.any():
         li, pi = np.nonzero(near)
         ndl[li, pi] = 1.0                                   # L = N
@@ -88,17 +104,28 @@ def _terms(b: LightBlock, P, N, V, ndv, shininess):
         if b.spot:
             cos[li, pi] = -np.einsum("ij,ij->i", N[pi], b.axis[li])
     if b.spot:
-        att = att * np.where(b.hard, (cos >= b.co).astype(np.float64), np.clip((cos - b.co) / b.span, 0.0, 1.0))
+        if b.hard.any():
+            att *= np.where(b.hard, (cos >= b.co).astype(np.float64), np.clip((cos - b.co) / b.span, 0.0, 1.0))
+        else:
+            cos -= b.co
+            cos /= b.span
+            att *= np.clip(cos, 0.0, 1.0, out=cos)
     return _direct(att, ndl, ldv, ndv, shininess)
 
 
 def _direct(att, ndl, ldv, ndv, shininess):
+    """att * max(N.L, 0) and att * (R.V)^s where N.L > 0 (0 elsewhere), R = reflect(-L, N)."""
     lit = ndl > 0.0
-    rdv = np.maximum(2.0 * ndl * ndv[None, :] - ldv, 0.0)          # R.V, R = reflect(-L, N)
+    rdv = ndl * (2.0 * ndv)[None, :]
+    rdv -= ldv
+    np.maximum(rdv, 0.0, out=rdv)
     with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
-        spec = np.where(lit & (rdv > 0.0), np.power(rdv, shininess), 0.0)
-    diff = np.where(lit, ndl, 0.0)
-    return att * diff, att * spec
+        spec = np.power(rdv, shininess, out=rdv)
+    spec *= lit
+    spec *= att
+    diff = np.maximum(ndl, 0.0, out=ndl)
+    diff *= att
+    return diff, spec
 
 
 def _reaches(b: LightBlock, P) -> bool:

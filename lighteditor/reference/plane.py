@@ -74,23 +74,26 @@ def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
     N = np.broadcast_to(np.array([0.0, 1.0, 0.0]), P.shape)
     Ps = np.where(covered[..., None], P, 0.0)
     lit = shade(preset, Ps, N)
-    reliable &= ~_discontinuities(preset, Ps, N)
+    reliable &= ~_discontinuities(preset, Ps, N, where=covered)
     bg = np.asarray(preset.background, dtype=np.float64)
     linear = np.where(covered[..., None], lit, bg)
     return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=preset.encoding,
                       exposure=2.0 ** preset.exposure_ev)
 
 
-def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray, ks_max: float | None = None) -> np.ndarray:
+def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray, ks_max: float | None = None,
+                     where: np.ndarray | None = None) -> np.ndarray:
     """Where the model itself jumps, so float32 noise on either side is not an error:
     a hard spot edge, grazing light (N.L = 0) where the specular term, which the
     model switches on at N.L > 0, is visible, and R.V = 0 when shininess < 1. ``ks_max``:
-    the largest ks where it varies (a model's own specular, whose exponents are >= 1)."""
+    the largest ks where it varies (a model's own specular, whose exponents are >= 1).
+    ``where``: only these pixels are looked at (the others are False)."""
     from .blocked import discontinuities
 
-    flat = discontinuities(preset.lights, P.reshape(-1, 3), N.reshape(-1, 3), preset.camera.position,
-                           preset.material, ks_max)
-    return flat.reshape(P.shape[:-1])
+    pick = np.ones(P.shape[:-1], bool) if where is None else np.asarray(where, bool)
+    out = np.zeros(P.shape[:-1], bool)
+    out[pick] = discontinuities(preset.lights, P[pick], N[pick], preset.camera.position, preset.material, ks_max)
+    return out
 
 
 def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4,

@@ -211,9 +211,7 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
         linear, bits = shade_scene(preset, hits, shadow_geom,
                                    None if progress is None else _per_sample(progress, j, len(offsets)))
         ks_max = None if hits.ks is None else float(hits.ks.max(initial=0.0))
-        bad = _discontinuities(preset, np.where((hits.obj >= 0)[..., None], hits.P, 0.0),
-                               np.where((hits.obj >= 0)[..., None], hits.N, [0.0, 1.0, 0.0]),
-                               ks_max) & (hits.obj >= 0)
+        bad = _discontinuities(preset, hits.P, hits.N, ks_max, where=hits.obj >= 0)
         if samples == 1:
             ident = np.stack([hits.obj] + [b for b in bits], axis=-1)
             edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)
