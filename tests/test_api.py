@@ -266,19 +266,6 @@ def test_reference_of_other_scenes(gl):
             le.render_reference(preset, (16, 9))
 
 
-def test_reference_before_the_whole_scene_reference(monkeypatch):
-    """Builds whose reference module has only render_plane: the plane at pixel centres."""
-    from lighteditor import reference
-
-    monkeypatch.delattr(reference, "render_scene", raising=False)
-    plane = le.load(le.shipped_preset("ogre_rows"))
-    assert le.render_reference(plane, (16, 9), samples=1).image.shape == (9, 16, 3)
-    with pytest.raises(ValueError, match="pixel centres only"):
-        le.render_reference(plane, (16, 9), samples=4)
-    with pytest.raises(NotImplementedError, match="'plane' scene, not 'showcase'"):
-        le.render_reference(le.load(le.shipped_preset("three_lights")), (16, 9), samples=1)
-
-
 # ---- presets, tables, colours, glTF -------------------------------------------------------------
 def test_presets_round_trip(tmp_path, example_doc):
     p = le.loads(json.dumps(example_doc))

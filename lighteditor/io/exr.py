@@ -3,14 +3,14 @@ float32 (or half) RGB, one part. Light-group passes are layers of that part, nam
 compositors read them: the beauty as plain ``R``, ``G``, ``B``, a group ``key`` as
 ``key.R``, ``key.G``, ``key.B`` (Nuke, Blender, Natron split layers at the last dot).
 One multi-layer part rather than a multi-part file: every EXR reader back to OpenEXR
-1.x (and Blender's "MultiLayer" image) reads it, and all layers share one size. Written
-to a temporary file, then atomically into place (io/writes.py): a failed write leaves
-the old file as it was."""
+1.x (and Blender's "MultiLayer" image) reads it, and all layers share one size. Encoded
+in memory, then written atomically (io/writes.py): a failed write leaves the old file as
+it was."""
 
 from __future__ import annotations
 
+import io
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -67,17 +67,10 @@ def save_exr(path: str | os.PathLike, layers: dict[str, np.ndarray], *, half: bo
     for k, v in (attributes or {}).items():
         header[k] = v
     data = channels(layers, beauty, half)
-    fd, tmp = tempfile.mkstemp(suffix=".exr")
-    os.close(fd)
+    buf = io.BytesIO()
     try:
-        try:
-            OpenEXR.File(header, data).write(tmp)
-        except Exception as e:  # noqa: BLE001 - the bindings raise RuntimeError or their own
-            raise WriteError(path, f"OpenEXR could not write it: {e}") from None
-        atomic_write(path, Path(tmp).read_bytes())
-    finally:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
+        OpenEXR.File(header, data).write(buf)          # the bindings write to a file object too
+    except Exception as e:  # noqa: BLE001 - the bindings raise RuntimeError or their own
+        raise WriteError(path, f"OpenEXR could not write it: {e}") from None
+    atomic_write(path, buf.getvalue())
     return Path(path)
