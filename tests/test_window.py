@@ -211,7 +211,7 @@ def _ground_scene(tmp_path: Path) -> Path:
            "camera": {"position": [2.6, 2.2, 3.4], "target": [0.3, 0.2, -0.2], "near": 0.05, "far": 100},
            "background": [0.02, 0.02, 0.03],
            "lights": [{"type": "ambient", "color": [0.05, 0.05, 0.05]},
-                      {"type": "directional", "color": [0.9, 0.85, 0.8], "direction": [-0.6, -1.0, -0.8],
+                      {"type": "directional", "color": [0.9, 0.85, 0.8], "direction": [0.7, -1.0, 0.4],
                        "cast_shadows": True}]}
     (tmp_path / "scene.json").write_text(json.dumps(doc))
     return tmp_path / "scene.json"
@@ -225,12 +225,12 @@ def test_a_model_stands_on_a_ground_that_shows_its_shadow(display, tmp_path):
         img = grab(env, tmp_path / "ground.png")
         shutil.copy(tmp_path / "ground.png", ROOT / "docs" / "bench" / "editor_ground.png") \
             if os.environ.get("LIGHTEDITOR_KEEP_SHOTS") else None
-        view = img[120:780, 420:1380].astype(int)
-        lum = view.mean(axis=-1)
+        ground = img[560:780, 420:1250].astype(int)     # below the cube: only the ground is there
+        lum = ground.mean(axis=-1)
         lit = lum > 120                                 # the sunlit ground
-        shade = (lum > 6) & (lum < 60)                  # its shadow: ambient only, darker than the cube's sides
-        assert lit.mean() > 0.2, f"no lit ground ({lit.mean():.2f})"
-        assert shade.mean() > 0.01, f"no shadow on the ground ({shade.mean():.3f})"
+        shade = lum < 70                                # its shadow: the ambient light only
+        assert lit.mean() > 0.3, f"no lit ground ({lit.mean():.2f})"
+        assert shade.mean() > 0.03, f"no shadow on the ground ({shade.mean():.3f})"
     finally:
         proc.kill()
 

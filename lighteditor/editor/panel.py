@@ -414,7 +414,7 @@ def _material(state: EditorState) -> None:
     RECTS["encoding"] = _rect()
     if changed:
         state.edit("output encoding").encoding = ENCODINGS[idx]
-    changed, ev = imgui.slider_float("exposure", p.exposure_ev, -10.0, 10.0, "%+.2f EV")
+    changed, ev = imgui.slider_float("exposure", p.exposure_ev, -20.0, 20.0, "%+.2f EV")
     _track(state, "output.exposure_ev")
     if imgui.is_item_hovered():
         imgui.set_tooltip("radiance times 2^EV before the 8-bit encoding (PNG, the view);\n"
