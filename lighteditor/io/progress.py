@@ -1,6 +1,6 @@
 """A progress bar on stderr for long computations (the float64 reference of thousands of
-lights): silent for the first ``delay`` seconds, then ``[####....] 12/48 blocks, 3.1 s,
-about 9 s left  label``, redrawn in place and ended with a newline when done."""
+lights): silent for the first ``delay`` seconds, then ``[####....] 25 % of 48 blocks,
+3.1 s, about 9 s left  label``, redrawn in place and ended with a newline when done."""
 
 from __future__ import annotations
 
@@ -35,8 +35,8 @@ class ProgressBar:
             stream = self.stream or sys.stderr
             filled = int(WIDTH * done / max(total, 1))
             eta = f", about {elapsed * (total - done) / done:.0f} s left" if done and not finished else ""
-            stream.write(f"\r[{'#' * filled}{'.' * (WIDTH - filled)}] {done}/{total} blocks, "
-                         f"{elapsed:.1f} s{eta}  {self.label[:40]}\x1b[K")
+            stream.write(f"\r[{'#' * filled}{'.' * (WIDTH - filled)}] {100 * done // max(total, 1)} % of "
+                         f"{total} blocks, {elapsed:.1f} s{eta}  {self.label[:40]}\x1b[K")
             if finished:
                 stream.write("\n")
             stream.flush()

@@ -196,7 +196,7 @@ def direct_sum(lights, P, N, V, kd, ks, shininess, progress=None, workers: int |
     return out
 
 
-def discontinuities(lights, P, N, E, material, ks_max: float | None = None) -> np.ndarray:
+def discontinuities(lights, P, N, E, material, ks_max: float | None = None, progress=None) -> np.ndarray:
     """plane.py's ``_discontinuities`` over (n, 3) points, blocked: a hard spot edge, grazing
     light (|N.L| < 1e-5) where the specular term shows, and R.V = 0 when shininess < 1. The
     specular test runs only on the few pairs where N.L is that small (or for all, when
@@ -271,6 +271,17 @@ def discontinuities(lights, P, N, E, material, ks_max: float | None = None) -> n
             check(hit, ndl, ldv_of, scale_of, b.rad.max(axis=1, keepdims=True), ndv)
         out[sl] = hit
 
+    starts = list(range(0, n, PIXELS))
+    done = [0]
+    lock = threading.Lock()
+
+    def run_and_tick(a: int) -> None:
+        run(a)
+        if progress is not None:
+            with lock:
+                done[0] += 1
+                progress(done[0], len(starts))
+
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        list(pool.map(run, range(0, n, PIXELS)))
+        list(pool.map(run_and_tick, starts))
     return out

@@ -82,7 +82,7 @@ def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
 
 
 def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray, ks_max: float | None = None,
-                     where: np.ndarray | None = None) -> np.ndarray:
+                     where: np.ndarray | None = None, progress=None) -> np.ndarray:
     """Where the model itself jumps, so float32 noise on either side is not an error:
     a hard spot edge, grazing light (N.L = 0) where the specular term, which the
     model switches on at N.L > 0, is visible, and R.V = 0 when shininess < 1. ``ks_max``:
@@ -92,7 +92,8 @@ def _discontinuities(preset: Preset, P: np.ndarray, N: np.ndarray, ks_max: float
 
     pick = np.ones(P.shape[:-1], bool) if where is None else np.asarray(where, bool)
     out = np.zeros(P.shape[:-1], bool)
-    out[pick] = discontinuities(preset.lights, P[pick], N[pick], preset.camera.position, preset.material, ks_max)
+    out[pick] = discontinuities(preset.lights, P[pick], N[pick], preset.camera.position, preset.material, ks_max,
+                                progress)
     return out
 
 

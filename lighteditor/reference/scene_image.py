@@ -209,9 +209,10 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     for j, off in enumerate(offsets):
         hits = primary_hits(preset, geom, width, height, off)
         linear, bits = shade_scene(preset, hits, shadow_geom,
-                                   None if progress is None else _per_sample(progress, j, len(offsets)))
+                                   None if progress is None else _stage(progress, 2 * j, 2 * len(offsets)))
         ks_max = None if hits.ks is None else float(hits.ks.max(initial=0.0))
-        bad = _discontinuities(preset, hits.P, hits.N, ks_max, where=hits.obj >= 0)
+        bad = _discontinuities(preset, hits.P, hits.N, ks_max, where=hits.obj >= 0,
+                               progress=None if progress is None else _stage(progress, 2 * j + 1, 2 * len(offsets)))
         if samples == 1:
             ident = np.stack([hits.obj] + [b for b in bits], axis=-1)
             edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)
@@ -234,7 +235,8 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     return SceneImage(acc / len(offsets), covered, reliable, preset.encoding, samples, k)
 
 
-def _per_sample(progress, k: int, n: int):
+def _stage(progress, k: int, n: int):
+    """Stage k of n (per sample: the lights' sum, the discontinuity mask) as one bar."""
     return lambda done, total: progress(k * total + done, n * total)
 
 
