@@ -16,7 +16,7 @@ from ..gpu.resolution import ResolutionScaler, scaled_size
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
-from .input import WHEEL_PAUSE, Input
+from .input import WHEEL_PAUSE, Input, keep_escape
 from .menus import SHORTCUTS, draw_help, draw_menu
 from .progressive import ProgressiveAA
 from .recovery import Recovery
@@ -192,26 +192,8 @@ class Editor(FileActions, Input):
         self.tools = Tools()
         self.scaler = ResolutionScaler(settings.frame_budget_ms)
         self.scale = 1.0                  # the resolution scale of the image shown (1: full, exact)
-        self._keep_escape(wnd)
+        keep_escape(wnd)
         self.menu_height = 20.0
-
-    @staticmethod
-    def _keep_escape(wnd) -> None:
-        """moderngl-window and pyglet both close the window on Escape; here Escape only
-        reaches the editor (to cancel a dialog), through moderngl-window's handler."""
-        wnd.exit_key = None
-        inner = getattr(wnd, "_window", None)
-        if inner is None or not hasattr(inner, "push_handlers"):
-            return
-        from pyglet.window import key as pyglet_key
-
-        def on_key_press(symbol, modifiers):
-            if symbol == pyglet_key.ESCAPE:
-                wnd.on_key_press(symbol, modifiers)
-                return True
-            return None
-
-        inner.push_handlers(on_key_press=on_key_press)
 
     # ---- main loop ------------------------------------------------------------------
     def run(self) -> None:

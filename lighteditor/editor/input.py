@@ -164,3 +164,21 @@ class Input:
         self._touch()
         self.io.add_mouse_wheel_event(float(dx), float(dy))
         self._pending_wheel += dy
+
+
+def keep_escape(wnd) -> None:
+    """moderngl-window and pyglet both close the window on Escape; here Escape only
+    reaches the editor (to cancel a dialog), through moderngl-window's handler."""
+    wnd.exit_key = None
+    inner = getattr(wnd, "_window", None)
+    if inner is None or not hasattr(inner, "push_handlers"):
+        return
+    from pyglet.window import key as pyglet_key
+
+    def on_key_press(symbol, modifiers):
+        if symbol == pyglet_key.ESCAPE:
+            wnd.on_key_press(symbol, modifiers)
+            return True
+        return None
+
+    inner.push_handlers(on_key_press=on_key_press)

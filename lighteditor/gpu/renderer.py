@@ -6,12 +6,12 @@ pass clamps it, applies the output encoding and writes the target (an RGBA8 text
 images, or the window). UI and gizmos go on after (lighteditor/editor/viewport.py).
 Programs: programs.py; geometry: geometry.py; lights on the GPU: uploads.py; culling:
 culling.py; shadows: shadows.py; relighting: relight.py; full-screen passes: passes.py;
+counters: stats.py; light-group passes: light_groups.py;
 the seed design's baseline: seed.py.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import moderngl
@@ -35,29 +35,12 @@ from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
+from .stats import Stats
 from .uploads import LightUploads
 
 STRATEGIES = ("culled", "exact", "windowed", "seed")
 __all__ = ["DEFAULT_SAMPLES", "MAX_SAMPLES", "STRATEGIES", "RenderError", "Renderer", "Stats",
            "create_headless_context", "read_rgb8"]
-
-
-@dataclass
-class Stats:
-    """Counters that tests and benchmarks read."""
-
-    packs: int = 0
-    culls: int = 0
-    uploads: int = 0
-    compiles: int = 0
-    frames: int = 0
-    shadow_builds: int = 0
-    full_frames: int = 0        # relighting: whole frames (a camera, material or scene change)
-    rebuilds: int = 0           # relighting: B drawn again (another light edited)
-    relights: int = 0           # relighting: the active light shaded on its own
-    relit_pixels: int = 0       # relighting: pixels inside the relights' scissors
-    unchanged: int = 0          # relighting: nothing that shows changed
-    program_keys: list = field(default_factory=list)
 
 
 class Renderer:
