@@ -56,6 +56,7 @@ class PackedLights:
     directional: np.ndarray
     point: np.ndarray
     spot: np.ndarray
+    casting: tuple = ()          # per shadow-cache bit k, the geometry key of the light with flag 1 + k
 
     @property
     def counts(self) -> dict[str, int]:
@@ -106,11 +107,35 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
             ci, co, hard = cone_cosines(x.inner_cone_deg, x.outer_cone_deg)
             cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if hard else 0.0))
         s["cone"] = cones
+    casting = ()
     if shadows:
-        d["L"][:, 3] = [1.0 if x.cast_shadows else 0.0 for x in dirs]
-        p["position"][:, 3] = [1.0 if x.cast_shadows else 0.0 for x in points]
-        s["position"][:, 3] = [1.0 if x.cast_shadows else 0.0 for x in spots]
-    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s)
+        # the flag of a casting light is 1 + its bit in the shadow cache (the lights' order);
+        # past CACHE_BITS lights, NO_CACHE_BIT: always traced
+        order = [x for x in lights if contributes(x) and getattr(x, "cast_shadows", False)]
+        bit = {id(x): k for k, x in enumerate(order)}
+
+        def flag(x) -> float:
+            if not x.cast_shadows:
+                return 0.0
+            k = bit[id(x)]
+            return 1.0 + k if k < CACHE_BITS else NO_CACHE_BIT
+
+        d["L"][:, 3] = [flag(x) for x in dirs]
+        p["position"][:, 3] = [flag(x) for x in points]
+        s["position"][:, 3] = [flag(x) for x in spots]
+        casting = tuple(shadow_key(x) for x in order[:CACHE_BITS])
+    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, casting=casting)
+
+
+CACHE_BITS = 32          # casting lights whose visibility the shadow cache keeps (one uint's bits)
+NO_CACHE_BIT = 1000.0    # the flag of a casting light past them
+
+
+def shadow_key(light) -> tuple:
+    """What a light's shadow rays depend on: its kind, place, direction and cone (the
+    occluder masks use the cone), not its colour, intensity or falloff."""
+    return (light.type, tuple(getattr(light, "position", ())), tuple(getattr(light, "direction", ())),
+            getattr(light, "inner_cone_deg", None), getattr(light, "outer_cone_deg", None))
 
 
 def casts_shadows(packed: PackedLights) -> bool:

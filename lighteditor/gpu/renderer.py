@@ -35,6 +35,8 @@ from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
+from .shadow_cache import UNIT as SHADOW_CACHE_UNIT
+from .shadow_cache import ShadowCache
 from .stats import Stats
 from .uploads import LightUploads
 
@@ -61,6 +63,8 @@ class Renderer:
         # re-culls nothing; still within the budget
         self.navigating = False
         self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
+        self.shadow_cache_on = True   # reuse last frame's shadow rays where nothing they depend on changed
+        self._shadow_cache = ShadowCache(ctx)
         self.visible: np.ndarray | None = None   # pieces in view at the last cull
         self._relighter = None
         self.lists: LightLists | None = None
@@ -173,7 +177,7 @@ class Renderer:
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
-                    vertex_kd: bool = False) -> moderngl.Program:
+                    vertex_kd: bool = False, shadow_cache: bool = False) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
@@ -182,7 +186,7 @@ class Renderer:
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
                int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
-               int(self.light_textures), int(vertex_kd))
+               int(self.light_textures), int(vertex_kd), int(shadows and shadow_cache))
         prog = self._programs.get(key)
         if prog is None:
             prog = phong_program(self.ctx, key)
@@ -224,8 +228,8 @@ class Renderer:
             return self._shown
         self._aspect = size[0] / size[1]
         packed = self._update(preset)
-        tex, _, fbo = self._radiance_target(size)
-        return self.draw_pass(preset, packed, size, fbo, tex, offset)
+        tex, depth, fbo = self._radiance_target(size)
+        return self.draw_pass(preset, packed, size, fbo, tex, offset, cache=depth if offset == (0.0, 0.0) else None)
 
     def draw_edit(self, preset: Preset, size: tuple[int, int], changed=None) -> moderngl.Texture:
         """The image after an edit, at pixel centres: with the culled and exact strategies
@@ -272,9 +276,11 @@ class Renderer:
         return False
 
     def draw_pass(self, preset: Preset, packed: PackedLights, size, fbo: moderngl.Framebuffer,
-                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False) -> moderngl.Texture:
+                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False, cache=None) -> moderngl.Texture:
         """Draw the scene with the lights last prepared (``packed``) into ``fbo`` (whose first
-        attachment is ``tex``); with ``gbuffer`` its next three take P, N and kd (relighting)."""
+        attachment is ``tex``); with ``gbuffer`` its next three take P, N and kd (relighting).
+        ``cache``: the depth buffer of ``fbo``, where the shadow cache may serve this pass
+        (gpu/shadow_cache.py)."""
         self._activate()
         self._aspect = size[0] / size[1]
         parts = self.scene_parts(preset)
@@ -282,6 +288,13 @@ class Renderer:
         built = shadows and parts.mesh is not None and parts.shadow_tex is None
         model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
         self.stats.shadow_builds += int(built)
+        # while navigating every frame has another view: nothing to reuse
+        cached = shadows and not gbuffer and cache is not None and self.shadow_cache_on and not self.navigating
+        if cached:
+            c = preset.camera
+            view = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), tuple(size), scene_key(preset),
+                    tuple(parts.origin))
+            fbo, vis_in, valid = self._shadow_cache.begin(size, tex, cache, view, packed.casting)
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
@@ -295,8 +308,12 @@ class Renderer:
             impostor = item.sphere is not None
             prog = ready.get(impostor)
             if prog is None:
-                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own)
+                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own, cached)
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
+                if cached:
+                    vis_in.use(SHADOW_CACHE_UNIT)
+                    set_uniform(prog, "u_vis_in", SHADOW_CACHE_UNIT)
+                    set_uniform(prog, "u_vis_valid", valid)
                 if own:
                     parts.texels.use(8)
                     set_uniform(prog, "u_texels", 8)
@@ -318,6 +335,8 @@ class Renderer:
             item.vao.render(prog)
         ctx.disable(moderngl.CULL_FACE)
         ctx.cull_face = "back"
+        if cached:
+            self._shadow_cache.end()
         self.stats.frames += 1
         self._shown, self._shown_scale = tex, 1.0
         return tex

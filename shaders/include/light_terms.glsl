@@ -44,6 +44,22 @@ vec3 light_vector(vec3 light_pos, vec3 P, vec3 N, out float d) {
 vec3 shadowed(vec3 c, float flag, float mask, vec3 P, vec3 L, float dist) {
 #if SHADOWS
     if (flag > 0.5 && max(max(c.r, c.g), c.b) > 0.0) {
+#if SHADOW_CACHE
+        int k = int(flag) - 1;               // flag = 1 + the light's bit in the shadow cache
+        if (k < 32) {
+            if (vis_hidden()) {
+                return c;
+            }
+            uint bit = 1u << uint(k);
+            bool known = (u_vis_valid & g_vis_in.x & bit) != 0u;
+            bool free = known ? (g_vis_in.y & bit) != 0u : visibility(P, L, dist, int(mask)) > 0.5;
+            g_vis_out.x |= bit;
+            if (free) {
+                g_vis_out.y |= bit;
+            }
+            return free ? c : vec3(0.0);
+        }
+#endif
         return c * visibility(P, L, dist, int(mask));
     }
 #endif

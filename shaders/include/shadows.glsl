@@ -14,6 +14,22 @@
 uniform int u_self;                    // occluder id of this draw (scenes.py)
 int g_self;                            // the shaded surface: its occluder id (u_self, or the G-buffer's)
 int g_face;                            // ... and its model face (gl_PrimitiveID), -1 elsewhere
+#if SHADOW_CACHE
+// The shadow cache (lighteditor/gpu/shadow_cache.py): per pixel, x: the casting lights whose
+// shadow ray the last frame traced here, y: those of them that were unblocked (bit k: the
+// light whose flag is 1 + k), z, w: the occluder id and model face + 2 of the fragment
+// that showed. u_vis_valid: the bits whose light is unchanged, 0 when the view changed.
+uniform usampler2D u_vis_in;
+uniform uint u_vis_valid;
+uvec4 g_vis_in = uvec4(0u);            // this pixel's texel from the last frame
+uvec2 g_vis_out = uvec2(0u);           // this fragment's traced and unblocked bits
+// In an unchanged view, a fragment that is not the one that showed here last frame is
+// hidden (the same view rasterises the same visible fragment): its colour will be
+// overwritten, so it traces nothing.
+bool vis_hidden() {
+    return u_vis_valid != 0u && (g_vis_in.z != uint(g_self + 2) || g_vis_in.w != uint(g_face + 2));
+}
+#endif
 uniform vec4 u_floor;                  // x: half size, y: height (origin-relative), z: id (-1: none)
 uniform int u_num_boxes;
 uniform vec4 u_box_lo[MAX_BOXES];      // xyz: corner, w: occluder id
