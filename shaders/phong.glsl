@@ -52,9 +52,6 @@ flat in ivec4 v_tex;
 flat in vec4 v_spec;
 #endif
 layout(location = 0) out vec4 f_color;
-#if SHADOWS && SHADOW_CACHE && !GBUFFER
-layout(location = 1) out uvec4 f_vis;     // the shadow cache's texel of this pixel (shadows.glsl)
-#endif
 #if GBUFFER
 // the deep framebuffer of incremental relighting (lighteditor/gpu/relight.py): what the
 // shading of one more light needs per pixel, exactly as this pass had it
@@ -128,7 +125,7 @@ void main() {
     N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
 #endif
 #if SHADOWS && SHADOW_CACHE && !GBUFFER
-    g_vis_in = texelFetch(u_vis_in, ivec2(gl_FragCoord.xy), 0);
+    vis_read();
 #endif
 #if HEATMAP
     f_color = vec4(light_count_heat(P), 1.0);
@@ -136,7 +133,7 @@ void main() {
     f_color = vec4(shade(P, N), 1.0);
 #endif
 #if SHADOWS && SHADOW_CACHE && !GBUFFER
-    f_vis = uvec4(g_vis_out, uint(g_self + 2), uint(g_face + 2));
+    f_color.a = vis_written();
 #endif
 #if GBUFFER
     f_pos = vec4(P, float(u_self) + 2.0);

@@ -127,7 +127,7 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
     return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, casting=casting)
 
 
-CACHE_BITS = 32          # casting lights whose visibility the shadow cache keeps (one uint's bits)
+CACHE_BITS = 8           # casting lights whose visibility the shadow cache keeps (gpu/shadow_cache.py)
 NO_CACHE_BIT = 1000.0    # the flag of a casting light past them
 
 

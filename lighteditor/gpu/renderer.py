@@ -228,8 +228,8 @@ class Renderer:
             return self._shown
         self._aspect = size[0] / size[1]
         packed = self._update(preset)
-        tex, depth, fbo = self._radiance_target(size)
-        return self.draw_pass(preset, packed, size, fbo, tex, offset, cache=depth if offset == (0.0, 0.0) else None)
+        tex, _, fbo = self._radiance_target(size)
+        return self.draw_pass(preset, packed, size, fbo, tex, offset, cache=offset == (0.0, 0.0))
 
     def draw_edit(self, preset: Preset, size: tuple[int, int], changed=None) -> moderngl.Texture:
         """The image after an edit, at pixel centres: with the culled and exact strategies
@@ -276,11 +276,10 @@ class Renderer:
         return False
 
     def draw_pass(self, preset: Preset, packed: PackedLights, size, fbo: moderngl.Framebuffer,
-                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False, cache=None) -> moderngl.Texture:
+                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False, cache: bool = False) -> moderngl.Texture:
         """Draw the scene with the lights last prepared (``packed``) into ``fbo`` (whose first
         attachment is ``tex``); with ``gbuffer`` its next three take P, N and kd (relighting).
-        ``cache``: the depth buffer of ``fbo``, where the shadow cache may serve this pass
-        (gpu/shadow_cache.py)."""
+        ``cache``: whether the shadow cache may serve this pass (gpu/shadow_cache.py)."""
         self._activate()
         self._aspect = size[0] / size[1]
         parts = self.scene_parts(preset)
@@ -289,12 +288,12 @@ class Renderer:
         model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
         self.stats.shadow_builds += int(built)
         # while navigating every frame has another view: nothing to reuse
-        cached = shadows and not gbuffer and cache is not None and self.shadow_cache_on and not self.navigating
+        cached = shadows and not gbuffer and cache and self.shadow_cache_on and not self.navigating
         if cached:
             c = preset.camera
             view = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), tuple(size), scene_key(preset),
                     tuple(parts.origin))
-            fbo, vis_in, valid = self._shadow_cache.begin(size, tex, cache, view, packed.casting)
+            vis_in, valid = self._shadow_cache.begin(size, view, packed.casting)
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
@@ -336,7 +335,7 @@ class Renderer:
         ctx.disable(moderngl.CULL_FACE)
         ctx.cull_face = "back"
         if cached:
-            self._shadow_cache.end()
+            self._shadow_cache.end(fbo)
         self.stats.frames += 1
         self._shown, self._shown_scale = tex, 1.0
         return tex

@@ -2,18 +2,19 @@
 view and casting lights' geometry are unchanged (a colour, intensity, falloff or material
 edit; another light moved) traces no ray it traced before.
 
-Per pixel an RGBA32UI texel: x, the casting lights whose ray the last frame traced there;
-y, those of them that were unblocked; z, w, which fragment showed there (its occluder id
-and model face). Bit k is the light packed with shadow flag 1 + k
-(gpu/packing.py: the casting lights in the preset's order, ``CACHE_BITS`` of them). A
-frame reads last frame's texels and writes its own into the other texture of a pair (the
-Phong pass's second target), so a bit is used only where it was traced, for a light whose
-``shadow_key`` (kind, position, direction, cone) and the view (camera, size, scene, origin)
-are what they were: the image is the one tracing every ray makes, bit for bit (tests
-compare). In an unchanged view the same fragment shows at each pixel, so a fragment that is
-not the one stored there is hidden: it traces nothing (its colour is overwritten by the
-depth test), and every ray the frame traces belongs to a fragment that shows. Only the pass at pixel centres without the deep
-framebuffer uses it (anti-aliasing's jittered passes and relighting trace as before)."""
+It rides in the alpha of the radiance target, which nothing else reads (an integer below
+2^24, exact in float32; shaders/include/shadows.glsl): per pixel, the casting lights whose
+ray was traced there, those of them that were unblocked, and a hash of the fragment that
+showed. Bit k is the light packed with shadow flag 1 + k (gpu/packing.py: the first
+``CACHE_BITS`` casting lights in the preset's order; the others are always traced). After a
+frame its radiance is copied here (one blit: a second render target costs llvmpipe far
+more); the next frame reads the copy. A bit is used only where it was traced, for a light
+whose ``shadow_key`` (kind, position, direction, cone) and the view (camera, size, scene,
+origin) are what they were, so the image is the one tracing every ray makes, bit for bit
+(tests compare through edits). In an unchanged view the same fragment shows at each
+pixel: a fragment whose hash is not the stored one is hidden and traces nothing. Only the
+pass at pixel centres without the deep framebuffer, at rest, uses it (anti-aliasing's
+jittered passes, relighting and navigation trace as before)."""
 
 from __future__ import annotations
 
@@ -29,34 +30,21 @@ UNIT = 9          # the texture unit of u_vis_in
 class ShadowCache:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._pair: list[moderngl.Texture] | None = None
-        self._fbos: dict = {}
-        self._read = 0                     # which of the pair holds the last frame's bits
+        self._copy: tuple | None = None       # (texture, framebuffer): last frame's radiance
         self._view = None
         self._keys: tuple = ()
         self.hits = 0                      # frames that used some bits (tests, benchmarks)
 
-    def _textures(self, size) -> list[moderngl.Texture]:
-        if self._pair is None or self._pair[0].size != tuple(size):
-            self.release()
-            self._pair = []
-            for _ in range(2):
-                t = self.ctx.texture(tuple(size), 4, dtype="u4")
-                t.filter = (moderngl.NEAREST, moderngl.NEAREST)
-                self._pair.append(t)
-            self._view, self._keys = None, ()
-        return self._pair
+    def begin(self, size, view, keys: tuple):
+        """(last frame's radiance, whose alpha holds the bits; the valid-bit mask) for a
+        frame of ``view`` with casting lights ``keys`` (by bit)."""
+        from .passes import float_texture
 
-    def begin(self, size, radiance: moderngl.Texture, depth, view, keys: tuple):
-        """(framebuffer to draw into: radiance + this frame's bits, last frame's bits, the
-        valid-bit mask) for a frame of ``view`` with casting lights ``keys`` (by bit)."""
-        pair = self._textures(size)
-        write = pair[1 - self._read]
-        key = (radiance.glo, write.glo)
-        fbo = self._fbos.get(key)
-        if fbo is None:
-            fbo = self.ctx.framebuffer(color_attachments=[radiance, write], depth_attachment=depth)
-            self._fbos[key] = fbo
+        if self._copy is None or self._copy[0].size != tuple(size):
+            self.release()
+            tex = float_texture(self.ctx, tuple(size))
+            self._copy = (tex, self.ctx.framebuffer(color_attachments=[tex]))
+            self._view, self._keys = None, ()
         valid = 0
         if view == self._view:
             for k, (old, new) in enumerate(zip(self._keys, keys[:CACHE_BITS])):
@@ -64,20 +52,18 @@ class ShadowCache:
                     valid |= 1 << k
         self.hits += int(valid != 0)
         self._pending = (view, tuple(keys))
-        return fbo, pair[self._read], valid
+        return self._copy[0], valid
 
-    def end(self) -> None:
-        """The frame was drawn: its bits are the last frame's now."""
-        self._read = 1 - self._read
+    def end(self, radiance_fbo: moderngl.Framebuffer) -> None:
+        """The frame was drawn: keep its radiance (and so its bits) for the next."""
+        self.ctx.copy_framebuffer(self._copy[1], radiance_fbo)
         self._view, self._keys = self._pending
 
     def forget(self) -> None:
         self._view, self._keys = None, ()
 
     def release(self) -> None:
-        for fbo in self._fbos.values():
-            fbo.release()
-        self._fbos = {}
-        for t in self._pair or []:
-            t.release()
-        self._pair = None
+        if self._copy is not None:
+            self._copy[1].release()
+            self._copy[0].release()
+        self._copy = None

@@ -46,7 +46,7 @@ vec3 shadowed(vec3 c, float flag, float mask, vec3 P, vec3 L, float dist) {
     if (flag > 0.5 && max(max(c.r, c.g), c.b) > 0.0) {
 #if SHADOW_CACHE
         int k = int(flag) - 1;               // flag = 1 + the light's bit in the shadow cache
-        if (k < 32) {
+        if (k < 8) {
             if (vis_hidden()) {
                 return c;
             }
