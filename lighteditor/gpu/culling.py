@@ -454,3 +454,16 @@ def cull_windowed(lights, pieces: Pieces) -> LightLists:
             keep &= _spot_bounds(pos, dirs, cones, pieces)[0] > 0
         keeps.append(keep.T)
     return LightLists(keeps[0], keeps[1])
+
+
+def many_lights(lights) -> bool:
+    """Enough enabled point and spot lights (``MIN_LIGHTS_TO_CULL``) for per-piece lists and
+    relighting to pay: with fewer, a whole frame costs about what one light over the whole
+    image does."""
+    n = 0
+    for x in lights:
+        if x.enabled and x.type in ("point", "spot"):
+            n += 1
+            if n >= MIN_LIGHTS_TO_CULL:
+                return True
+    return False

@@ -28,6 +28,7 @@ from .culling import (
     Culler,
     LightLists,
     cull_windowed,
+    many_lights,
     visible_pieces,
     window_ranges,
 )
@@ -35,7 +36,6 @@ from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
-from .shadow_cache import UNIT as SHADOW_CACHE_UNIT
 from .shadow_cache import ShadowCache
 from .stats import Stats
 from .uploads import LightUploads
@@ -255,25 +255,13 @@ class Renderer:
 
     def _relighter_for(self, preset: Preset):
         """The relighter, where relighting pays (culled or exact, no heat map, enough lights)."""
-        if not (self.strategy in ("culled", "exact") and not self.heatmap and self._many_lights(preset)):
+        if not (self.strategy in ("culled", "exact") and not self.heatmap and many_lights(preset.lights)):
             return None
         if self._relighter is None:
             from .relight import Relighter
 
             self._relighter = Relighter(self)
         return self._relighter
-
-    @staticmethod
-    def _many_lights(preset: Preset) -> bool:
-        """Enough point and spot lights for relighting to pay (as for culling): with fewer, a
-        whole frame costs about what one light over the whole image does."""
-        n = 0
-        for x in preset.lights:
-            if x.enabled and x.type in ("point", "spot"):
-                n += 1
-                if n >= MIN_LIGHTS_TO_CULL:
-                    return True
-        return False
 
     def draw_pass(self, preset: Preset, packed: PackedLights, size, fbo: moderngl.Framebuffer,
                   tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False, cache: bool = False) -> moderngl.Texture:
@@ -287,13 +275,9 @@ class Renderer:
         built = shadows and parts.mesh is not None and parts.shadow_tex is None
         model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
         self.stats.shadow_builds += int(built)
-        # while navigating every frame has another view: nothing to reuse
         cached = shadows and not gbuffer and cache and self.shadow_cache_on and not self.navigating
         if cached:
-            c = preset.camera
-            view = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), tuple(size), scene_key(preset),
-                    tuple(parts.origin))
-            vis_in, valid = self._shadow_cache.begin(size, view, packed.casting)
+            self._shadow_cache.begin(preset, size, parts.origin, packed.casting)
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
@@ -310,9 +294,7 @@ class Renderer:
                 prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own, cached)
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
                 if cached:
-                    vis_in.use(SHADOW_CACHE_UNIT)
-                    set_uniform(prog, "u_vis_in", SHADOW_CACHE_UNIT)
-                    set_uniform(prog, "u_vis_valid", valid)
+                    self._shadow_cache.bind(prog)
                 if own:
                     parts.texels.use(8)
                     set_uniform(prog, "u_texels", 8)

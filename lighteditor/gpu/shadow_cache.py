@@ -33,13 +33,18 @@ class ShadowCache:
         self._copy: tuple | None = None       # (texture, framebuffer): last frame's radiance
         self._view = None
         self._keys: tuple = ()
+        self._valid = 0
         self.hits = 0                      # frames that used some bits (tests, benchmarks)
 
-    def begin(self, size, view, keys: tuple):
-        """(last frame's radiance, whose alpha holds the bits; the valid-bit mask) for a
-        frame of ``view`` with casting lights ``keys`` (by bit)."""
+    def begin(self, preset, size, origin, keys: tuple) -> None:
+        """Ready a frame of ``preset`` at ``size`` (shaded relative to ``origin``) whose
+        casting lights have the shadow keys ``keys`` (by bit): which of last frame's bits hold."""
+        from .geometry import scene_key
         from .passes import float_texture
 
+        c = preset.camera
+        view = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), tuple(size), scene_key(preset),
+                tuple(origin))
         if self._copy is None or self._copy[0].size != tuple(size):
             self.release()
             tex = float_texture(self.ctx, tuple(size))
@@ -52,7 +57,15 @@ class ShadowCache:
                     valid |= 1 << k
         self.hits += int(valid != 0)
         self._pending = (view, tuple(keys))
-        return self._copy[0], valid
+        self._valid = valid
+
+    def bind(self, prog) -> None:
+        """Last frame's radiance and the valid bits, for the Phong program of this frame."""
+        from .programs import set_uniform
+
+        self._copy[0].use(UNIT)
+        set_uniform(prog, "u_vis_in", UNIT)
+        set_uniform(prog, "u_vis_valid", self._valid)
 
     def end(self, radiance_fbo: moderngl.Framebuffer) -> None:
         """The frame was drawn: keep its radiance (and so its bits) for the next."""
