@@ -65,11 +65,16 @@ def test_cached_frames_equal_traced_frames_through_edits(gl_ctx, name, tmp_path)
         traced.mark_dirty()
         a, b = cached.render_image(p, SIZE), traced.render_image(p, SIZE)
         assert np.array_equal(a, b), f"{name}: after {label}: {np.abs(a.astype(int) - b.astype(int)).max()} off"
-    assert cached._shadow_cache.hits >= 6 and traced._shadow_cache.hits == 0
+    # only a model's hierarchy is worth caching; the built-in scenes' analytic tests are cheaper
+    assert cached._shadow_cache.hits >= (6 if name == "model" else 0) and traced._shadow_cache.hits == 0
+    if name != "model":
+        assert cached._shadow_cache.hits == 0
 
 
 def test_a_resize_a_jitter_and_navigation_do_not_reuse(gl_ctx):
-    p = load(next(f for f in shipped_presets() if f.stem == "three_lights"))
+    from test_bench_scenes import model_scenes
+
+    p = model_scenes(600)[0]
     r = Renderer(gl_ctx)
     r.render_image(p, SIZE)
     r.render_image(p, (120, 80))

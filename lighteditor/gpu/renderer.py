@@ -275,7 +275,7 @@ class Renderer:
         built = shadows and parts.mesh is not None and parts.shadow_tex is None
         model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
         self.stats.shadow_builds += int(built)
-        cached = shadows and not gbuffer and cache and self.shadow_cache_on and not self.navigating
+        cached = model_bvh and not gbuffer and cache and self.shadow_cache_on and not self.navigating
         if cached:
             self._shadow_cache.begin(preset, size, parts.origin, packed.casting)
         fbo.use()

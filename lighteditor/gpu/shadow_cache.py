@@ -12,8 +12,9 @@ more); the next frame reads the copy. A bit is used only where it was traced, fo
 whose ``shadow_key`` (kind, position, direction, cone) and the view (camera, size, scene,
 origin) are what they were, so the image is the one tracing every ray makes, bit for bit
 (tests compare through edits). In an unchanged view the same fragment shows at each
-pixel: a fragment whose hash is not the stored one is hidden and traces nothing. Only the
-pass at pixel centres without the deep framebuffer, at rest, uses it (anti-aliasing's
+pixel: a fragment whose hash is not the stored one is hidden and traces nothing. Only a
+model's shadows use it (the built-in scenes' analytic tests cost less than keeping their
+results: measured), in the pass at pixel centres without the deep framebuffer, at rest (anti-aliasing's
 jittered passes, relighting and navigation trace as before)."""
 
 from __future__ import annotations

@@ -66,24 +66,43 @@ vec3 shadowed(vec3 c, float flag, float mask, vec3 P, vec3 L, float dist) {
     return c;
 }
 
-vec3 point_light(PointLight light, vec3 P, vec3 N, vec3 V) {
-    float d;
-    vec3 L = light_vector(light.position.xyz, P, N, d);
+// A point or spot light's unshadowed term at P, and its unit vector and distance.
+vec3 point_term(PointLight light, vec3 P, vec3 N, vec3 V, out vec3 L, out float d) {
+    L = light_vector(light.position.xyz, P, N, d);
     float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
-    return shadowed(direct_light(light.color.rgb * att, L, N, V), light.position.w, light.color.w, P, L, d);
+    return direct_light(light.color.rgb * att, L, N, V);
+}
+
+vec3 spot_term(SpotLight light, vec3 P, vec3 N, vec3 V, out vec3 L, out float d) {
+    L = light_vector(light.position.xyz, P, N, d);
+    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
+    float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
+    return direct_light(light.color.rgb * (att * spot), L, N, V);
+}
+
+vec3 point_light(PointLight light, vec3 P, vec3 N, vec3 V) {
+    vec3 L;
+    float d;
+    vec3 c = point_term(light, P, N, V, L, d);
+    return shadowed(c, light.position.w, light.color.w, P, L, d);
 }
 
 vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
+    vec3 L;
     float d;
-    vec3 L = light_vector(light.position.xyz, P, N, d);
-    float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
-    float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
-    return shadowed(direct_light(light.color.rgb * (att * spot), L, N, V), light.position.w, light.color.w,
-                    P, L, d);
+    vec3 c = spot_term(light, P, N, V, L, d);
+    return shadowed(c, light.position.w, light.color.w, P, L, d);
 }
+
+#if DIR_CAP > 0
+#define N_DIR u_num_dir
+#else
+#define N_DIR 0
+#endif
 
 // Sum of every light at origin-relative position P with unit normal N. With CULLED,
 // only the point and spot lights on this piece's lists (those that can matter here).
+#if !(SHADOWS && MODEL_BVH)
 vec3 shade(vec3 P, vec3 N) {
     vec3 to_eye = u_eye - P;
     float dist = length(to_eye);
@@ -122,6 +141,71 @@ vec3 shade(vec3 P, vec3 N) {
 #endif
     return c;
 }
+#else
+// With shadows through a model's hierarchy: one loop over the directional, then point, then spot lights (the order of the sum as
+// three loops above would have it), so that the shadow test, a large function, is inlined
+// once (a fifth less time on llvmpipe; without it, or with the built-in scenes' small
+// analytic tests, the three loops are faster).
+vec3 shade(vec3 P, vec3 N) {
+    vec3 to_eye = u_eye - P;
+    float dist = length(to_eye);
+    vec3 V = dist > 0.0 ? to_eye / dist : N;
+    vec3 c = u_ambient * g_kd;
+    int nd = N_DIR;
+#if CULLED
+    ivec4 lists = piece_lists(P);
+    int np = POINT_CAP > 0 ? lists.y : 0;
+    int ns = SPOT_CAP > 0 ? lists.w : 0;
+#else
+    int np = 0;
+    int ns = 0;
+#if POINT_CAP > 0
+    np = u_num_point;
+#endif
+#if SPOT_CAP > 0
+    ns = u_num_spot;
+#endif
+#endif
+    for (int j = 0; j < nd + np + ns; ++j) {
+        vec3 term = vec3(0.0);
+        vec3 L = N;
+        float d = 3.0e38;
+        vec4 flags = vec4(0.0);                  // x: the shadow flag, y: the occluder mask
+#if DIR_CAP > 0
+        if (j < nd) {
+            DirLight dl = get_dir(j);
+            L = dl.L.xyz;
+            term = direct_light(dl.color.rgb, L, N, V);
+            flags = vec4(dl.L.w, dl.color.w, 0.0, 0.0);
+        }
+#endif
+#if POINT_CAP > 0
+        if (j >= nd && j < nd + np) {
+#if CULLED
+            PointLight pl = get_point(light_index(lists.x + j - nd));
+#else
+            PointLight pl = get_point(j - nd);
+#endif
+            term = point_term(pl, P, N, V, L, d);
+            flags = vec4(pl.position.w, pl.color.w, 0.0, 0.0);
+        }
+#endif
+#if SPOT_CAP > 0
+        if (j >= nd + np) {
+#if CULLED
+            SpotLight sl = get_spot(light_index(lists.z + j - nd - np));
+#else
+            SpotLight sl = get_spot(j - nd - np);
+#endif
+            term = spot_term(sl, P, N, V, L, d);
+            flags = vec4(sl.position.w, sl.color.w, 0.0, 0.0);
+        }
+#endif
+        c += shadowed(term, flags.x, flags.y, P, L, d);
+    }
+    return c;
+}
+#endif
 
 #if CULLED
 // Heat map of the lights each piece still evaluates: blue (none) to red (all).
