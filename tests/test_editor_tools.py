@@ -340,6 +340,16 @@ def test_scaler_holds_the_budget_and_never_drops_when_it_fits():
     assert s.choose((800, 600)) == MIN_SCALE
 
 
+def _press_in_view_corner(ed) -> tuple[float, float]:
+    """Press the left button on empty viewport near its lower right corner (an orbit starts)."""
+    vx, vy, w, h = ed.viewport()
+    x, y = vx + w - 80, vy + h - 80
+    ed.on_mouse_move(x, y, 0, 0)
+    frames(ed)
+    ed.on_mouse_button(x, y, 1, True)
+    return x, y
+
+
 def test_orbit_draws_smaller_and_rest_is_the_exact_image(ed):
     st = ed.state
     s = st.settings
@@ -347,11 +357,7 @@ def test_orbit_draws_smaller_and_rest_is_the_exact_image(ed):
     s.frame_budget_ms, s.samples = 0.5, 1                     # every full frame is over budget
     s.gizmos.update({k: False for k in s.gizmos})
     try:
-        vx, vy, w, h = ed.viewport()
-        x, y = vx + w - 80, vy + h - 80
-        ed.on_mouse_move(x, y, 0, 0)
-        frames(ed)
-        ed.on_mouse_button(x, y, 1, True)
+        x, y = _press_in_view_corner(ed)
         frames(ed)
         scales = []
         for i in range(1, 6):
@@ -385,11 +391,7 @@ def test_a_budget_the_frames_fit_keeps_full_resolution(ed):
     st = ed.state
     st.settings.frame_budget_ms = 1e6
     try:
-        vx, vy, w, h = ed.viewport()
-        x, y = vx + w - 80, vy + h - 80
-        ed.on_mouse_move(x, y, 0, 0)
-        frames(ed)
-        ed.on_mouse_button(x, y, 1, True)
+        x, y = _press_in_view_corner(ed)
         for i in range(1, 4):
             ed.on_mouse_drag(x - 6 * i, y, -6, 0)
             frames(ed)

@@ -108,15 +108,20 @@ def _report(result: dict, image, last, samples: int, args) -> int:
     return 0
 
 
+def _preset_and_renderer(args, mode: str):
+    """The preset a ``mode`` run needs (one line when it is missing), its --out and
+    --out-preset folders checked before any frame, and the renderer."""
+    if args.preset is None:
+        raise CliError(f"bench {mode} needs a PRESET")
+    _check_outputs(args)
+    return load_preset(args.preset), renderer()
+
+
 def _bench_drag(args) -> int:
     from .. import bench
     from ..gpu.renderer import RenderError
 
-    if args.preset is None:
-        raise CliError("bench --drag needs a PRESET")
-    _check_outputs(args)
-    preset = load_preset(args.preset)
-    r = renderer()
+    preset, r = _preset_and_renderer(args, "--drag")
     r.strategy, r.budget = args.strategy, args.budget
     before = (r.stats.rebuilds, r.stats.relights, r.stats.relit_pixels)    # the renderer is shared
     try:
@@ -220,11 +225,7 @@ def _bench_orbit(args) -> int:
     from ..bench import orbit
     from ..gpu.renderer import RenderError
 
-    if args.preset is None:
-        raise CliError("bench --orbit needs a PRESET")
-    _check_outputs(args)
-    preset = load_preset(args.preset)
-    r = renderer()
+    preset, r = _preset_and_renderer(args, "--orbit")
     try:
         _, drag, _, _ = bench.run_drag(r, preset, args.size, args.frames)
         times, scales, rest, image, last = orbit.run_orbit(r, preset, args.size, args.frames, args.frame_budget)

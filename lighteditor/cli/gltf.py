@@ -9,9 +9,6 @@ from pathlib import Path
 
 from .common import CliError, load_preset
 
-GROUND_NOT_EXPORTED = "the ground under the model is not exported: it is not the model's geometry"
-
-
 def add_gltf_parsers(sub) -> None:
     g = sub.add_parser("export-gltf", help="write a preset's lights as glTF (KHR_lights_punctual)")
     g.add_argument("preset")
@@ -31,7 +28,7 @@ def add_gltf_parsers(sub) -> None:
 
 def export_gltf_command(args) -> int:
     from ..api import export_gltf
-    from ..io.gltf_lights import GltfError, export_report
+    from ..io.gltf_lights import GROUND_NOT_EXPORTED, GltfError, export_report
 
     preset = load_preset(args.preset)
     if args.in_place and not args.into:

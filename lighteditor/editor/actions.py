@@ -7,7 +7,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from ..io.gltf_lights import GltfError, export_lights, import_lights
+from ..io.gltf_lights import GROUND_NOT_EXPORTED, GltfError, export_lights, import_lights
 from ..io.models import MODEL_SUFFIXES
 
 __all__ = ["FileActions"]
@@ -138,8 +138,7 @@ class FileActions:
             return False
         p = self.state.preset
         self.state.message = f"exported the lights to {path}" + (
-            "\nthe ground under the model is not exported: it is not the model's geometry"
-            if p.scene == "model" and p.ground else "")
+            f"\n{GROUND_NOT_EXPORTED}" if p.scene == "model" and p.ground else "")
         return True
 
     def request_quit(self) -> None:

@@ -73,9 +73,6 @@ class ShadowCache:
         self.ctx.copy_framebuffer(self._copy[1], radiance_fbo)
         self._view, self._keys = self._pending
 
-    def forget(self) -> None:
-        self._view, self._keys = None, ()
-
     def release(self) -> None:
         if self._copy is not None:
             self._copy[1].release()

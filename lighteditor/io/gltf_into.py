@@ -23,10 +23,8 @@ from pathlib import Path
 
 from ..scene.lights import AmbientLight, Light
 from ..scene.presets import _light_dict
-from .gltf_check import CHUNK_JSON, GLB_MAGIC, GltfStructureError, check_document, read_document
-from .gltf_lights import EXT, GltfError, export_fits, export_report, to_gltf
-from .models import MAX_BYTES
-from .reads import read_or_fail
+from .gltf_check import CHUNK_JSON, GLB_MAGIC
+from .gltf_lights import EXT, GltfError, export_fits, export_report, read_gltf, to_gltf
 from .writes import WriteError, atomic_write
 
 __all__ = ["replace_lights", "write_lights_into"]
@@ -161,13 +159,7 @@ def write_lights_into(lights: list[Light], src: str | os.PathLike, dst: str | os
     same = d.exists() and s.exists() and os.path.samefile(s, d)
     if same and not in_place:
         raise GltfError(f"{d}: is the input file itself: give --in-place to replace it, or another -o")
-    data = read_or_fail(s, MAX_BYTES, "glTF file", GltfError, "glTF file")
-    binary = s.suffix.lower() == ".glb" or data[:4] == GLB_MAGIC
-    try:
-        doc = read_document(data, binary)
-        check_document(doc)
-    except GltfStructureError as e:
-        raise GltfError(f"{s}: not a readable glTF file: {e}") from None
+    data, binary, doc = read_gltf(s)
     uris = _relative_uris(doc)
     if uris and d.resolve().parent != s.resolve().parent:
         raise GltfError(f"{d}: {s.name} refers to {uris[0]!r} by a relative path: write the copy into "

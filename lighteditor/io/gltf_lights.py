@@ -170,6 +170,9 @@ def export_lights(lights: list[Light], path: str | os.PathLike) -> Path:
     return p
 
 
+GROUND_NOT_EXPORTED = "the ground under the model is not exported: it is not the model's geometry"
+
+
 # ---- import ---------------------------------------------------------------------------------
 def nearest_ogre(range_: float | None):
     """The Ogre row whose distance is nearest to ``range_`` (log scale); None: the longest."""
@@ -185,17 +188,27 @@ def _number(d: dict, key: str, path: str, default: float) -> float:
     return float(v)
 
 
+def read_gltf(path: str | os.PathLike) -> tuple[bytes, bool, dict]:
+    """(the file's bytes, whether it is binary, its checked JSON document) of a .gltf or
+    .glb file; GltfError naming the file when it cannot be read (what every reader of a
+    user's glTF here calls first: lights, a scene whole, lights written back)."""
+    p = Path(path)
+    data = read_or_fail(p, MAX_BYTES, "glTF file", GltfError, "glTF file")
+    binary = p.suffix.lower() == ".glb" or data[:4] == b"glTF"
+    try:
+        doc = read_document(data, binary)
+        check_document(doc)
+    except GltfStructureError as e:
+        raise GltfError(f"{p}: not a readable glTF file: {e}") from None
+    return data, binary, doc
+
+
 def import_lights(path: str | os.PathLike) -> tuple[list[Light], list[str]]:
     """Lights of a .gltf or .glb file, and messages about mappings and skipped content."""
     from pygltflib import GLTF2
 
     p = Path(path)
-    data = read_or_fail(p, MAX_BYTES, "glTF file", GltfError, "glTF file")
-    binary = p.suffix.lower() == ".glb" or data[:4] == b"glTF"
-    try:
-        check_document(read_document(data, binary))      # before pygltflib walks it
-    except GltfStructureError as e:
-        raise GltfError(f"{p}: not a readable glTF file: {e}") from None
+    data, binary, _ = read_gltf(p)                       # checked before pygltflib walks it
     try:
         g = GLTF2.load_from_bytes(data) if binary else GLTF2.gltf_from_json(data.decode("utf-8-sig"))
     except Exception as e:  # noqa: BLE001 - pygltflib raises many kinds for bad files

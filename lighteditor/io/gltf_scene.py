@@ -19,27 +19,14 @@ import numpy as np
 from ..scene import camera as cam
 from ..scene.exposure import MID_GREY, exposure_for
 from ..scene.lights import Camera, Material, Preset
-from .gltf_check import GltfStructureError, check_document, read_document
-from .gltf_lights import GltfError, import_lights
+from .gltf_lights import GltfError, import_lights, read_gltf
 from .gltf_mesh import scene_nodes
-from .models import MAX_BYTES, ModelError, load_mesh
-from .reads import read_or_fail
+from .models import ModelError, load_mesh
 
 __all__ = ["file_camera", "open_scene"]
 
 CLIPS_BELOW = math.log2(MID_GREY)   # an EV below this: the brightest contribution is over 1
 FAR_BEYOND = 10.0      # an infinite far plane: this many times the farthest corner of the model
-
-
-def read_doc(path: Path) -> dict:
-    data = read_or_fail(path, MAX_BYTES, "glTF file", GltfError, "glTF file")
-    binary = path.suffix.lower() == ".glb" or data[:4] == b"glTF"
-    try:
-        doc = read_document(data, binary)
-        check_document(doc)
-    except GltfStructureError as e:
-        raise GltfError(f"{path}: not a readable glTF file: {e}") from None
-    return doc
 
 
 def _unit(v) -> np.ndarray:
@@ -123,7 +110,7 @@ def open_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[Pres
     p = Path(path).resolve()
     if p.suffix.lower() not in (".gltf", ".glb"):
         raise GltfError(f"{p}: not a glTF scene (.gltf or .glb)")
-    doc = read_doc(p)
+    _, _, doc = read_gltf(p)
     try:
         mesh = load_mesh(p)
     except ModelError as e:

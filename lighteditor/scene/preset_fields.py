@@ -56,6 +56,17 @@ def _is_number(v: Any) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def _finite_number(v: Any, p: str) -> float:
+    """``v`` as a float: a JSON number, finite, at most LARGEST in size (else _Invalid at ``p``)."""
+    if not _is_number(v):
+        raise _Invalid(p, f"must be a number, got {_kind(v)}")
+    if not _finite(v):
+        raise _Invalid(p, f"must be a finite number, got {v}")
+    if abs(v) > LARGEST:
+        raise _Invalid(p, f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {_big(v)}")
+    return float(v)
+
+
 def _number(obj: dict, key: str, path: str, *, default: Any = None, minimum: float | None = None,
             exclusive_min: bool = False, maximum: float | None = None) -> float:
     p = _join(path, key)
@@ -63,14 +74,7 @@ def _number(obj: dict, key: str, path: str, *, default: Any = None, minimum: flo
         if default is None:
             raise _Invalid(p, "missing")
         return default
-    v = obj[key]
-    if not _is_number(v):
-        raise _Invalid(p, f"must be a number, got {_kind(v)}")
-    if not _finite(v):
-        raise _Invalid(p, f"must be a finite number, got {v}")
-    if abs(v) > LARGEST:
-        raise _Invalid(p, f"must be at most {LARGEST:g} in size (the GPU computes in float32), got {_big(v)}")
-    v = float(v)
+    v = _finite_number(obj[key], p)
     if minimum is not None:
         if exclusive_min and v <= minimum:
             raise _Invalid(p, f"must be > {_fmt(minimum)}")
@@ -108,16 +112,10 @@ def _vec3(obj: dict, key: str, path: str, *, default: Any = None, non_negative: 
         raise _Invalid(p, f"must have 3 components, got {len(v)}")
     out = []
     for i, c in enumerate(v):
-        if not _is_number(c):
-            raise _Invalid(_join(p, i), f"must be a number, got {_kind(c)}")
-        if not _finite(c):
-            raise _Invalid(_join(p, i), f"must be a finite number, got {c}")
-        if abs(c) > LARGEST:
-            raise _Invalid(_join(p, i), f"must be at most {LARGEST:g} in size (the GPU computes in float32), "
-                                        f"got {_big(c)}")
-        if non_negative and c < 0:
+        x = _finite_number(c, _join(p, i))
+        if non_negative and x < 0:
             raise _Invalid(_join(p, i), "must be >= 0")
-        out.append(float(c))
+        out.append(x)
     if non_zero and math.sqrt(sum(c * c for c in out)) < 1e-12:
         raise _Invalid(p, "must not be a zero-length vector")
     return (out[0], out[1], out[2])
