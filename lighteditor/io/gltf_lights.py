@@ -203,12 +203,13 @@ def read_gltf(path: str | os.PathLike) -> tuple[bytes, bool, dict]:
     return data, binary, doc
 
 
-def import_lights(path: str | os.PathLike) -> tuple[list[Light], list[str]]:
-    """Lights of a .gltf or .glb file, and messages about mappings and skipped content."""
+def import_lights(path: str | os.PathLike, read: tuple | None = None) -> tuple[list[Light], list[str]]:
+    """Lights of a .gltf or .glb file, and messages about mappings and skipped content.
+    ``read``: what :func:`read_gltf` gave for it already (not read again)."""
     from pygltflib import GLTF2
 
     p = Path(path)
-    data, binary, _ = read_gltf(p)                       # checked before pygltflib walks it
+    data, binary, _ = read if read is not None else read_gltf(p)     # checked before pygltflib walks it
     try:
         g = GLTF2.load_from_bytes(data) if binary else GLTF2.gltf_from_json(data.decode("utf-8-sig"))
     except Exception as e:  # noqa: BLE001 - pygltflib raises many kinds for bad files

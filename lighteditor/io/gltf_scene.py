@@ -110,7 +110,8 @@ def open_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[Pres
     p = Path(path).resolve()
     if p.suffix.lower() not in (".gltf", ".glb"):
         raise GltfError(f"{p}: not a glTF scene (.gltf or .glb)")
-    _, _, doc = read_gltf(p)
+    read = read_gltf(p)
+    doc = read[2]
     try:
         mesh = load_mesh(p)
     except ModelError as e:
@@ -129,7 +130,7 @@ def open_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[Pres
     if "KHR_lights_punctual" in (doc.get("extensionsUsed") or []) or (doc.get("extensions") or {}).get(
             "KHR_lights_punctual"):
         try:
-            preset.lights, light_msgs = import_lights(p)
+            preset.lights, light_msgs = import_lights(p, read)
         except GltfError as e:              # the extension is there, no light of it usable
             light_msgs = [str(e)]
         msgs += light_msgs
