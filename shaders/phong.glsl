@@ -3,6 +3,9 @@
 // float target. Positions are relative to the shading origin (lighteditor/scene/camera.py).
 // With IMPOSTOR the draw is a sphere's bounding box (back faces), and each fragment
 // ray-casts the exact sphere: its point, normal and depth (lighteditor/scene/builtin.py).
+// A model's shadows in three passes (lighteditor/gpu/shadow_cache.py): ID_PASS writes which
+// fragment shows at each pixel, VIS_PASS traces the shadow rays of that fragment only,
+// SHADOW_BITS shades it reading their answers (no ray code in the shading program).
 
 #if defined VERTEX_SHADER
 in vec3 in_position;
@@ -13,6 +16,7 @@ uniform mat3 u_normal_matrix;
 uniform vec2 u_jitter;      // sub-pixel offset of this sample, in clip units (anti-aliasing)
 out vec3 v_pos;
 out vec3 v_normal;
+invariant gl_Position;      // the three passes of a model's shadows compare depths: equal
 #if VERTEX_KD
 in vec3 in_kd;              // the mesh's base colour factor (linear)
 in vec2 in_uv;
@@ -51,7 +55,30 @@ in vec2 v_uv;
 flat in ivec4 v_tex;
 flat in vec4 v_spec;
 #endif
+#if ID_PASS
+uniform uint u_item;        // this draw: its item + 1
+layout(location = 0) out uvec2 f_id;
+void main() {
+    f_id = uvec2(u_item, uint(gl_PrimitiveID));
+}
+#else
+#if SHADOW_BITS || VIS_PASS
+uniform usampler2D u_ids;   // the id pass: (item + 1, primitive) of the fragment that shows
+uniform uint u_item;
+uniform usampler2D u_vis;   // per pixel: bits of the casting lights traced there, and those unblocked
+// Whether this fragment is the one the id pass kept (the first drawn of the nearest: as a
+// plain depth test keeps); the depth test (equal) has already dropped the farther ones.
+bool shown() {
+    uvec2 id = texelFetch(u_ids, ivec2(gl_FragCoord.xy), 0).xy;
+    return id.x == u_item && id.y == uint(gl_PrimitiveID);
+}
+#endif
+#if VIS_PASS
+uniform uint u_vis_valid;   // bits of the lights whose rays are unchanged since u_vis was written
+layout(location = 0) out uvec2 f_vis;
+#else
 layout(location = 0) out vec4 f_color;
+#endif
 #if GBUFFER
 // the deep framebuffer of incremental relighting (lighteditor/gpu/relight.py): what the
 // shading of one more light needs per pixel, exactly as this pass had it
@@ -96,7 +123,31 @@ bool sphere_hit(out vec3 P, out vec3 N) {
 }
 #endif
 
+#if VIS_PASS
+// The shadow rays of the fragment that shows, for the casting lights with a bit (flag 1 + k)
+// among those this pixel evaluates, where the shading will ask (N.L > 0, inside the cone);
+// bits traced before for an unchanged light are kept.
 void main() {
+    if (!shown()) {
+        discard;
+    }
+    vec3 P = v_pos;
+    float n = length(v_normal);
+    vec3 N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
+    g_self = u_self;
+    g_face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
+    uvec2 vis = texelFetch(u_vis, ivec2(gl_FragCoord.xy), 0).xy & uvec2(u_vis_valid);
+    vis_trace_all(P, N, vis);
+    f_vis = vis;
+}
+#else
+void main() {
+#if SHADOW_BITS
+    if (!shown()) {
+        discard;
+    }
+    g_vis_free = texelFetch(u_vis, ivec2(gl_FragCoord.xy), 0).y;
+#endif
     vec3 P = v_pos;
     vec3 N;
 #if VERTEX_KD
@@ -107,10 +158,10 @@ void main() {
     g_ks = u_ks;
     g_shininess = u_shininess;
 #endif
-#if SHADOWS || GBUFFER
+#if (SHADOWS && !SHADOW_BITS) || GBUFFER
     int face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
 #endif
-#if SHADOWS
+#if SHADOWS && !SHADOW_BITS
     g_self = u_self;
     g_face = face;
 #endif
@@ -124,16 +175,10 @@ void main() {
     float n = length(v_normal);
     N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
 #endif
-#if SHADOWS && SHADOW_CACHE && !GBUFFER
-    vis_read();
-#endif
 #if HEATMAP
     f_color = vec4(light_count_heat(P), 1.0);
 #else
     f_color = vec4(shade(P, N), 1.0);
-#endif
-#if SHADOWS && SHADOW_CACHE && !GBUFFER
-    f_color.a = vis_written();
 #endif
 #if GBUFFER
     f_pos = vec4(P, float(u_self) + 2.0);
@@ -144,4 +189,6 @@ void main() {
 #endif
 #endif
 }
+#endif
+#endif
 #endif

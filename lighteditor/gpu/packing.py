@@ -57,6 +57,7 @@ class PackedLights:
     point: np.ndarray
     spot: np.ndarray
     casting: tuple = ()          # per shadow-cache bit k, the geometry key of the light with flag 1 + k
+    all_cached: bool = True      # every casting light has a bit (at most CACHE_BITS of them)
 
     @property
     def counts(self) -> dict[str, int]:
@@ -108,6 +109,7 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
             cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if hard else 0.0))
         s["cone"] = cones
     casting = ()
+    all_cached = True
     if shadows:
         # the flag of a casting light is 1 + its bit in the shadow cache (the lights' order);
         # past CACHE_BITS lights, NO_CACHE_BIT: always traced
@@ -124,10 +126,12 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
         p["position"][:, 3] = [flag(x) for x in points]
         s["position"][:, 3] = [flag(x) for x in spots]
         casting = tuple(shadow_key(x) for x in order[:CACHE_BITS])
-    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, casting=casting)
+        all_cached = len(order) <= CACHE_BITS
+    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, casting=casting,
+                        all_cached=all_cached)
 
 
-CACHE_BITS = 8           # casting lights whose visibility the shadow cache keeps (gpu/shadow_cache.py)
+CACHE_BITS = 32          # casting lights whose visibility the shadow cache keeps (gpu/shadow_cache.py)
 NO_CACHE_BIT = 1000.0    # the flag of a casting light past them
 
 

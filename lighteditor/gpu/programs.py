@@ -26,7 +26,7 @@ _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 
 # phong.glsl's switches, in the order of a program key after its three light capacities
 PHONG_FLAGS = ("CULLED", "WINDOWED", "HEATMAP", "SHADOWS", "MODEL_BVH", "IMPOSTOR", "GBUFFER",
-               "LIGHT_TEXTURES", "VERTEX_KD", "SHADOW_CACHE")
+               "LIGHT_TEXTURES", "VERTEX_KD", "SHADOW_PASS")
 
 
 def shader_source(name: str, defines: dict[str, int] | None = None) -> str:
@@ -64,6 +64,9 @@ def phong_program(ctx: moderngl.Context, key: tuple[int, ...]) -> moderngl.Progr
     its light blocks bound to 0, 1, 2."""
     defines = {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2]}
     defines.update(zip(PHONG_FLAGS, key[3:]))
+    shadow_pass = defines.pop("SHADOW_PASS")     # gpu/shadow_cache.py: 1 shade from bits, 2 ids, 3 rays
+    defines.update({"SHADOW_BITS": int(shadow_pass == 1), "ID_PASS": int(shadow_pass == 2),
+                    "VIS_PASS": int(shadow_pass == 3)})
     defines.update({"MODEL_ID": MODEL_ID, "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT,
                     "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT})
     prog = make_program(ctx, "phong.glsl", defines)

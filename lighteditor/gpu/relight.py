@@ -397,7 +397,7 @@ class Relighter:
             defines = {"DIR_CAP": int(kind == "directional"), "POINT_CAP": int(kind == "point"),
                        "SPOT_CAP": int(kind == "spot"), "CULLED": 0, "WINDOWED": 0, "HEATMAP": 0,
                        "SHADOWS": int(shadows), "MODEL_BVH": model_bvh, "IMPOSTOR": 0, "GBUFFER": 0,
-                       "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "SHADOW_CACHE": 0, "MODEL_ID": MODEL_ID,
+                       "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "SHADOW_BITS": 0, "ID_PASS": 0, "VIS_PASS": 0, "MODEL_ID": MODEL_ID,
                        "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT}
             prog = make_program(self.ctx, "relight.glsl", defines)
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):

@@ -36,7 +36,7 @@ from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
-from .shadow_cache import ShadowCache
+from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
 from .uploads import LightUploads
 
@@ -177,16 +177,16 @@ class Renderer:
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
-                    vertex_kd: bool = False, shadow_cache: bool = False) -> moderngl.Program:
+                    vertex_kd: bool = False, shadow_pass: int = 0) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
-        model's own colours."""
+        model's own colours, ``shadow_pass`` one of the shadow cache's passes (0: none)."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
                int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
-               int(self.light_textures), int(vertex_kd), int(shadows and shadow_cache))
+               int(self.light_textures), int(vertex_kd), shadow_pass)
         prog = self._programs.get(key)
         if prog is None:
             prog = phong_program(self.ctx, key)
@@ -275,25 +275,30 @@ class Renderer:
         built = shadows and parts.mesh is not None and parts.shadow_tex is None
         model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
         self.stats.shadow_builds += int(built)
-        cached = model_bvh and not gbuffer and cache and self.shadow_cache_on and not self.navigating
-        if cached:
-            self._shadow_cache.begin(preset, size, parts.origin, packed.casting)
+        # a model's shadows from the shadow cache's bits (gpu/shadow_cache.py): no rays here
+        bits = (model_bvh and not gbuffer and cache and self.shadow_cache_on and not self.navigating
+                and ShadowCache.usable(parts, packed))
+        ctx = self.ctx
+        if bits:
+            fbo = self._shadow_cache.shading_target(self, preset, packed, parts, size, tex)
+            model_bvh = 0
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
-        ctx = self.ctx
         ctx.enable_only(moderngl.DEPTH_TEST)
+        ctx.depth_func = "==" if bits else "<"
         jitter = (-2.0 * offset[0] / size[0], 2.0 * offset[1] / size[1])
         ready: dict[bool, moderngl.Program] = {}
         culled = self.uses_lists(packed.counts)
         own = vertex_kd(preset, parts)
-        for item, piece, (model_rel, normal) in zip(parts.items, parts.piece_of, parts.matrices()):
+        for i, (item, piece, mats) in enumerate(zip(parts.items, parts.piece_of, parts.matrices())):
             impostor = item.sphere is not None
             prog = ready.get(impostor)
             if prog is None:
-                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own, cached)
+                prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own,
+                                        SHADE_PASS if bits else 0)
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
-                if cached:
+                if bits:
                     self._shadow_cache.bind(prog)
                 if own:
                     parts.texels.use(8)
@@ -305,22 +310,33 @@ class Renderer:
                     ctx.cull_face = "front"
                 else:
                     ctx.disable(moderngl.CULL_FACE)
-            if culled:
-                set_uniform(prog, "u_piece", piece)
-            set_uniform(prog, "u_self", item.occluder)
             if impostor:
                 c = np.asarray(item.sphere[0], dtype=np.float64) - np.asarray(parts.origin, dtype=np.float64)
                 set_uniform(prog, "u_sphere", (float(c[0]), float(c[1]), float(c[2]), float(item.sphere[1])))
-            set_bytes(prog, "u_model_rel", model_rel)
-            set_bytes(prog, "u_normal_matrix", normal)
-            item.vao.render(prog)
+            self._draw_item(prog, i, item, piece, mats, culled)
         ctx.disable(moderngl.CULL_FACE)
         ctx.cull_face = "back"
-        if cached:
-            self._shadow_cache.end(fbo)
+        ctx.depth_func = "<"
         self.stats.frames += 1
         self._shown, self._shown_scale = tex, 1.0
         return tex
+
+    @staticmethod
+    def _draw_item(prog, i: int, item, piece: int, mats, culled: bool) -> None:
+        """Item ``i``'s draw: its piece, occluder id, id (the shadow cache's, i + 1), matrices."""
+        if culled:
+            set_uniform(prog, "u_piece", piece)
+        set_uniform(prog, "u_self", item.occluder)
+        set_uniform(prog, "u_item", i + 1)
+        set_bytes(prog, "u_model_rel", mats[0])
+        set_bytes(prog, "u_normal_matrix", mats[1])
+        item.vao.render(prog)
+
+    def draw_items(self, prog, parts: SceneParts, culled: bool) -> None:
+        """Every item of ``parts`` with ``prog`` (no impostors: the shadow cache's passes)."""
+        self.ctx.disable(moderngl.CULL_FACE)
+        for i, (item, piece, mats) in enumerate(zip(parts.items, parts.piece_of, parts.matrices())):
+            self._draw_item(prog, i, item, piece, mats, culled)
 
     def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
                     shadows: bool) -> None:

@@ -1,80 +1,182 @@
-"""The shadow cache: what each pixel's shadow rays found last frame, so that a frame whose
-view and casting lights' geometry are unchanged (a colour, intensity, falloff or material
-edit; another light moved) traces no ray it traced before.
+"""A model's shadow rays in their own pass, kept while nothing they depend on changes.
 
-It rides in the alpha of the radiance target, which nothing else reads (an integer below
-2^24, exact in float32; shaders/include/shadows.glsl): per pixel, the casting lights whose
-ray was traced there, those of them that were unblocked, and a hash of the fragment that
-showed. Bit k is the light packed with shadow flag 1 + k (gpu/packing.py: the first
-``CACHE_BITS`` casting lights in the preset's order; the others are always traced). After a
-frame its radiance is copied here (one blit: a second render target costs llvmpipe far
-more); the next frame reads the copy. A bit is used only where it was traced, for a light
-whose ``shadow_key`` (kind, position, direction, cone) and the view (camera, size, scene,
-origin) are what they were, so the image is the one tracing every ray makes, bit for bit
-(tests compare through edits). In an unchanged view the same fragment shows at each
-pixel: a fragment whose hash is not the stored one is hidden and traces nothing. Only a
-model's shadows use it (the built-in scenes' analytic tests cost less than keeping their
-results: measured), in the pass at pixel centres without the deep framebuffer, at rest (anti-aliasing's
-jittered passes, relighting and navigation trace as before)."""
+With a model's hierarchy the shadow test is a large function; compiled into the Phong
+program it costs llvmpipe about three times a shadowless frame even where no ray is
+traced (measured). So a frame at pixel centres draws three passes instead
+(shaders/phong.glsl):
+
+1. the **id pass** (only when the view changed): depth test as the plain pass, writing per
+   pixel which fragment shows, (item + 1, primitive), into an RG32UI target;
+2. the **vis pass**: for the fragment that shows (depth equal and its id), the shadow ray of
+   each casting light that pixel evaluates and has not traced yet, into an RG32UI target
+   (bit k of x: the light with shadow flag 1 + k was traced here; of y: it is unblocked);
+   bits traced before for a light whose ``shadow_key`` (kind, position, direction, cone) is
+   unchanged are kept. Skipped when no piece evaluates a casting light it has not traced;
+3. the **shading pass**: the plain Phong pass of the fragment that shows, reading its bits
+   instead of tracing (no ray code in that program).
+
+The image is the one the traced pass makes, bit for bit (same positions and normals, the
+same fragment kept, the same rays: tests compare through edits). Used where the model's
+hierarchy casts, for at most ``CACHE_BITS`` casting lights, without impostors; relighting's
+deep framebuffer and anti-aliasing's jittered passes trace in the Phong pass as before.
+"""
 
 from __future__ import annotations
 
 import moderngl
+import numpy as np
 
 from .packing import CACHE_BITS
 
-__all__ = ["ShadowCache"]
+__all__ = ["ID_PASS", "SHADE_PASS", "ShadowCache", "VIS_PASS"]
 
-UNIT = 9          # the texture unit of u_vis_in
+SHADE_PASS, ID_PASS, VIS_PASS = 1, 2, 3     # phong.glsl's SHADOW_PASS (programs.py)
+IDS_UNIT, VIS_UNIT = 10, 11                  # texture units of u_ids and u_vis
+
+
+def _light_bits(flags: np.ndarray) -> np.ndarray:
+    """Per packed light, its bit (flag 1 + k: 1 << k), 0 where it casts none or has no bit."""
+    f = np.rint(np.asarray(flags, dtype=np.float64)).astype(np.int64)
+    ok = (f >= 1) & (f <= CACHE_BITS)
+    return np.where(ok, np.left_shift(1, np.clip(f - 1, 0, 31)), 0).astype(np.uint64)
+
+
+def needed_bits(packed, lists, pieces: int) -> np.ndarray:
+    """Per piece, the bits of the casting lights its pixels evaluate (uint64, (pieces,))."""
+    dirs = int(np.bitwise_or.reduce(_light_bits(packed.directional["L"][:, 3]), initial=0))
+    pb = _light_bits(packed.point["position"][:, 3])
+    sb = _light_bits(packed.spot["position"][:, 3])
+    if lists is None:
+        every = dirs | int(np.bitwise_or.reduce(pb, initial=0)) | int(np.bitwise_or.reduce(sb, initial=0))
+        return np.full(pieces, every, np.uint64)
+    out = np.full(len(lists.keep_point), dirs, np.uint64)
+    for keep, bits in ((lists.keep_point, pb), (lists.keep_spot, sb)):
+        if keep.shape[1] and bits.any():
+            out |= np.bitwise_or.reduce(np.where(keep, bits[None, :], np.uint64(0)), axis=1)
+    return out
 
 
 class ShadowCache:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._copy: tuple | None = None       # (texture, framebuffer): last frame's radiance
+        self._size: tuple[int, int] | None = None
+        self._depth = None
+        self._ids = None            # (texture, framebuffer)
+        self._vis: list = []        # two (texture, framebuffer), read one, write the other
+        self._shade: dict = {}      # radiance texture's glo -> framebuffer with our depth
         self._view = None
         self._keys: tuple = ()
-        self._valid = 0
-        self.hits = 0                      # frames that used some bits (tests, benchmarks)
+        self._covered: np.ndarray | None = None    # per piece, bits traced at all its pixels
+        self.hits = 0               # frames whose rays were all known (no vis pass)
+        self.traces = 0             # vis passes drawn
 
-    def begin(self, preset, size, origin, keys: tuple) -> None:
-        """Ready a frame of ``preset`` at ``size`` (shaded relative to ``origin``) whose
-        casting lights have the shadow keys ``keys`` (by bit): which of last frame's bits hold."""
+    @staticmethod
+    def usable(parts, packed) -> bool:
+        """Whether a frame of ``parts`` with ``packed`` lights can shade from bits."""
+        return (0 < len(packed.casting) <= CACHE_BITS and packed.all_cached
+                and all(item.sphere is None for item in parts.items))
+
+    def _targets(self, size: tuple[int, int]) -> None:
+        if self._size == size:
+            return
+        self.release()
+        ctx = self.ctx
+        self._depth = ctx.depth_renderbuffer(size)
+        ids = ctx.texture(size, 2, dtype="u4")
+        self._ids = (ids, ctx.framebuffer(color_attachments=[ids], depth_attachment=self._depth))
+        for _ in range(2):
+            tex = ctx.texture(size, 2, dtype="u4")
+            fbo = ctx.framebuffer(color_attachments=[tex], depth_attachment=self._depth)
+            fbo.depth_mask = False
+            self._vis.append((tex, fbo))
+        self._size = size
+        self._view = None
+
+    def shading_target(self, renderer, preset, packed, parts, size, radiance: moderngl.Texture):
+        """Run the id and vis passes this frame needs; returns the framebuffer the shading
+        pass draws into (``radiance`` with the id pass's depth, tested for equality)."""
         from .geometry import scene_key
-        from .passes import float_texture
 
+        size = tuple(size)
+        self._targets(size)
         c = preset.camera
-        view = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), tuple(size), scene_key(preset),
-                tuple(origin))
-        if self._copy is None or self._copy[0].size != tuple(size):
-            self.release()
-            tex = float_texture(self.ctx, tuple(size))
-            self._copy = (tex, self.ctx.framebuffer(color_attachments=[tex]))
-            self._view, self._keys = None, ()
+        view = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), size, scene_key(preset),
+                tuple(parts.origin))
+        keys = tuple(packed.casting)
         valid = 0
         if view == self._view:
-            for k, (old, new) in enumerate(zip(self._keys, keys[:CACHE_BITS])):
+            for k, (old, new) in enumerate(zip(self._keys, keys)):
                 if old == new:
                     valid |= 1 << k
-        self.hits += int(valid != 0)
-        self._pending = (view, tuple(keys))
-        self._valid = valid
+        else:
+            self._draw_ids(renderer, preset, packed, parts, size)
+            self._covered = None
+        needed = needed_bits(packed, renderer.lists if renderer.uses_lists(packed.counts) else None,
+                             len(parts.pieces))
+        covered = (np.zeros_like(needed) if self._covered is None or len(self._covered) != len(needed)
+                   else self._covered & np.uint64(valid))
+        if (needed & ~covered).any():
+            self._draw_vis(renderer, preset, packed, parts, size, valid)
+            covered = covered | needed
+            self.traces += 1
+        else:
+            self.hits += 1
+        self._covered, self._view, self._keys = covered, view, keys
+        fbo = self._shade.get(radiance.glo)
+        if fbo is None:
+            fbo = self.ctx.framebuffer(color_attachments=[radiance], depth_attachment=self._depth)
+            fbo.depth_mask = False
+            self._shade[radiance.glo] = fbo
+        return fbo
 
     def bind(self, prog) -> None:
-        """Last frame's radiance and the valid bits, for the Phong program of this frame."""
+        """The id and vis targets, for the vis and shading programs."""
         from .programs import set_uniform
 
-        self._copy[0].use(UNIT)
-        set_uniform(prog, "u_vis_in", UNIT)
-        set_uniform(prog, "u_vis_valid", self._valid)
+        self._ids[0].use(IDS_UNIT)
+        self._vis[0][0].use(VIS_UNIT)
+        set_uniform(prog, "u_ids", IDS_UNIT)
+        set_uniform(prog, "u_vis", VIS_UNIT)
 
-    def end(self, radiance_fbo: moderngl.Framebuffer) -> None:
-        """The frame was drawn: keep its radiance (and so its bits) for the next."""
-        self.ctx.copy_framebuffer(self._copy[1], radiance_fbo)
-        self._view, self._keys = self._pending
+    def _draw_ids(self, renderer, preset, packed, parts, size) -> None:
+        fbo = self._ids[1]
+        fbo.use()
+        fbo.clear(depth=1.0)          # (the ids are read only where a fragment wrote them)
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "<"
+        prog = renderer.program_for({"directional": 0, "point": 0, "spot": 0}, shadow_pass=ID_PASS)
+        renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), False)
+        renderer.draw_items(prog, parts, culled=False)
+
+    def _draw_vis(self, renderer, preset, packed, parts, size, valid: int) -> None:
+        from .programs import set_uniform
+        from .shadows import model_storage
+
+        self._vis.reverse()               # write [1]'s texture, reading last frame's from [0]... then swap back
+        read, write = self._vis[1], self._vis[0]
+        write[1].use()
+        self.ctx.enable_only(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "=="
+        prog = renderer.program_for(packed.counts, True, model_storage(self.ctx, parts), shadow_pass=VIS_PASS)
+        renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), True)
+        self._ids[0].use(IDS_UNIT)
+        read[0].use(VIS_UNIT)
+        set_uniform(prog, "u_ids", IDS_UNIT)
+        set_uniform(prog, "u_vis", VIS_UNIT)
+        set_uniform(prog, "u_vis_valid", valid)
+        renderer.draw_items(prog, parts, culled=renderer.uses_lists(packed.counts))
+        self.ctx.depth_func = "<"
 
     def release(self) -> None:
-        if self._copy is not None:
-            self._copy[1].release()
-            self._copy[0].release()
-        self._copy = None
+        for fbo in self._shade.values():
+            fbo.release()
+        self._shade = {}
+        for pair in ([self._ids] if self._ids else []) + self._vis:
+            pair[1].release()
+            pair[0].release()
+        self._ids, self._vis = None, []
+        if self._depth is not None:
+            self._depth.release()
+        self._depth = None
+        self._size = None
+        self._view = None

@@ -44,23 +44,12 @@ vec3 light_vector(vec3 light_pos, vec3 P, vec3 N, out float d) {
 vec3 shadowed(vec3 c, float flag, float mask, vec3 P, vec3 L, float dist) {
 #if SHADOWS
     if (flag > 0.5 && max(max(c.r, c.g), c.b) > 0.0) {
-#if SHADOW_CACHE
-        int k = int(flag) - 1;               // flag = 1 + the light's bit in the shadow cache
-        if (k < 8) {
-            if (vis_hidden()) {
-                return c;
-            }
-            uint bit = 1u << uint(k);
-            bool known = (u_vis_valid & g_vis_in.x & bit) != 0u;
-            bool free = known ? (g_vis_in.y & bit) != 0u : visibility(P, L, dist, int(mask)) > 0.5;
-            g_vis_out.x |= bit;
-            if (free) {
-                g_vis_out.y |= bit;
-            }
-            return free ? c : vec3(0.0);
-        }
-#endif
+#if SHADOW_BITS
+        // the vis pass's answer (phong.glsl): flag = 1 + the light's bit
+        return ((g_vis_free >> uint(int(flag) - 1)) & 1u) != 0u ? c : vec3(0.0);
+#else
         return c * visibility(P, L, dist, int(mask));
+#endif
     }
 #endif
     return c;
@@ -99,6 +88,87 @@ vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
 #else
 #define N_DIR 0
 #endif
+
+#if VIS_PASS
+// phong.glsl's VIS_PASS: the shadow rays of every casting light with a bit (flag 1 + k, k < 32)
+// among the lights shade() evaluates here, not traced yet (vis.x); vis.y gets the unblocked.
+// Traced only where shade() asks (N.L > 0, inside a spot's cone: elsewhere its term is 0, so
+// the bit is never read); L and the distance exactly as shade() has them. One loop, so the
+// hierarchy's walk is inlined once.
+void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
+    int nd = N_DIR;
+#if CULLED
+    ivec4 lists = piece_lists(P);
+    int np = POINT_CAP > 0 ? lists.y : 0;
+    int ns = SPOT_CAP > 0 ? lists.w : 0;
+#else
+    int np = 0;
+    int ns = 0;
+#if POINT_CAP > 0
+    np = u_num_point;
+#endif
+#if SPOT_CAP > 0
+    ns = u_num_spot;
+#endif
+#endif
+    for (int j = 0; j < nd + np + ns; ++j) {
+        vec3 L = N;
+        float d = 3.0e38;
+        float flag = 0.0;
+        float mask = 0.0;
+        bool lit = true;                         // false: outside a spot's cone
+#if DIR_CAP > 0
+        if (j < nd) {
+            DirLight dl = get_dir(j);
+            L = dl.L.xyz;
+            flag = dl.L.w;
+            mask = dl.color.w;
+        }
+#endif
+#if POINT_CAP > 0
+        if (j >= nd && j < nd + np) {
+#if CULLED
+            PointLight pl = get_point(light_index(lists.x + j - nd));
+#else
+            PointLight pl = get_point(j - nd);
+#endif
+            flag = pl.position.w;
+            mask = pl.color.w;
+            if (flag > 0.5) {
+                L = light_vector(pl.position.xyz, P, N, d);
+            }
+        }
+#endif
+#if SPOT_CAP > 0
+        if (j >= nd + np) {
+#if CULLED
+            SpotLight sl = get_spot(light_index(lists.z + j - nd - np));
+#else
+            SpotLight sl = get_spot(j - nd - np);
+#endif
+            flag = sl.position.w;
+            mask = sl.color.w;
+            if (flag > 0.5) {
+                L = light_vector(sl.position.xyz, P, N, d);
+                lit = spot_factor(dot(-L, sl.direction.xyz), sl.cone) > 0.0;
+            }
+        }
+#endif
+        if (flag < 0.5 || flag > 32.5) {
+            continue;
+        }
+        uint bit = 1u << uint(int(flag) - 1);
+        if ((vis.x & bit) != 0u) {
+            continue;
+        }
+        vis.x |= bit;
+        if (!(lit && dot(N, L) > 0.0) || visibility(P, L, d, int(mask)) > 0.5) {
+            vis.y |= bit;
+        }
+    }
+}
+#endif
+
 
 // Sum of every light at origin-relative position P with unit normal N. With CULLED,
 // only the point and spot lights on this piece's lists (those that can matter here).

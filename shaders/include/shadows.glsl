@@ -14,33 +14,8 @@
 uniform int u_self;                    // occluder id of this draw (scenes.py)
 int g_self;                            // the shaded surface: its occluder id (u_self, or the G-buffer's)
 int g_face;                            // ... and its model face (gl_PrimitiveID), -1 elsewhere
-#if SHADOW_CACHE
-// The shadow cache (lighteditor/gpu/shadow_cache.py), in the alpha of last frame's radiance
-// (an integer below 2^24, exact in float32): bits 0-7, the casting lights whose shadow ray
-// was traced at this pixel; 8-15, those of them that were unblocked (bit k: the light whose
-// flag is 1 + k); 16-23, a hash of the fragment that showed. u_vis_valid: the bits whose
-// light is unchanged, 0 when the view changed.
-uniform sampler2D u_vis_in;
-uniform uint u_vis_valid;
-uvec4 g_vis_in = uvec4(0u);            // traced, unblocked, the shown fragment's hash
-uvec2 g_vis_out = uvec2(0u);           // this fragment's traced and unblocked bits
-uint vis_hash() {
-    return uint(g_self * 131 + g_face) & 255u;
-}
-void vis_read() {
-    uint bits = uint(texelFetch(u_vis_in, ivec2(gl_FragCoord.xy), 0).a);
-    g_vis_in = uvec4(bits & 255u, (bits >> 8) & 255u, bits >> 16, 0u);
-}
-float vis_written() {
-    return float(g_vis_out.x | (g_vis_out.y << 8) | (vis_hash() << 16));
-}
-// In an unchanged view the same fragment shows at each pixel: a fragment whose hash is not
-// the shown one's is hidden (its colour will be overwritten), so it traces nothing. (A
-// hidden fragment whose hash happens to match reads the shown one's bits: its colour is
-// overwritten all the same; the shown fragment always matches.)
-bool vis_hidden() {
-    return u_vis_valid != 0u && g_vis_in.z != vis_hash();
-}
+#if SHADOW_BITS
+uint g_vis_free;                       // bit k: the light with flag 1 + k is unblocked here (the vis pass)
 #endif
 uniform vec4 u_floor;                  // x: half size, y: height (origin-relative), z: id (-1: none)
 uniform int u_num_boxes;
