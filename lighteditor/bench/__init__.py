@@ -38,14 +38,21 @@ def nudge(preset: Preset, frame: int) -> None:
         light.intensity = light.intensity * (1.0 + (1e-7 if frame % 2 else -1e-7))
 
 
+def nudge_camera(preset: Preset, frame: int) -> None:
+    """A camera move (a hair sideways, alternately): every view-dependent result is new."""
+    c = preset.camera
+    c.position = (c.position[0] + (1e-4 if frame % 2 else -1e-4), c.position[1], c.position[2])
+
+
 def time_frames(renderer: Renderer, preset: Preset, size, frames: int, warmup: int = 1,
-                samples: int = 1) -> list[float]:
-    """Wall-clock seconds of ``frames`` edit frames (after ``warmup`` untimed ones)."""
+                samples: int = 1, edit=nudge) -> list[float]:
+    """Wall-clock seconds of ``frames`` edit frames (after ``warmup`` untimed ones); ``edit``
+    changes the preset before each (default: one light's intensity by a hair)."""
     preset = preset.copy()
     times = []
     for i in range(warmup + frames):
         t0 = time.perf_counter()
-        nudge(preset, i)
+        edit(preset, i)
         renderer.mark_dirty()
         renderer.render_frame(preset, size, samples)
         renderer.finish()
@@ -129,26 +136,34 @@ def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bo
     so that drift on a shared machine falls on all of them alike; medians of all frames."""
     scenes = suite_scenes(quick)
     plans = [("seed", None), ("exact", None)] + [("culled", b) for b in budgets] + [("windowed", None)]
-    total = len(scenes) * repeats
+    total = sum(1 + int(_model_casts(p)) for p in scenes) * repeats
     rows: list[Row] = []
     done = 0
     for preset in scenes:
-        renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in plans]
-        times: list[list[float]] = [[] for _ in plans]
-        for _ in range(repeats):
-            progress(done, total, preset.name)
-            for k, r in enumerate(renderers):
-                times[k] += time_frames(r, preset, size, frames)
-            done += 1
-        seed_ms = 1000 * median(times[0])
-        for (strategy, budget), r, t in zip(plans, renderers, times):
-            ms = 1000 * median(t)
-            image = read_rgb8(r.render_frame(preset, size))
-            rows.append(Row(preset.name, strategy, budget, len(preset.lights), ms, seed_ms / ms,
-                            error_stats(image, preset)))
+        # a model's shadows keep their rays through a light's edit (gpu/shadow_cache.py): its
+        # frames with a camera move, which traces every ray again, are timed too
+        edits = [("", nudge)] + ([(": camera moved", nudge_camera)] if _model_casts(preset) else [])
+        for suffix, edit in edits:
+            renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in plans]
+            times: list[list[float]] = [[] for _ in plans]
+            for _ in range(repeats):
+                progress(done, total, preset.name + suffix)
+                for k, r in enumerate(renderers):
+                    times[k] += time_frames(r, preset, size, frames, edit=edit)
+                done += 1
+            seed_ms = 1000 * median(times[0])
+            for (strategy, budget), r, t in zip(plans, renderers, times):
+                ms = 1000 * median(t)
+                image = read_rgb8(r.render_frame(preset, size))
+                rows.append(Row(preset.name + suffix, strategy, budget, len(preset.lights), ms, seed_ms / ms,
+                                error_stats(image, preset)))
         rows += _drag_rows(ctx, preset, plans, size, frames, repeats)
     progress(done, total, "done")
     return rows
+
+
+def _model_casts(preset: Preset) -> bool:
+    return preset.scene == "model" and any(getattr(x, "cast_shadows", False) for x in preset.lights)
 
 
 def _drag_rows(ctx, preset: Preset, plans, size, frames: int, repeats: int) -> list[Row]:
