@@ -89,21 +89,18 @@ vec3 spot_light(SpotLight light, vec3 P, vec3 N, vec3 V) {
 #define N_DIR 0
 #endif
 
-#if VIS_PASS
-// phong.glsl's VIS_PASS: the shadow rays of every casting light with a bit (flag 1 + k, k < 32)
-// among the lights shade() evaluates here, not traced yet (vis.x); vis.y gets the unblocked.
-// Traced only where shade() asks (N.L > 0, inside a spot's cone: elsewhere its term is 0, so
-// the bit is never read); L and the distance exactly as shade() has them. One loop, so the
-// hierarchy's walk is inlined once.
-void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
-    int nd = N_DIR;
-#if CULLED
-    ivec4 lists = piece_lists(P);
-    int np = POINT_CAP > 0 ? lists.y : 0;
-    int ns = SPOT_CAP > 0 ? lists.w : 0;
-#else
+// What one loop over every light that shade() evaluates at P runs through: (directional,
+// point, spot) counts, and with CULLED the piece's lists (offsets and counts); the k-th point
+// or spot light of that loop.
+ivec3 loop_counts(vec3 P, out ivec4 lists) {
+    lists = ivec4(0);
     int np = 0;
     int ns = 0;
+#if CULLED
+    lists = piece_lists(P);
+    np = POINT_CAP > 0 ? lists.y : 0;
+    ns = SPOT_CAP > 0 ? lists.w : 0;
+#else
 #if POINT_CAP > 0
     np = u_num_point;
 #endif
@@ -111,6 +108,41 @@ void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
     ns = u_num_spot;
 #endif
 #endif
+    return ivec3(N_DIR, np, ns);
+}
+
+#if POINT_CAP > 0
+PointLight loop_point(ivec4 lists, int k) {
+#if CULLED
+    return get_point(light_index(lists.x + k));
+#else
+    return get_point(k);
+#endif
+}
+#endif
+
+#if SPOT_CAP > 0
+SpotLight loop_spot(ivec4 lists, int k) {
+#if CULLED
+    return get_spot(light_index(lists.z + k));
+#else
+    return get_spot(k);
+#endif
+}
+#endif
+
+#if VIS_PASS
+// phong.glsl's VIS_PASS: the shadow rays of every casting light with a bit (flag 1 + k, k < 32)
+// among the lights shade() evaluates here, not traced yet (vis.x); vis.y gets the unblocked.
+// Traced only where shade() asks (N.L > 0, inside a spot's cone: elsewhere its term is 0, so
+// the bit is never read); L and the distance exactly as shade() has them. One loop, so the
+// hierarchy's walk is inlined once.
+void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
+    ivec4 lists;
+    ivec3 n = loop_counts(P, lists);
+    int nd = n.x;
+    int np = n.y;
+    int ns = n.z;
     for (int j = 0; j < nd + np + ns; ++j) {
         vec3 L = N;
         float d = 3.0e38;
@@ -127,11 +159,7 @@ void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
 #endif
 #if POINT_CAP > 0
         if (j >= nd && j < nd + np) {
-#if CULLED
-            PointLight pl = get_point(light_index(lists.x + j - nd));
-#else
-            PointLight pl = get_point(j - nd);
-#endif
+            PointLight pl = loop_point(lists, j - nd);
             flag = pl.position.w;
             mask = pl.color.w;
             if (flag > 0.5) {
@@ -141,11 +169,7 @@ void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
 #endif
 #if SPOT_CAP > 0
         if (j >= nd + np) {
-#if CULLED
-            SpotLight sl = get_spot(light_index(lists.z + j - nd - np));
-#else
-            SpotLight sl = get_spot(j - nd - np);
-#endif
+            SpotLight sl = loop_spot(lists, j - nd - np);
             flag = sl.position.w;
             mask = sl.color.w;
             if (flag > 0.5) {
@@ -221,21 +245,11 @@ vec3 shade(vec3 P, vec3 N) {
     float dist = length(to_eye);
     vec3 V = dist > 0.0 ? to_eye / dist : N;
     vec3 c = u_ambient * g_kd;
-    int nd = N_DIR;
-#if CULLED
-    ivec4 lists = piece_lists(P);
-    int np = POINT_CAP > 0 ? lists.y : 0;
-    int ns = SPOT_CAP > 0 ? lists.w : 0;
-#else
-    int np = 0;
-    int ns = 0;
-#if POINT_CAP > 0
-    np = u_num_point;
-#endif
-#if SPOT_CAP > 0
-    ns = u_num_spot;
-#endif
-#endif
+    ivec4 lists;
+    ivec3 n = loop_counts(P, lists);
+    int nd = n.x;
+    int np = n.y;
+    int ns = n.z;
     for (int j = 0; j < nd + np + ns; ++j) {
         vec3 term = vec3(0.0);
         vec3 L = N;
@@ -251,22 +265,14 @@ vec3 shade(vec3 P, vec3 N) {
 #endif
 #if POINT_CAP > 0
         if (j >= nd && j < nd + np) {
-#if CULLED
-            PointLight pl = get_point(light_index(lists.x + j - nd));
-#else
-            PointLight pl = get_point(j - nd);
-#endif
+            PointLight pl = loop_point(lists, j - nd);
             term = point_term(pl, P, N, V, L, d);
             flags = vec4(pl.position.w, pl.color.w, 0.0, 0.0);
         }
 #endif
 #if SPOT_CAP > 0
         if (j >= nd + np) {
-#if CULLED
-            SpotLight sl = get_spot(light_index(lists.z + j - nd - np));
-#else
-            SpotLight sl = get_spot(j - nd - np);
-#endif
+            SpotLight sl = loop_spot(lists, j - nd - np);
             term = spot_term(sl, P, N, V, L, d);
             flags = vec4(sl.position.w, sl.color.w, 0.0, 0.0);
         }
