@@ -18,7 +18,8 @@ traced (measured). So a frame at pixel centres draws three passes instead
 The image is the one the traced pass makes, bit for bit (same positions and normals, the
 same fragment kept, the same rays: tests compare through edits). Used where the model's
 hierarchy casts, for at most ``CACHE_BITS`` casting lights, without impostors; relighting's
-deep framebuffer and anti-aliasing's jittered passes trace in the Phong pass as before.
+deep framebuffer, anti-aliasing's jittered passes and navigation (each of their frames has a
+new view, so these passes would trace every ray anyway) trace in the Phong pass as before.
 """
 
 from __future__ import annotations
@@ -152,7 +153,7 @@ class ShadowCache:
         from .programs import set_uniform
         from .shadows import model_storage
 
-        self._vis.reverse()               # write [1]'s texture, reading last frame's from [0]... then swap back
+        self._vis.reverse()               # the new bits go to [0] (what bind() shows), read from the old [0]
         read, write = self._vis[1], self._vis[0]
         write[1].use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
