@@ -67,12 +67,20 @@ def _finite_number(v: Any, p: str) -> float:
     return float(v)
 
 
+def _present(obj: dict, key: str, p: str, default: Any) -> bool:
+    """Whether ``obj`` has ``key``; a required field (no ``default``) that is absent is
+    "missing" at ``p``."""
+    if key in obj:
+        return True
+    if default is None:
+        raise _Invalid(p, "missing")
+    return False
+
+
 def _number(obj: dict, key: str, path: str, *, default: Any = None, minimum: float | None = None,
             exclusive_min: bool = False, maximum: float | None = None) -> float:
     p = _join(path, key)
-    if key not in obj:
-        if default is None:
-            raise _Invalid(p, "missing")
+    if not _present(obj, key, p, default):
         return default
     v = _finite_number(obj[key], p)
     if minimum is not None:
@@ -101,9 +109,7 @@ def _kind(v: Any) -> str:
 def _vec3(obj: dict, key: str, path: str, *, default: Any = None, non_negative: bool = False,
           non_zero: bool = False) -> tuple[float, float, float]:
     p = _join(path, key)
-    if key not in obj:
-        if default is None:
-            raise _Invalid(p, "missing")
+    if not _present(obj, key, p, default):
         return default
     v = obj[key]
     if not isinstance(v, list):
@@ -124,9 +130,7 @@ def _vec3(obj: dict, key: str, path: str, *, default: Any = None, non_negative: 
 def _string(obj: dict, key: str, path: str, default: str | None = None,
             choices: tuple[str, ...] | None = None) -> str:
     p = _join(path, key)
-    if key not in obj:
-        if default is None:
-            raise _Invalid(p, "missing")
+    if not _present(obj, key, p, default):
         return default
     v = obj[key]
     if not isinstance(v, str):
