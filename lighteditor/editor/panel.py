@@ -99,8 +99,7 @@ def _light_list(state: EditorState) -> None:
                       imgui.ChildFlags_.borders)
     for i, light in enumerate(lights):
         imgui.push_id(f"row{i}")
-        changed, enabled = imgui.checkbox("##on", light.enabled)
-        RECTS[f"row{i}.enabled"] = _rect()
+        changed, enabled = _checkbox("##on", light.enabled, f"row{i}.enabled")
         if changed:
             state.edit("enable light" if enabled else "disable light").lights[i].enabled = enabled
         imgui.same_line()
@@ -139,6 +138,16 @@ def _light_list(state: EditorState) -> None:
 def _rect():
     a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     return (a.x, a.y, b.x, b.y)
+
+
+def _checkbox(label: str, value: bool, rect: str, tooltip: str = "") -> tuple[bool, bool]:
+    """imgui.checkbox, its rectangle kept as RECTS[rect] (tests click it), its tooltip shown
+    on hover; returns (changed, value)."""
+    changed, value = imgui.checkbox(label, value)
+    RECTS[rect] = _rect()
+    if tooltip and imgui.is_item_hovered():
+        imgui.set_tooltip(tooltip)
+    return changed, value
 
 
 def _group(state: EditorState, i: int, light, k: str) -> None:
@@ -202,11 +211,9 @@ def _light_properties(state: EditorState, i: int) -> None:
     if isinstance(light, (PointLight, SpotLight)):
         _falloff_plots(state, light)
     if not isinstance(light, AmbientLight):
-        changed, cast = imgui.checkbox("cast shadows", light.cast_shadows)
-        RECTS["cast_shadows"] = _rect()
-        if imgui.is_item_hovered():
-            imgui.set_tooltip("hard shadows: scene geometry blocks this light\n"
-                              "(View > Shadows turns all shadows off)")
+        changed, cast = _checkbox("cast shadows", light.cast_shadows, "cast_shadows",
+                                  "hard shadows: scene geometry blocks this light\n"
+                                  "(View > Shadows turns all shadows off)")
         if changed:
             state.edit("cast shadows" if cast else "no shadows", f"{k}.cast_shadows").lights[i].cast_shadows = cast
     if isinstance(light, AmbientLight):
@@ -275,11 +282,9 @@ def _attenuation(state, i, light, k):
 
 def _range(state, i, light, k):
     """The light's optional range: glTF's window clamp(1 - (d/range)^4, 0, 1)^2 (format v2)."""
-    changed, on = imgui.checkbox("range", light.range is not None)
-    RECTS[f"{k}.range_on"] = _rect()
-    if imgui.is_item_hovered():
-        imgui.set_tooltip("fades the light to exactly 0 at this distance:\n"
-                          "attenuation * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's range)")
+    changed, on = _checkbox("range", light.range is not None, f"{k}.range_on",
+                            "fades the light to exactly 0 at this distance:\n"
+                            "attenuation * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's range)")
     if changed:
         from ..io.photometry import light_reach
 
@@ -393,21 +398,17 @@ def _material(state: EditorState) -> None:
     _track(state, "material.shininess")
     if changed:
         state.edit("shininess", "material.shininess").material.shininess = max(0.01, s)
-    changed, own = imgui.checkbox("model's own colours", m.model_colors)
-    RECTS["model_colors"] = _rect()
-    if imgui.is_item_hovered():
-        imgui.set_tooltip("a model's meshes take their own material (format v2):\n"
-                          "OBJ Kd/map_Kd, Ks, Ns; glTF base colour and metallic-roughness\n"
-                          "mapped to Phong; what a mesh lacks comes from the values above")
+    changed, own = _checkbox("model's own colours", m.model_colors, "model_colors",
+                             "a model's meshes take their own material (format v2):\n"
+                             "OBJ Kd/map_Kd, Ks, Ns; glTF base colour and metallic-roughness\n"
+                             "mapped to Phong; what a mesh lacks comes from the values above")
     if changed:
         state.edit("model's own colours" if own else "preset diffuse").material.model_colors = own
     if p.scene == "model":
         imgui.same_line()
-        changed, ground = imgui.checkbox("ground", p.ground)
-        RECTS["ground"] = _rect()
-        if imgui.is_item_hovered():
-            imgui.set_tooltip("a square under the model, at its lowest point, that catches its\n"
-                              "shadows (format v3; the preset's material)")
+        changed, ground = _checkbox("ground", p.ground, "ground",
+                                    "a square under the model, at its lowest point, that catches its\n"
+                                    "shadows (format v3; the preset's material)")
         if changed:
             state.edit("ground" if ground else "no ground").ground = ground
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
@@ -446,8 +447,7 @@ def draw_quality(state: EditorState, lists) -> None:
     if changed:
         s.budget = max(0.1, float(b))
         state.changed_view()
-    changed, s.heatmap = imgui.checkbox("heat map: lights evaluated per piece", s.heatmap)
-    RECTS["heatmap"] = _rect()
+    changed, s.heatmap = _checkbox("heat map: lights evaluated per piece", s.heatmap, "heatmap")
     if changed:
         state.changed_view()
     if lists is not None:
