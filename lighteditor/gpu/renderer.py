@@ -284,7 +284,7 @@ class Renderer:
             model_bvh = 0
         fbo.use()
         bg = preset.background
-        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)   # (the bits' target has depth_mask off: its depth stays)
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "==" if bits else "<"
         jitter = (-2.0 * offset[0] / size[0], 2.0 * offset[1] / size[1])
