@@ -27,12 +27,32 @@ out vec2 v_uv;
 flat out ivec4 v_tex;
 flat out vec4 v_spec;
 #endif
+#if NORMAL_MAP || SURFACE_TEX
+in int in_mat;              // the material row (include/surface.glsl)
+in vec4 in_uv_a;            // the normal and metallic-roughness textures' coordinates
+in vec4 in_uv_b;            // the occlusion and emissive textures' coordinates
+flat out int v_mat;
+out vec4 v_uv_a;
+out vec4 v_uv_b;
+#endif
+#if NORMAL_MAP
+in vec4 in_tangent;         // world xyz, handedness w
+out vec4 v_tangent;
+#endif
 void main() {
 #if VERTEX_KD
     v_kd = in_kd;
     v_uv = in_uv;
     v_tex = in_tex;
     v_spec = in_spec;
+#endif
+#if NORMAL_MAP || SURFACE_TEX
+    v_mat = in_mat;
+    v_uv_a = in_uv_a;
+    v_uv_b = in_uv_b;
+#endif
+#if NORMAL_MAP
+    v_tangent = vec4(mat3(u_model_rel) * in_tangent.xyz, in_tangent.w);
 #endif
     vec4 p = u_model_rel * vec4(in_position, 1.0);
     v_pos = p.xyz;
@@ -55,11 +75,40 @@ in vec2 v_uv;
 flat in ivec4 v_tex;
 flat in vec4 v_spec;
 #endif
+#if NORMAL_MAP || SURFACE_TEX
+#include "include/surface.glsl"
+flat in int v_mat;
+in vec4 v_uv_a;
+in vec4 v_uv_b;
+#endif
+#if NORMAL_MAP
+in vec4 v_tangent;
+#endif
+uniform int u_face_base;    // the model's faces before this draw (its double-sided faces are a second draw)
+uniform int u_two_sided;    // 1: a face seen from behind is shaded with its normal reversed (a model's)
+#if SURFACE_TEX
+uniform float u_emission;   // 1: the model's emission is added (0 in the light groups' passes)
+#endif
+
+// This fragment's face of the model (gl_PrimitiveID counts from each draw's first).
+int face_id() {
+    return gl_PrimitiveID + u_face_base;
+}
+
+// The unit shading normal: interpolated, turned by the normal map, reversed behind.
+vec3 shading_normal() {
+    float n = length(v_normal);
+    vec3 N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
+#if NORMAL_MAP
+    N = normal_mapped(N, v_tangent, v_uv_a.xy, v_mat);
+#endif
+    return (u_two_sided != 0 && !gl_FrontFacing) ? -N : N;
+}
 #if ID_PASS
 uniform uint u_item;        // this draw: its item + 1
 layout(location = 0) out uvec2 f_id;
 void main() {
-    f_id = uvec2(u_item, uint(gl_PrimitiveID));
+    f_id = uvec2(u_item, uint(face_id()));
 }
 #else
 #if SHADOW_BITS || VIS_PASS
@@ -70,7 +119,7 @@ uniform usampler2D u_vis;   // per pixel: bits of the casting lights traced ther
 // plain depth test keeps); the depth test (equal) has already dropped the farther ones.
 bool shown() {
     uvec2 id = texelFetch(u_ids, ivec2(gl_FragCoord.xy), 0).xy;
-    return id.x == u_item && id.y == uint(gl_PrimitiveID);
+    return id.x == u_item && id.y == uint(face_id());
 }
 #endif
 #if VIS_PASS
@@ -132,10 +181,9 @@ void main() {
         discard;
     }
     vec3 P = v_pos;
-    float n = length(v_normal);
-    vec3 N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
+    vec3 N = shading_normal();
     g_self = u_self;
-    g_face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
+    g_face = u_self == MODEL_ID ? face_id() : -1;
     uvec2 vis = texelFetch(u_vis, ivec2(gl_FragCoord.xy), 0).xy & uvec2(u_vis_valid);
     vis_trace_all(P, N, vis);
     f_vis = vis;
@@ -153,13 +201,16 @@ void main() {
 #if VERTEX_KD
     g_kd = model_kd(v_kd, v_uv, v_tex);
     model_specular(v_spec);
+#if SURFACE_TEX
+    surface_colours(v_mat, v_uv_a.zw, v_uv_b.xy, v_uv_b.zw);
+#endif
 #else
     g_kd = u_kd;
     g_ks = u_ks;
     g_shininess = u_shininess;
 #endif
 #if (SHADOWS && !SHADOW_BITS) || GBUFFER
-    int face = u_self == MODEL_ID ? gl_PrimitiveID : -1;
+    int face = u_self == MODEL_ID ? face_id() : -1;
 #endif
 #if SHADOWS && !SHADOW_BITS
     g_self = u_self;
@@ -172,11 +223,12 @@ void main() {
     vec4 clip = u_view_proj * vec4(P, 1.0);
     gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
 #else
-    float n = length(v_normal);
-    N = n > 0.0 ? v_normal / n : vec3(0.0, 1.0, 0.0);
+    N = shading_normal();
 #endif
 #if HEATMAP
     f_color = vec4(light_count_heat(P), 1.0);
+#elif SURFACE_TEX
+    f_color = vec4(shade(P, N) + u_emission * g_emission, 1.0);
 #else
     f_color = vec4(shade(P, N), 1.0);
 #endif
@@ -185,7 +237,11 @@ void main() {
     f_normal = vec4(N, float(face) + 2.0);
 #if VERTEX_KD
     f_kd = vec4(g_kd, 1.0);
+#if SURFACE_TEX
+    f_spec = vec4(g_ks, g_shininess);     // per texel: as resolved here (model_specular reads it back)
+#else
     f_spec = v_spec;
+#endif
 #endif
 #endif
 }

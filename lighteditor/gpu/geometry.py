@@ -17,6 +17,7 @@ from ..scene.builtin import BUILTIN, FLOOR_ID, MODEL_ID
 from ..scene.lights import Preset
 from .context import RenderError
 from .culling import Pieces, floor_grid
+from .surfaces import surface_buffers, surface_textures
 
 __all__ = ["DrawItem", "SceneParts", "builtin_parts", "kd_range", "ks_bound", "model_parts", "model_shadow_eps",
            "scene_key", "vertex_kd"]
@@ -31,6 +32,7 @@ class DrawItem:
     grid: tuple | None = None               # floors: (half size, cells per side) of the patch grid
     occluder: int = -1                      # occluder id (lighteditor/scene/builtin.py) for shadows
     sphere: tuple | None = None             # impostor: (world centre, radius); the VAO is its box
+    sides: tuple | None = None              # a model: (single-sided faces first, faces in all); gpu/surfaces.py
 
     def world_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         lo, hi = np.array(self.local_lo, float), np.array(self.local_hi, float)
@@ -54,6 +56,7 @@ class SceneParts:
     shadow_tex: tuple | None = None         # the model's hierarchy (nodes, triangles, kind), built once
     model_eps: float = 0.0                  # model hits nearer than this are the surface itself
     texels: object = None                   # the model's textures (RGBA8 sRGB texels, models.TEXEL_WIDTH a row)
+    surface_tex: tuple | None = None        # its material table's textures (gpu/surfaces.py)
     ground: object = None                   # scene/ground.py Ground under the model, or None
     grid_centre: tuple[float, float] = (0.0, 0.0)   # world (x, z) of the floor grid's centre
     _matrices: list | None = None
@@ -107,14 +110,18 @@ def model_parts(ctx: moderngl.Context, path: Path, ground: bool = False) -> Scen
         vao.buffer(np.ascontiguousarray(mesh.tex, dtype="i4"), "4i", ["in_tex"])
         vao.buffer(np.ascontiguousarray(mesh.spec, dtype="f4"), "4f", ["in_spec"])
         texels = texel_texture(ctx, mesh.texels)
+    if mesh.surface is not None:
+        surface_buffers(vao, mesh.surface, len(mesh.positions))
     vao.index_buffer(mesh.indices, index_element_size=4)
     lo, hi = mesh.bounds
-    item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi), occluder=MODEL_ID)
+    item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi), occluder=MODEL_ID,
+                    sides=(mesh.single, len(mesh.indices) // 3))
     eps = 1e-4 * (1.0 + float(np.abs(lo).max()) + float(np.abs(hi).max()))
     pieces = Pieces(np.array([lo - eps]), np.array([hi + eps]), np.zeros((1, 3)))
     centre = tuple(float(v) for v in 0.5 * (lo + hi))
     parts = SceneParts([item], pieces, [0], (1.0, 1), origin=centre, mesh=mesh,
-                       model_eps=model_shadow_eps(lo, hi), texels=texels)
+                       model_eps=model_shadow_eps(lo, hi), texels=texels,
+                       surface_tex=surface_textures(ctx, mesh.surface))
     return _with_ground(parts, mesh) if ground else parts
 
 
@@ -134,6 +141,8 @@ def _with_ground(parts: SceneParts, mesh) -> SceneParts:
         vao.buffer(np.zeros((4, 5), "f4"), "3f 2f", ["in_kd", "in_uv"])
         vao.buffer(np.zeros((4, 4), "i4"), "4i", ["in_tex"])          # tex.w = 0: the preset's kd
         vao.buffer(np.tile(np.array([-1.0, -1.0, -1.0, 0.0], "f4"), (4, 1)), "4f", ["in_spec"])
+    if mesh.surface is not None:
+        surface_buffers(vao, None, 4)                                 # row 0: no maps
     vao.index_buffer(np.array([0, 2, 1, 0, 3, 2], "u4"), index_element_size=4)
     item = DrawItem(vao, np.eye(4), (cx - h, y, cz - h), (cx + h, y, cz + h), grid=(h, GROUND_CELLS),
                     occluder=FLOOR_ID)

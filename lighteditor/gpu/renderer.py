@@ -36,6 +36,7 @@ from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
+from .surfaces import bind_surface, draw_sides, surface_flags
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
 from .uploads import LightUploads
@@ -63,6 +64,7 @@ class Renderer:
         # re-culls nothing; still within the budget
         self.navigating = False
         self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
+        self.emission = True          # a model's emission added (off in the light groups' passes)
         self.shadow_cache_on = True   # reuse last frame's shadow rays where nothing they depend on changed
         self._shadow_cache = ShadowCache(ctx)
         self.visible: np.ndarray | None = None   # pieces in view at the last cull
@@ -177,16 +179,18 @@ class Renderer:
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
-                    vertex_kd: bool = False, shadow_pass: int = 0) -> moderngl.Program:
+                    vertex_kd: bool = False, shadow_pass: int = 0,
+                    surface: tuple[int, int] = (0, 0)) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
-        model's own colours, ``shadow_pass`` one of the shadow cache's passes (0: none)."""
+        model's own colours, ``shadow_pass`` one of the shadow cache's passes (0: none),
+        ``surface`` (NORMAL_MAP, SURFACE_TEX) the model's maps (gpu/surfaces.py)."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
                int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
-               int(self.light_textures), int(vertex_kd), shadow_pass)
+               int(self.light_textures), int(vertex_kd), shadow_pass, *surface)
         prog = self._programs.get(key)
         if prog is None:
             prog = phong_program(self.ctx, key)
@@ -296,13 +300,10 @@ class Renderer:
             prog = ready.get(impostor)
             if prog is None:
                 prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own,
-                                        SHADE_PASS if bits else 0)
+                                        SHADE_PASS if bits else 0, surface_flags(preset, parts))
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
                 if bits:
                     self._shadow_cache.bind(prog)
-                if own:
-                    parts.texels.use(8)
-                    set_uniform(prog, "u_texels", 8)
                 ready[impostor] = prog
                 # impostors are drawn from their boxes' back faces (the camera may be inside)
                 if impostor:
@@ -330,7 +331,7 @@ class Renderer:
         set_uniform(prog, "u_item", i + 1)
         set_bytes(prog, "u_model_rel", mats[0])
         set_bytes(prog, "u_normal_matrix", mats[1])
-        item.vao.render(prog)
+        draw_sides(prog, item)
 
     def draw_items(self, prog, parts: SceneParts, culled: bool) -> None:
         """Every item of ``parts`` with ``prog`` (no impostors: the shadow cache's passes)."""
@@ -369,6 +370,8 @@ class Renderer:
             set_uniform(prog, "u_heat_max", self._heat_max)
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
+        if parts.mesh is not None:
+            bind_surface(prog, parts, surface_flags(preset, parts), vertex_kd(preset, parts), self.emission)
 
     def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1,
                      clamp: bool = True) -> moderngl.Texture:

@@ -27,7 +27,9 @@ import numpy as np
 from ..scene.presets import one_line
 from .gltf_check import CHUNK_JSON, glb_json_chunk
 from .mesh_common import FormatError as _Bad
+from .gltf_surface import Unsupported, check_required, primitive_surface, texture_slot
 from .mesh_common import bad_normals_note, split_bad_normals
+from .surface import tangents_from_uv
 
 __all__ = ["gltf_parts"]
 
@@ -274,33 +276,55 @@ def phong_from_pbr(base, metallic: float, roughness: float) -> tuple[tuple, tupl
 MAX_SHININESS = 10_000.0
 
 
-def _material(doc: dict, buffers: Buffers, prim: dict, path: str):
-    """(kd factor or None, image or None, texCoord, (ks, shininess) or None) of a
-    primitive: no material, Nones (the preset's material)."""
-    if prim.get("material") is None:
-        return None, None, 0, None
-    mat = _item(doc, "materials", prim["material"], f"{path}.material")
+def _material(doc: dict, buffers: Buffers, prim: dict, path: str, attr, unsupported):
+    """(kd factor or None, base colour Slot or None, (ks, shininess) or None, Surface) of a
+    primitive: no material, Nones (the preset's material) and a Surface of its sides and
+    COLOR_0 alone."""
+    image = lambda index, where: _image(doc, buffers, index, where)       # noqa: E731
+    mat = None if prim.get("material") is None else _item(doc, "materials", prim["material"], f"{path}.material")
+    surf = primitive_surface(doc, mat, prim.get("material"), attr, image, path, *attr.node, unsupported)
+    if mat is None:
+        return None, None, None, surf
     pbr = mat.get("pbrMetallicRoughness") or {}
     raw = pbr.get("baseColorFactor")
     base = (1.0, 1.0, 1.0)
     if isinstance(raw, list) and len(raw) == 4 and all(
             isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in raw):
         base = tuple(min(max(float(v), 0.0), 1.0) for v in raw[:3])
-    factor, ks, shininess = phong_from_pbr(base, _unit_number(pbr.get("metallicFactor", 1.0), 1.0),
-                                           _unit_number(pbr.get("roughnessFactor", 1.0), 1.0))
-    image, coord = None, 0
-    info = pbr.get("baseColorTexture")
-    if isinstance(info, dict) and info.get("index") is not None:
-        image = _image(doc, buffers, info["index"], f"{path}.material.baseColorTexture")
-        coord = info.get("texCoord", 0) if isinstance(info.get("texCoord", 0), int) else 0
-    return factor, image, coord, (ks, shininess)
+    metallic = _unit_number(pbr.get("metallicFactor", 1.0), 1.0)
+    roughness = _unit_number(pbr.get("roughnessFactor", 1.0), 1.0)
+    factor, ks, shininess = phong_from_pbr(base, metallic, roughness)
+    surf.base, surf.metallic, surf.roughness = base, metallic, roughness
+    slot = texture_slot(doc, pbr.get("baseColorTexture"), attr, image, f"{path}.material.baseColorTexture",
+                        unsupported, prim.get("material"))
+    return factor, slot, (ks, shininess), surf
+
+
+class _Attributes:
+    """A primitive's attributes by name, float64 (n, width), None where absent or not one
+    per position (as a texture without coordinates: not drawn); ``node``: its node's world 3x3 and determinant."""
+
+    def __init__(self, doc, buffers, attrs: dict, path: str, n: int, node) -> None:
+        self.doc, self.buffers, self.attrs, self.path, self.n, self.node = doc, buffers, attrs, path, n, node
+        self._seen: dict[str, np.ndarray | None] = {}
+
+    def __call__(self, name: str):
+        if name not in self._seen:
+            a = None
+            if name in self.attrs:
+                a = accessor(self.doc, self.buffers, self.attrs[name], f"{self.path}.attributes.{name}")
+                a = a.astype(np.float64) if len(a) == self.n else None    # not one per vertex: unread
+            self._seen[name] = a
+        return self._seen[name]
 
 
 def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> list[tuple]:
-    """Every primitive drawn, as (positions, normals, triangles, (factor, image, uv)),
-    world space, float64; ``doc`` was checked by gltf_check.check_document."""
+    """Every primitive drawn, as (positions, normals, triangles, (factor, image, uv, spec),
+    surface.Surface), world space, float64; ``doc`` was checked by gltf_check.check_document."""
+    check_required(doc)
     buffers = Buffers(doc, glb, read_file)
     parts, bad_normals, skipped = [], 0, 0
+    unsupported = Unsupported()
     try:
         for node, world in mesh_nodes(doc):
             m = _item(doc, "meshes", doc["nodes"][node]["mesh"], f"nodes[{node}].mesh")
@@ -338,17 +362,19 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
                         raise _Bad(f"{path}.attributes.NORMAL: must be VEC3, one per position")
                     nrm = nrm @ normal_matrix.T
                 pos = pos @ linear.T + world[:3, 3]
-                factor, image, coord, spec = _material(doc, buffers, prim, path)
-                extra = []
-                if image is not None and f"TEXCOORD_{coord}" in attrs:
-                    uv = accessor(doc, buffers, attrs[f"TEXCOORD_{coord}"], f"{path}.attributes.TEXCOORD_{coord}")
-                    if uv.shape == (len(pos), 2) and np.all(np.isfinite(uv)):
-                        extra = [np.stack([uv[:, 0], 1.0 - uv[:, 1]], 1)]     # glTF's v points down
-                if not extra:
-                    image = None                          # a texture without coordinates: the factor
+                attr = _Attributes(doc, buffers, attrs, path, len(pos), (linear, det))
+                factor, slot, spec, surf = _material(doc, buffers, prim, path, attr, unsupported)
+                image = None if slot is None else slot.image
+                extra = [] if slot is None else [slot.uv]
+                named = surf.per_vertex()
+                extra += [a for _, a in named]
                 pos, nrm, tri, extra, bad = split_bad_normals(pos, nrm, tri, extra)
                 bad_normals += bad
-                parts.append((pos, nrm, tri, (factor, image, extra[0] if extra else None, spec)))
+                uv = extra.pop(0) if slot is not None else None
+                surf.set_per_vertex([(name, a) for (name, _), a in zip(named, extra)])
+                if surf.normal is not None and surf.tangents is None:
+                    surf.tangents = tangents_from_uv(pos, nrm, tri, surf.normal.uv)
+                parts.append((pos, nrm, tri, (factor, image, uv, spec), surf))
     except _Bad:
         raise
     except (KeyError, TypeError, IndexError, AttributeError) as e:
@@ -358,5 +384,6 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
         notes.append(bad_normals_note(bad_normals))
     if skipped:
         notes.append(f"{skipped} primitives of points or lines are not drawn")
+    notes.extend(unsupported.notes())
     return parts
 

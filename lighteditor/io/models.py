@@ -19,6 +19,7 @@ from .gltf_mesh import gltf_parts
 from .mesh_common import FormatError
 from .obj_mesh import obj_parts
 from .reads import TooLarge, read_limited, read_or_fail
+from .surface_table import Atlas, pack_surfaces, twin_faces
 
 MODEL_SUFFIXES = (".glb", ".gltf", ".obj")
 
@@ -44,8 +45,9 @@ class Mesh:
     colors: np.ndarray | None = None   # (N, 3) float32: the vertex's mesh's base colour factor, linear RGB
     uvs: np.ndarray | None = None      # (N, 2) float32: texture coordinates, v up (OpenGL's convention)
     tex: np.ndarray | None = None      # (N, 4) int32, the same for a mesh's vertices: first texel, width,
-                                       # height of its texture (width 0: none), 1 if the mesh has its
-                                       # own colour (0: the preset's diffuse)
+                                       # height of its texture (width 0: none), w: bit 0 the mesh has its
+                                       # own colour (else the preset's diffuse), bit 1 the colour tints
+                                       # the preset's diffuse (COLOR_0 alone), bits 2-6 the sampler
     texels: np.ndarray | None = None   # (T, 4) uint8 sRGB RGBA: every texture row-major, top row first
     kd_lo: np.ndarray | None = None    # (3,) smallest kd per channel of the meshes with their own colour
     kd_hi: np.ndarray | None = None    # (3,) largest (factor times the texture's brightest texel)
@@ -55,16 +57,23 @@ class Mesh:
     ks_hi: np.ndarray | None = None    # (3,) largest own ks per channel (None: no mesh has its own)
     ks_fallback: bool = True           # some mesh takes the preset's specular
     notes: list = field(default_factory=list)   # what the reader noted (normals replaced, parts skipped)
+    single: int = 0                    # the first ``single`` triangles are single-sided (not drawn from
+                                       # behind); the rest are drawn from both sides, the normal reversed
+    surface: object = None             # io/surface_table.SurfaceTable: normal maps, emission, the rest of
+                                       # metallic-roughness, occlusion (None: none of them)
+    tint: tuple | None = None          # (lo, hi) of COLOR_0 on meshes without a material (tex.w bit 1:
+                                       # it multiplies the preset's diffuse)
 
     def kd_bounds(self, diffuse) -> tuple[np.ndarray, np.ndarray]:
         """(smallest, largest) kd per channel over the model, linear RGB, where every mesh
         with a material takes its own colour and the others ``diffuse``."""
         d = np.asarray(diffuse, dtype=np.float64)
+        f_lo, f_hi = (d, d) if self.tint is None else (d * self.tint[0], d * np.maximum(self.tint[1], 1.0))
         if self.kd_lo is None:
-            return d, d
+            return f_lo, f_hi
         if not self.fallback:
             return self.kd_lo.copy(), self.kd_hi.copy()
-        return np.minimum(self.kd_lo, d), np.maximum(self.kd_hi, d)
+        return np.minimum(self.kd_lo, f_lo), np.maximum(self.kd_hi, f_hi)
 
     def ks_bound(self, specular) -> np.ndarray:
         """The largest ks per channel over the model, linear RGB, where meshes with their
@@ -137,7 +146,8 @@ def _load(p: Path) -> Mesh:
     except MemoryError:
         raise ModelError(f"{p}: cannot load the model: out of memory") from None
     total = 0
-    for verts, _, faces, _ in parts:
+    for x in parts:
+        verts, faces = x[0], x[2]
         total += len(faces)
         if total > MAX_TRIANGLES:
             raise ModelError(f"{p}: too many triangles ({total:,}+; the limit is {MAX_TRIANGLES:,})")
@@ -191,33 +201,46 @@ def srgb_decode(c: np.ndarray) -> np.ndarray:
 
 
 def _assemble(p: Path, parts) -> Mesh:
-    """Concatenate the meshes; colours per vertex, textures one after another."""
+    """Concatenate the meshes; colours per vertex, textures one after another (one atlas),
+    single-sided faces first (``Mesh.single``), the surfaces' table (io/surface_table.py)."""
+    parts = [x if len(x) > 4 else (*x, None) for x in parts]
     verts = np.concatenate([x[0] for x in parts])
     normals = np.concatenate([x[1] for x in parts])
-    base, faces = 0, []
-    for v, _, f, _ in parts:
+    base, faces, two = 0, [], []
+    for v, _, f, _, surf in parts:
         faces.append(f + base)
+        two.append(np.full(len(f), surf is None or surf.double_sided))
         base += len(v)
     faces = np.concatenate(faces)
+    two = np.concatenate(two)
+    two &= ~twin_faces(verts, faces, two)       # a sheet modelled once per side: each side its own face
+    order = np.argsort(two, kind="stable")      # single-sided first
+    faces, single = faces[order], int(len(two) - two.sum())
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     ok = np.isfinite(length) & (length > 0)
     normals = np.where(ok, normals / np.where(ok, length, 1.0), [0.0, 1.0, 0.0])
     out = Mesh(verts.astype(np.float32), normals.astype(np.float32), faces.reshape(-1).astype(np.uint32))
-    if all(x[3][0] is None and x[3][3] is None for x in parts):
+    out.single = single
+    if all(x[3][0] is None and x[3][1] is None and (x[4] is None or x[4].colors is None) for x in parts):
         return out
     n = len(verts)
     colors = np.ones((n, 3), np.float32)
     uvs = np.zeros((n, 2), np.float32)
     tex = np.zeros((n, 4), np.int32)
-    texels, seen, offset = [], {}, 0
+    atlas = Atlas(MAX_TEXELS, lambda: ModelError(f"{p}: the model's textures are too large "
+                                                 f"(more than {MAX_TEXELS:,} texels together)"))
+    bounds: dict[int, tuple] = {}
     lo, hi = np.full(3, np.inf), np.full(3, -np.inf)
+    tint_lo, tint_hi = np.full(3, np.inf), np.full(3, -np.inf)
     fallback = False
     start = 0
     spec = np.full((n, 4), -1.0, np.float32)
     ks_hi, ks_fallback = np.full(3, -np.inf), False
-    for v, _, _, (factor, image, uv, own_spec) in parts:
+    for v, _, _, (factor, image, uv, own_spec), surf in parts:
         sl = slice(start, start + len(v))
         start += len(v)
+        vc = None if surf is None else surf.colors
+        c_lo, c_hi = (np.ones(3), np.ones(3)) if vc is None else (vc.min(axis=0), vc.max(axis=0))
         ks, shininess = own_spec if own_spec is not None else (None, None)
         if ks is not None:
             spec[sl, :3] = ks
@@ -228,30 +251,36 @@ def _assemble(p: Path, parts) -> Mesh:
             spec[sl, 3] = shininess
         if factor is None:
             fallback = True
+            if vc is not None:                   # COLOR_0 without a material: it tints the preset's diffuse
+                colors[sl] = vc
+                tex[sl, 3] = 2
+                tint_lo, tint_hi = np.minimum(tint_lo, c_lo), np.maximum(tint_hi, c_hi)
             continue
-        f = np.asarray(factor, dtype=np.float64)
-        colors[sl] = f
-        tex[sl, 3] = 1
-        k_lo = k_hi = f
+        per_texel = surf is not None and surf.metal_rough is not None
+        f = np.asarray(surf.base if per_texel else factor, dtype=np.float64)
+        colors[sl] = f if vc is None else f * vc
+        tex[sl, 3] = 1 | ((0 if surf is None else surf.base_sampler) << 2)
+        k_lo, k_hi = f * c_lo, f * c_hi
         if image is not None:
-            key = (image.shape, hash(image.tobytes()))
-            if key not in seen:
-                if offset + image.shape[0] * image.shape[1] > MAX_TEXELS:
-                    raise ModelError(f"{p}: the model's textures are too large "
-                                     f"(more than {MAX_TEXELS:,} texels together)")
+            first = atlas.add(image)
+            if first not in bounds:
                 dec = srgb_decode(image[..., :3].reshape(-1, 3) / 255.0)
-                seen[key] = (offset, dec.min(axis=0), dec.max(axis=0))
-                texels.append(image.reshape(-1, 4))
-                offset += image.shape[0] * image.shape[1]
-            first, t_lo, t_hi = seen[key]
+                bounds[first] = (dec.min(axis=0), dec.max(axis=0))
+            t_lo, t_hi = bounds[first]
             tex[sl, 0], tex[sl, 1], tex[sl, 2] = first, image.shape[1], image.shape[0]
             uvs[sl] = uv
-            k_lo, k_hi = f * t_lo, f * t_hi
+            k_lo, k_hi = k_lo * t_lo, k_hi * t_hi
+        if per_texel:                            # kd = base (1 - metallic), ks = mix(0.04, base, metallic)
+            ks_hi = np.maximum(ks_hi, np.maximum(0.04, k_hi))
+            k_lo = k_lo * (1.0 - surf.metallic)
         lo, hi = np.minimum(lo, k_lo), np.maximum(hi, k_hi)
     out.colors, out.uvs, out.tex, out.spec = colors, uvs, tex, spec
-    out.texels = np.concatenate(texels) if texels else None
+    out.surface = pack_surfaces([x[4] for x in parts], [len(x[0]) for x in parts], atlas)
+    out.texels = atlas.texels()
     if np.isfinite(lo).all():
         out.kd_lo, out.kd_hi = lo, hi
+    if np.isfinite(tint_lo).all():
+        out.tint = (tint_lo, tint_hi)
     out.fallback = fallback
     out.ks_hi = ks_hi if np.isfinite(ks_hi).all() else None
     out.ks_fallback = ks_fallback

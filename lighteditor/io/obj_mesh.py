@@ -24,10 +24,15 @@ import math
 import numpy as np
 
 from .mesh_common import FormatError, bad_normals_note, face_normals, split_bad_normals
+from .surface import Slot, Surface, tangents_from_uv
 
 __all__ = ["obj_parts"]
 
 # map_Kd options and how many values follow each (the file name is what remains)
+# the maps read, by MTL keyword: the base colour, emission, and a tangent-space normal map
+# (``norm``, or ``map_Bump``/``bump`` as Blender's exporter writes one, with ``-bm`` its strength)
+_MAPS = {b"map_Kd": "map_Kd", b"map_Ke": "map_Ke", b"norm": "norm", b"map_Bump": "norm", b"map_bump": "norm",
+         b"bump": "norm"}
 _MAP_OPTIONS = {b"-blendu": 1, b"-blendv": 1, b"-bm": 1, b"-boost": 1, b"-cc": 1, b"-clamp": 1,
                 b"-imfchan": 1, b"-mm": 2, b"-o": 3, b"-s": 3, b"-t": 3, b"-texres": 1}
 
@@ -77,14 +82,26 @@ def _mtl(data: bytes, read_file, notes: list[str]) -> dict[bytes, dict]:
                 cur["Ns"] = float(t[1])
             except ValueError:
                 pass
-        elif key == b"map_Kd" and len(t) >= 2:
-            rest, i = t[1:], 0
+        elif key in (b"Ke",) and len(t) >= 4:
+            try:
+                cur["Ke"] = tuple(float(x) for x in t[1:4])
+            except ValueError:
+                pass
+        elif key in _MAPS and len(t) >= 2:
+            rest, i, bm = t[1:], 0, None
             while i < len(rest) and rest[i] in _MAP_OPTIONS:
+                if rest[i] == b"-bm" and i + 1 < len(rest):
+                    try:
+                        bm = float(rest[i + 1])
+                    except ValueError:
+                        pass
                 i += 1 + _MAP_OPTIONS[rest[i]]
-            name = raw.strip()[len(b"map_Kd"):].strip()
+            name = raw.strip()[len(key):].strip()
             if i:                                   # options first: the name is what follows them
                 name = b" ".join(rest[i:])
-            cur["map_Kd"] = name.decode("utf-8", "replace")
+            cur[_MAPS[key]] = name.decode("utf-8", "replace")
+            if bm is not None and _MAPS[key] == "norm" and math.isfinite(bm):
+                cur["bm"] = bm
     return mats
 
 
@@ -120,23 +137,45 @@ def _specular(mat: dict):
 
 
 def _material(mat: dict | None, read_file, notes, cache: dict):
-    """(factor, image, specular) of a material; (None, None, None): none (the preset's)."""
+    """(factor, image, specular, surface) of a material; (None, None, None, None): none (the
+    preset's). The surface (io/surface.py) holds ``Ke`` x ``map_Ke`` and the normal map,
+    their coordinates set by the caller; OBJ has no flag for sides: both are drawn."""
     if mat is None:
-        return None, None, None
+        return None, None, None, None
     kd = mat.get("Kd")
     factor = None
     if kd is not None and all(math.isfinite(v) for v in kd):
         factor = tuple(min(max(v, 0.0), 1.0) for v in kd)
-    image = None
-    if mat.get("map_Kd"):
-        name = mat["map_Kd"]
+
+    def image_of(key):
+        name = mat.get(key)
+        if not name:
+            return None
         if name not in cache:
             cache[name] = _texture(name, read_file, notes)
-        image = cache[name]
+        return cache[name]
+
+    image = image_of("map_Kd")
     spec = _specular(mat)
     if factor is None and image is not None:
         factor = (1.0, 1.0, 1.0)                     # a texture alone: factor 1
-    return factor, image, spec
+    surf = Surface(double_sided=True)
+    ke = mat.get("Ke")
+    if ke is not None and all(math.isfinite(v) for v in ke):
+        surf.emissive = tuple(max(v, 0.0) for v in ke)
+    empty = np.zeros((0, 2))
+    emissive = image_of("map_Ke")
+    if emissive is not None:
+        if not any(c > 0.0 for c in surf.emissive):
+            surf.emissive = (1.0, 1.0, 1.0)          # a map alone: factor 1
+        surf.emissive_tex = Slot(emissive, empty)
+    normal = image_of("norm")
+    if normal is not None:
+        surf.normal = Slot(normal, empty)
+        surf.normal_scale = mat.get("bm", 1.0)
+    if factor is None and surf.drawn:
+        factor = (1.0, 1.0, 1.0)
+    return factor, image, spec, surf
 
 
 def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
@@ -268,17 +307,26 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
         is_flat = flat[first]
         vnrm[is_flat] = face_normals(pos, tri_v)[flat_tri[first[is_flat]]]
         tri = inv.reshape(-1, 3)
-        factor, image, spec = (_material(mats.get(names.get(int(m))), read_file, notes, cache) if m >= 0
-                               else (None, None, None))
+        factor, image, spec, surf = (_material(mats.get(names.get(int(m))), read_file, notes, cache) if m >= 0
+                                     else (None, None, None, None))
         extra = []
-        if image is not None:
-            if (ct[first] > 0).all():
-                extra = [uvs[ct[first] - 1]]
-            else:
-                image = None                                  # a texture without coordinates: the factor
+        coords = (ct[first] > 0).all()
+        if coords:
+            extra = [uvs[ct[first] - 1]]
+        if not coords:                                # textures without coordinates: the factors alone
+            image = None
+            if surf is not None:
+                surf.normal = surf.emissive_tex = None
         vpos, vnrm, tri, extra, bad = split_bad_normals(vpos, vnrm, tri, extra, authored=has_vn)
         bad_total += bad
-        parts.append((vpos, vnrm, tri, (factor, image, extra[0] if extra else None, spec)))
+        uv = extra[0] if extra else None
+        if surf is not None:
+            for slot in (surf.normal, surf.emissive_tex):
+                if slot is not None:
+                    slot.uv = uv
+            if surf.normal is not None:
+                surf.tangents = tangents_from_uv(vpos, vnrm, tri, uv)
+        parts.append((vpos, vnrm, tri, (factor, image if coords else None, uv, spec), surf))
     if bad_total:
         notes.append(bad_normals_note(bad_total))
     return parts

@@ -11,6 +11,7 @@ from ..scene.camera import basis
 from ..scene.lights import Preset
 from .light_terms import _dot
 from .model_kd import model_kd, model_specular
+from .surface import normal_mapped, surface_colours
 from .plane import pixel_rays
 from .shadows import Geometry, _safe_inverse
 
@@ -26,6 +27,9 @@ class Hits:
     kd: np.ndarray | None = None   # (H, W, 3) kd per pixel (a model's own colours), None: the diffuse
     ks: np.ndarray | None = None   # (H, W, 3) ks per pixel (a model's own specular), None: the preset's
     shininess: np.ndarray | None = None   # (H, W) the exponent per pixel, None: the preset's
+    occlusion: np.ndarray | None = None   # (H, W) the ambient term's occlusion, None: 1
+    emission: np.ndarray | None = None    # (H, W, 3) emitted radiance, None: 0
+    Ng: np.ndarray | None = None          # (H, W, 3) a model's unit face normal (None: N is geometric)
 
 
 def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
@@ -42,7 +46,7 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
     N = np.zeros(D.shape)
     obj = np.full(shape, -1)
     face = np.full(shape, -1)
-    kd_img = ks_img = s_img = None
+    kd_img = ks_img = s_img = occ_img = em_img = Ng = None
 
     def offer(t, normal, oid, fid=None):
         nonlocal best
@@ -101,21 +105,40 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
             depth = t * cf[rays, None]
             return (depth >= near) & (depth <= far)
 
-        t_best, f_best, uv = geom.tree.nearest(O, flatD, in_view)
+        t_best, f_best, uv = geom.tree.nearest(O, flatD, in_view, geom.single)
         hit = f_best >= 0
-        nv = geom.normals[geom.faces[np.maximum(f_best, 0)]]           # (R, 3, 3)
-        n = (1.0 - uv[:, 0] - uv[:, 1])[:, None] * nv[:, 0] + uv[:, 0:1] * nv[:, 1] + uv[:, 1:2] * nv[:, 2]
+        tri = geom.faces[np.maximum(f_best, 0)]
+        w = np.stack([1.0 - uv[:, 0] - uv[:, 1], uv[:, 0], uv[:, 1]], axis=1)[..., None]
+        n = np.sum(w * geom.normals[tri], axis=1)
         length = np.linalg.norm(n, axis=1, keepdims=True)
         n = np.where(length > 0, n / np.where(length > 0, length, 1.0), [0.0, 1.0, 0.0])
+        mesh = geom.mesh
+        table = None if mesh is None else mesh.surface
+        if table is not None and table.normal_maps:
+            m = table.mat[tri[:, 0]].astype(np.int64)
+            tangent = np.sum(w * table.tangents[tri].astype(np.float64), axis=1)
+            uv_n = np.sum(w * table.uv[tri][:, :, 0:2].astype(np.float64), axis=1)
+            n = normal_mapped(mesh, n, tangent, uv_n, m)
+        v = geom.vertices
+        fn = np.cross(v[tri[:, 1]] - v[tri[:, 0]], v[tri[:, 2]] - v[tri[:, 0]])
+        behind = _dot(fn, flatD) > 0.0
+        fl = np.linalg.norm(fn, axis=1, keepdims=True)
+        Ng = np.where(hit[:, None] & (fl > 0), fn / np.where(fl > 0, fl, 1.0), 0.0).reshape(D.shape)
+        n = np.where(behind[:, None], -n, n)      # double-sided faces seen from behind (single ones are culled)
         best = np.where(hit, t_best, np.inf).reshape(shape)
         N = np.where(hit[:, None], n, 0.0).reshape(D.shape)
         obj = np.where(hit, MODEL_ID, -1).reshape(shape)
         face = f_best.reshape(shape)
-        if preset.material.model_colors and geom.mesh is not None and geom.mesh.colors is not None:
-            tri = geom.faces[np.maximum(f_best, 0)]
-            kd = model_kd(geom.mesh, tri, uv, preset.material.diffuse)
+        if preset.material.model_colors and mesh is not None and mesh.colors is not None:
+            kd = model_kd(mesh, tri, uv, preset.material.diffuse)
+            ks, s = model_specular(mesh, tri, preset.material.specular, preset.material.shininess)
+            if table is not None and table.colour_maps:
+                m = table.mat[tri[:, 0]].astype(np.int64)
+                uvs = np.sum(w * table.uv[tri].astype(np.float64), axis=1)
+                kd, ks, s, occ, em = surface_colours(mesh, m, uvs[:, 2:4], uvs[:, 4:6], uvs[:, 6:8], kd, ks, s)
+                occ_img = np.where(hit, occ, 1.0).reshape(shape)
+                em_img = np.where(hit[:, None], em, 0.0).reshape(D.shape)
             kd_img = np.where(hit[:, None], kd, 0.0).reshape(D.shape)
-            ks, s = model_specular(geom.mesh, tri, preset.material.specular, preset.material.shininess)
             ks_img = np.where(hit[:, None], ks, 0.0).reshape(D.shape)
             s_img = np.where(hit, s, 1.0).reshape(shape)
         if geom.ground is not None:           # the ground square: the preset's material, normal +y
@@ -137,6 +160,11 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
                 kd_img = np.where(on[..., None], m.diffuse, kd_img)
                 ks_img = np.where(on[..., None], m.specular, ks_img)
                 s_img = np.where(on, m.shininess, s_img)
+            Ng = np.where(on[..., None], [0.0, 1.0, 0.0], Ng)
+            if occ_img is not None:
+                occ_img = np.where(on, 1.0, occ_img)
+                em_img = np.where(on[..., None], 0.0, em_img)
     covered = np.isfinite(best)
     P = np.where(covered[..., None], E + np.where(covered, best, 0.0)[..., None] * D, 0.0)
-    return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img, ks=ks_img, shininess=s_img)
+    return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img, ks=ks_img, shininess=s_img, occlusion=occ_img,
+                emission=em_img, Ng=Ng)

@@ -43,9 +43,10 @@ def _light_terms(preset: Preset, light, P, N, V, geom: Geometry | None, hits: Hi
     return c, L, dist, vis
 
 
-def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None):
+def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None, emission: bool = True):
     """Linear radiance at the hit points (background elsewhere), with shadows where
-    ``geom`` is given, and per casting light its visibility (for the boundary mask)."""
+    ``geom`` is given, and per casting light its visibility (for the boundary mask); the
+    model's emission added unless ``emission`` is False."""
     P, N = hits.P, hits.N
     covered = hits.obj >= 0
     Nn = np.where(covered[..., None], N, [0.0, 1.0, 0.0])
@@ -58,9 +59,12 @@ def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None
     kd = np.asarray(m.diffuse, dtype=np.float64) if hits.kd is None else hits.kd
     c = np.zeros(P.shape)
     bits = []
+    ambient_kd = kd if hits.occlusion is None else kd * hits.occlusion[..., None]
     for light in preset.lights:
         if contributes(light) and isinstance(light, AmbientLight):
-            c = c + _radiance(light) * kd
+            c = c + _radiance(light) * ambient_kd
+    if hits.emission is not None and emission:
+        c = c + hits.emission
     # every light that casts no shadow here: in blocks of lights against blocks of pixels
     casting = [x for x in preset.lights if contributes(x) and geom is not None and getattr(x, "cast_shadows", False)]
     plain = [x for x in preset.lights if contributes(x) and not isinstance(x, AmbientLight) and x not in casting]
@@ -125,8 +129,9 @@ def _dilate(mask: np.ndarray, r: int) -> np.ndarray:
 
 def _fold_lines(hits: Hits, width: int) -> np.ndarray:
     """Within one object, neighbours on different surfaces (a model occluding itself):
-    the neighbour's point lies far off this pixel's tangent plane."""
-    P, N = hits.P, hits.N
+    the neighbour's point lies far off this pixel's tangent plane (its face's plane, for a
+    model: a normal map turns the shading normal off the surface)."""
+    P, N = hits.P, (hits.N if hits.Ng is None else hits.Ng)
     out = np.zeros(P.shape[:2], bool)
     for axis in (0, 1):
         a = [slice(None)] * 2

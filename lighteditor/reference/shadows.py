@@ -32,6 +32,7 @@ class Geometry:
     model_eps: float = 0.0
     tree: object = None                  # TriangleTree over the model's triangles
     mesh: object = None                  # the models.Mesh (its own colours, for model_kd)
+    single: int = 0                      # faces below this are single-sided (culled from behind)
     ground: tuple | None = None          # (centre x, centre z, y, half size) of the ground square
 
     @classmethod
@@ -43,16 +44,20 @@ class Geometry:
         from ..io.models import load_mesh
 
         mesh = load_mesh(preset.model_path())
-        return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh, preset.ground)
+        return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh, preset.ground,
+                                mesh.single)
 
     @classmethod
-    def of_triangles(cls, vertices, normals, faces, mesh=None, ground: bool = False) -> Geometry:
+    def of_triangles(cls, vertices, normals, faces, mesh=None, ground: bool = False, single: int = 0) -> Geometry:
         """A model given by its triangles (world space): tests build it from their own
         reading of a file, so that the reference does not share the loader it checks.
         ``mesh``: the models.Mesh whose own colours model_kd reads (None: the preset's).
         ``ground``: the square under it, as docs/preset-format.md defines it (computed
         here from these vertices: the lowest y, centred under the box's centre, half-size 5
-        times the larger of its x and z extents, at least 1e-3)."""
+        times the larger of its x and z extents, at least 1e-3). ``single``: the first
+        ``single`` faces are single-sided (glTF's ``doubleSided`` false: not seen from behind;
+        they still cast shadows); the rest are seen from both sides, the normal reversed
+        behind."""
         vertices = np.asarray(vertices, dtype=np.float64)
         faces = np.asarray(faces).reshape(-1, 3).astype(np.int64)
         lo, hi = vertices.min(axis=0), vertices.max(axis=0)
@@ -62,7 +67,7 @@ class Geometry:
             square = (0.5 * (lo[0] + hi[0]), 0.5 * (lo[2] + hi[2]), lo[1],
                       max(5.0 * max(hi[0] - lo[0], hi[2] - lo[2]), 1e-3))
         return cls(vertices=vertices, normals=np.asarray(normals, dtype=np.float64), faces=faces, model_eps=eps,
-                   tree=TriangleTree(vertices, faces), mesh=mesh, ground=square)
+                   tree=TriangleTree(vertices, faces), mesh=mesh, ground=square, single=int(single))
 
 
 def _safe_inverse(D: np.ndarray) -> np.ndarray:
@@ -96,8 +101,10 @@ def floor_blocks(half, P, D, tmax) -> np.ndarray:
     return (D[..., 1] != 0.0) & (t > 0.0) & (t < tmax) & (np.abs(x) <= half) & (np.abs(z) <= half)
 
 
-def _moller_trumbore(O, D, v0, e1, e2):
-    """t, u, v of rays (R, 3) against triangles (T, 3) as (R, T); t = inf where missed."""
+def _moller_trumbore(O, D, v0, e1, e2, cull=None):
+    """t, u, v of rays (R, 3) against triangles (T, 3) as (R, T); t = inf where missed, and
+    where ``cull`` (T,) marks a triangle seen from behind (det < 0: the ray meets its
+    clockwise side)."""
     pv = np.cross(D[:, None, :], e2[None])
     det = _dot(e1[None], pv)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -108,6 +115,8 @@ def _moller_trumbore(O, D, v0, e1, e2):
         v = _dot(D[:, None, :], qv) * inv
         t = _dot(e2[None], qv) * inv
     ok = (det != 0.0) & (u >= 0.0) & (u <= 1.0) & (v >= 0.0) & (u + v <= 1.0)
+    if cull is not None:
+        ok &= ~(cull[None] & (det < 0.0))
     return np.where(ok, t, np.inf), u, v
 
 
@@ -161,14 +170,16 @@ class TriangleTree:
                 continue
             yield rays, node[2]
 
-    def nearest(self, O, D, accept):
-        """Nearest hit per ray among those ``accept(rays, t)`` allows: (t, face, u, v)."""
+    def nearest(self, O, D, accept, single: int = 0):
+        """Nearest hit per ray among those ``accept(rays, t)`` allows: (t, face, u, v); faces
+        below ``single`` are single-sided (not met from behind)."""
         n = len(O)
         best = np.full(n, np.inf)
         face = np.full(n, -1)
         uv = np.zeros((n, 2))
         for rays, f in self._leaves(O, D, best):
-            t, u, v = _moller_trumbore(O[rays], D[rays], self.v0[f], self.e1[f], self.e2[f])
+            t, u, v = _moller_trumbore(O[rays], D[rays], self.v0[f], self.e1[f], self.e2[f],
+                                       f < single if single else None)
             t = np.where(accept(rays, t), t, np.inf)
             j = t.argmin(axis=1)
             rows = np.arange(len(rays))

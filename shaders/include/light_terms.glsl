@@ -201,7 +201,7 @@ vec3 shade(vec3 P, vec3 N) {
     vec3 to_eye = u_eye - P;
     float dist = length(to_eye);
     vec3 V = dist > 0.0 ? to_eye / dist : N;
-    vec3 c = u_ambient * g_kd;
+    vec3 c = u_ambient * AMBIENT_KD;
 #if DIR_CAP > 0
     for (int i = 0; i < u_num_dir; ++i) {
         DirLight d = get_dir(i);
@@ -244,7 +244,7 @@ vec3 shade(vec3 P, vec3 N) {
     vec3 to_eye = u_eye - P;
     float dist = length(to_eye);
     vec3 V = dist > 0.0 ? to_eye / dist : N;
-    vec3 c = u_ambient * g_kd;
+    vec3 c = u_ambient * AMBIENT_KD;
     ivec4 lists;
     ivec3 n = loop_counts(P, lists);
     int nd = n.x;

@@ -28,6 +28,12 @@ uniform vec3 u_ks;        // the preset's specular
 uniform float u_shininess;
 vec3 g_ks;                // this fragment's ks and exponent: the preset's, the model's own
 float g_shininess;        // (VERTEX_KD: model_specular) or the G-buffer's
+#if SURFACE_TEX
+float g_occlusion;        // the ambient term's occlusion (include/surface.glsl)
+#define AMBIENT_KD (g_kd * g_occlusion)
+#else
+#define AMBIENT_KD g_kd
+#endif
 
 #if LIGHT_TEXTURES
 // Beyond what a uniform block holds: the same records, one vec4 field a texel, in RGBA32F

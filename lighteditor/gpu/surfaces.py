@@ -1,0 +1,96 @@
+"""A model's surfaces on the GPU (lighteditor/io/surface_table.py): the material table's two
+textures, the vertex buffers of its slots' coordinates and tangents, which of
+shaders/include/surface.glsl's parts a frame compiles in, and the draw of a model's faces
+in two ranges (single-sided faces with back faces culled, then double-sided ones)."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from .programs import set_uniform
+
+__all__ = ["TEXELS_UNIT", "bind_surface", "draw_sides", "surface_buffers", "surface_flags", "surface_textures"]
+
+TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT = 8, 9, 10
+PER_ROW = 1024                   # material records per texture row (surface.glsl: m & 1023, m >> 10)
+
+
+def surface_buffers(vao, table, n: int) -> None:
+    """The per-vertex buffers of ``table`` (zeros, row 0, where None: the ground's ``n`` vertices)."""
+    if table is None:
+        mat = np.zeros(n, "i4")
+        uv = np.zeros((n, 8), "f4")
+        tangents = np.zeros((n, 4), "f4")
+    else:
+        mat, uv, tangents = table.mat, table.uv, table.tangents
+    vao.buffer(np.ascontiguousarray(mat, dtype="i4"), "1i", ["in_mat"])
+    vao.buffer(np.ascontiguousarray(uv, dtype="f4"), "4f 4f", ["in_uv_a", "in_uv_b"])
+    vao.buffer(np.ascontiguousarray(tangents, dtype="f4"), "4f", ["in_tangent"])
+
+
+def _records(ctx: moderngl.Context, rows: np.ndarray, dtype: str) -> moderngl.Texture:
+    m, k = rows.shape[0], rows.shape[1]
+    per = min(m, PER_ROW)
+    height = -(-m // per)
+    data = np.zeros((height * per, k, 4), rows.dtype)
+    data[:m] = rows
+    tex = ctx.texture((per * k, height), 4, np.ascontiguousarray(data).tobytes(), dtype=dtype)
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    return tex
+
+
+def surface_textures(ctx: moderngl.Context, table) -> tuple | None:
+    """(slots RGBA32I, factors RGBA32F) of the table's material rows."""
+    if table is None:
+        return None
+    return (_records(ctx, table.slots.astype(np.int32), "i4"), _records(ctx, table.factors.astype(np.float32), "f4"))
+
+
+def surface_flags(preset, parts, colours: bool = True) -> tuple[int, int]:
+    """(NORMAL_MAP, SURFACE_TEX) of a frame: the normal map wherever the model has one (it is
+    geometry), the colour maps and emission only with the model's own colours drawn."""
+    from .geometry import vertex_kd
+
+    mesh = parts.mesh
+    table = None if mesh is None else mesh.surface
+    if table is None:
+        return 0, 0
+    return int(table.normal_maps), int(colours and table.colour_maps and vertex_kd(preset, parts))
+
+
+def bind_surface(prog, parts, flags: tuple[int, int], own: bool, emission: bool = True) -> None:
+    """The atlas (with the model's own colours or any map) and the table's textures."""
+    if own or any(flags):
+        parts.texels.use(TEXELS_UNIT)
+        set_uniform(prog, "u_texels", TEXELS_UNIT)
+    if any(flags):
+        slots, factors = parts.surface_tex
+        slots.use(SLOTS_UNIT)
+        factors.use(FACTORS_UNIT)
+        set_uniform(prog, "u_mat_slots", SLOTS_UNIT)
+        set_uniform(prog, "u_mat_factors", FACTORS_UNIT)
+        set_uniform(prog, "u_emission", 1.0 if emission else 0.0)
+
+
+def draw_sides(prog, item) -> None:
+    """A model's draw: its single-sided faces (the first ``item.single``) with back faces
+    culled, then the rest from both sides (the shader reverses the normal behind); face ids
+    continue across the two (u_face_base). Other items: one draw, as they are."""
+    if item.sides is None:
+        set_uniform(prog, "u_two_sided", 0)
+        set_uniform(prog, "u_face_base", 0)
+        item.vao.render(prog)
+        return
+    single, total = item.sides
+    ctx = prog.ctx
+    set_uniform(prog, "u_two_sided", 1)
+    if single:
+        ctx.enable(moderngl.CULL_FACE)
+        ctx.cull_face = "back"
+        set_uniform(prog, "u_face_base", 0)
+        item.vao.render(prog, vertices=3 * single, first=0)
+        ctx.disable(moderngl.CULL_FACE)
+    if total > single:
+        set_uniform(prog, "u_face_base", single)
+        item.vao.render(prog, vertices=3 * (total - single), first=3 * single)
