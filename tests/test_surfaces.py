@@ -335,3 +335,75 @@ def test_features_not_drawn_are_named_and_required_extensions_refused(tmp_path):
     h = write_sheet(tmp_path / "ok.glb", {"emissiveFactor": [1, 0, 0]}, used=["KHR_texture_transform"],
                     required=["KHR_texture_transform"])
     assert load_mesh(h).notes == []
+
+
+# ---- the other paths: picking, relighting, the shadow cache, passes ----------------------
+def test_picking_sees_what_is_drawn(tmp_path):
+    from lighteditor.placement.picking import pick
+
+    one = write_sheet(tmp_path / "one.glb", {"pbrMetallicRoughness": {"metallicFactor": 0.0}})
+    two = write_sheet(tmp_path / "two.glb", {"doubleSided": True})
+    centre = (SIZE[0] / 2, SIZE[1] / 2)
+    assert pick(_preset(one, below=True), *centre, SIZE) is None          # culled from behind
+    assert pick(_preset(one), *centre, SIZE) is not None
+    hit = pick(_preset(two, below=True), *centre, SIZE)
+    assert hit is not None and np.allclose(hit.normal, [0.0, -1.0, 0.0])  # its back, normal reversed
+
+
+def _mapped_emissive_sheet(tmp_path) -> Path:
+    texel, _ = _texel(_unit(TILT))
+    mat = {"doubleSided": True, "normalTexture": {"index": 0},
+           "pbrMetallicRoughness": {"baseColorFactor": [0.6, 0.6, 0.6, 1.0], "metallicFactor": 0.3,
+                                    "roughnessFactor": 0.4, "metallicRoughnessTexture": {"index": 1}},
+           "occlusionTexture": {"index": 2}, "emissiveFactor": [0.2, 0.1, 0.05]}
+    return write_sheet(tmp_path / "all.glb", mat, [solid(texel), solid([0, 150, 200, 255]), solid([180, 0, 0, 255])])
+
+
+def test_relighting_a_mapped_model_equals_a_full_frame(gl_ctx, tmp_path):
+    from lighteditor.gpu.renderer import Renderer
+
+    f = _mapped_emissive_sheet(tmp_path)
+    lights = [{"type": "ambient", "color": [0.1, 0.1, 0.1]}] + [
+        {"type": "point", "color": [0.3, 0.25, 0.2], "position": [math.cos(k) * 0.8, 0.6, math.sin(k) * 0.8],
+         "attenuation": {"constant": 1, "linear": 0.0, "quadratic": 0.0}} for k in range(12)]
+    preset = _preset(f, colors=True, lights=lights)
+    r = Renderer(gl_ctx)
+    r.draw_edit(preset, SIZE, None)
+    preset.lights[3].position = (0.1, 0.5, -0.2)
+    relit = r.draw_edit(preset, SIZE, {3})
+    data = np.frombuffer(relit.read(), np.float32).reshape(SIZE[1], SIZE[0], 4)[::-1, :, :3]
+    full = Renderer(gl_ctx).render_float(preset, SIZE)
+    assert r.stats.relights >= 1                                # it did relight
+    assert np.abs(data - full).max() < 1e-5
+    assert _steps(Renderer(gl_ctx).render_image(preset, SIZE),
+                  ref.render_scene(preset, *SIZE, samples=1, shadows=False)) <= 1
+
+
+def test_shadow_cache_traces_with_the_mapped_normal(gl_ctx, tmp_path):
+    """The vis pass decides N.L with the normal the shading uses: cached and traced equal."""
+    from lighteditor.gpu.renderer import Renderer
+
+    f = _mapped_emissive_sheet(tmp_path)
+    preset = _preset(f, colors=True)
+    for light in preset.lights[1:]:
+        light.cast_shadows = True
+    cached, traced = Renderer(gl_ctx), Renderer(gl_ctx)
+    traced.shadow_cache_on = False
+    a, b = cached.render_image(preset, SIZE), traced.render_image(preset, SIZE)
+    assert np.array_equal(a, b)
+    assert _steps(a, ref.render_scene(preset, *SIZE, samples=1, shadows=True)) <= 1
+
+
+def test_emission_is_a_pass_of_its_own(gl_ctx, tmp_path):
+    from lighteditor.gpu.light_groups import render_passes
+    from lighteditor.gpu.renderer import Renderer
+
+    f = _mapped_emissive_sheet(tmp_path)
+    preset = _preset(f, colors=True)
+    r = Renderer(gl_ctx)
+    layers = render_passes(r, preset, SIZE)
+    assert "emission" in layers
+    e = layers["emission"]
+    assert np.allclose(e[e.max(axis=-1) > 0].reshape(-1, 3)[0], [0.2, 0.1, 0.05], atol=1e-6)
+    full = r.render_float(preset, SIZE)
+    assert np.abs(layers["beauty"] - full).max() < 1e-4       # the passes still sum to the beauty

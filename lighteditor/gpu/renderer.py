@@ -300,7 +300,7 @@ class Renderer:
             prog = ready.get(impostor)
             if prog is None:
                 prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own,
-                                        SHADE_PASS if bits else 0, surface_flags(preset, parts))
+                                        SHADE_PASS if bits else 0, surface_flags(parts, own))
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
                 if bits:
                     self._shadow_cache.bind(prog)
@@ -371,7 +371,8 @@ class Renderer:
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
         if parts.mesh is not None:
-            bind_surface(prog, parts, surface_flags(preset, parts), vertex_kd(preset, parts), self.emission)
+            own = vertex_kd(preset, parts)
+            bind_surface(prog, parts, surface_flags(parts, own), own, self.emission)
 
     def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1,
                      clamp: bool = True) -> moderngl.Texture:

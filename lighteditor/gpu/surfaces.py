@@ -12,7 +12,7 @@ from .programs import set_uniform
 
 __all__ = ["TEXELS_UNIT", "bind_surface", "draw_sides", "surface_buffers", "surface_flags", "surface_textures"]
 
-TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT = 8, 9, 10
+TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT = 8, 12, 13      # (10, 11: the shadow cache; 3-7: lights, lists, shadows)
 PER_ROW = 1024                   # material records per texture row (surface.glsl: m & 1023, m >> 10)
 
 
@@ -47,16 +47,15 @@ def surface_textures(ctx: moderngl.Context, table) -> tuple | None:
     return (_records(ctx, table.slots.astype(np.int32), "i4"), _records(ctx, table.factors.astype(np.float32), "f4"))
 
 
-def surface_flags(preset, parts, colours: bool = True) -> tuple[int, int]:
+def surface_flags(parts, own: bool) -> tuple[int, int]:
     """(NORMAL_MAP, SURFACE_TEX) of a frame: the normal map wherever the model has one (it is
-    geometry), the colour maps and emission only with the model's own colours drawn."""
-    from .geometry import vertex_kd
-
+    geometry), the colour maps and emission only with the model's own colours drawn (``own``:
+    geometry.vertex_kd)."""
     mesh = parts.mesh
     table = None if mesh is None else mesh.surface
     if table is None:
         return 0, 0
-    return int(table.normal_maps), int(colours and table.colour_maps and vertex_kd(preset, parts))
+    return int(table.normal_maps), int(own and table.colour_maps)
 
 
 def bind_surface(prog, parts, flags: tuple[int, int], own: bool, emission: bool = True) -> None:

@@ -163,15 +163,19 @@ def _model_hits(preset: Preset, origin: np.ndarray, d: np.ndarray, t_min: float)
             qv = np.cross(tv, e1)
             v = (qv @ d) * inv_det
             t = np.einsum("ij,ij->i", e2, qv) * inv_det
-        ok = (det != 0) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= t_min) & (t < best_t)
+        # a single-sided face (the first mesh.single) is not drawn from behind: not picked there
+        ok = (det != 0) & ~((ids < mesh.single) & (det < 0)) & (u >= 0) & (v >= 0) & (u + v <= 1) \
+            & (t >= t_min) & (t < best_t)
         if ok.any():
             k = int(np.argmin(np.where(ok, t, np.inf)))
             best_t = float(t[k])
-            best = (tri[k], float(u[k]), float(v[k]))
+            best = (tri[k], float(u[k]), float(v[k]), bool(det[k] < 0))
     if best is None:
         return []
-    tri, u, v = best
+    tri, u, v, behind = best
     N = mesh.normals.astype(np.float64)
     n = (1.0 - u - v) * N[tri[0]] + u * N[tri[1]] + v * N[tri[2]]
+    if behind:                      # a double-sided face seen from behind: shaded with the normal reversed
+        n = -n
     length = float(np.linalg.norm(n))
     return [(best_t, n / length if length > 0 else np.array([0.0, 1.0, 0.0]))]
