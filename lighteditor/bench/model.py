@@ -43,10 +43,12 @@ def _slab(half: float, y0: float, y1: float) -> tuple[np.ndarray, np.ndarray, np
     return np.array(pos, "<f4"), np.array(nrm, "<f4"), np.array(idx, "<u4")
 
 
-def sphere_glb(path: str | Path, triangles: int, ground: bool = False) -> Path:
+def sphere_glb(path: str | Path, triangles: int, ground: bool = False, normal_map: bool = False) -> Path:
     """A GLB of a UV sphere of about ``triangles`` triangles (radius 1, exact normals
     authored, indexed), written with numpy and struct only; ``ground`` adds a slab under it
-    (6 x 6, 0.2 thick, its top 0.25 below the sphere: 12 more triangles)."""
+    (6 x 6, 0.2 thick, its top 0.25 below the sphere: 12 more triangles); ``normal_map``
+    gives the sphere coordinates and a material with a 256 x 256 normal map of bumps (its
+    tangents built by the reader), the slab none."""
     n_lon = max(4, int(round(math.sqrt(triangles))))
     n_lat = max(2, int(round(triangles / (2 * n_lon))))
     th = np.linspace(0.0, math.pi, n_lat + 1)
@@ -72,8 +74,10 @@ def sphere_glb(path: str | Path, triangles: int, ground: bool = False) -> Path:
                          {"bufferView": 2, "componentType": 5125, "count": len(idx), "type": "SCALAR"}],
            "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 12 * n},
                            {"buffer": 0, "byteOffset": 12 * n, "byteLength": 12 * n},
-                           {"buffer": 0, "byteOffset": 24 * n, "byteLength": 4 * len(idx)}],
-           "buffers": [{"byteLength": len(blob)}]}
+                           {"buffer": 0, "byteOffset": 24 * n, "byteLength": 4 * len(idx)}]}
+    if normal_map:
+        blob = _with_normal_map(doc, blob, np.stack([p / (2 * math.pi), t / math.pi], -1).reshape(-1, 2), n)
+    doc["buffers"] = [{"byteLength": len(blob)}]
     text = json.dumps(doc).encode()
     text += b" " * (-len(text) % 4)
     blob += b"\0" * (-len(blob) % 4)
@@ -81,6 +85,41 @@ def sphere_glb(path: str | Path, triangles: int, ground: bool = False) -> Path:
     out = Path(path)
     out.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
     return out
+
+
+def _with_normal_map(doc: dict, blob: bytes, uv: np.ndarray, n: int) -> bytes:
+    """``doc`` with TEXCOORD_0 (the sphere's ``uv``, zeros on the slab) and a material with a
+    bumpy normal map; returns the grown binary chunk."""
+    import io
+
+    from PIL import Image
+
+    coords = np.zeros((n, 2), "<f4")
+    coords[: len(uv)] = uv
+    y, x = np.mgrid[0:256, 0:256] / 256.0 * 2 * math.pi * 8
+    dx, dy = 0.5 * np.cos(x) * np.sin(y), 0.5 * np.sin(x) * np.cos(y)
+    nt = np.stack([-dx, -dy, np.ones_like(dx)], -1)
+    nt /= np.linalg.norm(nt, axis=-1, keepdims=True)
+    rgba = np.concatenate([np.round((nt + 1) / 2 * 255), np.full((256, 256, 1), 255)], -1).astype(np.uint8)
+    buf = io.BytesIO()
+    Image.fromarray(rgba).save(buf, format="PNG")
+    views = doc["bufferViews"]
+    start = len(blob)
+    blob += coords.tobytes()
+    views.append({"buffer": 0, "byteOffset": start, "byteLength": 8 * n})
+    doc["accessors"].append({"bufferView": len(views) - 1, "componentType": 5126, "count": n, "type": "VEC2"})
+    prim = doc["meshes"][0]["primitives"][0]
+    prim["attributes"]["TEXCOORD_0"] = len(doc["accessors"]) - 1
+    blob += b"\0" * (-len(blob) % 4)
+    views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(buf.getvalue())})
+    blob += buf.getvalue()
+    doc["images"] = [{"bufferView": len(views) - 1, "mimeType": "image/png"}]
+    doc["textures"] = [{"source": 0}]
+    doc["materials"] = [{"normalTexture": {"index": 0},
+                         "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1.0], "metallicFactor": 0.0,
+                                                  "roughnessFactor": 0.5}}]
+    prim["material"] = 0
+    return blob
 
 
 def _preset(path: Path, mesh, shadows: bool) -> Preset:

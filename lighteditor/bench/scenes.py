@@ -102,7 +102,11 @@ def model_scenes(triangles: int = MODEL_TRIANGLES) -> list[Preset]:
     for x in off.lights:
         if hasattr(x, "cast_shadows"):
             x.cast_shadows = False
-    return [on, off]
+    mapped = off.copy()           # the same sphere with a normal map (io/surface.py): what the map costs
+    mapped.name = f"a model, {n:,} triangles, normal map (shadows off)"
+    mapped.model = str(sphere_glb(folder / f"sphere_on_slab_{triangles}_mapped.glb", triangles - 12, ground=True,
+                                  normal_map=True))
+    return [on, off, mapped]
 
 
 def drag_light_index(preset: Preset, light: int | None = None) -> int:

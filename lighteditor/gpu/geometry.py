@@ -17,7 +17,7 @@ from ..scene.builtin import BUILTIN, FLOOR_ID, MODEL_ID
 from ..scene.lights import Preset
 from .context import RenderError
 from .culling import Pieces, floor_grid
-from .surfaces import surface_buffers, surface_textures
+from .surfaces import surface_buffers, surface_textures, vertex_kd
 
 __all__ = ["DrawItem", "SceneParts", "builtin_parts", "kd_range", "ks_bound", "model_parts", "model_shadow_eps",
            "scene_key", "vertex_kd"]
@@ -167,12 +167,6 @@ def texel_texture(ctx: moderngl.Context, texels: np.ndarray | None) -> moderngl.
     tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
     tex.repeat_x = tex.repeat_y = False
     return tex
-
-
-def vertex_kd(preset: Preset, parts: SceneParts) -> bool:
-    """Whether kd comes per fragment from the model's own colours (``material.model_colors``
-    and a model some of whose meshes have a material)."""
-    return bool(preset.material.model_colors and parts.mesh is not None and parts.mesh.colors is not None)
 
 
 def kd_range(preset: Preset, parts: SceneParts) -> tuple[np.ndarray, np.ndarray] | None:

@@ -25,13 +25,12 @@ BEAUTY, BACKGROUND, EMISSION = "beauty", "background", "emission"
 
 def emits(renderer, preset: Preset) -> bool:
     """Whether the preset's model emits light where it is drawn (its own colours on)."""
-    from .geometry import vertex_kd
     from .surfaces import surface_flags
 
     if preset.scene != "model":
         return False
     parts = renderer.scene_parts(preset)
-    return bool(surface_flags(parts, vertex_kd(preset, parts))[1] and parts.mesh.surface.emission)
+    return bool(surface_flags(preset, parts)[1] and parts.mesh.surface.emission)
 
 
 def group_presets(preset: Preset) -> dict[str, Preset]:

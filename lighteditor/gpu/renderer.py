@@ -179,8 +179,7 @@ class Renderer:
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
-                    vertex_kd: bool = False, shadow_pass: int = 0,
-                    surface: tuple[int, int] = (0, 0)) -> moderngl.Program:
+                    vertex_kd: bool = False, shadow_pass: int = 0, surface=(0, 0)) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
@@ -300,7 +299,7 @@ class Renderer:
             prog = ready.get(impostor)
             if prog is None:
                 prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own,
-                                        SHADE_PASS if bits else 0, surface_flags(parts, own))
+                                        SHADE_PASS if bits else 0, surface_flags(preset, parts))
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
                 if bits:
                     self._shadow_cache.bind(prog)
@@ -371,8 +370,7 @@ class Renderer:
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
         if parts.mesh is not None:
-            own = vertex_kd(preset, parts)
-            bind_surface(prog, parts, surface_flags(parts, own), own, self.emission)
+            bind_surface(prog, preset, parts, self.emission)
 
     def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1,
                      clamp: bool = True) -> moderngl.Texture:

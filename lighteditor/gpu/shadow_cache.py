@@ -152,7 +152,6 @@ class ShadowCache:
     def _draw_vis(self, renderer, preset, packed, parts, size, valid: int) -> None:
         from .programs import set_uniform
         from .shadows import model_storage
-        from .geometry import vertex_kd
         from .surfaces import surface_flags
 
         self._vis.reverse()               # the new bits go to [0] (what bind() shows), read from the old [0]
@@ -161,7 +160,7 @@ class ShadowCache:
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "=="
         prog = renderer.program_for(packed.counts, True, model_storage(self.ctx, parts), shadow_pass=VIS_PASS,
-                                    surface=(surface_flags(parts, vertex_kd(preset, parts))[0], 0))   # the normal map: N.L
+                                    surface=(surface_flags(preset, parts)[0], 0))   # the normal map: N.L
         renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), True)
         self._ids[0].use(IDS_UNIT)
         read[0].use(VIS_UNIT)

@@ -10,7 +10,8 @@ import numpy as np
 
 from .programs import set_uniform
 
-__all__ = ["TEXELS_UNIT", "bind_surface", "draw_sides", "surface_buffers", "surface_flags", "surface_textures"]
+__all__ = ["TEXELS_UNIT", "bind_surface", "draw_sides", "surface_buffers", "surface_flags", "surface_textures",
+           "vertex_kd"]
 
 TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT = 8, 12, 13      # (10, 11: the shadow cache; 3-7: lights, lists, shadows)
 PER_ROW = 1024                   # material records per texture row (surface.glsl: m & 1023, m >> 10)
@@ -47,20 +48,26 @@ def surface_textures(ctx: moderngl.Context, table) -> tuple | None:
     return (_records(ctx, table.slots.astype(np.int32), "i4"), _records(ctx, table.factors.astype(np.float32), "f4"))
 
 
-def surface_flags(parts, own: bool) -> tuple[int, int]:
+def vertex_kd(preset, parts) -> bool:
+    """Whether kd comes per fragment from the model's own colours (``material.model_colors``
+    and a model some of whose meshes have a material)."""
+    return bool(preset.material.model_colors and parts.mesh is not None and parts.mesh.colors is not None)
+
+
+def surface_flags(preset, parts) -> tuple[int, int]:
     """(NORMAL_MAP, SURFACE_TEX) of a frame: the normal map wherever the model has one (it is
-    geometry), the colour maps and emission only with the model's own colours drawn (``own``:
-    geometry.vertex_kd)."""
+    geometry), the colour maps and emission only with the model's own colours drawn."""
     mesh = parts.mesh
     table = None if mesh is None else mesh.surface
     if table is None:
         return 0, 0
-    return int(table.normal_maps), int(own and table.colour_maps)
+    return int(table.normal_maps), int(vertex_kd(preset, parts) and table.colour_maps)
 
 
-def bind_surface(prog, parts, flags: tuple[int, int], own: bool, emission: bool = True) -> None:
+def bind_surface(prog, preset, parts, emission: bool = True) -> None:
     """The atlas (with the model's own colours or any map) and the table's textures."""
-    if own or any(flags):
+    flags = surface_flags(preset, parts)
+    if vertex_kd(preset, parts) or any(flags):
         parts.texels.use(TEXELS_UNIT)
         set_uniform(prog, "u_texels", TEXELS_UNIT)
     if any(flags):

@@ -221,7 +221,7 @@ def _assemble(p: Path, parts) -> Mesh:
     normals = np.where(ok, normals / np.where(ok, length, 1.0), [0.0, 1.0, 0.0])
     out = Mesh(verts.astype(np.float32), normals.astype(np.float32), faces.reshape(-1).astype(np.uint32))
     out.single = single
-    if all(x[3][0] is None and x[3][1] is None and (x[4] is None or x[4].colors is None) for x in parts):
+    if all(x[3][0] is None and x[3][3] is None and (x[4] is None or x[4].colors is None) for x in parts):
         return out
     n = len(verts)
     colors = np.ones((n, 3), np.float32)

@@ -10,7 +10,9 @@
   (and turned to the corner's own side: a double-sided sheet does not cancel out);
 - zero-length or non-finite ``vn`` fall back to the face's normal, counted in a note;
 - ``usemtl`` materials from the ``mtllib`` files: ``Kd`` and ``map_Kd`` (kd), ``Ks`` and
-  ``Ns`` (ks and the exponent, ``Ns`` within [1, 10000]), each the preset's where absent.
+  ``Ns`` (ks and the exponent, ``Ns`` within [1, 10000]), each the preset's where absent;
+  ``Ke`` and ``map_Ke`` (emission), ``norm`` or ``map_Bump``/``bump`` (a tangent-space normal
+  map, ``-bm`` its scale: io/surface.py); faces are drawn from both sides.
 
 Lines are read one by one (the face syntax leaves no shortcut); the numbers of ``v``,
 ``vt`` and ``vn`` lines are converted by numpy in one go where every line of a kind has
