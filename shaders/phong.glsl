@@ -27,13 +27,15 @@ out vec2 v_uv;
 flat out ivec4 v_tex;
 flat out vec4 v_spec;
 #endif
-#if NORMAL_MAP || SURFACE_TEX
+#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK
 in int in_mat;              // the material row (include/surface.glsl)
 in vec4 in_uv_a;            // the normal and metallic-roughness textures' coordinates
 in vec4 in_uv_b;            // the occlusion and emissive textures' coordinates
+in vec4 in_uv_c;            // the base colour texture's (for its alpha), COLOR_0's alpha
 flat out int v_mat;
 out vec4 v_uv_a;
 out vec4 v_uv_b;
+out vec4 v_uv_c;
 #endif
 #if NORMAL_MAP
 in vec4 in_tangent;         // world xyz, handedness w
@@ -46,10 +48,11 @@ void main() {
     v_tex = in_tex;
     v_spec = in_spec;
 #endif
-#if NORMAL_MAP || SURFACE_TEX
+#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK
     v_mat = in_mat;
     v_uv_a = in_uv_a;
     v_uv_b = in_uv_b;
+    v_uv_c = in_uv_c;
 #endif
 #if NORMAL_MAP
     v_tangent = vec4(mat3(u_model_rel) * in_tangent.xyz, in_tangent.w);
@@ -75,11 +78,12 @@ in vec2 v_uv;
 flat in ivec4 v_tex;
 flat in vec4 v_spec;
 #endif
-#if NORMAL_MAP || SURFACE_TEX
+#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK
 #include "include/surface.glsl"
 flat in int v_mat;
 in vec4 v_uv_a;
 in vec4 v_uv_b;
+in vec4 v_uv_c;
 #endif
 #if NORMAL_MAP
 in vec4 v_tangent;
@@ -104,10 +108,16 @@ vec3 shading_normal() {
 #endif
     return (u_two_sided != 0 && !gl_FrontFacing) ? -N : N;
 }
+#if ALPHA_MASK
+#define ALPHA_TEST() if (cut_out(v_mat, v_uv_c.xy, v_uv_c.z)) { discard; }
+#else
+#define ALPHA_TEST()
+#endif
 #if ID_PASS
 uniform uint u_item;        // this draw: its item + 1
 layout(location = 0) out uvec2 f_id;
 void main() {
+    ALPHA_TEST()
     f_id = uvec2(u_item, uint(face_id()));
 }
 #else
@@ -180,6 +190,7 @@ void main() {
     if (!shown()) {
         discard;
     }
+    ALPHA_TEST()
     vec3 P = v_pos;
     vec3 N = shading_normal();
     g_self = u_self;
@@ -190,6 +201,7 @@ void main() {
 }
 #else
 void main() {
+    ALPHA_TEST()
 #if SHADOW_BITS
     if (!shown()) {
         discard;

@@ -44,10 +44,12 @@ def solid(rgba, size: int = 4) -> np.ndarray:
 def write_sheet(path: Path, material: dict | None = None, images: list | None = None, *, turn: bool = False,
                 tangent: bool = False, color0=None, uv1=None, node: dict | None = None,
                 samplers: list | None = None, textures: list | None = None, used: list | None = None,
-                required: list | None = None, uv0=None, flip: bool = False) -> Path:
+                required: list | None = None, uv0=None, flip: bool = False, floor: float | None = None) -> Path:
     """A GLB of the sheet. ``images``: RGBA arrays, texture i samples image i (unless
     ``textures`` is given); ``color0``: (4, 3|4) COLOR_0; ``uv1``: TEXCOORD_1; ``uv0``
-    replaces TEXCOORD_0; ``flip``: the sheet wound the other way with normals -y."""
+    replaces TEXCOORD_0; ``flip``: the sheet wound the other way with normals -y; ``floor``:
+    a second mesh, a 6 x 6 sheet without a material at that height (its faces after the
+    sheet's)."""
     blob, views, accessors = b"", [], []
 
     def add(arr, ctype, kind):
@@ -78,6 +80,13 @@ def write_sheet(path: Path, material: dict | None = None, images: list | None = 
         prim["material"] = 0
     doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
            "nodes": [{"mesh": 0, **(node or {})}], "meshes": [{"primitives": [prim]}]}
+    if floor is not None:
+        fp = (SHEET_P * [3.0, 1.0, 3.0] + [0.0, floor, 0.0]).astype("<f4")
+        doc["meshes"].append({"primitives": [{"attributes": {
+            "POSITION": add(fp, 5126, "VEC3"), "NORMAL": add(np.tile([0.0, 1.0, 0.0], (4, 1)).astype("<f4"), 5126, "VEC3")},
+            "indices": add(SHEET_I.astype("<u4"), 5125, "SCALAR")}]})
+        doc["nodes"].append({"mesh": 1})
+        doc["scenes"][0]["nodes"].append(1)
     img_entries = []
     for im in images or []:
         data = png(im)

@@ -327,7 +327,6 @@ def test_features_not_drawn_are_named_and_required_extensions_refused(tmp_path):
     notes = load_mesh(f).notes
     assert "not drawn: KHR_materials_transmission on 1 material" in notes
     assert "not drawn: KHR_materials_clearcoat on 1 material" in notes
-    assert "not drawn: alphaMode BLEND on 1 material" in notes
     g = write_sheet(tmp_path / "draco.glb", {}, used=["KHR_draco_mesh_compression"],
                     required=["KHR_draco_mesh_compression"])
     with pytest.raises(ModelError, match=r"draco\.glb: .*extensionsRequired: KHR_draco_mesh_compression is required"):
@@ -407,3 +406,62 @@ def test_emission_is_a_pass_of_its_own(gl_ctx, tmp_path):
     assert np.allclose(e[e.max(axis=-1) > 0].reshape(-1, 3)[0], [0.2, 0.1, 0.05], atol=1e-6)
     full = r.render_float(preset, SIZE)
     assert np.abs(layers["beauty"] - full).max() < 1e-4       # the passes still sum to the beauty
+
+
+# ---- alpha ----------------------------------------------------------------------------------
+def _leaf_texture() -> np.ndarray:
+    """8 x 8 RGBA: a colour everywhere, alpha 255 on a ring-shaped 'leaf' and 0 elsewhere."""
+    y, x = np.mgrid[0:8, 0:8]
+    r = np.hypot(x - 3.5, y - 3.5)
+    a = np.where((r < 3.4) & ~((x == 5) & (y < 4)), 255, 0).astype(np.uint8)
+    img = np.zeros((8, 8, 4), np.uint8)
+    img[..., 0], img[..., 1], img[..., 2], img[..., 3] = 90, 200, 60, a
+    return img
+
+
+def _sheet_cut(texture: np.ndarray, faces: int = 2):
+    """The cut-outs derived here: each point's glTF coordinates from the sheet's corners, the
+    texel under it (NEAREST), cut where its alpha (times the factor 0.9) is below 0.5."""
+    uv = sheet_uv()
+    tri = SHEET_I.reshape(-1, 3)
+
+    def cut(f, u, v):
+        out = np.zeros(len(f), bool)
+        on = f < faces
+        t = tri[f[on]]
+        w = np.stack([1 - u[on] - v[on], u[on], v[on]], 1)[..., None]
+        p = np.sum(w * uv[t], axis=1)
+        col = np.clip(np.floor(p[:, 0] * 8).astype(int), 0, 7)
+        row = np.clip(np.floor(p[:, 1] * 8).astype(int), 0, 7)            # glTF's v: rows from the top
+        out[on] = texture[row, col, 3] / 255.0 * 0.9 < 0.5
+        return out
+
+    return cut
+
+
+def test_mask_cuts_the_surface_and_its_shadow_out(renderer, tmp_path):
+    leaf = _leaf_texture()
+    mat = {"alphaMode": "MASK", "alphaCutoff": 0.5,
+           "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 0.9], "metallicFactor": 0.0,
+                                    "baseColorTexture": {"index": 0}}}
+    kw = dict(textures=[{"source": 0, "sampler": 0}], samplers=[{"magFilter": 9728, "wrapS": 33071, "wrapT": 33071}],
+              floor=-0.6)
+    f = write_sheet(tmp_path / "leaf.glb", mat, [leaf], **kw)
+    lights = [{"type": "ambient", "color": [0.1, 0.1, 0.1]},
+              {"type": "directional", "color": [0.8, 0.8, 0.7], "direction": [0.3, -1.0, 0.2], "cast_shadows": True}]
+    preset = _preset(f, lights=lights)
+    img = renderer.render_image(preset, SIZE)
+    floor = SHEET_P * [3.0, 1.0, 3.0] + [0.0, -0.6, 0.0]
+    P = np.concatenate([SHEET_P, floor])
+    faces = np.concatenate([SHEET_I, SHEET_I + 4]).reshape(-1, 3)
+    geom = ref.Geometry.of_triangles(P, np.tile([0.0, 1.0, 0.0], (8, 1)), faces, single=4, cut=_sheet_cut(leaf))
+    expected = ref.render_scene(preset, *SIZE, samples=1, shadows=True, geometry=geom)
+    assert _steps(img, expected) <= 1
+    opaque = ref.render_scene(preset, *SIZE, samples=1, shadows=True,
+                              geometry=ref.Geometry.of_triangles(P, np.tile([0.0, 1.0, 0.0], (8, 1)), faces, single=4))
+    assert _steps(img, opaque, where=expected.reliable & opaque.reliable) >= 40
+    # the shadow cache's passes (ids, rays) cut the same texels out
+    traced = type(renderer)(renderer.ctx)
+    traced.shadow_cache_on = False
+    assert np.array_equal(img, traced.render_image(preset, SIZE))
+    assert _steps(img, ref.render_scene(preset, *SIZE, samples=1, shadows=True)) <= 1

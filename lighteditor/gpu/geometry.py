@@ -121,7 +121,7 @@ def model_parts(ctx: moderngl.Context, path: Path, ground: bool = False) -> Scen
     centre = tuple(float(v) for v in 0.5 * (lo + hi))
     parts = SceneParts([item], pieces, [0], (1.0, 1), origin=centre, mesh=mesh,
                        model_eps=model_shadow_eps(lo, hi), texels=texels,
-                       surface_tex=surface_textures(ctx, mesh.surface))
+                       surface_tex=surface_textures(ctx, mesh))
     return _with_ground(parts, mesh) if ground else parts
 
 

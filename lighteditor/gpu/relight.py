@@ -340,7 +340,10 @@ class Relighter:
         built = shadows and parts.mesh is not None and parts.shadow_tex is None
         model_bvh = shadows_mod.model_storage(self.ctx, parts) if shadows else 0
         r.stats.shadow_builds += int(built)
-        prog = self._program(kind, shadows, model_bvh, self._vertex_kd)
+        from .surfaces import bind_surface, surface_flags
+
+        mask = bool(shadows and model_bvh and surface_flags(preset, parts)[2])   # cut-outs in shadow rays
+        prog = self._program(kind, shadows, model_bvh, self._vertex_kd, mask)
         if packed is not None:
             arr = getattr(packed, kind)
             if shadows:
@@ -378,6 +381,8 @@ class Relighter:
         put("u_gspec", 10)
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
+        if mask:
+            bind_surface(prog, preset, parts)
         ctx = self.ctx
         fbo_c.use()
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND | moderngl.CULL_FACE)
@@ -387,18 +392,20 @@ class Relighter:
         finally:
             ctx.scissor = None
 
-    def _program(self, kind, shadows: bool, model_bvh: int, vertex_kd: bool) -> moderngl.Program:
-        key = (kind, shadows, model_bvh, vertex_kd)
+    def _program(self, kind, shadows: bool, model_bvh: int, vertex_kd: bool, mask: bool = False) -> moderngl.Program:
+        key = (kind, shadows, model_bvh, vertex_kd, mask)
         prog = self._programs.get(key)
         if prog is None:
             from ..scene.builtin import MODEL_ID
+            from ..io.models import TEXEL_SHIFT, TEXEL_WIDTH
             from .programs import TEX_SHIFT, TEX_WIDTH, make_program
 
             defines = {"DIR_CAP": int(kind == "directional"), "POINT_CAP": int(kind == "point"),
                        "SPOT_CAP": int(kind == "spot"), "CULLED": 0, "WINDOWED": 0, "HEATMAP": 0,
                        "SHADOWS": int(shadows), "MODEL_BVH": model_bvh, "IMPOSTOR": 0, "GBUFFER": 0,
                        "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "SHADOW_BITS": 0, "ID_PASS": 0, "VIS_PASS": 0, "MODEL_ID": MODEL_ID,
-                       "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT}
+                       "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT, "NORMAL_MAP": 0, "SURFACE_TEX": 0,
+                       "ALPHA_MASK": int(mask), "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT}
             prog = make_program(self.ctx, "relight.glsl", defines)
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:

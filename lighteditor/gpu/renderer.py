@@ -179,12 +179,12 @@ class Renderer:
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
-                    vertex_kd: bool = False, shadow_pass: int = 0, surface=(0, 0)) -> moderngl.Program:
+                    vertex_kd: bool = False, shadow_pass: int = 0, surface=(0, 0, 0)) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
         model's own colours, ``shadow_pass`` one of the shadow cache's passes (0: none),
-        ``surface`` (NORMAL_MAP, SURFACE_TEX) the model's maps (gpu/surfaces.py)."""
+        ``surface`` (NORMAL_MAP, SURFACE_TEX, ALPHA_MASK) the model's maps (gpu/surfaces.py)."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),

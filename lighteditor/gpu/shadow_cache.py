@@ -145,7 +145,10 @@ class ShadowCache:
         fbo.clear(depth=1.0)          # (the ids are read only where a fragment wrote them)
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "<"
-        prog = renderer.program_for({"directional": 0, "point": 0, "spot": 0}, shadow_pass=ID_PASS)
+        from .surfaces import surface_flags
+
+        prog = renderer.program_for({"directional": 0, "point": 0, "spot": 0}, shadow_pass=ID_PASS,
+                                    surface=(0, 0, surface_flags(preset, parts)[2]))      # cut-outs
         renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), False)
         renderer.draw_items(prog, parts, culled=False)
 
@@ -160,7 +163,7 @@ class ShadowCache:
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "=="
         prog = renderer.program_for(packed.counts, True, model_storage(self.ctx, parts), shadow_pass=VIS_PASS,
-                                    surface=(surface_flags(preset, parts)[0], 0))   # the normal map: N.L
+                                    surface=(surface_flags(preset, parts)[0], 0, surface_flags(preset, parts)[2]))  # N.L, cut-outs
         renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), True)
         self._ids[0].use(IDS_UNIT)
         read[0].use(VIS_UNIT)

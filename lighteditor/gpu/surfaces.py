@@ -13,7 +13,7 @@ from .programs import set_uniform
 __all__ = ["TEXELS_UNIT", "bind_surface", "draw_sides", "surface_buffers", "surface_flags", "surface_textures",
            "vertex_kd"]
 
-TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT = 8, 12, 13      # (10, 11: the shadow cache; 3-7: lights, lists, shadows)
+TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT, FACE_ALPHA_UNIT = 8, 12, 13, 14   # (10, 11: the shadow cache; 3-7: lights, lists, shadows)
 PER_ROW = 1024                   # material records per texture row (surface.glsl: m & 1023, m >> 10)
 
 
@@ -21,12 +21,12 @@ def surface_buffers(vao, table, n: int) -> None:
     """The per-vertex buffers of ``table`` (zeros, row 0, where None: the ground's ``n`` vertices)."""
     if table is None:
         mat = np.zeros(n, "i4")
-        uv = np.zeros((n, 8), "f4")
+        uv = np.zeros((n, 12), "f4")
         tangents = np.zeros((n, 4), "f4")
     else:
         mat, uv, tangents = table.mat, table.uv, table.tangents
     vao.buffer(np.ascontiguousarray(mat, dtype="i4"), "1i", ["in_mat"])
-    vao.buffer(np.ascontiguousarray(uv, dtype="f4"), "4f 4f", ["in_uv_a", "in_uv_b"])
+    vao.buffer(np.ascontiguousarray(uv, dtype="f4"), "4f 4f 4f", ["in_uv_a", "in_uv_b", "in_uv_c"])
     vao.buffer(np.ascontiguousarray(tangents, dtype="f4"), "4f", ["in_tangent"])
 
 
@@ -41,11 +41,34 @@ def _records(ctx: moderngl.Context, rows: np.ndarray, dtype: str) -> moderngl.Te
     return tex
 
 
-def surface_textures(ctx: moderngl.Context, table) -> tuple | None:
-    """(slots RGBA32I, factors RGBA32F) of the table's material rows."""
+def surface_textures(ctx: moderngl.Context, mesh) -> tuple | None:
+    """(slots RGBA32I, factors RGBA32F) of the table's material rows, and with cut-outs the
+    faces' alpha for shadow rays (face_alpha)."""
+    table = mesh.surface
     if table is None:
         return None
-    return (_records(ctx, table.slots.astype(np.int32), "i4"), _records(ctx, table.factors.astype(np.float32), "f4"))
+    return (_records(ctx, table.slots.astype(np.int32), "i4"), _records(ctx, table.factors.astype(np.float32), "f4"),
+            face_alpha(ctx, mesh) if table.mask else None)
+
+
+def face_alpha(ctx: moderngl.Context, mesh) -> moderngl.Texture:
+    """Per face of the mesh (in its order: the face ids of the BVH), 3 RGBA32F texels:
+    (uv0, uv1), (uv2, alpha0, alpha1), (alpha2, material row, 0, 0) of its corners' base
+    colour coordinates and COLOR_0 alphas (shaders/include/shadows.glsl face_cut_out)."""
+    table = mesh.surface
+    tri = mesh.indices.reshape(-1, 3).astype(np.int64)
+    uv, alpha = table.uv[:, 8:10], table.uv[:, 10]
+    rec = np.zeros((len(tri), 3, 4), np.float32)
+    rec[:, 0, :2], rec[:, 0, 2:] = uv[tri[:, 0]], uv[tri[:, 1]]
+    rec[:, 1, :2], rec[:, 1, 2], rec[:, 1, 3] = uv[tri[:, 2]], alpha[tri[:, 0]], alpha[tri[:, 1]]
+    rec[:, 2, 0], rec[:, 2, 1] = alpha[tri[:, 2]], table.mat[tri[:, 0]]
+    flat = rec.reshape(-1, 4)
+    rows = -(-len(flat) // 1024)
+    data = np.zeros((rows * 1024, 4), np.float32)
+    data[: len(flat)] = flat
+    tex = ctx.texture((1024, rows), 4, data.tobytes(), dtype="f4")
+    tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+    return tex
 
 
 def vertex_kd(preset, parts) -> bool:
@@ -54,14 +77,15 @@ def vertex_kd(preset, parts) -> bool:
     return bool(preset.material.model_colors and parts.mesh is not None and parts.mesh.colors is not None)
 
 
-def surface_flags(preset, parts) -> tuple[int, int]:
-    """(NORMAL_MAP, SURFACE_TEX) of a frame: the normal map wherever the model has one (it is
-    geometry), the colour maps and emission only with the model's own colours drawn."""
+def surface_flags(preset, parts) -> tuple[int, int, int]:
+    """(NORMAL_MAP, SURFACE_TEX, ALPHA_MASK) of a frame: the normal map and cut-outs wherever
+    the model has them (they are geometry), the colour maps and emission only with the
+    model's own colours drawn."""
     mesh = parts.mesh
     table = None if mesh is None else mesh.surface
     if table is None:
-        return 0, 0
-    return int(table.normal_maps), int(vertex_kd(preset, parts) and table.colour_maps)
+        return 0, 0, 0
+    return int(table.normal_maps), int(vertex_kd(preset, parts) and table.colour_maps), int(table.mask)
 
 
 def bind_surface(prog, preset, parts, emission: bool = True) -> None:
@@ -71,12 +95,15 @@ def bind_surface(prog, preset, parts, emission: bool = True) -> None:
         parts.texels.use(TEXELS_UNIT)
         set_uniform(prog, "u_texels", TEXELS_UNIT)
     if any(flags):
-        slots, factors = parts.surface_tex
+        slots, factors, alpha = parts.surface_tex
         slots.use(SLOTS_UNIT)
         factors.use(FACTORS_UNIT)
         set_uniform(prog, "u_mat_slots", SLOTS_UNIT)
         set_uniform(prog, "u_mat_factors", FACTORS_UNIT)
         set_uniform(prog, "u_emission", 1.0 if emission else 0.0)
+        if alpha is not None:
+            alpha.use(FACE_ALPHA_UNIT)
+            set_uniform(prog, "u_face_alpha", FACE_ALPHA_UNIT)
 
 
 def draw_sides(prog, item) -> None:

@@ -372,6 +372,8 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
                 bad_normals += bad
                 uv = extra.pop(0) if slot is not None else None
                 surf.set_per_vertex([(name, a) for (name, _), a in zip(named, extra)])
+                if slot is not None and surf.alpha_mode != "OPAQUE":   # its alpha cuts out or blends
+                    surf.alpha_tex = type(slot)(slot.image, uv, slot.sampler)
                 if surf.normal is not None and surf.tangents is None:
                     surf.tangents = tangents_from_uv(pos, nrm, tri, surf.normal.uv)
                 parts.append((pos, nrm, tri, (factor, image, uv, spec), surf))

@@ -104,6 +104,8 @@ def primitive_surface(doc: dict, mat: dict | None, mat_key, attr, image, path: s
     colors = attr("COLOR_0")
     if colors is not None and colors.shape[1] in (3, 4) and np.all(np.isfinite(colors)):
         surf.colors = np.clip(colors[:, :3], 0.0, 1.0)
+        if colors.shape[1] == 4:
+            surf.vertex_alpha = np.clip(colors[:, 3], 0.0, 1.0)
     if mat is None:
         return surf
     surf.double_sided = mat.get("doubleSided") is True
@@ -118,7 +120,10 @@ def primitive_surface(doc: dict, mat: dict | None, mat_key, attr, image, path: s
             unsupported.add(name, mat_key)
     mode = mat.get("alphaMode", "OPAQUE")
     if mode in ("MASK", "BLEND"):
-        unsupported.add(f"alphaMode {mode}", mat_key)
+        surf.alpha_mode = mode
+        surf.alpha_cutoff = _number(mat.get("alphaCutoff"), 0.5)
+        raw = pbr.get("baseColorFactor")
+        surf.base_alpha = min(max(_vec(raw, 4, (1.0, 1.0, 1.0, 1.0))[3], 0.0), 1.0)
     base_info = pbr.get("baseColorTexture")
     if isinstance(base_info, dict) and base_info.get("index") is not None:
         surf.base_sampler = _sampler(doc, _texture(doc, base_info["index"]))

@@ -67,6 +67,11 @@ class Surface:
     emissive_tex: Slot | None = None          # sRGB
     base_sampler: int = 0                     # the base colour texture's sampler
     colors: np.ndarray | None = None          # (n, 3) COLOR_0 (linear), multiplying the base colour
+    alpha_mode: str = "OPAQUE"                # glTF alphaMode: OPAQUE, MASK (cut out), BLEND (over)
+    alpha_cutoff: float = 0.5                 # MASK: alpha below this is cut out
+    base_alpha: float = 1.0                   # baseColorFactor's alpha
+    alpha_tex: Slot | None = None             # the base colour texture, for its alpha (MASK, BLEND)
+    vertex_alpha: np.ndarray | None = None    # (n,) COLOR_0's alpha
     notes: list = field(default_factory=list)
 
     def per_vertex(self) -> list[tuple[str, np.ndarray]]:
@@ -76,15 +81,14 @@ class Surface:
             slot = getattr(self, name)
             if slot is not None:
                 out.append((name, slot.uv))
-        if self.tangents is not None:
-            out.append(("tangents", self.tangents))
-        if self.colors is not None:
-            out.append(("colors", self.colors))
+        for name in ("tangents", "colors", "vertex_alpha"):
+            if getattr(self, name) is not None:
+                out.append((name, getattr(self, name)))
         return out
 
     def set_per_vertex(self, arrays: list[tuple[str, np.ndarray]]) -> None:
         for name, a in arrays:
-            if name in ("tangents", "colors"):
+            if name in ("tangents", "colors", "vertex_alpha"):
                 setattr(self, name, a)
             else:
                 getattr(self, name).uv = a
@@ -93,7 +97,8 @@ class Surface:
     def drawn(self) -> bool:
         """Whether it changes anything beyond sides and the base colour's sampler."""
         return (self.normal is not None or self.metal_rough is not None or self.occlusion is not None
-                or self.emissive_tex is not None or any(c > 0.0 for c in self.emissive))
+                or self.emissive_tex is not None or any(c > 0.0 for c in self.emissive)
+                or self.alpha_mode != "OPAQUE")
 
 
 def tangents_from_uv(pos: np.ndarray, nrm: np.ndarray, tri: np.ndarray, uv: np.ndarray) -> np.ndarray:

@@ -11,7 +11,8 @@ import numpy as np
 
 __all__ = ["Atlas", "SLOTS", "SurfaceTable", "pack_surfaces", "twin_faces"]
 
-SLOTS = ("normal", "metal_rough", "occlusion", "emissive_tex")   # the table's four texture slots
+SLOTS = ("normal", "metal_rough", "occlusion", "emissive_tex", "alpha_tex")   # the table's texture slots
+ALPHA_MODES = {"OPAQUE": 0, "MASK": 1, "BLEND": 2}
 F_MR = 1.0                # mat_f[:, 1, 3]: metallic and roughness per texel (kd, ks, exponent per fragment)
 
 
@@ -42,32 +43,36 @@ class Atlas:
 
 @dataclass
 class SurfaceTable:
-    """Per vertex: ``mat`` (its material row), ``uv`` (the four slots' coordinates) and
-    ``tangents``; per row: ``slots`` (first texel, width, height (0: none), sampler) and
-    ``factors`` ((emissive rgb, normal scale), (occlusion strength, metallic, roughness,
-    F_MR where metallic-roughness is per texel)). Row 0 has nothing."""
+    """Per vertex: ``mat`` (its material row), ``uv`` (the five slots' coordinates, then
+    COLOR_0's alpha and 0) and ``tangents``; per row: ``slots`` (first texel, width, height
+    (0: none), sampler) and ``factors`` ((emissive rgb, normal scale), (occlusion strength,
+    metallic, roughness, F_MR where metallic-roughness is per texel), (base alpha, alpha
+    cutoff, alpha mode (ALPHA_MODES), 0)). Row 0 has nothing."""
 
     mat: np.ndarray          # (N,) int32
-    uv: np.ndarray           # (N, 8) float32
+    uv: np.ndarray           # (N, 12) float32
     tangents: np.ndarray     # (N, 4) float32 (0 where the mesh has no normal map)
-    slots: np.ndarray        # (M, 4, 4) int32
-    factors: np.ndarray      # (M, 2, 4) float32
+    slots: np.ndarray        # (M, 5, 4) int32
+    factors: np.ndarray      # (M, 3, 4) float32
     normal_maps: bool        # some mesh has a normal map
     colour_maps: bool        # some mesh has emission, metallic-roughness or occlusion textures
     emission: bool           # some mesh emits
+    mask: bool = False       # some mesh is alphaMode MASK
+    blend: bool = False      # some mesh is alphaMode BLEND
 
 
 def _row(surf, atlas: Atlas) -> tuple[np.ndarray, np.ndarray]:
-    slots = np.zeros((4, 4), np.int32)
+    slots = np.zeros((len(SLOTS), 4), np.int32)
     for k, name in enumerate(SLOTS):
         slot = getattr(surf, name)
         if slot is not None:
             slots[k] = (atlas.add(slot.image), slot.image.shape[1], slot.image.shape[0], slot.sampler)
-    factors = np.zeros((2, 4), np.float32)
+    factors = np.zeros((3, 4), np.float32)
     factors[0, :3] = surf.emissive
     factors[0, 3] = surf.normal_scale
     factors[1] = (surf.occlusion_strength, surf.metallic, surf.roughness,
                   F_MR if surf.metal_rough is not None else 0.0)
+    factors[2] = (surf.base_alpha, surf.alpha_cutoff, ALPHA_MODES.get(surf.alpha_mode, 0), 0.0)
     return slots, factors
 
 
@@ -78,12 +83,14 @@ def pack_surfaces(surfaces: list, sizes: list[int], atlas: Atlas) -> SurfaceTabl
         return None
     n = sum(sizes)
     mat = np.zeros(n, np.int32)
-    uv = np.zeros((n, 8), np.float32)
+    uv = np.zeros((n, 12), np.float32)
+    uv[:, 10] = 1.0                                   # COLOR_0's alpha where there is none
     tangents = np.zeros((n, 4), np.float32)
     rows: dict[bytes, int] = {}
-    slots, factors = [np.zeros((4, 4), np.int32)], [np.zeros((2, 4), np.float32)]
+    slots, factors = [np.zeros((len(SLOTS), 4), np.int32)], [np.zeros((3, 4), np.float32)]
     factors[0][0, 3] = 1.0
     factors[0][1, 0] = 1.0
+    factors[0][2, :2] = (1.0, 0.5)
     start = 0
     for surf, size in zip(surfaces, sizes):
         sl = slice(start, start + size)
@@ -103,13 +110,17 @@ def pack_surfaces(surfaces: list, sizes: list[int], atlas: Atlas) -> SurfaceTabl
                 uv[sl, 2 * k: 2 * k + 2] = slot.uv
         if surf.tangents is not None:
             tangents[sl] = surf.tangents
+        if surf.vertex_alpha is not None:
+            uv[sl, 10] = surf.vertex_alpha
     drawn = [s for s in surfaces if s is not None and s.drawn]
     return SurfaceTable(mat, uv, tangents, np.stack(slots), np.stack(factors),
                         normal_maps=any(s.normal is not None for s in drawn),
                         colour_maps=any(s.metal_rough is not None or s.occlusion is not None
                                         or s.emissive_tex is not None or any(c > 0 for c in s.emissive)
                                         for s in drawn),
-                        emission=any(any(c > 0 for c in s.emissive) for s in drawn))
+                        emission=any(any(c > 0 for c in s.emissive) for s in drawn),
+                        mask=any(s.alpha_mode == "MASK" for s in drawn),
+                        blend=any(s.alpha_mode == "BLEND" for s in drawn))
 
 
 def twin_faces(positions: np.ndarray, faces: np.ndarray, candidates: np.ndarray) -> np.ndarray:

@@ -105,7 +105,7 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
             depth = t * cf[rays, None]
             return (depth >= near) & (depth <= far)
 
-        t_best, f_best, uv = geom.tree.nearest(O, flatD, in_view, geom.single)
+        t_best, f_best, uv = geom.tree.nearest(O, flatD, in_view, geom.single, geom.cut)
         hit = f_best >= 0
         tri = geom.faces[np.maximum(f_best, 0)]
         w = np.stack([1.0 - uv[:, 0] - uv[:, 1], uv[:, 0], uv[:, 1]], axis=1)[..., None]

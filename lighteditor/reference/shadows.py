@@ -33,6 +33,7 @@ class Geometry:
     tree: object = None                  # TriangleTree over the model's triangles
     mesh: object = None                  # the models.Mesh (its own colours, for model_kd)
     single: int = 0                      # faces below this are single-sided (culled from behind)
+    cut: object = None                   # cut(faces, u, v): the hits a face's alpha cuts out (MASK)
     ground: tuple | None = None          # (centre x, centre z, y, half size) of the ground square
 
     @classmethod
@@ -44,11 +45,17 @@ class Geometry:
         from ..io.models import load_mesh
 
         mesh = load_mesh(preset.model_path())
+        cut = None
+        if mesh.surface is not None and mesh.surface.mask:
+            from .surface import cut_out
+
+            cut = lambda f, u, v: cut_out(mesh, f, u, v)         # noqa: E731
         return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh, preset.ground,
-                                mesh.single)
+                                mesh.single, cut)
 
     @classmethod
-    def of_triangles(cls, vertices, normals, faces, mesh=None, ground: bool = False, single: int = 0) -> Geometry:
+    def of_triangles(cls, vertices, normals, faces, mesh=None, ground: bool = False, single: int = 0,
+                     cut=None) -> Geometry:
         """A model given by its triangles (world space): tests build it from their own
         reading of a file, so that the reference does not share the loader it checks.
         ``mesh``: the models.Mesh whose own colours model_kd reads (None: the preset's).
@@ -57,7 +64,8 @@ class Geometry:
         times the larger of its x and z extents, at least 1e-3). ``single``: the first
         ``single`` faces are single-sided (glTF's ``doubleSided`` false: not seen from behind;
         they still cast shadows); the rest are seen from both sides, the normal reversed
-        behind."""
+        behind. ``cut(faces, u, v)``: which hits (barycentrics u, v of the second and third
+        corner) a face's alpha cuts out, for primary and shadow rays alike."""
         vertices = np.asarray(vertices, dtype=np.float64)
         faces = np.asarray(faces).reshape(-1, 3).astype(np.int64)
         lo, hi = vertices.min(axis=0), vertices.max(axis=0)
@@ -67,7 +75,7 @@ class Geometry:
             square = (0.5 * (lo[0] + hi[0]), 0.5 * (lo[2] + hi[2]), lo[1],
                       max(5.0 * max(hi[0] - lo[0], hi[2] - lo[2]), 1e-3))
         return cls(vertices=vertices, normals=np.asarray(normals, dtype=np.float64), faces=faces, model_eps=eps,
-                   tree=TriangleTree(vertices, faces), mesh=mesh, ground=square, single=int(single))
+                   tree=TriangleTree(vertices, faces), mesh=mesh, ground=square, single=int(single), cut=cut)
 
 
 def _safe_inverse(D: np.ndarray) -> np.ndarray:
@@ -170,9 +178,23 @@ class TriangleTree:
                 continue
             yield rays, node[2]
 
-    def nearest(self, O, D, accept, single: int = 0):
+    @staticmethod
+    def _uncut(t, f, u, v, cut):
+        """t with the hits ``cut(faces, u, v)`` cuts out (alpha MASK) set to inf."""
+        if cut is None:
+            return t
+        hit = np.isfinite(t)
+        if hit.any():
+            r, c = np.nonzero(hit)
+            out = cut(f[c], u[r, c], v[r, c])
+            t = t.copy()
+            t[r[out], c[out]] = np.inf
+        return t
+
+    def nearest(self, O, D, accept, single: int = 0, cut=None):
         """Nearest hit per ray among those ``accept(rays, t)`` allows: (t, face, u, v); faces
-        below ``single`` are single-sided (not met from behind)."""
+        below ``single`` are single-sided (not met from behind); ``cut(faces, u, v)`` says
+        which hits a face's alpha cuts out."""
         n = len(O)
         best = np.full(n, np.inf)
         face = np.full(n, -1)
@@ -180,7 +202,7 @@ class TriangleTree:
         for rays, f in self._leaves(O, D, best):
             t, u, v = _moller_trumbore(O[rays], D[rays], self.v0[f], self.e1[f], self.e2[f],
                                        f < single if single else None)
-            t = np.where(accept(rays, t), t, np.inf)
+            t = self._uncut(np.where(accept(rays, t), t, np.inf), f, u, v, cut)
             j = t.argmin(axis=1)
             rows = np.arange(len(rays))
             tj = t[rows, j]
@@ -192,12 +214,14 @@ class TriangleTree:
             uv[r, 1] = v[rows, j][better]
         return best, face, uv
 
-    def any_hit(self, O, D, tmin, tmax, self_face):
-        """Rays meeting a triangle other than ``self_face`` at t in (tmin, tmax)."""
+    def any_hit(self, O, D, tmin, tmax, self_face, cut=None):
+        """Rays meeting a triangle other than ``self_face`` at t in (tmin, tmax) (where
+        ``cut`` does not cut the hit out)."""
         out = np.zeros(len(O), bool)
         for rays, f in self._leaves(O, D, tmax, out):
-            t, _, _ = _moller_trumbore(O[rays], D[rays], self.v0[f], self.e1[f], self.e2[f])
-            hit = (t > tmin) & (t < tmax[rays, None]) & (f[None] != self_face[rays, None])
+            t, u, v = _moller_trumbore(O[rays], D[rays], self.v0[f], self.e1[f], self.e2[f])
+            t = np.where((t > tmin) & (t < tmax[rays, None]) & (f[None] != self_face[rays, None]), t, np.inf)
+            hit = np.isfinite(self._uncut(t, f, u, v, cut))
             out[rays] |= hit.any(axis=1)
         return out
 
@@ -207,7 +231,7 @@ def model_blocks(geom: Geometry, P, D, tmax, self_face) -> np.ndarray:
     O, Dd = P.reshape(-1, 3), np.broadcast_to(D, P.shape).reshape(-1, 3)
     tm = np.broadcast_to(tmax, shape).reshape(-1).astype(np.float64)
     sf = np.broadcast_to(self_face, shape).reshape(-1)
-    return geom.tree.any_hit(O, Dd, geom.model_eps, tm, sf).reshape(shape)
+    return geom.tree.any_hit(O, Dd, geom.model_eps, tm, sf, geom.cut).reshape(shape)
 
 
 def visibility(geom: Geometry, P, L, dist, self_id, self_face) -> np.ndarray:

@@ -90,6 +90,20 @@ bool floor_blocks(vec3 P, vec3 D, float tmax) {
 }
 
 #if MODEL_BVH
+#if ALPHA_MASK
+// A masked model's faces for shadow rays (lighteditor/gpu/surfaces.py face_alpha): per face
+// 3 texels, (uv0, uv1), (uv2, alpha0, alpha1), (alpha2, material row, 0, 0) of its corners'
+// base colour coordinates and COLOR_0 alphas; a ray passes where the face is cut out.
+#include "include/surface.glsl"
+uniform sampler2D u_face_alpha;
+bool face_cut_out(int f, float u, float v) {
+    vec4 a = texelFetch(u_face_alpha, shadow_tex_coord(3 * f), 0);
+    vec4 b = texelFetch(u_face_alpha, shadow_tex_coord(3 * f + 1), 0);
+    vec4 c = texelFetch(u_face_alpha, shadow_tex_coord(3 * f + 2), 0);
+    float w = 1.0 - u - v;
+    return cut_out(int(c.y), w * a.xy + u * a.zw + v * b.xy, w * b.z + u * b.w + v * c.x);
+}
+#endif
 // Where the segment P + t D, t in (0, tmax), enters the box [lo, hi]; BVH_MISS if it misses.
 const float BVH_MISS = 3.4e38;
 float box_entry(vec4 lo, vec4 hi, vec3 P, vec3 invD, float tmax) {
@@ -128,7 +142,11 @@ bool triangle_blocks(int k, int self_face, vec3 P, vec3 D, float tmax) {
         return false;
     }
     float t = dot(e2, qv) * inv;
+#if ALPHA_MASK
+    return t > u_model_eps && t < tmax && !face_cut_out(int(v0.w), u, v);
+#else
     return t > u_model_eps && t < tmax;
+#endif
 }
 
 // Any hit: the first triangle found that meets the segment ends the walk. Both children's

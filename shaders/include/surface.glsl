@@ -1,9 +1,13 @@
 // A model's surface beyond its base colour (lighteditor/io/surface_table.py): per material row
-// four texture slots (normal, metallic-roughness, occlusion, emissive: first texel, width,
-// height (0: none), sampler) and two factor texels ((emissive rgb, normal scale), (occlusion
-// strength, metallic, roughness, 1 where metallic-roughness is per texel)). NORMAL_MAP
-// compiles the normal map in, SURFACE_TEX the colour maps (with VERTEX_KD only). Mirrored
-// function by function in lighteditor/reference/surface.py.
+// five texture slots (normal, metallic-roughness, occlusion, emissive, the base colour for its
+// alpha: first texel, width, height (0: none), sampler) and three factor texels ((emissive rgb,
+// normal scale), (occlusion strength, metallic, roughness, 1 where metallic-roughness is per
+// texel), (base alpha, alpha cutoff, alpha mode: 0 opaque, 1 mask, 2 blend, 0)). NORMAL_MAP
+// compiles the normal map in, SURFACE_TEX the colour maps (with VERTEX_KD only), ALPHA_MASK
+// the cut-outs (in every pass and in shadow rays). Mirrored function by function in
+// lighteditor/reference/surface.py.
+#ifndef SURFACE_GLSL
+#define SURFACE_GLSL
 
 #include "include/texels.glsl"
 
@@ -11,11 +15,24 @@ uniform isampler2D u_mat_slots;
 uniform sampler2D u_mat_factors;
 
 ivec4 mat_slot(int m, int k) {
-    return texelFetch(u_mat_slots, ivec2((m & 1023) * 4 + k, m >> 10), 0);
+    return texelFetch(u_mat_slots, ivec2((m & 1023) * 5 + k, m >> 10), 0);
 }
 
 vec4 mat_factor(int m, int k) {
-    return texelFetch(u_mat_factors, ivec2((m & 1023) * 2 + k, m >> 10), 0);
+    return texelFetch(u_mat_factors, ivec2((m & 1023) * 3 + k, m >> 10), 0);
+}
+
+// The surface's alpha: the base colour factor's alpha x COLOR_0's x the base colour texture's.
+float surface_alpha(int m, vec2 uv, float vertex_alpha) {
+    ivec4 s = mat_slot(m, 4);
+    float a = mat_factor(m, 2).x * vertex_alpha;
+    return s.y > 0 ? a * sample_texture(s, s.w, uv, true).a : a;
+}
+
+// Whether material m cuts this point out (alphaMode MASK, alpha below the cutoff).
+bool cut_out(int m, vec2 uv, float vertex_alpha) {
+    vec4 f = mat_factor(m, 2);
+    return f.z == 1.0 && surface_alpha(m, uv, vertex_alpha) < f.y;
 }
 
 #if NORMAL_MAP
@@ -70,4 +87,5 @@ void surface_colours(int m, vec2 uv_mr, vec2 uv_occ, vec2 uv_em) {
     ivec4 em = mat_slot(m, 3);
     g_emission = em.y > 0 ? f0.rgb * sample_texture(em, em.w, uv_em, true).rgb : f0.rgb;
 }
+#endif
 #endif
