@@ -27,7 +27,7 @@ out vec2 v_uv;
 flat out ivec4 v_tex;
 flat out vec4 v_spec;
 #endif
-#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK
+#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK || ALPHA_BLEND
 in int in_mat;              // the material row (include/surface.glsl)
 in vec4 in_uv_a;            // the normal and metallic-roughness textures' coordinates
 in vec4 in_uv_b;            // the occlusion and emissive textures' coordinates
@@ -48,7 +48,7 @@ void main() {
     v_tex = in_tex;
     v_spec = in_spec;
 #endif
-#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK
+#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK || ALPHA_BLEND
     v_mat = in_mat;
     v_uv_a = in_uv_a;
     v_uv_b = in_uv_b;
@@ -78,7 +78,7 @@ in vec2 v_uv;
 flat in ivec4 v_tex;
 flat in vec4 v_spec;
 #endif
-#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK
+#if NORMAL_MAP || SURFACE_TEX || ALPHA_MASK || ALPHA_BLEND
 #include "include/surface.glsl"
 flat in int v_mat;
 in vec4 v_uv_a;
@@ -243,6 +243,9 @@ void main() {
     f_color = vec4(shade(P, N) + u_emission * g_emission, 1.0);
 #else
     f_color = vec4(shade(P, N), 1.0);
+#endif
+#if ALPHA_BLEND
+    f_color.a = surface_alpha(v_mat, v_uv_c.xy, v_uv_c.z);   // blended over (gpu/surfaces.py draw_blended)
 #endif
 #if GBUFFER
     f_pos = vec4(P, float(u_self) + 2.0);

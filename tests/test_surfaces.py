@@ -465,3 +465,60 @@ def test_mask_cuts_the_surface_and_its_shadow_out(renderer, tmp_path):
     traced.shadow_cache_on = False
     assert np.array_equal(img, traced.render_image(preset, SIZE))
     assert _steps(img, ref.render_scene(preset, *SIZE, samples=1, shadows=True)) <= 1
+
+
+def test_blend_lays_one_layer_over_the_opaque_geometry(renderer, tmp_path):
+    alpha = 0.4
+    mat = {"alphaMode": "BLEND", "doubleSided": True,
+           "pbrMetallicRoughness": {"baseColorFactor": [0.9, 0.3, 0.2, alpha], "metallicFactor": 0.0,
+                                    "roughnessFactor": 1.0}}
+    f = write_sheet(tmp_path / "glass.glb", mat, floor=-0.6)
+    preset = _preset(f, colors=True)
+    img = renderer.render_image(preset, SIZE)
+    # derived here: the sheet alone (its material as numbers), the floor alone (the preset's),
+    # composited over: alpha x sheet + (1 - alpha) x floor, where the sheet covers
+    floor = SHEET_P * [3.0, 1.0, 3.0] + [0.0, -0.6, 0.0]
+    sheet_mat = _preset(f, material={"diffuse": [0.9, 0.3, 0.2], "specular": [0.04] * 3, "shininess": 1.0})
+    sheet = _expected(sheet_mat, np.tile([0, 1, 0], (4, 1)))
+    under = _expected(preset, np.tile([0, 1, 0], (4, 1)), SHEET_I, floor)
+    expected = ref.SceneImage(np.where(sheet.covered[..., None], alpha * sheet.linear + (1 - alpha) * under.linear,
+                                       under.linear),
+                              under.covered, under.reliable & sheet.reliable & ~ref._edges(sheet.covered[..., None]),
+                              under.encoding, 1, under.exposure)
+    assert _steps(img, expected) <= 1
+    assert _steps(img, sheet, where=expected.reliable & sheet.covered) >= 20        # not drawn opaque
+    assert _steps(img, under, where=expected.reliable & sheet.covered) >= 20        # nor left out
+    assert _steps(img, ref.render_scene(preset, *SIZE, samples=1, shadows=False)) <= 1
+    # with shadows, and through the shadow cache's passes, the same
+    for light in preset.lights[1:]:
+        light.cast_shadows = True
+    renderer.mark_dirty()                          # (an edit in place, as the editor says it)
+    shadowed = renderer.render_image(preset, SIZE)
+    assert _steps(shadowed, ref.render_scene(preset, *SIZE, samples=1, shadows=True)) <= 1
+    traced = type(renderer)(renderer.ctx)
+    traced.shadow_cache_on = False
+    assert np.array_equal(shadowed, traced.render_image(preset, SIZE))
+
+
+def test_blend_passes_sum_and_edits_fall_back_to_full_frames(gl_ctx, tmp_path):
+    from lighteditor.gpu.light_groups import render_passes
+    from lighteditor.gpu.renderer import Renderer
+
+    mat = {"alphaMode": "BLEND", "emissiveFactor": [0.1, 0.2, 0.0],
+           "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.5, 0.9, 0.6], "metallicFactor": 0.0}}
+    f = write_sheet(tmp_path / "glass.glb", mat, floor=-0.6)
+    lights = [{"type": "ambient", "color": [0.1, 0.1, 0.1]}] + [
+        {"type": "point", "color": [0.3, 0.25, 0.2], "position": [math.cos(k) * 0.8, 0.6, math.sin(k) * 0.8],
+         "attenuation": {"constant": 1, "linear": 0.0, "quadratic": 0.0}, "group": f"g{k % 3}"} for k in range(12)]
+    preset = _preset(f, colors=True, lights=lights)
+    r = Renderer(gl_ctx)
+    layers = render_passes(r, preset, SIZE)
+    assert {"emission", "g0", "g1", "g2", "background"} <= set(layers)
+    full = r.render_float(preset, SIZE)
+    assert np.abs(layers["beauty"] - full).max() < 1e-4        # blending is linear: the layers still add up
+    r.draw_edit(preset, SIZE, None)
+    preset.lights[3].position = (0.1, 0.5, -0.2)
+    edited = r.draw_edit(preset, SIZE, {3})
+    data = np.frombuffer(edited.read(), np.float32).reshape(SIZE[1], SIZE[0], 4)[::-1, :, :3]
+    assert np.abs(data - Renderer(gl_ctx).render_float(preset, SIZE)).max() < 1e-6
+    assert r.stats.relights == 0                               # one surface a pixel does not hold a layer

@@ -115,7 +115,7 @@ def model_parts(ctx: moderngl.Context, path: Path, ground: bool = False) -> Scen
     vao.index_buffer(mesh.indices, index_element_size=4)
     lo, hi = mesh.bounds
     item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi), occluder=MODEL_ID,
-                    sides=(mesh.single, len(mesh.indices) // 3))
+                    sides=(mesh.single, mesh.opaque))
     eps = 1e-4 * (1.0 + float(np.abs(lo).max()) + float(np.abs(hi).max()))
     pieces = Pieces(np.array([lo - eps]), np.array([hi + eps]), np.zeros((1, 3)))
     centre = tuple(float(v) for v in 0.5 * (lo + hi))

@@ -405,7 +405,7 @@ class Relighter:
                        "SHADOWS": int(shadows), "MODEL_BVH": model_bvh, "IMPOSTOR": 0, "GBUFFER": 0,
                        "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "SHADOW_BITS": 0, "ID_PASS": 0, "VIS_PASS": 0, "MODEL_ID": MODEL_ID,
                        "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT, "NORMAL_MAP": 0, "SURFACE_TEX": 0,
-                       "ALPHA_MASK": int(mask), "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT}
+                       "ALPHA_MASK": int(mask), "ALPHA_BLEND": 0, "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT}
             prog = make_program(self.ctx, "relight.glsl", defines)
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:

@@ -36,7 +36,7 @@ from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
-from .surfaces import bind_surface, draw_sides, surface_flags
+from .surfaces import bind_surface, blended, draw_blended, draw_sides, surface_flags
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
 from .uploads import LightUploads
@@ -179,12 +179,12 @@ class Renderer:
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
-                    vertex_kd: bool = False, shadow_pass: int = 0, surface=(0, 0, 0)) -> moderngl.Program:
+                    vertex_kd: bool = False, shadow_pass: int = 0, surface=(0, 0, 0, 0)) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
         model's own colours, ``shadow_pass`` one of the shadow cache's passes (0: none),
-        ``surface`` (NORMAL_MAP, SURFACE_TEX, ALPHA_MASK) the model's maps (gpu/surfaces.py)."""
+        ``surface`` (NORMAL_MAP, SURFACE_TEX, ALPHA_MASK, ALPHA_BLEND) the model's maps (gpu/surfaces.py)."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
@@ -258,7 +258,8 @@ class Renderer:
 
     def _relighter_for(self, preset: Preset):
         """The relighter, where relighting pays (culled or exact, no heat map, enough lights)."""
-        if not (self.strategy in ("culled", "exact") and not self.heatmap and many_lights(preset.lights)):
+        if not (self.strategy in ("culled", "exact") and not self.heatmap and many_lights(preset.lights)) \
+                or blended(self.scene_parts(preset)):             # (one surface a pixel: not under a blend)
             return None
         if self._relighter is None:
             from .relight import Relighter
@@ -314,6 +315,8 @@ class Renderer:
                 c = np.asarray(item.sphere[0], dtype=np.float64) - np.asarray(parts.origin, dtype=np.float64)
                 set_uniform(prog, "u_sphere", (float(c[0]), float(c[1]), float(c[2]), float(item.sphere[1])))
             self._draw_item(prog, i, item, piece, mats, culled)
+        if blended(parts):
+            draw_blended(self, preset, packed, parts, size, jitter, shadows)
         ctx.disable(moderngl.CULL_FACE)
         ctx.cull_face = "back"
         ctx.depth_func = "<"
@@ -322,7 +325,7 @@ class Renderer:
         return tex
 
     @staticmethod
-    def _draw_item(prog, i: int, item, piece: int, mats, culled: bool) -> None:
+    def _draw_item(prog, i: int, item, piece: int, mats, culled: bool, ranges=None) -> None:
         """Item ``i``'s draw: its piece, occluder id, id (the shadow cache's, i + 1), matrices."""
         if culled:
             set_uniform(prog, "u_piece", piece)
@@ -330,7 +333,7 @@ class Renderer:
         set_uniform(prog, "u_item", i + 1)
         set_bytes(prog, "u_model_rel", mats[0])
         set_bytes(prog, "u_normal_matrix", mats[1])
-        draw_sides(prog, item)
+        draw_sides(prog, item, ranges)
 
     def draw_items(self, prog, parts: SceneParts, culled: bool) -> None:
         """Every item of ``parts`` with ``prog`` (no impostors: the shadow cache's passes)."""

@@ -148,7 +148,7 @@ class ShadowCache:
         from .surfaces import surface_flags
 
         prog = renderer.program_for({"directional": 0, "point": 0, "spot": 0}, shadow_pass=ID_PASS,
-                                    surface=(0, 0, surface_flags(preset, parts)[2]))      # cut-outs
+                                    surface=(0, 0, surface_flags(preset, parts)[2], 0))      # cut-outs
         renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), False)
         renderer.draw_items(prog, parts, culled=False)
 
@@ -163,7 +163,7 @@ class ShadowCache:
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "=="
         prog = renderer.program_for(packed.counts, True, model_storage(self.ctx, parts), shadow_pass=VIS_PASS,
-                                    surface=(surface_flags(preset, parts)[0], 0, surface_flags(preset, parts)[2]))  # N.L, cut-outs
+                                    surface=(surface_flags(preset, parts)[0], 0, *surface_flags(preset, parts)[2:]))  # N.L, cut-outs
         renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), True)
         self._ids[0].use(IDS_UNIT)
         read[0].use(VIS_UNIT)

@@ -10,7 +10,7 @@ import numpy as np
 
 from .programs import set_uniform
 
-__all__ = ["TEXELS_UNIT", "bind_surface", "draw_sides", "surface_buffers", "surface_flags", "surface_textures",
+__all__ = ["TEXELS_UNIT", "bind_surface", "blended", "draw_blended", "draw_sides", "surface_buffers", "surface_flags", "surface_textures",
            "vertex_kd"]
 
 TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT, FACE_ALPHA_UNIT = 8, 12, 13, 14   # (10, 11: the shadow cache; 3-7: lights, lists, shadows)
@@ -77,24 +77,23 @@ def vertex_kd(preset, parts) -> bool:
     return bool(preset.material.model_colors and parts.mesh is not None and parts.mesh.colors is not None)
 
 
-def surface_flags(preset, parts) -> tuple[int, int, int]:
-    """(NORMAL_MAP, SURFACE_TEX, ALPHA_MASK) of a frame: the normal map and cut-outs wherever
-    the model has them (they are geometry), the colour maps and emission only with the
-    model's own colours drawn."""
+def surface_flags(preset, parts) -> tuple[int, int, int, int]:
+    """(NORMAL_MAP, SURFACE_TEX, ALPHA_MASK, ALPHA_BLEND: 0) of a frame: the normal map and
+    cut-outs wherever the model has them (they are geometry), the colour maps and emission
+    only with the model's own colours drawn (ALPHA_BLEND is draw_blended's)."""
     mesh = parts.mesh
     table = None if mesh is None else mesh.surface
     if table is None:
-        return 0, 0, 0
-    return int(table.normal_maps), int(vertex_kd(preset, parts) and table.colour_maps), int(table.mask)
+        return 0, 0, 0, 0
+    return int(table.normal_maps), int(vertex_kd(preset, parts) and table.colour_maps), int(table.mask), 0
 
 
 def bind_surface(prog, preset, parts, emission: bool = True) -> None:
-    """The atlas (with the model's own colours or any map) and the table's textures."""
-    flags = surface_flags(preset, parts)
-    if vertex_kd(preset, parts) or any(flags):
+    """The atlas (with the model's own colours or a surface table) and the table's textures."""
+    if vertex_kd(preset, parts) or parts.surface_tex is not None:
         parts.texels.use(TEXELS_UNIT)
         set_uniform(prog, "u_texels", TEXELS_UNIT)
-    if any(flags):
+    if parts.surface_tex is not None:
         slots, factors, alpha = parts.surface_tex
         slots.use(SLOTS_UNIT)
         factors.use(FACTORS_UNIT)
@@ -106,24 +105,62 @@ def bind_surface(prog, preset, parts, emission: bool = True) -> None:
             set_uniform(prog, "u_face_alpha", FACE_ALPHA_UNIT)
 
 
-def draw_sides(prog, item) -> None:
-    """A model's draw: its single-sided faces (the first ``item.single``) with back faces
-    culled, then the rest from both sides (the shader reverses the normal behind); face ids
-    continue across the two (u_face_base). Other items: one draw, as they are."""
+def draw_sides(prog, item, ranges=None) -> None:
+    """A model's draw: for each range (first face, single-sided faces, faces; default its
+    opaque faces, ``item.sides``) the single-sided faces with back faces culled, then the rest
+    from both sides (the shader reverses the normal behind); face ids continue across the
+    draws (u_face_base). Other items: one draw, as they are."""
     if item.sides is None:
         set_uniform(prog, "u_two_sided", 0)
         set_uniform(prog, "u_face_base", 0)
         item.vao.render(prog)
         return
-    single, total = item.sides
     ctx = prog.ctx
     set_uniform(prog, "u_two_sided", 1)
-    if single:
-        ctx.enable(moderngl.CULL_FACE)
-        ctx.cull_face = "back"
-        set_uniform(prog, "u_face_base", 0)
-        item.vao.render(prog, vertices=3 * single, first=0)
-        ctx.disable(moderngl.CULL_FACE)
-    if total > single:
-        set_uniform(prog, "u_face_base", single)
-        item.vao.render(prog, vertices=3 * (total - single), first=3 * single)
+    for first, single, total in ranges if ranges is not None else [(0, *item.sides)]:
+        if single:
+            ctx.enable(moderngl.CULL_FACE)
+            ctx.cull_face = "back"
+            set_uniform(prog, "u_face_base", first)
+            item.vao.render(prog, vertices=3 * single, first=3 * first)
+            ctx.disable(moderngl.CULL_FACE)
+        if total > single:
+            set_uniform(prog, "u_face_base", first + single)
+            item.vao.render(prog, vertices=3 * (total - single), first=3 * (first + single))
+
+
+def blended(parts) -> bool:
+    """Whether the model has alphaMode BLEND meshes (drawn by draw_blended)."""
+    return parts.mesh is not None and bool(parts.mesh.blended)
+
+
+def draw_blended(renderer, preset, packed, parts, size, jitter, shadows: bool) -> None:
+    """The model's blended meshes over what is drawn: after the opaque geometry, each mesh
+    whole, back to front by the distance of its centre from the camera (as three.js sorts
+    its transparent objects), blended over (source alpha, the target's alpha kept), depth
+    tested against the opaque geometry and not written. Order-dependent where blended
+    meshes overlap (docs/lighting-model.md)."""
+    from . import shadows as shadows_mod
+
+    ctx = renderer.ctx
+    model_bvh = shadows_mod.model_storage(ctx, parts) if shadows else 0
+    flags = surface_flags(preset, parts)
+    prog = renderer.program_for(packed.counts, shadows, model_bvh, False, False, vertex_kd(preset, parts), 0,
+                                (*flags[:3], 1))
+    renderer._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
+    eye = np.asarray(preset.camera.position, dtype=np.float64)
+    order = sorted(parts.mesh.blended, key=lambda b: -float(np.linalg.norm(np.asarray(b[3]) - eye)))
+    i = next(k for k, item in enumerate(parts.items) if item.sides is not None)
+    fbo = ctx.fbo
+    ctx.depth_func = "<"
+    ctx.enable(moderngl.BLEND)
+    ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO, moderngl.ONE)
+    mask, fbo.depth_mask = fbo.depth_mask, False
+    try:
+        culled = renderer.uses_lists(packed.counts)
+        mats = parts.matrices()[i]
+        for first, count, single, _ in order:
+            renderer._draw_item(prog, i, parts.items[i], parts.piece_of[i], mats, culled, [(first, single, count)])
+    finally:
+        fbo.depth_mask = mask
+        ctx.disable(moderngl.BLEND)

@@ -1,7 +1,8 @@
 """A glTF primitive's surface beyond its base colour (io/surface.py): ``doubleSided``,
 ``normalTexture`` (its ``scale``) with ``TANGENT`` or tangents built from its coordinates,
 ``emissiveFactor`` x ``emissiveTexture`` x ``KHR_materials_emissive_strength``,
-``metallicRoughnessTexture``, ``occlusionTexture`` (its ``strength``), ``COLOR_0``; every
+``metallicRoughnessTexture``, ``occlusionTexture`` (its ``strength``), ``COLOR_0``,
+``alphaMode`` MASK (``alphaCutoff``) and BLEND with the base colour's alpha; every
 texture's ``texCoord`` (0 or 1), ``KHR_texture_transform`` and sampler. What a file uses
 and we do not draw is counted (``Unsupported``) and said once per feature.
 

@@ -59,6 +59,10 @@ class Mesh:
     notes: list = field(default_factory=list)   # what the reader noted (normals replaced, parts skipped)
     single: int = 0                    # the first ``single`` triangles are single-sided (not drawn from
                                        # behind); the rest are drawn from both sides, the normal reversed
+    opaque: int = 0                    # faces before the blended ones (alphaMode BLEND: the last faces)
+    blended: list = field(default_factory=list)   # per blended mesh: (first face, faces, of them
+                                       # single-sided (first), centre (3,)): drawn after the opaque
+                                       # faces, back to front
     surface: object = None             # io/surface_table.SurfaceTable: normal maps, emission, the rest of
                                        # metallic-roughness, occlusion (None: none of them)
     tint: tuple | None = None          # (lo, hi) of COLOR_0 on meshes without a material (tex.w bit 1:
@@ -206,21 +210,31 @@ def _assemble(p: Path, parts) -> Mesh:
     parts = [x if len(x) > 4 else (*x, None) for x in parts]
     verts = np.concatenate([x[0] for x in parts])
     normals = np.concatenate([x[1] for x in parts])
-    base, faces, two = 0, [], []
-    for v, _, f, _, surf in parts:
+    base, faces, two, layer = 0, [], [], []
+    for k, (v, _, f, _, surf) in enumerate(parts):
         faces.append(f + base)
         two.append(np.full(len(f), surf is None or surf.double_sided))
+        layer.append(np.full(len(f), k + 1 if surf is not None and surf.alpha_mode == "BLEND" else 0))
         base += len(v)
     faces = np.concatenate(faces)
     two = np.concatenate(two)
+    layer = np.concatenate(layer)
     two &= ~twin_faces(verts, faces, two)       # a sheet modelled once per side: each side its own face
-    order = np.argsort(two, kind="stable")      # single-sided first
-    faces, single = faces[order], int(len(two) - two.sum())
+    # single-sided opaque faces first, then double-sided ones, then each blended mesh's
+    order = np.lexsort((two, layer))
+    faces, two, layer = faces[order], two[order], layer[order]
+    opaque = layer == 0
+    single = int((opaque & ~two).sum())
+    blended = []
+    for k in np.unique(layer[~opaque]):
+        idx = np.flatnonzero(layer == k)
+        tri = faces[idx]
+        blended.append((int(idx[0]), len(idx), int((~two[idx]).sum()), verts[tri.reshape(-1)].mean(axis=0)))
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     ok = np.isfinite(length) & (length > 0)
     normals = np.where(ok, normals / np.where(ok, length, 1.0), [0.0, 1.0, 0.0])
     out = Mesh(verts.astype(np.float32), normals.astype(np.float32), faces.reshape(-1).astype(np.uint32))
-    out.single = single
+    out.single, out.opaque, out.blended = single, int(opaque.sum()), blended
     if all(x[3][0] is None and x[3][3] is None and (x[4] is None or x[4].colors is None) for x in parts):
         return out
     n = len(verts)

@@ -11,7 +11,12 @@ from ..scene.camera import basis
 from ..scene.lights import Preset
 from .light_terms import _dot
 from .model_kd import model_kd, model_specular
-from .surface import normal_mapped, surface_colours
+from .surface import normal_mapped, surface_alpha, surface_colours
+
+
+def _skip(cut, skipped):
+    """``cut`` (None: nothing) and the faces ``skipped(faces)`` says."""
+    return lambda f, u, v: skipped(f) | (False if cut is None else cut(f, u, v))
 from .plane import pixel_rays
 from .shadows import Geometry, _safe_inverse
 
@@ -30,10 +35,14 @@ class Hits:
     occlusion: np.ndarray | None = None   # (H, W) the ambient term's occlusion, None: 1
     emission: np.ndarray | None = None    # (H, W, 3) emitted radiance, None: 0
     Ng: np.ndarray | None = None          # (H, W, 3) a model's unit face normal (None: N is geometric)
+    alpha: np.ndarray | None = None       # (H, W) a blended layer's alpha (primary_hits(before=...))
 
 
 def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
-                 offset: tuple[float, float] = (0.0, 0.0)) -> Hits:
+                 offset: tuple[float, float] = (0.0, 0.0), before: np.ndarray | None = None) -> Hits:
+    """The nearest opaque surface per pixel; with ``before`` ((H, W) distances along the
+    rays: the opaque hits'), the nearest blended face of the model nearer than that
+    (alphaMode BLEND, ``Hits.alpha`` its alpha), with no floor, ground or built-in scene."""
     E = np.asarray(preset.camera.position, dtype=np.float64)
     _, _, back = basis(preset.camera)
     fwd = -back
@@ -46,7 +55,7 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
     N = np.zeros(D.shape)
     obj = np.full(shape, -1)
     face = np.full(shape, -1)
-    kd_img = ks_img = s_img = occ_img = em_img = Ng = None
+    kd_img = ks_img = s_img = occ_img = em_img = Ng = alpha_img = None
 
     def offer(t, normal, oid, fid=None):
         nonlocal best
@@ -101,11 +110,19 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
         O = np.ascontiguousarray(np.broadcast_to(E, flatD.shape))
         cf = cos_f.reshape(-1)
 
+        limit = None if before is None else before.reshape(-1)
+
         def in_view(rays, t):
             depth = t * cf[rays, None]
-            return (depth >= near) & (depth <= far)
+            ok = (depth >= near) & (depth <= far)
+            return ok if limit is None else ok & (t < limit[rays, None])
 
-        t_best, f_best, uv = geom.tree.nearest(O, flatD, in_view, geom.single, geom.cut)
+        opaque = geom.opaque if geom.opaque is not None else len(geom.faces)
+        if before is None:              # the opaque faces: the blended ones are drawn over them
+            cut = geom.cut if opaque == len(geom.faces) else _skip(geom.cut, lambda f: f >= opaque)
+        else:
+            cut = lambda f, u, v: f < opaque                     # noqa: E731
+        t_best, f_best, uv = geom.tree.nearest(O, flatD, in_view, geom.single, cut)
         hit = f_best >= 0
         tri = geom.faces[np.maximum(f_best, 0)]
         w = np.stack([1.0 - uv[:, 0] - uv[:, 1], uv[:, 0], uv[:, 1]], axis=1)[..., None]
@@ -141,7 +158,14 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
             kd_img = np.where(hit[:, None], kd, 0.0).reshape(D.shape)
             ks_img = np.where(hit[:, None], ks, 0.0).reshape(D.shape)
             s_img = np.where(hit, s, 1.0).reshape(shape)
-        if geom.ground is not None:           # the ground square: the preset's material, normal +y
+        if before is not None:
+            alpha = np.zeros(len(f_best))
+            if hit.any():
+                m = mesh.surface.mat[tri[hit, 0]].astype(np.int64)
+                data = np.sum(w[hit] * mesh.surface.uv[tri[hit]].astype(np.float64), axis=1)
+                alpha[hit] = surface_alpha(mesh, m, data[:, 8:10], data[:, 10])
+            alpha_img = alpha.reshape(shape)
+        if geom.ground is not None and before is None:   # the ground square: the preset's material, normal +y
             from ..scene.builtin import FLOOR_ID
 
             gx, gz, gy, half = geom.ground
@@ -167,4 +191,4 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
     covered = np.isfinite(best)
     P = np.where(covered[..., None], E + np.where(covered, best, 0.0)[..., None] * D, 0.0)
     return Hits(P=P, N=N, obj=obj, face=face, kd=kd_img, ks=ks_img, shininess=s_img, occlusion=occ_img,
-                emission=em_img, Ng=Ng)
+                emission=em_img, Ng=Ng, alpha=alpha_img)

@@ -215,11 +215,14 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
         hits = primary_hits(preset, geom, width, height, off)
         linear, bits = shade_scene(preset, hits, shadow_geom,
                                    None if progress is None else _stage(progress, 2 * j, 2 * len(offsets)))
+        layer = None
+        if geom.opaque is not None:
+            linear, layer = _blend_layer(preset, geom, shadow_geom, hits, linear, width, height, off)
         ks_max = None if hits.ks is None else float(hits.ks.max(initial=0.0))
         bad = _discontinuities(preset, hits.P, hits.N, ks_max, where=hits.obj >= 0,
                                progress=None if progress is None else _stage(progress, 2 * j + 1, 2 * len(offsets)))
         if samples == 1:
-            ident = np.stack([hits.obj] + [b for b in bits], axis=-1)
+            ident = np.stack([hits.obj] + [b for b in bits] + ([] if layer is None else [layer]), axis=-1)
             edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)
             reliable = ~_dilate(edge | bad, margin_px) & ~_creases(hits, geom)
             covered = hits.obj >= 0
@@ -238,6 +241,22 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
                 same &= b1 == b2
             reliable &= same
     return SceneImage(acc / len(offsets), covered, reliable, preset.encoding, samples, k)
+
+
+def _blend_layer(preset, geom, shadow_geom, hits, linear, width, height, off):
+    """``linear`` with the nearest blended face in front of each pixel's opaque hit laid
+    over it (alpha x its radiance + (1 - alpha) x what is behind), and the layer's face per
+    pixel (-1: none), for the outline mask. One layer: where blended faces overlap, the GPU's
+    back-to-front order of whole meshes decides, which this does not mirror."""
+    E = np.asarray(preset.camera.position, dtype=np.float64)
+    behind = np.where(hits.obj >= 0, np.linalg.norm(hits.P - E, axis=-1), np.inf)
+    top = primary_hits(preset, geom, width, height, off, before=behind)
+    over = top.obj >= 0
+    if not over.any():
+        return linear, top.face
+    lit, _ = shade_scene(preset, top, shadow_geom)
+    a = np.where(over, top.alpha, 0.0)[..., None]
+    return np.where(over[..., None], a * lit + (1.0 - a) * linear, linear), top.face
 
 
 def _stage(progress, k: int, n: int):

@@ -34,6 +34,7 @@ class Geometry:
     mesh: object = None                  # the models.Mesh (its own colours, for model_kd)
     single: int = 0                      # faces below this are single-sided (culled from behind)
     cut: object = None                   # cut(faces, u, v): the hits a face's alpha cuts out (MASK)
+    opaque: int | None = None            # faces from this one on are blended (BLEND; None: none)
     ground: tuple | None = None          # (centre x, centre z, y, half size) of the ground square
 
     @classmethod
@@ -51,11 +52,11 @@ class Geometry:
 
             cut = lambda f, u, v: cut_out(mesh, f, u, v)         # noqa: E731
         return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh, preset.ground,
-                                mesh.single, cut)
+                                mesh.single, cut, mesh.opaque if mesh.blended else None)
 
     @classmethod
     def of_triangles(cls, vertices, normals, faces, mesh=None, ground: bool = False, single: int = 0,
-                     cut=None) -> Geometry:
+                     cut=None, opaque: int | None = None) -> Geometry:
         """A model given by its triangles (world space): tests build it from their own
         reading of a file, so that the reference does not share the loader it checks.
         ``mesh``: the models.Mesh whose own colours model_kd reads (None: the preset's).
@@ -65,7 +66,9 @@ class Geometry:
         ``single`` faces are single-sided (glTF's ``doubleSided`` false: not seen from behind;
         they still cast shadows); the rest are seen from both sides, the normal reversed
         behind. ``cut(faces, u, v)``: which hits (barycentrics u, v of the second and third
-        corner) a face's alpha cuts out, for primary and shadow rays alike."""
+        corner) a face's alpha cuts out, for primary and shadow rays alike. ``opaque``: the faces
+        from this one on are blended over the rest (``mesh``'s materials give their alpha);
+        they cast shadows as opaque faces do."""
         vertices = np.asarray(vertices, dtype=np.float64)
         faces = np.asarray(faces).reshape(-1, 3).astype(np.int64)
         lo, hi = vertices.min(axis=0), vertices.max(axis=0)
@@ -75,7 +78,8 @@ class Geometry:
             square = (0.5 * (lo[0] + hi[0]), 0.5 * (lo[2] + hi[2]), lo[1],
                       max(5.0 * max(hi[0] - lo[0], hi[2] - lo[2]), 1e-3))
         return cls(vertices=vertices, normals=np.asarray(normals, dtype=np.float64), faces=faces, model_eps=eps,
-                   tree=TriangleTree(vertices, faces), mesh=mesh, ground=square, single=int(single), cut=cut)
+                   tree=TriangleTree(vertices, faces), mesh=mesh, ground=square, single=int(single), cut=cut,
+                   opaque=opaque)
 
 
 def _safe_inverse(D: np.ndarray) -> np.ndarray:
