@@ -41,6 +41,38 @@ def solid(rgba, size: int = 4) -> np.ndarray:
     return np.tile(np.asarray(rgba, np.uint8), (size, size, 1))
 
 
+class Glb:
+    """A GLB's binary chunk and its views and accessors, grown one array at a time."""
+
+    def __init__(self) -> None:
+        self.blob, self.views, self.accessors = b"", [], []
+
+    def view(self, data: bytes, target: int | None = None) -> int:
+        self.views.append({"buffer": 0, "byteOffset": len(self.blob), "byteLength": len(data)})
+        if target is not None:
+            self.views[-1]["target"] = target
+        self.blob += data + b"\0" * (-len(data) % 4)
+        return len(self.views) - 1
+
+    def add(self, arr, ctype: int, kind: str, target: int | None = None) -> int:
+        acc = {"bufferView": self.view(np.ascontiguousarray(arr).tobytes(), target), "componentType": ctype,
+               "count": len(arr), "type": kind}
+        if kind == "VEC3":
+            acc["min"], acc["max"] = np.min(arr, 0).tolist(), np.max(arr, 0).tolist()
+        self.accessors.append(acc)
+        return len(self.accessors) - 1
+
+    def write(self, path: Path, doc: dict) -> Path:
+        """``doc`` with the accessors, views and buffer, as a GLB at ``path``."""
+        doc.update({"accessors": self.accessors, "bufferViews": self.views, "buffers": [{"byteLength": len(self.blob)}]})
+        text = json.dumps(doc).encode()
+        text += b" " * (-len(text) % 4)
+        body = (struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(self.blob), 0x004E4942)
+                + self.blob)
+        path.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+        return path
+
+
 def write_sheet(path: Path, material: dict | None = None, images: list | None = None, *, turn: bool = False,
                 tangent: bool = False, color0=None, uv1=None, node: dict | None = None,
                 samplers: list | None = None, textures: list | None = None, used: list | None = None,
@@ -50,19 +82,8 @@ def write_sheet(path: Path, material: dict | None = None, images: list | None = 
     replaces TEXCOORD_0; ``flip``: the sheet wound the other way with normals -y; ``floor``:
     a second mesh, a 6 x 6 sheet without a material at that height (its faces after the
     sheet's)."""
-    blob, views, accessors = b"", [], []
-
-    def add(arr, ctype, kind):
-        nonlocal blob
-        data = np.ascontiguousarray(arr).tobytes()
-        views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(data)})
-        blob += data + b"\0" * (-len(data) % 4)
-        acc = {"bufferView": len(views) - 1, "componentType": ctype, "count": len(arr), "type": kind}
-        if kind == "VEC3":
-            acc["min"], acc["max"] = np.min(arr, 0).tolist(), np.max(arr, 0).tolist()
-        accessors.append(acc)
-        return len(accessors) - 1
-
+    glb = Glb()
+    add = glb.add
     normal = [0.0, -1.0, 0.0] if flip else [0.0, 1.0, 0.0]
     idx = SHEET_I.reshape(-1, 3)[:, ::-1].reshape(-1) if flip else SHEET_I
     attrs = {"POSITION": add(SHEET_P.astype("<f4"), 5126, "VEC3"),
@@ -89,10 +110,7 @@ def write_sheet(path: Path, material: dict | None = None, images: list | None = 
         doc["scenes"][0]["nodes"].append(1)
     img_entries = []
     for im in images or []:
-        data = png(im)
-        views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(data)})
-        blob += data + b"\0" * (-len(data) % 4)
-        img_entries.append({"bufferView": len(views) - 1, "mimeType": "image/png"})
+        img_entries.append({"bufferView": glb.view(png(im)), "mimeType": "image/png"})
     if img_entries:
         doc["images"] = img_entries
         doc["textures"] = textures if textures is not None else [{"source": i} for i in range(len(img_entries))]
@@ -104,9 +122,4 @@ def write_sheet(path: Path, material: dict | None = None, images: list | None = 
         doc["extensionsUsed"] = used
     if required:
         doc["extensionsRequired"] = required
-    doc.update({"accessors": accessors, "bufferViews": views, "buffers": [{"byteLength": len(blob)}]})
-    text = json.dumps(doc).encode()
-    text += b" " * (-len(text) % 4)
-    body = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(blob), 0x004E4942) + blob
-    path.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
-    return path
+    return glb.write(path, doc)

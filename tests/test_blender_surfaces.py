@@ -12,11 +12,10 @@ import subprocess
 
 import numpy as np
 import pytest
-
-from lighteditor import reference as ref
-
 from test_blender import _bpy_python
 from test_surfaces import SIZE, _expected, _preset, _steps, _unit
+
+from lighteditor import reference as ref
 
 SCRIPT = __import__("pathlib").Path(__file__).resolve().parent / "blender" / "surfaces.py"
 

@@ -13,11 +13,11 @@ from __future__ import annotations
 import json
 import math
 import shutil
-import struct
 from pathlib import Path
 
 import numpy as np
 import pytest
+from sheet_files import Glb
 
 from lighteditor import reference as ref
 from lighteditor.io.models import load_mesh
@@ -31,35 +31,17 @@ SIZE = (128, 96)
 def write_glb(path: Path, prims: list[dict], nodes: list[dict], roots: list[int]) -> Path:
     """A GLB of meshes (one primitive each: positions, optional normals and indices) and
     nodes, written with struct (no lighteditor code)."""
-    blob, views, accessors, meshes = b"", [], [], []
-
-    def add(arr, ctype, kind, target):
-        nonlocal blob
-        data = np.ascontiguousarray(arr).tobytes()
-        views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(data), "target": target})
-        blob += data + b"\0" * (-len(data) % 4)
-        acc = {"bufferView": len(views) - 1, "componentType": ctype, "count": len(arr), "type": kind}
-        if kind == "VEC3":
-            acc["min"], acc["max"] = np.min(arr, 0).tolist(), np.max(arr, 0).tolist()
-        accessors.append(acc)
-        return len(accessors) - 1
-
+    glb, meshes = Glb(), []
     for p in prims:
-        attrs = {"POSITION": add(np.asarray(p["positions"], "<f4"), 5126, "VEC3", 34962)}
+        attrs = {"POSITION": glb.add(np.asarray(p["positions"], "<f4"), 5126, "VEC3", 34962)}
         if p.get("normals") is not None:
-            attrs["NORMAL"] = add(np.asarray(p["normals"], "<f4"), 5126, "VEC3", 34962)
+            attrs["NORMAL"] = glb.add(np.asarray(p["normals"], "<f4"), 5126, "VEC3", 34962)
         prim = {"attributes": attrs}
         if p.get("indices") is not None:
-            prim["indices"] = add(np.asarray(p["indices"], "<u4").reshape(-1), 5125, "SCALAR", 34963)
+            prim["indices"] = glb.add(np.asarray(p["indices"], "<u4").reshape(-1), 5125, "SCALAR", 34963)
         meshes.append({"primitives": [prim]})
-    doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": roots}], "nodes": nodes,
-           "meshes": meshes, "accessors": accessors, "bufferViews": views,
-           "buffers": [{"byteLength": len(blob)}]}
-    text = json.dumps(doc).encode()
-    text += b" " * (-len(text) % 4)
-    body = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(blob), 0x004E4942) + blob
-    path.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
-    return path
+    return glb.write(path, {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": roots}], "nodes": nodes,
+                            "meshes": meshes})
 
 
 CUBE_V = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5) for z in (-0.5, 0.5)])

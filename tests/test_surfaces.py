@@ -17,12 +17,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from sheet_files import SHEET_I, SHEET_P, sheet_tangent, sheet_uv, solid, write_sheet
 
 from lighteditor import reference as ref
 from lighteditor.io.models import load_mesh
 from lighteditor.scene.presets import loads
-
-from sheet_files import SHEET_I, SHEET_P, sheet_tangent, sheet_uv, solid, write_sheet
 
 SIZE = (96, 72)
 TILT = np.array([0.45, -0.3, 0.84])          # a tangent-space normal, leaning along +u and -v

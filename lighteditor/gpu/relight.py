@@ -396,8 +396,8 @@ class Relighter:
         key = (kind, shadows, model_bvh, vertex_kd, mask)
         prog = self._programs.get(key)
         if prog is None:
-            from ..scene.builtin import MODEL_ID
             from ..io.models import TEXEL_SHIFT, TEXEL_WIDTH
+            from ..scene.builtin import MODEL_ID
             from .programs import TEX_SHIFT, TEX_WIDTH, make_program
 
             defines = {"DIR_CAP": int(kind == "directional"), "POINT_CAP": int(kind == "point"),

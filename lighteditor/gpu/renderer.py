@@ -36,9 +36,9 @@ from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
-from .surfaces import bind_surface, blended, draw_blended, draw_sides, surface_flags
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
+from .surfaces import bind_surface, blended, draw_blended, draw_sides, surface_flags
 from .uploads import LightUploads
 
 STRATEGIES = ("culled", "exact", "windowed", "seed")

@@ -29,7 +29,7 @@ import numpy as np
 
 from .packing import CACHE_BITS
 
-__all__ = ["ID_PASS", "SHADE_PASS", "ShadowCache", "VIS_PASS"]
+__all__ = ["ID_PASS", "SHADE_PASS", "VIS_PASS", "ShadowCache"]
 
 SHADE_PASS, ID_PASS, VIS_PASS = 1, 2, 3     # phong.glsl's SHADOW_PASS (programs.py)
 IDS_UNIT, VIS_UNIT = 10, 11                  # texture units of u_ids and u_vis

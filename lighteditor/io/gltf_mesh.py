@@ -26,8 +26,8 @@ import numpy as np
 
 from ..scene.presets import one_line
 from .gltf_check import CHUNK_JSON, glb_json_chunk
-from .mesh_common import FormatError as _Bad
 from .gltf_surface import Unsupported, check_required, primitive_surface, texture_slot
+from .mesh_common import FormatError as _Bad
 from .mesh_common import bad_normals_note, split_bad_normals
 from .surface import tangents_from_uv
 

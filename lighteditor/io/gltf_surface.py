@@ -12,6 +12,7 @@ module imports no other reader."""
 from __future__ import annotations
 
 import math
+
 import numpy as np
 
 from .mesh_common import FormatError

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["REPEAT", "CLAMP", "MIRROR", "Slot", "Surface", "sampler_bits", "tangents_from_uv", "texture_matrix"]
+__all__ = ["CLAMP", "MIRROR", "REPEAT", "Slot", "Surface", "sampler_bits", "tangents_from_uv", "texture_matrix"]
 
 REPEAT, CLAMP, MIRROR = 0, 1, 2          # wrap modes, as the shader reads them (surface.glsl)
 _GL_WRAP = {10497: REPEAT, 33071: CLAMP, 33648: MIRROR}

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Atlas", "SLOTS", "SurfaceTable", "pack_surfaces", "twin_faces"]
+__all__ = ["SLOTS", "Atlas", "SurfaceTable", "pack_surfaces", "twin_faces"]
 
 SLOTS = ("normal", "metal_rough", "occlusion", "emissive_tex", "alpha_tex")   # the table's texture slots
 ALPHA_MODES = {"OPAQUE": 0, "MASK": 1, "BLEND": 2}

@@ -16,8 +16,6 @@ own call). Never ``lighteditor.gpu``: it must not share the code it checks.
 from .encode import encode, encode_srgb, to_8bit
 from .light_terms import attenuation, direct_light, light_vector, point_light, shade, spot_factor, spot_light
 from .model_kd import base_color_texture, model_kd
-from .surface import normal_mapped, surface_colours
-from .texels import atlas_texel, sample_texture, srgb_decode, wrap, wrap_mode
 from .plane import PLANE_HALF, PlaneImage, pixel_rays, render_plane, smooth_mask
 from .rays import Hits, primary_hits
 from .scene_image import SceneImage, _edges, render_scene, shade_scene
@@ -31,10 +29,46 @@ from .shadows import (
                       sphere_blocks,
                       visibility,
 )
+from .surface import normal_mapped, surface_colours
+from .texels import atlas_texel, sample_texture, srgb_decode, wrap, wrap_mode
 
-__all__ = ["PLANE_HALF", "SHADOW_VISIBLE", "Geometry", "Hits", "PlaneImage", "SceneImage", "TriangleTree",
-           "atlas_texel", "attenuation", "base_color_texture", "box_blocks", "direct_light", "encode", "encode_srgb",
-           "floor_blocks", "light_vector", "model_blocks", "model_kd", "normal_mapped", "pixel_rays", "point_light",
-           "primary_hits", "render_plane", "render_scene", "sample_texture", "shade", "shade_scene", "smooth_mask",
-           "sphere_blocks", "spot_factor", "spot_light", "srgb_decode", "surface_colours", "to_8bit",
-           "visibility", "wrap", "wrap_mode", "_edges"]
+__all__ = [
+                      "PLANE_HALF",
+                      "SHADOW_VISIBLE",
+                      "Geometry",
+                      "Hits",
+                      "PlaneImage",
+                      "SceneImage",
+                      "TriangleTree",
+                      "_edges",
+                      "atlas_texel",
+                      "attenuation",
+                      "base_color_texture",
+                      "box_blocks",
+                      "direct_light",
+                      "encode",
+                      "encode_srgb",
+                      "floor_blocks",
+                      "light_vector",
+                      "model_blocks",
+                      "model_kd",
+                      "normal_mapped",
+                      "pixel_rays",
+                      "point_light",
+                      "primary_hits",
+                      "render_plane",
+                      "render_scene",
+                      "sample_texture",
+                      "shade",
+                      "shade_scene",
+                      "smooth_mask",
+                      "sphere_blocks",
+                      "spot_factor",
+                      "spot_light",
+                      "srgb_decode",
+                      "surface_colours",
+                      "to_8bit",
+                      "visibility",
+                      "wrap",
+                      "wrap_mode",
+]
