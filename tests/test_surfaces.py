@@ -521,3 +521,16 @@ def test_blend_passes_sum_and_edits_fall_back_to_full_frames(gl_ctx, tmp_path):
     data = np.frombuffer(edited.read(), np.float32).reshape(SIZE[1], SIZE[0], 4)[::-1, :, :3]
     assert np.abs(data - Renderer(gl_ctx).render_float(preset, SIZE)).max() < 1e-6
     assert r.stats.relights == 0                               # one surface a pixel does not hold a layer
+
+
+def test_the_editor_says_what_is_not_drawn(ed, tmp_path):
+    from lighteditor.scene.presets import dumps
+
+    mat = {"extensions": {"KHR_materials_sheen": {}}}
+    f = write_sheet(tmp_path / "sheen.glb", mat, used=["KHR_materials_sheen"])
+    preset = _preset(f)
+    path = tmp_path / "sheen.json"
+    path.write_text(dumps(preset))
+    assert ed.state.open(path)
+    assert "not drawn: KHR_materials_sheen on 1 material" in ed.state.message.splitlines()
+    ed.wnd.render(0.0, 1 / 60)                                     # and the frame draws

@@ -194,7 +194,7 @@ class EditorState:
             self.history.state_id, self.history.saved_id = -1, 0     # unsaved until written
             self.message = "\n".join([f"opened the scene {Path(path).name}"] + notes)
         else:
-            self.message = f"opened {self.path}"
+            self.message = "\n".join([f"opened {self.path}"] + model_notes(preset))
             self.settings.add_recent(self.path)
         self.version += 1
         return True
@@ -258,3 +258,15 @@ def order_cones(inner: float, outer: float, moved: str) -> tuple[float, float]:
 
 __all__ = ["EditorState", "light_label", "yaw_pitch", "from_yaw_pitch", "order_cones",
            "DirectionalLight", "PointLight", "SpotLight"]
+
+
+def model_notes(preset) -> list[str]:
+    """What the reader noted about the preset's model (normals replaced, features not drawn)."""
+    if preset.scene != "model" or preset.model_path() is None:
+        return []
+    from ..io.models import ModelError, load_mesh
+
+    try:
+        return list(load_mesh(preset.model_path()).notes)
+    except ModelError:
+        return []
