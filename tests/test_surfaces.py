@@ -534,3 +534,20 @@ def test_the_editor_says_what_is_not_drawn(ed, tmp_path):
     assert ed.state.open(path)
     assert "not drawn: KHR_materials_sheen on 1 material" in ed.state.message.splitlines()
     ed.wnd.render(0.0, 1 / 60)                                     # and the frame draws
+
+
+def test_picking_goes_through_cut_outs(tmp_path):
+    from lighteditor.placement.picking import pixel_ray, cast
+
+    leaf = _leaf_texture()
+    mat = {"alphaMode": "MASK", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}
+    f = write_sheet(tmp_path / "leaf.glb", mat, [leaf], textures=[{"source": 0, "sampler": 0}],
+                    samplers=[{"magFilter": 9728}], floor=-0.6)
+    preset = _preset(f)
+    # straight down through a texel the test knows is cut out, and through one that is not
+    hole = np.argwhere(leaf[..., 3] == 0)[0]              # (row, col): glTF u = (x + 1) / 2, v = (z + 1) / 2
+    solid_ = np.argwhere(leaf[..., 3] == 255)[0]
+    for (row, col), expect_y in ((hole, -0.6), (solid_, 0.0)):
+        x, z = (col + 0.5) / 8 * 2 - 1, (row + 0.5) / 8 * 2 - 1
+        hit = cast(preset, np.array([x, 2.0, z]), np.array([0.0, -1.0, 0.0]), t_min=0.0)
+        assert hit is not None and abs(hit.point[1] - expect_y) < 1e-6, (row, col)

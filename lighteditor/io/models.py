@@ -20,6 +20,7 @@ from .mesh_common import FormatError
 from .obj_mesh import obj_parts
 from .reads import TooLarge, read_limited, read_or_fail
 from .surface_table import Atlas, pack_surfaces, twin_faces
+from .texels import srgb_decode
 
 MODEL_SUFFIXES = (".glb", ".gltf", ".obj")
 
@@ -196,12 +197,6 @@ def _reader(p: Path):
             raise FormatError(f"{name}: {e.strerror or e}") from None
 
     return read
-
-
-def srgb_decode(c: np.ndarray) -> np.ndarray:
-    """sRGB-encoded values in [0, 1] to linear (float64); GLSL twin in shaders/include/model_kd.glsl."""
-    c = np.asarray(c, dtype=np.float64)
-    return np.where(c <= 0.04045, c / 12.92, np.power((c + 0.055) / 1.055, 2.4))
 
 
 def _assemble(p: Path, parts) -> Mesh:

@@ -131,6 +131,7 @@ def _tree(mesh):
 def _model_hits(preset: Preset, origin: np.ndarray, d: np.ndarray, t_min: float):
     """(t, interpolated unit normal) of the nearest model triangle along the ray, if any."""
     from ..io.models import load_mesh
+    from ..io.texels import cut_out
 
     mesh = load_mesh(preset.model_path())
     tree, faces = _tree(mesh)
@@ -166,6 +167,8 @@ def _model_hits(preset: Preset, origin: np.ndarray, d: np.ndarray, t_min: float)
         # a single-sided face (the first mesh.single) is not drawn from behind: not picked there
         ok = (det != 0) & ~((ids < mesh.single) & (det < 0)) & (u >= 0) & (v >= 0) & (u + v <= 1) \
             & (t >= t_min) & (t < best_t)
+        if ok.any() and mesh.surface is not None and mesh.surface.mask:   # a click goes through a cut-out
+            ok[ok] = ~cut_out(mesh, ids[ok], u[ok], v[ok])
         if ok.any():
             k = int(np.argmin(np.where(ok, t, np.inf)))
             best_t = float(t[k])

@@ -3,8 +3,9 @@ independently of the GPU path, against which every image the renderer makes is c
 
 Split the way the GLSL is, with the same function names, so a mismatch points at one
 function: ``light_terms`` (shaders/include/light_terms.glsl), ``encode``
-(encode_srgb.glsl), ``shadows`` (shadows.glsl), ``model_kd`` (model_kd.glsl), ``texels``
-(texels.glsl), ``surface`` (surface.glsl: normal maps, emission, occlusion), ``rays``
+(encode_srgb.glsl), ``shadows`` (shadows.glsl), ``model_kd`` (model_kd.glsl), ``surface``
+(surface.glsl: normal maps, emission, occlusion; its texture sampling and alpha are
+``lighteditor.io.texels``, which picking reads too), ``rays``
 (primary rays, the impostor spheres of phong.glsl); ``plane`` and ``scene_image`` make the
 images; ``khr_viewer`` is an independent KHR_lights_punctual viewer for interop checks.
 
@@ -30,7 +31,7 @@ from .shadows import (
                       visibility,
 )
 from .surface import normal_mapped, surface_colours
-from .texels import atlas_texel, sample_texture, srgb_decode, wrap, wrap_mode
+from ..io.texels import atlas_texel, sample_texture, srgb_decode, wrap, wrap_mode
 
 __all__ = [
                       "PLANE_HALF",

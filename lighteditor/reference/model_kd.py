@@ -1,11 +1,11 @@
 """The model's own colours at a hit: factors (times COLOR_0), sRGB-decoded texels sampled
-as their sampler says (reference/texels.py). Mirrors shaders/include/model_kd.glsl."""
+as their sampler says (io/texels.py). Mirrors shaders/include/model_kd.glsl."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .texels import sample_texture
+from ..io.texels import sample_texture
 
 
 def base_color_texture(mesh, uv: np.ndarray, tex: np.ndarray) -> np.ndarray:

@@ -7,7 +7,9 @@ from __future__ import annotations
 import numpy as np
 
 from .light_terms import _dot
-from .texels import sample_texture
+from ..io.texels import cut_out, sample_texture, surface_alpha
+
+__all__ = ["cut_out", "normal_mapped", "pbr_exponent", "surface_alpha", "surface_colours"]
 
 
 def _slot(table, m: np.ndarray, k: int) -> np.ndarray:
@@ -68,30 +70,3 @@ def surface_colours(mesh, m: np.ndarray, uv_mr, uv_occ, uv_em, kd, ks, shininess
     if has.any():
         emission[has] *= sample_texture(mesh.texels, s[has], s[has, 3], uv_em[has], True)[:, :3]
     return kd, ks, shininess, occ, emission
-
-
-def surface_alpha(mesh, m: np.ndarray, uv: np.ndarray, vertex_alpha: np.ndarray) -> np.ndarray:
-    """The base colour factor's alpha x COLOR_0's x the base colour texture's, (R,)."""
-    table = mesh.surface
-    a = table.factors[m, 2, 0].astype(np.float64) * vertex_alpha
-    s = _slot(table, m, 4)
-    has = s[:, 1] > 0
-    if has.any():
-        a[has] *= sample_texture(mesh.texels, s[has], s[has, 3], uv[has], True)[:, 3]
-    return a
-
-
-def cut_out(mesh, faces: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Which points (u, v: the barycentrics of the second and third corner) of ``faces``
-    their material cuts out (alphaMode MASK, alpha below the cutoff)."""
-    table = mesh.surface
-    tri = mesh.indices.reshape(-1, 3)[faces].astype(np.int64)
-    m = table.mat[tri[:, 0]].astype(np.int64)
-    f = table.factors[m, 2].astype(np.float64)
-    out = np.zeros(len(faces), bool)
-    masked = f[:, 2] == 1.0
-    if masked.any():
-        t, w = tri[masked], np.stack([1.0 - u[masked] - v[masked], u[masked], v[masked]], 1)[..., None]
-        data = np.sum(w * table.uv[t].astype(np.float64), axis=1)
-        out[masked] = surface_alpha(mesh, m[masked], data[:, 8:10], data[:, 10]) < f[masked, 1]
-    return out
