@@ -551,3 +551,30 @@ def test_picking_goes_through_cut_outs(tmp_path):
         x, z = (col + 0.5) / 8 * 2 - 1, (row + 0.5) / 8 * 2 - 1
         hit = cast(preset, np.array([x, 2.0, z]), np.array([0.0, -1.0, 0.0]), t_min=0.0)
         assert hit is not None and abs(hit.point[1] - expect_y) < 1e-6, (row, col)
+
+
+def test_obj_normal_map_and_emission(renderer, tmp_path):
+    """OBJ/MTL: ``map_Bump -bm`` (as Blender writes it) and ``Ke`` x ``map_Ke``; OBJ's v is up."""
+    from PIL import Image
+
+    texel, c = _texel(_unit(TILT))
+    Image.fromarray(solid(texel)).save(tmp_path / "n.png")
+    Image.fromarray(solid([128, 200, 255, 255])).save(tmp_path / "e.png")
+    (tmp_path / "m.mtl").write_text("newmtl m\nKd 0.6 0.6 0.6\nKe 0.3 0.2 0.1\nmap_Ke e.png\n"
+                                    "map_Bump -bm 0.7 n.png\n")
+    uv = sheet_uv()
+    lines = ["mtllib m.mtl"] + [f"v {x} {y} {z}" for x, y, z in SHEET_P] + \
+        [f"vt {u} {1 - v}" for u, v in uv] + ["vn 0 1 0", "usemtl m", "f 1/1/1 2/2/1 3/3/1", "f 1/1/1 3/3/1 4/4/1"]
+    f = tmp_path / "sheet.obj"
+    f.write_text("\n".join(lines) + "\n")
+    preset = _preset(f)                                  # the map applies without the model's colours
+    T, B = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, -1.0])      # dP/du, dP/dv (v up)
+    n = _unit(T * c[0] * 0.7 + B * c[1] * 0.7 + np.array([0.0, 1.0, 0.0]) * c[2])
+    img = renderer.render_image(preset, SIZE)
+    assert _steps(img, _expected(preset, np.tile(n, (4, 1)))) <= 1
+    assert _steps(img, _expected(preset, np.tile([0, 1, 0], (4, 1)))) >= 20
+    lit = _preset(f, colors=True, exposure=-1.0)
+    e = np.array([0.3, 0.2, 0.1]) * ref.srgb_decode(np.array([128, 200, 255]) / 255.0)
+    expected = _expected(_preset(f, exposure=-1.0, material={"diffuse": [0.6] * 3}), np.tile(n, (4, 1)))
+    expected.linear = expected.linear + np.where(expected.covered[..., None], e, 0.0)
+    assert _steps(renderer.render_image(lit, SIZE), expected) <= 1
