@@ -127,8 +127,25 @@ def twin_faces(positions: np.ndarray, faces: np.ndarray, candidates: np.ndarray)
     """Among ``candidates`` (bool per face), the faces with a coincident twin of opposite
     winding among the candidates (the same three positions, bit for bit): a sheet modelled
     twice, once per side (each is then drawn from its own side only)."""
+    out = np.zeros(len(faces), bool)
     if not candidates.any():
-        return np.zeros(len(faces), bool)
+        return out
+    # only faces whose corners' sum (exact in float64 for float32 corners, in any order) is
+    # shared can have a twin: the exact test below runs on those alone
+    corners = np.asarray(positions, dtype=np.float32)[faces].astype(np.float64)
+    key = corners.sum(axis=1) @ np.array([1.0, 1.0 / 3.0, 1.0 / 7.0])
+    key = np.where(candidates, key, np.nan)
+    _, inv, counts = np.unique(key, return_inverse=True, return_counts=True)
+    shared = candidates & (counts[inv.reshape(-1)] > 1)
+    if not shared.any():
+        return out
+    pick = np.flatnonzero(shared)
+    out[pick] = _twins(positions, faces[pick])
+    return out
+
+
+def _twins(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    candidates = np.ones(len(faces), bool)
     p = np.ascontiguousarray(positions, dtype=np.float32)
     _, pid = np.unique(p.view(np.dtype((np.void, 12))).reshape(-1), return_inverse=True)
     tri = pid.reshape(-1)[faces].astype(np.int64)
