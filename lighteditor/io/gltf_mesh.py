@@ -386,6 +386,6 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
         notes.append(bad_normals_note(bad_normals))
     if skipped:
         notes.append(f"{skipped} primitives of points or lines are not drawn")
-    notes.extend(unsupported.notes())
+    notes.extend(unsupported.notes(doc))
     return parts
 

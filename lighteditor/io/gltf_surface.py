@@ -46,11 +46,16 @@ class Unsupported:
     def add(self, feature: str, material) -> None:
         self.materials.setdefault(feature, set()).add(material)
 
-    def notes(self) -> list[str]:
+    def notes(self, doc: dict | None = None) -> list[str]:
+        """One line per feature; with ``doc``, also each of its ``extensionsUsed`` that is
+        neither drawn nor named on a material (instancing, variants, ...)."""
         out = []
         for feature, mats in sorted(self.materials.items()):
             n = len(mats)
             out.append(f"not drawn: {feature} on {n} material{'s' if n != 1 else ''}")
+        used = (doc or {}).get("extensionsUsed") or []
+        for name in sorted({u for u in used if isinstance(u, str)} - DRAWN_EXTENSIONS - set(self.materials)):
+            out.append(f"not drawn: {name} (the file uses it)")
         return out
 
 
