@@ -54,9 +54,11 @@ class Glb:
         self.blob += data + b"\0" * (-len(data) % 4)
         return len(self.views) - 1
 
-    def add(self, arr, ctype: int, kind: str, target: int | None = None) -> int:
+    def add(self, arr, ctype: int, kind: str, target: int | None = None, normalized: bool = False) -> int:
         acc = {"bufferView": self.view(np.ascontiguousarray(arr).tobytes(), target), "componentType": ctype,
                "count": len(arr), "type": kind}
+        if normalized:
+            acc["normalized"] = True
         if kind == "VEC3":
             acc["min"], acc["max"] = np.min(arr, 0).tolist(), np.max(arr, 0).tolist()
         self.accessors.append(acc)
@@ -94,8 +96,11 @@ def write_sheet(path: Path, material: dict | None = None, images: list | None = 
     if uv1 is not None:
         attrs["TEXCOORD_1"] = add(np.asarray(uv1, "<f4"), 5126, "VEC2")
     if color0 is not None:
-        c = np.asarray(color0, "<f4")
-        attrs["COLOR_0"] = add(c, 5126, "VEC3" if c.shape[1] == 3 else "VEC4")
+        kind = "VEC3" if np.shape(color0)[1] == 3 else "VEC4"
+        if np.asarray(color0).dtype == np.uint8:               # normalised unsigned bytes (4-byte aligned rows)
+            attrs["COLOR_0"] = add(np.asarray(color0, np.uint8), 5121, kind, normalized=True)
+        else:
+            attrs["COLOR_0"] = add(np.asarray(color0, "<f4"), 5126, kind)
     prim = {"attributes": attrs, "indices": add(idx.astype("<u4"), 5125, "SCALAR")}
     if material is not None:
         prim["material"] = 0

@@ -244,6 +244,13 @@ def test_vertex_colours_multiply_the_base_colour(renderer, tmp_path):
     g = write_sheet(tmp_path / "vc2.glb", mat, color0=[[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]])
     p2 = _preset(g, colors=True)
     assert _steps(renderer.render_image(p2, SIZE), ref.render_scene(p2, *SIZE, samples=1, shadows=False)) <= 1
+    # normalised unsigned bytes, VEC4: the same colours
+    bytes_ = np.tile(np.array([77, 230, 128, 255], np.uint8), (4, 1))
+    b = write_sheet(tmp_path / "vc8.glb", mat, color0=bytes_)
+    expect8 = _preset(b, material={"diffuse": (np.array([0.9, 0.8, 0.7]) * bytes_[0, :3] / 255).tolist(),
+                                   "specular": [0.04] * 3, "shininess": 1.0})
+    assert _steps(renderer.render_image(_preset(b, colors=True), SIZE),
+                  _expected(expect8, np.tile([0, 1, 0], (4, 1)))) <= 1
     # without a material COLOR_0 tints the preset's diffuse
     h = write_sheet(tmp_path / "vc3.glb", None, color0=np.tile([*col, 1.0], (4, 1)))
     p3 = _preset(h, colors=True)
