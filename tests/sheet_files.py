@@ -78,12 +78,13 @@ class Glb:
 def write_sheet(path: Path, material: dict | None = None, images: list | None = None, *, turn: bool = False,
                 tangent: bool = False, color0=None, uv1=None, node: dict | None = None,
                 samplers: list | None = None, textures: list | None = None, used: list | None = None,
-                required: list | None = None, uv0=None, flip: bool = False, floor: float | None = None) -> Path:
+                required: list | None = None, uv0=None, flip: bool = False, floor: float | None = None,
+                nodes: list | None = None) -> Path:
     """A GLB of the sheet. ``images``: RGBA arrays, texture i samples image i (unless
     ``textures`` is given); ``color0``: (4, 3|4) COLOR_0; ``uv1``: TEXCOORD_1; ``uv0``
     replaces TEXCOORD_0; ``flip``: the sheet wound the other way with normals -y; ``floor``:
     a second mesh, a 6 x 6 sheet without a material at that height (its faces after the
-    sheet's)."""
+    sheet's); ``nodes``: the scene's nodes instead of one holding the sheet (node 0 the root)."""
     glb = Glb()
     add = glb.add
     normal = [0.0, -1.0, 0.0] if flip else [0.0, 1.0, 0.0]
@@ -105,7 +106,7 @@ def write_sheet(path: Path, material: dict | None = None, images: list | None = 
     if material is not None:
         prim["material"] = 0
     doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
-           "nodes": [{"mesh": 0, **(node or {})}], "meshes": [{"primitives": [prim]}]}
+           "nodes": nodes or [{"mesh": 0, **(node or {})}], "meshes": [{"primitives": [prim]}]}
     if floor is not None:
         fp = (SHEET_P * [3.0, 1.0, 3.0] + [0.0, floor, 0.0]).astype("<f4")
         doc["meshes"].append({"primitives": [{"attributes": {

@@ -270,7 +270,8 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         seen.add(i)
         node = nodes[i]
         try:
-            world = parent @ node_matrix(node)
+            with np.errstate(all="ignore"):          # overflow and NaN: the light's checks say which
+                world = parent @ node_matrix(node)
         except (ValueError, TypeError) as e:
             raise _Invalid(f"nodes[{i}]", f"bad transform: {e}") from None
         stack += [(c, world) for c in (node.children or [])]

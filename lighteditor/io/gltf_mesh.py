@@ -206,7 +206,11 @@ def scene_nodes(doc: dict):
     stack = [(r, np.eye(4)) for r in reversed(roots)]
     while stack:
         i, parent = stack.pop()
-        world = parent @ _local(nodes[i])
+        with np.errstate(all="ignore"):
+            world = parent @ _local(nodes[i])
+        if not np.all(np.isfinite(world)):
+            raise _Bad(f"nodes[{i}]: its transform is not finite (its matrix, translation, rotation or scale, "
+                       "or its parents')")
         yield i, world
         stack.extend((c, world) for c in reversed(nodes[i].get("children") or []))
 
@@ -323,13 +327,16 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
     surface.Surface), world space, float64; ``doc`` was checked by gltf_check.check_document."""
     check_required(doc)
     buffers = Buffers(doc, glb, read_file)
-    parts, bad_normals, skipped = [], 0, 0
+    parts, bad_normals, skipped, singular = [], 0, 0, 0
     unsupported = Unsupported()
     try:
         for node, world in mesh_nodes(doc):
             m = _item(doc, "meshes", doc["nodes"][node]["mesh"], f"nodes[{node}].mesh")
             linear = world[:3, :3]
             det = float(np.linalg.det(linear))
+            if det == 0.0:                      # a scale of 0 (hidden): nothing to draw, said
+                singular += 1
+                continue
             normal_matrix = np.linalg.pinv(linear).T
             prims = m.get("primitives") or []
             for k, prim in enumerate(prims if isinstance(prims, list) else []):
@@ -386,6 +393,9 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
         notes.append(bad_normals_note(bad_normals))
     if skipped:
         notes.append(f"{skipped} primitives of points or lines are not drawn")
+    if singular:
+        notes.append(f"{singular} node{'s' if singular != 1 else ''} with a singular transform (a scale of 0) "
+                     f"{'are' if singular != 1 else 'is'} not drawn")
     notes.extend(unsupported.notes(doc))
     return parts
 

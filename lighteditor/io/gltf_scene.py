@@ -21,6 +21,7 @@ from ..scene.exposure import MID_GREY, exposure_for
 from ..scene.lights import Camera, Material, Preset
 from .gltf_lights import GltfError, import_lights, read_gltf
 from .gltf_mesh import scene_nodes
+from .mesh_common import FormatError
 from .models import ModelError, load_mesh
 
 __all__ = ["file_camera", "open_scene"]
@@ -43,10 +44,13 @@ def file_camera(doc: dict, path: Path, name: str | None, lo, hi) -> tuple[Camera
     cams = doc.get("cameras") or []
     nodes = doc.get("nodes") or []
     found = []
-    for i, world in scene_nodes(doc):
-        k = nodes[i].get("camera")
-        if isinstance(k, int) and 0 <= k < len(cams):
-            found.append((i, k, world))
+    try:
+        for i, world in scene_nodes(doc):
+            k = nodes[i].get("camera")
+            if isinstance(k, int) and 0 <= k < len(cams):
+                found.append((i, k, world))
+    except FormatError as e:
+        raise GltfError(f"{path}: {e}") from None
     if name is not None:
         match = [f for f in found if name in (nodes[f[0]].get("name"), cams[f[1]].get("name"))]
         if not match:
