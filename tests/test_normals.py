@@ -141,7 +141,7 @@ def gltf_corners(path: Path) -> tuple[np.ndarray, np.ndarray]:
     def acc(i):
         a = g.accessors[i]
         v = g.bufferViews[a.bufferView]
-        width = {"SCALAR": 1, "VEC2": 2, "VEC3": 3}[a.type]
+        width = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}[a.type]
         dt = np.dtype(types[a.componentType])
         stride = v.byteStride or width * dt.itemsize
         start = (v.byteOffset or 0) + (a.byteOffset or 0)
@@ -150,10 +150,24 @@ def gltf_corners(path: Path) -> tuple[np.ndarray, np.ndarray]:
 
     P, N = [], []
 
+    def instances(node, world):
+        """The node's world matrix, or with EXT_mesh_gpu_instancing one per instance."""
+        ext = (node.extensions or {}).get("EXT_mesh_gpu_instancing")
+        if not ext:
+            return [world]
+        a = ext["attributes"]
+        t = acc(a["TRANSLATION"]) if "TRANSLATION" in a else None
+        r = acc(a["ROTATION"]) if "ROTATION" in a else None
+        sc = acc(a["SCALE"]) if "SCALE" in a else None
+        n = len(next(x for x in (t, r, sc) if x is not None))
+        return [world @ _trs(pygltflib.Node(translation=None if t is None else t[k].tolist(),
+                                            rotation=None if r is None else r[k].tolist(),
+                                            scale=None if sc is None else sc[k].tolist())) for k in range(n)]
+
     def walk(i, parent):
         node = g.nodes[i]
         world = parent @ _trs(node)
-        if node.mesh is not None:
+        for world in instances(node, world) if node.mesh is not None else []:
             for prim in g.meshes[node.mesh].primitives:
                 pos = acc(prim.attributes.POSITION)
                 idx = acc(prim.indices).astype(int).reshape(-1, 3) if prim.indices is not None \
@@ -170,7 +184,7 @@ def gltf_corners(path: Path) -> tuple[np.ndarray, np.ndarray]:
                     N.append(np.repeat(fn[:, None], 3, axis=1))
                 P.append(wp[idx])
         for c in node.children or []:
-            walk(c, world)
+            walk(c, parent @ _trs(node))
 
     for r in g.scenes[g.scene or 0].nodes:
         walk(r, np.eye(4))

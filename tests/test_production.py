@@ -39,3 +39,91 @@ def test_a_node_scaled_to_nothing_is_skipped_with_a_note(tmp_path):
     mesh = load_mesh(f)
     assert len(mesh.indices) // 3 == 2                  # the floor alone
     assert "1 node with a singular transform (a scale of 0) is not drawn" in mesh.notes
+
+
+# ---- instances ------------------------------------------------------------------------------
+def _instanced_glb(path, n_nodes: int = 60, n_gpu: int = 40):
+    """A cube (hard edges) drawn by ``n_nodes`` nodes (some under a turned parent, some
+    mirrored) and by one node with EXT_mesh_gpu_instancing of ``n_gpu`` instances."""
+    import math
+
+    import numpy as np
+
+    from sheet_files import Glb
+    from test_normals import cube_authored
+
+    rng = np.random.default_rng(3)
+    c = cube_authored()
+    g = Glb()
+    attrs = {"POSITION": g.add(np.asarray(c["positions"], "<f4"), 5126, "VEC3"),
+             "NORMAL": g.add(np.asarray(c["normals"], "<f4"), 5126, "VEC3")}
+    prim = {"attributes": attrs, "indices": g.add(np.asarray(c["indices"], "<u4"), 5125, "SCALAR")}
+    nodes = [{"children": list(range(1, n_nodes // 2 + 1)), "rotation": [0, math.sin(0.2), 0, math.cos(0.2)],
+              "translation": [0.5, 0.0, -1.0]}]
+    for k in range(n_nodes):
+        a = rng.uniform(0, math.pi)
+        nodes.append({"mesh": 0, "translation": rng.uniform(-6, 6, 3).round(3).tolist(),
+                      "rotation": [0, math.sin(a), 0, math.cos(a)],
+                      "scale": [-1.4 if k % 7 == 0 else 1.4, 1.0, 1.2]})
+    t = g.add(rng.uniform(-6, 6, (n_gpu, 3)).astype("<f4"), 5126, "VEC3")
+    q = rng.normal(size=(n_gpu, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    r = g.add(q.astype("<f4"), 5126, "VEC4")
+    s = g.add(np.tile([0.8, 0.6, 1.0], (n_gpu, 1)).astype("<f4"), 5126, "VEC3")
+    nodes.append({"mesh": 0, "translation": [0, 2, 0],
+                  "extensions": {"EXT_mesh_gpu_instancing": {"attributes": {"TRANSLATION": t, "ROTATION": r,
+                                                                            "SCALE": s}}}})
+    roots = [0] + list(range(n_nodes // 2 + 1, n_nodes + 2))
+    return g.write(path, {"asset": {"version": "2.0"}, "extensionsUsed": ["EXT_mesh_gpu_instancing"],
+                          "scene": 0, "scenes": [{"nodes": roots}], "nodes": nodes, "meshes": [{"primitives": [prim]}]})
+
+
+def _sorted_corners(P, N):
+    import numpy as np
+
+    key = np.lexsort(np.round(P.reshape(len(P), -1), 5).T[::-1])
+    return P[key], N[key]
+
+
+def test_instances_are_placed_as_the_file_says(renderer, tmp_path):
+    import numpy as np
+
+    from lighteditor import reference as ref
+    from test_normals import gltf_corners, loader_corners
+
+    f = _instanced_glb(tmp_path / "inst.glb")
+    P, N = gltf_corners(f)                               # pygltflib and numpy, node by node, instance by instance
+    assert len(P) == (60 + 40) * 12
+    Q, M = loader_corners(f)
+    P, N = _sorted_corners(P, N)
+    Q, M = _sorted_corners(Q, M)
+    assert np.abs(P - Q).max() < 1e-5 and np.abs(N - M).max() < 1e-5
+    assert load_mesh(f).notes == []                      # EXT_mesh_gpu_instancing is read: nothing to say
+    preset = _preset(f)
+    preset.camera.position, preset.camera.target, preset.camera.far = (9.0, 11.0, 14.0), (0.0, 0.0, 0.0), 60.0
+    geom = ref.Geometry.of_triangles(P.reshape(-1, 3), N.reshape(-1, 3), np.arange(P.shape[0] * 3), single=len(P))
+    expected = ref.render_scene(preset, 256, 192, samples=1, shadows=False, geometry=geom)
+    img = renderer.render_image(preset, (256, 192))
+    diff = np.abs(img.astype(int) - expected.image8.astype(int)).max(axis=-1)
+    mask = expected.reliable & expected.covered
+    assert mask.sum() > 500 and diff[mask].max() <= 1
+
+
+def test_instances_count_and_mismatches_are_one_line(tmp_path):
+    import json
+    import struct
+
+    from lighteditor.io.models import ModelError
+
+    f = _instanced_glb(tmp_path / "inst.glb", 4, 5)
+    raw = f.read_bytes()
+    n = struct.unpack_from("<I", raw, 12)[0]
+    doc = json.loads(raw[20:20 + n])
+    doc["accessors"][doc["nodes"][-1]["extensions"]["EXT_mesh_gpu_instancing"]["attributes"]["SCALE"]]["count"] = 3
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    body = struct.pack("<II", len(text), 0x4E4F534A) + text + raw[20 + n:]
+    bad = tmp_path / "bad.glb"
+    bad.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+    with pytest.raises(ModelError, match=r"bad\.glb: .*EXT_mesh_gpu_instancing\.attributes: their counts differ"):
+        load_mesh(bad)

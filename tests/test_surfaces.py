@@ -334,8 +334,8 @@ def test_features_not_drawn_are_named_and_required_extensions_refused(tmp_path):
     assert "not drawn: KHR_materials_transmission on 1 material" in notes
     assert "not drawn: KHR_materials_clearcoat on 1 material" in notes
     assert len([n for n in notes if "transmission" in n]) == 1           # once per feature
-    i = write_sheet(tmp_path / "inst.glb", {}, used=["EXT_mesh_gpu_instancing", "KHR_texture_transform"])
-    assert load_mesh(i).notes == ["not drawn: EXT_mesh_gpu_instancing (the file uses it)"]
+    i = write_sheet(tmp_path / "var.glb", {}, used=["KHR_materials_variants", "KHR_texture_transform"])
+    assert load_mesh(i).notes == ["not drawn: KHR_materials_variants (the file uses it)"]
     g = write_sheet(tmp_path / "draco.glb", {}, used=["KHR_draco_mesh_compression"],
                     required=["KHR_draco_mesh_compression"])
     with pytest.raises(ModelError, match=r"draco\.glb: .*extensionsRequired: KHR_draco_mesh_compression is required"):

@@ -14,7 +14,7 @@ import json
 import struct
 from typing import Any
 
-from ..scene.presets import _too_deep  # one nesting check for every JSON we read
+from ..scene.presets import json_text_depth  # one nesting check for every JSON we read
 
 GLB_MAGIC = b"glTF"
 CHUNK_JSON = 0x4E4F534A
@@ -63,9 +63,9 @@ def read_document(data: bytes, binary: bool) -> dict:
         raise GltfStructureError(f"the JSON is nested deeper than {MAX_DEPTH} levels") from None
     except json.JSONDecodeError as e:
         raise GltfStructureError(f"not valid JSON: {e.msg} (line {e.lineno}, column {e.colno})") from None
-    if _too_deep(doc, MAX_DEPTH):
+    if json_text_depth(raw) > MAX_DEPTH:
         raise GltfStructureError(f"the JSON is nested deeper than {MAX_DEPTH} levels")
-    if _huge_integer(doc):
+    if _long_integer_token(raw) and _huge_integer(doc):      # (an integer of 19+ digits: look closer)
         raise GltfStructureError("the JSON has an integer beyond 2^63 (no glTF number is that large)")
     if not isinstance(doc, dict):
         raise GltfStructureError("the document must be a JSON object")
@@ -89,6 +89,30 @@ def _brief(v: Any) -> str:
     r = reprlib.Repr()
     r.maxlevel, r.maxstring, r.maxother, r.maxlist, r.maxdict = 2, 30, 30, 4, 4
     return r.repr(v)
+
+
+_NUMBER_TYPES = frozenset((int, float))      # (not bool: type(True) is bool)
+
+
+def _long_integer_token(raw: bytes) -> bool:
+    """Whether the JSON text may hold an integer of 19 or more digits (a run of digits not
+    part of a fraction or an exponent), found with numpy over its bytes at once."""
+    import numpy as np
+
+    a = np.frombuffer(raw, np.uint8)
+    digit = ((a >= 48) & (a <= 57)).view(np.int8)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], digit, [0]])))
+    starts, ends = edges[::2], edges[1::2]
+    long = (ends - starts) >= 19
+    if not long.any():
+        return False
+    starts, ends = starts[long], ends[long]
+    pad = np.concatenate([[32], a, [32]])              # (index + 1: the byte before and after each run)
+    before, after = pad[starts], pad[ends + 1]
+    sign = before == ord("-")
+    before = np.where(sign, pad[np.maximum(starts - 1, 0)], before)
+    fraction = np.isin(before, np.frombuffer(b".eE+", np.uint8)) | np.isin(after, np.frombuffer(b".eE", np.uint8))
+    return bool((~fraction).any())
 
 
 def _huge_integer(data: Any) -> bool:
@@ -138,7 +162,7 @@ def check_document(doc: dict, max_buffer_bytes: int | None = None) -> None:
     for i, node in enumerate(nodes):
         for key, n in _NODE_NUMBERS.items():
             v = node.get(key)
-            if v is not None and not (isinstance(v, list) and len(v) == n and all(_number(x) for x in v)):
+            if v is not None and not (type(v) is list and len(v) == n and set(map(type, v)) <= _NUMBER_TYPES):
                 raise GltfStructureError(f"nodes[{i}].{key}: must be a list of {n} numbers, got {_brief(v)}")
         if node.get("name") is not None and not isinstance(node["name"], str):
             raise GltfStructureError(f"nodes[{i}].name: must be a string")
@@ -155,7 +179,7 @@ def check_document(doc: dict, max_buffer_bytes: int | None = None) -> None:
             parent[c] = i
     # with one parent each, a cycle is a walk up the parents that comes back
     done: set[int] = set()
-    for start in range(len(nodes)):
+    for start in list(parent):                        # (a root has no parent: nothing to walk)
         path, n = [], start
         on_path: set[int] = set()
         while n in parent and n not in done:
@@ -174,6 +198,8 @@ def check_document(doc: dict, max_buffer_bytes: int | None = None) -> None:
         roots = scene.get("nodes") or []
         if not isinstance(roots, list):
             raise GltfStructureError(f"scenes[{s}].nodes: must be a list")
+        if roots and set(map(type, roots)) <= {int} and 0 <= min(roots) and max(roots) < len(nodes):
+            continue                                  # (all good, checked at once)
         for r in roots:
             if not _index(r) or not 0 <= r < len(nodes):
                 raise GltfStructureError(f"scenes[{s}].nodes: no node {_brief(r)}")

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..scene.presets import one_line
 from .gltf_check import CHUNK_JSON, glb_json_chunk
+from .gltf_instances import mesh_instances, node_worlds, place
 from .gltf_surface import Unsupported, check_required, primitive_surface, texture_slot
 from .mesh_common import FormatError as _Bad
 from .mesh_common import bad_normals_note, split_bad_normals
@@ -60,6 +61,7 @@ class Buffers:
         self.doc, self.read_file = doc, read_file
         self._bin = _bin_chunk(glb) if glb is not None else None
         self._cache: dict[int, bytes] = {}
+        self.images: dict = {}                 # texture index -> its decoded pixels (or None)
 
     def get(self, i: int) -> bytes:
         if i not in self._cache:
@@ -177,50 +179,11 @@ def accessor(doc: dict, buffers: Buffers, i, path: str, attribute: bool = True) 
     return out.astype(np.int64)
 
 
-def _local(node: dict) -> np.ndarray:
-    """A node's local matrix (column vectors: p' = M @ p)."""
-    if node.get("matrix") is not None:
-        return np.array(node["matrix"], dtype=np.float64).reshape(4, 4).T
-    t = np.eye(4)
-    t[:3, 3] = node.get("translation", (0.0, 0.0, 0.0))
-    x, y, z, w = node.get("rotation", (0.0, 0.0, 0.0, 1.0))
-    n = math.sqrt(x * x + y * y + z * z + w * w) or 1.0
-    x, y, z, w = x / n, y / n, z / n, w / n
-    r = np.eye(4)
-    r[:3, :3] = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                 [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                 [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
-    s = np.diag([*node.get("scale", (1.0, 1.0, 1.0)), 1.0])
-    return t @ r @ s
-
-
 def scene_nodes(doc: dict):
-    """(node index, world matrix) of every node of the default scene, depth first in file order."""
-    nodes = doc.get("nodes") or []
-    scenes = doc.get("scenes") or []
-    if scenes:
-        roots = scenes[doc.get("scene", 0)].get("nodes") or []
-    else:
-        children = {c for n in nodes for c in (n.get("children") or [])}
-        roots = [i for i in range(len(nodes)) if i not in children]
-    stack = [(r, np.eye(4)) for r in reversed(roots)]
-    while stack:
-        i, parent = stack.pop()
-        with np.errstate(all="ignore"):
-            world = parent @ _local(nodes[i])
-        if not np.all(np.isfinite(world)):
-            raise _Bad(f"nodes[{i}]: its transform is not finite (its matrix, translation, rotation or scale, "
-                       "or its parents')")
-        yield i, world
-        stack.extend((c, world) for c in reversed(nodes[i].get("children") or []))
-
-
-def mesh_nodes(doc: dict):
-    """(node index, world matrix) of every node with a mesh, depth first in file order."""
-    nodes = doc.get("nodes") or []
-    for i, world in scene_nodes(doc):
-        if nodes[i].get("mesh") is not None:
-            yield i, world
+    """(node index, world matrix) of every node of the default scene, depth first in file
+    order (io/gltf_instances.py computes them all at once)."""
+    order, world = node_worlds(doc)
+    yield from zip(order, world)
 
 
 def _triangles(idx: np.ndarray, mode: int) -> np.ndarray | None:
@@ -284,7 +247,12 @@ def _material(doc: dict, buffers: Buffers, prim: dict, path: str, attr, unsuppor
     """(kd factor or None, base colour Slot or None, (ks, shininess) or None, Surface) of a
     primitive: no material, Nones (the preset's material) and a Surface of its sides and
     COLOR_0 alone."""
-    image = lambda index, where: _image(doc, buffers, index, where)       # noqa: E731
+    def image(index, where):                   # each texture decoded once, however many primitives use it
+        key = index if isinstance(index, int) else repr(index)
+        if key not in buffers.images:
+            buffers.images[key] = _image(doc, buffers, index, where)
+        return buffers.images[key]
+
     mat = None if prim.get("material") is None else _item(doc, "materials", prim["material"], f"{path}.material")
     surf = primitive_surface(doc, mat, prim.get("material"), attr, image, path, *attr.node, unsupported)
     if mat is None:
@@ -324,78 +292,84 @@ class _Attributes:
 
 def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> list[tuple]:
     """Every primitive drawn, as (positions, normals, triangles, (factor, image, uv, spec),
-    surface.Surface), world space, float64; ``doc`` was checked by gltf_check.check_document."""
+    surface.Surface), world space, float64: each mesh's primitive read once and placed at
+    all of its instances at once (io/gltf_instances.py); ``doc`` was checked by
+    gltf_check.check_document."""
     check_required(doc)
     buffers = Buffers(doc, glb, read_file)
-    parts, bad_normals, skipped, singular = [], 0, 0, 0
+    parts, counts = [], {"bad": 0, "skipped": 0, "singular": 0}
     unsupported = Unsupported()
     try:
-        for node, world in mesh_nodes(doc):
-            m = _item(doc, "meshes", doc["nodes"][node]["mesh"], f"nodes[{node}].mesh")
-            linear = world[:3, :3]
-            det = float(np.linalg.det(linear))
-            if det == 0.0:                      # a scale of 0 (hidden): nothing to draw, said
-                singular += 1
-                continue
-            normal_matrix = np.linalg.pinv(linear).T
+        for mesh, worlds in mesh_instances(doc, lambda i, path: accessor(doc, buffers, i, path)):
+            m = _item(doc, "meshes", mesh, f"nodes[].mesh ({mesh})")
             prims = m.get("primitives") or []
             for k, prim in enumerate(prims if isinstance(prims, list) else []):
-                path = f"meshes[{doc['nodes'][node]['mesh']}].primitives[{k}]"
-                attrs = prim.get("attributes") or {}
-                if not isinstance(prim, dict) or "POSITION" not in attrs:
-                    continue
-                pos = accessor(doc, buffers, attrs["POSITION"], f"{path}.attributes.POSITION")
-                if pos.shape[1] != 3:
-                    raise _Bad(f"{path}.attributes.POSITION: must be VEC3")
-                if prim.get("indices") is not None:
-                    idx = accessor(doc, buffers, prim["indices"], f"{path}.indices", attribute=False).reshape(-1)
-                    if len(idx) and (idx.min() < 0 or idx.max() >= len(pos)):
-                        raise _Bad(f"{path}.indices: vertex index {int(idx.max())} out of range "
-                                   f"({len(pos)} vertices)")
-                else:
-                    idx = np.arange(len(pos))
-                tri = _triangles(idx, prim.get("mode", 4))
-                if tri is None:
-                    skipped += 1
-                    continue
-                if len(tri) == 0:
-                    continue
-                if det < 0:
-                    tri = tri[:, ::-1]
-                nrm = None
-                if "NORMAL" in attrs:
-                    nrm = accessor(doc, buffers, attrs["NORMAL"], f"{path}.attributes.NORMAL")
-                    if nrm.shape != pos.shape:
-                        raise _Bad(f"{path}.attributes.NORMAL: must be VEC3, one per position")
-                    nrm = nrm @ normal_matrix.T
-                pos = pos @ linear.T + world[:3, 3]
-                attr = _Attributes(doc, buffers, attrs, path, len(pos), (linear, det))
-                factor, slot, spec, surf = _material(doc, buffers, prim, path, attr, unsupported)
-                image = None if slot is None else slot.image
-                extra = [] if slot is None else [slot.uv]
-                named = surf.per_vertex()
-                extra += [a for _, a in named]
-                pos, nrm, tri, extra, bad = split_bad_normals(pos, nrm, tri, extra)
-                bad_normals += bad
-                uv = extra.pop(0) if slot is not None else None
-                surf.set_per_vertex([(name, a) for (name, _), a in zip(named, extra)])
-                if slot is not None and surf.alpha_mode != "OPAQUE":   # its alpha cuts out or blends
-                    surf.alpha_tex = type(slot)(slot.image, uv, slot.sampler)
-                if surf.normal is not None and surf.tangents is None:
-                    surf.tangents = tangents_from_uv(pos, nrm, tri, surf.normal.uv)
-                parts.append((pos, nrm, tri, (factor, image, uv, spec), surf))
+                part = _primitive(doc, buffers, prim, f"meshes[{mesh}].primitives[{k}]", worlds, unsupported, counts)
+                if part is not None:
+                    parts.append(part)
     except _Bad:
         raise
     except (KeyError, TypeError, IndexError, AttributeError) as e:
         raise _Bad(f"not a glTF this reader understands ({one_line(type(e).__name__ + ': ' + str(e), 120)})") \
             from None
-    if bad_normals:
-        notes.append(bad_normals_note(bad_normals))
-    if skipped:
-        notes.append(f"{skipped} primitives of points or lines are not drawn")
+    if counts["bad"]:
+        notes.append(bad_normals_note(counts["bad"]))
+    if counts["skipped"]:
+        notes.append(f"{counts['skipped']} primitives of points or lines are not drawn")
+    singular = counts["singular"]
     if singular:
         notes.append(f"{singular} node{'s' if singular != 1 else ''} with a singular transform (a scale of 0) "
                      f"{'are' if singular != 1 else 'is'} not drawn")
     notes.extend(unsupported.notes(doc))
     return parts
 
+
+def _primitive(doc, buffers, prim, path: str, worlds: np.ndarray, unsupported, counts: dict):
+    """One primitive read in its mesh's space and placed at ``worlds`` (K, 4, 4): a part, or
+    None (no POSITION, points or lines, no triangles, every instance singular)."""
+    attrs = prim.get("attributes") or {}
+    if not isinstance(prim, dict) or "POSITION" not in attrs:
+        return None
+    pos = accessor(doc, buffers, attrs["POSITION"], f"{path}.attributes.POSITION")
+    if pos.shape[1] != 3:
+        raise _Bad(f"{path}.attributes.POSITION: must be VEC3")
+    if prim.get("indices") is not None:
+        idx = accessor(doc, buffers, prim["indices"], f"{path}.indices", attribute=False).reshape(-1)
+        if len(idx) and (idx.min() < 0 or idx.max() >= len(pos)):
+            raise _Bad(f"{path}.indices: vertex index {int(idx.max())} out of range ({len(pos)} vertices)")
+    else:
+        idx = np.arange(len(pos))
+    tri = _triangles(idx, prim.get("mode", 4))
+    if tri is None:
+        counts["skipped"] += 1
+        return None
+    if len(tri) == 0:
+        return None
+    nrm = None
+    if "NORMAL" in attrs:
+        nrm = accessor(doc, buffers, attrs["NORMAL"], f"{path}.attributes.NORMAL")
+        if nrm.shape != pos.shape:
+            raise _Bad(f"{path}.attributes.NORMAL: must be VEC3, one per position")
+    attr = _Attributes(doc, buffers, attrs, path, len(pos), (np.eye(3), 1.0))
+    factor, slot, spec, surf = _material(doc, buffers, prim, path, attr, unsupported)
+    extra = [] if slot is None else [slot.uv]
+    named = surf.per_vertex()
+    extra += [a for _, a in named]
+    pos, nrm, tri, extra, bad = split_bad_normals(pos, nrm, tri, extra)
+    uv = extra.pop(0) if slot is not None else None
+    surf.set_per_vertex([(name, a) for (name, _), a in zip(named, extra)])
+    if surf.normal is not None and surf.tangents is None:
+        surf.tangents = tangents_from_uv(pos, nrm, tri, surf.normal.uv)
+    pos, nrm, tri, surf.tangents, keep = place(pos, nrm, tri, surf.tangents, worlds)
+    counts["singular"] += int((~keep).sum())
+    copies = int(keep.sum())
+    if copies == 0:
+        return None
+    counts["bad"] += bad * copies
+    if copies > 1:                                 # the per-vertex arrays, once per instance
+        uv = None if uv is None else np.tile(uv, (copies, 1))
+        surf.set_per_vertex([(name, np.tile(a, (copies,) + (1,) * (a.ndim - 1)))
+                             for name, a in surf.per_vertex() if name != "tangents"])
+    if slot is not None and surf.alpha_mode != "OPAQUE":   # its alpha cuts out or blends
+        surf.alpha_tex = type(slot)(slot.image, uv, slot.sampler)
+    return pos, nrm, tri, (factor, None if slot is None else slot.image, uv, spec), surf

@@ -21,9 +21,10 @@ from .surface import Slot, Surface, sampler_bits, texture_matrix
 __all__ = ["DRAWN_EXTENSIONS", "Unsupported", "check_required", "primitive_surface"]
 
 # extensions whose meaning is drawn (or, for the punctual lights, read by gltf_lights.py);
-# KHR_mesh_quantization only widens accessor types, which the accessor reader takes
+# KHR_mesh_quantization only widens accessor types, which the accessor reader takes;
+# EXT_mesh_gpu_instancing is read by gltf_instances.py
 DRAWN_EXTENSIONS = {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform",
-                    "KHR_mesh_quantization"}
+                    "KHR_mesh_quantization", "EXT_mesh_gpu_instancing"}
 
 
 def check_required(doc: dict) -> None:

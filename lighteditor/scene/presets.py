@@ -242,15 +242,45 @@ def _reject_constant(token: str) -> float:
 
 
 def _too_deep(data: Any, limit: int) -> bool:
-    """True when lists/objects nest deeper than ``limit`` (iterative: no recursion)."""
-    stack = [(data, 1)]
+    """True when lists/objects nest deeper than ``limit`` (iterative: no recursion; only
+    containers are visited)."""
+    stack = [(data, 1)] if isinstance(data, (list, dict)) else []
     while stack:
         v, depth = stack.pop()
-        if isinstance(v, (list, dict)):
-            if depth > limit:
-                return True
-            stack.extend((c, depth + 1) for c in (v.values() if isinstance(v, dict) else v))
+        if depth > limit:
+            return True
+        children = v.values() if isinstance(v, dict) else v
+        stack.extend([(c, depth + 1) for c in children if isinstance(c, (list, dict))])
     return False
+
+
+def json_text_depth(raw: bytes) -> int:
+    """How deep lists and objects nest in valid JSON text, read from its bytes at once
+    (numpy): brackets outside strings, a string's quotes being those not escaped by an odd
+    run of backslashes."""
+    import numpy as np
+
+    a = np.frombuffer(raw, np.uint8)
+    lut = np.zeros(256, np.int8)
+    lut[[91, 123]], lut[[93, 125]], lut[34] = 1, -1, 2
+    code = lut[a]
+    at = np.flatnonzero(code)
+    code = code[at]
+    quote = code == 2
+    slashes = np.flatnonzero(a == 92)
+    if len(slashes) and quote.any():          # a quote after an odd run of backslashes is escaped
+        q = at[quote]
+        start = np.concatenate([[True], np.diff(slashes) != 1])
+        run_first = slashes[np.maximum.accumulate(np.where(start, np.arange(len(slashes)), 0))]
+        k = np.searchsorted(slashes, q) - 1
+        before = (k >= 0) & (slashes[np.maximum(k, 0)] == q - 1)
+        run = np.where(before, q - run_first[np.maximum(k, 0)], 0)
+        real = np.zeros(len(at), bool)
+        real[np.flatnonzero(quote)] = run % 2 == 0
+        quote = real
+    inside = (np.cumsum(quote) % 2 == 1) & ~quote
+    step = np.where(inside | quote, 0, code).astype(np.int64)
+    return int(np.cumsum(step).max(initial=0))
 
 
 def loads(text: str, source: str = "<string>") -> Preset:
