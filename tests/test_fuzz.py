@@ -260,3 +260,27 @@ def test_obj_from_random_text(tmp_path_factory, text):
     import numpy as np
 
     assert np.all(np.isfinite(mesh.positions)) and np.all(np.isfinite(mesh.normals))
+
+
+_JSON_STRINGS = st.text(alphabet='[]{}"\\ab,:', max_size=8)
+_JSON_TREES = st.recursive(st.none() | st.integers() | st.floats(allow_nan=False, allow_infinity=False)
+                           | _JSON_STRINGS,
+                           lambda kids: st.lists(kids, max_size=3) | st.dictionaries(_JSON_STRINGS, kids, max_size=3),
+                           max_leaves=25)
+
+
+@examples(300)
+@given(_JSON_TREES)
+def test_json_depth_from_the_text_is_the_trees(tree):
+    """The glTF reader's nesting check reads the depth from the bytes (brackets outside
+    strings, escaped quotes skipped): it must agree with the parsed tree's."""
+    from lighteditor.scene.presets import json_text_depth
+
+    def depth(v):
+        if not isinstance(v, (list, dict)):
+            return 0
+        kids = list(v.values()) if isinstance(v, dict) else v
+        return 1 + max([depth(k) for k in kids], default=0)
+
+    assert json_text_depth(json.dumps(tree).encode()) == depth(tree)
+    assert json_text_depth(json.dumps(tree, ensure_ascii=False, indent=1).encode()) == depth(tree)
