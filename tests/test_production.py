@@ -127,3 +127,88 @@ def test_instances_count_and_mismatches_are_one_line(tmp_path):
     bad.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
     with pytest.raises(ModelError, match=r"bad\.glb: .*EXT_mesh_gpu_instancing\.attributes: their counts differ"):
         load_mesh(bad)
+
+
+# ---- far from the origin --------------------------------------------------------------------
+def _stage(fraction: float = 0.0):
+    """A floor and two boxes as triangles: integer corners (exact in float32 at 10^7, its
+    centre half-way between two float32 numbers there) plus ``fraction`` (which float32 at
+    10^7 cannot hold)."""
+    import numpy as np
+
+    quads = []
+    floor = [(-8, 0, -8), (-8, 0, 9), (9, 0, 9), (9, 0, -8)]
+    quads.append(floor)
+    for lo, hi in (((-5, 0, -3), (-1, 5, 1)), ((1, 0, -1), (4, 2, 3))):
+        x0, y0, z0 = lo
+        x1, y1, z1 = hi
+        quads += [[(x0, y1, z0), (x0, y1, z1), (x1, y1, z1), (x1, y1, z0)],      # top (+y)
+                  [(x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)],      # +z
+                  [(x1, y0, z0), (x0, y0, z0), (x0, y1, z0), (x1, y1, z0)],      # -z
+                  [(x1, y0, z1), (x1, y0, z0), (x1, y1, z0), (x1, y1, z1)],      # +x
+                  [(x0, y0, z0), (x0, y0, z1), (x0, y1, z1), (x0, y1, z0)]]      # -x
+    P = np.array([[q[0], q[1], q[2], q[0], q[2], q[3]] for q in quads], float).reshape(-1, 3) + fraction
+    tri = P.reshape(-1, 3, 3)
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    return P, np.repeat(n, 3, axis=0)
+
+
+def _far_preset(model, offset):
+    import json
+
+    import numpy as np
+
+    from lighteditor.scene.presets import loads
+
+    o = np.asarray(offset, float)
+    doc = {"format": "lighteditor-preset", "version": 3, "name": "far", "scene": {"model": str(model)},
+           "camera": {"position": (o + [9.0, 11.0, 15.0]).tolist(), "target": (o + [0.0, 1.0, 0.0]).tolist(),
+                      "near": 0.1, "far": 100.0},
+           "material": {"diffuse": [0.7, 0.7, 0.7], "specular": [0.5, 0.5, 0.5], "shininess": 40},
+           "lights": [{"type": "ambient", "color": [0.05, 0.05, 0.05]},
+                      {"type": "point", "color": [0.9, 0.8, 0.7], "position": (o + [2.0, 6.0, 4.0]).tolist(),
+                       "attenuation": {"constant": 1, "linear": 0.0, "quadratic": 0.0}, "cast_shadows": True},
+                      {"type": "spot", "color": [0.4, 0.5, 0.9], "position": (o + [-6.0, 8.0, 6.0]).tolist(),
+                       "direction": [0.5, -1.0, -0.4], "inner_cone_deg": 20, "outer_cone_deg": 40,
+                       "attenuation": {"constant": 1, "linear": 0.0, "quadratic": 0.0}}]}
+    return loads(json.dumps(doc))
+
+
+@pytest.mark.parametrize("fmt", ["obj", "glb"])
+@pytest.mark.parametrize("axis", [0, 1, 2])
+def test_exact_ten_million_away(renderer, tmp_path, fmt, axis):
+    """The stage's vertices written at 10^7 along an axis (not a node's translation), its
+    camera and lights moved with it: within 1 step of the float64 reference of the same
+    numbers, and of the stage at the origin."""
+    import numpy as np
+
+    from lighteditor import reference as ref
+    from sheet_files import Glb
+
+    P, N = _stage(0.37 if fmt == "obj" else 0.0)
+    offset = np.zeros(3)
+    offset[axis] = 1e7
+    W = P + offset
+    if fmt == "obj":
+        f = tmp_path / "far.obj"
+        lines = [f"v {x:.2f} {y:.2f} {z:.2f}" for x, y, z in W] + [f"vn {x} {y} {z}" for x, y, z in N]
+        lines += [f"f {3 * k + 1}//{3 * k + 1} {3 * k + 2}//{3 * k + 2} {3 * k + 3}//{3 * k + 3}" for k in range(len(W) // 3)]
+        f.write_text("\n".join(lines) + "\n")
+    else:
+        g = Glb()
+        attrs = {"POSITION": g.add(W.astype("<f4"), 5126, "VEC3"), "NORMAL": g.add(N.astype("<f4"), 5126, "VEC3")}
+        assert np.array_equal(W.astype("<f4").astype(float), W)       # the file holds these numbers exactly
+        f = g.write(tmp_path / "far.glb", {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+                                           "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": attrs}]}]})
+    preset = _far_preset(f, offset)
+    size = (160, 120)
+    img = renderer.render_image(preset, size)
+    single = len(W) // 3 if fmt == "glb" else 0        # (glTF without a material: single-sided)
+    geom = ref.Geometry.of_triangles(W, N, np.arange(len(W)).reshape(-1, 3), single=single)
+    expected = ref.render_scene(preset, *size, samples=1, shadows=True, geometry=geom)
+    diff = np.abs(img.astype(int) - expected.image8.astype(int)).max(axis=-1)
+    mask = expected.reliable & expected.covered
+    assert mask.sum() > 3000
+    assert diff[mask].max() <= 1, f"{int(diff[mask].max())} steps off"
+    assert load_mesh(f).origin[axis] > 9e6                 # drawn relative to its own centre

@@ -114,9 +114,10 @@ def model_parts(ctx: moderngl.Context, path: Path, ground: bool = False) -> Scen
         surface_buffers(vao, mesh.surface, len(mesh.positions))
     vao.index_buffer(mesh.indices, index_element_size=4)
     lo, hi = mesh.bounds
-    item = DrawItem(vao, np.eye(4), tuple(lo), tuple(hi), occluder=MODEL_ID,
+    rel_lo, rel_hi = lo - mesh.origin, hi - mesh.origin      # (its vertices are relative to mesh.origin)
+    item = DrawItem(vao, cam.translation(mesh.origin), tuple(rel_lo), tuple(rel_hi), occluder=MODEL_ID,
                     sides=(mesh.single, mesh.opaque))
-    eps = 1e-4 * (1.0 + float(np.abs(lo).max()) + float(np.abs(hi).max()))
+    eps = 1e-4 * (1.0 + float(np.abs(rel_lo).max()) + float(np.abs(rel_hi).max()))
     pieces = Pieces(np.array([lo - eps]), np.array([hi + eps]), np.zeros((1, 3)))
     centre = tuple(float(v) for v in 0.5 * (lo + hi))
     parts = SceneParts([item], pieces, [0], (1.0, 1), origin=centre, mesh=mesh,

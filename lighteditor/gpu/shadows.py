@@ -95,7 +95,8 @@ def model_textures(ctx: moderngl.Context, parts) -> bool:
     tree = bvh.build(mesh.positions, faces)
     kind = BVH_BUFFERS if USE_BUFFERS and ctx.version_code >= 430 else BVH_TEXTURES
     stored = []
-    for data in (bvh.node_texels(tree, parts.origin), bvh.triangle_texels(tree, mesh.positions, faces, parts.origin)):
+    o = np.asarray(parts.origin, dtype=np.float64) - mesh.origin       # (the vertices are relative to mesh.origin)
+    for data in (bvh.node_texels(tree, o), bvh.triangle_texels(tree, mesh.positions, faces, o)):
         if kind == BVH_BUFFERS:
             stored.append(ctx.buffer(data.tobytes()))
             continue

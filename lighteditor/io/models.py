@@ -40,7 +40,7 @@ class Mesh:
     ``texels``) are None when no mesh has a material; then every mesh takes the preset's
     diffuse."""
 
-    positions: np.ndarray   # (N, 3) float32, model units
+    positions: np.ndarray   # (N, 3) float32, model units, relative to ``origin``
     normals: np.ndarray     # (N, 3) float32, unit
     indices: np.ndarray     # (M,) uint32, triangles
     colors: np.ndarray | None = None   # (N, 3) float32: the vertex's mesh's base colour factor, linear RGB
@@ -66,6 +66,9 @@ class Mesh:
                                        # faces, back to front
     surface: object = None             # io/surface_table.SurfaceTable: normal maps, emission, the rest of
                                        # metallic-roughness, occlusion (None: none of them)
+    origin: np.ndarray = field(default_factory=lambda: np.zeros(3))   # (3,) float64: where ``positions``
+                                       # are relative to (the box's centre for a model far from
+                                       # the file's origin, e.g. survey coordinates; else 0)
     tint: tuple | None = None          # (lo, hi) of COLOR_0 on meshes without a material (tex.w bit 1:
                                        # it multiplies the preset's diffuse)
 
@@ -90,7 +93,13 @@ class Mesh:
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.positions.min(axis=0).astype(np.float64), self.positions.max(axis=0).astype(np.float64)
+        """(lo, hi) of the vertices, world space, float64."""
+        return (self.positions.min(axis=0).astype(np.float64) + self.origin,
+                self.positions.max(axis=0).astype(np.float64) + self.origin)
+
+    def world_positions(self) -> np.ndarray:
+        """(N, 3) float64 world positions: the float32 ones the GPU draws, plus ``origin``."""
+        return self.positions.astype(np.float64) + self.origin
 
 
 MAX_BYTES = 256 * 2**20          # the largest model file (and glTF buffers, in all) read
@@ -199,6 +208,22 @@ def _reader(p: Path):
     return read
 
 
+FAR = 1000.0        # a model further than this many times its size from the file's origin is re-centred
+
+
+def local_origin(verts: np.ndarray) -> np.ndarray:
+    """Where a model's float32 positions are relative to: its box's centre (float64) when
+    the model lies further from the file's origin than FAR times its size (float32 would
+    quantise its vertices there: 0.5 at 6.4e6, as Cesium's relative-to-centre rendering
+    avoids), else the origin itself (the file's float32 values exactly)."""
+    if not len(verts):
+        return np.zeros(3)
+    lo, hi = verts.min(axis=0), verts.max(axis=0)
+    size = float(np.max(hi - lo))
+    far = float(np.max(np.abs(np.concatenate([lo, hi]))))
+    return 0.5 * (lo + hi) if far > FAR * max(size, 1e-30) else np.zeros(3)
+
+
 def _assemble(p: Path, parts) -> Mesh:
     """Concatenate the meshes; colours per vertex, textures one after another (one atlas),
     single-sided faces first (``Mesh.single``), the surfaces' table (io/surface_table.py)."""
@@ -228,7 +253,9 @@ def _assemble(p: Path, parts) -> Mesh:
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     ok = np.isfinite(length) & (length > 0)
     normals = np.where(ok, normals / np.where(ok, length, 1.0), [0.0, 1.0, 0.0])
-    out = Mesh(verts.astype(np.float32), normals.astype(np.float32), faces.reshape(-1).astype(np.uint32))
+    origin = local_origin(verts)
+    out = Mesh((verts - origin).astype(np.float32), normals.astype(np.float32), faces.reshape(-1).astype(np.uint32),
+               origin=origin)
     out.single, out.opaque, out.blended = single, int(opaque.sum()), blended
     if all(x[3][0] is None and x[3][3] is None and (x[4] is None or x[4].colors is None) for x in parts):
         return out

@@ -136,6 +136,7 @@ def _model_hits(preset: Preset, origin: np.ndarray, d: np.ndarray, t_min: float)
     mesh = load_mesh(preset.model_path())
     tree, faces = _tree(mesh)
     V = mesh.positions
+    origin = np.asarray(origin, dtype=np.float64) - mesh.origin     # (the vertices are relative to mesh.origin)
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = 1.0 / np.where(d == 0.0, 1e-300, d)
     best_t, best = math.inf, None

@@ -51,7 +51,7 @@ class Geometry:
             from .surface import cut_out
 
             cut = lambda f, u, v: cut_out(mesh, f, u, v)         # noqa: E731
-        return cls.of_triangles(mesh.positions, mesh.normals, mesh.indices.reshape(-1, 3), mesh, preset.ground,
+        return cls.of_triangles(mesh.world_positions(), mesh.normals, mesh.indices.reshape(-1, 3), mesh, preset.ground,
                                 mesh.single, cut, mesh.opaque if mesh.blended else None)
 
     @classmethod
