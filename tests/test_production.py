@@ -212,3 +212,27 @@ def test_exact_ten_million_away(renderer, tmp_path, fmt, axis):
     assert mask.sum() > 3000
     assert diff[mask].max() <= 1, f"{int(diff[mask].max())} steps off"
     assert load_mesh(f).origin[axis] > 9e6                 # drawn relative to its own centre
+
+
+@pytest.mark.parametrize("axis", [0, 1, 2])
+def test_a_ground_under_a_far_model_is_exact_too(renderer, tmp_path, axis):
+    import numpy as np
+
+    from lighteditor import reference as ref
+
+    P, N = _stage(0.37)
+    offset = np.zeros(3)
+    offset[axis] = 1e7
+    W, N = P[6:] + offset, N[6:]                           # the boxes without their floor: the ground under them
+    f = tmp_path / "boxes.obj"
+    lines = [f"v {x:.2f} {y:.2f} {z:.2f}" for x, y, z in W] + [f"vn {x} {y} {z}" for x, y, z in N]
+    lines += [f"f {3 * k + 1}//{3 * k + 1} {3 * k + 2}//{3 * k + 2} {3 * k + 3}//{3 * k + 3}" for k in range(len(W) // 3)]
+    f.write_text("\n".join(lines) + "\n")
+    preset = _far_preset(f, offset)
+    preset.ground = True
+    img = renderer.render_image(preset, (160, 120))
+    geom = ref.Geometry.of_triangles(W, N, np.arange(len(W)).reshape(-1, 3), ground=True)
+    expected = ref.render_scene(preset, 160, 120, samples=1, shadows=True, geometry=geom)
+    mask = expected.reliable & expected.covered
+    assert mask.sum() > 3000
+    assert np.abs(img.astype(int) - expected.image8.astype(int)).max(axis=-1)[mask].max() <= 1

@@ -136,8 +136,8 @@ def _with_ground(parts: SceneParts, mesh) -> SceneParts:
     (cx, cz), y, h = g.centre, g.y, g.half
     pos = np.array([[cx - h, y, cz - h], [cx + h, y, cz - h], [cx + h, y, cz + h], [cx - h, y, cz + h]])
     vao = VAO("ground")
-    vao.buffer(np.hstack([pos, np.tile([0.0, 1.0, 0.0], (4, 1))]).astype("f4"), "3f 3f",
-               ["in_position", "in_normal"])
+    vao.buffer(np.hstack([pos - mesh.origin, np.tile([0.0, 1.0, 0.0], (4, 1))]).astype("f4"), "3f 3f",
+               ["in_position", "in_normal"])             # (relative to the model's origin, as its vertices)
     if mesh.colors is not None:          # drawn by the model's program: "no material of its own"
         vao.buffer(np.zeros((4, 5), "f4"), "3f 2f", ["in_kd", "in_uv"])
         vao.buffer(np.zeros((4, 4), "i4"), "4i", ["in_tex"])          # tex.w = 0: the preset's kd
@@ -145,7 +145,8 @@ def _with_ground(parts: SceneParts, mesh) -> SceneParts:
     if mesh.surface is not None:
         surface_buffers(vao, None, 4)                                 # row 0: no maps
     vao.index_buffer(np.array([0, 2, 1, 0, 3, 2], "u4"), index_element_size=4)
-    item = DrawItem(vao, np.eye(4), (cx - h, y, cz - h), (cx + h, y, cz + h), grid=(h, GROUND_CELLS),
+    lo, hi = np.array([cx - h, y, cz - h]) - mesh.origin, np.array([cx + h, y, cz + h]) - mesh.origin
+    item = DrawItem(vao, cam.translation(mesh.origin), tuple(lo), tuple(hi), grid=(h, GROUND_CELLS),
                     occluder=FLOOR_ID)
     grid = floor_grid(h, GROUND_CELLS, y, (cx, cz))
     pieces = Pieces(np.concatenate([grid.lo, parts.pieces.lo]), np.concatenate([grid.hi, parts.pieces.hi]),
