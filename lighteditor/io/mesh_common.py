@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["FormatError", "bad_normals_note", "face_normals", "split_bad_normals"]
+__all__ = ["FormatError", "bad_normals_note", "face_normals", "split_bad_normals", "unique_rows"]
 
 
 class FormatError(Exception):
@@ -50,3 +50,26 @@ def split_bad_normals(pos, nrm, tri, extra: list[np.ndarray], authored: np.ndarr
     flat[which] = new
     count = int(bad.sum() if authored is None else (bad & authored).sum())
     return pos, nrm, flat.reshape(-1, 3), extra, count
+
+
+def unique_rows(keys: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
+    """(count, first, inverse) of ``np.unique(keys, axis=0, return_index=True,
+    return_inverse=True)`` for rows of integers: packed into one int64 column where their
+    ranges allow (each column shifted to 0, the first the most significant: the same
+    lexicographic order, so the same answer), which sorts many times faster."""
+    keys = np.asarray(keys, dtype=np.int64)
+    if len(keys) == 0:
+        return 0, np.zeros(0, np.int64), np.zeros(0, np.int64)
+    lo = keys.min(axis=0)
+    span = [int(x) + 1 for x in keys.max(axis=0) - lo]
+    total = 1
+    for x in span:
+        total *= x
+    if total < 2**62:
+        packed = np.zeros(len(keys), np.int64)
+        for c, x in enumerate(span):
+            packed = packed * x + (keys[:, c] - lo[c])
+        u, first, inv = np.unique(packed, return_index=True, return_inverse=True)
+    else:
+        u, first, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    return len(u), first, inv.reshape(-1)

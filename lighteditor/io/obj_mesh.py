@@ -25,7 +25,8 @@ import math
 
 import numpy as np
 
-from .mesh_common import FormatError, bad_normals_note, face_normals, split_bad_normals
+from .mesh_common import FormatError, bad_normals_note, face_normals, split_bad_normals, unique_rows
+from .obj_scan import ObjRecords, scan
 from .surface import Slot, Surface, tangents_from_uv
 
 __all__ = ["obj_parts"]
@@ -180,8 +181,9 @@ def _material(mat: dict | None, read_file, notes, cache: dict):
     return factor, image, spec, surf
 
 
-def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
-    """One part per material used, as (positions, normals, triangles, (factor, image, uv))."""
+def _scan_lines(data: bytes) -> ObjRecords:
+    """The file's records, line by line (any OBJ: continuations, odd line ends, mixed
+    corner formats), with a message naming the line of what is not a number."""
     v_lines, vt_lines, vn_lines = [], [], []
     v_at, vt_at, vn_at = [], [], []
     corners: list[int] = []          # (v, vt, vn) per corner, flattened, 1-based, 0: none
@@ -236,13 +238,21 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
             group = 0 if arg in (b"off", b"0", b"") else groups.setdefault(arg, len(groups) + 1)
         elif head == b"mtllib":
             libs.append(line[6:].strip().decode("utf-8", "replace"))
-    if not sizes:
+    pos = _numbers(v_lines, 3, "vertex", v_at) if sizes else np.zeros((0, 3))
+    uvs = _numbers(vt_lines, 2, "texture coordinate", vt_at) if vt_lines and sizes else np.zeros((0, 2))
+    nrm_in = _numbers(vn_lines, 3, "normal", vn_at) if vn_lines and sizes else np.zeros((0, 3))
+    return ObjRecords(pos, uvs, nrm_in, np.array(corners, dtype=np.int64).reshape(-1, 3),
+                      np.array(sizes, dtype=np.int64), np.array(face_mtl, dtype=np.int64),
+                      np.array(face_group, dtype=np.int64), np.array(face_line, dtype=np.int64), mtl_names, libs)
+
+
+def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
+    """One part per material used, as (positions, normals, triangles, (factor, image, uv), surface)."""
+    rec = scan(data) or _scan_lines(data)            # numpy over the whole file, else line by line
+    if not len(rec.sizes):
         return []
-    pos = _numbers(v_lines, 3, "vertex", v_at)
-    uvs = _numbers(vt_lines, 2, "texture coordinate", vt_at) if vt_lines else np.zeros((0, 2))
-    nrm_in = _numbers(vn_lines, 3, "normal", vn_at) if vn_lines else np.zeros((0, 3))
-    c = np.array(corners, dtype=np.int64).reshape(-1, 3)
-    sizes_a = np.array(sizes, dtype=np.int64)
+    pos, uvs, nrm_in, c, sizes_a = rec.pos, rec.uvs, rec.nrm, rec.corners, rec.sizes
+    face_mtl, face_group, face_line, mtl_names, libs = rec.face_mtl, rec.face_group, rec.face_line, rec.mtl_names, rec.libs
     for col, n, what in ((0, len(pos), "vertex"), (1, len(uvs), "texture coordinate"), (2, len(nrm_in), "normal")):
         lo = 1 if col == 0 else 0
         bad = (c[:, col] < lo) | (c[:, col] > n)
@@ -274,12 +284,10 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
     sm_normal = None
     if smooth.any():
         sel = np.flatnonzero(smooth)
-        gv, first, inv = np.unique(np.stack([key_group[sel], cv[sel]], 1), axis=0, return_index=True,
-                                   return_inverse=True)
-        inv = inv.reshape(-1)
+        n_gv, first, inv = unique_rows(np.stack([key_group[sel], cv[sel]], 1))
         fn_c = fn_raw[sel // 3]
         side = np.where(np.einsum("ij,ij->i", fn_c, fn_c[first][inv]) < 0, -1.0, 1.0)
-        acc = np.zeros((len(gv), 3))
+        acc = np.zeros((n_gv, 3))
         np.add.at(acc, inv, fn_c * side[:, None])
         sm_normal = np.zeros((len(cv), 3))
         sm_normal[sel] = acc[inv] * side[:, None]
@@ -297,10 +305,10 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
         tris = np.flatnonzero(tri_mtl == m)
         cs = (tris[:, None] * 3 + np.arange(3)).reshape(-1)
         keys = np.stack([cv[cs], ct[cs], cn[cs], key_group[cs], key_tri[cs]], 1)
-        uniq, first, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+        n_uniq, first, inv = unique_rows(keys)
         first = cs[first]
         vpos = pos[cv[first] - 1]
-        vnrm = np.zeros((len(uniq), 3))
+        vnrm = np.zeros((n_uniq, 3))
         has_vn = cn[first] > 0
         vnrm[has_vn] = nrm_in[cn[first][has_vn] - 1]
         if sm_normal is not None:
