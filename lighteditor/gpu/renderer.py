@@ -38,7 +38,7 @@ from .passes import FullScreenPasses, float_texture, read_rgb8
 from .programs import phong_program, set_bytes, set_uniform
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
-from .surfaces import bind_surface, blended, draw_blended, draw_sides, surface_flags
+from .surfaces import bind_surface, blended, draw_blended, draw_item, surface_flags
 from .uploads import LightUploads
 
 STRATEGIES = ("culled", "exact", "windowed", "seed")
@@ -314,7 +314,7 @@ class Renderer:
             if impostor:
                 c = np.asarray(item.sphere[0], dtype=np.float64) - np.asarray(parts.origin, dtype=np.float64)
                 set_uniform(prog, "u_sphere", (float(c[0]), float(c[1]), float(c[2]), float(item.sphere[1])))
-            self._draw_item(prog, i, item, piece, mats, culled)
+            draw_item(prog, i, item, piece, mats, culled)
         if blended(parts):
             draw_blended(self, preset, packed, parts, size, jitter, shadows)
         ctx.disable(moderngl.CULL_FACE)
@@ -324,22 +324,11 @@ class Renderer:
         self._shown, self._shown_scale = tex, 1.0
         return tex
 
-    @staticmethod
-    def _draw_item(prog, i: int, item, piece: int, mats, culled: bool, ranges=None) -> None:
-        """Item ``i``'s draw: its piece, occluder id, id (the shadow cache's, i + 1), matrices."""
-        if culled:
-            set_uniform(prog, "u_piece", piece)
-        set_uniform(prog, "u_self", item.occluder)
-        set_uniform(prog, "u_item", i + 1)
-        set_bytes(prog, "u_model_rel", mats[0])
-        set_bytes(prog, "u_normal_matrix", mats[1])
-        draw_sides(prog, item, ranges)
-
     def draw_items(self, prog, parts: SceneParts, culled: bool) -> None:
         """Every item of ``parts`` with ``prog`` (no impostors: the shadow cache's passes)."""
         self.ctx.disable(moderngl.CULL_FACE)
         for i, (item, piece, mats) in enumerate(zip(parts.items, parts.piece_of, parts.matrices())):
-            self._draw_item(prog, i, item, piece, mats, culled)
+            draw_item(prog, i, item, piece, mats, culled)
 
     def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
                     shadows: bool) -> None:

@@ -1,16 +1,17 @@
 """A model's surfaces on the GPU (lighteditor/io/surface_table.py): the material table's two
 textures, the vertex buffers of its slots' coordinates and tangents, which of
-shaders/include/surface.glsl's parts a frame compiles in, and the draw of a model's faces
-in two ranges (single-sided faces with back faces culled, then double-sided ones)."""
+shaders/include/surface.glsl's parts a frame compiles in, and every item's draw (a model's
+faces in ranges: single-sided ones with back faces culled, double-sided ones, then its
+blended meshes back to front)."""
 
 from __future__ import annotations
 
 import moderngl
 import numpy as np
 
-from .programs import set_uniform
+from .programs import set_bytes, set_uniform
 
-__all__ = ["TEXELS_UNIT", "bind_surface", "blended", "draw_blended", "draw_sides", "surface_buffers", "surface_flags", "surface_textures",
+__all__ = ["TEXELS_UNIT", "bind_surface", "blended", "draw_blended", "draw_item", "draw_sides", "surface_buffers", "surface_flags", "surface_textures",
            "vertex_kd"]
 
 TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT, FACE_ALPHA_UNIT = 8, 12, 13, 14   # (10, 11: the shadow cache; 3-7: lights, lists, shadows)
@@ -105,6 +106,18 @@ def bind_surface(prog, preset, parts, emission: bool = True) -> None:
             set_uniform(prog, "u_face_alpha", FACE_ALPHA_UNIT)
 
 
+def draw_item(prog, i: int, item, piece: int, mats, culled: bool, ranges=None) -> None:
+    """Item ``i``'s draw: its piece, occluder id, id (the shadow cache's, i + 1), matrices,
+    then its faces (draw_sides)."""
+    if culled:
+        set_uniform(prog, "u_piece", piece)
+    set_uniform(prog, "u_self", item.occluder)
+    set_uniform(prog, "u_item", i + 1)
+    set_bytes(prog, "u_model_rel", mats[0])
+    set_bytes(prog, "u_normal_matrix", mats[1])
+    draw_sides(prog, item, ranges)
+
+
 def draw_sides(prog, item, ranges=None) -> None:
     """A model's draw: for each range (first face, single-sided faces, faces; default its
     opaque faces, ``item.sides``) the single-sided faces with back faces culled, then the rest
@@ -160,7 +173,7 @@ def draw_blended(renderer, preset, packed, parts, size, jitter, shadows: bool) -
         culled = renderer.uses_lists(packed.counts)
         mats = parts.matrices()[i]
         for first, count, single, _ in order:
-            renderer._draw_item(prog, i, parts.items[i], parts.piece_of[i], mats, culled, [(first, single, count)])
+            draw_item(prog, i, parts.items[i], parts.piece_of[i], mats, culled, [(first, single, count)])
     finally:
         fbo.depth_mask = mask
         ctx.disable(moderngl.BLEND)
