@@ -79,10 +79,6 @@ _ARRAYS = ("accessors", "animations", "buffers", "bufferViews", "cameras", "imag
 _NODE_NUMBERS = {"translation": 3, "rotation": 4, "scale": 3, "matrix": 16}
 
 
-def _number(v: Any) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
 def _brief(v: Any) -> str:
     import reprlib
 

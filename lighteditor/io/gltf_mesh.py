@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import base64
 import io
-import math
 import struct
 from urllib.parse import unquote
 
@@ -27,7 +26,7 @@ import numpy as np
 from ..scene.presets import one_line
 from .gltf_check import CHUNK_JSON, glb_json_chunk
 from .gltf_instances import mesh_instances, node_worlds, place
-from .gltf_surface import Unsupported, check_required, primitive_surface, texture_slot
+from .gltf_surface import Unsupported, check_required, finite_number, finite_vector, primitive_surface, texture_slot
 from .mesh_common import FormatError as _Bad
 from .mesh_common import bad_normals_note, split_bad_normals
 from .surface import tangents_from_uv
@@ -224,8 +223,7 @@ def _image(doc: dict, buffers: Buffers, tex_index, path: str):
 
 
 def _unit_number(v, default: float) -> float:
-    ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-    return min(max(float(v), 0.0), 1.0) if ok else default
+    return min(max(finite_number(v, default), 0.0), 1.0)
 
 
 def phong_from_pbr(base, metallic: float, roughness: float) -> tuple[tuple, tuple, float]:
@@ -254,15 +252,12 @@ def _material(doc: dict, buffers: Buffers, prim: dict, path: str, attr, unsuppor
         return buffers.images[key]
 
     mat = None if prim.get("material") is None else _item(doc, "materials", prim["material"], f"{path}.material")
-    surf = primitive_surface(doc, mat, prim.get("material"), attr, image, path, *attr.node, unsupported)
+    surf = primitive_surface(doc, mat, prim.get("material"), attr, image, path, unsupported)
     if mat is None:
         return None, None, None, surf
     pbr = mat.get("pbrMetallicRoughness") or {}
-    raw = pbr.get("baseColorFactor")
-    base = (1.0, 1.0, 1.0)
-    if isinstance(raw, list) and len(raw) == 4 and all(
-            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in raw):
-        base = tuple(min(max(float(v), 0.0), 1.0) for v in raw[:3])
+    raw = finite_vector(pbr.get("baseColorFactor"), 4, (1.0, 1.0, 1.0, 1.0))
+    base = tuple(min(max(v, 0.0), 1.0) for v in raw[:3])
     metallic = _unit_number(pbr.get("metallicFactor", 1.0), 1.0)
     roughness = _unit_number(pbr.get("roughnessFactor", 1.0), 1.0)
     factor, ks, shininess = phong_from_pbr(base, metallic, roughness)
@@ -274,10 +269,10 @@ def _material(doc: dict, buffers: Buffers, prim: dict, path: str, attr, unsuppor
 
 class _Attributes:
     """A primitive's attributes by name, float64 (n, width), None where absent or not one
-    per position (as a texture without coordinates: not drawn); ``node``: its node's world 3x3 and determinant."""
+    per position (as a texture without coordinates: not drawn)."""
 
-    def __init__(self, doc, buffers, attrs: dict, path: str, n: int, node) -> None:
-        self.doc, self.buffers, self.attrs, self.path, self.n, self.node = doc, buffers, attrs, path, n, node
+    def __init__(self, doc, buffers, attrs: dict, path: str, n: int) -> None:
+        self.doc, self.buffers, self.attrs, self.path, self.n = doc, buffers, attrs, path, n
         self._seen: dict[str, np.ndarray | None] = {}
 
     def __call__(self, name: str):
@@ -350,7 +345,7 @@ def _primitive(doc, buffers, prim, path: str, worlds: np.ndarray, unsupported, c
         nrm = accessor(doc, buffers, attrs["NORMAL"], f"{path}.attributes.NORMAL")
         if nrm.shape != pos.shape:
             raise _Bad(f"{path}.attributes.NORMAL: must be VEC3, one per position")
-    attr = _Attributes(doc, buffers, attrs, path, len(pos), (np.eye(3), 1.0))
+    attr = _Attributes(doc, buffers, attrs, path, len(pos))
     factor, slot, spec, surf = _material(doc, buffers, prim, path, attr, unsupported)
     extra = [] if slot is None else [slot.uv]
     named = surf.per_vertex()

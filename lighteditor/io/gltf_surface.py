@@ -18,7 +18,8 @@ import numpy as np
 from .mesh_common import FormatError
 from .surface import Slot, Surface, sampler_bits, texture_matrix
 
-__all__ = ["DRAWN_EXTENSIONS", "Unsupported", "check_required", "primitive_surface"]
+__all__ = ["DRAWN_EXTENSIONS", "Unsupported", "check_required", "finite_number", "finite_vector", "primitive_surface",
+           "texture_slot"]
 
 # extensions whose meaning is drawn (or, for the punctual lights, read by gltf_lights.py);
 # KHR_mesh_quantization only widens accessor types, which the accessor reader takes;
@@ -60,12 +61,14 @@ class Unsupported:
         return out
 
 
-def _number(v, default: float) -> float:
+def finite_number(v, default: float) -> float:
+    """``v`` as a float where it is a finite JSON number, else ``default``."""
     ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
     return float(v) if ok else default
 
 
-def _vec(v, n: int, default):
+def finite_vector(v, n: int, default):
+    """``v`` as a tuple of floats where it is a list of ``n`` finite numbers, else ``default``."""
     if isinstance(v, list) and len(v) == n and all(
             isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v):
         return tuple(float(x) for x in v)
@@ -85,8 +88,8 @@ def texture_slot(doc: dict, info, attr, image, path: str, unsupported: Unsupport
     if isinstance(tt, dict):
         if isinstance(tt.get("texCoord"), int) and not isinstance(tt.get("texCoord"), bool):
             coord = tt["texCoord"]
-        matrix = texture_matrix(_vec(tt.get("offset"), 2, (0.0, 0.0)), _number(tt.get("rotation"), 0.0),
-                                _vec(tt.get("scale"), 2, (1.0, 1.0)))
+        matrix = texture_matrix(finite_vector(tt.get("offset"), 2, (0.0, 0.0)), finite_number(tt.get("rotation"), 0.0),
+                                finite_vector(tt.get("scale"), 2, (1.0, 1.0)))
     uv = attr(f"TEXCOORD_{coord}")
     if uv is None or uv.shape[1] != 2 or not np.all(np.isfinite(uv)):
         return None
@@ -102,12 +105,11 @@ def texture_slot(doc: dict, info, attr, image, path: str, unsupported: Unsupport
     return Slot(img, np.stack([uv[:, 0], 1.0 - uv[:, 1]], 1), _sampler(doc, tex))   # glTF's v points down
 
 
-def primitive_surface(doc: dict, mat: dict | None, mat_key, attr, image, path: str, linear: np.ndarray,
-                      det: float, unsupported: Unsupported) -> Surface:
-    """The Surface of one primitive. ``attr(name)``: its attribute as float64 (n, width), or
-    None; ``image(texture index, path)``: that texture's RGBA pixels or None; ``linear``,
-    ``det``: its node's world 3x3 and determinant (tangents turn with the node, their
-    handedness flips where it mirrors)."""
+def primitive_surface(doc: dict, mat: dict | None, mat_key, attr, image, path: str,
+                      unsupported: Unsupported) -> Surface:
+    """The Surface of one primitive, in its mesh's space (gltf_instances.place turns the
+    tangents with each instance). ``attr(name)``: its attribute as float64 (n, width), or
+    None; ``image(texture index, path)``: that texture's RGBA pixels or None."""
     surf = Surface(double_sided=False)
     colors = attr("COLOR_0")
     if colors is not None and colors.shape[1] in (3, 4) and np.all(np.isfinite(colors)):
@@ -129,32 +131,30 @@ def primitive_surface(doc: dict, mat: dict | None, mat_key, attr, image, path: s
     mode = mat.get("alphaMode", "OPAQUE")
     if mode in ("MASK", "BLEND"):
         surf.alpha_mode = mode
-        surf.alpha_cutoff = _number(mat.get("alphaCutoff"), 0.5)
+        surf.alpha_cutoff = finite_number(mat.get("alphaCutoff"), 0.5)
         raw = pbr.get("baseColorFactor")
-        surf.base_alpha = min(max(_vec(raw, 4, (1.0, 1.0, 1.0, 1.0))[3], 0.0), 1.0)
+        surf.base_alpha = min(max(finite_vector(raw, 4, (1.0, 1.0, 1.0, 1.0))[3], 0.0), 1.0)
     base_info = pbr.get("baseColorTexture")
     if isinstance(base_info, dict) and base_info.get("index") is not None:
         surf.base_sampler = _sampler(doc, _texture(doc, base_info["index"]))
     normal = mat.get("normalTexture")
     surf.normal = texture_slot(doc, normal, attr, image, f"{mp}.normalTexture", unsupported, mat_key)
     if surf.normal is not None:
-        surf.normal_scale = _number(normal.get("scale"), 1.0)
+        surf.normal_scale = finite_number(normal.get("scale"), 1.0)
         tangents = attr("TANGENT")
         if tangents is not None and tangents.shape[1] == 4 and np.all(np.isfinite(tangents)):
-            t = tangents[:, :3] @ linear.T
-            w = np.where(tangents[:, 3] < 0.0, -1.0, 1.0) * (-1.0 if det < 0 else 1.0)
-            surf.tangents = np.concatenate([t, w[:, None]], axis=1)
+            surf.tangents = np.concatenate([tangents[:, :3], np.where(tangents[:, 3:] < 0.0, -1.0, 1.0)], axis=1)
     surf.metal_rough = texture_slot(doc, pbr.get("metallicRoughnessTexture"), attr, image,
                              f"{mp}.pbrMetallicRoughness.metallicRoughnessTexture", unsupported, mat_key)
     occ = mat.get("occlusionTexture")
     surf.occlusion = texture_slot(doc, occ, attr, image, f"{mp}.occlusionTexture", unsupported, mat_key)
     if surf.occlusion is not None:
-        surf.occlusion_strength = min(max(_number(occ.get("strength"), 1.0), 0.0), 1.0)
+        surf.occlusion_strength = min(max(finite_number(occ.get("strength"), 1.0), 0.0), 1.0)
     strength = 1.0
     es = ext.get("KHR_materials_emissive_strength")
     if isinstance(es, dict):
-        strength = max(_number(es.get("emissiveStrength"), 1.0), 0.0)
-    factor = _vec(mat.get("emissiveFactor"), 3, (0.0, 0.0, 0.0))
+        strength = max(finite_number(es.get("emissiveStrength"), 1.0), 0.0)
+    factor = finite_vector(mat.get("emissiveFactor"), 3, (0.0, 0.0, 0.0))
     surf.emissive = tuple(min(max(c, 0.0), 1.0) * strength for c in factor)
     if any(c > 0.0 for c in surf.emissive):
         surf.emissive_tex = texture_slot(doc, mat.get("emissiveTexture"), attr, image, f"{mp}.emissiveTexture",
