@@ -162,8 +162,9 @@ class ShadowCache:
         write[1].use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "=="
+        normal_map, _, mask, _ = surface_flags(preset, parts)     # N.L with the mapped normal; cut-outs
         prog = renderer.program_for(packed.counts, True, model_storage(self.ctx, parts), shadow_pass=VIS_PASS,
-                                    surface=(surface_flags(preset, parts)[0], 0, *surface_flags(preset, parts)[2:]))  # N.L, cut-outs
+                                    surface=(normal_map, 0, mask, 0))
         renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), True)
         self._ids[0].use(IDS_UNIT)
         read[0].use(VIS_UNIT)

@@ -11,10 +11,11 @@ import numpy as np
 
 from .programs import set_bytes, set_uniform
 
-__all__ = ["TEXELS_UNIT", "bind_surface", "blended", "draw_blended", "draw_item", "draw_sides", "surface_buffers", "surface_flags", "surface_textures",
-           "vertex_kd"]
+__all__ = ["TEXELS_UNIT", "bind_surface", "blended", "draw_blended", "draw_item", "draw_sides", "surface_buffers",
+           "surface_flags", "surface_textures", "vertex_kd"]
 
-TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT, FACE_ALPHA_UNIT = 8, 12, 13, 14   # (10, 11: the shadow cache; 3-7: lights, lists, shadows)
+# texture units (10, 11: the shadow cache's; 3-7: lights, lists, shadows)
+TEXELS_UNIT, SLOTS_UNIT, FACTORS_UNIT, FACE_ALPHA_UNIT = 8, 12, 13, 14
 PER_ROW = 1024                   # material records per texture row (surface.glsl: m & 1023, m >> 10)
 
 
@@ -48,7 +49,8 @@ def surface_textures(ctx: moderngl.Context, mesh) -> tuple | None:
     table = mesh.surface
     if table is None:
         return None
-    return (_records(ctx, table.slots.astype(np.int32), "i4"), _records(ctx, table.factors.astype(np.float32), "f4"),
+    return (_records(ctx, table.slots.astype(np.int32), "i4"),
+            _records(ctx, table.factors.astype(np.float32), "f4"),
             face_alpha(ctx, mesh) if table.mask else None)
 
 

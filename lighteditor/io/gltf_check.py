@@ -107,7 +107,8 @@ def _long_integer_token(raw: bytes) -> bool:
     before, after = pad[starts], pad[ends + 1]
     sign = before == ord("-")
     before = np.where(sign, pad[np.maximum(starts - 1, 0)], before)
-    fraction = np.isin(before, np.frombuffer(b".eE+", np.uint8)) | np.isin(after, np.frombuffer(b".eE", np.uint8))
+    fraction = (np.isin(before, np.frombuffer(b".eE+", np.uint8))
+                | np.isin(after, np.frombuffer(b".eE", np.uint8)))
     return bool((~fraction).any())
 
 

@@ -34,7 +34,6 @@ class ObjRecords:
     face_line: np.ndarray            # (F,) line number (1-based)
     mtl_names: dict = field(default_factory=dict)   # usemtl name -> index
     libs: list = field(default_factory=list)        # mtllib file names
-    v_line: np.ndarray | None = None  # (V,) line numbers of the v lines (messages)
 
 
 class _Lines:
@@ -135,7 +134,7 @@ def scan(data: bytes) -> ObjRecords | None:
         if neg.any():
             corners[neg, col] += np.repeat(before[col], sizes)[neg] + 1
     rec = ObjRecords(pos, uvs, nrm, corners, sizes, np.full(len(sizes), -1, np.int64),
-                     np.zeros(len(sizes), np.int64), f_lines + 1, v_line=np.flatnonzero(is_v) + 1)
+                     np.zeros(len(sizes), np.int64), f_lines + 1)
     _controls(data, starts, ends, c0, f_lines, rec)
     return rec
 

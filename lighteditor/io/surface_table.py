@@ -145,7 +145,7 @@ def twin_faces(positions: np.ndarray, faces: np.ndarray, candidates: np.ndarray)
 
 
 def _twins(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    candidates = np.ones(len(faces), bool)
+    """Which of ``faces`` have a twin of opposite winding among them, exactly."""
     p = np.ascontiguousarray(positions, dtype=np.float32)
     _, pid = np.unique(p.view(np.dtype((np.void, 12))).reshape(-1), return_inverse=True)
     tri = pid.reshape(-1)[faces].astype(np.int64)
@@ -159,5 +159,5 @@ def _twins(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     inv = inv.reshape(-1)
     f_ids, r_ids = inv[: len(tri)], inv[len(tri):]
     present = np.zeros(int(inv.max()) + 1, bool)
-    present[f_ids[candidates & distinct]] = True
-    return candidates & distinct & present[r_ids]
+    present[f_ids[distinct]] = True
+    return distinct & present[r_ids]

@@ -131,11 +131,12 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
         n = np.where(length > 0, n / np.where(length > 0, length, 1.0), [0.0, 1.0, 0.0])
         mesh = geom.mesh
         table = None if mesh is None else mesh.surface
-        if table is not None and table.normal_maps:
+        if table is not None:           # the hit's material row and its slots' coordinates, interpolated once
             m = table.mat[tri[:, 0]].astype(np.int64)
+            uvs = np.sum(w * table.uv[tri].astype(np.float64), axis=1)
+        if table is not None and table.normal_maps:
             tangent = np.sum(w * table.tangents[tri].astype(np.float64), axis=1)
-            uv_n = np.sum(w * table.uv[tri][:, :, 0:2].astype(np.float64), axis=1)
-            n = normal_mapped(mesh, n, tangent, uv_n, m)
+            n = normal_mapped(mesh, n, tangent, uvs[:, 0:2], m)
         v = geom.vertices
         fn = np.cross(v[tri[:, 1]] - v[tri[:, 0]], v[tri[:, 2]] - v[tri[:, 0]])
         behind = _dot(fn, flatD) > 0.0
@@ -150,8 +151,6 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
             kd = model_kd(mesh, tri, uv, preset.material.diffuse)
             ks, s = model_specular(mesh, tri, preset.material.specular, preset.material.shininess)
             if table is not None and table.colour_maps:
-                m = table.mat[tri[:, 0]].astype(np.int64)
-                uvs = np.sum(w * table.uv[tri].astype(np.float64), axis=1)
                 kd, ks, s, occ, em = surface_colours(mesh, m, uvs[:, 2:4], uvs[:, 4:6], uvs[:, 6:8], kd, ks, s)
                 occ_img = np.where(hit, occ, 1.0).reshape(shape)
                 em_img = np.where(hit[:, None], em, 0.0).reshape(D.shape)
@@ -161,9 +160,7 @@ def primary_hits(preset: Preset, geom: Geometry, width: int, height: int,
         if before is not None:
             alpha = np.zeros(len(f_best))
             if hit.any():
-                m = mesh.surface.mat[tri[hit, 0]].astype(np.int64)
-                data = np.sum(w[hit] * mesh.surface.uv[tri[hit]].astype(np.float64), axis=1)
-                alpha[hit] = surface_alpha(mesh, m, data[:, 8:10], data[:, 10])
+                alpha[hit] = surface_alpha(mesh, m[hit], uvs[hit, 8:10], uvs[hit, 10])
             alpha_img = alpha.reshape(shape)
         if geom.ground is not None and before is None:   # the ground square: the preset's material, normal +y
             from ..scene.builtin import FLOOR_ID

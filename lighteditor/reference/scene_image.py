@@ -43,10 +43,10 @@ def _light_terms(preset: Preset, light, P, N, V, geom: Geometry | None, hits: Hi
     return c, L, dist, vis
 
 
-def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None, emission: bool = True):
+def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None):
     """Linear radiance at the hit points (background elsewhere), with shadows where
-    ``geom`` is given, and per casting light its visibility (for the boundary mask); the
-    model's emission added unless ``emission`` is False."""
+    ``geom`` is given, and per casting light its visibility (for the boundary mask); a
+    model's emission added."""
     P, N = hits.P, hits.N
     covered = hits.obj >= 0
     Nn = np.where(covered[..., None], N, [0.0, 1.0, 0.0])
@@ -63,7 +63,7 @@ def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None
     for light in preset.lights:
         if contributes(light) and isinstance(light, AmbientLight):
             c = c + _radiance(light) * ambient_kd
-    if hits.emission is not None and emission:
+    if hits.emission is not None:
         c = c + hits.emission
     # every light that casts no shadow here: in blocks of lights against blocks of pixels
     casting = [x for x in preset.lights if contributes(x) and geom is not None and getattr(x, "cast_shadows", False)]
