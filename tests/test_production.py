@@ -236,3 +236,11 @@ def test_a_ground_under_a_far_model_is_exact_too(renderer, tmp_path, axis):
     mask = expected.reliable & expected.covered
     assert mask.sum() > 3000
     assert np.abs(img.astype(int) - expected.image8.astype(int)).max(axis=-1)[mask].max() <= 1
+
+
+def test_a_mesh_that_is_not_there_names_its_node(tmp_path):
+    from lighteditor.io.models import ModelError
+
+    f = write_sheet(tmp_path / "nomesh.glb", None, nodes=[{"children": [1]}, {"mesh": 7}])
+    with pytest.raises(ModelError, match=r"nomesh\.glb: cannot load the model: nodes\[1\]\.mesh: no meshes\[7\]"):
+        load_mesh(f)

@@ -93,19 +93,19 @@ def node_worlds(doc: dict) -> tuple[list[int], np.ndarray]:
     return order, world
 
 
-def mesh_instances(doc: dict, read_accessor) -> list[tuple[int, np.ndarray]]:
-    """(mesh index, world matrices (K, 4, 4) of its instances) in the order meshes first
-    appear: the nodes that draw it, and each node's EXT_mesh_gpu_instancing transforms
+def mesh_instances(doc: dict, read_accessor) -> list[tuple[int, np.ndarray, int]]:
+    """(mesh index, world matrices (K, 4, 4) of its instances, the first node that draws it)
+    in the order meshes first appear: the nodes that draw it, and each node's EXT_mesh_gpu_instancing transforms
     (``read_accessor(index, path)``: float64 (count, width)) applied under the node's."""
     order, world = node_worlds(doc)
     nodes = doc.get("nodes") or []
-    groups: dict = {}                    # mesh -> [visits drawing it plainly], [instanced matrices]
+    groups: dict = {}                    # mesh -> [visits drawing it plainly], [instanced matrices], node
     for at, i in enumerate(order):
         node = nodes[i]
         mesh = node.get("mesh")
         if mesh is None:
             continue
-        plain, instanced = groups.setdefault(mesh, ([], []))
+        plain, instanced, _ = groups.setdefault(mesh, ([], [], i))
         ext = node.get("extensions")
         ext = ext.get(GPU_INSTANCING) if isinstance(ext, dict) else None
         if isinstance(ext, dict) and isinstance(ext.get("attributes"), dict):
@@ -115,8 +115,8 @@ def mesh_instances(doc: dict, read_accessor) -> list[tuple[int, np.ndarray]]:
             instanced.append(w)
         else:
             plain.append(at)
-    return [(m, np.concatenate([world[np.asarray(plain, dtype=np.int64)], *instanced]))
-            for m, (plain, instanced) in groups.items()]
+    return [(m, np.concatenate([world[np.asarray(plain, dtype=np.int64)], *instanced]), first)
+            for m, (plain, instanced, first) in groups.items()]
 
 
 def _instancing(attrs: dict, read_accessor, path: str) -> np.ndarray:

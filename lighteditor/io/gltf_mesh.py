@@ -295,8 +295,8 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> lis
     parts, counts = [], {"bad": 0, "skipped": 0, "singular": 0}
     unsupported = Unsupported()
     try:
-        for mesh, worlds in mesh_instances(doc, lambda i, path: accessor(doc, buffers, i, path)):
-            m = _item(doc, "meshes", mesh, f"nodes[].mesh ({mesh})")
+        for mesh, worlds, node in mesh_instances(doc, lambda i, path: accessor(doc, buffers, i, path)):
+            m = _item(doc, "meshes", mesh, f"nodes[{node}].mesh")
             prims = m.get("primitives") or []
             for k, prim in enumerate(prims if isinstance(prims, list) else []):
                 part = _primitive(doc, buffers, prim, f"meshes[{mesh}].primitives[{k}]", worlds, unsupported, counts)
