@@ -75,7 +75,8 @@ void surface_colours(int m, vec2 uv_mr, vec2 uv_occ, vec2 uv_em) {
     vec4 f0 = mat_factor(m, 0);
     vec4 f1 = mat_factor(m, 1);
     if (f1.w > 0.5) {
-        vec4 t = sample_texture(mat_slot(m, 1), mat_slot(m, 1).w, uv_mr, false);
+        ivec4 mr = mat_slot(m, 1);
+        vec4 t = sample_texture(mr, mr.w, uv_mr, false);
         float metal = f1.y * t.b;
         vec3 base = g_kd;
         g_kd = base * (1.0 - metal);
