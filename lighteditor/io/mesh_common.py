@@ -52,24 +52,50 @@ def split_bad_normals(pos, nrm, tri, extra: list[np.ndarray], authored: np.ndarr
     return pos, nrm, flat.reshape(-1, 3), extra, count
 
 
-def unique_rows(keys: np.ndarray) -> tuple[int, np.ndarray, np.ndarray]:
+def unique_rows(keys) -> tuple[int, np.ndarray, np.ndarray]:
     """(count, first, inverse) of ``np.unique(keys, axis=0, return_index=True,
-    return_inverse=True)`` for rows of integers: packed into one int64 column where their
-    ranges allow (each column shifted to 0, the first the most significant: the same
-    lexicographic order, so the same answer), which sorts many times faster."""
-    keys = np.asarray(keys, dtype=np.int64)
-    if len(keys) == 0:
+    return_inverse=True)`` for rows of integers: ``keys`` an (n, k) array or its k columns.
+
+    Columns of one value are left out (they tell no rows apart). Where the first column
+    that is left then tells the rows apart (an OBJ's corners whose position decides their
+    normal, as most writers number them) and spans little more than the rows, they are
+    grouped by a table over that column, without sorting; otherwise the columns are packed
+    into one int64 (each shifted to 0, the first the most significant: the same
+    lexicographic order, so the same answer) where their ranges allow, which sorts many
+    times faster than rows."""
+    cols = [np.asarray(c, dtype=np.int64) for c in (keys.T if isinstance(keys, np.ndarray) else keys)]
+    n = len(cols[0]) if cols else 0
+    if n == 0:
         return 0, np.zeros(0, np.int64), np.zeros(0, np.int64)
-    lo = keys.min(axis=0)
-    span = [int(x) + 1 for x in keys.max(axis=0) - lo]
+    lo = [int(c.min()) for c in cols]
+    span = [int(c.max()) - x + 1 for c, x in zip(cols, lo)]
+    keep = [k for k in range(len(cols)) if span[k] > 1] or [0]
+    cols, lo, span = [cols[k] for k in keep], [lo[k] for k in keep], [span[k] for k in keep]
+    if span[0] <= 4 * n + 1024:
+        k0 = cols[0] - lo[0]
+        seen = np.zeros(span[0], np.int64)
+        decided = True
+        for c in cols[1:]:
+            seen[k0] = c                                  # one row's value per first column
+            if not np.array_equal(seen[k0], c):
+                decided = False
+                break
+        if decided:
+            present = np.zeros(span[0], bool)
+            present[k0] = True
+            inv = (np.cumsum(present) - 1)[k0]
+            first = np.empty(int(present.sum()), np.int64)
+            first[inv[::-1]] = np.arange(n - 1, -1, -1)    # the last write wins: each first row
+            return len(first), first, inv
     total = 1
     for x in span:
         total *= x
     if total < 2**62:
-        packed = np.zeros(len(keys), np.int64)
-        for c, x in enumerate(span):
-            packed = packed * x + (keys[:, c] - lo[c])
+        packed = np.zeros(n, np.int64)
+        for c, x, low in zip(cols, span, lo):
+            packed *= x
+            packed += c - low
         u, first, inv = np.unique(packed, return_index=True, return_inverse=True)
     else:
-        u, first, inv = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+        u, first, inv = np.unique(np.stack(cols, 1), axis=0, return_index=True, return_inverse=True)
     return len(u), first, inv.reshape(-1)

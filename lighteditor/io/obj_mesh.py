@@ -261,17 +261,20 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
             raise FormatError(f"line {face_line[face]}: a face refers to {what} {int(c[bad, col][0])}, "
                               f"which does not exist (the file has {n} before it)")
     # fans: polygon with k corners from offset o -> (o, o+i, o+i+1), i = 1..k-2
-    start = np.concatenate([[0], np.cumsum(sizes_a)[:-1]])
-    ntri = sizes_a - 2
-    face_of = np.repeat(np.arange(len(sizes_a)), ntri)
-    i = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri) + 1
-    o = start[face_of]
-    tri_corner = np.stack([o, o + i, o + i + 1], axis=1)                 # into c
-    tri_v = c[tri_corner, 0] - 1
-    fn_raw = np.cross(pos[tri_v[:, 1]] - pos[tri_v[:, 0]], pos[tri_v[:, 2]] - pos[tri_v[:, 0]])
-    tri_group = np.array(face_group, dtype=np.int64)[face_of]
+    if (sizes_a == 3).all():                          # triangles alone: the corners as they are
+        face_of = np.arange(len(sizes_a))
+        cv, ct, cn = (np.ascontiguousarray(c[:, k]) for k in range(3))
+    else:
+        start = np.concatenate([[0], np.cumsum(sizes_a)[:-1]])
+        ntri = sizes_a - 2
+        face_of = np.repeat(np.arange(len(sizes_a)), ntri)
+        i = np.arange(int(ntri.sum())) - np.repeat(np.cumsum(ntri) - ntri, ntri) + 1
+        o = start[face_of]
+        tri_corner = np.stack([o, o + i, o + i + 1], axis=1)             # into c
+        cv, ct, cn = (c[tri_corner, k].reshape(-1) for k in range(3))
     # per corner: (v, vt, vn, smoothing group or 0, own triangle or -1)
-    cv, ct, cn = (c[tri_corner, k].reshape(-1) for k in range(3))
+    tri_v = cv.reshape(-1, 3) - 1
+    tri_group = np.asarray(face_group, dtype=np.int64)[face_of]
     g = np.repeat(tri_group, 3)
     flat_tri = np.repeat(np.arange(len(tri_v)), 3)
     smooth = (cn == 0) & (g > 0)
@@ -284,7 +287,8 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
     sm_normal = None
     if smooth.any():
         sel = np.flatnonzero(smooth)
-        n_gv, first, inv = unique_rows(np.stack([key_group[sel], cv[sel]], 1))
+        fn_raw = np.cross(pos[tri_v[:, 1]] - pos[tri_v[:, 0]], pos[tri_v[:, 2]] - pos[tri_v[:, 0]])
+        n_gv, first, inv = unique_rows([key_group[sel], cv[sel]])
         fn_c = fn_raw[sel // 3]
         side = np.where(np.einsum("ij,ij->i", fn_c, fn_c[first][inv]) < 0, -1.0, 1.0)
         acc = np.zeros((n_gv, 3))
@@ -302,9 +306,13 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
     tri_mtl = np.array(face_mtl, dtype=np.int64)[face_of]
     parts, bad_total, cache = [], 0, {}
     for m in np.unique(tri_mtl):
-        tris = np.flatnonzero(tri_mtl == m)
-        cs = (tris[:, None] * 3 + np.arange(3)).reshape(-1)
-        keys = np.stack([cv[cs], ct[cs], cn[cs], key_group[cs], key_tri[cs]], 1)
+        if tri_mtl[0] == tri_mtl[-1] and (tri_mtl == m).all():
+            cs = np.arange(len(cv))                   # one material: every corner
+            keys = [cv, ct, cn, key_group, key_tri]
+        else:
+            tris = np.flatnonzero(tri_mtl == m)
+            cs = (tris[:, None] * 3 + np.arange(3)).reshape(-1)
+            keys = [cv[cs], ct[cs], cn[cs], key_group[cs], key_tri[cs]]
         n_uniq, first, inv = unique_rows(keys)
         first = cs[first]
         vpos = pos[cv[first] - 1]
@@ -315,7 +323,8 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
             is_sm = smooth[first]
             vnrm[is_sm] = sm_normal[first[is_sm]]
         is_flat = flat[first]
-        vnrm[is_flat] = face_normals(pos, tri_v)[flat_tri[first[is_flat]]]
+        if is_flat.any():
+            vnrm[is_flat] = face_normals(pos, tri_v)[flat_tri[first[is_flat]]]
         tri = inv.reshape(-1, 3)
         factor, image, spec, surf = (_material(mats.get(names.get(int(m))), read_file, notes, cache) if m >= 0
                                      else (None, None, None, None))

@@ -134,11 +134,11 @@ def twin_faces(positions: np.ndarray, faces: np.ndarray, candidates: np.ndarray)
     # shared can have a twin: the exact test below runs on those alone
     corners = np.asarray(positions, dtype=np.float32)[faces].astype(np.float64)
     key = corners.sum(axis=1) @ np.array([1.0, 1.0 / 3.0, 1.0 / 7.0])
-    key = np.where(candidates, key, np.nan)
-    _, inv, counts = np.unique(key, return_inverse=True, return_counts=True)
-    shared = candidates & (counts[inv.reshape(-1)] > 1)
-    if not shared.any():
-        return out
+    s = np.sort(key[candidates])
+    again = s[1:][s[1:] == s[:-1]]
+    if not len(again):
+        return out                                # (a closed surface: one sort, nothing shared)
+    shared = candidates & np.isin(key, again)
     pick = np.flatnonzero(shared)
     out[pick] = _twins(positions, faces[pick])
     return out
@@ -146,9 +146,9 @@ def twin_faces(positions: np.ndarray, faces: np.ndarray, candidates: np.ndarray)
 
 def _twins(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Which of ``faces`` have a twin of opposite winding among them, exactly."""
-    p = np.ascontiguousarray(positions, dtype=np.float32)
+    p = np.ascontiguousarray(np.asarray(positions, dtype=np.float32)[faces.reshape(-1)])    # these faces' corners
     _, pid = np.unique(p.view(np.dtype((np.void, 12))).reshape(-1), return_inverse=True)
-    tri = pid.reshape(-1)[faces].astype(np.int64)
+    tri = pid.reshape(-1, 3).astype(np.int64)
     r = np.argmin(tri, axis=1)
     rows = np.arange(len(tri))
     fwd = np.stack([tri[rows, r], tri[rows, (r + 1) % 3], tri[rows, (r + 2) % 3]], axis=1)
