@@ -84,3 +84,59 @@ def _obj(draw):
 @given(_obj())
 def test_random_files_are_read_alike(data):
     _same(data)
+
+
+def _words(text: str):
+    from lighteditor.io.obj_scan import _tokens
+
+    plain = (" " * 8 + text).encode()
+    b = np.frombuffer(plain, np.uint8)
+    return plain, b, *_tokens(b)
+
+
+@settings(max_examples=100, deadline=None, derandomize=True, database=None)
+@given(st.lists(st.floats(-1e7, 1e7, allow_nan=False), min_size=1, max_size=40),
+       st.sampled_from(["%.6f", "%.3f", "%.8f", "%.0f", "%.1f", "%g", "%d"]))
+def test_the_decimal_parser_gives_numpys_numbers_bit_for_bit(xs, fmt):
+    """The SWAR reader of io/obj_scan.py and numpy's strtod agree on every word they both
+    take (signs and negative zeros included); words beyond its fast path it declines."""
+    from lighteditor.io.obj_scan import _decimals
+
+    text = " ".join(fmt % x for x in xs)
+    got = _decimals(*_words(text))
+    want = np.fromstring(text, dtype=np.float64, sep=" ")
+    if got is not None:
+        assert np.array_equal(got.view(np.uint64), want.view(np.uint64)), text
+    if fmt in ("%.6f", "%.3f", "%.1f") and max(abs(x) for x in xs) < 1e7:
+        assert got is not None                       # what writers write is taken
+
+
+def test_the_decimal_parser_declines_what_is_not_a_plain_decimal():
+    from lighteditor.io.obj_scan import _decimals
+
+    for text in ["1.2.3", "-", ".", "5-", "--5", "-.", "123456789", "0.123456789", "1234567890123456"]:
+        assert _decimals(*_words(text)) is None, text
+    assert _decimals(*_words("1.5"), integer=True) is None
+    got = _decimals(*_words("-0.0 .5 5. -.25 12345678.1234567 0"))
+    assert got.tolist() == [-0.0, 0.5, 5.0, -0.25, 12345678.1234567, 0.0] and np.signbit(got[0])
+    assert _decimals(*_words("1 -22 333 12345678"), integer=True).tolist() == [1, -22, 333, 12345678]
+
+
+def test_fixed_decimals_vertex_colours_and_long_numbers_are_read_alike():
+    """The forms of the big files (%f numbers, ``v x y z r g b`` as photogrammetry writes,
+    17-digit numbers that need numpy's parser) are taken by the fast scan, alike."""
+    rng = np.random.default_rng(7)
+    p = rng.normal(size=(30, 3))
+    for vline in ("v %.6f %.6f %.6f", "v %.6f %.6f %.6f 0.5 0.25 1.0", "v %.17g %.17g %.17g"):
+        lines = [vline % tuple(x) for x in p] + ["vn 0 1 0", "vt .5 .5"]
+        lines += [f"f {i}/1/1 {i + 1}/1/1 {i + 2}/1/1" for i in range(1, 28)] + ["f -1/-1/-1 -2/1/1 -3/1/-1"]
+        assert _same(("\n".join(lines) + "\n").encode()), vline
+
+
+def test_what_the_fast_scan_leaves_to_the_line_reader():
+    """Comments after numbers, mixed corner formats, a corner's slashes out of place: the
+    line reader's (its messages and its rules), never a wrong reading."""
+    head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\n"
+    for faces in ("f 1 2 3 # a face", "f 1//1 2//1 3//1\nf 1/1 2/1 3/1", "f 1/1/1 2/1 3/1/1/",
+                  "f 1//1 2/1 3//1//", "f 1/1 2/1 3 1"):
+        assert scan((head + faces + "\n").encode()) is None, faces
