@@ -87,11 +87,13 @@ def test_random_files_are_read_alike(data):
 
 
 def _words(text: str):
-    from lighteditor.io.obj_scan import _tokens
+    """The decimal reader's arguments for ``text`` as io/obj_scan.py gives them."""
+    from lighteditor.io.obj_scan import _count, _dots, _words as words
 
-    plain = (" " * 8 + text).encode()
-    b = np.frombuffer(plain, np.uint8)
-    return plain, b, *_tokens(b)
+    w = bytearray(b" " * 8 + text.encode())
+    spans = [(8, len(w))]
+    b, st, en = words(w, spans)
+    return b, st, en, _count(w, spans, b"-"), _dots(b, w, spans)
 
 
 @settings(max_examples=100, deadline=None, derandomize=True, database=None)
@@ -140,3 +142,16 @@ def test_what_the_fast_scan_leaves_to_the_line_reader():
     for faces in ("f 1 2 3 # a face", "f 1//1 2//1 3//1\nf 1/1 2/1 3/1", "f 1/1/1 2/1 3/1/1/",
                   "f 1//1 2/1 3//1//", "f 1/1 2/1 3 1"):
         assert scan((head + faces + "\n").encode()) is None, faces
+
+
+@settings(max_examples=100, deadline=None, derandomize=True, database=None)
+@given(_obj())
+def test_random_files_are_read_alike_in_halves_and_gathered(data):
+    """The same with the faces read in two halves (as files of over 200,000 faces are)
+    and every kind's lines gathered out of their runs (as files of many objects are)."""
+    from unittest import mock
+
+    from lighteditor.io import obj_scan
+
+    with mock.patch.object(obj_scan, "_SPLIT", 1), mock.patch.object(obj_scan, "_RUNS", 0):
+        _same(data)

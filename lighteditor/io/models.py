@@ -149,7 +149,7 @@ def _load(p: Path) -> Mesh:
             with np.errstate(all="ignore"):
                 parts = gltf_parts(doc, data if suffix == ".glb" else None, _reader(p), notes)
         else:
-            if not data.strip():
+            if data.isspace() or not data:               # (without copying a big file as strip would)
                 raise ModelError(f"{p}: the file is empty")
             if b"\x00" in data:
                 raise ModelError(f"{p}: not an OBJ file: it contains NUL bytes (not text)")

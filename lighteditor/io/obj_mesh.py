@@ -274,13 +274,16 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
         cv, ct, cn = (c[tri_corner, k].reshape(-1) for k in range(3))
     # per corner: (v, vt, vn, smoothing group or 0, own triangle or -1)
     tri_v = cv.reshape(-1, 3) - 1
-    tri_group = np.asarray(face_group, dtype=np.int64)[face_of]
-    g = np.repeat(tri_group, 3)
     flat_tri = np.repeat(np.arange(len(tri_v)), 3)
-    smooth = (cn == 0) & (g > 0)
-    flat = (cn == 0) & (g == 0)
-    key_group = np.where(smooth, g, 0)
-    key_tri = np.where(flat, flat_tri, -1)
+    if cn.min() > 0:                                  # every corner has its normal: nothing to smooth
+        smooth = flat = np.zeros(len(cn), bool)
+        key_group = key_tri = None
+    else:
+        g = np.repeat(np.asarray(face_group, dtype=np.int64)[face_of], 3)
+        smooth = (cn == 0) & (g > 0)
+        flat = (cn == 0) & (g == 0)
+        key_group = np.where(smooth, g, 0)
+        key_tri = np.where(flat, flat_tri, -1)
     # smoothed normals: area-weighted sums per (group, position), each face's normal first
     # turned to the side of the first face there (a double-sided sheet, every face twice
     # with both windings, keeps one normal per side instead of cancelling to noise)
@@ -308,11 +311,11 @@ def obj_parts(data: bytes, read_file, notes: list[str]) -> list[tuple]:
     for m in np.unique(tri_mtl):
         if tri_mtl[0] == tri_mtl[-1] and (tri_mtl == m).all():
             cs = np.arange(len(cv))                   # one material: every corner
-            keys = [cv, ct, cn, key_group, key_tri]
+            keys = [cv, ct, cn] + ([] if key_tri is None else [key_group, key_tri])
         else:
             tris = np.flatnonzero(tri_mtl == m)
             cs = (tris[:, None] * 3 + np.arange(3)).reshape(-1)
-            keys = [cv[cs], ct[cs], cn[cs], key_group[cs], key_tri[cs]]
+            keys = [cv[cs], ct[cs], cn[cs]] + ([] if key_tri is None else [key_group[cs], key_tri[cs]])
         n_uniq, first, inv = unique_rows(keys)
         first = cs[first]
         vpos = pos[cv[first] - 1]
