@@ -329,6 +329,13 @@ def _primitive(doc, buffers, prim, path: str, worlds: np.ndarray, unsupported, c
     if pos.shape[1] != 3:
         raise _Bad(f"{path}.attributes.POSITION: must be VEC3")
     if prim.get("indices") is not None:
+        acc = _item(doc, "accessors", prim["indices"], f"{path}.indices")
+        if acc.get("type") != "SCALAR" or acc.get("componentType") not in (5121, 5123, 5125):
+            raise _Bad(f"{path}.indices: accessors[{prim['indices']}] must be a SCALAR of unsigned bytes, "
+                       f"shorts or ints (it is {one_line(str(acc.get('type')), 20)} of componentType "
+                       f"{one_line(str(acc.get('componentType')), 20)})")
+        if acc.get("normalized", False) is not False:
+            raise _Bad(f"{path}.indices: accessors[{prim['indices']}].normalized: indices are never normalized")
         idx = accessor(doc, buffers, prim["indices"], f"{path}.indices", attribute=False).reshape(-1)
         if len(idx) and (idx.min() < 0 or idx.max() >= len(pos)):
             raise _Bad(f"{path}.indices: vertex index {int(idx.max())} out of range ({len(pos)} vertices)")
