@@ -238,6 +238,26 @@ def test_a_ground_under_a_far_model_is_exact_too(renderer, tmp_path, axis):
     assert np.abs(img.astype(int) - expected.image8.astype(int)).max(axis=-1)[mask].max() <= 1
 
 
+def test_too_many_triangles_at_their_instances_are_refused_before_they_are_built(tmp_path, monkeypatch):
+    """The limit counts a mesh's triangles times its instances before any is placed (a
+    million instances of a box, 12M triangles, are refused in a second, not after 2 GB)."""
+    import lighteditor.io.gltf_mesh as gm
+    from lighteditor.io import models
+    from lighteditor.io.models import ModelError
+
+    f = _instanced_glb(tmp_path / "inst.glb", 4, 5)         # 4 nodes and 5 instances of a 12-triangle cube
+    assert len(load_mesh(f).indices) // 3 == 9 * 12
+    placed, real = [], gm.place
+    monkeypatch.setattr(gm, "place", lambda *a: (placed.append(len(a[-1])), real(*a))[1])
+    monkeypatch.setattr(models, "MAX_TRIANGLES", 100)
+    again = tmp_path / "again.glb"
+    again.write_bytes(f.read_bytes())
+    with pytest.raises(ModelError, match=r"again\.glb: .*too many triangles \(108\+ at their instances; "
+                                         r"the limit is 100\)"):
+        load_mesh(again)
+    assert placed == []                                     # refused before any instance was built
+
+
 def test_a_mesh_that_is_not_there_names_its_node(tmp_path):
     from lighteditor.io.models import ModelError
 

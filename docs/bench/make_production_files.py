@@ -1,5 +1,6 @@
 """The files of docs/bench/production_files.sh, into /tmp/inst: 100,000 nodes sharing one
 12-triangle box (inst_100000.glb) and the same triangles as one mesh (one_100000.glb), a
+million EXT_mesh_gpu_instancing instances of the box and of a two-triangle quad, a
 1,310,720-triangle UV sphere as OBJ and GLB, and a preset for each. numpy and struct only."""
 
 import json
@@ -36,6 +37,29 @@ def glb(path, attrs, index, nodes):
     Path(path).write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
 
 
+def gpu_instances(path, P, N, I, n):
+    """One node of EXT_mesh_gpu_instancing: ``n`` instances of (P, N, I) on a square grid."""
+    side = int(math.ceil(math.sqrt(n)))
+    k = np.arange(n)
+    t = (np.stack([(k % side) * 1.0, np.zeros(n), (k // side) * 1.0], 1) - [side / 2, 0, side / 2]).astype("<f4")
+    glb(path, [(P, "VEC3", 5126), (N, "VEC3", 5126)], I, [{"mesh": 0, "extensions": {"EXT_mesh_gpu_instancing": {
+        "attributes": {"TRANSLATION": 3}}}}])
+    doc_blob = Path(path).read_bytes()          # append the translations as accessor 3
+    jlen = struct.unpack_from("<I", doc_blob, 12)[0]
+    doc = json.loads(doc_blob[20:20 + jlen])
+    blen = struct.unpack_from("<I", doc_blob, 20 + jlen)[0]
+    blob = doc_blob[28 + jlen: 28 + jlen + blen] + t.tobytes()
+    doc["bufferViews"].append({"buffer": 0, "byteOffset": blen, "byteLength": t.nbytes})
+    doc["accessors"].append({"bufferView": len(doc["bufferViews"]) - 1, "componentType": 5126, "count": n,
+                             "type": "VEC3"})
+    doc["buffers"][0]["byteLength"] = len(blob)
+    doc["extensionsUsed"] = ["EXT_mesh_gpu_instancing"]
+    text = json.dumps(doc).encode()
+    text += b" " * (-len(text) % 4)
+    body = struct.pack("<II", len(text), 0x4E4F534A) + text + struct.pack("<II", len(blob), 0x004E4942) + blob
+    Path(path).write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+
+
 def preset(name, model, eye, far):
     p = Preset(name=name, scene="model", model=str(model), camera=Camera(position=eye, target=(0.0, 0.0, 0.0),
                                                                         near=far / 1000, far=far),
@@ -66,6 +90,14 @@ allI = (I[None] + 24 * np.arange(n, dtype=np.uint32)[:, None]).reshape(-1).astyp
 glb(OUT / "one_100000.glb", [(allP, "VEC3", 5126), (allN, "VEC3", 5126)], allI, [{"mesh": 0}])
 for name in ("inst_100000", "one_100000"):
     preset(name, OUT / f"{name}.glb", (0.0, 200.0, 250.0), 1000.0)
+# a million instances (EXT_mesh_gpu_instancing, one node): of the box (12M triangles, over
+# the 10M-triangle limit) and of a quad of two triangles (2M)
+gpu_instances(OUT / "box_1000000.glb", P, N, I, 1_000_000)
+Q = np.array([[-0.4, 0, -0.4], [-0.4, 0, 0.4], [0.4, 0, 0.4], [0.4, 0, -0.4]], "<f4")
+gpu_instances(OUT / "quad_1000000.glb", Q, np.tile(np.array([0, 1, 0], "<f4"), (4, 1)),
+              np.array([0, 1, 2, 0, 2, 3], "<u4"), 1_000_000)
+for name in ("box_1000000", "quad_1000000"):
+    preset(name, OUT / f"{name}.glb", (0.0, 600.0, 800.0), 3000.0)
 # the sphere
 n_lon, n_lat = 1024, 640
 th, ph = np.linspace(0, math.pi, n_lat + 1), np.linspace(0, 2 * math.pi, n_lon + 1)

@@ -285,14 +285,16 @@ class _Attributes:
         return self._seen[name]
 
 
-def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str]) -> list[tuple]:
+def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str],
+               max_triangles: int | None = None) -> list[tuple]:
     """Every primitive drawn, as (positions, normals, triangles, (factor, image, uv, spec),
     surface.Surface), world space, float64: each mesh's primitive read once and placed at
     all of its instances at once (io/gltf_instances.py); ``doc`` was checked by
-    gltf_check.check_document."""
+    gltf_check.check_document. More than ``max_triangles`` at their instances is refused
+    before they are placed (a million instances of a box: no 12M triangles built first)."""
     check_required(doc)
     buffers = Buffers(doc, glb, read_file)
-    parts, counts = [], {"bad": 0, "skipped": 0, "singular": 0}
+    parts, counts = [], {"bad": 0, "skipped": 0, "singular": 0, "triangles": 0, "limit": max_triangles}
     unsupported = Unsupported()
     try:
         for mesh, worlds, node in mesh_instances(doc, lambda i, path: accessor(doc, buffers, i, path)):
@@ -347,6 +349,10 @@ def _primitive(doc, buffers, prim, path: str, worlds: np.ndarray, unsupported, c
         return None
     if len(tri) == 0:
         return None
+    counts["triangles"] += len(tri) * len(worlds)
+    if counts["limit"] is not None and counts["triangles"] > counts["limit"]:
+        raise _Bad(f"too many triangles ({counts['triangles']:,}+ at their instances; "
+                   f"the limit is {counts['limit']:,})")
     nrm = None
     if "NORMAL" in attrs:
         nrm = accessor(doc, buffers, attrs["NORMAL"], f"{path}.attributes.NORMAL")

@@ -147,7 +147,7 @@ def _load(p: Path) -> Mesh:
             except GltfStructureError as e:
                 raise ModelError(f"{p}: {e}") from None
             with np.errstate(all="ignore"):
-                parts = gltf_parts(doc, data if suffix == ".glb" else None, _reader(p), notes)
+                parts = gltf_parts(doc, data if suffix == ".glb" else None, _reader(p), notes, MAX_TRIANGLES)
         else:
             if data.isspace() or not data:               # (without copying a big file as strip would)
                 raise ModelError(f"{p}: the file is empty")
