@@ -14,9 +14,8 @@
   ``Ke`` and ``map_Ke`` (emission), ``norm`` or ``map_Bump``/``bump`` (a tangent-space normal
   map, ``-bm`` its scale: io/surface.py); faces are drawn from both sides.
 
-Lines are read one by one (the face syntax leaves no shortcut); the numbers of ``v``,
-``vt`` and ``vn`` lines are converted by numpy in one go where every line of a kind has
-the same length."""
+The records come from io/obj_scan.py (the whole file at numpy speed) where it takes the
+file, else from ``_scan_lines`` here, line by line, whose messages name the line."""
 
 from __future__ import annotations
 
