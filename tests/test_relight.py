@@ -147,6 +147,7 @@ def _random_edit(rng: random.Random, p: Preset, history: list) -> set | None:
 def test_thousand_random_edits_do_not_drift(gl_ctx, showcase):
     rng = random.Random(11 + showcase)
     r = Renderer(gl_ctx)
+    r.chooser.force = "relight"                      # the relighter's own drift (gpu/chooser.py may draw whole)
     p = scene(20, showcase=showcase)
     history: list = []
     r.draw_edit(p, SIZE)

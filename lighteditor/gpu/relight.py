@@ -391,6 +391,7 @@ class Relighter:
             self._vao_for(prog).render(moderngl.TRIANGLES, vertices=3)
         finally:
             ctx.scissor = None
+        self.r.clock.mark("relight")
 
     def _program(self, kind, shadows: bool, model_bvh: int, vertex_kd: bool, mask: bool = False) -> moderngl.Program:
         key = (kind, shadows, model_bvh, vertex_kd, mask)

@@ -6,7 +6,7 @@ pass clamps it, applies the output encoding and writes the target (an RGBA8 text
 images, or the window). UI and gizmos go on after (lighteditor/editor/viewport.py).
 Programs: programs.py; geometry: geometry.py; lights on the GPU: uploads.py; culling:
 culling.py; shadows: shadows.py; relighting: relight.py; full-screen passes: passes.py;
-counters: stats.py; light-group passes: light_groups.py;
+counters: stats.py; per-pass timing: timing.py; relight or full frame: chooser.py; light-group passes: light_groups.py;
 the seed design's baseline: seed.py.
 """
 
@@ -39,6 +39,8 @@ from .programs import phong_program, set_bytes, set_uniform
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
 from .surfaces import bind_surface, blended, draw_blended, draw_item, surface_flags
+from .chooser import PathChooser, edit_frame
+from .timing import PassClock
 from .uploads import LightUploads
 
 STRATEGIES = ("culled", "exact", "windowed", "seed")
@@ -71,6 +73,8 @@ class Renderer:
         self._relighter = None
         self.lists: LightLists | None = None
         self.stats = Stats()
+        self.clock = PassClock(ctx)   # where a frame's time goes, when asked (gpu/timing.py)
+        self.chooser = PathChooser()  # an edit frame: relight or draw it whole (gpu/chooser.py)
         self._programs: dict[tuple, moderngl.Program] = {}
         self._seed = None
         self._aspect = 1.0
@@ -137,10 +141,13 @@ class Renderer:
             packed.point["att"][:, 3] = np.minimum(packed.point["att"][:, 3], window_ranges(points))
             packed.spot["att"][:, 3] = np.minimum(packed.spot["att"][:, 3], window_ranges(spots))
         self.stats.packs += 1
+        self.clock.mark("pack")
         self.stats.uploads += self._uploads.upload(packed)
+        self.clock.mark("upload")
         self.lists = None
         if self.uses_lists(packed.counts):
             self._cull(preset, packed, lights, budget)
+            self.clock.mark("cull")
         self._packed = packed
         self._packed_key = None
         return packed
@@ -244,8 +251,8 @@ class Renderer:
         # navigating, every frame has another camera: the relighter's deep framebuffer would
         # be drawn for one frame only
         relighter = None if self.navigating else self._relighter_for(preset)
-        if relighter is not None:
-            return relighter.frame(preset, size, changed)
+        if relighter is not None:                   # relight or a full frame: the cheaper (gpu/chooser.py)
+            return edit_frame(self, relighter, preset, size, changed)
         if changed is None or changed:    # edits are made in place (a camera move is in _update's key)
             self.mark_dirty()
         return self.draw_radiance(preset, size)
@@ -286,6 +293,7 @@ class Renderer:
         if bits:
             fbo = self._shadow_cache.shading_target(self, preset, packed, parts, size, tex)
             model_bvh = 0
+            self.clock.mark("shadow")
         fbo.use()
         bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)   # (the bits' target has depth_mask off: its depth stays)
@@ -322,6 +330,7 @@ class Renderer:
         ctx.depth_func = "<"
         self.stats.frames += 1
         self._shown, self._shown_scale = tex, 1.0
+        self.clock.mark("phong")
         return tex
 
     def draw_items(self, prog, parts: SceneParts, culled: bool) -> None:
@@ -384,6 +393,7 @@ class Renderer:
         acc_tex = self._passes.accumulate(tex, clear, clamp_max)
         self._accumulated = 1 if clear else self._accumulated + 1
         self._shown, self._shown_scale = acc_tex, 1.0 / self._accumulated
+        self.clock.mark("aa")
         return acc_tex
 
     def scene_parts(self, preset: Preset) -> SceneParts:
@@ -414,6 +424,7 @@ class Renderer:
         into ``fbo`` (whole, or the given viewport); ``clipping`` marks what clips."""
         tex = self._shown if self._shown is not None else self._radiance[0]
         self._passes.encode(tex, self._shown_scale * 2.0 ** exposure_ev, fbo, encoding, viewport, self.clipping)
+        self.clock.mark("encode")
 
     # ---- offscreen ------------------------------------------------------------
     def render_frame(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Framebuffer:

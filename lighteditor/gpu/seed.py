@@ -78,6 +78,7 @@ class SeedRenderer:
         prog = self.program(n)
         self.set_uniforms(prog, preset)
         owner.stats.packs += 1
+        owner.clock.mark("pack")
         tex, _, fbo = owner._radiance_target(size)
         fbo.use()
         bg = preset.background
@@ -102,4 +103,5 @@ class SeedRenderer:
             write_matrix(prog, "u_view_proj", world_to_clip)
             vao.render(prog)
         owner.stats.frames += 1
+        owner.clock.mark("phong")
         return tex

@@ -23,4 +23,5 @@ class Stats:
     relights: int = 0           # relighting: the active light shaded on its own
     relit_pixels: int = 0       # relighting: pixels inside the relights' scissors
     unchanged: int = 0          # relighting: nothing that shows changed
+    path: str = ""              # the last edit frame's path: "relight" or "full" (gpu/chooser.py)
     program_keys: list = field(default_factory=list)

@@ -1,0 +1,108 @@
+"""Where a frame's time goes (gpu/timing.py) and which path an edit frame takes
+(gpu/chooser.py): the split adds up to the frame, costs nothing when off, and the chooser
+takes the cheaper path given the costs (the decision, not the machine's timings)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lighteditor import bench
+from lighteditor.bench.scenes import few_lights, generated_scene
+from lighteditor.gpu.chooser import EXPLORE, PathChooser, choose
+from lighteditor.gpu.renderer import Renderer, read_rgb8
+
+SIZE = (160, 96)
+
+
+def test_the_decision_follows_the_costs():
+    assert choose(None, None) == "relight"           # as before the chooser: relight first
+    assert choose(3.0, None) == "full"               # then the other path once
+    assert choose(3.0, 10.0) == "relight"
+    assert choose(12.0, 10.0) == "full"
+    c = PathChooser()
+    for ms in (5, 6, 5):
+        c.record("relight", ms / 1000)
+    for ms in (20, 21, 19):
+        c.record("full", ms / 1000)
+    picks = [c.pick() for _ in range(2 * EXPLORE)]
+    assert picks.count("full") == 2 and picks[EXPLORE - 1] == "full"   # tried once every EXPLORE frames
+
+
+class _Counting:
+    """A context stand-in that counts finish() calls."""
+
+    def __init__(self, ctx) -> None:
+        self.ctx, self.finishes = ctx, 0
+
+    def finish(self) -> None:
+        self.finishes += 1
+        self.ctx.finish()
+
+
+@pytest.mark.parametrize("scene", ["few", "many"])
+def test_the_split_adds_up_to_the_frame_and_costs_nothing_off(gl_ctx, scene):
+    r = Renderer(gl_ctx)
+    p = few_lights(3) if scene == "few" else generated_scene(40, area=30.0)
+    for light in p.lights:
+        if hasattr(light, "cast_shadows"):
+            light.cast_shadows = True
+    counting = _Counting(gl_ctx)
+    r.clock.ctx = counting
+    r.clock.begin()
+    r.render_frame(p, SIZE, 2)
+    assert r.clock.end() is None and counting.finishes == 0      # off: no finish() per pass
+    r.clock.on = True
+    for i in range(3):
+        r.clock.begin()
+        bench.nudge(p, i)
+        r.mark_dirty()
+        r.render_frame(p, SIZE, 2)
+        split = r.clock.end()
+    parts = {k: v for k, v in split.items() if k != "total"}
+    assert {"pack", "upload", "phong", "aa", "encode"} <= set(parts) and ("cull" in parts) == (scene == "many")
+    assert min(parts.values()) >= 0
+    assert abs(sum(parts.values()) - split["total"]) < 1e-9        # the same clock's differences
+    assert counting.finishes >= len(parts)
+    medians = r.clock.medians()
+    assert set(medians) == set(split) and medians["total"] > 0
+
+
+def _drag(r, p, k, start, frames):
+    for i in range(1, frames + 1):
+        bench.drag_step(p, k, i, start)
+        r.draw_edit(p, SIZE, {k})
+
+
+@pytest.mark.parametrize("costs, path", [((40.0, 10.0), "full"), ((2.0, 30.0), "relight")])
+def test_the_renderer_takes_the_path_the_costs_say(gl_ctx, costs, path):
+    """On a large scene (relighting possible) the next drag frame takes the cheaper path
+    given the costs, and shows the same image as a fresh frame either way."""
+    r = Renderer(gl_ctx)
+    p = generated_scene(60, area=40.0, ambient=0.2)
+    k = bench.drag_light_index(p)
+    start = p.lights[k].position
+    _drag(r, p, k, start, 3)
+    ch = r.chooser
+    ch.costs["relight"].clear()
+    ch.costs["full"].clear()
+    ch.record("relight", costs[0] / 1000)
+    ch.record("full", costs[1] / 1000)
+    ch.frames = 1                                     # (no exploration frame next)
+    relights = r.stats.relights
+    _drag(r, p, k, start, 1)
+    assert r.stats.path == path and (r.stats.relights > relights) == (path == "relight")
+    out = r.offscreen_target(SIZE)
+    r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)      # what the drag frame drew
+    shown = read_rgb8(out)
+    fresh = Renderer(gl_ctx).render_image(p, SIZE)
+    assert np.abs(shown.astype(int) - fresh.astype(int)).max() <= 1
+
+
+def test_a_small_scene_never_relights(gl_ctx):
+    """The seed's three lights: each covers the screen, a full frame is the edit frame."""
+    r = Renderer(gl_ctx)
+    p = few_lights(3)
+    k = bench.drag_light_index(p)
+    _drag(r, p, k, p.lights[k].position, 4)
+    assert r.stats.relights == 0 and r.stats.rebuilds == 0
