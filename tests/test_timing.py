@@ -26,6 +26,13 @@ def test_the_decision_follows_the_costs():
     for ms in (20, 21, 19):
         c.record("full", ms / 1000)
     picks = [c.pick() for _ in range(2 * EXPLORE)]
+    assert picks.count("full") == 0                   # far apart: never tried again (no hitch in a drag)
+    c.record("full", 0.008)
+    c.record("full", 0.007)                           # (median now 19: still far) ...
+    c.record("full", 0.008)
+    c.record("full", 0.008)                           # ... now 8 ms against 5: close
+    c.frames = 0
+    picks = [c.pick() for _ in range(2 * EXPLORE)]
     assert picks.count("full") == 2 and picks[EXPLORE - 1] == "full"   # tried once every EXPLORE frames
 
 

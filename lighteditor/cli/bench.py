@@ -61,6 +61,11 @@ def add_bench_parser(sub) -> None:
                    help="time only: skip the float64 reference behind the error fields (says so in the JSON)")
     b.add_argument("--frame-budget", type=float, default=33.0, metavar="MS",
                    help="--orbit: the frame budget in ms (default 33, the editor's)")
+    b.add_argument("--passes-timing", action="store_true",
+                   help="PRESET or --drag: where the time goes, pass by pass (ctx.finish() around each, in "
+                        "frames of their own after the timed ones): passes_ms, medians")
+    b.add_argument("--path", choices=("auto", "relight", "full"), default="auto",
+                   help="--drag: relight or draw whole each edit frame (default auto: the cheaper, measured)")
     b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
     b.add_argument("--repeats", type=int, default=3, help="suite: repeats of --frames (default 3)")
     b.add_argument("--out-dir", default=".", help="suite/scaling: folder for the table and plots")
@@ -124,6 +129,8 @@ def _bench_drag(args) -> int:
     preset, r = _preset_and_renderer(args, "--drag")
     r.strategy, r.budget = args.strategy, args.budget
     before = (r.stats.rebuilds, r.stats.relights, r.stats.relit_pixels)    # the renderer is shared
+    chosen = r.stats.chosen_full
+    r.chooser.force = None if args.path == "auto" else args.path
     try:
         first, times, image, last = bench.run_drag(r, preset, args.size, args.frames, args.light, args.samples)
     except ValueError as e:
@@ -137,9 +144,24 @@ def _bench_drag(args) -> int:
               "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
     rebuilds, relights, pixels = (now - then for now, then in
                                   zip((r.stats.rebuilds, r.stats.relights, r.stats.relit_pixels), before))
-    result.update({"rebuilds": rebuilds, "relights": relights,
+    result.update({"rebuilds": rebuilds, "relights": relights, "full_frames_chosen": r.stats.chosen_full - chosen,
+                   "path": args.path,
                    "relit_fraction": round(pixels / max(1, relights * args.size[0] * args.size[1]), 4)})
+    if args.passes_timing:
+        result["passes_ms"] = _passes(r, lambda: bench.run_drag(r, preset, args.size, args.frames, args.light,
+                                                                args.samples, clock=True))
     return _report(result, image, last, args.samples, args)
+
+
+def _passes(r, run) -> dict:
+    """Medians of each pass's ms over the frames ``run`` draws with the clock on."""
+    r.clock.on = True
+    r.clock.frames.clear()
+    try:
+        run()
+    finally:
+        r.clock.on = False
+    return r.clock.medians()
 
 
 def _bench_aa(args) -> int:
@@ -296,6 +318,9 @@ def run_bench(args) -> int:
               "samples": args.samples,
               "shadows": sum(1 for x in preset.lights if getattr(x, "cast_shadows", False) and x.enabled),
               "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
+    if args.passes_timing:
+        result["passes_ms"] = _passes(r, lambda: bench.time_frames(r, preset, args.size, args.frames, warmup=0,
+                                                                   samples=args.samples, clock=True))
     result.update(_errors(args, lambda: bench.error_stats(read_rgb8(fbo), preset, args.samples)))
     print(json.dumps(result))
     if args.out:

@@ -7,8 +7,9 @@ framebuffer's reads and writes cost more than shading three lights again). Which
 two a scene is depends on the scene, the edited light and the machine, so the renderer
 measures both: an edit frame's wall time (``ctx.finish()`` at its end, on the frames it
 samples) is booked to the path it took, and the next frames take the path whose recent
-median is lower. Every ``EXPLORE`` frames the other path is taken once, so a change (the
-light moved into a corner, the camera changed) is seen. ``Renderer.stats.path`` says
+median is lower. While the two are within 2x of each other, every ``EXPLORE`` frames the
+other path is taken once, so a change (the light moved into a corner) is seen; far apart
+(relighting 10x cheaper), never: a drag never pays a whole frame for the look. ``Renderer.stats.path`` says
 which path the last edit frame took.
 
 The decision alone (``choose``) is a function of the costs, tested as such."""
@@ -25,6 +26,7 @@ __all__ = ["EXPLORE", "PathChooser", "choose", "edit_frame"]
 EXPLORE = 24          # edit frames between two tries of the path not taken
 KEEP = 5              # frame times kept per path (their median decides)
 SLACK = 1.0           # relight while it costs at most this times a full frame
+CLOSE = 0.5           # the other path is tried again only while the two are this close (no 10x hitch)
 
 
 def choose(relight_ms: float | None, full_ms: float | None) -> str:
@@ -65,8 +67,9 @@ class PathChooser:
             return self.force
         relight, full = self.median("relight"), self.median("full")
         path = choose(relight, full)
-        if relight is not None and full is not None and self.frames % EXPLORE == 0:
-            path = "full" if path == "relight" else "relight"          # try the other now and then
+        if (relight is not None and full is not None and self.frames % EXPLORE == 0
+                and min(relight, full) > CLOSE * max(relight, full)):
+            path = "full" if path == "relight" else "relight"          # close: try the other now and then
         self.last = path
         return path
 
@@ -92,6 +95,7 @@ def edit_frame(r, relighter, preset, size, changed):
         else:
             r.mark_dirty()
             tex = r.draw_radiance(preset, size)
+            s.chosen_full += 1
     done = (s.relights - before[0], s.rebuilds - before[1], s.full_frames - before[2])
     if path == "full" or done == (0, 0, 1):          # (the relighter drew a whole frame: its cost too)
         chooser.record("full", t.seconds)

@@ -24,4 +24,5 @@ class Stats:
     relit_pixels: int = 0       # relighting: pixels inside the relights' scissors
     unchanged: int = 0          # relighting: nothing that shows changed
     path: str = ""              # the last edit frame's path: "relight" or "full" (gpu/chooser.py)
+    chosen_full: int = 0        # edit frames the chooser drew whole (relighting was possible)
     program_keys: list = field(default_factory=list)
