@@ -138,6 +138,13 @@ layout(location = 0) out uvec2 f_vis;
 #else
 layout(location = 0) out vec4 f_color;
 #endif
+#if ENCODE_OUT
+// the 8-bit image straight from this pass (gpu/direct.py): encode.glsl's arithmetic on
+// f_color, where nothing reads the radiance before the frame is shown
+#include "include/encode_srgb.glsl"
+uniform float u_out_scale;    // 2^exposure_ev
+layout(location = 1) out vec4 f_encoded;
+#endif
 #if GBUFFER
 // the deep framebuffer of incremental relighting (lighteditor/gpu/relight.py): what the
 // shading of one more light needs per pixel, exactly as this pass had it
@@ -246,6 +253,13 @@ void main() {
 #endif
 #if ALPHA_BLEND
     f_color.a = surface_alpha(v_mat, v_uv_c.xy, v_uv_c.z);   // blended over (gpu/surfaces.py draw_blended)
+#endif
+#if ENCODE_OUT
+    vec3 c_out = clamp(f_color.rgb * u_out_scale, 0.0, 1.0);
+#if ENCODE_OUT == 2
+    c_out = encode_srgb(c_out);
+#endif
+    f_encoded = vec4(c_out, 1.0);
 #endif
 #if GBUFFER
     f_pos = vec4(P, float(u_self) + 2.0);

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from sheet_files import solid, write_sheet  # noqa: E402
+from sheet_files import solid, write_sheet
 
 SECONDS = 20                     # one mutant's load, at most (they take milliseconds)
 MEMORY = 3 << 30                 # the worker's address space (the loaders' own limits are far below)
@@ -155,7 +155,7 @@ def _images(rng: random.Random) -> bytes:
         from PIL import Image
 
         buf = io.BytesIO()
-        Image.fromarray((ramp[..., 0].astype(np.uint16) * 257)).save(buf, format="PNG")
+        Image.fromarray(ramp[..., 0].astype(np.uint16) * 257).save(buf, format="PNG")
         return buf.getvalue()
     if kind == "cmyk":
         return _png(ramp, "CMYK", "JPEG")

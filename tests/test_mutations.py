@@ -22,7 +22,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from mutants import model_name, mutate, seeds, write
 
 HERE = Path(__file__).resolve().parent
@@ -38,7 +37,7 @@ def _run(folders: list[Path]) -> dict[str, dict]:
     out: dict[str, dict] = {}
     todo = [str(f) for f in folders]
     while todo:
-        proc = subprocess.run([sys.executable, str(HERE / "mutants.py"), *todo], capture_output=True, text=True,
+        proc = subprocess.run([sys.executable, str(HERE / "mutants.py"), *todo], check=False, capture_output=True, text=True,
                               timeout=600, cwd=HERE.parent)
         for line in proc.stdout.splitlines():
             rec = json.loads(line)
@@ -102,7 +101,7 @@ def test_check_as_a_process_says_one_line(tmp_path, seed_files):
                                       "lights": [{"type": "directional", "color": [1, 1, 1], "intensity": 1.0,
                                                   "direction": [0, -1, 0]}]}))
         cases.append(preset)
-    proc = subprocess.run([sys.executable, "-m", "lighteditor", "check", *map(str, cases)], capture_output=True,
+    proc = subprocess.run([sys.executable, "-m", "lighteditor", "check", *map(str, cases)], check=False, capture_output=True,
                           text=True, timeout=300, cwd=tmp_path)
     assert "Traceback" not in proc.stderr, proc.stderr
     errors = proc.stderr.splitlines()

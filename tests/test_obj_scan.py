@@ -7,11 +7,10 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_normals import cube_obj, hex_prism_obj
 
 from lighteditor.io.obj_mesh import _scan_lines
 from lighteditor.io.obj_scan import scan
-
-from test_normals import cube_obj, hex_prism_obj
 
 
 def _same(data: bytes) -> bool:
@@ -88,7 +87,8 @@ def test_random_files_are_read_alike(data):
 
 def _words(text: str):
     """The decimal reader's arguments for ``text`` as io/obj_scan.py gives them."""
-    from lighteditor.io.obj_scan import _count, _dots, _words as words
+    from lighteditor.io.obj_scan import _count, _dots
+    from lighteditor.io.obj_scan import _words as words
 
     w = bytearray(b" " * 8 + text.encode())
     spans = [(8, len(w))]

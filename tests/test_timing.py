@@ -113,3 +113,32 @@ def test_a_small_scene_never_relights(gl_ctx):
     k = bench.drag_light_index(p)
     _drag(r, p, k, p.lights[k].position, 4)
     assert r.stats.relights == 0 and r.stats.rebuilds == 0
+
+
+@pytest.mark.parametrize("encoding, ev, bg", [("srgb", 0.0, (0.05, 0.05, 0.07)), ("linear", 1.5, (0.3, 0.2, 0.9)),
+                                              ("srgb", -2.0, (2.0, 0.001, 0.5))])
+def test_a_single_sample_frame_is_its_own_encode_bit_for_bit(gl_ctx, encoding, ev, bg):
+    """The Phong pass's own 8 bits (gpu/direct.py) equal the encode pass's, background
+    included; the encode pass runs only where they cannot serve (samples accumulated,
+    clipping marks, another exposure than the frame's)."""
+    r = Renderer(gl_ctx)
+    p = generated_scene(40, area=30.0)
+    p.encoding, p.exposure_ev, p.background = encoding, ev, bg
+    passes = []
+    real = r._passes.encode
+    r._passes.encode = lambda *a, **k: (passes.append(1), real(*a, **k))[1]
+    direct = r.render_image(p, SIZE)
+    assert passes == []                               # no encode pass: the pass's own 8 bits copied
+    r._direct.holds = None                            # (now the encode pass, on the same radiance)
+    out = r.offscreen_target(SIZE)
+    r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
+    assert passes == [1] and np.array_equal(read_rgb8(out), direct)
+    r.render_image(p, SIZE, 2)
+    assert passes == [1, 1]                           # samples accumulated: encoded
+    r.clipping = True
+    r.render_image(p, SIZE)
+    assert passes == [1, 1, 1]                        # clipping marks: encoded
+    r.clipping = False
+    r.draw_radiance(p, SIZE)
+    r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev + 1.0)
+    assert passes == [1, 1, 1, 1]                     # another exposure: encoded

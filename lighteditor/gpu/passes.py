@@ -37,8 +37,7 @@ class FullScreenPasses:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._encode = make_program(ctx, "encode.glsl")
-        self._encode_vao = ctx.vertex_array(self._encode, [])
+        self._encoders: dict[tuple[int, int, int], tuple[moderngl.Program, moderngl.VertexArray]] = {}
         self._accumulate = make_program(ctx, "accumulate.glsl")
         self._accumulate_vao = ctx.vertex_array(self._accumulate, [])
         self._accum: tuple[moderngl.Texture, moderngl.Framebuffer] | None = None
@@ -77,24 +76,30 @@ class FullScreenPasses:
         encoded, into ``fbo`` (whole, or the viewport); a ``tex`` smaller than the viewport
         (reduced resolution) is upscaled bilinearly. ``clipping`` marks the pixels whose
         8-bit value clips in magenta and black stripes."""
-        self._encode["u_scale"].value = float(scale)
-        self._encode["u_clipping"].value = int(clipping)
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         upscale = tuple(tex.size) != (vp[2], vp[3])
+        prog, vao = self._encoder(int(upscale), int(bool(clipping)), int(encoding == "srgb"))
+        prog["u_scale"].value = float(scale)
         if upscale:
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            prog["u_upscale"].value = (float(vp[2]), float(vp[3]))
         tex.use(0)
-        self._encode["u_radiance"].value = 0
-        self._encode["u_offset"].value = (vp[0], vp[1])
-        self._encode["u_encoding"].value = 1 if encoding == "srgb" else 0
-        if "u_upscale" in self._encode:
-            self._encode["u_upscale"].value = (float(vp[2]), float(vp[3]), 1.0 if upscale else 0.0)
-        self._encode_vao.render(moderngl.TRIANGLES, vertices=3)
+        prog["u_radiance"].value = 0
+        if "u_offset" in prog:
+            prog["u_offset"].value = (vp[0], vp[1])
+        vao.render(moderngl.TRIANGLES, vertices=3)
         if upscale:
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+
+    def _encoder(self, upscale: int, clipping: int, srgb: int):
+        key = (upscale, clipping, srgb)
+        if key not in self._encoders:
+            prog = make_program(self.ctx, "encode.glsl", {"UPSCALE": upscale, "CLIPPING": clipping, "SRGB": srgb})
+            self._encoders[key] = (prog, self.ctx.vertex_array(prog, []))
+        return self._encoders[key]
 
     def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         """The RGBA8 target images are encoded into before they are read back."""

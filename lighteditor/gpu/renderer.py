@@ -21,25 +21,25 @@ from ..scene import camera as cam
 from ..scene.lights import Preset
 from ..scene.samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
 from . import shadows as shadows_mod
+from .chooser import PathChooser, edit_frame
 from .context import RenderError, activate, create_headless_context
 from .culling import (
     DEFAULT_BUDGET,
     MIN_LIGHTS_TO_CULL,
     Culler,
     LightLists,
-    cull_windowed,
     many_lights,
-    visible_pieces,
     window_ranges,
 )
-from .geometry import SceneParts, builtin_parts, kd_range, ks_bound, model_parts, scene_key, vertex_kd
+from .direct import DirectEncode
+from .frame_setup import bind_frame, cull_into
+from .geometry import SceneParts, builtin_parts, model_parts, scene_key, vertex_kd
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_rgb8
-from .programs import phong_program, set_bytes, set_uniform
+from .programs import phong_program, set_uniform
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
-from .surfaces import bind_surface, blended, draw_blended, draw_item, surface_flags
-from .chooser import PathChooser, edit_frame
+from .surfaces import blended, draw_blended, draw_item, surface_flags
 from .timing import PassClock
 from .uploads import LightUploads
 
@@ -83,6 +83,7 @@ class Renderer:
         self._vp_key: tuple | None = None
         self._vp_bytes = b""
         self._passes = FullScreenPasses(ctx)
+        self._direct = DirectEncode(ctx)   # a single-sample frame's 8 bits from its own pass
         self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or a sum of passes
         self._shown_scale = 1.0                        # ... times this (1 / the passes summed)
         self._accumulated = 0
@@ -153,29 +154,8 @@ class Renderer:
         return packed
 
     def _cull(self, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
-        """Per-piece light lists (lighteditor/gpu/culling.py), uploaded as two int textures."""
-        parts = self.scene_parts(preset)
-        c = preset.camera
-        if self.navigating:
-            visible, eye = np.ones(len(parts.pieces), bool), None
-        else:
-            visible = visible_pieces(parts.pieces, cam.scene_view_proj(c, self._aspect, (0.0, 0.0, 0.0)))
-            eye = c.position
-        if self.strategy == "windowed":
-            lists = cull_windowed(lights, parts.pieces)
-        else:
-            lists = self._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
-                                      budget, eye=eye, visible=visible, shadows=self.shadows,
-                                      kd_range=kd_range(preset, parts), ks_hi=ks_bound(preset, parts),
-                                      exposure=2.0 ** preset.exposure_ev)
-        self.lists = lists
-        self.visible = visible
-        self._heat_max = int(max(1, lists.counts().max(initial=0)))
-        p_off, p_cnt, p_idx = lists.csr("point")
-        s_off, s_cnt, s_idx = lists.csr("spot")
-        table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
-        self._uploads.upload_lists(table, np.concatenate([p_idx, s_idx]).astype(np.int32))
-        self.stats.culls += 1
+        """Per-piece light lists (lighteditor/gpu/culling.py), uploaded (gpu/frame_setup.py)."""
+        cull_into(self, preset, packed, lights, budget)
 
     def uses_lists(self, counts: dict[str, int]) -> bool:
         """Whether this frame evaluates per-piece light lists (culled and windowed with
@@ -186,17 +166,19 @@ class Renderer:
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,
-                    vertex_kd: bool = False, shadow_pass: int = 0, surface=(0, 0, 0, 0)) -> moderngl.Program:
+                    vertex_kd: bool = False, shadow_pass: int = 0, surface=(0, 0, 0, 0),
+                    encode_out: int = 0) -> moderngl.Program:
         """The Phong program for these light counts; ``shadows`` compiles the shadow rays in
         (some light casts), ``model_bvh`` the model's hierarchy (how it is stored, 0: none), ``impostor`` the sphere pass,
         ``gbuffer`` the deep framebuffer's outputs (relighting), ``vertex_kd`` kd from the
         model's own colours, ``shadow_pass`` one of the shadow cache's passes (0: none),
-        ``surface`` (NORMAL_MAP, SURFACE_TEX, ALPHA_MASK, ALPHA_BLEND) the model's maps (gpu/surfaces.py)."""
+        ``surface`` (NORMAL_MAP, SURFACE_TEX, ALPHA_MASK, ALPHA_BLEND) the model's maps (gpu/surfaces.py),
+        ``encode_out`` the 8-bit image written beside the radiance (gpu/direct.py: 1 linear, 2 sRGB)."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
                int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
-               int(self.light_textures), int(vertex_kd), shadow_pass, *surface)
+               int(self.light_textures), int(vertex_kd), shadow_pass, *surface, encode_out)
         prog = self._programs.get(key)
         if prog is None:
             prog = phong_program(self.ctx, key)
@@ -227,10 +209,11 @@ class Renderer:
         return cam.scene_view_proj(preset.camera, size[0] / size[1], preset.camera.position)
 
     def draw_radiance(self, preset: Preset, size: tuple[int, int],
-                      offset: tuple[float, float] = (0.0, 0.0)) -> moderngl.Texture:
+                      offset: tuple[float, float] = (0.0, 0.0), encode: bool = True) -> moderngl.Texture:
         """The Phong pass into the float target; returns its texture (linear, unclamped).
         ``offset``: where in each pixel the sample lies, in pixels from its centre (x right,
-        y down), for anti-aliasing; (0, 0) samples pixel centres."""
+        y down), for anti-aliasing; (0, 0) samples pixel centres. ``encode``: the frame may be
+        shown as it is (its 8 bits written by the pass itself, gpu/direct.py)."""
         # moderngl-window's VAOs make their vertex arrays in its active context: ours
         self._activate()
         if self.strategy == "seed":
@@ -239,7 +222,8 @@ class Renderer:
         self._aspect = size[0] / size[1]
         packed = self._update(preset)
         tex, _, fbo = self._radiance_target(size)
-        return self.draw_pass(preset, packed, size, fbo, tex, offset, cache=offset == (0.0, 0.0))
+        return self.draw_pass(preset, packed, size, fbo, tex, offset, cache=offset == (0.0, 0.0),
+                              direct=encode and offset == (0.0, 0.0))
 
     def draw_edit(self, preset: Preset, size: tuple[int, int], changed=None) -> moderngl.Texture:
         """The image after an edit, at pixel centres: with the culled and exact strategies
@@ -275,10 +259,12 @@ class Renderer:
         return self._relighter
 
     def draw_pass(self, preset: Preset, packed: PackedLights, size, fbo: moderngl.Framebuffer,
-                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False, cache: bool = False) -> moderngl.Texture:
+                  tex: moderngl.Texture, offset=(0.0, 0.0), gbuffer: bool = False, cache: bool = False,
+                  direct: bool = False) -> moderngl.Texture:
         """Draw the scene with the lights last prepared (``packed``) into ``fbo`` (whose first
         attachment is ``tex``); with ``gbuffer`` its next three take P, N and kd (relighting).
-        ``cache``: whether the shadow cache may serve this pass (gpu/shadow_cache.py)."""
+        ``cache``: whether the shadow cache may serve this pass (gpu/shadow_cache.py);
+        ``direct``: the pass may write the 8-bit image too (gpu/direct.py)."""
         self._activate()
         self._aspect = size[0] / size[1]
         parts = self.scene_parts(preset)
@@ -294,9 +280,14 @@ class Renderer:
             fbo = self._shadow_cache.shading_target(self, preset, packed, parts, size, tex)
             model_bvh = 0
             self.clock.mark("shadow")
-        fbo.use()
-        bg = preset.background
-        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)   # (the bits' target has depth_mask off: its depth stays)
+        encode_out = 0 if (bits or gbuffer or not direct or blended(parts)) else self._direct.mode(preset.encoding)
+        out_scale = 2.0 ** preset.exposure_ev
+        if encode_out:
+            fbo = self._direct.begin(self._radiance, preset, out_scale)
+        else:
+            fbo.use()
+            bg = preset.background
+            fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)   # (the bits' target has depth_mask off: its depth stays)
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "==" if bits else "<"
         jitter = (-2.0 * offset[0] / size[0], 2.0 * offset[1] / size[1])
@@ -308,7 +299,9 @@ class Renderer:
             prog = ready.get(impostor)
             if prog is None:
                 prog = self.program_for(packed.counts, shadows, model_bvh, impostor, gbuffer, own,
-                                        SHADE_PASS if bits else 0, surface_flags(preset, parts))
+                                        SHADE_PASS if bits else 0, surface_flags(preset, parts), encode_out)
+                if encode_out:
+                    set_uniform(prog, "u_out_scale", out_scale)
                 self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
                 if bits:
                     self._shadow_cache.bind(prog)
@@ -330,6 +323,8 @@ class Renderer:
         ctx.depth_func = "<"
         self.stats.frames += 1
         self._shown, self._shown_scale = tex, 1.0
+        if encode_out:
+            self._direct.made(tex, self.stats.frames, out_scale, preset.encoding)
         self.clock.mark("phong")
         return tex
 
@@ -341,37 +336,8 @@ class Renderer:
 
     def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
                     shadows: bool) -> None:
-        """Set what every draw of this frame shares: material, camera, lights, lists, occluders."""
-        m = preset.material
-        set_uniform(prog, "u_ambient", tuple(float(x) for x in packed.ambient))
-        set_uniform(prog, "u_kd", tuple(m.diffuse))
-        set_uniform(prog, "u_ks", tuple(m.specular))
-        set_uniform(prog, "u_shininess", float(m.shininess))
-        origin = np.asarray(parts.origin, dtype=np.float64)
-        eye = np.asarray(preset.camera.position, dtype=np.float64)
-        c = preset.camera
-        vp_key = (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far, size, parts.origin)
-        if self._vp_key != vp_key:
-            vp = cam.scene_view_proj(c, size[0] / size[1], origin)
-            self._vp_key, self._vp_bytes = vp_key, np.ascontiguousarray(vp, dtype="f4").tobytes()
-        set_bytes(prog, "u_view_proj", self._vp_bytes)
-        set_uniform(prog, "u_jitter", (float(jitter[0]), float(jitter[1])))
-        set_uniform(prog, "u_eye", tuple(float(v) for v in eye - origin))
-        set_uniform(prog, "u_forward", tuple(float(v) for v in -cam.basis(c)[2]))
-        set_uniform(prog, "u_near", float(c.near))
-        self._uploads.bind_lights(prog, packed)
-        if self.uses_lists(packed.counts):
-            self._uploads.bind_lists(prog)
-            half, n = parts.grid
-            gx, gz = parts.grid_centre
-            set_uniform(prog, "u_grid", (float(gx - half - origin[0]), float(gz - half - origin[2]), n / (2.0 * half),
-                                         float(n)))
-            set_uniform(prog, "u_grid_base", 0)
-            set_uniform(prog, "u_heat_max", self._heat_max)
-        if shadows:
-            shadows_mod.bind_occluders(prog, parts)
-        if parts.mesh is not None:
-            bind_surface(prog, preset, parts, self.emission)
+        """What every draw of this frame shares (gpu/frame_setup.py)."""
+        bind_frame(self, prog, preset, packed, parts, size, jitter, shadows)
 
     def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1,
                      clamp: bool = True) -> moderngl.Texture:
@@ -383,7 +349,7 @@ class Renderer:
             return self.draw_radiance(preset, size)
         limit = 2.0 ** -preset.exposure_ev if clamp else 3.0e38
         for k, off in enumerate(sample_offsets(samples)):
-            acc = self.accumulate(self.draw_radiance(preset, size, off), clear=k == 0, clamp_max=limit)
+            acc = self.accumulate(self.draw_radiance(preset, size, off, encode=False), clear=k == 0, clamp_max=limit)
         return acc
 
     def accumulate(self, tex: moderngl.Texture, clear: bool, clamp_max: float = 1.0) -> moderngl.Texture:
@@ -423,7 +389,9 @@ class Renderer:
         """Encode the last image drawn (a pass or a mean of passes), times 2^``exposure_ev``,
         into ``fbo`` (whole, or the given viewport); ``clipping`` marks what clips."""
         tex = self._shown if self._shown is not None else self._radiance[0]
-        self._passes.encode(tex, self._shown_scale * 2.0 ** exposure_ev, fbo, encoding, viewport, self.clipping)
+        scale = self._shown_scale * 2.0 ** exposure_ev
+        if not self._direct.serve(tex, self.stats.frames, scale, encoding, fbo, viewport, self.clipping):
+            self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping)
         self.clock.mark("encode")
 
     # ---- offscreen ------------------------------------------------------------

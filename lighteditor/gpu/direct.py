@@ -1,0 +1,77 @@
+"""The 8-bit image straight from the Phong pass: a single-sample frame that nothing reads
+the radiance of before it is shown needs no encode pass.
+
+On llvmpipe any full-screen pass costs about 14 ns a pixel (3.2 ms at 640x360, a quarter
+of a few-light frame; the seed design pays it too). So where a frame is one pass at pixel
+centres, without blended meshes or the shadow cache's bits (their passes draw elsewhere),
+the Phong pass writes a second target, RGBA8, with encode.glsl's arithmetic (phong.glsl
+``ENCODE_OUT``: 1 linear, 2 sRGB) beside the float radiance; ``encode_to`` then copies that
+target (a blit: 0.06 ms) instead of encoding, where the request is the one it was made for
+(the same image, exposure and encoding, the whole target, no clipping marks). Anything
+else, or any other image shown since (samples accumulated, a relit frame), encodes as
+before. The radiance is written either way (picking, EXR, relighting read it)."""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+__all__ = ["DirectEncode"]
+
+
+def _encoded_background(bg, scale: float, encoding: str) -> tuple[float, float, float]:
+    """The background as the encode pass writes it (clamped, then sRGB's curve)."""
+    from ..reference.encode import encode_srgb
+
+    c = np.clip(np.asarray(bg[:3], dtype=np.float32) * np.float32(scale), 0.0, 1.0)
+    c = encode_srgb(c.astype(np.float64)) if encoding == "srgb" else c
+    return tuple(float(x) for x in c)
+
+
+class DirectEncode:
+    """The RGBA8 target beside the radiance one, and what it holds."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self._target = None          # (radiance texture, RGBA8 texture, both-attachment fbo, RGBA8-only fbo)
+        self.holds = None            # (radiance texture, frame number, scale, encoding) it was made for
+
+    def mode(self, encoding: str) -> int:
+        return 2 if encoding == "srgb" else 1
+
+    def begin(self, radiance: tuple, preset, scale: float) -> moderngl.Framebuffer:
+        """The framebuffer the pass draws into (radiance and the 8 bits), both cleared to
+        the background (the 8 bits: encoded), depth cleared."""
+        tex, depth, fbo = radiance
+        cur = self._target
+        if cur is None or cur[0] is not tex:
+            if cur is not None:
+                cur[1].release()
+                cur[2].release()
+                cur[3].release()
+            tex8 = self.ctx.texture(tex.size, 4)
+            both = self.ctx.framebuffer(color_attachments=[tex, tex8], depth_attachment=depth)
+            self._target = cur = (tex, tex8, both, self.ctx.framebuffer(color_attachments=[tex8]))
+        bg = preset.background
+        fbo.use()
+        fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+        e = _encoded_background(bg, scale, preset.encoding)
+        cur[3].use()
+        cur[3].clear(e[0], e[1], e[2], 1.0)
+        cur[2].use()
+        self.holds = None
+        return cur[2]
+
+    def made(self, tex: moderngl.Texture, frame: int, scale: float, encoding: str) -> None:
+        self.holds = (tex, frame, scale, encoding)
+
+    def serve(self, shown, frame: int, scale: float, encoding: str, fbo: moderngl.Framebuffer,
+              viewport, clipping: bool) -> bool:
+        """Copy the 8 bits into ``fbo`` where they are what an encode pass would write now."""
+        h = self.holds
+        if (h is None or h[0] is not shown or h[1] != frame or h[2] != scale or h[3] != encoding or clipping
+                or tuple(fbo.size) != tuple(shown.size)
+                or (viewport is not None and tuple(viewport) != (0, 0, *shown.size))):
+            return False
+        self.ctx.copy_framebuffer(fbo, self._target[3])
+        return True

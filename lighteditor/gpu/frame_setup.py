@@ -1,0 +1,79 @@
+"""A frame's setup that the conductor (gpu/renderer.py) and the passes beside it
+(gpu/shadow_cache.py, gpu/surfaces.py's blended draw) share: the per-piece light lists
+culled and uploaded, and the uniforms every draw of a frame reads."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..scene import camera as cam
+from ..scene.lights import Preset
+from . import shadows as shadows_mod
+from .culling import cull_windowed, visible_pieces
+from .geometry import SceneParts, kd_range, ks_bound
+from .packing import PackedLights
+from .programs import set_bytes, set_uniform
+from .surfaces import bind_surface
+
+__all__ = ["bind_frame", "cull_into"]
+
+
+def cull_into(r, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
+    """Per-piece light lists (lighteditor/gpu/culling.py), uploaded as two int textures."""
+    parts = r.scene_parts(preset)
+    c = preset.camera
+    if r.navigating:
+        visible, eye = np.ones(len(parts.pieces), bool), None
+    else:
+        visible = visible_pieces(parts.pieces, cam.scene_view_proj(c, r._aspect, (0.0, 0.0, 0.0)))
+        eye = c.position
+    if r.strategy == "windowed":
+        lists = cull_windowed(lights, parts.pieces)
+    else:
+        lists = r._culler.cull(lights, preset.material, preset.encoding, parts.pieces,
+                               budget, eye=eye, visible=visible, shadows=r.shadows,
+                               kd_range=kd_range(preset, parts), ks_hi=ks_bound(preset, parts),
+                               exposure=2.0 ** preset.exposure_ev)
+    r.lists = lists
+    r.visible = visible
+    r._heat_max = int(max(1, lists.counts().max(initial=0)))
+    p_off, p_cnt, p_idx = lists.csr("point")
+    s_off, s_cnt, s_idx = lists.csr("spot")
+    table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
+    r._uploads.upload_lists(table, np.concatenate([p_idx, s_idx]).astype(np.int32))
+    r.stats.culls += 1
+
+
+def bind_frame(r, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
+               shadows: bool) -> None:
+    """Set what every draw of this frame shares: material, camera, lights, lists, occluders."""
+    m = preset.material
+    set_uniform(prog, "u_ambient", tuple(float(x) for x in packed.ambient))
+    set_uniform(prog, "u_kd", tuple(m.diffuse))
+    set_uniform(prog, "u_ks", tuple(m.specular))
+    set_uniform(prog, "u_shininess", float(m.shininess))
+    origin = np.asarray(parts.origin, dtype=np.float64)
+    eye = np.asarray(preset.camera.position, dtype=np.float64)
+    c = preset.camera
+    vp_key = (c.position, c.target, c.up, c.fov_y_deg, c.near, c.far, size, parts.origin)
+    if r._vp_key != vp_key:
+        vp = cam.scene_view_proj(c, size[0] / size[1], origin)
+        r._vp_key, r._vp_bytes = vp_key, np.ascontiguousarray(vp, dtype="f4").tobytes()
+    set_bytes(prog, "u_view_proj", r._vp_bytes)
+    set_uniform(prog, "u_jitter", (float(jitter[0]), float(jitter[1])))
+    set_uniform(prog, "u_eye", tuple(float(v) for v in eye - origin))
+    set_uniform(prog, "u_forward", tuple(float(v) for v in -cam.basis(c)[2]))
+    set_uniform(prog, "u_near", float(c.near))
+    r._uploads.bind_lights(prog, packed)
+    if r.uses_lists(packed.counts):
+        r._uploads.bind_lists(prog)
+        half, n = parts.grid
+        gx, gz = parts.grid_centre
+        set_uniform(prog, "u_grid", (float(gx - half - origin[0]), float(gz - half - origin[2]), n / (2.0 * half),
+                                     float(n)))
+        set_uniform(prog, "u_grid_base", 0)
+        set_uniform(prog, "u_heat_max", r._heat_max)
+    if shadows:
+        shadows_mod.bind_occluders(prog, parts)
+    if parts.mesh is not None:
+        bind_surface(prog, preset, parts, r.emission)
