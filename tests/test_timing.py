@@ -142,3 +142,34 @@ def test_a_single_sample_frame_is_its_own_encode_bit_for_bit(gl_ctx, encoding, e
     r.draw_radiance(p, SIZE)
     r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev + 1.0)
     assert passes == [1, 1, 1, 1]                     # another exposure: encoded
+
+
+@pytest.mark.parametrize("budget", [5.0, 10.0, 20.0, 33.0, 60.0, 100.0])
+@pytest.mark.parametrize("fixed, full", [(0.0, 120.0), (3.5, 60.0), (3.5, 300.0), (1.0, 15.0)])
+def test_the_scaler_holds_any_budget_with_a_fixed_cost(budget, fixed, full):
+    """Frames that cost ``fixed + k * pixels`` (the encode at full size does not shrink),
+    5 % noise: after a few frames the median is within 10 % of the budget, or under it at
+    full resolution, or at the smallest scale where even that is over."""
+    import random
+
+    from lighteditor.gpu.resolution import MIN_SCALE, ResolutionScaler, scaled_size
+
+    rng = random.Random(int(budget * 10 + fixed))
+    size = (640, 360)
+    k = (full - fixed) / (size[0] * size[1])
+    s = ResolutionScaler(budget)
+    got = []
+    for i in range(30):
+        scale = s.choose(size)
+        w, h = scaled_size(size, scale) if scale < 1 else size
+        ms = (fixed + k * w * h) * rng.uniform(0.95, 1.05)
+        s.record(ms, (w, h))
+        got.append((ms, scale))
+    med = float(np.median([m for m, _ in got[10:]]))
+    scales = [sc for _, sc in got[10:]]
+    if full <= 0.9 * budget:
+        assert min(scales) == 1.0 and med <= budget                # fits: never lower
+    elif fixed + k * (size[0] * MIN_SCALE) * (size[1] * MIN_SCALE) > budget:
+        assert max(scales) == MIN_SCALE                   # as small as it goes
+    else:
+        assert abs(med - budget) <= 0.1 * budget, (med, scales)

@@ -33,10 +33,32 @@ def orbit_step(preset: Preset, degrees: float = DEGREES_PER_FRAME) -> None:
     c.position = tuple(float(x) for x in cam.orbit_position(c.target, yaw, pitch, dist))
 
 
-def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget_ms: float = 33.0):
+def pan_step(preset: Preset, frame: int) -> None:
+    """Slide the camera and its target sideways (the editor's pan), 1 % of the distance a
+    frame, back and forth every 40 frames."""
+    c = preset.camera
+    eye, target = np.asarray(c.position, dtype=np.float64), np.asarray(c.target, dtype=np.float64)
+    right = cam.basis(c)[0]
+    d = 0.01 * float(np.linalg.norm(eye - target)) * (1.0 if (frame // 40) % 2 == 0 else -1.0)
+    c.position, c.target = tuple(float(x) for x in eye + d * right), tuple(float(x) for x in target + d * right)
+
+
+def zoom_step(preset: Preset, frame: int) -> None:
+    """Dolly the camera 2 % toward its target a frame (the wheel), then back, every 20 frames."""
+    c = preset.camera
+    eye, target = np.asarray(c.position, dtype=np.float64), np.asarray(c.target, dtype=np.float64)
+    f = 0.98 if (frame // 20) % 2 == 0 else 1.0 / 0.98
+    c.position = tuple(float(x) for x in target + f * (eye - target))
+
+
+MOVES = {"orbit": lambda preset, frame: orbit_step(preset), "pan": pan_step, "zoom": zoom_step}
+
+
+def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget_ms: float = 33.0,
+              move: str = "orbit"):
     """(per-frame ms, the scales used, ms of the frame at rest, its RGB image, the preset as
-    it was then). The first frame is at full resolution (nothing is measured yet), as in the
-    editor, and is not timed."""
+    it was then). ``move``: orbit, pan or zoom (``MOVES``). The first frame is at full
+    resolution (nothing is measured yet), as in the editor, and is not timed."""
     preset = preset.copy()
     scaler = ResolutionScaler(budget_ms)
     out = renderer.offscreen_target(size)
@@ -56,8 +78,8 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
     times, scales = [], []
     renderer.navigating = True
     try:
-        for _ in range(frames):
-            orbit_step(preset)
+        for i in range(frames):
+            MOVES[move](preset, i)
             times.append(frame())
             scales.append(scaler.scale)
     finally:
@@ -71,9 +93,16 @@ def run_orbit(renderer: Renderer, preset: Preset, size, frames: int = 30, budget
     return times, scales, rest, read_rgb8(out), preset
 
 
-def summary(times, scales, rest) -> dict:
-    return {"ms_per_frame": round(statistics.median(times), 4), "scale": round(statistics.median(scales), 4),
-            "rest_ms": round(rest, 4)}
+def summary(times, scales, rest, budget_ms: float | None = None) -> dict:
+    """Medians of the moving frames (the first ten, while the scale settles, left out where
+    there are more than twenty), and the frame at rest."""
+    if len(times) > 20:
+        times, scales = times[10:], scales[10:]
+    out = {"ms_per_frame": round(statistics.median(times), 4), "scale": round(statistics.median(scales), 4),
+           "rest_ms": round(rest, 4)}
+    if budget_ms is not None:
+        out["budget_ms"] = budget_ms
+    return out
 
 
 def run_orbit_rows(ctx, scenes, size, frames: int = 20, budget_ms: float = 33.0) -> list[dict]:

@@ -61,6 +61,8 @@ def add_bench_parser(sub) -> None:
                    help="time only: skip the float64 reference behind the error fields (says so in the JSON)")
     b.add_argument("--frame-budget", type=float, default=33.0, metavar="MS",
                    help="--orbit: the frame budget in ms (default 33, the editor's)")
+    b.add_argument("--move", choices=("orbit", "pan", "zoom"), default="orbit",
+                   help="--orbit: how the camera moves each frame (default orbit)")
     b.add_argument("--passes-timing", action="store_true",
                    help="PRESET or --drag: where the time goes, pass by pass (ctx.finish() around each, in "
                         "frames of their own after the timed ones): passes_ms, medians")
@@ -250,10 +252,12 @@ def _bench_orbit(args) -> int:
     preset, r = _preset_and_renderer(args, "--orbit")
     try:
         _, drag, _, _ = bench.run_drag(r, preset, args.size, args.frames)
-        times, scales, rest, image, last = orbit.run_orbit(r, preset, args.size, args.frames, args.frame_budget)
+        times, scales, rest, image, last = orbit.run_orbit(r, preset, args.size, args.frames, args.frame_budget,
+                                                           args.move)
     except RenderError as e:
         raise CliError(f"{args.preset}: {e}") from None
-    result = orbit.summary(times, scales, rest)
+    result = orbit.summary(times, scales, rest, args.frame_budget)
+    result["move"] = args.move
     drag_ms = bench.median(drag)
     result.update({"drag_ms_per_frame": round(drag_ms, 4), "orbit_over_drag": round(result["ms_per_frame"] / drag_ms, 3),
                    "frames": args.frames, "size": list(args.size), "frame_budget_ms": args.frame_budget,

@@ -67,7 +67,7 @@ def floor_grid(half: float, n: int, y: float = 0.0, centre: tuple[float, float] 
     return Pieces(lo, hi, normal)
 
 
-def _encode(c: np.ndarray, encoding: str, exposure: float = 1.0) -> np.ndarray:
+def encode_output(c: np.ndarray, encoding: str, exposure: float = 1.0) -> np.ndarray:
     """The 8-bit output's encoding of radiance ``c`` (times ``exposure``, 2^exposure_ev)."""
     c = np.clip(c * exposure, 0.0, 1.0)
     if encoding != "srgb":
@@ -319,7 +319,7 @@ class Culler:
         order = np.argsort(up, axis=1, kind="stable")               # smallest bound first
         dropped = np.cumsum(np.take_along_axis(up, order, axis=1), axis=1)   # dropping the first k+1
         kept_low = np.maximum(low_all[:, None] - np.cumsum(np.take_along_axis(low, order, axis=1), axis=1), 0.0)
-        err = (_encode(kept_low + dropped, encoding, exposure) - _encode(kept_low, encoding, exposure)) * 255.0
+        err = (encode_output(kept_low + dropped, encoding, exposure) - encode_output(kept_low, encoding, exposure)) * 255.0
         ok = err <= budget
         n_drop = np.where(ok.all(axis=1), up.shape[1], np.argmin(ok, axis=1))   # first failing prefix
         rank = np.empty_like(order)
@@ -404,7 +404,7 @@ def keep_one(up: np.ndarray, kept_low: np.ndarray, encoding: str, budget: float,
     ``kept_low``, must be evaluated for its dropped bound to stay within ``budget`` steps:
     encode(kept_low + up) - encode(kept_low) > budget (never where ``up`` is 0), radiance
     times ``exposure`` before the encoding."""
-    err = (_encode(kept_low + up, encoding, exposure) - _encode(kept_low, encoding, exposure)) * 255.0
+    err = (encode_output(kept_low + up, encoding, exposure) - encode_output(kept_low, encoding, exposure)) * 255.0
     return (up > 0) & (err > budget)
 
 

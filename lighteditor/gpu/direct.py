@@ -16,16 +16,15 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from .culling import encode_output
+
 __all__ = ["DirectEncode"]
 
 
 def _encoded_background(bg, scale: float, encoding: str) -> tuple[float, float, float]:
     """The background as the encode pass writes it (clamped, then sRGB's curve)."""
-    from ..reference.encode import encode_srgb
-
-    c = np.clip(np.asarray(bg[:3], dtype=np.float32) * np.float32(scale), 0.0, 1.0)
-    c = encode_srgb(c.astype(np.float64)) if encoding == "srgb" else c
-    return tuple(float(x) for x in c)
+    c = np.asarray(bg[:3], dtype=np.float32) * np.float32(scale)
+    return tuple(float(x) for x in encode_output(c.astype(np.float64), encoding))
 
 
 class DirectEncode:

@@ -6,11 +6,16 @@ at scale 1, which is exactly ``render_image``."""
 from __future__ import annotations
 
 import math
+from collections import deque
+
+import numpy as np
 
 __all__ = ["MIN_SCALE", "ResolutionScaler", "scaled_size"]
 
 MIN_SCALE = 0.25
-STEP = 1.0 / 16.0        # scales are multiples of this: fewer target sizes to allocate
+STEP = 1.0 / 32.0        # scales are multiples of this: fewer target sizes to allocate
+WINDOW = 8               # frames the cost model is fitted to
+SPREAD = 1.5             # pixel counts this far apart separate the fixed cost from the per-pixel one
 
 
 def scaled_size(size: tuple[int, int], scale: float) -> tuple[int, int]:
@@ -18,17 +23,42 @@ def scaled_size(size: tuple[int, int], scale: float) -> tuple[int, int]:
 
 
 class ResolutionScaler:
-    """``choose`` the scale for the next moving frame; ``record`` each full frame's cost."""
+    """``choose`` the scale for the next moving frame; ``record`` each measured frame.
+
+    A frame's cost is modelled as ``fixed_ms + ms_per_pixel * pixels``: the fixed part
+    (the upscaling encode at full size, packing, culling, the finish) does not shrink with
+    the resolution, so a model of pixels alone overshoots small budgets (a 1.5x-the-drag
+    budget gave 2.1x). Both are fitted (least squares) to the last ``WINDOW`` frames when
+    their sizes differ enough (``SPREAD``), else the per-pixel part follows the last frame
+    with the fixed part kept; the scale is the one whose predicted cost meets the budget,
+    rounded to ``STEP``."""
 
     def __init__(self, budget_ms: float = 33.0) -> None:
         self.budget_ms = budget_ms
-        self.ms_per_pixel: float | None = None     # a running estimate from full frames
+        self.ms_per_pixel: float | None = None     # what a pixel adds
+        self.fixed_ms = 0.0                         # what a frame costs whatever its size
         self.scale = 1.0
+        self._frames: deque[tuple[int, float]] = deque(maxlen=WINDOW)
 
     def record(self, ms: float, size: tuple[int, int]) -> None:
-        """A full frame (not a relit one) of ``size`` pixels took ``ms``."""
-        per = ms / max(1, size[0] * size[1])
-        self.ms_per_pixel = per if self.ms_per_pixel is None else 0.5 * self.ms_per_pixel + 0.5 * per
+        """A frame (not a relit one) of ``size`` pixels took ``ms``."""
+        px = max(1, size[0] * size[1])
+        self._frames.append((px, ms))
+        pxs = np.array([f[0] for f in self._frames], dtype=np.float64)
+        mss = np.array([f[1] for f in self._frames], dtype=np.float64)
+        if len(pxs) >= 2 and pxs.max() >= SPREAD * pxs.min():
+            k, fixed = np.polyfit(pxs, mss, 1)
+            if k > 0:
+                self.fixed_ms = float(min(max(fixed, 0.0), 0.95 * mss.min()))
+                self.ms_per_pixel = float(max((mss - self.fixed_ms).mean() / pxs.mean(), 1e-12))
+                return
+        self.fixed_ms = min(self.fixed_ms, 0.95 * ms)
+        self.ms_per_pixel = max(ms - self.fixed_ms, 0.05 * ms) / px
+
+    def predict(self, size: tuple[int, int], scale: float = 1.0) -> float:
+        """The model's ms for a frame of ``size`` at ``scale``."""
+        w, h = scaled_size(size, scale)
+        return self.fixed_ms + (self.ms_per_pixel or 0.0) * w * h
 
     def choose(self, size: tuple[int, int]) -> float:
         """The scale for a frame of ``size`` while moving: 1 until a frame has been measured,
@@ -36,10 +66,11 @@ class ResolutionScaler:
         if self.ms_per_pixel is None or self.budget_ms <= 0:
             self.scale = 1.0
             return 1.0
-        full = self.ms_per_pixel * size[0] * size[1]
-        if full <= self.budget_ms:
+        if self.predict(size) <= self.budget_ms:
             self.scale = 1.0
             return 1.0
-        s = math.sqrt(self.budget_ms / full)
-        self.scale = min(1.0, max(MIN_SCALE, math.floor(s / STEP) * STEP))
+        room = self.budget_ms - self.fixed_ms
+        px = room / self.ms_per_pixel if room > 0 else 0.0
+        s = math.sqrt(max(px, 0.0) / max(1, size[0] * size[1]))
+        self.scale = min(1.0, max(MIN_SCALE, round(s / STEP) * STEP))
         return self.scale
