@@ -162,6 +162,7 @@ class Editor(FileActions, Input):
         self.native = NativeDialog() if native_dialogs_available() else None
         self.confirm = Confirm()
         self.show_help = False
+        self.show_timings = False      # View > Timings (editor/timings.py): the renderer's pass clock on
         self.quit_requested = False
         self.frame_ms: deque[float] = deque(maxlen=120)
         self.scene_draws = 0
@@ -280,6 +281,7 @@ class Editor(FileActions, Input):
         if W <= 0 or H <= 0:
             return
         vx, vy, w, h = self.gl_viewport()
+        self.renderer.clock.begin()              # (nothing unless View > Timings is open)
         preset = self.view_preset()
         key = self._view_key()
         idle = time.monotonic() - self._last_input
@@ -331,6 +333,8 @@ class Editor(FileActions, Input):
         imgui.render()
         screen.use()
         self.ui.render(imgui.get_draw_data())
+        self.renderer.clock.mark("ui")
+        self.renderer.clock.end()
         if self.state.title != self._last_title:
             self._last_title = self.state.title
             try:
@@ -340,6 +344,7 @@ class Editor(FileActions, Input):
 
     def _draw_ui(self) -> None:
         from .panel import draw_panel, draw_quality, draw_status
+        from .timings import draw_timings
 
         draw_menu(self)
         W, H = self.wnd.size
@@ -357,6 +362,8 @@ class Editor(FileActions, Input):
                                                              self.view_preset().camera)
         if self.show_help:
             draw_help(self)
+        if self.show_timings:
+            draw_timings(self)
         self.browser.draw()
         if self.native is not None:
             self.native.poll()

@@ -109,10 +109,14 @@ def draw_menu(editor) -> None:
             editor.frame_scene()
         if imgui.menu_item("Look through selected light", "L", editor.state.look_through is not None)[0]:
             editor.toggle_look_through()
+        if imgui.menu_item("Timings", "", editor.show_timings)[0]:
+            from .timings import set_timings
+
+            set_timings(editor, not editor.show_timings)
         if imgui.begin_menu("Navigation"):
             s = editor.state.settings
             s.adaptive = imgui.menu_item("Lower resolution while moving", "", s.adaptive)[1]
-            changed, ms = imgui.slider_float("frame budget (ms)", float(s.frame_budget_ms), 8.0, 200.0, "%.0f")
+            changed, ms = imgui.slider_float("frame budget (ms)", float(s.frame_budget_ms), 5.0, 200.0, "%.0f")
             if changed:
                 s.frame_budget_ms = float(ms)
             imgui.end_menu()

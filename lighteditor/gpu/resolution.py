@@ -12,8 +12,8 @@ import numpy as np
 
 __all__ = ["MIN_SCALE", "ResolutionScaler", "scaled_size"]
 
-MIN_SCALE = 0.25
-STEP = 1.0 / 32.0        # scales are multiples of this: fewer target sizes to allocate
+MIN_SCALE = 1.0 / 16.0     # (a 5 ms budget at 640x360 on llvmpipe needs about this)
+STEP = 1.0 / 128.0       # scales are multiples of this: fewer target sizes to allocate
 WINDOW = 8               # frames the cost model is fitted to
 SPREAD = 1.5             # pixel counts this far apart separate the fixed cost from the per-pixel one
 
