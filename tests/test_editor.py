@@ -503,3 +503,23 @@ def test_selected_light_is_primed_at_rest_so_its_drag_starts_with_a_relight(ed):
     ed.state.edit("move light", f"light{lamp}.position").lights[lamp].position = (2.5, 1.5, 1.0)
     frames(ed)
     assert stats.rebuilds == rebuilds and stats.relights >= 1
+
+
+def test_view_timings_shows_the_split_and_costs_nothing_closed(ed):
+    """View > Timings: the pass clock on while the window is open (frames measured, their
+    split adding up), off and emptied when it closes; the editor keeps drawing either way."""
+    from lighteditor.editor.timings import set_timings
+
+    clock = ed.renderer.clock
+    assert not clock.on and not clock.frames
+    set_timings(ed, True)
+    ed.state.preset.lights[1].intensity *= 1.01
+    ed.state.changed_view()
+    frames(ed, 4)
+    assert len(clock.frames) >= 4 and clock.on
+    last = clock.frames[-1]
+    assert "ui" in last and abs(sum(v for k, v in last.items() if k != "total") - last["total"]) < 1e-9
+    assert any("phong" in f for f in clock.frames)       # the frame that drew the scene
+    set_timings(ed, False)
+    frames(ed, 2)
+    assert not clock.on and not clock.frames

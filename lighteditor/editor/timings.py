@@ -50,7 +50,7 @@ def draw_timings(editor) -> None:
                 implot.setup_axes("frame", "ms")
                 implot.setup_axes_limits(-1.0, float(len(frames)), 0.0, float(max(values.sum(axis=0).max(), 1.0)) * 1.1,
                                          imgui.Cond_.always)
-                implot.plot_bar_groups(names, values, 0.9, 0.0,
+                implot.plot_bar_groups(names, np.ascontiguousarray(values.ravel()), 0.9, 0.0,
                                        implot.Spec(flags=implot.BarGroupsFlags_.stacked))
                 implot.end_plot()
     imgui.end()
