@@ -17,7 +17,8 @@ def test_small_suite_writes_table_and_plots(tmp_path, capsys):
     assert "llvmpipe" in text or "GL:" in text
     orbit = text.split("## Orbiting the camera", 1)[1].split("##", 1)[0]
     rows = [line for line in orbit.splitlines() if line.startswith("| ") and "scene" not in line]
-    assert len(rows) == 2 and all(line.endswith("| 1 |") or line.endswith("| 0 |") for line in rows)
+    assert len(rows) == 2 * 3 and all(line.endswith("| 1 |") or line.endswith("| 0 |") for line in rows)
+    assert [line.split("|")[2].strip() for line in rows[:3]] == ["10", "33", "100"]      # three budgets a scene
     for png in ("error_vs_time.png", "scaling.png"):
         assert (tmp_path / png).stat().st_size > 1000
     assert "[" in out.err and "done" in out.err            # the progress bar

@@ -105,9 +105,12 @@ def summary(times, scales, rest, budget_ms: float | None = None) -> dict:
     return out
 
 
-def run_orbit_rows(ctx, scenes, size, frames: int = 20, budget_ms: float = 33.0) -> list[dict]:
-    """The suite's orbit rows: per scene with a light to drag, the culled renderer orbits at
-    the resolution that holds ``budget_ms`` and drags one light in the same run; the
+SUITE_BUDGETS = (10.0, 33.0, 100.0)     # the suite's orbit rows: ms
+
+
+def run_orbit_rows(ctx, scenes, size, frames: int = 20, budgets=SUITE_BUDGETS) -> list[dict]:
+    """The suite's orbit rows: per scene with a light to drag, the culled renderer drags
+    one light, then orbits at the resolution that holds each of ``budgets`` (ms); the
     at-rest frame's error against the reference."""
     from . import drag_light_index, error_stats, median, run_drag
 
@@ -119,18 +122,23 @@ def run_orbit_rows(ctx, scenes, size, frames: int = 20, budget_ms: float = 33.0)
             continue
         r = Renderer(ctx, "culled")
         _, drag, _, _ = run_drag(r, preset, size, frames)
-        times, scales, rest, image, last = run_orbit(r, preset, size, frames, budget_ms)
-        row = summary(times, scales, rest)
-        row.update({"scene": preset.name, "drag_ms": median(drag), "error": error_stats(image, last)})
-        rows.append(row)
+        for budget in budgets:
+            times, scales, rest, image, last = run_orbit(r, preset, size, frames, budget)
+            row = summary(times, scales, rest, budget)
+            row.update({"scene": preset.name, "drag_ms": median(drag), "error": error_stats(image, last)})
+            rows.append(row)
     return rows
 
 
-def orbit_table(rows: list[dict], budget_ms: float) -> str:
-    lines = ["| scene | orbit ms (median) | resolution scale | at rest ms | drag ms | orbit / drag | "
-             "at-rest max error (steps) |", "|---|---:|---:|---:|---:|---:|---:|"]
+def orbit_table(rows: list[dict]) -> str:
+    lines = ["| scene | budget_ms | ms_per_frame (median) | scale | within 10 % (or full size under it) | "
+             "at rest ms | drag ms | at-rest max error (steps) |", "|---|---:|---:|---:|---|---:|---:|---:|"]
     for r in rows:
-        lines.append(f"| {r['scene']} | {r['ms_per_frame']:.1f} | {r['scale']:.2f} | {r['rest_ms']:.1f} | "
-                     f"{r['drag_ms']:.1f} | {r['ms_per_frame'] / r['drag_ms']:.2f}x | {r['error'].max_steps} |")
-    return "\n".join(lines + ["", f"Frame budget {budget_ms:g} ms: the orbit draws at the scale that holds it "
-                              "(1.00: full resolution), upscaled; at rest full resolution, one sample."])
+        held = (abs(r["ms_per_frame"] - r["budget_ms"]) <= 0.1 * r["budget_ms"]
+                or (r["scale"] >= 1.0 and r["ms_per_frame"] <= r["budget_ms"]))
+        lines.append(f"| {r['scene']} | {r['budget_ms']:g} | {r['ms_per_frame']:.1f} | {r['scale']:.3f} | "
+                     f"{'yes' if held else 'no'} | {r['rest_ms']:.1f} | {r['drag_ms']:.1f} | "
+                     f"{r['error'].max_steps} |")
+    return "\n".join(lines + ["", "The orbit draws at the scale that holds the budget (1: full resolution), "
+                              "upscaled; the medians leave out the first ten frames where there are more "
+                              "than twenty (the scale settling); at rest full resolution, one sample."])

@@ -49,7 +49,7 @@ def suite_scenes(quick: bool = False) -> list[Preset]:
     from ..io.preset_files import load
     from ..io.resources import shipped_presets
 
-    scenes = [few_lights(1), few_lights(4),
+    scenes = [few_lights(1), few_lights(3), few_lights(4),
               generated_scene(100, (7, 13, 20), name="100 short-range (Ogre 7-20), dark"),
               generated_scene(100, (7, 13, 20), ambient=0.2, seed=2, name="100 short-range, bright ambient"),
               generated_scene(64, (100, 160, 200), seed=3, name="64 long-range (Ogre 100-200)"),

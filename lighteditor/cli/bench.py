@@ -201,10 +201,9 @@ def _bench_suite(args) -> int:
         md += ["![error against time](error_vs_time.png)", ""]
         from ..bench import orbit
 
-        orbits = orbit.run_orbit_rows(ctx, bench.suite_scenes(args.quick), args.size, max(args.frames, 10),
-                                      args.frame_budget)
-        md += ["## Orbiting the camera (culled, adaptive resolution) beside dragging one light", "",
-               orbit.orbit_table(orbits, args.frame_budget), ""]
+        orbits = orbit.run_orbit_rows(ctx, bench.suite_scenes(args.quick), args.size, max(args.frames, 30))
+        md += ["## Orbiting the camera (culled, adaptive resolution) at three budgets, beside dragging one light",
+               "", orbit.orbit_table(orbits), ""]
         cost = bench.run_upload_cost(ctx, n=12 if args.quick else 100)
         md += ["## CPU cost of getting the lights to the GPU after an edit", "",
                f"{12 if args.quick else 100} lights, median of 50: seed design (every field by name) "
