@@ -173,3 +173,30 @@ def test_the_scaler_holds_any_budget_with_a_fixed_cost(budget, fixed, full):
         assert max(scales) == MIN_SCALE                   # as small as it goes
     else:
         assert abs(med - budget) <= 0.1 * budget, (med, scales)
+
+
+def test_a_relit_frame_encodes_only_its_change_into_the_offscreen_target(gl_ctx):
+    """Dragging a short-range light: the offscreen target is encoded again only where the
+    relit light changed the image, and holds what a whole encode would, bit for bit."""
+    r = Renderer(gl_ctx)
+    p = generated_scene(60, area=40.0, ambient=0.2)
+    k = bench.drag_light_index(p)
+    start = p.lights[k].position
+    out = r.offscreen_target(SIZE)
+    rects = []
+    real = r._passes.encode
+    r._passes.encode = lambda *a, **kw: (rects.append(a[6] if len(a) > 6 else None), real(*a, **kw))[1]
+    for i in range(1, 8):
+        bench.drag_step(p, k, i, start)
+        r.draw_edit(p, SIZE, {k})
+        r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
+    partial = [x for x in rects if x is not None]
+    assert len(partial) >= 4 and all(w * h < SIZE[0] * SIZE[1] for _, _, w, h in partial)
+    held = read_rgb8(out)
+    r._direct.encoded(None, -1)                       # forget: the whole image encoded again
+    r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
+    assert rects[-1] is None and np.array_equal(read_rgb8(out), held)
+    r.draw_edit(p, SIZE, set())                       # nothing changed: nothing encoded
+    n = len(rects)
+    r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
+    assert len(rects) == n and np.array_equal(read_rgb8(out), held)

@@ -34,6 +34,7 @@ class DirectEncode:
         self.ctx = ctx
         self._target = None          # (radiance texture, RGBA8 texture, both-attachment fbo, RGBA8-only fbo)
         self.holds = None            # (radiance texture, frame number, scale, encoding) it was made for
+        self._last = None            # (key, serial) of the last encode (change_since)
 
     def mode(self, encoding: str) -> int:
         return 2 if encoding == "srgb" else 1
@@ -74,3 +75,18 @@ class DirectEncode:
             return False
         self.ctx.copy_framebuffer(fbo, self._target[3])
         return True
+
+    # ---- what a target the renderer owns holds: a relit frame re-encodes its change alone ----
+    def change_since(self, key, serial: int, change, owned: bool):
+        """What of the target in ``key`` (fbo, image, (scale, encoding, viewport, clipping))
+        must be encoded for the image shown now (draw ``serial``, which changed ``change``
+        of it): () nothing, (x, y, w, h), or None (all). Only a target nothing else draws
+        into (the offscreen one) keeps what was encoded there."""
+        last = self._last
+        if (owned and last is not None and change is not None and last[1] == serial - 1
+                and last[0][0] is key[0] and last[0][1] is key[1] and last[0][2] == key[2]):
+            return change
+        return None
+
+    def encoded(self, key, serial: int) -> None:
+        self._last = (key, serial)

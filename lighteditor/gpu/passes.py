@@ -70,12 +70,19 @@ class FullScreenPasses:
             self._accum = (tex, self.ctx.framebuffer(color_attachments=[tex]))
         return self._accum
 
+    @property
+    def owned_target(self) -> moderngl.Framebuffer | None:
+        """The offscreen target (only this module draws into it)."""
+        return self._out
+
     def encode(self, tex: moderngl.Texture, scale: float, fbo: moderngl.Framebuffer, encoding: str,
-               viewport: tuple[int, int, int, int] | None = None, clipping: bool = False) -> None:
+               viewport: tuple[int, int, int, int] | None = None, clipping: bool = False,
+               rect: tuple[int, int, int, int] | None = None) -> None:
         """``tex`` times ``scale`` (the exposure's 2^EV over the passes summed), clamped and
         encoded, into ``fbo`` (whole, or the viewport); a ``tex`` smaller than the viewport
         (reduced resolution) is upscaled bilinearly. ``clipping`` marks the pixels whose
-        8-bit value clips in magenta and black stripes."""
+        8-bit value clips in magenta and black stripes. ``rect``: only that part of the image
+        (the rest of ``fbo`` holds its encoding already)."""
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp
@@ -90,7 +97,12 @@ class FullScreenPasses:
         prog["u_radiance"].value = 0
         if "u_offset" in prog:
             prog["u_offset"].value = (vp[0], vp[1])
-        vao.render(moderngl.TRIANGLES, vertices=3)
+        if rect is not None:                      # only there (x, y, w, h of the image)
+            self.ctx.scissor = (vp[0] + rect[0], vp[1] + rect[1], rect[2], rect[3])
+        try:
+            vao.render(moderngl.TRIANGLES, vertices=3)
+        finally:
+            self.ctx.scissor = None
         if upscale:
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
 

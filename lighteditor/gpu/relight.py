@@ -207,7 +207,7 @@ class Relighter:
             return self._full(preset, size)
         if not added and not removed:
             r.stats.unchanged += 1
-            return self._show()
+            return self._show(())
         if sum(added.values()) > 1:
             return self._full(preset, size)
         new = None
@@ -224,7 +224,7 @@ class Relighter:
                 self._rect = None
             self._active = new
             self._relight(preset, size)
-            return self._show()
+            return self._show(self.last_rect or ())
         if new is None:                                          # a light of B went: B again
             return self._full(preset, size)
         self._split(preset, size, new)                          # another light edited
@@ -247,10 +247,11 @@ class Relighter:
             self._split(preset, size, (key, light))
             return True
         finally:
-            r._shown, r._shown_scale = shown
+            r.show(*shown)                           # (C drawn again: anywhere changed, if only by a hair)
 
-    def _show(self) -> moderngl.Texture:
-        self.r._shown, self.r._shown_scale = self.shown, 1.0
+    def _show(self, change=None) -> moderngl.Texture:
+        """C shown; ``change``: where it changed since the last frame (Renderer.show)."""
+        self.r.show(self.shown, 1.0, change)
         return self.shown
 
     def _full(self, preset, size) -> moderngl.Texture:

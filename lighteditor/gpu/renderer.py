@@ -86,6 +86,7 @@ class Renderer:
         self._direct = DirectEncode(ctx)   # a single-sample frame's 8 bits from its own pass
         self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or a sum of passes
         self._shown_scale = 1.0                        # ... times this (1 / the passes summed)
+        self._serial, self._change = 0, None           # draws shown so far; where the last one changed it
         self._accumulated = 0
         self._uploads = LightUploads(ctx)
         self._scenes: dict[str, SceneParts] = {}
@@ -217,7 +218,7 @@ class Renderer:
         # moderngl-window's VAOs make their vertex arrays in its active context: ours
         self._activate()
         if self.strategy == "seed":
-            self._shown, self._shown_scale = self._seed_renderer().draw(preset, size), 1.0
+            self.show(self._seed_renderer().draw(preset, size))
             return self._shown
         self._aspect = size[0] / size[1]
         packed = self._update(preset)
@@ -322,7 +323,7 @@ class Renderer:
         ctx.cull_face = "back"
         ctx.depth_func = "<"
         self.stats.frames += 1
-        self._shown, self._shown_scale = tex, 1.0
+        self.show(tex)
         if encode_out:
             self._direct.made(tex, self.stats.frames, out_scale, preset.encoding)
         self.clock.mark("phong")
@@ -358,7 +359,7 @@ class Renderer:
         The editor's progressive anti-aliasing adds one pass a frame this way."""
         acc_tex = self._passes.accumulate(tex, clear, clamp_max)
         self._accumulated = 1 if clear else self._accumulated + 1
-        self._shown, self._shown_scale = acc_tex, 1.0 / self._accumulated
+        self.show(acc_tex, 1.0 / self._accumulated)
         self.clock.mark("aa")
         return acc_tex
 
@@ -390,9 +391,21 @@ class Renderer:
         into ``fbo`` (whole, or the given viewport); ``clipping`` marks what clips."""
         tex = self._shown if self._shown is not None else self._radiance[0]
         scale = self._shown_scale * 2.0 ** exposure_ev
-        if not self._direct.serve(tex, self.stats.frames, scale, encoding, fbo, viewport, self.clipping):
+        key = (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping))
+        rect = self._direct.change_since(key, self._serial, self._change, fbo is self._passes.owned_target)
+        if rect is None and not self._direct.serve(tex, self.stats.frames, scale, encoding, fbo, viewport,
+                                                   self.clipping):
             self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping)
+        elif rect:                                 # only where the last frame changed (a relit light)
+            self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, rect)
+        self._direct.encoded(key, self._serial)
         self.clock.mark("encode")
+
+    def show(self, tex: moderngl.Texture, scale: float = 1.0, change=None) -> None:
+        """``tex`` (times ``scale``) is the image encode_to encodes now; ``change``: where it
+        differs from the image shown before (None: anywhere; (): nowhere; (x, y, w, h))."""
+        self._shown, self._shown_scale, self._change = tex, scale, change
+        self._serial += 1
 
     # ---- offscreen ------------------------------------------------------------
     def render_frame(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Framebuffer:
