@@ -16,7 +16,7 @@ from ..gpu.resolution import ResolutionScaler, scaled_size
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
-from .input import WHEEL_PAUSE, Input, keep_escape
+from .input import WHEEL_PAUSE, Input, keep_escape, window_keys
 from .menus import SHORTCUTS, draw_help, draw_menu
 from .progressive import ProgressiveAA
 from .recovery import Recovery
@@ -108,24 +108,6 @@ def create_app(preset_path: str | None = None, window: str = "pyglet", size=None
         args += ["--backend", "egl"]
     config = mglw.create_window_config_instance(EditorWindow, args=args)
     return config.editor
-
-
-_KEY_NAMES = ([chr(c) for c in range(ord("A"), ord("Z") + 1)] + [f"F{i}" for i in range(1, 13)]
-              + ["TAB", "LEFT", "RIGHT", "UP", "DOWN", "PAGE_UP", "PAGE_DOWN", "HOME", "END",
-                 "DELETE", "SPACE", "BACKSPACE", "ENTER", "ESCAPE"])
-
-
-def window_keys(wnd):
-    """The window's key constants; the headless window leaves them all "undefined", so
-    there (and only there) each key is named by itself, for injected events in tests."""
-    keys = wnd.keys
-    values = [getattr(keys, n, None) for n in _KEY_NAMES]
-    if len(set(values)) == len(values):
-        return keys
-    from types import SimpleNamespace
-
-    return SimpleNamespace(ACTION_PRESS=keys.ACTION_PRESS, ACTION_RELEASE=keys.ACTION_RELEASE,
-                           **{n: n for n in _KEY_NAMES})
 
 
 class Editor(FileActions, Input):

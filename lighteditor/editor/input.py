@@ -9,7 +9,7 @@ import time
 from .tools import TOOL_KEYS
 from .viewport import click
 
-__all__ = ["Input", "WHEEL_PAUSE"]
+__all__ = ["WHEEL_PAUSE", "Input", "window_keys"]
 
 WHEEL_PAUSE = 0.5      # seconds of wall time between wheel events that end a zoom gesture
 
@@ -182,3 +182,21 @@ def keep_escape(wnd) -> None:
         return None
 
     inner.push_handlers(on_key_press=on_key_press)
+
+
+_KEY_NAMES = ([chr(c) for c in range(ord("A"), ord("Z") + 1)] + [f"F{i}" for i in range(1, 13)]
+              + ["TAB", "LEFT", "RIGHT", "UP", "DOWN", "PAGE_UP", "PAGE_DOWN", "HOME", "END",
+                 "DELETE", "SPACE", "BACKSPACE", "ENTER", "ESCAPE"])
+
+
+def window_keys(wnd):
+    """The window's key constants; the headless window leaves them all "undefined", so
+    there (and only there) each key is named by itself, for injected events in tests."""
+    keys = wnd.keys
+    values = [getattr(keys, n, None) for n in _KEY_NAMES]
+    if len(set(values)) == len(values):
+        return keys
+    from types import SimpleNamespace
+
+    return SimpleNamespace(ACTION_PRESS=keys.ACTION_PRESS, ACTION_RELEASE=keys.ACTION_RELEASE,
+                           **{n: n for n in _KEY_NAMES})
