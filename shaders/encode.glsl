@@ -10,7 +10,7 @@
 
 #elif defined FRAGMENT_SHADER
 #include "include/encode_srgb.glsl"
-// Compiled per (UPSCALE, CLIPPING, SRGB) (gpu/passes.py): llvmpipe evaluates both sides of
+// Compiled per (UPSCALE, CLIPPING, SRGB, PASSTHROUGH) (gpu/passes.py): llvmpipe evaluates both sides of
 // a select, so one program each reads the image once and does only its own work.
 uniform sampler2D u_radiance;
 uniform ivec2 u_offset;    // window pixel of the viewport's lower-left corner
@@ -21,6 +21,12 @@ out vec4 f_color;
 void main() {
 #if UPSCALE
     vec3 r = texture(u_radiance, (gl_FragCoord.xy - vec2(u_offset)) / u_upscale).rgb;
+#if PASSTHROUGH
+    // an 8-bit image the Phong pass encoded itself (gpu/direct.py), only enlarged: a moving
+    // view's frame, filtered in its encoded values (at rest the exact image is drawn)
+    f_color = vec4(r, 1.0);
+    return;
+#endif
 #else
     vec3 r = texelFetch(u_radiance, ivec2(gl_FragCoord.xy) - u_offset, 0).rgb;
 #endif

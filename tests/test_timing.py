@@ -200,3 +200,26 @@ def test_a_relit_frame_encodes_only_its_change_into_the_offscreen_target(gl_ctx)
     n = len(rects)
     r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
     assert len(rects) == n and np.array_equal(read_rgb8(out), held)
+
+
+def test_a_moving_frame_is_enlarged_from_its_own_8_bits(gl_ctx):
+    """Navigating at reduced resolution: the small frame's own 8 bits are filtered up into
+    the full-size target (no float encode pass), close to what the encode pass's upscale
+    gives (filtered in encoded values rather than linear ones: a moving view only)."""
+    r = Renderer(gl_ctx)
+    p = generated_scene(40, area=30.0)
+    full, small = (160, 96), (80, 48)
+    out = r.offscreen_target(full)
+    r.navigating = True
+    passes = []
+    real = r._passes.encode
+    r._passes.encode = lambda *a, **k: (passes.append(1), real(*a, **k))[1]
+    r.draw_edit(p, small, changed=set())
+    r.encode_to(out, p.encoding, (0, 0, *full), p.exposure_ev)
+    enlarged = read_rgb8(out)
+    assert passes == []
+    r._direct.holds = None
+    r.encode_to(out, p.encoding, (0, 0, *full), p.exposure_ev)
+    assert passes == [1]
+    diff = np.abs(enlarged.astype(int) - read_rgb8(out).astype(int))
+    assert diff.mean() < 1.0 and diff.max() <= 24

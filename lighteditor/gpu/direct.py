@@ -66,12 +66,17 @@ class DirectEncode:
         self.holds = (tex, frame, scale, encoding)
 
     def serve(self, shown, frame: int, scale: float, encoding: str, fbo: moderngl.Framebuffer,
-              viewport, clipping: bool) -> bool:
-        """Copy the 8 bits into ``fbo`` where they are what an encode pass would write now."""
+              viewport, clipping: bool, passes) -> bool:
+        """Copy the 8 bits into ``fbo`` where they are what an encode pass would write now;
+        enlarge them into a larger viewport (a moving view at reduced resolution)."""
         h = self.holds
-        if (h is None or h[0] is not shown or h[1] != frame or h[2] != scale or h[3] != encoding or clipping
-                or tuple(fbo.size) != tuple(shown.size)
-                or (viewport is not None and tuple(viewport) != (0, 0, *shown.size))):
+        if h is None or h[0] is not shown or h[1] != frame or h[2] != scale or h[3] != encoding or clipping:
+            return False
+        vp = tuple(viewport) if viewport is not None else (0, 0, *shown.size)
+        if vp[2:] != tuple(shown.size):
+            passes.enlarge(self._target[1], fbo, vp)
+            return True
+        if tuple(fbo.size) != tuple(shown.size) or vp[:2] != (0, 0):
             return False
         self.ctx.copy_framebuffer(fbo, self._target[3])
         return True

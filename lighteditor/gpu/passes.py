@@ -106,12 +106,29 @@ class FullScreenPasses:
         if upscale:
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
 
-    def _encoder(self, upscale: int, clipping: int, srgb: int):
-        key = (upscale, clipping, srgb)
+    def _encoder(self, upscale: int, clipping: int, srgb: int, passthrough: int = 0):
+        key = (upscale, clipping, srgb, passthrough)
         if key not in self._encoders:
-            prog = make_program(self.ctx, "encode.glsl", {"UPSCALE": upscale, "CLIPPING": clipping, "SRGB": srgb})
+            prog = make_program(self.ctx, "encode.glsl", {"UPSCALE": upscale, "CLIPPING": clipping, "SRGB": srgb,
+                                                          "PASSTHROUGH": passthrough})
             self._encoders[key] = (prog, self.ctx.vertex_array(prog, []))
         return self._encoders[key]
+
+    def enlarge(self, tex8: moderngl.Texture, fbo: moderngl.Framebuffer, viewport) -> None:
+        """An 8-bit image (already encoded) filtered up into ``viewport`` of ``fbo``: a moving
+        view's frame at reduced resolution, at the cost of a read of 8 bits, not 32-bit floats."""
+        fbo.use()
+        fbo.viewport = viewport
+        self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        prog, vao = self._encoder(1, 0, 0, 1)
+        tex8.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        tex8.use(0)
+        prog["u_radiance"].value = 0
+        prog["u_upscale"].value = (float(viewport[2]), float(viewport[3]))
+        if "u_offset" in prog:
+            prog["u_offset"].value = (viewport[0], viewport[1])
+        vao.render(moderngl.TRIANGLES, vertices=3)
+        tex8.filter = (moderngl.NEAREST, moderngl.NEAREST)
 
     def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         """The RGBA8 target images are encoded into before they are read back."""

@@ -394,7 +394,7 @@ class Renderer:
         key = (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping))
         rect = self._direct.change_since(key, self._serial, self._change, fbo is self._passes.owned_target)
         if rect is None and not self._direct.serve(tex, self.stats.frames, scale, encoding, fbo, viewport,
-                                                   self.clipping):
+                                                   self.clipping, self._passes):
             self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping)
         elif rect:                                 # only where the last frame changed (a relit light)
             self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, rect)
