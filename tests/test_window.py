@@ -58,6 +58,18 @@ def start(display, tmp_path, *args):
     return proc, wid, env
 
 
+def window_title(env, wid, expected: str, seconds: float = 30.0) -> str:
+    """The window's title once it reads ``expected`` (the editor sets it after its first
+    frame, which on a loaded machine may come after ``start`` returns), or the last one read."""
+    deadline = time.monotonic() + seconds
+    while True:
+        title = subprocess.run(["xdotool", "getwindowname", str(wid)], env=env, capture_output=True,
+                               text=True, check=False).stdout.strip()
+        if title == expected or time.monotonic() > deadline:
+            return title
+        time.sleep(0.3)
+
+
 def press(env, wid, combo):
     """Focus the window and type a key combination through XTEST, as a user would."""
     r = subprocess.run(["xdotool", "windowfocus", "--sync", str(wid)], env=env, timeout=10,
@@ -149,9 +161,7 @@ def test_window_close_button_and_unsaved_question(display, tmp_path):
             subprocess.run(["xdotool", "mousemove", str(900 - 12 * i), "500"], env=env, check=True)
             time.sleep(0.05)
         subprocess.run(["xdotool", "mouseup", "1"], env=env, check=True)
-        time.sleep(1.0)
-        title = subprocess.run(["xdotool", "getwindowname", str(wid)], env=env, capture_output=True,
-                               text=True).stdout.strip()
+        title = window_title(env, wid, "* scene.json - lighteditor")
         assert title == "* scene.json - lighteditor"        # the unsaved marker
         send_wm_delete(display, wid)
         time.sleep(2.0)
@@ -255,8 +265,7 @@ def test_a_gltf_scene_opens_through_its_own_camera(display, tmp_path):
     f.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
     proc, wid, env = start(display, tmp_path, str(f))
     try:
-        title = subprocess.run(["xdotool", "getwindowname", str(wid)], env=env, capture_output=True,
-                               text=True, check=False).stdout.strip()
+        title = window_title(env, wid, "* untitled - lighteditor")
         assert title == "* untitled - lighteditor"           # a new, unsaved preset of the scene
         img = grab(env, tmp_path / "scene.png")
         view = img[120:780, 420:1380].astype(int)
