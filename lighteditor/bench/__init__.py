@@ -262,7 +262,7 @@ def plot_suite(rows: list[Row], path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(9, 5.5), dpi=110)
+    fig, ax = plt.subplots(figsize=(9, 9), dpi=110)
     markers = {"seed": "s", "exact": "o", "culled": "^", "windowed": "x"}
     scenes = [s for s in dict.fromkeys(r.scene for r in rows)]
     for k, scene in enumerate(scenes):
@@ -279,13 +279,15 @@ def plot_suite(rows: list[Row], path) -> None:
         ax.plot([], [], m, color="grey", label=s)
     ax.set_xscale("log")
     ax.set_yscale("symlog", linthresh=1)
+    ax.set_ylim(bottom=-0.3)                     # (errors are never negative)
     ax.axhline(1.0, color="k", lw=0.6, ls=":")
     ax.set_xlabel("ms per edit frame (median, log scale)")
     ax.set_ylabel("max error against the float64 reference (8-bit steps)")
     ax.set_title("Run time against error (culled: budgets 0.9, 2, 4, 8 steps)")
-    ax.legend(fontsize=7, loc="upper right")
+    # below the axes, in columns: thirty scenes inside them hid the points
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, frameon=False)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
 
 
