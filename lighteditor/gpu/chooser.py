@@ -45,7 +45,6 @@ class PathChooser:
         self.costs: dict[str, deque] = {"relight": deque(maxlen=KEEP), "full": deque(maxlen=KEEP)}
         self.context = None
         self.frames = 0
-        self.last: str | None = None
         self.force: str | None = None      # "relight" or "full": that path always (bench --path, tests)
 
     def reset(self, context) -> None:
@@ -63,14 +62,12 @@ class PathChooser:
         """The path for this edit frame."""
         self.frames += 1
         if self.force is not None:
-            self.last = self.force
             return self.force
         relight, full = self.median("relight"), self.median("full")
         path = choose(relight, full)
         if (relight is not None and full is not None and self.frames % EXPLORE == 0
                 and min(relight, full) > CLOSE * max(relight, full)):
             path = "full" if path == "relight" else "relight"          # close: try the other now and then
-        self.last = path
         return path
 
     def record(self, path: str, seconds: float) -> None:

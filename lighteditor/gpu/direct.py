@@ -33,7 +33,7 @@ class DirectEncode:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._target = None          # (radiance texture, RGBA8 texture, both-attachment fbo, RGBA8-only fbo)
-        self.holds = None            # (radiance texture, frame number, scale, encoding) it was made for
+        self.holds = None            # (radiance texture, Renderer.show serial, scale, encoding) it was made for
         self._last = None            # (key, serial) of the last encode (change_since)
 
     def mode(self, encoding: str) -> int:
@@ -62,15 +62,15 @@ class DirectEncode:
         self.holds = None
         return cur[2]
 
-    def made(self, tex: moderngl.Texture, frame: int, scale: float, encoding: str) -> None:
-        self.holds = (tex, frame, scale, encoding)
+    def made(self, tex: moderngl.Texture, serial: int, scale: float, encoding: str) -> None:
+        self.holds = (tex, serial, scale, encoding)
 
-    def serve(self, shown, frame: int, scale: float, encoding: str, fbo: moderngl.Framebuffer,
+    def serve(self, shown, serial: int, scale: float, encoding: str, fbo: moderngl.Framebuffer,
               viewport, clipping: bool, passes) -> bool:
         """Copy the 8 bits into ``fbo`` where they are what an encode pass would write now;
         enlarge them into a larger viewport (a moving view at reduced resolution)."""
         h = self.holds
-        if h is None or h[0] is not shown or h[1] != frame or h[2] != scale or h[3] != encoding or clipping:
+        if h is None or h[0] is not shown or h[1] != serial or h[2] != scale or h[3] != encoding or clipping:
             return False
         vp = tuple(viewport) if viewport is not None else (0, 0, *shown.size)
         if vp[2:] != tuple(shown.size):

@@ -325,7 +325,7 @@ class Renderer:
         self.stats.frames += 1
         self.show(tex)
         if encode_out:
-            self._direct.made(tex, self.stats.frames, out_scale, preset.encoding)
+            self._direct.made(tex, self._serial, out_scale, preset.encoding)
         self.clock.mark("phong")
         return tex
 
@@ -393,7 +393,7 @@ class Renderer:
         scale = self._shown_scale * 2.0 ** exposure_ev
         key = (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping))
         rect = self._direct.change_since(key, self._serial, self._change, fbo is self._passes.owned_target)
-        if rect is None and not self._direct.serve(tex, self.stats.frames, scale, encoding, fbo, viewport,
+        if rect is None and not self._direct.serve(tex, self._serial, scale, encoding, fbo, viewport,
                                                    self.clipping, self._passes):
             self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping)
         elif rect:                                 # only where the last frame changed (a relit light)

@@ -303,8 +303,8 @@ def scan(data: bytes) -> ObjRecords | None:
 
 
 # a face's corner formats: (values per corner, the separators inside a corner as gaps
-# between its values' words, each a run of slashes of that length, slashes per corner)
-_FORMATS = {"v": (1, (), 0), "v/vt": (2, (1,), 1), "v//vn": (2, (2,), 2), "v/vt/vn": (3, (1, 1), 2)}
+# between its values' words, each a run of slashes of that length)
+_FORMATS = {"v": (1, ()), "v/vt": (2, (1,)), "v//vn": (2, (2,)), "v/vt/vn": (3, (1, 1))}
 
 
 def _faces(text: _Text, is_f: np.ndarray):
@@ -322,7 +322,7 @@ def _faces(text: _Text, is_f: np.ndarray):
             else "v/vt/vn" if n_slash * 3 == n * 2 else None)
     if kind is None:
         return None
-    width, gaps, _ = _FORMATS[kind]
+    width, gaps = _FORMATS[kind]
     count = np.diff(np.searchsorted(st, np.concatenate([at, [spans[-1][1]]])))
     if (count % width).any():
         return None
