@@ -126,10 +126,11 @@ def test_the_decimal_parser_declines_what_is_not_a_plain_decimal():
 
 def test_fixed_decimals_vertex_colours_and_long_numbers_are_read_alike():
     """The forms of the big files (%f numbers, ``v x y z r g b`` as photogrammetry writes,
-    17-digit numbers that need numpy's parser) are taken by the fast scan, alike."""
+    17-digit numbers and exponents that need numpy's parser) are taken by the fast scan, alike."""
     rng = np.random.default_rng(7)
     p = rng.normal(size=(30, 3))
-    for vline in ("v %.6f %.6f %.6f", "v %.6f %.6f %.6f 0.5 0.25 1.0", "v %.17g %.17g %.17g"):
+    for vline in ("v %.6f %.6f %.6f", "v %.6f %.6f %.6f 0.5 0.25 1.0", "v %.17g %.17g %.17g",
+                  "v %g %.5e %.3E"):                         # exponents (chair_model.obj in ../shared/models)
         lines = [vline % tuple(x) for x in p] + ["vn 0 1 0", "vt .5 .5"]
         lines += [f"f {i}/1/1 {i + 1}/1/1 {i + 2}/1/1" for i in range(1, 28)] + ["f -1/-1/-1 -2/1/1 -3/1/-1"]
         assert _same(("\n".join(lines) + "\n").encode()), vline

@@ -24,10 +24,11 @@ _WS = np.zeros(256, bool)
 _WS[[9, 10, 11, 12, 13, 32]] = True
 # the text the numbers are read from: digits, '.', '-', space, tab, CR, LF as they are,
 # '/' a separator of its own (31), the letters of the heads (v, t, n, f) 2 (a separator
-# too: that they stand at the lines' starts alone is counted), every other byte 1 (a
-# line holding one is not taken)
+# too: that they stand at the lines' starts alone is counted), an exponent's 'e', 'E' and
+# '+' as they are (numbers the decimal reader leaves to numpy's parser), every other byte 1
+# (a line holding one is not taken)
 _TABLE = bytearray([1] * 256)
-for _c in b"0123456789.- \t\r\n":
+for _c in b"0123456789.-eE+ \t\r\n":
     _TABLE[_c] = _c
 _TABLE[47] = 31
 for _c in b"vtnf":
@@ -115,6 +116,11 @@ _BLANKS = bytes(32 if c in (2, 31) else c for c in range(256))
 def _plain(w: bytes, spans) -> bytes:
     """The spans' text with heads and slashes as blanks: numpy's parser's input."""
     return b"".join(w[lo:hi] for lo, hi in spans).translate(_BLANKS)
+
+
+def _exponents(w: bytes, spans) -> bool:
+    """Whether the spans hold an 'e', 'E' or '+' (``5.16e-05``: numpy's parser's numbers)."""
+    return any(w.find(c, lo, hi) >= 0 for lo, hi in spans for c in (b"e", b"E", b"+"))
 
 
 def _dots(b: np.ndarray, w: bytes, spans) -> np.ndarray:
@@ -231,7 +237,7 @@ def _numbers(text: _Text, pick: np.ndarray, head: int, width: int) -> np.ndarray
     count = np.diff(np.searchsorted(st, np.concatenate([at, [spans[-1][1]]])))
     if count.min() < width:
         return None
-    vals = _decimals(b, st, en, _count(w, spans, b"-"), _dots(b, w, spans))
+    vals = None if _exponents(w, spans) else _decimals(b, st, en, _count(w, spans, b"-"), _dots(b, w, spans))
     if vals is None:                                 # longer numbers: numpy's own parser
         vals = _parse(_plain(w, spans), np.float64)
         if vals is None or len(vals) != len(st):
@@ -332,7 +338,8 @@ def _faces(text: _Text, is_f: np.ndarray):
         end = en[g::width]
         if ((st[g + 1::width] - end) != gap).any() or (b[end] != 31).any() or (b[end + gap - 1] != 31).any():
             return None
-    vals = _decimals(b, st, en, _count(w, spans, b"-"), _dots(b, w, spans), integer=True)
+    vals = None if _exponents(w, spans) else _decimals(b, st, en, _count(w, spans, b"-"), _dots(b, w, spans),
+                                                       integer=True)
     if vals is None:
         vals = _parse(_plain(w, spans), np.int64)
     if vals is None or len(vals) != n:
