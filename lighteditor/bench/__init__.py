@@ -45,22 +45,20 @@ def nudge_camera(preset: Preset, frame: int) -> None:
 
 
 def time_frames(renderer: Renderer, preset: Preset, size, frames: int, warmup: int = 1,
-                samples: int = 1, edit=nudge, clock: bool = False) -> list[float]:
+                samples: int = 1, edit=nudge) -> list[float]:
     """Wall-clock seconds of ``frames`` edit frames (after ``warmup`` untimed ones); ``edit``
-    changes the preset before each (default: one light's intensity by a hair). ``clock``:
-    each frame opened and closed on the renderer's pass clock (gpu/timing.py)."""
+    changes the preset before each (default: one light's intensity by a hair). Each frame is
+    opened and closed on the renderer's pass clock (gpu/timing.py: nothing unless it is on)."""
     preset = preset.copy()
     times = []
     for i in range(warmup + frames):
         t0 = time.perf_counter()
-        if clock:
-            renderer.clock.begin()
+        renderer.clock.begin()
         edit(preset, i)
         renderer.mark_dirty()
         renderer.render_frame(preset, size, samples)
         renderer.finish()
-        if clock:
-            renderer.clock.end()
+        renderer.clock.end()
         if i >= warmup:
             times.append(time.perf_counter() - t0)
     return times
@@ -433,7 +431,7 @@ def drag_step(preset: Preset, index: int, frame: int, start) -> None:
 
 
 def run_drag(renderer: Renderer, preset: Preset, size, frames: int = 30, light: int | None = None,
-             samples: int = 1, clock: bool = False):
+             samples: int = 1):
     """Time ``frames`` drag frames of one light: each moves it a step, then does what the
     editor does for that edit (relight or re-render, encode, ``ctx.finish()``). The preset is
     opened first (one untimed frame). Returns (first frame ms, per-frame ms list, the last
@@ -444,16 +442,14 @@ def run_drag(renderer: Renderer, preset: Preset, size, frames: int = 30, light: 
     out = renderer.offscreen_target(size)
 
     def frame():
-        if clock:
-            renderer.clock.begin()
+        renderer.clock.begin()
         if samples > 1:
             renderer.draw_samples(preset, size, samples)
         else:
             renderer.draw_edit(preset, size, {index})      # the editor's commands say which light
         renderer.encode_to(out, preset.encoding, exposure_ev=preset.exposure_ev)
         renderer.finish()
-        if clock:
-            renderer.clock.end()
+        renderer.clock.end()
 
     frame()                                    # the preset as opened
     times = []

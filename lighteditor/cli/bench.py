@@ -151,7 +151,7 @@ def _bench_drag(args) -> int:
                    "relit_fraction": round(pixels / max(1, relights * args.size[0] * args.size[1]), 4)})
     if args.passes_timing:
         result["passes_ms"] = _passes(r, lambda: bench.run_drag(r, preset, args.size, args.frames, args.light,
-                                                                args.samples, clock=True))
+                                                                args.samples))
     return _report(result, image, last, args.samples, args)
 
 
@@ -323,7 +323,7 @@ def run_bench(args) -> int:
               "lights": len(preset.lights), "renderer": r.ctx.info["GL_RENDERER"]}
     if args.passes_timing:
         result["passes_ms"] = _passes(r, lambda: bench.time_frames(r, preset, args.size, args.frames, warmup=0,
-                                                                   samples=args.samples, clock=True))
+                                                                   samples=args.samples))
     result.update(_errors(args, lambda: bench.error_stats(read_rgb8(fbo), preset, args.samples)))
     print(json.dumps(result))
     if args.out:

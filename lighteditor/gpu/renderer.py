@@ -148,15 +148,11 @@ class Renderer:
         self.clock.mark("upload")
         self.lists = None
         if self.uses_lists(packed.counts):
-            self._cull(preset, packed, lights, budget)
+            cull_into(self, preset, packed, lights, budget)      # per-piece lists (gpu/frame_setup.py)
             self.clock.mark("cull")
         self._packed = packed
         self._packed_key = None
         return packed
-
-    def _cull(self, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
-        """Per-piece light lists (lighteditor/gpu/culling.py), uploaded (gpu/frame_setup.py)."""
-        cull_into(self, preset, packed, lights, budget)
 
     def uses_lists(self, counts: dict[str, int]) -> bool:
         """Whether this frame evaluates per-piece light lists (culled and windowed with
