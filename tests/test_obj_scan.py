@@ -156,3 +156,23 @@ def test_random_files_are_read_alike_in_halves_and_gathered(data):
 
     with mock.patch.object(obj_scan, "_SPLIT", 1), mock.patch.object(obj_scan, "_RUNS", 0):
         _same(data)
+
+
+def test_a_file_meshlab_wrote_is_read_fast_and_as_plain_python_reads_it():
+    """fuze.obj (tests/data, from trimesh's models, written by MeshLab): the fast scan takes
+    it, and its numbers and corners are what a few lines of plain Python read from the text."""
+    from pathlib import Path
+
+    data = (Path(__file__).parent / "data" / "fuze.obj").read_bytes()
+    rec = scan(data)
+    assert rec is not None
+    lines = data.decode("ascii").splitlines()
+
+    def rows(head):
+        return np.array([[float(x) for x in ln.split()[1:]] for ln in lines if ln.split()[:1] == [head]])
+    assert np.array_equal(rec.pos, rows("v")) and np.array_equal(rec.uvs, rows("vt"))
+    assert np.array_equal(rec.nrm, rows("vn"))
+    faces = [[[int(i) for i in c.split("/")] for c in ln.split()[1:]] for ln in lines if ln.startswith("f ")]
+    assert len(faces) == 1000 and np.array_equal(rec.sizes, [len(f) for f in faces])
+    assert np.array_equal(rec.corners, np.array([c for f in faces for c in f]))
+    assert rec.libs == ["./fuze.obj.mtl"]
