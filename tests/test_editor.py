@@ -171,8 +171,11 @@ def test_viewport_refines_to_the_anti_aliased_image_at_rest(ed):
     want = ed.renderer.render_image(ed.state.render_preset(), (gw, gh), samples=4)
     ed._drawn = None
     settle(ed)
-    if (gw, gh) == (w, h):                           # below the collapsed Screenshot window
-        assert np.abs(done.astype(int) - want.astype(int))[60:].max() <= 1
+    if (gw, gh) == (w, h):                           # away from the windows over the viewport
+        diff = np.abs(done.astype(int) - want.astype(int)).max(axis=2)
+        for x0, y0, x1, y1 in ed.layout.rects.values():
+            diff[max(0, int(y0) - vy - 2):max(0, int(y1) - vy + 2), max(0, int(x0) - vx - 2):max(0, int(x1) - vx + 2)] = 0
+        assert diff.max() <= 1
     assert not np.array_equal(first, done)
 
 
@@ -399,8 +402,8 @@ def test_colour_by_temperature(ed):
     frames(ed, 2)
     from lighteditor.editor.panel import RECTS
 
-    x0, _, x1, _ = RECTS[f"light{lamp}.temperature"]
-    drag(ed, f"light{lamp}.temperature", 10, start_dx=x0 + 20 - (x0 + x1) / 2)   # near the warm end
+    assert f"light{lamp}.temperature" in RECTS
+    drag(ed, f"light{lamp}.temperature", -60)          # a drag field: left is warmer (fewer kelvin)
     light = ed.state.preset.lights[lamp]
     assert light.temperature_k is not None and light.temperature_k < 6500
     assert light.color == kelvin_to_linear_srgb(light.temperature_k)

@@ -21,6 +21,7 @@ examples:
   lighteditor                                 open the editor on the default preset
   lighteditor my_scene.json                   open the editor on a preset
   lighteditor scene.glb                       open a glTF scene whole: its model, camera and lights
+  lighteditor --ui-scale 2 scene.glb          the interface at 200 % (default: the display's dpi)
   lighteditor render presets/three_lights.json -o out.png --size 1280x720
   lighteditor render presets/*.json -o renders/          several presets into a folder
   lighteditor render presets/spot_stage.json -o turn/ --turntable 36
@@ -36,6 +37,16 @@ examples:
 
 
 
+def _ui_scale(text: str) -> str:
+    from ..editor.ui_scale import parse_scale
+
+    try:
+        parse_scale(text, "--ui-scale")
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e).split(": ", 1)[1]) from None
+    return text
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="lighteditor",
@@ -48,6 +59,9 @@ def _parser() -> argparse.ArgumentParser:
                    "(default: the shipped preset)")
     e.add_argument("--camera", metavar="NAME", help="a glTF scene: look through its camera of this name "
                    "(default: its first)")
+    e.add_argument("--ui-scale", metavar="S", type=_ui_scale, default=None,
+                   help="interface size for this run: 1.5 or 150%% (default: View > Interface size, "
+                   "else $LIGHTEDITOR_UI_SCALE, else the display's dpi / 96)")
     add_render_parser(sub, EXAMPLES)
     add_gltf_parsers(sub)
     c = sub.add_parser("check", help="validate preset files")
@@ -59,7 +73,8 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     commands = {"edit", "render", "check", "bench", "export-gltf", "import-gltf"}
-    if not argv or (argv[0] not in commands and not argv[0].startswith("-")):
+    # the editor is the default command, its options first or not (`lighteditor --camera X a.glb`)
+    if not argv or (argv[0] not in commands and argv[0] not in ("-h", "--help", "--version")):
         argv = ["edit", *argv]
     args = _parser().parse_args(argv)
     try:
@@ -76,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "edit":
             from ..editor.app import run_editor
 
-            return run_editor(args.preset, camera=args.camera)
+            return run_editor(args.preset, camera=args.camera, ui_scale=args.ui_scale)
         _parser().print_help()
         return 2
     except CliError as e:

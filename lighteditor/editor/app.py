@@ -10,21 +10,21 @@ import time
 from collections import deque
 from pathlib import Path
 
-import numpy as np
-
 from ..gpu.resolution import ResolutionScaler, scaled_size
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
 from .input import WHEEL_PAUSE, Input, keep_escape, window_keys
-from .menus import SHORTCUTS, draw_help, draw_menu
+from .layout import Layout, draw_ui
+from .menus import SHORTCUTS
 from .progressive import ProgressiveAA
 from .recovery import Recovery
-from .screenshots import screenshot_window, take_screenshot
+from .screenshots import take_screenshot
 from .settings import Settings
 from .state import EditorState
 from .tools import Tools
-from .viewport import GizmoDrawer, GizmoLines, translate_gizmo
+from .ui_scale import UiScale, fit_window
+from .viewport import GizmoDrawer, GizmoLines
 
 __all__ = ["SHORTCUTS", "Editor", "create_app", "run_editor"]
 
@@ -37,20 +37,25 @@ def has_display() -> bool:
     return True
 
 
-def run_editor(preset_path: str | None, window: str = "pyglet", camera: str | None = None) -> int:
+def run_editor(preset_path: str | None, window: str = "pyglet", camera: str | None = None,
+               ui_scale: str | None = None) -> int:
     """Open the editor (blocking) on a preset or a glTF scene (``camera``: the file's
-    camera of that name). Returns the exit status."""
+    camera of that name; ``ui_scale``: this run's interface scale, editor/ui_scale.py).
+    Returns the exit status."""
     if window != "headless" and not has_display():
         print("lighteditor: no display: use `lighteditor render`, or set DISPLAY", file=sys.stderr)
         return 1
-    app = create_app(preset_path, window=window, camera=camera)
+    app = create_app(preset_path, window=window, camera=camera, ui_scale=ui_scale)
     if app.state.last_error and preset_path:
         print(f"lighteditor: {app.state.last_error}", file=sys.stderr)
+    if app.ui_scale.error:
+        print(f"lighteditor: {app.ui_scale.error}", file=sys.stderr)
     app.run()
     return 0
 
 
-def create_app(preset_path: str | None = None, window: str = "pyglet", size=None, camera: str | None = None):
+def create_app(preset_path: str | None = None, window: str = "pyglet", size=None, camera: str | None = None,
+               ui_scale: str | None = None):
     """Create the window and the editor (tests use window="headless")."""
     if window == "headless":
         os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
@@ -71,7 +76,8 @@ def create_app(preset_path: str | None = None, window: str = "pyglet", size=None
 
         def __init__(self, **kwargs):
             super().__init__(**kwargs)
-            self.editor = Editor(self.wnd, self.ctx, settings, preset_path, Renderer, GizmoDrawer, camera)
+            self.editor = Editor(self.wnd, self.ctx, settings, preset_path, Renderer, GizmoDrawer, camera,
+                                 ui_scale)
 
         def on_render(self, t, dt):
             self.editor.frame()
@@ -115,7 +121,8 @@ class Editor(FileActions, Input):
     and one frame here; file actions (actions.py), input (input.py), the viewport's gizmos
     (viewport.py), navigation, menus and screenshots in modules of their own."""
 
-    def __init__(self, wnd, ctx, settings: Settings, preset_path, renderer_cls, gizmo_cls, camera=None):
+    def __init__(self, wnd, ctx, settings: Settings, preset_path, renderer_cls, gizmo_cls, camera=None,
+                 ui_scale=None):
         from imgui_bundle import imgui
         from imgui_bundle.python_backends.opengl_backend_programmable import ProgrammablePipelineRenderer
 
@@ -129,6 +136,10 @@ class Editor(FileActions, Input):
         self._ini = str(settings.imgui_ini)
         self.io.set_ini_filename(self._ini)
         self.io.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
+        self.ui_scale = UiScale(settings, ui_scale)
+        UiScale.add_fonts(imgui)
+        self.ui_scale.update(wnd)
+        fit_window(wnd, settings, self.ui_scale.scale)
         self.ui = ProgrammablePipelineRenderer()
         self.renderer = renderer_cls(ctx)
         self.gizmo_drawer = gizmo_cls(ctx)
@@ -173,6 +184,7 @@ class Editor(FileActions, Input):
         self._veto_close = False
         self._gizmo_lines = GizmoLines()
         self.tools = Tools()
+        self.layout = Layout()
         self.scaler = ResolutionScaler(settings.frame_budget_ms)
         self.scale = 1.0                  # the resolution scale of the image shown (1: full, exact)
         keep_escape(wnd)
@@ -307,10 +319,12 @@ class Editor(FileActions, Input):
             self.renderer.clipping = self.state.settings.clipping
             self.renderer.encode_to(screen, preset.encoding, (vx, vy, w, h), preset.exposure_ev)
         view_proj = self.renderer.view_proj(preset, (w, h))
-        self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h))
+        self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h),
+                               self.ui_scale.scale)
         screen.viewport = (0, 0, W, H)
+        self.layout.follow_scale(self)          # the interface scale (editor/ui_scale.py)
         imgui.new_frame()
-        self._draw_ui()
+        draw_ui(self)
         self._viewport_input()     # now ImGui and ImGuizmo know what the mouse is over
         imgui.render()
         screen.use()
@@ -323,34 +337,6 @@ class Editor(FileActions, Input):
                 self.wnd.title = self._last_title
             except Exception:  # noqa: BLE001
                 pass
-
-    def _draw_ui(self) -> None:
-        from .panel import draw_panel, draw_quality, draw_status
-        from .timings import draw_timings
-
-        draw_menu(self)
-        W, H = self.wnd.size
-        def status():
-            draw_status(self.state, np.array(self.frame_ms), self.ctx.info["GL_RENDERER"])
-            if self.scale < 1.0:
-                self.imgui.text_disabled(f"moving: {self.scale:.0%} resolution (View > Navigation)")
-            draw_quality(self.state, self.renderer.lists)
-
-        self.panel_width = draw_panel(self.state, self.menu_height, H, status)
-        screenshot_window(self)
-        self.tools.toolbar(self)
-        looking = self.state.look_through is not None and self.state.look_through == self.state.selected
-        self._gizmo_active = not looking and translate_gizmo(self.state, self.imgui, self.viewport(),
-                                                             self.view_preset().camera)
-        if self.show_help:
-            draw_help(self)
-        if self.show_timings:
-            draw_timings(self)
-        self.browser.draw()
-        if self.native is not None:
-            self.native.poll()
-        self.confirm.draw(self.save)
-        self.recovery.draw()
 
     # ---- delegates: screenshots, navigation, looking through a light ------------------
     def screenshot(self) -> Path | None:

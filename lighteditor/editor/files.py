@@ -11,6 +11,7 @@ from imgui_bundle import imgui
 
 from ..io.resources import shipped_presets
 from .panel import RECTS, _rect
+from .ui_scale import px
 
 
 def begin_modal(owner, title: str, flags: int = imgui.WindowFlags_.always_auto_resize) -> bool:
@@ -51,7 +52,7 @@ class FileBrowser:
     def draw(self) -> None:
         if not self.mode:
             return
-        imgui.set_next_window_size(imgui.ImVec2(560, 420), imgui.Cond_.appearing)
+        imgui.set_next_window_size(imgui.ImVec2(px(560), px(420)), imgui.Cond_.appearing)
         if not begin_modal(self, self.title, 0):
             return
         imgui.text(str(self.folder))
@@ -60,7 +61,7 @@ class FileBrowser:
         imgui.same_line()
         if imgui.button("Home"):
             self.folder = Path.home()
-        imgui.begin_child("entries", imgui.ImVec2(0, -70), imgui.ChildFlags_.borders)
+        imgui.begin_child("entries", imgui.ImVec2(0, -px(70)), imgui.ChildFlags_.borders)
         try:
             entries = sorted(self.folder.iterdir(), key=lambda p: (not p.is_dir(), p.name.lower()))
         except OSError as e:
@@ -83,7 +84,7 @@ class FileBrowser:
                         self._finish()
         imgui.end_child()
         if self.mode != "folder":
-            imgui.set_next_item_width(-90)
+            imgui.set_next_item_width(-px(90))
             changed, self.name = imgui.input_text("file name", self.name)
             if changed:
                 self._confirm_replace, self.error = None, ""

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .files import preset_menu
+from .ui_scale import px
 
 __all__ = ["SHORTCUTS", "draw_help", "draw_menu"]
 
@@ -120,6 +121,7 @@ def draw_menu(editor) -> None:
             if changed:
                 s.frame_budget_ms = float(ms)
             imgui.end_menu()
+        interface_size_menu(editor)
         imgui.end_menu()
     if imgui.begin_menu("Help"):
         if imgui.menu_item_simple("Shortcuts", "F1"):
@@ -130,10 +132,31 @@ def draw_menu(editor) -> None:
     imgui.end_main_menu_bar()
 
 
+def interface_size_menu(editor) -> None:
+    """View > Interface size: Auto (the display's scale) or a fixed size, kept in the settings."""
+    from .ui_scale import SIZES
+
+    imgui = editor.imgui
+    if not imgui.begin_menu("Interface size"):
+        return
+    s = editor.state.settings
+    ui = editor.ui_scale
+    if imgui.menu_item("Auto (the display's)", "", s.ui_scale == "auto")[0]:
+        s.ui_scale = "auto"
+    for v in SIZES:
+        if imgui.menu_item(f"{v:.0%}", "", s.ui_scale != "auto" and abs(float(s.ui_scale) - v) < 1e-6)[0]:
+            s.ui_scale = v
+    imgui.separator()
+    imgui.text_disabled(f"now {ui.scale:.0%}: {ui.source}")
+    if ui.override is not None:
+        imgui.text_disabled("(this run's --ui-scale or LIGHTEDITOR_UI_SCALE wins)")
+    imgui.end_menu()
+
+
 def draw_help(editor) -> None:
     """F1's window: every shortcut."""
     imgui = editor.imgui
-    imgui.set_next_window_size(imgui.ImVec2(640, 0), imgui.Cond_.appearing)
+    imgui.set_next_window_size(imgui.ImVec2(px(640), 0), imgui.Cond_.appearing)
     _, editor.show_help = imgui.begin("Help", True)
     if imgui.begin_table("shortcuts", 2, imgui.TableFlags_.row_bg):
         for keys, what in SHORTCUTS:

@@ -26,6 +26,7 @@ from ..scene.lights import (
     SpotLight,
 )
 from .state import EditorState, from_yaw_pitch, light_label, order_cones, yaw_pitch
+from .ui_scale import px
 
 RECTS: dict[str, tuple[float, float, float, float]] = {}
 ATT_ITEMS = ["custom"] + [f"Ogre {r.distance}  ({r.constant:g}, {r.linear:g}, {r.quadratic:g})"
@@ -66,14 +67,15 @@ def _colour_widget(state, label, rgb, key):
                           for o, n, a, b in zip(rgb, new, shown, v))
 
 
-def draw_panel(state: EditorState, top: float, height: float, status) -> float:
-    """The side panel, docked left under the menu bar; returns its width (resizable)."""
+def draw_panel(state: EditorState, top: float, height: float, status, layout) -> float:
+    """The side panel, docked left under the menu bar (its size: editor/layout.py); returns
+    its width (resizable)."""
     imgui.set_next_window_pos(imgui.ImVec2(0, top), imgui.Cond_.always)
-    imgui.set_next_window_size(imgui.ImVec2(380, height - top), imgui.Cond_.first_use_ever)
-    imgui.set_next_window_size_constraints(imgui.ImVec2(260, height - top), imgui.ImVec2(900, height - top))
+    layout.panel_size(imgui, top, height)
     imgui.begin("Lights", None, imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
                 | imgui.WindowFlags_.no_title_bar)
     width = imgui.get_window_width()
+    layout.record(imgui, "panel")
     _light_list(state)
     imgui.separator()
     if state.selected is not None and state.selected < len(state.preset.lights):
@@ -82,6 +84,7 @@ def draw_panel(state: EditorState, top: float, height: float, status) -> float:
         _material(state)
     if imgui.collapsing_header("Status", imgui.TreeNodeFlags_.default_open):
         status()
+    layout.panel_scroll = imgui.get_scroll_max_y()      # > 0: too short for its controls, it scrolls
     imgui.end()
     return width
 
@@ -95,7 +98,8 @@ def _light_list(state: EditorState) -> None:
         a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         RECTS[f"add.{kind}"] = (a.x, a.y, b.x, b.y)
     lights = state.preset.lights
-    imgui.begin_child("light list", imgui.ImVec2(0, min(220, 26 * len(lights) + 8)),
+    imgui.begin_child("light list", imgui.ImVec2(0, min(px(220), imgui.get_frame_height_with_spacing() * len(lights)
+                                        + 2 * imgui.get_style().window_padding.y)),
                       imgui.ChildFlags_.borders)
     for i, light in enumerate(lights):
         imgui.push_id(f"row{i}")
@@ -225,8 +229,9 @@ def _temperature(state, i, light, k):
     """Pick the colour by black-body temperature (the file keeps both)."""
     t = light.temperature_k or 6500.0
     label = "temperature (K)" if light.temperature_k is not None else "by temperature (K)"
-    changed, t = imgui.slider_float(label, t, KELVIN_MIN, KELVIN_MAX, "%.0f K",
-                                    imgui.SliderFlags_.always_clamp | imgui.SliderFlags_.logarithmic)
+    # a drag field like the colour's and the intensity's (a slider's grab over the text read as an edit cursor)
+    changed, t = imgui.drag_float(label, t, 10.0, KELVIN_MIN, KELVIN_MAX, "%.0f K",
+                                  imgui.SliderFlags_.always_clamp)
     _track(state, f"{k}.temperature")
     if changed:
         t = min(max(float(t), KELVIN_MIN), KELVIN_MAX)
@@ -338,7 +343,7 @@ def _falloff_plots(state: EditorState, light) -> None:
     floor = c.step * 0.05
     clip = lambda y: np.maximum(np.asarray(y, dtype=np.float64), floor)   # noqa: E731 (log axis)
     width = imgui.get_content_region_avail().x
-    if implot.begin_plot("falloff##plot", imgui.ImVec2(width, 250)):
+    if implot.begin_plot("falloff##plot", imgui.ImVec2(width, px(250))):
         RECTS["falloff_plot"] = _rect()
         implot.setup_axes("distance (world units)", "radiance, kd = 1")
         implot.setup_axis_scale(implot.ImAxis_.x1, implot.Scale_.log10)
@@ -359,7 +364,7 @@ def _falloff_plots(state: EditorState, light) -> None:
         from ..io.photometry import spot_profile
 
         ang, ours, theirs = spot_profile(light)
-        if implot.begin_plot("cone##plot", imgui.ImVec2(width, 150)):
+        if implot.begin_plot("cone##plot", imgui.ImVec2(width, px(150))):
             RECTS["cone_plot"] = _rect()
             implot.setup_axes("angle from the axis (deg)", "spot factor")
             implot.setup_legend(implot.Location_.south_west)
@@ -415,7 +420,8 @@ def _material(state: EditorState) -> None:
     RECTS["encoding"] = _rect()
     if changed:
         state.edit("output encoding").encoding = ENCODINGS[idx]
-    changed, ev = imgui.slider_float("exposure", p.exposure_ev, -20.0, 20.0, "%+.2f EV")
+    changed, ev = imgui.drag_float("exposure", p.exposure_ev, 0.01, -32.0, 32.0, "%+.2f EV",
+                                   imgui.SliderFlags_.always_clamp)      # the format's whole range
     _track(state, "output.exposure_ev")
     if imgui.is_item_hovered():
         imgui.set_tooltip("radiance times 2^EV before the 8-bit encoding (PNG, the view);\n"
@@ -438,8 +444,8 @@ def _material(state: EditorState) -> None:
 def draw_quality(state: EditorState, lists) -> None:
     """The culling budget (steps of 8 bits) and the heat map of lights per piece."""
     s = state.settings
-    changed, b = imgui.slider_float("error budget", s.budget, 0.1, 16.0, "%.2f steps",
-                                    imgui.SliderFlags_.logarithmic | imgui.SliderFlags_.always_clamp)
+    changed, b = imgui.drag_float("error budget", s.budget, 0.01, 0.1, 16.0, "%.2f steps",
+                                  imgui.SliderFlags_.always_clamp)
     RECTS["budget"] = _rect()
     if imgui.is_item_hovered():
         imgui.set_tooltip("largest error culling may add, in steps of 8 bits;\n"
@@ -466,7 +472,7 @@ def draw_status(state: EditorState, frame_ms: np.ndarray, renderer_name: str) ->
     if len(frame_ms):
         imgui.plot_lines("##frames", frame_ms.astype(np.float32), 0,
                          f"frame {frame_ms[-1]:.1f} ms (median {np.median(frame_ms):.1f})",
-                         0.0, float(max(frame_ms.max(), 1.0)), imgui.ImVec2(0, 40))
+                         0.0, float(max(frame_ms.max(), 1.0)), imgui.ImVec2(0, px(40)))
     imgui.text_disabled(renderer_name)
     if state.last_error:
         imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(1.0, 0.4, 0.35, 1.0))

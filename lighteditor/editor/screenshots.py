@@ -70,11 +70,12 @@ def screenshot_window(editor) -> None:
     """The Screenshot window: folder, size, samples and the Save button."""
     imgui = editor.imgui
     s = editor.state.settings
-    W, _ = editor.wnd.size
-    imgui.set_next_window_pos(imgui.ImVec2(float(max(400, W - 360)), 30), imgui.Cond_.first_use_ever)
-    imgui.set_next_window_size(imgui.ImVec2(350, 190), imgui.Cond_.first_use_ever)
+    _, H = editor.wnd.size
+    editor.layout.screenshot_pos(imgui, editor.viewport(), H)    # under the tool bar (editor/layout.py)
     imgui.set_next_window_collapsed(True, imgui.Cond_.first_use_ever)
-    if not imgui.begin("Screenshot")[0]:
+    opened = imgui.begin("Screenshot", None, imgui.WindowFlags_.no_move)[0]
+    editor.layout.record(imgui, "Screenshot")
+    if not opened:
         imgui.end()
         return
     _, s.screenshot_dir = imgui.input_text("folder", s.screenshot_dir or str(Path.cwd()))

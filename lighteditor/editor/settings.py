@@ -39,6 +39,7 @@ class Settings:
     clipping: bool = False       # View > Clipping: mark the pixels an 8-bit output clips
     frame_budget_ms: float = 33.0  # View > Navigation: while the view moves, hold frames to this
     adaptive: bool = True        # ... by drawing at reduced resolution (off: always full)
+    ui_scale: str | float = "auto"   # View > Interface size: "auto" (the display's) or a scale (editor/ui_scale.py)
     gizmos: dict[str, bool] = field(default_factory=lambda: {
         "icons": True, "cones": True, "directions": True, "ranges": False})
 
@@ -57,9 +58,11 @@ class Settings:
     @classmethod
     def load(cls) -> Settings:
         s = cls()
+        s.saved = set()          # the keys the file had (not a field: not written back)
         try:
             data = json.loads((config_dir() / "settings.json").read_text(encoding="utf-8"))
             if isinstance(data, dict):
+                s.saved = set(data)
                 for key, value in data.items():
                     if hasattr(s, key) and value is not None:
                         default = getattr(s, key)

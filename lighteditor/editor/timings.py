@@ -32,8 +32,10 @@ def draw_timings(editor) -> None:
 
     if implot.get_current_context() is None:
         implot.create_context()
-    imgui.set_next_window_size(imgui.ImVec2(520, 330), imgui.Cond_.first_use_ever)
-    opened, keep = imgui.begin("Timings", True)
+    _, H = editor.wnd.size
+    editor.layout.timings_pos(imgui, editor.viewport(), H)     # the viewport's bottom right (editor/layout.py)
+    opened, keep = imgui.begin("Timings", True, imgui.WindowFlags_.no_move)
+    editor.layout.record(imgui, "Timings")
     if not keep:
         set_timings(editor, False)
     if opened:

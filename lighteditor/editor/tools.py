@@ -20,6 +20,7 @@ from ..placement.tools import apply, check, light_origin
 from ..scene.lighting import unit
 from .gizmos import project
 from .look_through import aim_point, can_look_through
+from .ui_scale import px
 
 __all__ = ["TOOL_KEYS", "TOOLS", "Tools"]
 
@@ -32,7 +33,7 @@ HINTS = {"select": "click a light's gizmo; drag its handles",
          "specular": "click a point: the highlight peaks there (hold and move to slide it)",
          "diffuse": "click a point: the light shines straight down its normal",
          "shadow": "press on an object, release where its shadow should fall"}
-HANDLE_PX = 10.0          # how near the aim handle a press must be
+HANDLE_PX = 10.0          # how near the aim handle a press must be (at 100 %)
 
 
 class Tools:
@@ -46,22 +47,32 @@ class Tools:
 
     # ---- drawing ------------------------------------------------------------------
     def toolbar(self, editor) -> None:
+        """The tool bar at the viewport's top left (editor/layout.py), its buttons wrapping
+        onto more rows where the viewport is narrower than one row."""
         imgui = editor.imgui
-        x, y, _, _ = editor.viewport()
-        imgui.set_next_window_pos(imgui.ImVec2(x + 8, y + 8))
+        room = editor.layout.toolbar_pos(imgui, editor.viewport())
         flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
                  | imgui.WindowFlags_.no_saved_settings | imgui.WindowFlags_.no_focus_on_appearing
                  | imgui.WindowFlags_.no_nav)
         imgui.set_next_window_bg_alpha(0.6)
         if imgui.begin("tools", None, flags):
             keys = {v: k for k, v in TOOL_KEYS.items()}
-            for k, tool in enumerate(TOOLS):
-                if k:
+            style = imgui.get_style()
+            row = 0.0
+            for tool in TOOLS:
+                label = f"{LABELS[tool]} ({keys[tool].title()})"
+                # a radio button: its circle (a frame's height), the spacing, the label
+                wide = imgui.get_frame_height() + style.item_inner_spacing.x + imgui.calc_text_size(label).x
+                if row > 0.0 and row + style.item_spacing.x + wide <= room:
                     imgui.same_line()
-                if imgui.radio_button(f"{LABELS[tool]} ({keys[tool].title()})", self.tool == tool):
+                    row += style.item_spacing.x + wide
+                else:
+                    row = wide
+                if imgui.radio_button(label, self.tool == tool):
                     self.set_tool(editor, tool)
                 if imgui.is_item_hovered():
                     imgui.set_tooltip(HINTS[tool])
+            editor.layout.record(imgui, "tools")
         imgui.end()
         self._overlay(editor)
 
@@ -77,14 +88,14 @@ class Tools:
         if handle is not None:
             (hx, hy), (ax, ay) = handle
             colour = imgui.get_color_u32(imgui.ImVec4(1.0, 0.85, 0.1, 1.0))
-            draw.add_line(imgui.ImVec2(ax, ay), imgui.ImVec2(hx, hy), colour, 1.0)
-            draw.add_circle(imgui.ImVec2(hx, hy), 7.0, colour, 20, 2.0)
+            draw.add_line(imgui.ImVec2(ax, ay), imgui.ImVec2(hx, hy), colour, px(1.0))
+            draw.add_circle(imgui.ImVec2(hx, hy), px(7.0), colour, 20, px(2.0))
         g = self.gesture
         if g is not None and g["kind"] == "shadow":
             m = imgui.get_mouse_pos()
             colour = imgui.get_color_u32(imgui.ImVec4(0.3, 0.8, 1.0, 1.0))
-            draw.add_line(imgui.ImVec2(*g["press"]), m, colour, 2.0)
-            draw.add_circle_filled(imgui.ImVec2(*g["press"]), 4.0, colour)
+            draw.add_line(imgui.ImVec2(*g["press"]), m, colour, px(2.0))
+            draw.add_circle_filled(imgui.ImVec2(*g["press"]), px(4.0), colour)
 
     def handle(self, editor):
         """((x, y) of the aim handle, (x, y) of the light), window pixels, or None."""
@@ -123,7 +134,7 @@ class Tools:
         st = editor.state
         if self.tool == "select":
             aim = self._aim(editor)
-            if aim is None or np.hypot(aim[0][0][0] - x, aim[0][0][1] - y) > HANDLE_PX:
+            if aim is None or np.hypot(aim[0][0][0] - x, aim[0][0][1] - y) > px(HANDLE_PX):
                 return False
             _, origin, pivot = aim
             eye = np.asarray(editor.view_preset().camera.position, dtype=np.float64)

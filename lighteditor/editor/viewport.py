@@ -12,6 +12,7 @@ from ..gpu.programs import make_program, write_matrix
 from ..scene import camera as cam
 from ..scene.lights import PointLight, SpotLight
 from .gizmos import build_lines, pick
+from .ui_scale import px
 
 __all__ = ["GizmoDrawer", "GizmoLines", "click", "translate_gizmo"]
 
@@ -26,7 +27,8 @@ class GizmoDrawer:
         self.vao = ctx.vertex_array(self.prog, [(self.buf, "3f 4f", "in_position", "in_color")])
 
     def draw(self, fbo: moderngl.Framebuffer, lines: np.ndarray, view_proj: np.ndarray,
-             viewport: tuple[int, int, int, int]) -> None:
+             viewport: tuple[int, int, int, int], width: float = 1.0) -> None:
+        """``width``: the lines' width in pixels (the interface scale)."""
         if len(lines) == 0:
             return
         data = np.ascontiguousarray(lines, dtype="f4").tobytes()
@@ -40,7 +42,9 @@ class GizmoDrawer:
         self.ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         write_matrix(self.prog, "u_view_proj", view_proj)
         smooth = _line_smoothing(True)         # anti-aliased lines (coverage into alpha)
+        self.ctx.line_width = max(1.0, float(width))
         self.vao.render(moderngl.LINES, vertices=len(lines))
+        self.ctx.line_width = 1.0
         if smooth:
             _line_smoothing(False)
         self.ctx.disable(moderngl.BLEND)
@@ -127,7 +131,7 @@ def click(state, view_proj: np.ndarray, rect: tuple[int, int, int, int], x: floa
     preset the viewport shows (its camera; default the state's preset)."""
     vx, vy, w, h = rect
     shown = state.preset if view is None else with_camera(state.preset, view.camera)
-    hit = pick(shown, view_proj, (w, h), x - vx, y - vy)
+    hit = pick(shown, view_proj, (w, h), x - vx, y - vy, px(14.0))
     if hit is None:
         return False
     state.selected = hit

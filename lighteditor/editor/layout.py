@@ -1,0 +1,129 @@
+"""Where the interface's windows go, placed every frame from the window's size and the
+interface scale so that none covers another, from 800x600 at 100 % to 3840x2160 at 200 %:
+
+- the menu bar along the top; the panel docked left under it (resizable; as wide as it was
+  set at the scale in use, at most 60 % of the window, scrolling where it is too short);
+- the tool bar along the viewport's top-left, its buttons wrapping onto more rows where the
+  viewport is narrower than one row;
+- the Screenshot window under the tool bar at the viewport's right edge, no wider than the
+  viewport; the Timings window (View > Timings) at the viewport's bottom right, no taller
+  than what the two above leave.
+
+Dialogs (Help, the file browser, questions) float over the rest, as dialogs do.
+``Layout.rects`` keeps where each window was drawn this frame (tests read them)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .ui_scale import px
+
+__all__ = ["GAP", "Layout", "draw_ui"]
+
+GAP = 8.0              # between the viewport's edge and the windows over it, at 100 %
+PANEL_WIDTH = 380.0    # the panel's first width, its least and its most, at 100 %
+PANEL_MIN, PANEL_MAX = 260.0, 900.0
+
+
+class Layout:
+    def __init__(self) -> None:
+        self.rects: dict[str, tuple[float, float, float, float]] = {}
+        self.panel_resize: float | None = None    # a width the panel takes next frame (a new scale)
+        self.panel_scroll = 0.0                    # how far the panel scrolls (0: all of it shows)
+
+    def record(self, imgui, name: str) -> None:
+        """The current window's rectangle (x0, y0, x1, y1), window coordinates."""
+        p, s = imgui.get_window_pos(), imgui.get_window_size()
+        self.rects[name] = (p.x, p.y, p.x + s.x, p.y + s.y)
+
+    def bottom(self, name: str, default: float) -> float:
+        r = self.rects.get(name)
+        return default if r is None else r[3]
+
+    def follow_scale(self, editor) -> None:
+        """Apply the interface scale chosen now (before the frame's ImGui frame starts); a
+        new one resizes the panel with it."""
+        old = editor.ui_scale.scale
+        if editor.ui_scale.update(editor.wnd) and old > 0:
+            self.panel_resize = editor.panel_width * editor.ui_scale.scale / old
+
+    def panel_size(self, imgui, top: float, height: float) -> None:
+        """The panel's next size and limits."""
+        W = imgui.get_io().display_size.x
+        most = max(px(120.0), 0.6 * W)
+        least = min(px(PANEL_MIN), most)
+        if self.panel_resize is not None:
+            w = float(np.clip(self.panel_resize, least, most))
+            imgui.set_next_window_size(imgui.ImVec2(w, height - top), imgui.Cond_.always)
+            self.panel_resize = None
+        else:
+            imgui.set_next_window_size(imgui.ImVec2(px(PANEL_WIDTH), height - top), imgui.Cond_.first_use_ever)
+        imgui.set_next_window_size_constraints(imgui.ImVec2(least, height - top),
+                                               imgui.ImVec2(max(least, min(px(PANEL_MAX), most)), height - top))
+
+    def toolbar_pos(self, imgui, viewport) -> float:
+        """Place the tool bar; returns the width its rows may take."""
+        x, y, w, _ = viewport
+        g = px(GAP)
+        imgui.set_next_window_pos(imgui.ImVec2(x + g, y + g), imgui.Cond_.always)
+        return max(1.0, w - 2 * g - 2 * imgui.get_style().window_padding.x)
+
+    def screenshot_pos(self, imgui, viewport, height: float) -> None:
+        """Under the tool bar, at the viewport's right edge, no wider than the viewport."""
+        x, y, w, _ = viewport
+        g = px(GAP)
+        top = self.bottom("tools", y) + g
+        imgui.set_next_window_pos(imgui.ImVec2(x + w - g, top), imgui.Cond_.always, imgui.ImVec2(1.0, 0.0))
+        wide = max(px(60.0), w - 2 * g)
+        imgui.set_next_window_size(imgui.ImVec2(min(px(350.0), wide), 0.0), imgui.Cond_.always)
+        imgui.set_next_window_size_constraints(imgui.ImVec2(0.0, 0.0),
+                                               imgui.ImVec2(wide, max(px(40.0), height - top - g)))
+
+    def timings_pos(self, imgui, viewport, height: float) -> None:
+        """At the viewport's bottom right, under the Screenshot window."""
+        x, y, w, _ = viewport
+        g = px(GAP)
+        top = self.bottom("Screenshot", self.bottom("tools", y)) + g
+        room = max(px(60.0), height - top - g)
+        wide = max(px(60.0), w - 2 * g)
+        imgui.set_next_window_pos(imgui.ImVec2(x + w - g, height - g), imgui.Cond_.always, imgui.ImVec2(1.0, 1.0))
+        imgui.set_next_window_size(imgui.ImVec2(min(px(520.0), wide), min(px(330.0), room)), imgui.Cond_.always)
+
+
+def draw_ui(editor) -> None:
+    """The frame's interface: menu bar, panel, Screenshot and tool bar windows, the
+    selected light's handles, the Help and Timings windows, dialogs."""
+    from .menus import draw_help, draw_menu
+    from .panel import draw_panel, draw_quality, draw_status
+    from .screenshots import screenshot_window
+    from .timings import draw_timings
+    from .viewport import translate_gizmo
+
+    imgui = editor.imgui
+    editor.layout.rects.clear()
+    draw_menu(editor)
+    W, H = editor.wnd.size
+    editor.layout.rects["menu"] = (0.0, 0.0, float(W), float(editor.menu_height))
+
+    def status():
+        draw_status(editor.state, np.array(editor.frame_ms), editor.ctx.info["GL_RENDERER"])
+        if editor.scale < 1.0:
+            imgui.text_disabled(f"moving: {editor.scale:.0%} resolution (View > Navigation)")
+        draw_quality(editor.state, editor.renderer.lists)
+
+    editor.panel_width = draw_panel(editor.state, editor.menu_height, H, status, editor.layout)
+    editor.tools.toolbar(editor)
+    screenshot_window(editor)
+    state = editor.state
+    looking = state.look_through is not None and state.look_through == state.selected
+    editor._gizmo_active = not looking and translate_gizmo(state, imgui, editor.viewport(),
+                                                           editor.view_preset().camera)
+    if editor.show_help:
+        draw_help(editor)
+    if editor.show_timings:
+        draw_timings(editor)
+    editor.browser.draw()
+    if editor.native is not None:
+        editor.native.poll()
+    editor.confirm.draw(editor.save)
+    editor.recovery.draw()
