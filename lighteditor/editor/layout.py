@@ -23,6 +23,7 @@ __all__ = ["GAP", "Layout", "draw_ui"]
 GAP = 8.0              # between the viewport's edge and the windows over it, at 100 %
 PANEL_WIDTH = 380.0    # the panel's first width, its least and its most, at 100 %
 PANEL_MIN, PANEL_MAX = 260.0, 900.0
+TIMINGS_LEAST = 90.0   # the Timings window's height the Screenshot window leaves it, at 100 %
 
 
 class Layout:
@@ -30,6 +31,7 @@ class Layout:
         self.rects: dict[str, tuple[float, float, float, float]] = {}
         self.panel_resize: float | None = None    # a width the panel takes next frame (a new scale)
         self.panel_scroll = 0.0                    # how far the panel scrolls (0: all of it shows)
+        self.line_height = 0.0                     # a line of text this frame, pixels
 
     def record(self, imgui, name: str) -> None:
         """The current window's rectangle (x0, y0, x1, y1), window coordinates."""
@@ -68,24 +70,26 @@ class Layout:
         imgui.set_next_window_pos(imgui.ImVec2(x + g, y + g), imgui.Cond_.always)
         return max(1.0, w - 2 * g - 2 * imgui.get_style().window_padding.x)
 
-    def screenshot_pos(self, imgui, viewport, height: float) -> None:
-        """Under the tool bar, at the viewport's right edge, no wider than the viewport."""
+    def screenshot_pos(self, imgui, viewport, height: float, timings: bool) -> None:
+        """Under the tool bar, at the viewport's right edge, no wider than the viewport; no
+        taller than leaves the Timings window (when shown) a few lines."""
         x, y, w, _ = viewport
         g = px(GAP)
         top = self.bottom("tools", y) + g
         imgui.set_next_window_pos(imgui.ImVec2(x + w - g, top), imgui.Cond_.always, imgui.ImVec2(1.0, 0.0))
-        wide = max(px(60.0), w - 2 * g)
+        wide = max(1.0, w - 2 * g)
         imgui.set_next_window_size(imgui.ImVec2(min(px(350.0), wide), 0.0), imgui.Cond_.always)
+        reserve = px(TIMINGS_LEAST) + g if timings else 0.0
         imgui.set_next_window_size_constraints(imgui.ImVec2(0.0, 0.0),
-                                               imgui.ImVec2(wide, max(px(40.0), height - top - g)))
+                                               imgui.ImVec2(wide, max(1.0, height - top - g - reserve)))
 
     def timings_pos(self, imgui, viewport, height: float) -> None:
         """At the viewport's bottom right, under the Screenshot window."""
         x, y, w, _ = viewport
         g = px(GAP)
         top = self.bottom("Screenshot", self.bottom("tools", y)) + g
-        room = max(px(60.0), height - top - g)
-        wide = max(px(60.0), w - 2 * g)
+        room = max(1.0, height - top - g)
+        wide = max(1.0, w - 2 * g)
         imgui.set_next_window_pos(imgui.ImVec2(x + w - g, height - g), imgui.Cond_.always, imgui.ImVec2(1.0, 1.0))
         imgui.set_next_window_size(imgui.ImVec2(min(px(520.0), wide), min(px(330.0), room)), imgui.Cond_.always)
 
@@ -101,6 +105,7 @@ def draw_ui(editor) -> None:
 
     imgui = editor.imgui
     editor.layout.rects.clear()
+    editor.layout.line_height = imgui.get_text_line_height()
     draw_menu(editor)
     W, H = editor.wnd.size
     editor.layout.rects["menu"] = (0.0, 0.0, float(W), float(editor.menu_height))

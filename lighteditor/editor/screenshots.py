@@ -71,7 +71,7 @@ def screenshot_window(editor) -> None:
     imgui = editor.imgui
     s = editor.state.settings
     _, H = editor.wnd.size
-    editor.layout.screenshot_pos(imgui, editor.viewport(), H)    # under the tool bar (editor/layout.py)
+    editor.layout.screenshot_pos(imgui, editor.viewport(), H, editor.show_timings)    # under the tool bar (editor/layout.py)
     imgui.set_next_window_collapsed(True, imgui.Cond_.first_use_ever)
     opened = imgui.begin("Screenshot", None, imgui.WindowFlags_.no_move)[0]
     editor.layout.record(imgui, "Screenshot")
