@@ -134,3 +134,21 @@ def test_batch_validates_every_preset_first(tmp_path, capsys, example_doc):
     assert main(["render", good, str(bad), "-o", str(out)]) == 1
     assert "bad.json: lights[0].color: must have 3 components" in capsys.readouterr().err
     assert list(out.iterdir()) == []                   # nothing written
+
+
+def test_editor_options_may_come_before_the_file(monkeypatch, capsys):
+    """`lighteditor --camera X scene.glb` and `--ui-scale` open the editor (issue 30); a bad
+    scale is one line naming the option, and the editor does not open."""
+    import lighteditor.editor.app as app
+
+    opened = []
+    monkeypatch.setattr(app, "run_editor", lambda *a, **k: opened.append((a, k)) or 0)
+    assert main(["--camera", "Cam", "scene.glb"]) == 0
+    assert main(["--ui-scale", "150%", "scene.glb"]) == 0
+    assert main(["scene.glb", "--ui-scale", "2"]) == 0
+    assert [(a[0], k["camera"], k["ui_scale"]) for a, k in opened] == [
+        ("scene.glb", "Cam", None), ("scene.glb", None, "150%"), ("scene.glb", None, "2")]
+    with pytest.raises(SystemExit) as e:
+        main(["--ui-scale", "huge", "scene.glb"])
+    assert e.value.code == 2 and "--ui-scale: 'huge' is not a scale" in capsys.readouterr().err
+    assert len(opened) == 3

@@ -28,11 +28,11 @@ def x_server(dpi: int):
                              "-nolisten", "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     env = dict(os.environ, DISPLAY=name)
     deadline = time.monotonic() + 30
-    while subprocess.run(["xdotool", "getdisplaygeometry"], env=env, capture_output=True).returncode != 0:
+    while subprocess.run(["xdotool", "getdisplaygeometry"], env=env, capture_output=True, check=False).returncode != 0:
         assert proc.poll() is None and time.monotonic() < deadline, "Xvfb did not start"
         time.sleep(0.2)
     subprocess.run(["xrdb", "-nocpp", "-merge"], input=f"Xft.dpi: {dpi}\n", text=True, env=env, check=True)
-    assert f"Xft.dpi:\t{dpi}" in subprocess.run(["xrdb", "-query"], env=env, capture_output=True, text=True).stdout
+    assert f"Xft.dpi:\t{dpi}" in subprocess.run(["xrdb", "-query"], env=env, capture_output=True, text=True, check=False).stdout
     return proc, name
 
 
@@ -57,7 +57,7 @@ def shoot(tmp_path: Path, dpi: int, *args) -> tuple[np.ndarray, object, int, dic
     preset = tmp_path / "scene.json"
     shutil.copy(ROOT / "presets" / "three_lights.json", preset)
     proc, wid, env = start(display, tmp_path, *args, str(preset))
-    subprocess.run(["xdotool", "windowmove", "--sync", str(wid), "0", "0"], env=env, timeout=10)
+    subprocess.run(["xdotool", "windowmove", "--sync", str(wid), "0", "0"], env=env, timeout=10, check=False)
     time.sleep(1.5)
     return grab(env, tmp_path / f"shot{dpi}.png"), (proc, proc_x), wid, env
 

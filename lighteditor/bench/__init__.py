@@ -14,7 +14,6 @@ its own few lines).
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass
 
@@ -22,6 +21,7 @@ import numpy as np
 
 from .. import reference as ref
 from ..gpu.renderer import STRATEGIES, Renderer, read_rgb8
+from ..io.progress import ProgressBar
 from ..scene.lights import AmbientLight, Attenuation, Camera, Material, PointLight, Preset, SpotLight
 from .scenes import drag_light_index, few_lights, generated_scene, only_light, suite_scenes
 
@@ -83,7 +83,6 @@ def error_stats(image: np.ndarray, preset: Preset, samples: int = 1, shadows: bo
     """Against the float64 reference of the whole scene (ray-cast, with shadows), over the
     pixels it can check (away from outlines, shadow boundaries and hard spot edges). A
     reference that takes more than 2 s shows a progress bar on stderr."""
-    from ..io.progress import ProgressBar
 
     from ..scene.presets import dumps
 
@@ -124,15 +123,6 @@ class Row:
     error: ErrorStats | None
 
 
-def progress(done: int, total: int, label: str) -> None:
-    width = 30
-    filled = int(width * done / max(total, 1))
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {label[:48]:<48}")
-    sys.stderr.flush()
-    if done == total:
-        sys.stderr.write("\n")
-
-
 def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bool = False,
               budgets=BUDGETS) -> list[Row]:
     """Every strategy and budget on every scene. Strategies take turns within each repeat,
@@ -140,6 +130,7 @@ def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bo
     scenes = suite_scenes(quick)
     plans = [("seed", None), ("exact", None)] + [("culled", b) for b in budgets] + [("windowed", None)]
     total = sum(1 + int(_model_casts(p)) for p in scenes) * repeats
+    progress = ProgressBar(delay=0.0, unit="runs")
     rows: list[Row] = []
     done = 0
     for preset in scenes:
@@ -210,6 +201,7 @@ def run_scaling(ctx, size=(640, 360), frames: int = 3, counts=None, repeats: int
     if reference:
         out["reference"] = []
     total = len(counts) * repeats
+    progress = ProgressBar(delay=0.0, unit="runs")
     done = 0
     for n in counts:
         preset = generated_scene(n, (7, 13, 20), area=max(10.0, 4 * math.sqrt(n)), seed=n)

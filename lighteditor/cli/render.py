@@ -46,7 +46,9 @@ def _format(args, out: Path, many: bool) -> str:
 
 def run_render(args) -> int:
     from .. import api
-    from ..bench import progress
+    from ..io.progress import ProgressBar
+
+    progress = ProgressBar(delay=0.0, unit="images")
 
     out = Path(args.output)
     many = len(args.presets) > 1 or args.turntable is not None

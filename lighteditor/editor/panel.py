@@ -228,9 +228,9 @@ def _light_properties(state: EditorState, i: int) -> None:
 def _temperature(state, i, light, k):
     """Pick the colour by black-body temperature (the file keeps both)."""
     t = light.temperature_k or 6500.0
-    label = "temperature (K)" if light.temperature_k is not None else "by temperature (K)"
+    shown = "%.0f K" if light.temperature_k is not None else "pick by %.0f K"    # (unset: the colour is by hand)
     # a drag field like the colour's and the intensity's (a slider's grab over the text read as an edit cursor)
-    changed, t = imgui.drag_float(label, t, 10.0, KELVIN_MIN, KELVIN_MAX, "%.0f K",
+    changed, t = imgui.drag_float("temperature", t, 10.0, KELVIN_MIN, KELVIN_MAX, shown,
                                   imgui.SliderFlags_.always_clamp)
     _track(state, f"{k}.temperature")
     if changed:

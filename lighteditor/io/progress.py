@@ -1,6 +1,7 @@
-"""A progress bar on stderr for long computations (the float64 reference of thousands of
-lights): silent for the first ``delay`` seconds, then ``[####....] 25 % of 48 blocks,
-3.1 s, about 9 s left  label``, redrawn in place and ended with a newline when done."""
+"""The one progress bar on stderr, for long computations (the float64 reference of thousands
+of lights, bench's suite, render's batches): silent for the first ``delay`` seconds, then
+``[####....] 25 % of 48 blocks, 3.1 s, about 9 s left  label``, redrawn in place and ended
+with a newline when done. A call may name what it is at (``bar(3, 12, "spot_stage.json")``)."""
 
 from __future__ import annotations
 
@@ -13,16 +14,19 @@ WIDTH = 30
 
 
 class ProgressBar:
-    """Call with (done, total); shows once ``delay`` seconds have passed."""
+    """Call with (done, total[, label]); shows once ``delay`` seconds have passed. ``unit``:
+    what the total counts ("blocks", "runs", "files")."""
 
-    def __init__(self, label: str = "", stream=None, delay: float = DELAY) -> None:
-        self.label, self.stream, self.delay = label, stream, delay
+    def __init__(self, label: str = "", stream=None, delay: float = DELAY, unit: str = "blocks") -> None:
+        self.label, self.stream, self.delay, self.unit = label, stream, delay, unit
         self.start = time.monotonic()
         self.shown = False
         self._last = 0.0
         self._lock = threading.Lock()
 
-    def __call__(self, done: int, total: int) -> None:
+    def __call__(self, done: int, total: int, label: str | None = None) -> None:
+        if label is not None:
+            self.label = label
         now = time.monotonic()
         elapsed = now - self.start
         with self._lock:
@@ -36,7 +40,7 @@ class ProgressBar:
             filled = int(WIDTH * done / max(total, 1))
             eta = f", about {elapsed * (total - done) / done:.0f} s left" if done and not finished else ""
             stream.write(f"\r[{'#' * filled}{'.' * (WIDTH - filled)}] {100 * done // max(total, 1)} % of "
-                         f"{total} blocks, {elapsed:.1f} s{eta}  {self.label[:40]}\x1b[K")
+                         f"{total} {self.unit}, {elapsed:.1f} s{eta}  {self.label[:40]}\x1b[K")
             if finished:
                 stream.write("\n")
             stream.flush()
