@@ -47,15 +47,25 @@ def scaled(ed):
     size = ed.wnd.size
     yield ed
     ed.ui_scale.override = None
-    ed.wnd.size = size
+    resize(ed, size)
     frames(ed, 3)
 
 
 def at(ed, scale: float, size=None):
     ed.ui_scale.override = scale
     if size is not None:
-        ed.wnd.size = size
+        resize(ed, size)
     frames(ed, 4)
+
+
+def resize(ed, size) -> None:
+    ed.wnd.size = size
+    # moderngl-window's headless window releases its framebuffer, the one bound, and makes a
+    # new one without binding it: moderngl would bind the deleted one again when it next
+    # makes a framebuffer (GL_INVALID_OPERATION). A real window's framebuffer is the default
+    # one, never released.
+    ed.wnd.fbo.use()
+    assert ed.ctx.error in ("GL_NO_ERROR", "GL_INVALID_OPERATION")
 
 
 def test_sizes_and_fonts_scale_from_the_defaults(scaled):
