@@ -139,3 +139,28 @@ def test_a_short_window_scrolls_the_panel_and_a_new_scale_resizes_it(scaled):
     at(ed, 2.0, (800, 600))
     assert ed.layout.panel_scroll > 0.0                # too short at 200 %: it scrolls, nothing is cut
     assert ed.panel_width <= 0.6 * 800 + 1             # the viewport keeps room
+    at(ed, 1.0, (1280, 1000))                          # and back: the width it had, not the squeezed one
+    assert ed.panel_width == pytest.approx(w1, abs=1)
+
+
+def test_the_panel_edge_drags_and_the_width_survives_a_new_scale(scaled):
+    ed = scaled
+    at(ed, 1.0, (1280, 1000))
+    w1 = ed.panel_width
+    x, y = w1 - 1, 600
+    ed.on_mouse_move(x, y, 0, 0)
+    frames(ed, 2)
+    ed.on_mouse_button(x, y, 1, True)
+    frames(ed)
+    for i in range(1, 9):
+        ed.on_mouse_drag(x + 10 * i, y, 10, 0)
+        frames(ed)
+    ed.on_mouse_button(x + 80, y, 1, False)
+    frames(ed, 2)
+    assert ed.panel_width == pytest.approx(w1 + 80, abs=2)     # the user's width
+    at(ed, 1.5, (1920, 1200))
+    assert ed.panel_width == pytest.approx((w1 + 80) * 1.5, abs=2)
+    at(ed, 1.0, (1280, 1000))
+    assert ed.panel_width == pytest.approx(w1 + 80, abs=2)
+    ed.layout.panel_base = w1                                   # (the session's editor as it was)
+    frames(ed, 2)

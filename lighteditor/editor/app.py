@@ -274,6 +274,8 @@ class Editor(FileActions, Input):
         W, H = self.wnd.buffer_size
         if W <= 0 or H <= 0:
             return
+        # framebuffer pixels per window unit (2 on a Retina screen): ImGui draws and rasterises its fonts at it
+        io.display_framebuffer_scale = imgui.ImVec2(W / max(1, self.wnd.size[0]), H / max(1, self.wnd.size[1]))
         vx, vy, w, h = self.gl_viewport()
         self.renderer.clock.begin()              # (nothing unless View > Timings is open)
         preset = self.view_preset()

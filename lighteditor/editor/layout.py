@@ -22,14 +22,16 @@ __all__ = ["GAP", "Layout", "draw_ui"]
 
 GAP = 8.0              # between the viewport's edge and the windows over it, at 100 %
 PANEL_WIDTH = 380.0    # the panel's first width, its least and its most, at 100 %
-PANEL_MIN, PANEL_MAX = 260.0, 900.0
+PANEL_MIN, PANEL_MAX = 330.0, 900.0      # (330: its widest row, the add buttons)
 TIMINGS_LEAST = 90.0   # the Timings window's height the Screenshot window leaves it, at 100 %
 
 
 class Layout:
     def __init__(self) -> None:
         self.rects: dict[str, tuple[float, float, float, float]] = {}
-        self.panel_resize: float | None = None    # a width the panel takes next frame (a new scale)
+        self.panel_base: float | None = None      # the panel's width at 100 % (the user's)
+        self._want: float | None = None            # the width last asked of it
+        self._panel_now: float | None = None       # its width last frame
         self.panel_scroll = 0.0                    # how far the panel scrolls (0: all of it shows)
         self.line_height = 0.0                     # a line of text this frame, pixels
 
@@ -43,25 +45,37 @@ class Layout:
         return default if r is None else r[3]
 
     def follow_scale(self, editor) -> None:
-        """Apply the interface scale chosen now (before the frame's ImGui frame starts); a
-        new one resizes the panel with it."""
-        old = editor.ui_scale.scale
-        if editor.ui_scale.update(editor.wnd) and old > 0:
-            self.panel_resize = editor.panel_width * editor.ui_scale.scale / old
+        """Apply the interface scale chosen now (before the frame's ImGui frame starts)."""
+        editor.ui_scale.update(editor.wnd)
 
     def panel_size(self, imgui, top: float, height: float) -> None:
-        """The panel's next size and limits."""
+        """The panel's next size and limits: the width the user gave it (kept at 100 %, so a
+        new scale or a window too narrow for it for a while never loses it) times the scale,
+        within its limits."""
         W = imgui.get_io().display_size.x
         most = max(px(120.0), 0.6 * W)
         least = min(px(PANEL_MIN), most)
-        if self.panel_resize is not None:
-            w = float(np.clip(self.panel_resize, least, most))
-            imgui.set_next_window_size(imgui.ImVec2(w, height - top), imgui.Cond_.always)
-            self.panel_resize = None
-        else:
-            imgui.set_next_window_size(imgui.ImVec2(px(PANEL_WIDTH), height - top), imgui.Cond_.first_use_ever)
+        now = self._panel_now
+        if now is not None and self._want is not None and abs(now - self._want) > 0.5:
+            self.panel_base = now / px(1.0)                    # the user dragged its edge
         imgui.set_next_window_size_constraints(imgui.ImVec2(least, height - top),
                                                imgui.ImVec2(max(least, min(px(PANEL_MAX), most)), height - top))
+        if self.panel_base is None:                            # its first frame: the saved layout's width
+            imgui.set_next_window_size(imgui.ImVec2(px(PANEL_WIDTH), height - top), imgui.Cond_.first_use_ever)
+            self._want = None
+            return
+        want = float(np.clip(self.panel_base * px(1.0), least, most))
+        if now is None or abs(now - want) > 0.5:
+            imgui.set_next_window_size(imgui.ImVec2(want, height - top), imgui.Cond_.always)
+        self._want = want
+
+    def panel_drawn(self, imgui) -> None:
+        """After the panel's begin: where it is (and, its first frame, the width to keep)."""
+        self.record(imgui, "panel")
+        self._panel_now = imgui.get_window_width()
+        if self.panel_base is None:
+            self.panel_base = imgui.get_window_width() / px(1.0)
+            self._want = imgui.get_window_width()
 
     def toolbar_pos(self, imgui, viewport) -> float:
         """Place the tool bar; returns the width its rows may take."""

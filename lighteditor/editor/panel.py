@@ -75,7 +75,7 @@ def draw_panel(state: EditorState, top: float, height: float, status, layout) ->
     imgui.begin("Lights", None, imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse
                 | imgui.WindowFlags_.no_title_bar)
     width = imgui.get_window_width()
-    layout.record(imgui, "panel")
+    layout.panel_drawn(imgui)
     _light_list(state)
     imgui.separator()
     if state.selected is not None and state.selected < len(state.preset.lights):
