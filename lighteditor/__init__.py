@@ -1,7 +1,7 @@
 """lighteditor: ambient, directional, point and spot lights over an exact forward Phong renderer.
 
 A desktop editor (``lighteditor``), a command line (``lighteditor render``, ``check``,
-``bench``, ``export-gltf``, ``import-gltf``) and this Python API for scripts and notebooks::
+``bench``, ``export-gltf``, ``import-gltf``, ``export-usd``, ``import-usd``) and this Python API for scripts and notebooks::
 
     import lighteditor as le
 
@@ -24,7 +24,7 @@ shows itself as a rendered thumbnail.
 
 Tables and conversions: OGRE_TABLE, ogre_row (distance -> coefficients), ogre_match
 (coefficients -> row), kelvin_to_rgb (colour temperature), srgb_to_linear,
-linear_to_srgb. glTF lights (KHR_lights_punctual): import_gltf, export_gltf.
+linear_to_srgb. glTF lights (KHR_lights_punctual): import_gltf, export_gltf. USD stages (usd-core): open_usd, import_usd, export_usd.
 
 Units and spaces: colours are linear RGB; positions are world units; directions are
 world-space vectors (any non-zero length, the way the light travels); spot cones are
@@ -57,13 +57,15 @@ __all__ = [
     "srgb_to_linear", "linear_to_srgb",
     # glTF
     "import_gltf", "export_gltf", "open_gltf", "GltfImportWarning", "GltfError",
+    # USD (usd-core: pip install 'lighteditor[usd]')
+    "open_usd", "import_usd", "export_usd", "UsdImportWarning", "UsdError",
     # placing lights by their effect
     "place_light",
 ]
 
 # name -> the submodule that defines it, imported on first use so that ``import lighteditor``
 # loads neither numpy nor moderngl (PEP 562)
-_LAZY = {name: "io.gltf_lights" if name == "GltfError" else "api" for name in __all__[1:]}
+_LAZY = {name: {"GltfError": "io.gltf_lights", "UsdError": "io.usd_files"}.get(name, "api") for name in __all__[1:]}
 
 if TYPE_CHECKING:
     from .api import (
@@ -77,6 +79,7 @@ if TYPE_CHECKING:
         DirectionalLight,
         GltfImportWarning,
         Light,
+        UsdImportWarning,
         Material,
         NoContextError,
         OgreRow,
@@ -89,8 +92,11 @@ if TYPE_CHECKING:
         compare,
         dumps,
         export_gltf,
+        export_usd,
         import_gltf,
+        import_usd,
         open_gltf,
+        open_usd,
         kelvin_to_rgb,
         linear_to_srgb,
         load,
@@ -110,6 +116,7 @@ if TYPE_CHECKING:
         validate,
     )
     from .io.gltf_lights import GltfError
+    from .io.usd_files import UsdError
 
 
 if not TYPE_CHECKING:      # type checkers see the imports above; typos stay errors for them

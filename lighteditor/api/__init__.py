@@ -45,6 +45,7 @@ from ..scene.lights import (
 )
 from ..scene.presets import PresetError
 from .gltf import GltfImportWarning, export_gltf, import_gltf, open_gltf  # glTF doors: api/gltf.py
+from .usd import UsdImportWarning, export_usd, import_usd, open_usd  # USD doors: api/usd.py
 
 if TYPE_CHECKING:
     import moderngl
@@ -64,6 +65,7 @@ __all__ = [
     "srgb_to_linear", "linear_to_srgb",
     # glTF
     "import_gltf", "export_gltf", "open_gltf", "GltfImportWarning",
+    "import_usd", "export_usd", "open_usd", "UsdImportWarning",
     # placing lights by their effect
     "place_light",
 ]

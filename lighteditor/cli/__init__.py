@@ -1,4 +1,4 @@
-"""Command line: open the editor, render, check, bench presets and move lights through glTF.
+"""Command line: open the editor, render, check, bench presets and move lights through glTF and USD.
 ``bench`` holds the bench command, ``common`` what the commands share.
 
 May import: everything below it (``api``, ``bench``, ``editor``, ``io``, ``gpu``, ``scene``);
@@ -15,6 +15,7 @@ from .bench import add_bench_parser, run_bench
 from .common import CliError
 from .gltf import add_gltf_parsers, export_gltf_command, import_gltf_command
 from .render import add_render_parser, run_render
+from .usd import add_usd_parsers, export_usd_command, import_usd_command
 
 EXAMPLES = """\
 examples:
@@ -30,6 +31,9 @@ examples:
   lighteditor import-gltf scene.glb -o imported.json
   lighteditor import-gltf scene.glb -o scene.json --scene   the whole scene as a preset
   lighteditor export-gltf scene.json --into scene.glb -o lit.glb   the lights back into the file
+  lighteditor scene.usda                      open a USD stage whole (usd-core: pip install 'lighteditor[usd]')
+  lighteditor import-usd stage.usda -o lit.json --scene     the stage as a preset
+  lighteditor export-usd lit.json --into stage.usda -o lights.usda   a layer of only the lighting
   lighteditor check presets/*.json
   lighteditor bench presets/many_lights.json --size 640x360 --frames 30
 """
@@ -64,6 +68,7 @@ def _parser() -> argparse.ArgumentParser:
                    "else $LIGHTEDITOR_UI_SCALE, else the display's dpi / 96)")
     add_render_parser(sub, EXAMPLES)
     add_gltf_parsers(sub)
+    add_usd_parsers(sub)
     c = sub.add_parser("check", help="validate preset files")
     c.add_argument("presets", nargs="+")
     add_bench_parser(sub)
@@ -72,7 +77,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    commands = {"edit", "render", "check", "bench", "export-gltf", "import-gltf"}
+    commands = {"edit", "render", "check", "bench", "export-gltf", "import-gltf", "export-usd", "import-usd"}
     # the editor is the default command, its options first or not (`lighteditor --camera X a.glb`)
     if not argv or (argv[0] not in commands and argv[0] not in ("-h", "--help", "--version")):
         argv = ["edit", *argv]
@@ -88,6 +93,10 @@ def main(argv: list[str] | None = None) -> int:
             return export_gltf_command(args)
         if args.command == "import-gltf":
             return import_gltf_command(args)
+        if args.command == "export-usd":
+            return export_usd_command(args)
+        if args.command == "import-usd":
+            return import_usd_command(args)
         if args.command == "edit":
             from ..editor.app import run_editor
 

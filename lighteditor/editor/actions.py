@@ -31,8 +31,9 @@ class FileActions:
     def open_dialog(self) -> None:
         folder = self.state.path.parent if self.state.path else Path.cwd()
         self.guarded("open another file",
-                     lambda: self.file_dialog("open", self.state.open, folder, suffixes=(".json", ".gltf", ".glb"),
-                                              title="Open a preset or a glTF scene"))
+                     lambda: self.file_dialog("open", self.state.open, folder,
+                                              suffixes=(".json", ".gltf", ".glb", ".usd", ".usda", ".usdc", ".usdz"),
+                                              title="Open a preset, a glTF scene or a USD stage"))
 
     def save(self) -> bool:
         """Save in place; untitled documents and shipped presets go to Save As."""
@@ -109,22 +110,32 @@ class FileActions:
                          title="Export glTF lights")
 
     def export_into_dialog(self) -> None:
-        """File > Export lights into...: a copy of the model's glTF with these lights."""
+        """File > Export lights into...: a copy of the model's glTF with these lights, or
+        for a USD stage a layer over it holding only the lighting (io/usd_layer.py)."""
         p = self.state.preset
         src = p.model_path() if p.scene == "model" else None
-        if src is None or src.suffix.lower() not in (".gltf", ".glb"):
-            self.state.last_error = "Export lights into: the scene must be a glTF model (File > Open a .glb/.gltf)"
+        suffix = src.suffix.lower() if src is not None else ""
+        if suffix not in (".gltf", ".glb", ".usd", ".usda", ".usdc", ".usdz"):
+            self.state.last_error = ("Export lights into: the scene must be a glTF model or a USD stage "
+                                     "(File > Open a .glb/.gltf/.usd*)")
             return
+        usd = suffix.startswith(".usd")
         self.file_dialog("save", lambda path: self.export_into(src, path), src.parent,
-                         f"{src.stem}_lit{src.suffix.lower()}", suffixes=(src.suffix.lower(),),
-                         title=f"Export lights into a copy of {src.name}")
+                         f"{src.stem}_lights.usda" if usd else f"{src.stem}_lit{suffix}",
+                         suffixes=(".usda",) if usd else (suffix,),
+                         title=f"Export lights {'as a layer over' if usd else 'into a copy of'} {src.name}")
 
     def export_into(self, src: Path, path: Path) -> bool:
         from ..io.gltf_into import write_lights_into
+        from ..io.usd_files import UsdError
+        from ..io.usd_layer import write_usd_lights
 
         try:
-            report = write_lights_into(self.state.preset.lights, src, path, in_place=True)
-        except GltfError as e:
+            if src.suffix.lower().startswith(".usd"):
+                report = write_usd_lights(self.state.preset, path, into=src)
+            else:
+                report = write_lights_into(self.state.preset.lights, src, path, in_place=True)
+        except (GltfError, UsdError) as e:
             self.state.last_error = str(e)
             return False
         self.state.message = "\n".join([f"wrote the lights into {path}"] + report[-1:])

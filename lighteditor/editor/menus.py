@@ -58,8 +58,9 @@ def draw_menu(editor) -> None:
         if imgui.menu_item_simple("Export lights into..."):
             editor.export_into_dialog()
         if imgui.is_item_hovered():
-            imgui.set_tooltip("a copy of the model's own glTF with its lights replaced by these;\n"
-                              "everything else in it kept as it was")
+            imgui.set_tooltip("glTF: a copy of the model's own file with its lights replaced by these;\n"
+                              "everything else in it kept as it was. USD: a layer over the stage\n"
+                              "holding only the lighting (the stage's file untouched)")
         imgui.separator()
         if imgui.menu_item_simple("Screenshot", "F12"):
             editor.screenshot()

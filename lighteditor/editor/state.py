@@ -164,12 +164,17 @@ class EditorState:
 
     # ---- files ---------------------------------------------------------------------
     def open(self, path: str | Path, camera: str | None = None) -> bool:
-        """Load ``path`` (a preset, or a glTF scene whole: io/gltf_scene.py, as a new and
-        unsaved preset, ``camera`` naming the file's camera); on error keep everything as
-        it was and show the message."""
-        scene = Path(path).suffix.lower() in (".gltf", ".glb")
+        """Load ``path`` (a preset, or a glTF scene or USD stage whole: io/gltf_scene.py,
+        io/usd_scene.py, as a new and unsaved preset, ``camera`` naming the file's camera);
+        on error keep everything as it was and show the message."""
+        suffix = Path(path).suffix.lower()
+        scene = suffix in (".gltf", ".glb", ".usd", ".usda", ".usdc", ".usdz")
         try:
-            if scene:
+            if scene and suffix.startswith(".usd"):
+                from ..io.usd_scene import open_usd_scene
+
+                preset, notes = open_usd_scene(path, camera)
+            elif scene:
                 from ..io.gltf_scene import open_scene
 
                 preset, notes = open_scene(path, camera)
@@ -177,7 +182,7 @@ class EditorState:
                 preset, notes = preset_files.load(path), []
             if self.check_scene is not None and preset.scene == "model":
                 self.check_scene(preset)
-        except (presets.PresetError, ValueError) as e:          # GltfError is a ValueError
+        except (presets.PresetError, ValueError) as e:          # GltfError, UsdError are ValueErrors
             self.last_error = str(e)
             return False
         except Exception as e:  # noqa: BLE001 - the renderer's error naming the model file

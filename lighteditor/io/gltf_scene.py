@@ -24,7 +24,7 @@ from .gltf_mesh import scene_nodes
 from .mesh_common import FormatError
 from .models import ModelError, load_mesh
 
-__all__ = ["file_camera", "open_scene"]
+__all__ = ["file_camera", "finish_scene", "open_scene", "view_camera"]
 
 CLIPS_BELOW = math.log2(MID_GREY)   # an EV below this: the brightest contribution is over 1
 FAR_BEYOND = 10.0      # an infinite far plane: this many times the farthest corner of the model
@@ -78,17 +78,25 @@ def file_camera(doc: dict, path: Path, name: str | None, lo, hi) -> tuple[Camera
     if not (0.0 < yfov < math.pi) or not (near > 0.0):
         raise GltfError(f"{path}: cameras[{k}].perspective: yfov must be in (0, pi) and znear > 0, "
                         f"got {yfov:g} and {near:g}")
+    far = None if persp.get("zfar") is None else float(persp["zfar"])
+    if far is not None and not far > near:
+        raise GltfError(f"{path}: cameras[{k}].perspective.zfar must be > znear")
+    return view_camera(eye, fwd, up, yfov, near, far, lo, hi, label)
+
+
+def view_camera(eye, fwd, up, yfov: float, near: float, far: float | None, lo, hi,
+                label: str) -> tuple[Camera, list[str]]:
+    """Our camera of a file's (eye, unit forward and up, vertical fov in radians, clipping;
+    ``far`` None: infinite, made finite past the model's bounds ``lo``, ``hi``), looking at
+    the model's centre's depth along the view; and what was said of it."""
     notes = []
+    eye, fwd = np.asarray(eye, dtype=np.float64), np.asarray(fwd, dtype=np.float64)
     corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
     reach = float(np.linalg.norm(corners - eye, axis=1).max())
-    if persp.get("zfar") is None:
+    if far is None:
         far = max(FAR_BEYOND * reach, 2.0 * near)
         notes.append(f"camera {label!r} has an infinite far plane: far = {far:.6g} "
                      f"({FAR_BEYOND:g} times the model's farthest corner)")
-    else:
-        far = float(persp["zfar"])
-        if not far > near:
-            raise GltfError(f"{path}: cameras[{k}].perspective.zfar must be > znear")
     # the target (the orbit's pivot): the model's centre's depth along the view, or its size
     depth = float(np.dot(0.5 * (np.asarray(lo) + np.asarray(hi)) - eye, fwd))
     dist = depth if depth > near else max(0.5 * float(np.linalg.norm(np.subtract(hi, lo))), near * 10)
@@ -124,12 +132,6 @@ def open_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[Pres
     msgs: list[str] = list(mesh.notes)
     found, notes = file_camera(doc, p, camera, lo, hi)
     preset = Preset(name=p.stem, scene="model", model=str(p), material=Material())
-    if found is None:
-        position, target, far = cam.frame_box(preset.camera, lo, hi)
-        radius = 0.5 * float(np.linalg.norm(np.subtract(hi, lo)))
-        preset.camera = Camera(position=position, target=target, near=max(radius / 100, 1e-4), far=far)
-    else:
-        preset.camera = found
     msgs += notes
     if "KHR_lights_punctual" in (doc.get("extensionsUsed") or []) or (doc.get("extensions") or {}).get(
             "KHR_lights_punctual"):
@@ -138,12 +140,25 @@ def open_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[Pres
         except GltfError as e:              # the extension is there, no light of it usable
             light_msgs = [str(e)]
         msgs += light_msgs
+    finish_scene(preset, found, lo, hi, msgs, "KHR_lights_punctual lights")
+    return preset, msgs
+
+
+def finish_scene(preset: Preset, camera: Camera | None, lo, hi, msgs: list[str], what: str) -> None:
+    """A scene preset's camera (framed where the file has none), its lights (a sun and a
+    fill where it has none of ``what``) and exposure (where the brightest light alone would
+    clip at the model's centre)."""
+    if camera is None:
+        position, target, far = cam.frame_box(preset.camera, lo, hi)
+        radius = 0.5 * float(np.linalg.norm(np.subtract(hi, lo)))
+        preset.camera = Camera(position=position, target=target, near=max(radius / 100, 1e-4), far=far)
+    else:
+        preset.camera = camera
     if not preset.lights:
         preset.lights = default_lights()
-        msgs.append("the file has no KHR_lights_punctual lights: a sun and a fill light are added to see it by")
+        msgs.append(f"the file has no {what}: a sun and a fill light are added to see it by")
     ev = exposure_for(preset.lights, 0.5 * (lo + hi), preset.material)
     if ev is not None and ev < CLIPS_BELOW:         # the brightest light alone would clip there
         preset.exposure_ev = ev
         msgs.append(f"exposure {ev:+.1f} EV: the brightest light maps to mid-grey at the model's centre "
                     f"(the lights keep their intensities)")
-    return preset, msgs

@@ -1,4 +1,4 @@
-"""The user's own model (glTF/GLB or OBJ) as one mesh, as its file describes it: the
+"""The user's own model (glTF/GLB, OBJ or a USD stage) as one mesh, as its file describes it: the
 readers in gltf_mesh.py and obj_mesh.py take the file's vertices and normals as written
 (flat where it has none), and each mesh's own base colour (glTF ``baseColorFactor`` and
 ``baseColorTexture``, OBJ/MTL ``Kd`` and ``map_Kd``), which the renderer uses as kd where
@@ -21,8 +21,10 @@ from .obj_mesh import obj_parts
 from .reads import TooLarge, read_limited, read_or_fail
 from .surface_table import Atlas, pack_surfaces, twin_faces
 from .texels import srgb_decode
+from .usd_files import USD_SUFFIXES, UsdError
+from .usd_mesh import usd_parts
 
-MODEL_SUFFIXES = (".glb", ".gltf", ".obj")
+MODEL_SUFFIXES = (".glb", ".gltf", ".obj", ".usd", ".usda", ".usdc", ".usdz")
 
 
 class ModelError(ValueError):
@@ -136,9 +138,18 @@ _CACHE: dict[tuple, Mesh] = {}
 
 
 def _load(p: Path) -> Mesh:
-    data = read_or_fail(p, MAX_BYTES, "model", ModelError, "model file")
     suffix = p.suffix.lower()
     notes: list[str] = []
+    if suffix in USD_SUFFIXES:                   # Pixar's bindings read the stage (and what it composes)
+        try:
+            with np.errstate(all="ignore"):
+                parts = usd_parts(p, notes, MAX_TRIANGLES)
+        except UsdError as e:
+            raise ModelError(str(e)) from None
+        except FormatError as e:
+            raise ModelError(f"{p}: cannot load the model: {one_line(str(e))}") from None
+        return _checked(p, parts, notes)
+    data = read_or_fail(p, MAX_BYTES, "model", ModelError, "model file")
     try:
         if suffix in (".glb", ".gltf"):
             try:
@@ -159,6 +170,11 @@ def _load(p: Path) -> Mesh:
         raise ModelError(f"{p}: cannot load the model: {one_line(str(e))}") from None
     except MemoryError:
         raise ModelError(f"{p}: cannot load the model: out of memory") from None
+    return _checked(p, parts, notes)
+
+
+def _checked(p: Path, parts: list, notes: list[str]) -> Mesh:
+    """The parts, within the limits, as one mesh."""
     total = 0
     for x in parts:
         verts, faces = x[0], x[2]

@@ -1,0 +1,78 @@
+"""``lighteditor import-usd`` and ``export-usd``: a USD stage's UsdLux lights (or the stage
+whole, ``--scene``) as a preset, and a preset's lights as a USD layer, alone or over the
+user's stage (``--into``: docs/interop.md, "USD"). Without usd-core each says in one line
+how to install it."""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+
+from .common import CliError, load_preset
+
+
+def add_usd_parsers(sub) -> None:
+    e = sub.add_parser("export-usd", help="write a preset's lights as a USD layer (UsdLux)")
+    e.add_argument("preset")
+    e.add_argument("-o", "--output", required=True, help=".usda (or .usd, .usdc) layer to write")
+    e.add_argument("--into", metavar="SCENE",
+                   help="a layer over this stage (sublayered by a relative path) holding only the lighting: "
+                        "overs on its edited lights, new ones under --root, active = false for removed ones")
+    e.add_argument("--in-place", action="store_true", help="--into: -o may be SCENE itself (edits its own layer)")
+    e.add_argument("--root", default="/Lights", metavar="PRIM_PATH", help="where added lights go (default /Lights)")
+    i = sub.add_parser("import-usd", help="read the UsdLux lights of a USD stage into a preset")
+    i.add_argument("usd")
+    i.add_argument("-o", "--output", required=True, help="preset file to write")
+    i.add_argument("--into", help="add the lights to this preset (default: a new preset)")
+    i.add_argument("--scene", action="store_true",
+                   help="the stage whole: its meshes as the model, its camera and its lights")
+    i.add_argument("--camera", metavar="PRIM_PATH", help="--scene: the stage's camera of this path or name")
+
+
+def export_usd_command(args) -> int:
+    from ..api import export_usd
+    from ..io.usd_files import UsdError
+
+    preset = load_preset(args.preset)
+    if args.in_place and not args.into:
+        raise CliError("--in-place goes with --into SCENE")
+    try:
+        report = export_usd(preset, args.output, into=args.into, in_place=args.in_place, root=args.root)
+    except UsdError as e:
+        raise CliError(str(e)) from None
+    where = f" over {args.into}" if args.into else ""
+    print(f"wrote {args.output}: a layer of {len(preset.lights)} lights{where}")
+    for line in report:
+        print(f"  {line}", file=sys.stderr)
+    return 0
+
+
+def import_usd_command(args) -> int:
+    from ..api import UsdImportWarning, import_usd, open_usd
+    from ..io.preset_files import save
+    from ..io.usd_files import UsdError
+    from ..scene.presets import PresetError
+
+    if args.camera and not args.scene:
+        raise CliError("--camera goes with --scene")
+    if args.scene and args.into:
+        raise CliError("--scene makes a preset of its own: not with --into")
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always", UsdImportWarning)
+        try:
+            if args.scene:
+                preset = open_usd(args.usd, args.camera)
+            else:
+                preset = import_usd(args.usd, load_preset(args.into) if args.into else None)
+        except UsdError as e:
+            raise CliError(str(e)) from None
+    for w in said:
+        print(f"  {w.message}", file=sys.stderr)
+    try:
+        written = save(preset, args.output)
+    except PresetError as e:
+        raise CliError(str(e)) from None
+    what = "the stage" if args.scene else f"{len(preset.lights)} lights"
+    print(f"wrote {written.describe()}: {what} from {Path(args.usd).name}")
+    return 0

@@ -1,0 +1,194 @@
+"""UsdLux lights both ways (docs/interop.md, "USD"): a stage's lights as ours, and ours as
+UsdLux prims of a layer of their own (io/usd_layer.py writes it).
+
+Units. UsdLux's ``intensity`` (times ``2^exposure``, the colour and, with
+``enableColorTemperature``, the schema's black body colour, UsdLux.BlackbodyTemperatureAsRgb)
+is a luminance in nits by the schema;
+Blender's USD exporter writes radiometric values there instead (a point or spot light of P
+watts as ``P / pi``, a sun of S W/m^2 as ``S / 4``, ``normalize`` on) and its importer reads
+them back the same way. We read every stage as Blender does, and then convert watts as our
+glTF route does (683 lm/W, our intensity = candela or lux / pi: io/photometry.py), so a
+Blender scene is lit alike whether it arrives as glTF or as USD, and Blender round trips
+are exact:
+
+    SphereLight (normalized)  ours = 683 L / (4 pi)        L = intensity * 2^exposure
+    DistantLight (normalized) ours = 4 * 683 L / pi
+    DomeLight (no texture)    ours = 683 L  (ambient)
+
+An unnormalized SphereLight of radius r > 0 emits ``4 pi r^2`` times its normalized self
+(the schema's surface area), an unnormalized DistantLight of angle a ``pi sin^2(a/2)``
+times. Falloff: inverse square, as our glTF import (Kc 1e-4, Kl 0, Kq 1). A SphereLight with
+``ShapingAPI`` and a cone angle under 90 degrees is a spot: outer = 2 x angle, inner =
+outer x (1 - softness) (Blender's spot size and blend). Position and direction (-Z) from the
+world transform, turned to Y up. Invisible lights are disabled ones. Our fields UsdLux has
+no place for (an Ogre attenuation, range, group, the temperature, cast_shadows) ride in the
+prim's ``customData["lighteditor"]`` (JSON): a light whose UsdLux values still match it is
+read back exactly, as glTF's extras are."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from ..scene.presets import _light_dict, _parse_light
+from .usd_files import matrix, pxr
+
+__all__ = ["LUMENS_PER_WATT", "from_usd", "read_lights", "to_usd_values"]
+
+LUMENS_PER_WATT = 683.0
+SPHERE = LUMENS_PER_WATT / (4.0 * math.pi)
+DISTANT = 4.0 * LUMENS_PER_WATT / math.pi
+DOME = LUMENS_PER_WATT
+INVERSE_SQUARE = (1e-4, 0.0, 1.0)
+NOT_DRAWN = ("RectLight", "DiskLight", "CylinderLight", "GeometryLight", "PortalLight", "PluginLight")
+KEY = "lighteditor"
+
+
+def _unit(v) -> tuple[float, float, float]:
+    v = np.asarray(v, dtype=np.float64)
+    n = float(np.linalg.norm(v))
+    return tuple(float(x) for x in v / n) if n > 0 else (0.0, -1.0, 0.0)
+
+
+def _input(prim, name: str, default):
+    a = prim.GetAttribute(f"inputs:{name}")
+    v = a.Get() if a and a.HasAuthoredValue() else None
+    if v is None:                                    # the schema's fallback
+        v = a.Get() if a else None
+    return default if v is None else v
+
+
+def read_lights(stage, turn: np.ndarray) -> tuple[list[tuple[str, Light]], list[str]]:
+    """Every UsdLux light of the stage we draw, as (prim path, our light), and the notes
+    (each light's conversion, what is not drawn)."""
+    Usd, UsdGeom, UsdLux, *_ = pxr()
+    cache = UsdGeom.XformCache(Usd.TimeCode.Default())
+    found, notes = [], []
+    for prim in Usd.PrimRange.Stage(stage, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)):
+        kind = str(prim.GetTypeName())
+        if not (prim.HasAPI(UsdLux.LightAPI) or kind.endswith("Light")):
+            continue
+        path = str(prim.GetPath())
+        if kind in NOT_DRAWN or (kind == "DomeLight" and _input(prim, "texture:file", None)
+                                 and _input(prim, "texture:file", None).path):
+            what = "a textured DomeLight" if kind == "DomeLight" else f"a {kind}"
+            notes.append(f"not drawn: {path}: {what} (kept as it is when lights are written back)")
+            continue
+        if kind not in ("SphereLight", "DistantLight", "DomeLight"):
+            notes.append(f"not drawn: {path}: a {kind or 'typeless light'}")
+            continue
+        world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
+        light, said = from_usd(prim, kind, world)
+        invisible = UsdGeom.Imageable(prim).ComputeVisibility() == UsdGeom.Tokens.invisible
+        light.enabled = light.enabled and not invisible
+        found.append((path, light))
+        notes.append(f"{path}: {said}")
+    names = [p.rsplit("/", 1)[-1] for p, _ in found]
+    for (path, light), name in zip(found, names):
+        if not light.name:
+            light.name = name if names.count(name) == 1 else path
+    return found, notes
+
+
+def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
+    """One light prim as ours (``world``: its transform in our space), and what was done."""
+    L = float(_input(prim, "intensity", 1.0)) * 2.0 ** float(_input(prim, "exposure", 0.0))
+    colour = np.asarray(_input(prim, "color", (1.0, 1.0, 1.0)), dtype=np.float64)
+    temperature = None
+    if bool(_input(prim, "enableColorTemperature", False)):      # the schema's own black body
+        _, _, UsdLux, *_ = pxr()
+        temperature = float(_input(prim, "colorTemperature", 6500.0))
+        colour = colour * np.asarray(UsdLux.BlackbodyTemperatureAsRgb(min(max(temperature, 1000.0), 10000.0)))
+    normalize = bool(_input(prim, "normalize", False))
+    said = []
+    pos = tuple(float(v) for v in world[:3, 3])
+    forward = _unit(world[:3, :3] @ np.array([0.0, 0.0, -1.0]))
+    if kind == "SphereLight":
+        radius = float(_input(prim, "radius", 0.5))
+        as_point = bool(prim.GetAttribute("treatAsPoint").Get()) if prim.GetAttribute("treatAsPoint") else False
+        if not normalize and radius > 0 and not as_point:
+            L *= 4.0 * math.pi * radius * radius
+            said.append(f"not normalized: x 4 pi r^2 (r {radius:g})")
+        elif radius > 0 and not as_point:
+            said.append(f"radius {radius:g} drawn as a point")
+        cone = float(_input(prim, "shaping:cone:angle", 180.0))
+        att = Attenuation(*INVERSE_SQUARE)
+        if cone < 90.0:
+            softness = min(max(float(_input(prim, "shaping:cone:softness", 0.0)), 0.0), 1.0)
+            outer = 2.0 * cone
+            light = SpotLight(color=_rgb(colour), intensity=SPHERE * L, position=pos, direction=forward,
+                              attenuation=att, inner_cone_deg=outer * (1.0 - softness), outer_cone_deg=outer)
+            said.insert(0, f"spot {L:g} -> intensity {SPHERE * L:.6g} (683 L / 4 pi), cone {outer:g} deg, "
+                           f"softness {softness:g}")
+        else:
+            light = PointLight(color=_rgb(colour), intensity=SPHERE * L, position=pos, attenuation=att)
+            said.insert(0, f"point {L:g} -> intensity {SPHERE * L:.6g} (683 L / 4 pi)")
+        said.append("inverse square (Kc 0.0001, Kl 0, Kq 1)")
+    elif kind == "DistantLight":
+        if not normalize:
+            a = math.radians(float(_input(prim, "angle", 0.53)))
+            L *= math.pi * math.sin(0.5 * a) ** 2
+        light = DirectionalLight(color=_rgb(colour), intensity=DISTANT * L, direction=forward)
+        said.append(f"directional {L:g} -> intensity {DISTANT * L:.6g} (4 x 683 L / pi)")
+    else:
+        light = AmbientLight(color=_rgb(colour), intensity=DOME * L)
+        said.append(f"ambient {L:g} -> intensity {DOME * L:.6g} (683 L)")
+    if temperature is not None:
+        said.append(f"colour x the black body of {temperature:g} K")
+    ours = _ours(prim, light)
+    if ours is not None:
+        return ours, "our own light, read back exactly (customData)"
+    return light, ", ".join(said)
+
+
+def _rgb(c) -> tuple[float, float, float]:
+    return tuple(max(float(v), 0.0) for v in c)
+
+
+def _ours(prim, light: Light) -> Light | None:
+    """Our exact light from customData, where the UsdLux values still say the same."""
+    raw = prim.GetCustomDataByKey(KEY)
+    if not isinstance(raw, str):
+        return None
+    try:
+        ours = _parse_light(json.loads(raw), KEY, 3)
+    except (ValueError, TypeError):
+        return None
+    if ours.type != light.type:
+        return None
+    mine = to_usd_values(ours)
+    theirs = to_usd_values(light)
+    for k, v in mine.items():
+        w = theirs.get(k)
+        if w is None or not np.allclose(np.asarray(v, dtype=np.float64), np.asarray(w, dtype=np.float64),
+                                        rtol=1e-5, atol=1e-6):
+            return None
+    ours.enabled = light.enabled
+    return ours
+
+
+def to_usd_values(light: Light) -> dict:
+    """What a light is in UsdLux terms (the writer's values, and the test that customData
+    still describes the prim): intensity, colour, position, direction, cone."""
+    out: dict = {"color": tuple(float(c) for c in light.color)}
+    if isinstance(light, AmbientLight):
+        out["intensity"] = light.intensity / DOME
+    elif isinstance(light, DirectionalLight):
+        out["intensity"] = light.intensity / DISTANT
+        out["direction"] = _unit(light.direction)
+    else:
+        out["intensity"] = light.intensity / SPHERE
+        out["position"] = tuple(float(v) for v in light.position)
+        if isinstance(light, SpotLight):
+            out["direction"] = _unit(light.direction)
+            outer = light.outer_cone_deg
+            out["cone"] = (0.5 * outer, 1.0 - light.inner_cone_deg / outer if outer > 0 else 0.0)
+    return out
+
+
+def light_json(light: Light) -> str:
+    """Our light as the customData string."""
+    return json.dumps(_light_dict(light), separators=(",", ":"))
