@@ -172,7 +172,8 @@ def test_camera_and_lights_by_the_documented_mapping(tmp_path):
     assert spot.direction == pytest.approx((0, -1, 0), abs=1e-9)
     sun = by["sun"]
     assert not sun.enabled and sun.intensity == pytest.approx(4 * K * 2.0 / math.pi)
-    assert sun.color == pytest.approx(tuple(UsdLux.BlackbodyTemperatureAsRgb(3000.0)), rel=1e-6)
+    white = np.asarray(UsdLux.BlackbodyTemperatureAsRgb(6500.0))          # the schema's white point
+    assert sun.color == pytest.approx(tuple(np.asarray(UsdLux.BlackbodyTemperatureAsRgb(3000.0)) / white), rel=1e-6)
     assert isinstance(by["sky"], AmbientLight) and by["sky"].intensity == pytest.approx(K * 0.01)
     text = "\n".join(msgs)
     assert "not drawn: /hdri: a textured DomeLight" in text and "not drawn: /panel: a RectLight" in text

@@ -94,6 +94,7 @@ def write_usd_lights(preset: Preset, out, into=None, in_place: bool = False, roo
             stage.OverridePrim(path).SetActive(False)
             report.append(f"{path}: {name}: removed (active = false)")
     if into is not None and not (out.resolve() == Path(into).resolve()):
+        del stage, cache                         # (no stage recomposes the layer while its sublayer is renamed)
         layer.subLayerPaths[0] = _relative(Path(into), out)
     _save(layer, out)
     if not report:

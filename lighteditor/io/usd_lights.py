@@ -2,7 +2,7 @@
 UsdLux prims of a layer of their own (io/usd_layer.py writes it).
 
 Units. UsdLux's ``intensity`` (times ``2^exposure``, the colour and, with
-``enableColorTemperature``, the schema's black body colour, UsdLux.BlackbodyTemperatureAsRgb)
+``enableColorTemperature``, the schema's black body colour relative to 6500 K: temperature_tint)
 is a luminance in nits by the schema;
 Blender's USD exporter writes radiometric values there instead (a point or spot light of P
 watts as ``P / pi``, a sun of S W/m^2 as ``S / 4``, ``normalize`` on) and its importer reads
@@ -36,7 +36,7 @@ from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, P
 from ..scene.presets import _light_dict, _parse_light
 from .usd_files import matrix, pxr
 
-__all__ = ["LUMENS_PER_WATT", "from_usd", "read_lights", "to_usd_values"]
+__all__ = ["LUMENS_PER_WATT", "from_usd", "read_lights", "temperature_tint", "to_usd_values"]
 
 LUMENS_PER_WATT = 683.0
 SPHERE = LUMENS_PER_WATT / (4.0 * math.pi)
@@ -98,10 +98,9 @@ def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
     L = float(_input(prim, "intensity", 1.0)) * 2.0 ** float(_input(prim, "exposure", 0.0))
     colour = np.asarray(_input(prim, "color", (1.0, 1.0, 1.0)), dtype=np.float64)
     temperature = None
-    if bool(_input(prim, "enableColorTemperature", False)):      # the schema's own black body
-        _, _, UsdLux, *_ = pxr()
+    if bool(_input(prim, "enableColorTemperature", False)):
         temperature = float(_input(prim, "colorTemperature", 6500.0))
-        colour = colour * np.asarray(UsdLux.BlackbodyTemperatureAsRgb(min(max(temperature, 1000.0), 10000.0)))
+        colour = colour * temperature_tint(temperature)
     normalize = bool(_input(prim, "normalize", False))
     said = []
     pos = tuple(float(v) for v in world[:3, 3])
@@ -142,6 +141,16 @@ def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
     if ours is not None:
         return ours, "our own light, read back exactly (customData)"
     return light, ", ".join(said)
+
+
+def temperature_tint(kelvin: float) -> np.ndarray:
+    """The colour ``enableColorTemperature`` multiplies by: the schema's own black body
+    (UsdLux.BlackbodyTemperatureAsRgb, 1000-10000 K) relative to its value at 6500 K, the
+    schema's default white point, so that 6500 K changes nothing (Blender writes
+    ``enableColorTemperature = 1`` at 6500 K on lights that use no temperature)."""
+    _, _, UsdLux, *_ = pxr()
+    k = min(max(float(kelvin), 1000.0), 10000.0)
+    return np.asarray(UsdLux.BlackbodyTemperatureAsRgb(k)) / np.asarray(UsdLux.BlackbodyTemperatureAsRgb(6500.0))
 
 
 def _rgb(c) -> tuple[float, float, float]:
