@@ -112,5 +112,21 @@ with open(OUT / "sphere.obj", "w") as f:
     f.write("".join(f"vn {x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in pos))
     f.write("".join(f"f {u}//{u} {v}//{v} {w}//{w}\n" for u, v, w in idx))
 sphere_glb(OUT / "sphere.glb", len(idx))
-for name in ("sphere.obj", "sphere.glb"):
+try:                                    # the same sphere as a USD stage (issue 31), where usd-core is
+    from pxr import Usd, UsdGeom, Vt
+
+    stage = Usd.Stage.CreateNew(str(OUT / "sphere.usdc"))
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
+    m = UsdGeom.Mesh.Define(stage, "/sphere")
+    m.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(pos.astype("<f4")))
+    m.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(pos.astype("<f4")))
+    m.SetNormalsInterpolation("vertex")
+    m.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(idx), 3, np.int32)))
+    m.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy((idx - 1).reshape(-1).astype(np.int32)))
+    m.CreateSubdivisionSchemeAttr("none")
+    stage.GetRootLayer().Save()
+    names = ("sphere.obj", "sphere.glb", "sphere.usdc")
+except ImportError:
+    names = ("sphere.obj", "sphere.glb")
+for name in names:
     preset(name, OUT / name, (0.0, 1.5, 3.0), 100.0)

@@ -50,7 +50,7 @@ def add_bench_parser(sub) -> None:
     b.add_argument("--aa", action="store_true",
                    help="anti-aliasing: jittered passes against hardware MSAA, time and outline error "
                         "(PRESET, default the shipped three_lights)")
-    b.add_argument("--model", metavar="FILE", help="open a model (glTF, GLB or OBJ): load, BVH and first "
+    b.add_argument("--model", metavar="FILE", help="open a model (glTF, GLB, OBJ or a USD stage): load, BVH and first "
                    "frames without and with shadows, one JSON line (--write-sphere N writes FILE first)")
     b.add_argument("--write-sphere", type=int, metavar="N", help="--model: first write FILE as a GLB sphere "
                    "of about N triangles with authored normals")
