@@ -80,6 +80,7 @@ def test_a_blender_stage_opens_where_blender_put_everything(stage):
             assert light.outer_cone_deg == pytest.approx(math.degrees(b["spot_size"]), rel=1e-6)
             assert light.inner_cone_deg == pytest.approx(light.outer_cone_deg * (1 - b["spot_blend"]), rel=1e-6)
     assert any("Z up (turned to Y up)" in m for m in msgs)
+    assert preset.exposure_ev == pytest.approx(-math.log2(683.0))      # Blender's picture of it
 
 
 def test_an_edited_light_goes_back_to_blender_as_a_layer(stage, tmp_path):

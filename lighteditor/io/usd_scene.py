@@ -4,7 +4,9 @@ whose lights are its UsdLux lights (io/usd_lights.py) and whose camera is its fi
 ``UsdGeom.Camera`` (traversal order) or the one named (a prim path or a prim name): its
 world position and -Z forward, +Y up, the vertical field of view from ``focalLength`` and
 ``verticalAperture``, ``clippingRange``. As a glTF scene: framed where it has no camera, a
-sun and a fill where it has no light, an exposure where the brightest light would clip."""
+sun and a fill where it has no light. Its lights read as Blender reads them and converted
+at 683 lm/W (io/usd_lights.py), the exposure is -log2(683) EV: the stage's picture is
+Blender's (its Standard view)."""
 
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ from ..scene.lights import Material, Preset
 from .gltf_scene import finish_scene, view_camera
 from .models import ModelError, load_mesh
 from .usd_files import UsdError, is_usd, matrix, open_stage, pxr, stage_axes
-from .usd_lights import read_lights
+from .usd_lights import LUMENS_PER_WATT, read_lights
 
 __all__ = ["open_usd_scene", "stage_camera"]
 
@@ -81,4 +83,9 @@ def open_usd_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[
     preset.lights = [light for _, light in lights]
     msgs += light_notes
     finish_scene(preset, found, lo, hi, msgs, "UsdLux lights")
+    if lights:            # shown as Blender shows the stage: its watts are 683 lm each here
+        preset.exposure_ev = -math.log2(LUMENS_PER_WATT)
+        msgs = [m for m in msgs if not m.startswith("exposure ")]
+        msgs.append(f"exposure {preset.exposure_ev:+.2f} EV: the stage as Blender shows it "
+                    "(UsdLux read as Blender reads it, 683 lm/W: docs/interop.md)")
     return preset, msgs
