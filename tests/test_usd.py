@@ -319,3 +319,21 @@ def test_a_broken_stage_is_one_line_naming_the_file(tmp_path):
     stage.GetRootLayer().Save()
     with pytest.raises(UsdError, match="no triangles"):
         open_usd_scene(m)
+
+
+def test_the_editor_opens_a_stage_and_exports_its_lights_as_a_layer(ed, tmp_path, stage_file):
+    from test_editor import frames
+
+    stage = Usd.Stage.Open(str(stage_file))
+    UsdLux.SphereLight.Define(stage, "/World/lamp").CreateIntensityAttr(20.0)
+    stage.GetRootLayer().Save()
+    assert ed.state.open(stage_file), ed.state.last_error
+    frames(ed, 2)
+    assert ed.state.preset.model == str(stage_file.resolve()) and ed.state.dirty
+    assert "opened the scene stage.usda" in ed.state.message and "1 unit = cm" in ed.state.message
+    ed.state.edit("light intensity").lights[0].intensity *= 3.0
+    out = tmp_path / "lit.usda"
+    assert ed.export_into(Path(ed.state.preset.model), out), ed.state.last_error
+    layer = Sdf.Layer.FindOrOpen(str(out))
+    assert list(layer.subLayerPaths) == ["./stage.usda"]
+    assert layer.GetPrimAtPath("/World/lamp").specifier == Sdf.SpecifierOver
