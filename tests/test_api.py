@@ -46,7 +46,7 @@ def test_import_is_cheap_and_lazy():
 
 def test_every_public_name_resolves_and_is_documented():
     doc = DOC.read_text(encoding="utf-8")
-    assert set(le.__all__) == set(api.__all__) | {"__version__", "GltfError"}
+    assert set(le.__all__) == set(api.__all__) | {"__version__", "GltfError", "UsdError"}
     for name in le.__all__:
         assert getattr(le, name) is not None
         assert name in dir(le)

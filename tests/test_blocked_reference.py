@@ -141,7 +141,7 @@ def test_a_long_reference_shows_a_progress_bar_and_a_short_one_does_not(capsys, 
     assert "blocks" in text and "ref" in text and text.endswith("\n")
     assert text.rstrip().split("\r")[-1].startswith("[" + "#" * bar.WIDTH + "]")   # ends full
     monkeypatch.setattr(bar, "DELAY", 0.0)
-    monkeypatch.setattr(bar.ProgressBar.__init__, "__defaults__", ("", None, 0.0))
+    monkeypatch.setattr(bar.ProgressBar.__init__, "__defaults__", ("", None, 0.0, "blocks"))
     le.render_reference(p, (64, 36), samples=1, progress=True)
     assert "blocks" in capsys.readouterr().err
     le.render_reference(p, (64, 36), samples=1)

@@ -337,3 +337,55 @@ def test_the_editor_opens_a_stage_and_exports_its_lights_as_a_layer(ed, tmp_path
     layer = Sdf.Layer.FindOrOpen(str(out))
     assert list(layer.subLayerPaths) == ["./stage.usda"]
     assert layer.GetPrimAtPath("/World/lamp").specifier == Sdf.SpecifierOver
+
+
+def test_a_textured_preview_surface(tmp_path):
+    """diffuseColor from a UsdUVTexture through the primvar reader of its st (faceVarying),
+    metallic and roughness to the Phong terms, emission, a normal map."""
+    from PIL import Image
+
+    from lighteditor.io.gltf_mesh import phong_from_pbr
+
+    Image.fromarray(np.array([[[255, 0, 0, 255], [0, 255, 0, 255]], [[0, 0, 255, 255], [255, 255, 255, 255]]],
+                             np.uint8)).save(tmp_path / "tex.png")
+    Image.fromarray(np.full((2, 2, 4), [128, 128, 255, 255], np.uint8)).save(tmp_path / "flat_n.png")
+    path = tmp_path / "tex.usda"
+    stage = Usd.Stage.CreateNew(str(path))
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
+    m = mesh(stage, "/quad", [(0, 0, 0), (1, 0, 0), (1, 0, -1), (0, 0, -1)], [4], [0, 1, 2, 3])
+    st = UsdGeom.PrimvarsAPI(m).CreatePrimvar("st", Sdf.ValueTypeNames.TexCoord2fArray, UsdGeom.Tokens.faceVarying)
+    st.Set([Gf.Vec2f(0, 0), Gf.Vec2f(1, 0), Gf.Vec2f(1, 1), Gf.Vec2f(0, 1)])
+    mat = UsdShade.Material.Define(stage, "/mat")
+    pbr = UsdShade.Shader.Define(stage, "/mat/pbr")
+    pbr.CreateIdAttr("UsdPreviewSurface")
+    pbr.CreateInput("metallic", Sdf.ValueTypeNames.Float).Set(0.25)
+    pbr.CreateInput("roughness", Sdf.ValueTypeNames.Float).Set(0.6)
+    pbr.CreateInput("emissiveColor", Sdf.ValueTypeNames.Color3f).Set(Gf.Vec3f(0.1, 0.2, 0.3))
+    reader = UsdShade.Shader.Define(stage, "/mat/st")
+    reader.CreateIdAttr("UsdPrimvarReader_float2")
+    reader.CreateInput("varname", Sdf.ValueTypeNames.Token).Set("st")
+    for name, file in (("diffuseColor", "tex.png"), ("normal", "flat_n.png")):
+        tex = UsdShade.Shader.Define(stage, f"/mat/{name}_tex")
+        tex.CreateIdAttr("UsdUVTexture")
+        tex.CreateInput("file", Sdf.ValueTypeNames.Asset).Set(Sdf.AssetPath(file))
+        tex.CreateInput("st", Sdf.ValueTypeNames.Float2).ConnectToSource(reader.ConnectableAPI(), "result")
+        out = tex.CreateOutput("rgb", Sdf.ValueTypeNames.Float3)
+        pbr.CreateInput(name, Sdf.ValueTypeNames.Color3f if name == "diffuseColor"
+                        else Sdf.ValueTypeNames.Normal3f).ConnectToSource(out)
+    mat.CreateSurfaceOutput().ConnectToSource(pbr.ConnectableAPI(), "surface")
+    UsdShade.MaterialBindingAPI.Apply(m.GetPrim()).Bind(mat)
+    stage.GetRootLayer().Save()
+    got = load_mesh(path)
+    assert got.texels is not None and got.tex is not None
+    assert (got.tex[:, 1:3] == 2).all() and (got.tex[:, 3] & 1).all()          # a 2 x 2 texture, its own colour
+    first = int(got.tex[0, 0])
+    assert got.texels[first:first + 4].tolist() == [[255, 0, 0, 255], [0, 255, 0, 255],
+                                                     [0, 0, 255, 255], [255, 255, 255, 255]]
+    # each corner's coordinates are its st (v up, as written)
+    want = {(0.0, 0.0): (0.0, 0.0), (1.0, 0.0): (1.0, 0.0), (1.0, -1.0): (1.0, 1.0), (0.0, -1.0): (0.0, 1.0)}
+    for p, uv in zip(got.world_positions(), got.uvs):
+        assert tuple(uv) == pytest.approx(want[(round(float(p[0]), 6), round(float(p[2]), 6))])
+    kd, ks, shininess = phong_from_pbr((1.0, 1.0, 1.0), 0.25, 0.6)
+    assert got.spec[0, :3] == pytest.approx(ks) and got.spec[0, 3] == pytest.approx(shininess)
+    assert got.colors[0] == pytest.approx(kd)
+    assert got.surface is not None                   # the normal map and the emission

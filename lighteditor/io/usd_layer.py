@@ -207,20 +207,19 @@ def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light 
 
 
 def _save(layer, out: Path) -> None:
+    """The layer to ``out`` atomically (io/writes.py): text as it is; binary (.usd, .usdc)
+    through USD's own writer into a scratch folder first."""
     if out.suffix.lower() == ".usda":
-        text = layer.ExportToString()
-        try:
-            atomic_write(out, text)
-        except WriteError as e:
-            raise UsdError(str(e)) from None
-        return
-    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp{out.suffix}")
+        data = layer.ExportToString()
+    else:
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as d:
+            scratch = Path(d) / f"layer{out.suffix}"
+            if not layer.Export(str(scratch)):
+                raise UsdError(f"{out}: USD could not write it")
+            data = scratch.read_bytes()
     try:
-        if not layer.Export(str(tmp)):
-            raise UsdError(f"{out}: USD could not write it")
-        os.replace(tmp, out)
-    except OSError as e:
-        raise UsdError(f"{out}: {e.strerror or e}") from None
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+        atomic_write(out, data)
+    except WriteError as e:
+        raise UsdError(str(e)) from None
