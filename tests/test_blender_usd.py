@@ -17,18 +17,19 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pxr", reason="usd-core is a test extra (pip install '.[test]')")
-from test_blender import _bpy_python  # noqa: E402
+from test_blender import _bpy_python
 
-from lighteditor.io.usd_layer import write_usd_lights  # noqa: E402
-from lighteditor.io.usd_scene import open_usd_scene  # noqa: E402
-from lighteditor.scene.lights import AmbientLight, DirectionalLight, PointLight, SpotLight  # noqa: E402
+from lighteditor.io.usd_layer import write_usd_lights
+from lighteditor.io.usd_scene import open_usd_scene
+from lighteditor.scene.lights import AmbientLight, DirectionalLight, PointLight, SpotLight
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPT = Path(__file__).resolve().parent / "blender" / "usd_roundtrip.py"
 
 
 def blender(*args) -> dict:
-    r = subprocess.run([_bpy_python(), str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=600)
+    r = subprocess.run([_bpy_python(), str(SCRIPT), *map(str, args)], capture_output=True, text=True, timeout=600,
+                       check=False)
     lines = [x for x in r.stdout.splitlines() if x.startswith("SCENE ")]
     assert lines and "DONE" in r.stdout, (r.stdout[-2000:], r.stderr[-2000:])
     return json.loads(lines[-1][6:])
@@ -84,7 +85,7 @@ def test_a_blender_stage_opens_where_blender_put_everything(stage):
 
 
 def test_an_edited_light_goes_back_to_blender_as_a_layer(stage, tmp_path):
-    path, made = stage
+    path, _ = stage
     preset, _ = open_usd_scene(path)
     by = {x.name: x for x in preset.lights}
     spot = by["Spot"]

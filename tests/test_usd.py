@@ -17,13 +17,13 @@ import numpy as np
 import pytest
 
 pxr = pytest.importorskip("pxr", reason="usd-core is a test extra (pip install '.[test]')")
-from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade  # noqa: E402
+from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade
 
-from lighteditor.io.models import load_mesh  # noqa: E402
-from lighteditor.io.usd_files import UsdError  # noqa: E402
-from lighteditor.io.usd_layer import write_usd_lights  # noqa: E402
-from lighteditor.io.usd_scene import open_usd_scene  # noqa: E402
-from lighteditor.scene.lights import AmbientLight, Attenuation, PointLight, SpotLight  # noqa: E402
+from lighteditor.io.models import load_mesh
+from lighteditor.io.usd_files import UsdError
+from lighteditor.io.usd_layer import write_usd_lights
+from lighteditor.io.usd_scene import open_usd_scene
+from lighteditor.scene.lights import AmbientLight, Attenuation, PointLight, SpotLight
 
 ROOT = Path(__file__).resolve().parent.parent
 K = 683.0
@@ -211,7 +211,7 @@ def test_a_layer_over_the_stage_holds_only_the_lighting(tmp_path):
     assert edit.specifier == Sdf.SpecifierOver and drop.specifier == Sdf.SpecifierOver
     assert drop.active is False and layer.GetPrimAtPath("/World/panel") is None
     assert set(edit.attributes.keys()) >= {"inputs:intensity", "xformOp:transform:lighteditor"}
-    assert "inputs:color" not in edit.attributes.keys()   # only what changed
+    assert "inputs:color" not in edit.attributes      # only what changed
     assert any("added" in r for r in report) and any("removed" in r for r in report)
     composed = Usd.Stage.Open(str(out))
     assert composed.GetPrimAtPath("/World/panel").IsValid()                # kept as it was
@@ -297,14 +297,14 @@ def test_without_usd_core_every_door_says_how_to_install_it(tmp_path):
     code = ("import sys; sys.modules['pxr'] = None\n"
             "from lighteditor.cli import main\n"
             f"sys.exit(main(['import-usd', {str(stage)!r}, '-o', {str(tmp_path / 'o.json')!r}]))")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
     assert r.returncode == 1
     assert r.stderr.strip() == ("lighteditor: USD needs Pixar's usd-core: pip install 'lighteditor[usd]' "
                                 "(or pip install usd-core)")
     code = ("import sys; sys.modules['pxr'] = None\n"
             "from lighteditor.io.models import load_mesh, ModelError\n"
             f"try:\n    load_mesh({str(stage)!r})\nexcept ModelError as e:\n    print(e)")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=False)
     assert "pip install 'lighteditor[usd]'" in r.stdout
 
 

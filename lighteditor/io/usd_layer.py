@@ -34,7 +34,7 @@ _KIND = {"ambient": "DomeLight", "directional": "DistantLight", "point": "Sphere
 
 def write_usd_lights(preset: Preset, out, into=None, in_place: bool = False, root: str = "/Lights") -> list[str]:
     """Write the preset's lights (see the module); returns what was done, a line each."""
-    Usd, UsdGeom, UsdLux, UsdShade, Sdf, Gf = pxr()
+    Usd, UsdGeom, _, _, Sdf, _ = pxr()
     out = Path(out)
     if out.suffix.lower() not in (".usda", ".usd", ".usdc"):
         raise UsdError(f"{out}: a lights layer is .usda, .usd or .usdc")
@@ -93,7 +93,7 @@ def write_usd_lights(preset: Preset, out, into=None, in_place: bool = False, roo
         if path not in used:
             stage.OverridePrim(path).SetActive(False)
             report.append(f"{path}: {name}: removed (active = false)")
-    if into is not None and not (out.resolve() == Path(into).resolve()):
+    if into is not None and out.resolve() != Path(into).resolve():
         del stage, cache                         # (no stage recomposes the layer while its sublayer is renamed)
         layer.subLayerPaths[0] = _relative(Path(into), out)
     _save(layer, out)
@@ -162,7 +162,7 @@ def _differs(a, b) -> bool:
 def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light | None = None) -> None:
     """Define the light at ``path``, or (``old``: the stage's light there, as we read it) an
     ``over`` with only what changed."""
-    Usd, UsdGeom, UsdLux, UsdShade, Sdf, Gf = pxr()
+    _, UsdGeom, UsdLux, _, _, Gf = pxr()
     kind = _KIND[light.type]
     prim = stage.DefinePrim(path, kind) if old is None else stage.OverridePrim(path)
     new = to_usd_values(light)

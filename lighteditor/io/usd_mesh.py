@@ -141,7 +141,7 @@ def _mesh(mesh, world: np.ndarray, images: dict, notes: list[str]):
     if len(idx) and (idx.min() < 0 or idx.max() >= len(pts)):
         notes.append(f"{where}: faceVertexIndices out of range (of {len(pts)} points): not drawn")
         return None
-    tri_c, tri_face = _fans(counts)
+    tri_c, _ = _fans(counts)
     if not len(tri_c):
         return None
     if str(mesh.GetOrientationAttr().Get()) == "leftHanded":
