@@ -128,3 +128,28 @@ def test_files_too_large_binary_or_missing(tmp_path):
     ok = tmp_path / "ok.ies"
     ok.write_text(ies(V, [0.0], [100, 80, 40, 0]))
     assert read_ies(ok).peak == 100.0
+
+
+SHIPPED = {"downlight.ies": "round", "narrow_spot.ies": "round", "wide_flood.ies": "round",
+           "batwing.ies": "quadrant", "wall_washer.ies": "bilateral"}
+
+
+def test_the_shipped_profiles_are_what_their_script_writes(tmp_path):
+    """presets/ies/ comes from docs/ies/make_profiles.py byte for byte; each reads with the
+    symmetry its kind has and declares its own table's flux."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    subprocess.run([sys.executable, str(root / "docs" / "ies" / "make_profiles.py"), str(tmp_path)], check=True,
+                   capture_output=True, timeout=300)
+    for name, symmetry in SHIPPED.items():
+        shipped = root / "presets" / "ies" / name
+        assert shipped.read_bytes() == (tmp_path / name).read_bytes(), name
+        p = read_ies(shipped)
+        assert p.symmetry == symmetry and p.version == "LM-63-2002"
+        declared = float(shipped.read_text().splitlines()[6].split()[1])
+        assert declared == pytest.approx(p.lumens(), abs=0.5)
+    narrow = read_ies(root / "presets" / "ies" / "narrow_spot.ies")
+    assert narrow.shape(12.0, 0.0) == pytest.approx(0.5, abs=0.01)          # its 24-degree beam
