@@ -389,3 +389,13 @@ def test_a_textured_preview_surface(tmp_path):
     assert got.spec[0, :3] == pytest.approx(ks) and got.spec[0, 3] == pytest.approx(shininess)
     assert got.colors[0] == pytest.approx(kd)
     assert got.surface is not None                   # the normal map and the emission
+    # the same stage packed as a .usdz: its textures read from inside the package
+    from pxr import UsdUtils
+
+    packed = tmp_path / "packed.usdz"
+    assert UsdUtils.CreateNewUsdzPackage(Sdf.AssetPath(str(path)), str(packed))
+    for f in ("tex.usda", "tex.png", "flat_n.png"):
+        (tmp_path / f).unlink()
+    z = load_mesh(packed)
+    assert z.texels is not None and z.texels[int(z.tex[0, 0]):int(z.tex[0, 0]) + 4].tolist() == \
+        got.texels[first:first + 4].tolist()
