@@ -56,6 +56,8 @@ class Tools:
                  | imgui.WindowFlags_.no_nav)
         imgui.set_next_window_bg_alpha(0.6)
         if imgui.begin("tools", None, flags):
+            # the radio circles lighter than ImGui's frame colour, which vanished over a dark scene
+            imgui.push_style_color(imgui.Col_.frame_bg, imgui.ImVec4(0.32, 0.33, 0.36, 1.0))
             keys = {v: k for k, v in TOOL_KEYS.items()}
             style = imgui.get_style()
             row = 0.0
@@ -72,6 +74,7 @@ class Tools:
                     self.set_tool(editor, tool)
                 if imgui.is_item_hovered():
                     imgui.set_tooltip(HINTS[tool])
+            imgui.pop_style_color()
             editor.layout.record(imgui, "tools")
         imgui.end()
         self._overlay(editor)
