@@ -324,7 +324,7 @@ class Editor(FileActions, Input):
         self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h),
                                self.ui_scale.scale)
         screen.viewport = (0, 0, W, H)
-        self.layout.follow_scale(self)          # the interface scale (editor/ui_scale.py)
+        self.ui_scale.update(self.wnd)          # the interface scale chosen now (editor/ui_scale.py)
         imgui.new_frame()
         draw_ui(self)
         self._viewport_input()     # now ImGui and ImGuizmo know what the mouse is over

@@ -44,10 +44,6 @@ class Layout:
         r = self.rects.get(name)
         return default if r is None else r[3]
 
-    def follow_scale(self, editor) -> None:
-        """Apply the interface scale chosen now (before the frame's ImGui frame starts)."""
-        editor.ui_scale.update(editor.wnd)
-
     def panel_size(self, imgui, top: float, height: float) -> None:
         """The panel's next size and limits: the width the user gave it (kept at 100 %, so a
         new scale or a window too narrow for it for a while never loses it) times the scale,
