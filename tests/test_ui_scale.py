@@ -31,8 +31,8 @@ def test_the_command_line_wins_over_the_environment_which_wins_over_the_setting(
     monkeypatch.delenv(ENV, raising=False)
     assert UiScale(s).chosen(None) == (1.25, "View > Interface size")
     monkeypatch.setenv(ENV, "150%")
-    assert UiScale(s).chosen(None)[0] == 1.5
-    assert UiScale(s, override="2").chosen(None)[0] == 2.0
+    assert UiScale(s).chosen(None) == (1.5, ENV)
+    assert UiScale(s, override="2").chosen(None) == (2.0, "--ui-scale")
     monkeypatch.setenv(ENV, "huge")
     bad = UiScale(s)
     assert bad.error.startswith("LIGHTEDITOR_UI_SCALE: 'huge'") and bad.chosen(None)[0] == 1.25

@@ -97,7 +97,7 @@ class UiScale:
         self.source = ""
         self.error = ""
         self.override: float | None = None
-        where = "--ui-scale" if override is not None else ENV
+        self._where = where = "--ui-scale" if override is not None else ENV   # whence the override
         text = override if override is not None else os.environ.get(ENV)
         if text not in (None, ""):
             try:
@@ -116,7 +116,7 @@ class UiScale:
     def chosen(self, wnd) -> tuple[float, str]:
         """What the scale should be now, and why."""
         if self.override is not None:
-            return self.override, ("--ui-scale" if not os.environ.get(ENV) else "--ui-scale or " + ENV)
+            return self.override, self._where
         setting = getattr(self.settings, "ui_scale", "auto")
         if setting != "auto":
             try:
