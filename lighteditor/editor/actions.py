@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..io.gltf_lights import GROUND_NOT_EXPORTED, GltfError, export_lights, import_lights
 from ..io.models import MODEL_SUFFIXES
+from ..io.usd_files import USD_SUFFIXES
 
 __all__ = ["FileActions"]
 
@@ -32,7 +33,7 @@ class FileActions:
         folder = self.state.path.parent if self.state.path else Path.cwd()
         self.guarded("open another file",
                      lambda: self.file_dialog("open", self.state.open, folder,
-                                              suffixes=(".json", ".gltf", ".glb", ".usd", ".usda", ".usdc", ".usdz"),
+                                              suffixes=(".json", ".gltf", ".glb", *USD_SUFFIXES),
                                               title="Open a preset, a glTF scene or a USD stage"))
 
     def save(self) -> bool:
@@ -115,11 +116,11 @@ class FileActions:
         p = self.state.preset
         src = p.model_path() if p.scene == "model" else None
         suffix = src.suffix.lower() if src is not None else ""
-        if suffix not in (".gltf", ".glb", ".usd", ".usda", ".usdc", ".usdz"):
+        if suffix not in (".gltf", ".glb", *USD_SUFFIXES):
             self.state.last_error = ("Export lights into: the scene must be a glTF model or a USD stage "
                                      "(File > Open a .glb/.gltf/.usd*)")
             return
-        usd = suffix.startswith(".usd")
+        usd = suffix in USD_SUFFIXES
         self.file_dialog("save", lambda path: self.export_into(src, path), src.parent,
                          f"{src.stem}_lights.usda" if usd else f"{src.stem}_lit{suffix}",
                          suffixes=(".usda",) if usd else (suffix,),
@@ -131,7 +132,7 @@ class FileActions:
         from ..io.usd_layer import write_usd_lights
 
         try:
-            if src.suffix.lower().startswith(".usd"):
+            if src.suffix.lower() in USD_SUFFIXES:
                 report = write_usd_lights(self.state.preset, path, into=src)
             else:
                 report = write_lights_into(self.state.preset.lights, src, path, in_place=True)

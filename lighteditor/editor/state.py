@@ -15,6 +15,7 @@ from typing import Callable
 
 from ..io import preset_files
 from ..io.resources import data_dir, default_preset
+from ..io.usd_files import USD_SUFFIXES
 from ..scene import presets
 from ..scene.lights import LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, PointLight, Preset, SpotLight
 from .commands import History
@@ -168,9 +169,9 @@ class EditorState:
         io/usd_scene.py, as a new and unsaved preset, ``camera`` naming the file's camera);
         on error keep everything as it was and show the message."""
         suffix = Path(path).suffix.lower()
-        scene = suffix in (".gltf", ".glb", ".usd", ".usda", ".usdc", ".usdz")
+        scene = suffix in (".gltf", ".glb", *USD_SUFFIXES)
         try:
-            if scene and suffix.startswith(".usd"):
+            if suffix in USD_SUFFIXES:
                 from ..io.usd_scene import open_usd_scene
 
                 preset, notes = open_usd_scene(path, camera)

@@ -24,7 +24,7 @@ from .texels import srgb_decode
 from .usd_files import USD_SUFFIXES, UsdError
 from .usd_mesh import usd_parts
 
-MODEL_SUFFIXES = (".glb", ".gltf", ".obj", ".usd", ".usda", ".usdc", ".usdz")
+MODEL_SUFFIXES = (".glb", ".gltf", ".obj", *USD_SUFFIXES)
 
 
 class ModelError(ValueError):
