@@ -124,8 +124,7 @@ def _same(old: Light, new: Light) -> bool:
     a, b = to_usd_values(old), to_usd_values(new)
     if a.keys() != b.keys() or old.enabled != new.enabled or old.type != new.type:
         return False
-    if any(not np.allclose(np.asarray(a[k], dtype=np.float64), np.asarray(b[k], dtype=np.float64),
-                           rtol=1e-6, atol=1e-7) for k in a):
+    if any(_differs(a[k], b[k]) for k in a):
         return False
     return light_json(old) == light_json(new) or _plain(new)
 

@@ -55,9 +55,7 @@ def _unit(v) -> tuple[float, float, float]:
 
 def _input(prim, name: str, default):
     a = prim.GetAttribute(f"inputs:{name}")
-    v = a.Get() if a and a.HasAuthoredValue() else None
-    if v is None:                                    # the schema's fallback
-        v = a.Get() if a else None
+    v = a.Get() if a else None                       # authored, else the schema's fallback
     return default if v is None else v
 
 
