@@ -7,23 +7,23 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from .common import CliError, load_preset
+from .common import (
+    CliError,
+    add_export_args,
+    add_import_args,
+    check_export_args,
+    check_import_args,
+    load_preset,
+)
+
 
 def add_gltf_parsers(sub) -> None:
     g = sub.add_parser("export-gltf", help="write a preset's lights as glTF (KHR_lights_punctual)")
-    g.add_argument("preset")
-    g.add_argument("-o", "--output", required=True, help=".gltf or .glb file")
-    g.add_argument("--into", metavar="SCENE",
-                   help="a copy of this .gltf/.glb with its lights replaced by the preset's (everything "
-                        "else kept as it was)")
-    g.add_argument("--in-place", action="store_true", help="--into: -o may be SCENE itself (written atomically)")
+    add_export_args(g, ".gltf or .glb file", "a copy of this .gltf/.glb with its lights replaced by the preset's "
+                    "(everything else kept as it was)", "--into: -o may be SCENE itself (written atomically)")
     gi = sub.add_parser("import-gltf", help="read the lights of a .gltf/.glb into a preset")
-    gi.add_argument("gltf")
-    gi.add_argument("-o", "--output", required=True, help="preset file to write")
-    gi.add_argument("--into", help="add the lights to this preset (default: a new preset)")
-    gi.add_argument("--scene", action="store_true",
-                    help="the scene whole: the file as the model, its camera and its lights")
-    gi.add_argument("--camera", metavar="NAME", help="--scene: the file's camera of this name (default: its first)")
+    add_import_args(gi, "gltf", "the scene whole: the file as the model, its camera and its lights",
+                    "NAME", "--scene: the file's camera of this name (default: its first)")
 
 
 def export_gltf_command(args) -> int:
@@ -31,8 +31,7 @@ def export_gltf_command(args) -> int:
     from ..io.gltf_lights import GROUND_NOT_EXPORTED, GltfError, export_report
 
     preset = load_preset(args.preset)
-    if args.in_place and not args.into:
-        raise CliError("--in-place goes with --into SCENE")
+    check_export_args(args)
     if args.into:
         from ..io.gltf_into import write_lights_into
 
@@ -64,10 +63,7 @@ def import_gltf_command(args) -> int:
     from ..scene.lights import Preset
     from ..scene.presets import PresetError
 
-    if args.camera and not args.scene:
-        raise CliError("--camera goes with --scene")
-    if args.scene and args.into:
-        raise CliError("--scene makes a preset of its own: not with --into")
+    check_import_args(args)
     try:
         if args.scene:
             from ..io.gltf_scene import open_scene

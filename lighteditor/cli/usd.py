@@ -9,25 +9,26 @@ import sys
 import warnings
 from pathlib import Path
 
-from .common import CliError, load_preset
+from .common import (
+    CliError,
+    add_export_args,
+    add_import_args,
+    check_export_args,
+    check_import_args,
+    load_preset,
+)
 
 
 def add_usd_parsers(sub) -> None:
     e = sub.add_parser("export-usd", help="write a preset's lights as a USD layer (UsdLux)")
-    e.add_argument("preset")
-    e.add_argument("-o", "--output", required=True, help=".usda (or .usd, .usdc) layer to write")
-    e.add_argument("--into", metavar="SCENE",
-                   help="a layer over this stage (sublayered by a relative path) holding only the lighting: "
-                        "overs on its edited lights, new ones under --root, active = false for removed ones")
-    e.add_argument("--in-place", action="store_true", help="--into: -o may be SCENE itself (edits its own layer)")
+    add_export_args(e, ".usda (or .usd, .usdc) layer to write",
+                    "a layer over this stage (sublayered by a relative path) holding only the lighting: "
+                    "overs on its edited lights, new ones under --root, active = false for removed ones",
+                    "--into: -o may be SCENE itself (edits its own layer)")
     e.add_argument("--root", default="/Lights", metavar="PRIM_PATH", help="where added lights go (default /Lights)")
     i = sub.add_parser("import-usd", help="read the UsdLux lights of a USD stage into a preset")
-    i.add_argument("usd")
-    i.add_argument("-o", "--output", required=True, help="preset file to write")
-    i.add_argument("--into", help="add the lights to this preset (default: a new preset)")
-    i.add_argument("--scene", action="store_true",
-                   help="the stage whole: its meshes as the model, its camera and its lights")
-    i.add_argument("--camera", metavar="PRIM_PATH", help="--scene: the stage's camera of this path or name")
+    add_import_args(i, "usd", "the stage whole: its meshes as the model, its camera and its lights",
+                    "PRIM_PATH", "--scene: the stage's camera of this path or name")
 
 
 def export_usd_command(args) -> int:
@@ -35,8 +36,7 @@ def export_usd_command(args) -> int:
     from ..io.usd_files import UsdError
 
     preset = load_preset(args.preset)
-    if args.in_place and not args.into:
-        raise CliError("--in-place goes with --into SCENE")
+    check_export_args(args)
     try:
         report = export_usd(preset, args.output, into=args.into, in_place=args.in_place, root=args.root)
     except UsdError as e:
@@ -54,10 +54,7 @@ def import_usd_command(args) -> int:
     from ..io.usd_files import UsdError
     from ..scene.presets import PresetError
 
-    if args.camera and not args.scene:
-        raise CliError("--camera goes with --scene")
-    if args.scene and args.into:
-        raise CliError("--scene makes a preset of its own: not with --into")
+    check_import_args(args)
     with warnings.catch_warnings(record=True) as said:
         warnings.simplefilter("always", UsdImportWarning)
         try:
