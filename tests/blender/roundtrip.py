@@ -12,24 +12,15 @@ import os
 import sys
 
 import bpy
-from mathutils import Vector
+from light_report import light_record
 
 src, dst = sys.argv[1], sys.argv[2]
 bpy.ops.wm.read_factory_settings(use_empty=True)
 bpy.ops.import_scene.gltf(filepath=src)
 out = {}
 for ob in bpy.data.objects:
-    if ob.type != "LIGHT":
-        continue
-    lamp = ob.data
-    m = ob.matrix_world
-    fwd = (m.to_3x3() @ Vector((0.0, 0.0, -1.0))).normalized()
-    rec = {"type": lamp.type, "location": list(m.translation), "direction": list(fwd),
-           "color": list(lamp.color), "energy": lamp.energy}
-    if lamp.type == "SPOT":
-        rec["spot_size"] = lamp.spot_size
-        rec["spot_blend"] = lamp.spot_blend
-    out[ob.name] = rec
+    if ob.type == "LIGHT":
+        out[ob.name] = light_record(ob)
 print("LIGHTS " + json.dumps(out), flush=True)
 bpy.ops.export_scene.gltf(filepath=dst, export_format="GLTF_SEPARATE", export_lights=True, export_extras=False)
 print("DONE", flush=True)

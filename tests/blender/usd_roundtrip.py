@@ -16,6 +16,7 @@ import os
 import sys
 
 import bpy
+from light_report import light_record
 from mathutils import Vector
 
 
@@ -24,14 +25,7 @@ def report():
     for ob in bpy.data.objects:
         m = ob.matrix_world
         if ob.type == "LIGHT":
-            lamp = ob.data
-            fwd = (m.to_3x3() @ Vector((0.0, 0.0, -1.0))).normalized()
-            rec = {"type": lamp.type, "location": list(m.translation), "direction": list(fwd),
-                   "color": list(lamp.color), "energy": lamp.energy}
-            if lamp.type == "SPOT":
-                rec["spot_size"] = lamp.spot_size
-                rec["spot_blend"] = lamp.spot_blend
-            out["lights"][ob.name] = rec
+            out["lights"][ob.name] = light_record(ob)
         elif ob.type == "CAMERA":
             c = ob.data
             fwd = (m.to_3x3() @ Vector((0.0, 0.0, -1.0))).normalized()
