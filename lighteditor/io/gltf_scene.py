@@ -144,10 +144,12 @@ def open_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[Pres
     return preset, msgs
 
 
-def finish_scene(preset: Preset, camera: Camera | None, lo, hi, msgs: list[str], what: str) -> None:
+def finish_scene(preset: Preset, camera: Camera | None, lo, hi, msgs: list[str], what: str,
+                 exposure: tuple[float, str] | None = None) -> None:
     """A scene preset's camera (framed where the file has none), its lights (a sun and a
-    fill where it has none of ``what``) and exposure (where the brightest light alone would
-    clip at the model's centre)."""
+    fill where it has none of ``what``) and exposure: ``exposure`` (EV, why) where the file
+    has lights of its own and the format fixes one, else where the brightest light alone
+    would clip at the model's centre."""
     if camera is None:
         position, target, far = cam.frame_box(preset.camera, lo, hi)
         radius = 0.5 * float(np.linalg.norm(np.subtract(hi, lo)))
@@ -157,6 +159,10 @@ def finish_scene(preset: Preset, camera: Camera | None, lo, hi, msgs: list[str],
     if not preset.lights:
         preset.lights = default_lights()
         msgs.append(f"the file has no {what}: a sun and a fill light are added to see it by")
+    elif exposure is not None:
+        preset.exposure_ev = exposure[0]
+        msgs.append(f"exposure {exposure[0]:+.2f} EV: {exposure[1]}")
+        return
     ev = exposure_for(preset.lights, 0.5 * (lo + hi), preset.material)
     if ev is not None and ev < CLIPS_BELOW:         # the brightest light alone would clip there
         preset.exposure_ev = ev

@@ -82,10 +82,8 @@ def open_usd_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[
     lights, light_notes = read_lights(stage, turn)
     preset.lights = [light for _, light in lights]
     msgs += light_notes
-    finish_scene(preset, found, lo, hi, msgs, "UsdLux lights")
-    if lights:            # shown as Blender shows the stage: its watts are 683 lm each here
-        preset.exposure_ev = -math.log2(LUMENS_PER_WATT)
-        msgs = [m for m in msgs if not m.startswith("exposure ")]
-        msgs.append(f"exposure {preset.exposure_ev:+.2f} EV: the stage as Blender shows it "
-                    "(UsdLux read as Blender reads it, 683 lm/W: docs/interop.md)")
+    # shown as Blender shows the stage: its watts are 683 lm each here
+    finish_scene(preset, found, lo, hi, msgs, "UsdLux lights",
+                 (-math.log2(LUMENS_PER_WATT), "the stage as Blender shows it (UsdLux read as Blender reads it, "
+                                               "683 lm/W: docs/interop.md)"))
     return preset, msgs
