@@ -184,7 +184,8 @@ def parse_ies(data: bytes | str, name: str = "<ies>") -> IesProfile:
     head = numbers[pos:pos + 13]
     if len(head) < 13:
         raise IesError(f"{name}: cut short: the 13 numbers after TILT= are not all there")
-    lamps, lumens, multiplier, nv, nh, ptype, units, width, length, height, ballast, _, watts = head
+    # lamps, lumens per lamp, multiplier, counts, type, units, width, length, height, ballast, -, watts
+    multiplier, nv, nh, ptype = head[2:6]
     nv = _count(nv, name, "the number of vertical angles")
     nh = _count(nh, name, "the number of horizontal angles")
     if ptype != 1:
@@ -224,7 +225,6 @@ def parse_ies(data: bytes | str, name: str = "<ies>") -> IesProfile:
     candela = candela * multiplier
     if not candela.max() > 0:
         raise IesError(f"{name}: every candela value is 0: the luminaire sends no light")
-    del lamps, lumens, units, width, length, height, ballast, watts
     return IesProfile(vertical, horizontal, candela, version, keywords, notes)
 
 
