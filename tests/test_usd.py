@@ -399,3 +399,25 @@ def test_a_textured_preview_surface(tmp_path):
     z = load_mesh(packed)
     assert z.texels is not None and z.texels[int(z.tex[0, 0]):int(z.tex[0, 0]) + 4].tolist() == \
         got.texels[first:first + 4].tolist()
+
+
+def test_lights_with_numbers_we_cannot_draw_are_noted_and_skipped(tmp_path):
+    """A NaN intensity, a negative colour, an exposure past float32, a zero scale: one note
+    each naming the prim and the attribute, the other lights read (no traceback)."""
+    path = tmp_path / "bad.usda"
+    stage = Usd.Stage.CreateNew(str(path))
+    mesh(stage, "/m", [(0, 0, 0), (1, 0, 0), (0, 1, 0)], [3], [0, 1, 2])
+    UsdLux.SphereLight.Define(stage, "/nan").CreateIntensityAttr(float("nan"))
+    UsdLux.SphereLight.Define(stage, "/neg").CreateColorAttr(Gf.Vec3f(-1, 0.5, 0.5))
+    UsdLux.SphereLight.Define(stage, "/huge").CreateExposureAttr(1e9)
+    flat = UsdLux.DistantLight.Define(stage, "/flat")
+    UsdGeom.Xformable(flat).AddScaleOp().Set(Gf.Vec3f(0, 0, 0))
+    UsdLux.SphereLight.Define(stage, "/good").CreateIntensityAttr(5.0)
+    stage.GetRootLayer().Save()
+    preset, msgs = open_usd_scene(path)
+    assert [x.name for x in preset.lights] == ["good"]
+    text = "\n".join(msgs)
+    for note in ("not drawn: /nan: inputs:intensity is not a finite number", "not drawn: /neg: inputs:color must be >= 0",
+                 "not drawn: /huge: inputs:intensity x 2^exposure is beyond 1e+30",
+                 "not drawn: /flat: its transform is not finite or is singular"):
+        assert note in text, text

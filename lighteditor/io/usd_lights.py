@@ -79,6 +79,10 @@ def read_lights(stage, turn: np.ndarray) -> tuple[list[tuple[str, Light]], list[
             notes.append(f"not drawn: {path}: a {kind or 'typeless light'}")
             continue
         world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
+        problem = _problem(prim, world)
+        if problem:
+            notes.append(f"not drawn: {path}: {problem}")
+            continue
         light, said = from_usd(prim, kind, world)
         invisible = UsdGeom.Imageable(prim).ComputeVisibility() == UsdGeom.Tokens.invisible
         light.enabled = light.enabled and not invisible
@@ -89,6 +93,28 @@ def read_lights(stage, turn: np.ndarray) -> tuple[list[tuple[str, Light]], list[
         if not light.name:
             light.name = name if names.count(name) == 1 else path
     return found, notes
+
+
+LARGEST = 1e30        # a light's numbers at most (float32 on the GPU), as the preset format's
+
+
+def _problem(prim, world: np.ndarray) -> str:
+    """Why a light prim's numbers cannot be drawn ("" if they can): not finite, negative
+    intensity or colour, an exposure whose 2^EV is beyond float32, a singular transform."""
+    for name, default in (("intensity", 1.0), ("exposure", 0.0), ("color", (1.0, 1.0, 1.0)), ("radius", 0.5),
+                          ("angle", 0.53), ("colorTemperature", 6500.0), ("shaping:cone:angle", 180.0),
+                          ("shaping:cone:softness", 0.0)):
+        v = np.asarray(_input(prim, name, default), dtype=np.float64)
+        if not np.all(np.isfinite(v)):
+            return f"inputs:{name} is not a finite number"
+        if name in ("intensity", "color", "radius") and np.any(v < 0):
+            return f"inputs:{name} must be >= 0"
+    ev = float(_input(prim, "exposure", 0.0))
+    if abs(ev) > 64 or float(_input(prim, "intensity", 1.0)) * 2.0 ** ev > LARGEST:
+        return f"inputs:intensity x 2^exposure is beyond {LARGEST:g}"
+    if not np.all(np.isfinite(world)) or abs(np.linalg.det(world[:3, :3])) < 1e-30:
+        return "its transform is not finite or is singular"
+    return ""
 
 
 def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
