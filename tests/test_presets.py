@@ -30,7 +30,7 @@ _DELETE = object()
 BAD = [
     ("format", "other", "format: must be 'lighteditor-preset'"),
     ("format", _DELETE, "format: missing"),
-    ("version", 4, "version: unsupported version 4 (this build reads 1, 2 and 3)"),
+    ("version", 5, "version: unsupported version 5 (this build reads 1, 2, 3 and 4)"),
     ("version", _DELETE, "version: missing"),
     ("version", True, "version: unsupported"),
     ("colour", 1, "colour: unknown key"),

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scene.lighting import cone_cosines, unit
+from ..scene.lighting import cone_cosines, profiled, unit
 from ..scene.lights import Material
 from .packing import light_key, light_range, live_lights
 
@@ -250,6 +250,8 @@ def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, sha
     up = np.max(d_peak[:, None, :] * f_up[..., None] + s_peak[:, None, :] * spec[..., None], axis=2)
     up = up * a_up * s_up
     low = (rad * kd_lo).min(axis=1)[:, None] * f_low * a_low * s_low
+    # an IES profile is at most 1 (the upper bound holds) and may be 0 anywhere: no lower bound
+    low = np.where(np.array([profiled(x) for x in group], dtype=bool)[:, None], 0.0, low)
     if shadows:
         cast = np.array([x.cast_shadows for x in group], dtype=bool)
         low = np.where(cast[:, None], 0.0, low)

@@ -14,12 +14,14 @@ import numpy as np
 
 from ..scene.lighting import cone_cosines, contributes, unit
 from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from .profiles import ProfileTable, profile_angle
 
 NO_RANGE = 1e30        # att.w of a light without a range: (d / 1e30)^4 is 0 in float32 and float64
 
 DIR_DTYPE = np.dtype([("color", "<f4", 4), ("L", "<f4", 4)])
 POINT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4)])
-# cone = (cos_outer, cos_inner, 1/(cos_inner - cos_outer) or 0, hard flag)
+# cone = (cos_outer, cos_inner, 1/(cos_inner - cos_outer), 0 for a hard edge, an IES profile's angle);
+# direction.w: the profile's slot in the IES table (gpu/profiles.py), 0 for none
 SPOT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4),
                        ("direction", "<f4", 4), ("cone", "<f4", 4)])
 assert DIR_DTYPE.itemsize == 32
@@ -28,18 +30,38 @@ assert SPOT_DTYPE.itemsize == 80
 DTYPES = {"directional": DIR_DTYPE, "point": POINT_DTYPE, "spot": SPOT_DTYPE}
 
 
-_SKIP = {"name", "temperature_k", "group"}     # fields that do not change the image
+_SKIP = {"name", "temperature_k", "group", "ies"}     # fields that do not change the image (the profile does)
 
 
 def light_key(light: Light) -> tuple:
     """Every field of a light that changes the image, as a hashable tuple: what culling's
-    per-light bounds and relighting's record of what is drawn are keyed on."""
+    per-light bounds and relighting's record of what is drawn are keyed on (a profile by
+    identity: one is read once and never changed)."""
     out = [type(light).__name__]
     for k, v in vars(light).items():
         if k in _SKIP:
             continue
+        if k == "profile":
+            v = None if v is None else ("profile", id(v))
+        elif k == "direction" and isinstance(light, PointLight) and light.profile is None:
+            continue                 # an unprofiled point light's direction is not drawn
         out.append((v.constant, v.linear, v.quadratic) if isinstance(v, Attenuation) else v)
     return tuple(out)
+
+
+def drawn(light: Light) -> Light:
+    """The light as the renderer draws it: a point light with an IES profile is a spot light
+    with a hard cone covering the profile's vertical range (a full turn past 90 degrees, so
+    every bound that takes spot cones stays exact for it); any other light as it is."""
+    if not isinstance(light, PointLight) or light.profile is None:
+        return light
+    top = float(light.profile.vertical[-1])
+    cone = 2.0 * top if top <= 90.0 else 360.0
+    return SpotLight(color=light.color, intensity=light.intensity, position=light.position,
+                     direction=light.direction, attenuation=light.attenuation, inner_cone_deg=cone,
+                     outer_cone_deg=cone, name=light.name, enabled=light.enabled, cast_shadows=light.cast_shadows,
+                     group=light.group, range=light.range, ies=light.ies, ies_rotation_deg=light.ies_rotation_deg,
+                     profile=light.profile)
 
 
 def light_range(light) -> float:
@@ -56,6 +78,7 @@ class PackedLights:
     directional: np.ndarray
     point: np.ndarray
     spot: np.ndarray
+    ies: np.ndarray | None = None   # the IES profiles' table (gpu/profiles.py), one float32 a texel
     casting: tuple = ()          # per shadow-cache bit k, the geometry key of the light with flag 1 + k
     all_cached: bool = True      # every casting light has a bit (at most CACHE_BITS of them)
 
@@ -68,7 +91,10 @@ class PackedLights:
 def live_lights(lights: list[Light]):
     """(ambient rgb sum, directional, point, spot lists) of the lights that contribute,
     in the order the shader's arrays hold them."""
-    live = [light for light in lights if contributes(light)]
+    return _by_type([drawn(light) for light in lights if contributes(light)])
+
+
+def _by_type(live: list[Light]):
     ambient = np.zeros(3, dtype=np.float64)
     for a in live:
         if isinstance(a, AmbientLight):
@@ -82,7 +108,9 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
     With ``shadows``, each record's shadow flag (``L.w``, ``position.w``) says whether the
     light casts shadows; without, no light does."""
     o = np.asarray(origin, dtype=np.float64)
-    ambient, dirs, points, spots = live_lights(lights)
+    live = [drawn(light) for light in lights if contributes(light)]
+    ambient, dirs, points, spots = _by_type(live)
+    profiles = ProfileTable()
 
     d = np.zeros(len(dirs), DIR_DTYPE)
     if dirs:
@@ -104,16 +132,21 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
                     for x in spots]
         s["direction"][:, :3] = [unit(x.direction) for x in spots]
         cones = []
-        for x in spots:
+        for x, rec in zip(spots, s):
             ci, co, hard = cone_cosines(x.inner_cone_deg, x.outer_cone_deg)
-            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if hard else 0.0))
+            co = -2.0 if hard and co <= -1.0 + 1e-12 else co    # a full turn: every direction, float32 too
+            psi = 0.0
+            if x.profile is not None:
+                rec["direction"][3] = profiles.slot(x.profile)
+                psi = profile_angle(rec["direction"][:3], x.ies_rotation_deg)
+            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), psi))
         s["cone"] = cones
     casting = ()
     all_cached = True
     if shadows:
         # the flag of a casting light is 1 + its bit in the shadow cache (the lights' order);
         # past CACHE_BITS lights, NO_CACHE_BIT: always traced
-        order = [x for x in lights if contributes(x) and getattr(x, "cast_shadows", False)]
+        order = [x for x in live if getattr(x, "cast_shadows", False)]
         bit = {id(x): k for k, x in enumerate(order)}
 
         def flag(x) -> float:
@@ -127,8 +160,8 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
         s["position"][:, 3] = [flag(x) for x in spots]
         casting = tuple(shadow_key(x) for x in order[:CACHE_BITS])
         all_cached = len(order) <= CACHE_BITS
-    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, casting=casting,
-                        all_cached=all_cached)
+    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, ies=profiles.data(),
+                        casting=casting, all_cached=all_cached)
 
 
 CACHE_BITS = 32          # casting lights whose visibility the shadow cache keeps (gpu/shadow_cache.py)

@@ -47,7 +47,8 @@ from ..scene.lighting import contributes
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, SpotLight
 from . import shadows as shadows_mod
 from .culling import OneLightBounds, Pieces, keep_one
-from .packing import DTYPES, casts_shadows, light_key, pack
+from .packing import DTYPES, casts_shadows, drawn, light_key, pack
+from .uploads import LightUploads
 
 ACTIVE_SHARE = 0.2      # steps of the budget kept for the active light
 def _kind(light) -> str:
@@ -107,6 +108,7 @@ class Relighter:
         self._programs: dict[tuple, moderngl.Program] = {}
         self._vao = None
         self._ubo = self.ctx.buffer(reserve=DTYPES["spot"].itemsize)
+        self._profiles: LightUploads | None = None    # the active light's IES table
         self._context = None
         self._mode = None                  # "full": C is a full frame; "split": C = B + active
         self._active = None                # "split": (key, light) or None; B holds the others
@@ -325,7 +327,7 @@ class Relighter:
 
     def _relight(self, preset, size) -> None:
         r = self.r
-        light = None if self._active is None else self._active[1]
+        light = None if self._active is None else drawn(self._active[1])    # (a profiled point light: a spot)
         rect = self._rect_of(preset, light, size)
         scissor = _union(self._rect, rect)
         self._rect = rect
@@ -380,6 +382,11 @@ class Relighter:
         put("u_gnormal", 2)
         put("u_gkd", 9)
         put("u_gspec", 10)
+        if packed is not None:
+            if self._profiles is None:
+                self._profiles = LightUploads(self.ctx)
+            self._profiles.upload_profiles(packed.ies)
+            self._profiles.bind_profiles(prog)
         if shadows:
             shadows_mod.bind_occluders(prog, parts)
         if mask:

@@ -52,6 +52,10 @@ class SeedRenderer:
     def set_uniforms(self, prog: moderngl.Program, preset: Preset) -> int:
         """Every light's every field by name, as the course's setMaterialUniforms does."""
         lights = [x for x in preset.lights if x.enabled]
+        shaped = next((x for x in lights if getattr(x, "ies", None)), None)
+        if shaped is not None:
+            raise RenderError(f"light {shaped.name or preset.lights.index(shaped)}: an IES profile; the seed design "
+                              "draws none (use the exact or culled strategy)")
         for i, light in enumerate(lights):
             name = f"u_lights[{i}]"
             kind = {AmbientLight: 0, DirectionalLight: 1, PointLight: 2, SpotLight: 3}[type(light)]

@@ -13,6 +13,7 @@ from .programs import TEX_WIDTH, set_uniform
 __all__ = ["KINDS", "LightUploads"]
 
 KINDS = ("directional", "point", "spot")      # block bindings 0, 1, 2; light textures 5, 6, 7
+IES_UNIT = 15                                 # the IES profiles' table (gpu/profiles.py)
 _COUNT = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot"}
 _TEXTURE = {"directional": "u_dir_tex", "point": "u_point_tex", "spot": "u_spot_tex"}
 
@@ -25,6 +26,7 @@ class LightUploads:
         self.ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
         self.textures: dict[str, moderngl.Texture] = {}
         self.light_textures = False   # the lights last uploaded are in textures (beyond the block cap)
+        self._ies = b""               # the IES table last uploaded
 
     def max_lights(self, kind: str) -> int:
         """Most lights of one type the GPU's uniform blocks hold (power-of-two capacity)."""
@@ -33,7 +35,7 @@ class LightUploads:
 
     def upload(self, packed: PackedLights) -> int:
         """Upload every type's records; returns the number of uploads made."""
-        uploads = 0
+        uploads = self.upload_profiles(packed.ies)
         self.light_textures = any(packed.counts[k] > self.max_lights(k) for k in DTYPES)
         for kind, arr in (("directional", packed.directional), ("point", packed.point),
                           ("spot", packed.spot)):
@@ -53,6 +55,22 @@ class LightUploads:
             buf.write(data.tobytes())
             uploads += 1
         return uploads
+
+    def upload_profiles(self, table: np.ndarray | None) -> int:
+        """The IES table (written again only when it changed); the number of uploads made."""
+        table = np.zeros(1, np.float32) if table is None else table
+        data = table.tobytes()
+        if "ies" in self.textures and data == self._ies:
+            return 0
+        self.upload_rows("ies", table.reshape(-1, 1), 1, "f4")
+        self._ies = data
+        return 1
+
+    def bind_profiles(self, prog: moderngl.Program) -> None:
+        if "ies" not in self.textures:
+            self.upload_profiles(None)
+        self.textures["ies"].use(IES_UNIT)
+        set_uniform(prog, "u_ies", IES_UNIT)
 
     def upload_lists(self, table: np.ndarray, index: np.ndarray) -> None:
         """The per-piece (offset, count) table and the light indices it points into."""
@@ -75,6 +93,7 @@ class LightUploads:
         tex.write(flat.tobytes())
 
     def bind_lights(self, prog: moderngl.Program, packed: PackedLights) -> None:
+        self.bind_profiles(prog)
         for binding, kind in enumerate(KINDS):
             n = packed.counts[kind]
             if n:

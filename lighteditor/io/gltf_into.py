@@ -66,7 +66,7 @@ def _remap(doc: dict, new_index: dict[int, int]) -> None:
                 t["node"] = new_index[t["node"]]
 
 
-def replace_lights(doc: dict, lights: list[Light]) -> tuple[dict, int, int]:
+def replace_lights(doc: dict, lights: list[Light], folder: Path | None = None) -> tuple[dict, int, int]:
     """A copy of the glTF JSON ``doc`` with its lights replaced by ``lights``; also the
     number of light nodes removed and of those kept without their light."""
     doc = json.loads(json.dumps(doc))
@@ -89,7 +89,7 @@ def replace_lights(doc: dict, lights: list[Light]) -> tuple[dict, int, int]:
     _remap(doc, new_index)
     doc["nodes"] = [nodes[i] for i in kept]
     g = to_gltf([x for x in lights if not isinstance(x, AmbientLight)], export_fits(
-        [x for x in lights if not isinstance(x, AmbientLight)]))
+        [x for x in lights if not isinstance(x, AmbientLight)]), folder)
     gd = json.loads(g.gltf_to_json())
     new_nodes = gd.get("nodes") or []
     defs = (gd.get("extensions") or {}).get(EXT, {}).get("lights", [])
@@ -164,7 +164,7 @@ def write_lights_into(lights: list[Light], src: str | os.PathLike, dst: str | os
     if uris and d.resolve().parent != s.resolve().parent:
         raise GltfError(f"{d}: {s.name} refers to {uris[0]!r} by a relative path: write the copy into "
                         f"{s.resolve().parent} (or use a .glb)")
-    new, removed, stripped = replace_lights(doc, lights)
+    new, removed, stripped = replace_lights(doc, lights, d.resolve().parent)
     content = _glb(new, data) if binary else (json.dumps(new, indent=2, ensure_ascii=False) + "\n").encode()
     try:
         atomic_write(d, content)

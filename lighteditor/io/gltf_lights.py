@@ -33,6 +33,7 @@ from ..scene.attenuation import OGRE_TABLE, one_step_linear, reach
 from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from ..scene.presets import VERSION, PresetError, _brief, _Invalid, _light_dict, _parse_light, one_line
 from .gltf_check import GltfStructureError, check_document, read_document
+from .ies_interop import gltf_cone, profile_file, profile_note, read_profiles
 from .models import MAX_BYTES
 from .photometry import IMPORT_KC, Fit, cone_difference, fit_light, from_gltf_intensity
 from .reads import read_or_fail
@@ -113,12 +114,17 @@ def export_report(lights: list[Light], fits: list[Fit | None] | None = None) -> 
             line += (f"; cone edge: glTF squares it, ours is linear (up to "
                      f"{100 * cone_difference(light.inner_cone_deg, light.outer_cone_deg):.0f} % of the light darker mid-edge)")
         out.append(line)
+        note = profile_note(light, label)
+        if note:
+            out.append(note)
     return out
 
 
-def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None):
+def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None, folder: Path | None = None):
     """A pygltflib GLTF2 holding ``lights`` as KHR_lights_punctual nodes (``fits``: from
-    :func:`export_fits`, computed when not given)."""
+    :func:`export_fits`, computed when not given). ``folder``: where the file goes (IES
+    files are named relative to it); a profiled point light lighting at most 90 degrees from
+    its direction is a spot covering its profile (io/ies_interop.py)."""
     from pygltflib import GLTF2, Asset, Node, Scene
 
     fits = export_fits(lights) if fits is None else fits
@@ -128,8 +134,12 @@ def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None):
         if isinstance(light, AmbientLight):
             ambient.append(_light_dict(light))
             continue
-        d = {"type": light.type, "color": [float(c) for c in light.color],
-             "intensity": float(fit.intensity), "extras": {"lighteditor": _light_dict(light)}}
+        ours = _light_dict(light)
+        if profile_file(light, folder):
+            ours["ies"] = profile_file(light, folder)
+        cone = gltf_cone(light)
+        d = {"type": "spot" if cone is not None else light.type, "color": [float(c) for c in light.color],
+             "intensity": float(fit.intensity), "extras": {"lighteditor": ours}}
         if light.name:
             d["name"] = light.name
         node = Node(name=light.name or light.type, extensions={EXT: {"light": len(defs)}})
@@ -137,8 +147,10 @@ def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None):
             if fit.range is not None:
                 d["range"] = float(fit.range)
             node.translation = [float(v) for v in light.position]
-        if isinstance(light, (DirectionalLight, SpotLight)):
+        if isinstance(light, (DirectionalLight, SpotLight)) or cone is not None:
             node.rotation = quaternion_from_minus_z(light.direction)
+        if cone is not None:
+            d["spot"] = {"innerConeAngle": cone * (1 - 1e-9), "outerConeAngle": cone}
         if isinstance(light, SpotLight):
             outer = math.radians(light.outer_cone_deg) / 2
             inner = math.radians(light.inner_cone_deg) / 2
@@ -161,7 +173,7 @@ def export_lights(lights: list[Light], path: str | os.PathLike) -> Path:
     p = Path(path)
     if p.suffix.lower() not in (".gltf", ".glb"):
         raise GltfError(f"{p}: the file name must end in .gltf or .glb")
-    g = to_gltf(lights)
+    g = to_gltf(lights, folder=p.parent)
     content = b"".join(g.save_to_bytes()) if p.suffix.lower() == ".glb" else g.gltf_to_json()
     try:
         atomic_write(p, content)
@@ -301,6 +313,7 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         skipped = [m for m in msgs if m.endswith("skipped")]
         why = "; ".join(skipped + [m for m in msgs if m not in skipped]) if msgs else "the file defines no lights"
         raise GltfError(f"{p}: no light could be imported: {why}")
+    read_profiles(lights, p.parent, msgs)        # IES files named in our extras: beside the file
     return lights, msgs
 
 
@@ -324,7 +337,9 @@ def _finite(v) -> bool:
 def _ours_agrees(ours: Light, d: dict, world: np.ndarray) -> str | None:
     """None when the glTF fields are what we would export for ``ours`` (the file was not
     edited elsewhere since), else what differs."""
-    if ours.type != d.get("type"):
+    # a profiled point light is written as a spot covering its profile (not read yet here)
+    shaped = isinstance(ours, PointLight) and bool(ours.ies) and d.get("type") == "spot"
+    if ours.type != d.get("type") and not shaped:
         return "type"
     fit = fit_light(ours)
     want = {"color": list(ours.color), "intensity": fit.intensity}
@@ -339,7 +354,7 @@ def _ours_agrees(ours: Light, d: dict, world: np.ndarray) -> str | None:
         scale = 1.0 + float(np.abs(ours.position).max())
         if not np.allclose(world[:3, 3], ours.position, rtol=0, atol=1e-9 * scale):
             return "position"
-    if isinstance(ours, (DirectionalLight, SpotLight)):
+    if isinstance(ours, (DirectionalLight, SpotLight)) or shaped:
         f = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
         if np.linalg.norm(f) < 1e-12 or np.dot(f / np.linalg.norm(f), np.asarray(ours.direction) /
                                                 np.linalg.norm(ours.direction)) < 1 - 1e-9:

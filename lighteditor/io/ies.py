@@ -49,6 +49,10 @@ class IesProfile:
     version: str = "LM-63-1986"
     keywords: dict = field(default_factory=dict)
     notes: list = field(default_factory=list)
+    source: str = ""             # the file it was read from (absolute), "" for text parsed
+
+    def __deepcopy__(self, memo) -> IesProfile:
+        return self          # read once, never changed: a preset's copies share it
 
     @property
     def symmetry(self) -> str:
@@ -140,7 +144,9 @@ def read_ies(path: str | Path) -> IesProfile:
         data = p.read_bytes()
     except OSError as e:
         raise IesError(f"{p}: {e.strerror or e}") from None
-    return parse_ies(data, str(p))
+    profile = parse_ies(data, str(p))
+    profile.source = str(p.resolve())
+    return profile
 
 
 def parse_ies(data: bytes | str, name: str = "<ies>") -> IesProfile:

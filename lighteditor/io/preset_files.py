@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ..scene.lights import Preset
 from ..scene.presets import MAX_BYTES, PresetError, dumps, loads
+from .ies_lights import attach_profiles, ies_path
 from .reads import read_or_fail
 from .writes import WriteError, Written, atomic_write
 
@@ -24,19 +25,30 @@ def load(path: str | os.PathLike) -> Preset:
         raise PresetError(f"{p}: not valid JSON: the file is not UTF-8 text") from None
     preset = loads(text, str(p))
     preset.base_dir = p.resolve().parent
+    attach_profiles(preset, str(p))        # IES files: relative to the preset, like a model
     return preset
 
 
+def _relative(target: Path, folder: Path) -> str:
+    try:
+        return Path(os.path.relpath(target, folder)).as_posix()
+    except ValueError:                          # another drive
+        return str(target)
+
+
 def _rebase_model(preset: Preset, folder: Path) -> Preset:
-    """A copy whose model path is relative to ``folder`` (absolute if on another drive)."""
+    """A copy whose model path and lights' IES files are relative to ``folder`` (absolute
+    if on another drive)."""
     target = preset.model_path()
-    if target is None or not target.is_absolute():
+    lights = [(i, ies_path(x.ies, preset.base_dir)) for i, x in enumerate(preset.lights) if getattr(x, "ies", None)]
+    lights = [(i, t) for i, t in lights if t.is_absolute()]
+    if (target is None or not target.is_absolute()) and not lights:
         return preset
     out = preset.copy()
-    try:
-        out.model = Path(os.path.relpath(target, folder)).as_posix()
-    except ValueError:
-        out.model = str(target)
+    if target is not None and target.is_absolute():
+        out.model = _relative(target, folder)
+    for i, t in lights:
+        out.lights[i].ies = _relative(t, folder)
     out.base_dir = folder
     return out
 
@@ -58,4 +70,7 @@ def save(preset: Preset, path: str | os.PathLike) -> Written:
     except WriteError as e:
         raise PresetError(str(e)) from None
     preset.model, preset.base_dir = rebased.model, p.resolve().parent
+    for mine, theirs in zip(preset.lights, rebased.lights):
+        if getattr(mine, "ies", None):
+            mine.ies = theirs.ies
     return written

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..scene.lighting import NEAR_LIGHT_EPS, cone_cosines, contributes, unit
+from ..scene.lighting import NEAR_LIGHT_EPS, cone_cosines, contributes, profile_frame, unit
 from ..scene.lights import AmbientLight, DirectionalLight, Material, PointLight, Preset, SpotLight
 
 
@@ -70,14 +70,29 @@ def _att(light, d: np.ndarray) -> np.ndarray:
     return np.where(near, 1.0 / light.attenuation.constant, attenuation(light.attenuation, d, light.range))
 
 
+def ies_factor(light, out_dir: np.ndarray) -> np.ndarray:
+    """A profiled light's IES profile (over its peak) toward unit ``out_dir`` (light to point):
+    the angles in the light's frame (scene/lighting.profile_frame), the table as written, folded
+    by its symmetry (io/ies.py's IesProfile.shape). 1 without a profile."""
+    if light.profile is None:
+        return np.ones(out_dir.shape[:-1])
+    X, Z, D = profile_frame(light.direction, light.ies_rotation_deg)
+    along, x, z = out_dir @ D, out_dir @ X, out_dir @ Z
+    theta = np.degrees(np.arctan2(np.hypot(x, z), along))
+    phi = np.mod(np.degrees(np.arctan2(z, x)), 360.0)
+    return light.profile.shape(theta, phi)
+
+
 def point_light(light: PointLight, P, N, V, material: Material, kd=None, ks=None, shininess=None) -> np.ndarray:
     L, d = light_vector(light.position, P, N)
-    return direct_light(_radiance(light) * _att(light, d)[..., None], L, N, V, material, kd, ks, shininess)
+    att = _att(light, d) * ies_factor(light, -L)
+    return direct_light(_radiance(light) * att[..., None], L, N, V, material, kd, ks, shininess)
 
 
 def spot_light(light: SpotLight, P, N, V, material: Material, kd=None, ks=None, shininess=None) -> np.ndarray:
     L, d = light_vector(light.position, P, N)
     spot = spot_factor(_dot(-L, unit(light.direction)), light.inner_cone_deg, light.outer_cone_deg)
+    spot = spot * ies_factor(light, -L)
     return direct_light(_radiance(light) * (_att(light, d) * spot)[..., None], L, N, V, material, kd, ks,
                         shininess)
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scene.lighting import cone_cosines, contributes, unit
+from ..scene.lighting import cone_cosines, contributes, profiled, unit
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
 from .blocked import direct_sum
 from .light_terms import _dot, _radiance, direct_light, light_vector, point_light, spot_light
@@ -66,7 +66,9 @@ def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None
     if hits.emission is not None:
         c = c + hits.emission
     # every light that casts no shadow here: in blocks of lights against blocks of pixels
-    casting = [x for x in preset.lights if contributes(x) and geom is not None and getattr(x, "cast_shadows", False)]
+    # (and every light shaped by an IES profile: one by one, through light_terms.py's ies_factor)
+    casting = [x for x in preset.lights if contributes(x) and (geom is not None and getattr(x, "cast_shadows", False)
+                                                              or profiled(x))]
     plain = [x for x in preset.lights if contributes(x) and not isinstance(x, AmbientLight) and x not in casting]
     if plain and covered.any():
         pick = covered.reshape(-1)
@@ -202,8 +204,10 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     where the caller read the model itself (:meth:`Geometry.of_triangles`); by default the
     preset's scene or model file. ``progress``: called with (blocks done, blocks in all)
     as the lights are summed (io/progress.py draws a bar of it)."""
+    from ..io.ies_lights import attach_profiles
     from ..scene.samples import sample_offsets
 
+    attach_profiles(preset)                    # IES files named and not read yet
     geom = geometry if geometry is not None else Geometry.of(preset)
     shadow_geom = geom if shadows else None
     offsets = sample_offsets(samples)

@@ -1,6 +1,7 @@
 """Definitions of the lighting model that the renderer, the float64 reference and the
 editor share (docs/lighting-model.md): whether a light contributes, a spot's cone as
-cosines (and when its edge is hard), the near-light rule's distance, unit vectors."""
+cosines (and when its edge is hard), the near-light rule's distance, unit vectors, and an
+IES profile's frame (where its vertical and horizontal angles lie in the world)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ import numpy as np
 
 from .lights import Light
 
-__all__ = ["HARD_EDGE_EPS", "NEAR_LIGHT_EPS", "cone_cosines", "contributes", "unit"]
+__all__ = ["HARD_EDGE_EPS", "NEAR_LIGHT_EPS", "cone_cosines", "contributes", "profile_frame", "profiled", "unit"]
 
 HARD_EDGE_EPS = 1e-6   # ci - co below this: a hard spot edge (model definition)
 NEAR_LIGHT_EPS = 1e-5  # a light this close to the surface uses L = N, att = 1/Kc
@@ -30,3 +31,31 @@ def cone_cosines(inner_deg: float, outer_deg: float) -> tuple[float, float, bool
 def unit(v) -> np.ndarray:
     a = np.asarray(v, dtype=np.float64)
     return a / np.linalg.norm(a)
+
+
+def profiled(light) -> bool:
+    """Whether a point or spot light is shaped by an IES profile (one has been read for it)."""
+    return getattr(light, "profile", None) is not None
+
+
+DOWN = np.array([0.0, -1.0, 0.0])
+
+
+def profile_frame(direction, rotation_deg: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(X, Z, D): unit world vectors of a profile's horizontal angles 0 and 90 and of its
+    vertical angle 0 (the light's direction D). For a light pointing straight down, angle 0
+    lies along +x and 90 along -z (counter-clockwise seen from above); ``rotation_deg`` turns
+    angle 0 toward where 90 was, first; then the frame turns with the light by the shortest
+    rotation from (0, -1, 0) to D (for D straight up: half a turn about world x). Z = X x D."""
+    r = math.radians(rotation_deg)
+    x0 = np.array([math.cos(r), 0.0, -math.sin(r)])
+    d = unit(direction)
+    c = float(np.dot(DOWN, d))
+    if c <= -1.0 + 1e-12:                         # straight up: half a turn about x
+        x = x0 * np.array([1.0, -1.0, -1.0])
+    else:                                         # Rodrigues, axis DOWN x d
+        w = np.cross(DOWN, d)
+        x = x0 + np.cross(w, x0) + np.cross(w, np.cross(w, x0)) / (1.0 + c)
+    x = x - d * float(np.dot(x, d))
+    x = x / np.linalg.norm(x)
+    return x, np.cross(x, d), d

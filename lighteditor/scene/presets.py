@@ -1,4 +1,4 @@
-"""The preset format (JSON, versions 1 to 3): strict validation of text or parsed JSON
+"""The preset format (JSON, versions 1 to 4): strict validation of text or parsed JSON
 into a :class:`~lighteditor.scene.lights.Preset`, and back to indented JSON. Files are read
 and written by lighteditor/io/preset_files.py.
 
@@ -47,9 +47,11 @@ from .lights import (
 )
 
 FORMAT = "lighteditor-preset"
-VERSION = 3          # the newest version this build writes; it reads every version in VERSIONS
-VERSIONS = (1, 2, 3)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
-                      # "output.exposure_ev" and "scene.ground"; a file is saved as the lowest version that holds it
+VERSION = 4          # the newest version this build writes; it reads every version in VERSIONS
+VERSIONS = (1, 2, 3, 4)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
+                      # "output.exposure_ev" and "scene.ground"; 4 a point or spot light's "ies" profile,
+                      # "ies_rotation_deg" and a profiled point light's "direction";
+                      # a file is saved as the lowest version that holds it
 
 
 MAX_BYTES = 16 * 1024 * 1024   # the largest preset file read (the biggest shipped one is ~30 KB)
@@ -73,6 +75,7 @@ _V2_LIGHT_KEYS = {"cast_shadows"}   # directional, point and spot lights, from v
 _V2_RANGE = {"range"}               # point and spot lights, from version 2 (glTF's window)
 _V2_MATERIAL = {"model_colors"}     # from version 2: a model's own base colours
 _V3_LIGHT_KEYS = {"group"}          # every light, from version 3: its light group (scene/groups.py)
+_V4_IES = {"ies", "ies_rotation_deg"}   # point and spot lights, from version 4 (an IES profile)
 _OUTPUT = {"encoding"}
 _V3_OUTPUT = {"exposure_ev"}        # from version 3
 EXPOSURE_LIMIT = 32.0               # |exposure_ev| at most: 2^32 keeps float32 radiance finite
@@ -106,9 +109,10 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
             raise _Invalid(_join(path, "range"), f'needs "version": 2 (this file says {version})')
     if "group" in v and version < 3:
         raise _Invalid(_join(path, "group"), f'needs "version": 3 (this file says {version})')
+    profile_keys = _check_ies_keys(v, path, kind, version)
     _object(v, path, _LIGHT_KEYS[kind] | (_V2_LIGHT_KEYS if version >= 2 and kind != "ambient" else set())
             | (_V2_RANGE if version >= 2 and kind in ("point", "spot") else set())
-            | (_V3_LIGHT_KEYS if version >= 3 else set()))
+            | (_V3_LIGHT_KEYS if version >= 3 else set()) | profile_keys)
     common = dict(
         color=_vec3(v, "color", path, non_negative=True),
         intensity=_number(v, "intensity", path, default=1.0, minimum=0.0),
@@ -132,7 +136,15 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
     att = _parse_attenuation(v, path)
     if "range" in v:
         common["range"] = _number(v, "range", path, minimum=0.0, exclusive_min=True)
+    if "ies" in v:
+        common["ies"] = _string(v, "ies", path)
+        if not common["ies"].strip():
+            raise _Invalid(_join(path, "ies"), "must name an IES file")
+        common["ies_rotation_deg"] = _number(v, "ies_rotation_deg", path, default=0.0, minimum=-360.0,
+                                             maximum=360.0)
     if kind == "point":
+        if "ies" in v:
+            common["direction"] = _vec3(v, "direction", path, default=(0.0, -1.0, 0.0), non_zero=True)
         return PointLight(position=position, attenuation=att, **common)
     inner = _number(v, "inner_cone_deg", path, minimum=0.0, maximum=180.0)
     outer = _number(v, "outer_cone_deg", path, minimum=0.0, exclusive_min=True, maximum=180.0)
@@ -141,6 +153,23 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
                        f"must be <= outer_cone_deg ({_fmt(outer)}), got {_fmt(inner)}")
     return SpotLight(position=position, direction=_vec3(v, "direction", path, non_zero=True),
                      attenuation=att, inner_cone_deg=inner, outer_cone_deg=outer, **common)
+
+
+def _check_ies_keys(v: dict, path: str, kind: str, version: int) -> set:
+    """The profile's keys this light may hold (format v4, point and spot lights; a point
+    light's direction only with a profile), or _Invalid naming the first out of place."""
+    for key in sorted(_V4_IES & set(v)):
+        if kind not in ("point", "spot"):
+            raise _Invalid(_join(path, key), f"{kind} lights take no IES profile (point and spot lights only)")
+        if version < 4:
+            raise _Invalid(_join(path, key), f'needs "version": 4 (this file says {version})')
+    if "ies_rotation_deg" in v and "ies" not in v:
+        raise _Invalid(_join(path, "ies_rotation_deg"), 'turns a profile: only with "ies"')
+    if kind == "point" and "direction" in v and "ies" not in v:
+        raise _Invalid(_join(path, "direction"), 'a point light has a direction only with an "ies" profile')
+    if kind == "point" and version >= 4:
+        return _V4_IES | {"direction"}
+    return _V4_IES if kind == "spot" and version >= 4 else set()
 
 
 def preset_from_dict(data: Any) -> Preset:
@@ -336,14 +365,22 @@ def _light_dict(light: Light) -> dict:
         d["range"] = light.range
     if light.group:
         d["group"] = light.group
+    if getattr(light, "ies", None):
+        d["ies"] = light.ies
+        if light.ies_rotation_deg:
+            d["ies_rotation_deg"] = light.ies_rotation_deg
+        if isinstance(light, PointLight):
+            d["direction"] = list(light.direction)
     return d
 
 
 def format_version(preset: Preset) -> int:
-    """The lowest format version that holds ``preset`` (3 with a light group, an exposure
+    """The lowest format version that holds ``preset`` (4 with an IES profile; 3 with a light group, an exposure
     or a ground under the model; else 1 unless a light casts shadows or has a range, or the material takes a
     model's own colours), so that files without the newer fields stay readable by older
     builds."""
+    if any(getattr(x, "ies", None) for x in preset.lights):
+        return 4
     if preset.exposure_ev != 0.0 or any(x.group for x in preset.lights) or _has_ground(preset):
         return 3
     v2 = preset.material.model_colors or any(getattr(x, "cast_shadows", False) or getattr(x, "range", None)

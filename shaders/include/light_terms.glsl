@@ -3,6 +3,8 @@
 
 const float NEAR_LIGHT_EPS = 1e-5;
 
+#include "include/ies.glsl"
+
 float attenuation(vec4 att, float d) {
     float a = 1.0 / (att.x + att.y * d + att.z * d * d);
     // glTF's window, 0 from the range att.w on: the light's own range (1e30, none: the window
@@ -13,7 +15,7 @@ float attenuation(vec4 att, float d) {
 }
 
 float spot_factor(float cos_theta, vec4 cone) {
-    if (cone.w > 0.5) {
+    if (cone.z == 0.0) {                     // a hard edge (cone.w: an IES profile's angle)
         return cos_theta >= cone.x ? 1.0 : 0.0;
     }
     return clamp((cos_theta - cone.x) * cone.z, 0.0, 1.0);
@@ -66,6 +68,9 @@ vec3 spot_term(SpotLight light, vec3 P, vec3 N, vec3 V, out vec3 L, out float d)
     L = light_vector(light.position.xyz, P, N, d);
     float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
     float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
+    if (light.direction.w > 0.5 && spot > 0.0) {      // an IES profile (include/ies.glsl)
+        spot *= ies_factor(light.direction.w, light.cone.w, light.direction.xyz, -L);
+    }
     return direct_light(light.color.rgb * (att * spot), L, N, V);
 }
 
