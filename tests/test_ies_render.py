@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -320,3 +321,69 @@ def test_gltf_export_writes_a_spot_covering_the_profile_and_import_reads_it_back
     back, msgs = import_lights(out)
     assert any("its IES profile cannot be read" in m and "b.ies" in m for m in msgs)
     assert next(x for x in back if x.name == "bat").profile is not None
+
+
+# ---- USD -----------------------------------------------------------------------------------------
+
+def test_usd_shaping_ies_file_both_ways(tmp_path):
+    pytest.importorskip("pxr")
+    from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux
+
+    from lighteditor.io.usd_layer import write_usd_lights
+    from lighteditor.io.usd_scene import open_usd_scene
+
+    shipped = data_dir("presets") / "ies"
+    (tmp_path / "ies").mkdir()
+    (tmp_path / "ies" / "wash.ies").write_bytes((shipped / "wall_washer.ies").read_bytes())
+    # a stage written by hand (Z up): a sphere light shaped by a profile, turned 90 degrees about its axis
+    scene = tmp_path / "scene.usda"
+    stage = Usd.Stage.CreateNew(str(scene))
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
+    floor = UsdGeom.Mesh.Define(stage, "/World/floor")
+    floor.CreatePointsAttr([(-5, -5, 0), (5, -5, 0), (5, 5, 0), (-5, 5, 0)])
+    floor.CreateFaceVertexCountsAttr([4])
+    floor.CreateFaceVertexIndicesAttr([0, 1, 2, 3])
+    s = UsdLux.SphereLight.Define(stage, "/World/wash")
+    s.CreateIntensityAttr(50.0)
+    s.CreateNormalizeAttr(True)
+    s.CreateTreatAsPointAttr(True)
+    UsdLux.ShapingAPI.Apply(s.GetPrim()).CreateShapingIesFileAttr(Sdf.AssetPath("ies/wash.ies"))
+    xf = UsdGeom.Xformable(s)
+    xf.AddTranslateOp().Set(Gf.Vec3d(1, 2, 3))
+    xf.AddRotateZOp().Set(90.0)            # local +X (horizontal angle 0) along stage +Y; -Z down
+    stage.GetRootLayer().Save()
+    preset, notes = open_usd_scene(scene)
+    (wash,) = [x for x in preset.lights if x.name == "wash"]
+    assert wash.type == "point" and wash.profile is not None and wash.profile.symmetry == "bilateral"
+    assert Path(wash.ies) == (tmp_path / "ies" / "wash.ies").resolve()
+    assert np.allclose(wash.direction, (0, -1, 0), atol=1e-9)
+    # stage +Y is ours -Z: horizontal angle 0 along -Z is a turn of 90 degrees (0 along +x, 90 along -z)
+    assert wash.ies_rotation_deg == pytest.approx(90.0)
+    assert any("IES profile ies/wash.ies" in n for n in notes)
+    # written back: a new light with a profile, and the read one turned
+    wash.ies_rotation_deg = 0.0
+    preset.lights.append(SpotLight(name="bat", position=(0, 3, 0), direction=(0, -1, 0.5),
+                                   ies=str(shipped / "batwing.ies"), ies_rotation_deg=30.0))
+    attach_profiles(preset)
+    out = tmp_path / "out" / "lights.usda"
+    out.parent.mkdir()
+    write_usd_lights(preset, out, into=scene)
+    composed = Usd.Stage.Open(str(out))
+    bat = composed.GetPrimAtPath("/Lights/bat")
+    asset = bat.GetAttribute("inputs:shaping:ies:file").Get()
+    assert (out.parent / asset.path).resolve() == (shipped / "batwing.ies").resolve()
+    m = np.array(UsdGeom.Xformable(composed.GetPrimAtPath("/World/wash")).ComputeLocalToWorldTransform(
+        Usd.TimeCode.Default())).T
+    assert np.allclose(m[:3, 0] / np.linalg.norm(m[:3, 0]), (1, 0, 0), atol=1e-6)   # +X: ours +x (Z up: +x)
+    back, _ = open_usd_scene(out)
+    got = {x.name: x for x in back.lights}
+    assert got["bat"].profile is not None and got["bat"].ies_rotation_deg == pytest.approx(30.0)
+    assert got["wash"].ies_rotation_deg == pytest.approx(0.0, abs=1e-6)
+    d = np.asarray(got["bat"].direction)
+    assert np.allclose(d / np.linalg.norm(d), np.array((0, -1, 0.5)) / np.linalg.norm((0, -1, 0.5)), atol=1e-6)
+    # the stage's own reading, without our customData: the same profile, turn and direction
+    bat.SetCustomData({})
+    composed.GetRootLayer().Save()
+    again = {x.name: x for x in open_usd_scene(out)[0].lights}["bat"]
+    assert again.ies_rotation_deg == pytest.approx(30.0) and again.profile is not None
+    assert np.allclose(again.direction, np.array((0, -1, 0.5)) / np.linalg.norm((0, -1, 0.5)), atol=1e-6)

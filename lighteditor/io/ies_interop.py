@@ -10,11 +10,14 @@ import math
 import os
 from pathlib import Path
 
+import numpy as np
+
+from ..scene.lighting import profile_frame
 from ..scene.lights import Light, PointLight
 from .ies import IesError
 from .ies_lights import ies_path, load_profile
 
-__all__ = ["gltf_cone", "profile_file", "profile_note", "read_profiles"]
+__all__ = ["gltf_cone", "profile_axis", "profile_file", "profile_note", "read_profiles", "rotation_of"]
 
 
 def profile_file(light: Light, folder: Path | None) -> str | None:
@@ -69,3 +72,20 @@ def read_profiles(lights: list[Light], folder: Path, msgs: list[str]) -> None:
         except IesError as e:
             msgs.append(f"{light.name or f'light {i}'}: its IES profile cannot be read ({e}): drawn without it")
             light.ies, light.profile, light.ies_rotation_deg = None, None, 0.0
+
+
+def profile_axis(light: Light) -> np.ndarray | None:
+    """A profiled light's horizontal angle 0 in the world (a USD light's local +X: UsdLux
+    has no rule for it; vertical angle 0 is the light's -Z, its direction); None without a profile."""
+    if not getattr(light, "ies", None):
+        return None
+    return profile_frame(light.direction, light.ies_rotation_deg)[0]
+
+
+def rotation_of(direction, axis) -> float:
+    """The ``ies_rotation_deg`` that puts a profile's horizontal angle 0 along ``axis`` (the
+    inverse of :func:`profile_axis`), in (-180, 180]."""
+    x0, z0, _ = profile_frame(direction, 0.0)
+    a = np.asarray(axis, dtype=np.float64)
+    r = math.degrees(math.atan2(float(a @ z0), float(a @ x0)))
+    return 180.0 if r <= -180.0 else round(r, 9) + 0.0

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..scene.lights import AmbientLight, DirectionalLight, Light, Preset, SpotLight
+from .ies_interop import profile_axis, profile_file
 from .usd_files import UsdError, matrix, open_stage, pxr, stage_axes
 from .usd_lights import light_json, read_lights, to_usd_values
 from .writes import WriteError, atomic_write
@@ -80,14 +81,14 @@ def write_usd_lights(preset: Preset, out, into=None, in_place: bool = False, roo
             used.add(path)
             if _same(old, light):
                 continue
-            _author(stage, path, light, back, cache, old=old)
+            _author(stage, path, light, back, cache, old=old, folder=out.resolve().parent)
             report.append(f"{path}: {light.name}: edited (an over)")
         else:
             path = _free(root, light, taken)
             taken.add(path)
             if not stage.GetPrimAtPath(root):
                 UsdGeom.Xform.Define(stage, root)
-            _author(stage, path, light, back, cache)
+            _author(stage, path, light, back, cache, folder=out.resolve().parent)
             report.append(f"{path}: {light.name or light.type}: added")
     for name, (path, _) in theirs.items():
         if path not in used:
@@ -133,7 +134,8 @@ def _plain(light: Light) -> bool:
     """A light with nothing UsdLux cannot say (our import of a UsdLux light, unedited)."""
     att = getattr(light, "attenuation", None)
     return ((att is None or (att.constant, att.linear, att.quadratic) == (1e-4, 0.0, 1.0))
-            and getattr(light, "range", None) is None and not light.group and not getattr(light, "cast_shadows", False))
+            and getattr(light, "range", None) is None and not light.group and not getattr(light, "cast_shadows", False)
+            and not getattr(light, "ies", None))
 
 
 def _frame(light: Light) -> np.ndarray:
@@ -143,12 +145,14 @@ def _frame(light: Light) -> np.ndarray:
         return m
     if not isinstance(light, DirectionalLight):
         m[:3, 3] = light.position
-    if isinstance(light, (DirectionalLight, SpotLight)):
+    if isinstance(light, (DirectionalLight, SpotLight)) or getattr(light, "ies", None):
         d = np.asarray(light.direction, dtype=np.float64)
         z = -d / np.linalg.norm(d)
         hint = np.array([0.0, 1.0, 0.0]) if abs(z[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
         x = np.cross(hint, z)
         x /= np.linalg.norm(x)
+        if getattr(light, "ies", None):          # local +X: the profile's horizontal angle 0
+            x = profile_axis(light)
         m[:3, 0], m[:3, 1], m[:3, 2] = x, np.cross(z, x), z
     return m
 
@@ -158,10 +162,11 @@ def _differs(a, b) -> bool:
                                                      rtol=1e-6, atol=1e-7)
 
 
-def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light | None = None) -> None:
+def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light | None = None,
+            folder: Path | None = None) -> None:
     """Define the light at ``path``, or (``old``: the stage's light there, as we read it) an
-    ``over`` with only what changed."""
-    _, UsdGeom, UsdLux, _, _, Gf = pxr()
+    ``over`` with only what changed. ``folder``: the layer's (IES files are named relative to it)."""
+    _, UsdGeom, UsdLux, _, Sdf, Gf = pxr()
     kind = _KIND[light.type]
     prim = stage.DefinePrim(path, kind) if old is None else stage.OverridePrim(path)
     new = to_usd_values(light)
@@ -185,11 +190,18 @@ def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light 
             angle, softness = new.get("cone", (180.0, 0.0))
             shaping.CreateShapingConeAngleAttr().Set(float(angle))
             shaping.CreateShapingConeSoftnessAttr().Set(float(softness))
+        ies_new = profile_file(light, folder) or ""
+        ies_old = "" if old is None else (profile_file(old, folder) or "")
+        if ies_new != ies_old or (old is None and ies_new):
+            shaping = UsdLux.ShapingAPI.Apply(prim)
+            shaping.CreateShapingIesFileAttr().Set(Sdf.AssetPath(ies_new))
+            shaping.CreateShapingIesNormalizeAttr().Set(True)     # the profile shapes; the intensity is the light's
     shadows = bool(getattr(light, "cast_shadows", False))
     if kind != "DomeLight" and (old is None or shadows != bool(getattr(old, "cast_shadows", False))):
         UsdLux.ShadowAPI.Apply(prim).CreateShadowEnableAttr().Set(shadows)
     if kind != "DomeLight" and (old is None or _differs(was.get("position"), new.get("position"))
-                                or _differs(was.get("direction"), new.get("direction"))):
+                                or _differs(was.get("direction"), new.get("direction"))
+                                or _differs(was.get("ies_axis"), new.get("ies_axis"))):
         world = back @ _frame(light)
         parent = prim.GetParent()
         pw = matrix(cache.GetLocalToWorldTransform(parent)) if parent and not parent.IsPseudoRoot() else np.eye(4)

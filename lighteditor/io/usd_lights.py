@@ -29,11 +29,13 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 
 from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
-from ..scene.presets import _light_dict, _parse_light
+from ..scene.presets import VERSION, _light_dict, _parse_light
+from .ies_interop import profile_axis, read_profiles, rotation_of
 from .usd_files import matrix, pxr
 
 __all__ = ["LUMENS_PER_WATT", "from_usd", "read_lights", "temperature_tint", "to_usd_values"]
@@ -88,6 +90,8 @@ def read_lights(stage, turn: np.ndarray) -> tuple[list[tuple[str, Light]], list[
         light.enabled = light.enabled and not invisible
         found.append((path, light))
         notes.append(f"{path}: {said}")
+    real = stage.GetRootLayer().realPath
+    read_profiles([x for _, x in found], Path(real).parent if real else Path.cwd(), notes)
     names = [p.rsplit("/", 1)[-1] for p, _ in found]
     for (path, light), name in zip(found, names):
         if not light.name:
@@ -150,6 +154,7 @@ def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
             light = PointLight(color=_rgb(colour), intensity=SPHERE * L, position=pos, attenuation=att)
             said.insert(0, f"point {L:g} -> intensity {SPHERE * L:.6g} (683 L / 4 pi)")
         said.append("inverse square (Kc 0.0001, Kl 0, Kq 1)")
+        _ies_in(prim, light, world, forward, said)
     elif kind == "DistantLight":
         if not normalize:
             a = math.radians(float(_input(prim, "angle", 0.53)))
@@ -187,11 +192,13 @@ def _ours(prim, light: Light) -> Light | None:
     if not isinstance(raw, str):
         return None
     try:
-        ours = _parse_light(json.loads(raw), KEY, 3)
+        ours = _parse_light(json.loads(raw), KEY, VERSION)
     except (ValueError, TypeError):
         return None
-    if ours.type != light.type:
+    if ours.type != light.type or bool(getattr(ours, "ies", None)) != bool(getattr(light, "ies", None)):
         return None
+    if getattr(ours, "ies", None):
+        ours.ies = light.ies             # the file as the stage resolves it (customData's is the preset's)
     mine = to_usd_values(ours)
     theirs = to_usd_values(light)
     for k, v in mine.items():
@@ -215,8 +222,11 @@ def to_usd_values(light: Light) -> dict:
     else:
         out["intensity"] = light.intensity / SPHERE
         out["position"] = tuple(float(v) for v in light.position)
-        if isinstance(light, SpotLight):
+        if isinstance(light, SpotLight) or getattr(light, "ies", None):
             out["direction"] = _unit(light.direction)
+        if getattr(light, "ies", None):
+            out["ies_axis"] = tuple(float(v) for v in profile_axis(light))
+        if isinstance(light, SpotLight):
             outer = light.outer_cone_deg
             out["cone"] = (0.5 * outer, 1.0 - light.inner_cone_deg / outer if outer > 0 else 0.0)
     return out
@@ -225,3 +235,28 @@ def to_usd_values(light: Light) -> dict:
 def light_json(light: Light) -> str:
     """Our light as the customData string."""
     return json.dumps(_light_dict(light), separators=(",", ":"))
+
+
+def _ies_in(prim, light, world: np.ndarray, forward, said: list) -> None:
+    """ShapingAPI's ``inputs:shaping:ies:file``: the light's profile (the file as the stage
+    resolves it; read by io/ies_interop.read_profiles), its vertical angle 0 along the
+    light's -Z and horizontal angle 0 along its local +X."""
+    asset = _input(prim, "shaping:ies:file", None)
+    name = getattr(asset, "path", "") if asset is not None else ""
+    if not name:
+        return
+    resolved = getattr(asset, "resolvedPath", "") or ""
+    if not resolved:
+        from .usd_files import pxr as _pxr
+
+        Sdf = _pxr()[4]
+        for spec in prim.GetAttribute("inputs:shaping:ies:file").GetPropertyStack():
+            resolved = Sdf.ComputeAssetPathRelativeToLayer(spec.layer, name)
+            break
+    light.ies = resolved or name
+    if isinstance(light, PointLight):
+        light.direction = forward
+    x = world[:3, :3] @ np.array([1.0, 0.0, 0.0])
+    x = x - np.asarray(forward) * float(x @ np.asarray(forward))
+    light.ies_rotation_deg = rotation_of(forward, x) if np.linalg.norm(x) > 1e-12 else 0.0
+    said.append(f"IES profile {name} (turned {light.ies_rotation_deg:g} deg)")
