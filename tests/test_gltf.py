@@ -26,6 +26,9 @@ def test_round_trip_is_exact(tmp_path, preset, suffix):
     p.lights[0].temperature_k = 3200.0
     out = export_lights(p.lights, tmp_path / f"lights{suffix}")
     lights, messages = import_lights(out)
+    for x in p.lights:                # an IES file comes back named absolutely (relative to the glTF in it)
+        if getattr(x, "ies", None):
+            x.ies = str((preset.parent / x.ies).resolve())
     assert lights == p.lights and messages == []
 
 

@@ -387,3 +387,19 @@ def test_usd_shaping_ies_file_both_ways(tmp_path):
     again = {x.name: x for x in open_usd_scene(out)[0].lights}["bat"]
     assert again.ies_rotation_deg == pytest.approx(30.0) and again.profile is not None
     assert np.allclose(again.direction, np.array((0, -1, 0.5)) / np.linalg.norm((0, -1, 0.5)), atol=1e-6)
+
+
+def test_specular_tool_places_a_profiled_light_so_its_highlight_lands_on_the_pixel(renderer):
+    import lighteditor as le
+    from tests.test_placement import plane, point
+
+    prof = data_dir("presets") / "ies" / "wall_washer.ies"       # 0.14 of its peak at the nadir
+    p = plane(point((2.0, 3.0, -1.0), ies=str(prof), ies_rotation_deg=40.0))
+    attach_profiles(p)
+    for at in ((40.5, 50.5), (120.5, 70.5)):
+        q = le.place_light(p, 0, "specular", at, SIZE)
+        assert q.lights[0].direction != p.lights[0].direction       # aimed at the point, as a spot's axis
+        img = renderer.render_float(q, SIZE, samples=1)[..., 0]
+        y, x = divmod(int(np.argmax(img)), SIZE[0])
+        assert abs(x + 0.5 - at[0]) <= 1 and abs(y + 0.5 - at[1]) <= 1, (at, (x, y))
+        assert img.max() > 0.05

@@ -12,6 +12,7 @@ and GL. Where the clone has no git or not that commit (a shallow clone), the tes
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -71,7 +72,8 @@ def _outputs(tree: Path, work: Path, presets: list[Path]) -> dict[str, bytes]:
 
 def test_every_image_and_file_is_as_before_the_move(tmp_path):
     old = _old_tree(tmp_path)
-    presets = sorted((ROOT / "presets").glob("*.json"))
+    # the presets the old code reads (format 1 and 2; a later one uses what it did not have)
+    presets = [p for p in sorted((ROOT / "presets").glob("*.json")) if json.loads(p.read_text())["version"] <= 2]
     before = _outputs(old, tmp_path / "before", presets)
     after = _outputs(ROOT, tmp_path / "after", presets)
     assert sorted(before) == sorted(after)

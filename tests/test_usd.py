@@ -242,6 +242,9 @@ def test_every_shipped_preset_round_trips_exactly(tmp_path, name):
     write_usd_lights(preset, out)
     with pytest.warns(UserWarning):
         back = import_usd(out)
+    for x in preset.lights:           # an IES file comes back named absolutely (as the stage resolves it)
+        if getattr(x, "ies", None):
+            x.ies = str((ROOT / "presets" / x.ies).resolve())
     assert back.lights == preset.lights
 
 

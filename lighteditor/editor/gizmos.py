@@ -13,8 +13,9 @@ import numpy as np
 
 from ..placement.tools import light_origin as anchor   # the world point a light is drawn at
 from ..scene.attenuation import one_step_linear, reach
-from ..scene.lighting import unit
+from ..scene.lighting import profiled, unit
 from ..scene.lights import DirectionalLight, PointLight, Preset, SpotLight
+from .ies_gizmo import profile_lines
 
 SELECTED = (1.0, 0.85, 0.1, 1.0)
 
@@ -69,12 +70,14 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
                     for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]),
                                  (np.eye(3)[1], np.eye(3)[2])):
                         add(_circle(p, u, v, r), colour[:3] + (0.6,))
-        if isinstance(light, SpotLight):
+        if isinstance(light, SpotLight) or profiled(light):
             d = unit(light.direction)
             u, v = _perp(d)
             r = light_range(light, preset)
             length = min(r if math.isfinite(r) else 10.0, 0.25 * np.linalg.norm(p - eye) + 2.0)
-            if show.get("cones", True):
+            if show.get("cones", True) and profiled(light):          # the profile's shape (editor/ies_gizmo.py)
+                profile_lines(light, p, length, colour, add)
+            elif show.get("cones", True):
                 for angle, alpha in ((light.inner_cone_deg, 1.0), (light.outer_cone_deg, 0.55)):
                     half = math.radians(min(angle, 179.0)) / 2.0
                     c = p + d * length * math.cos(half)

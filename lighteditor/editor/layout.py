@@ -108,6 +108,7 @@ def draw_ui(editor) -> None:
     """The frame's interface: menu bar, panel, Screenshot and tool bar windows, the
     selected light's handles, the Help and Timings windows, dialogs."""
     from .menus import draw_help, draw_menu
+    from .ies_panel import serve_pick
     from .panel import draw_panel, draw_quality, draw_status
     from .screenshots import screenshot_window
     from .timings import draw_timings
@@ -127,6 +128,7 @@ def draw_ui(editor) -> None:
         draw_quality(editor.state, editor.renderer.lists)
 
     editor.panel_width = draw_panel(editor.state, editor.menu_height, H, status, editor.layout)
+    serve_pick(editor)                      # a light's IES "Choose..." (editor/ies_panel.py)
     editor.tools.toolbar(editor)
     screenshot_window(editor)
     state = editor.state

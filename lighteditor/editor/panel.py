@@ -25,6 +25,7 @@ from ..scene.lights import (
     PointLight,
     SpotLight,
 )
+from .ies_panel import profile_plot, profile_section
 from .state import EditorState, from_yaw_pitch, light_label, order_cones, yaw_pitch
 from .ui_scale import px
 
@@ -206,14 +207,16 @@ def _light_properties(state: EditorState, i: int) -> None:
         changed, p = _vec3_widget(state, "position", light.position, f"{k}.position")
         if changed:
             state.edit("move light", f"{k}.position").lights[i].position = p
-    if isinstance(light, (DirectionalLight, SpotLight)):
+    if isinstance(light, (DirectionalLight, SpotLight)) or getattr(light, "ies", None):   # (a profiled point light too)
         _direction(state, i, light, k)
     if isinstance(light, (PointLight, SpotLight)):
         _attenuation(state, i, light, k)
     if isinstance(light, SpotLight):
         _cones(state, i, light, k)
+    profile_section(state, i, light, k, _track)                 # editor/ies_panel.py
     if isinstance(light, (PointLight, SpotLight)):
         _falloff_plots(state, light)
+        profile_plot(light)
     if not isinstance(light, AmbientLight):
         changed, cast = _checkbox("cast shadows", light.cast_shadows, "cast_shadows",
                                   "hard shadows: scene geometry blocks this light\n"

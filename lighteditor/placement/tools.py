@@ -20,7 +20,7 @@ import numbers
 import numpy as np
 
 from ..scene import camera as cam
-from ..scene.lighting import unit
+from ..scene.lighting import profiled, unit
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
 from .picking import Hit, pick
 
@@ -29,6 +29,12 @@ __all__ = ["MODES", "apply", "check", "directional_anchor", "light_origin", "pla
 MODES = ("target", "specular", "diffuse", "shadow")
 _FITS = {"target": (SpotLight, DirectionalLight), "specular": (PointLight, SpotLight, DirectionalLight),
          "diffuse": (PointLight, SpotLight, DirectionalLight), "shadow": (PointLight, SpotLight, DirectionalLight)}
+
+
+def _aims(light) -> bool:
+    """Whether placing the light turns it too: a spot, or a point light shaped by an IES
+    profile (its vertical angle 0 is aimed at the point, as a spot's axis)."""
+    return isinstance(light, SpotLight) or profiled(light)
 
 
 def _tuple(v) -> tuple[float, float, float]:
@@ -69,7 +75,7 @@ def check(preset: Preset, index: int, mode: str):
     light = preset.lights[index]
     if isinstance(light, AmbientLight):
         raise ValueError(f"light {index} is ambient: it has no position or direction to place")
-    if not isinstance(light, _FITS[mode]):
+    if not isinstance(light, _FITS[mode]) and not (mode == "target" and profiled(light)):
         raise ValueError(f"{mode} aims a spot or directional light; light {index} is a {light.type} light")
     return light
 
@@ -88,20 +94,20 @@ def apply(preset: Preset, light, mode: str, hit: Hit, shadow_at: Hit | None = No
         if isinstance(light, DirectionalLight):
             return None, -R
         pos = P + R * _distance(light, P, scale)
-        return pos, (-R if isinstance(light, SpotLight) else None)
+        return pos, (-R if _aims(light) else None)
     if mode == "diffuse":
         N = hit.normal
         if isinstance(light, DirectionalLight):
             return None, -N
         pos = P + N * _distance(light, P, scale)
-        return pos, (-N if isinstance(light, SpotLight) else None)
+        return pos, (-N if _aims(light) else None)
     # shadow: light, occluder point and shadow point on one line, the light past the occluder
     O, S = P, shadow_at.point
     axis = unit(O - S)
     if isinstance(light, DirectionalLight):
         return None, -axis
     pos = O + axis * _distance(light, O, scale)
-    return pos, (-axis if isinstance(light, SpotLight) else None)
+    return pos, (-axis if _aims(light) else None)
 
 
 def place_from_hits(preset: Preset, index: int, mode: str, hit: Hit, shadow_at: Hit | None = None) -> Preset:
