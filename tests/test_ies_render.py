@@ -15,7 +15,7 @@ import pytest
 
 from lighteditor import reference as ref
 from lighteditor.gpu.packing import drawn, pack
-from lighteditor.gpu.profiles import onb, profile_angle, unfolded
+from lighteditor.gpu.profiles import unfolded
 from lighteditor.gpu.renderer import Renderer
 from lighteditor.io.ies import parse_ies
 from lighteditor.io.ies_lights import attach_profiles
@@ -73,11 +73,7 @@ def test_frame_follows_the_issue():
     assert np.allclose(X, (0, 1, 0)) and np.allclose(Z, (0, 0, -1))
     for d in [(0.3, -1, 0.2), (0, 0, 1), (0, 0, -1), (-1, 1e-9, 0), (0.1, 1, 0)]:
         X, Z, D = profile_frame(d, 33.0)
-        assert abs(X @ D) < 1e-12 and abs(np.linalg.norm(X) - 1) < 1e-12
-        b1, b2 = onb(D)                                   # the GPU's basis: orthonormal around D
-        assert abs(b1 @ D) < 1e-12 and abs(b2 @ D) < 1e-12 and abs(b1 @ b2) < 1e-12
-        psi = profile_angle(D.astype(np.float32), 33.0)
-        assert np.allclose(math.cos(psi) * b1 + math.sin(psi) * b2, X, atol=1e-6)
+        assert abs(X @ D) < 1e-12 and abs(np.linalg.norm(X) - 1) < 1e-12 and np.allclose(np.cross(X, D), Z)
 
 
 def test_reference_evaluates_the_table_as_worked_by_hand():
@@ -189,7 +185,10 @@ def test_profiled_point_light_is_drawn_as_a_spot_covering_its_vertical_range(pro
     assert isinstance(spot, SpotLight) and spot.outer_cone_deg == 180.0 and spot.inner_cone_deg == 180.0
     assert drawn(PointLight(ies="d.ies", profile=parse_ies(profile_files["round"].read_text()))).outer_cone_deg == 360.0
     packed = pack([light, PointLight()])
-    assert len(packed.point) == 1 and len(packed.spot) == 1 and packed.spot["direction"][0, 3] == 1.0
+    assert len(packed.point) == 1 and len(packed.spot) == 1
+    own = packed.ies[int(packed.spot["direction"][0, 3]) - 1]         # the light's texel: its angle 0, its run
+    assert np.allclose(own[:3], profile_frame((0, -1, 0))[0]) and packed.ies[int(own[3])][0] == 3.0
+    assert packed.ies_mode == 1
     assert drawn(PointLight()) is not None and len(pack([PointLight()]).spot) == 0
 
 
@@ -403,3 +402,24 @@ def test_specular_tool_places_a_profiled_light_so_its_highlight_lands_on_the_pix
         y, x = divmod(int(np.argmax(img)), SIZE[0])
         assert abs(x + 0.5 - at[0]) <= 1 and abs(y + 0.5 - at[1]) <= 1, (at, (x, y))
         assert img.max() > 0.05
+
+
+def test_profile_bounds_hold_over_every_direction_into_a_piece(profile_files):
+    from lighteditor.gpu.culling import Pieces
+    from lighteditor.gpu.profile_bounds import profile_bounds
+
+    rng = np.random.default_rng(3)
+    lo = rng.uniform(-4, 4, (60, 3))
+    pieces = Pieces(lo, lo + rng.uniform(0.05, 1.5, (60, 3)), np.zeros((60, 3)))
+    for name in sorted(PROFILES):
+        prof = parse_ies(profile_files[name].read_text())
+        light = PointLight(position=(0.2, 0.5, -0.3), ies="x", profile=prof, direction=tuple(rng.normal(size=3)),
+                           ies_rotation_deg=float(rng.uniform(-180, 180)))
+        up, low = profile_bounds([light], pieces)
+        assert (up >= low).all() and (up[0] < 1).any()                 # it does bound below 1 somewhere
+        for k in range(len(pieces)):
+            pts = pieces.lo[k] + rng.uniform(0, 1, (400, 3)) * (pieces.hi[k] - pieces.lo[k])
+            out = pts - np.asarray(light.position)
+            out /= np.linalg.norm(out, axis=1)[:, None]
+            f = ies_factor(light, out)
+            assert f.max() <= up[0, k] + 1e-12 and f.min() >= low[0, k] - 1e-12, (name, k)

@@ -68,6 +68,8 @@ def add_bench_parser(sub) -> None:
                         "frames of their own after the timed ones): passes_ms, medians")
     b.add_argument("--path", choices=("auto", "relight", "full"), default="auto",
                    help="--drag: relight or draw whole each edit frame (default auto: the cheaper, measured)")
+    b.add_argument("--profiles", action="store_true",
+                   help="the preset with its IES profiles and with them cleared, side by side (medians, ratio)")
     b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
     b.add_argument("--repeats", type=int, default=3, help="suite: repeats of --frames (default 3)")
     b.add_argument("--out-dir", default=".", help="suite/scaling: folder for the table and plots")
@@ -264,6 +266,22 @@ def _bench_orbit(args) -> int:
     return _report(result, image, last, 1, args)
 
 
+def _bench_profiles(args) -> int:
+    from ..bench.profiles import run_profiles
+    from ..gpu.renderer import RenderError
+
+    preset, r = _preset_and_renderer(args, "--profiles")
+    r.strategy, r.budget = args.strategy, args.budget
+    try:
+        result = run_profiles(r, preset, args.size, args.frames, args.repeats)
+    except (RenderError, ValueError) as e:
+        raise CliError(f"{args.preset}: {e}") from None
+    result.update({"strategy": args.strategy, "frames": args.frames, "repeats": args.repeats,
+                   "size": list(args.size), "renderer": r.ctx.info["GL_RENDERER"]})
+    print(json.dumps(result))
+    return 0
+
+
 def _bench_model(args) -> int:
     from ..bench import model as bench_model
     from ..io.models import ModelError
@@ -301,6 +319,8 @@ def run_bench(args) -> int:
         return _bench_orbit(args)
     if args.drag:
         return _bench_drag(args)
+    if args.profiles:
+        return _bench_profiles(args)
     if args.suite or args.scaling or args.precision:
         return _bench_suite(args)
     if args.preset is None:

@@ -25,6 +25,7 @@ import numpy as np
 from ..scene.lighting import cone_cosines, profiled, unit
 from ..scene.lights import Material
 from .packing import light_key, light_range, live_lights
+from .profile_bounds import profile_bounds
 
 DEFAULT_BUDGET = 0.9   # steps of 8 bits: below 1, so after rounding every pixel stays within 1 step
 
@@ -244,14 +245,15 @@ def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, sha
         dirs = np.array([unit(x.direction) for x in group])
         cones = np.array([cone_cosines(x.inner_cone_deg, x.outer_cone_deg) for x in group], dtype=float)
         s_up, s_low = _spot_bounds(pos, dirs, cones, pieces)
+        if any(profiled(x) for x in group):                  # an IES profile's own bounds (gpu/profile_bounds.py)
+            p_up, p_low = profile_bounds(group, pieces)
+            s_up, s_low = s_up * p_up, s_low * p_low
     # specular is only there where N.L > 0
     spec = np.where(f_up > 0, _spec_bound(pos, pieces, eye, material.shininess, flat), 0.0)
     d_peak, s_peak = rad * kd, rad * ks                             # (L, 3)
     up = np.max(d_peak[:, None, :] * f_up[..., None] + s_peak[:, None, :] * spec[..., None], axis=2)
     up = up * a_up * s_up
     low = (rad * kd_lo).min(axis=1)[:, None] * f_low * a_low * s_low
-    # an IES profile is at most 1 (the upper bound holds) and may be 0 anywhere: no lower bound
-    low = np.where(np.array([profiled(x) for x in group], dtype=bool)[:, None], 0.0, low)
     if shadows:
         cast = np.array([x.cast_shadows for x in group], dtype=bool)
         low = np.where(cast[:, None], 0.0, low)
@@ -383,6 +385,8 @@ class OneLightBounds:
         up = up * att
         if kind == "spot":
             up = up * self._spot_up(p, unit(light.direction), light)
+            if profiled(light):
+                up = up * profile_bounds([light], self.pieces)[0][0]
         return up
 
     def _spot_up(self, p, d, light) -> np.ndarray:

@@ -12,16 +12,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scene.lighting import cone_cosines, contributes, unit
+from ..scene.lighting import cone_cosines, contributes, profile_frame, unit
 from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
-from .profiles import ProfileTable, profile_angle
+from .profiles import ProfileTable
 
 NO_RANGE = 1e30        # att.w of a light without a range: (d / 1e30)^4 is 0 in float32 and float64
 
 DIR_DTYPE = np.dtype([("color", "<f4", 4), ("L", "<f4", 4)])
 POINT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4)])
-# cone = (cos_outer, cos_inner, 1/(cos_inner - cos_outer), 0 for a hard edge, an IES profile's angle);
-# direction.w: the profile's slot in the IES table (gpu/profiles.py), 0 for none
+# cone = (cos_outer, cos_inner, 1/(cos_inner - cos_outer) or 0 for a hard edge, unused);
+# direction.w: the light's texel in the IES table + 1 (gpu/profiles.py), 0 for none
 SPOT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4),
                        ("direction", "<f4", 4), ("cone", "<f4", 4)])
 assert DIR_DTYPE.itemsize == 32
@@ -78,7 +78,8 @@ class PackedLights:
     directional: np.ndarray
     point: np.ndarray
     spot: np.ndarray
-    ies: np.ndarray | None = None   # the IES profiles' table (gpu/profiles.py), one float32 a texel
+    ies: np.ndarray | None = None   # the IES profiles' table (gpu/profiles.py), (texels, 4) float32
+    ies_mode: int = 0               # the shaders' IES define (ProfileTable.mode)
     casting: tuple = ()          # per shadow-cache bit k, the geometry key of the light with flag 1 + k
     all_cached: bool = True      # every casting light has a bit (at most CACHE_BITS of them)
 
@@ -135,11 +136,9 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
         for x, rec in zip(spots, s):
             ci, co, hard = cone_cosines(x.inner_cone_deg, x.outer_cone_deg)
             co = -2.0 if hard and co <= -1.0 + 1e-12 else co    # a full turn: every direction, float32 too
-            psi = 0.0
             if x.profile is not None:
-                rec["direction"][3] = profiles.slot(x.profile)
-                psi = profile_angle(rec["direction"][:3], x.ies_rotation_deg)
-            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), psi))
+                rec["direction"][3] = profiles.slot(x.profile, profile_frame(x.direction, x.ies_rotation_deg)[0])
+            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 0.0))
         s["cone"] = cones
     casting = ()
     all_cached = True
@@ -161,6 +160,7 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
         casting = tuple(shadow_key(x) for x in order[:CACHE_BITS])
         all_cached = len(order) <= CACHE_BITS
     return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, ies=profiles.data(),
+                        ies_mode=profiles.mode,
                         casting=casting, all_cached=all_cached)
 
 

@@ -1,23 +1,19 @@
-"""IES profiles on the GPU (issue 32): each profile a run of float32 numbers in one table
-(a float texture, TEX_WIDTH texels a row), and each profiled light's frame as one angle.
+"""IES profiles on the GPU (issue 32): each profile a run of texels in one RGBA32F table
+(TEX_WIDTH texels a row; :func:`profile_run` says what each holds: a header, the angles, and
+per cell of the table its four corners, so a lookup is one fetch), and each profiled light's
+frame as a texel of its own (its horizontal angle 0 and its profile's run). Evenly spaced
+angles are indexed directly, others searched.
 
-A profile's run: ``nv, nh``, its ``nv`` vertical angles, ``nh`` horizontal angles, then
-``nh`` rows of ``nv`` values (candela over the peak). The horizontal symmetry is unfolded
-here into angles over 0-360 (one angle: round), so the shader folds nothing: bilinear
+The horizontal symmetry is unfolded here into angles over 0-360 (one angle: round), so the shader folds nothing: bilinear
 interpolation over the unfolded table is the interpolation over the table as written (every
 fold angle is one of its angles, so no cell straddles a mirror). A light's record holds its
-run's offset + 1 in ``direction.w`` (0: no profile) and, in ``cone.w``, the angle psi of its
-horizontal angle 0 in the basis shaders/include/ies.glsl builds from the direction."""
+texel's index + 1 in ``direction.w`` (0: no profile)."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ..scene.lighting import profile_frame
-
-__all__ = ["ProfileTable", "onb", "profile_angle", "unfolded"]
+__all__ = ["ProfileTable", "cached_run", "profile_run", "unfolded"]
 
 
 def unfolded(profile) -> tuple[np.ndarray, np.ndarray]:
@@ -37,23 +33,10 @@ def unfolded(profile) -> tuple[np.ndarray, np.ndarray]:
     return cand[written], table[idx[written]]
 
 
-def onb(d) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors completing unit ``d`` to an orthonormal basis (Duff et al. 2017,
-    "Building an orthonormal basis, revisited"): the same arithmetic as ies.glsl's."""
-    x, y, z = (float(v) for v in d)
-    s = 1.0 if z >= 0.0 else -1.0
-    a = -1.0 / (s + z)
-    b = x * y * a
-    return np.array([1.0 + s * x * x * a, s * b, -s * x]), np.array([b, s + y * y * a, -y])
-
-
-def profile_angle(direction32, rotation_deg: float) -> float:
-    """psi: the profile's horizontal angle 0 (scene/lighting.profile_frame) as an angle in
-    the basis :func:`onb` builds from the direction as the GPU holds it (float32)."""
-    d = np.asarray(direction32, dtype=np.float64)
-    x, _, _ = profile_frame(d, rotation_deg)
-    b1, b2 = onb(d / np.linalg.norm(d))
-    return math.atan2(float(x @ b2), float(x @ b1))
+def _even(angles: np.ndarray) -> bool:
+    """Whether the angles are evenly spaced (one angle: yes)."""
+    step = np.diff(angles)
+    return len(step) == 0 or bool(np.allclose(step, step[0], rtol=1e-9, atol=0.0))
 
 
 class ProfileTable:
@@ -65,16 +48,60 @@ class ProfileTable:
         self._runs: list[np.ndarray] = []
         self._size = 0
 
-    def slot(self, profile) -> float:
+    def slot(self, profile, axis) -> float:
+        """A light's texel (its horizontal angle 0 ``axis``, its profile's run), as its record's
+        ``direction.w``: the texel's index + 1."""
         k = id(profile)
         if k not in self._at:
-            hs, values = unfolded(profile)
-            run = np.concatenate([[len(profile.vertical), len(hs)], profile.vertical, hs, values.reshape(-1)])
+            run = cached_run(profile)
             self._at[k] = self._size
-            self._runs.append(run.astype(np.float32))
+            self._runs.append(run)
             self._size += len(run)
-        return float(self._at[k] + 1)
+        self._runs.append(np.array([[*axis, self._at[k]]], np.float32))
+        self._size += 1
+        return float(self._size)
+
+    @property
+    def mode(self) -> int:
+        """The shader's IES define: 0 no profile, 1 every table evenly spaced, 2 some searched."""
+        if not self._runs:
+            return 0
+        return 2 if any(len(r) > 1 and (r[0, 0] < 0 or r[0, 1] < 0) for r in self._runs) else 1
 
     def data(self) -> np.ndarray:
-        """Every run, one float a texel (one 0 where there is none: the texture exists)."""
-        return np.concatenate(self._runs) if self._runs else np.zeros(1, np.float32)
+        """Every run, (texels, 4) float32 (one texel of 0s where there is none: the texture exists)."""
+        return np.concatenate(self._runs) if self._runs else np.zeros((1, 4), np.float32)
+
+
+def profile_run(profile) -> np.ndarray:
+    """One profile's texels (RGBA): (nv, nh, first, last vertical angle), nv and nh negative
+    where those angles are not evenly spaced (the shader searches them; evenly spaced ones it
+    indexes directly: the horizontal ones run 0-360 unfolded), the nv vertical angles and the
+    nh horizontal ones (in x), then per cell (j, i) of the unfolded table its four corners
+    (values[j, i], values[j, i + 1], values[j + 1, i], values[j + 1, i + 1]): one fetch a lookup."""
+    hs, values = unfolded(profile)
+    vs = profile.vertical
+    nv, nh = len(vs), len(hs)
+    head = np.array([[nv if _even(vs) else -nv, nh if _even(hs) else -nh, vs[0], vs[-1]]])
+    angles = np.zeros((nv + nh, 4))
+    angles[:, 0] = np.concatenate([vs, hs])
+    t = values
+    if nv == 1:
+        t = np.hstack([t, t])
+    if nh == 1:
+        t = np.vstack([t, t])
+    cells = np.stack([t[:-1, :-1], t[:-1, 1:], t[1:, :-1], t[1:, 1:]], axis=-1).reshape(-1, 4)
+    return np.concatenate([head, angles, cells]).astype(np.float32)
+
+
+_RUNS: dict[int, tuple] = {}
+
+
+def cached_run(profile) -> np.ndarray:
+    """:func:`profile_run`, once per profile (a profile is never changed once read)."""
+    got = _RUNS.get(id(profile))
+    if got is None or got[0] is not profile:
+        if len(_RUNS) > 256:
+            _RUNS.clear()
+        got = _RUNS[id(profile)] = (profile, profile_run(profile))
+    return got[1]

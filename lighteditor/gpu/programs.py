@@ -27,7 +27,7 @@ _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 # phong.glsl's switches, in the order of a program key after its three light capacities
 PHONG_FLAGS = ("CULLED", "WINDOWED", "HEATMAP", "SHADOWS", "MODEL_BVH", "IMPOSTOR", "GBUFFER",
                "LIGHT_TEXTURES", "VERTEX_KD", "SHADOW_PASS", "NORMAL_MAP", "SURFACE_TEX",
-               "ALPHA_MASK", "ALPHA_BLEND", "ENCODE_OUT")
+               "ALPHA_MASK", "ALPHA_BLEND", "ENCODE_OUT", "IES")
 
 
 def shader_source(name: str, defines: dict[str, int] | None = None) -> str:

@@ -346,7 +346,7 @@ class Relighter:
         from .surfaces import bind_surface, surface_flags
 
         mask = bool(shadows and model_bvh and surface_flags(preset, parts)[2])   # cut-outs in shadow rays
-        prog = self._program(kind, shadows, model_bvh, self._vertex_kd, mask)
+        prog = self._program(kind, shadows, model_bvh, self._vertex_kd, mask, 0 if packed is None else packed.ies_mode)
         if packed is not None:
             arr = getattr(packed, kind)
             if shadows:
@@ -401,8 +401,9 @@ class Relighter:
             ctx.scissor = None
         self.r.clock.mark("relight")
 
-    def _program(self, kind, shadows: bool, model_bvh: int, vertex_kd: bool, mask: bool = False) -> moderngl.Program:
-        key = (kind, shadows, model_bvh, vertex_kd, mask)
+    def _program(self, kind, shadows: bool, model_bvh: int, vertex_kd: bool, mask: bool = False,
+                 ies: int = 0) -> moderngl.Program:
+        key = (kind, shadows, model_bvh, vertex_kd, mask, ies)
         prog = self._programs.get(key)
         if prog is None:
             from ..io.models import TEXEL_SHIFT, TEXEL_WIDTH
@@ -414,7 +415,8 @@ class Relighter:
                        "SHADOWS": int(shadows), "MODEL_BVH": model_bvh, "IMPOSTOR": 0, "GBUFFER": 0,
                        "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "SHADOW_BITS": 0, "ID_PASS": 0, "VIS_PASS": 0, "MODEL_ID": MODEL_ID,
                        "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT, "NORMAL_MAP": 0, "SURFACE_TEX": 0,
-                       "ALPHA_MASK": int(mask), "ALPHA_BLEND": 0, "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT}
+                       "ALPHA_MASK": int(mask), "ALPHA_BLEND": 0, "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT,
+                       "IES": ies}
             prog = make_program(self.ctx, "relight.glsl", defines)
             for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
                 if block in prog:

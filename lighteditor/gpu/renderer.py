@@ -177,7 +177,7 @@ class Renderer:
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
                int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
-               int(self.light_textures), int(vertex_kd), shadow_pass, *surface, encode_out)
+               int(self.light_textures), int(vertex_kd), shadow_pass, *surface, encode_out, self._uploads.ies_mode)
         prog = self._programs.get(key)
         if prog is None:
             prog = phong_program(self.ctx, key)

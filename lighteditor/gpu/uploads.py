@@ -27,6 +27,7 @@ class LightUploads:
         self.textures: dict[str, moderngl.Texture] = {}
         self.light_textures = False   # the lights last uploaded are in textures (beyond the block cap)
         self._ies = b""               # the IES table last uploaded
+        self.ies_mode = 0             # its shaders' IES define (gpu/profiles.py)
 
     def max_lights(self, kind: str) -> int:
         """Most lights of one type the GPU's uniform blocks hold (power-of-two capacity)."""
@@ -36,6 +37,7 @@ class LightUploads:
     def upload(self, packed: PackedLights) -> int:
         """Upload every type's records; returns the number of uploads made."""
         uploads = self.upload_profiles(packed.ies)
+        self.ies_mode = packed.ies_mode
         self.light_textures = any(packed.counts[k] > self.max_lights(k) for k in DTYPES)
         for kind, arr in (("directional", packed.directional), ("point", packed.point),
                           ("spot", packed.spot)):
@@ -58,11 +60,11 @@ class LightUploads:
 
     def upload_profiles(self, table: np.ndarray | None) -> int:
         """The IES table (written again only when it changed); the number of uploads made."""
-        table = np.zeros(1, np.float32) if table is None else table
+        table = np.zeros((1, 4), np.float32) if table is None else table
         data = table.tobytes()
         if "ies" in self.textures and data == self._ies:
             return 0
-        self.upload_rows("ies", table.reshape(-1, 1), 1, "f4")
+        self.upload_rows("ies", table.reshape(-1, 4), 4, "f4")
         self._ies = data
         return 1
 

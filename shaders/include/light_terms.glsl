@@ -15,7 +15,7 @@ float attenuation(vec4 att, float d) {
 }
 
 float spot_factor(float cos_theta, vec4 cone) {
-    if (cone.z == 0.0) {                     // a hard edge (cone.w: an IES profile's angle)
+    if (cone.z == 0.0) {                     // a hard edge
         return cos_theta >= cone.x ? 1.0 : 0.0;
     }
     return clamp((cos_theta - cone.x) * cone.z, 0.0, 1.0);
@@ -68,9 +68,11 @@ vec3 spot_term(SpotLight light, vec3 P, vec3 N, vec3 V, out vec3 L, out float d)
     L = light_vector(light.position.xyz, P, N, d);
     float att = d < NEAR_LIGHT_EPS ? 1.0 / light.att.x : attenuation(light.att, d);
     float spot = spot_factor(dot(-L, light.direction.xyz), light.cone);
+#if IES
     if (light.direction.w > 0.5 && spot > 0.0) {      // an IES profile (include/ies.glsl)
-        spot *= ies_factor(light.direction.w, light.cone.w, light.direction.xyz, -L);
+        spot *= ies_factor(light.direction.w, light.direction.xyz, -L);
     }
+#endif
     return direct_light(light.color.rgb * (att * spot), L, N, V);
 }
 
