@@ -423,3 +423,55 @@ def test_profile_bounds_hold_over_every_direction_into_a_piece(profile_files):
             out /= np.linalg.norm(out, axis=1)[:, None]
             f = ies_factor(light, out)
             assert f.max() <= up[0, k] + 1e-12 and f.min() >= low[0, k] - 1e-12, (name, k)
+
+
+# ---- the editor ----------------------------------------------------------------------------------
+
+def test_the_editor_picks_turns_plots_and_clears_a_profile(ed, tmp_path):
+    from lighteditor.editor import ies_panel
+    from lighteditor.editor.gizmos import build_lines
+    from tests.test_editor import click, drag, frames
+
+    def at(key):
+        x0, y0, x1, y1 = ies_panel.RECTS[key]
+        return (x0 + x1) / 2, (y0 + y1) / 2
+
+    spot = next(i for i, x in enumerate(ed.state.preset.lights) if x.type == "spot")
+    ed.state.selected = spot
+    frames(ed, 3)
+    cone_lines = len(build_lines(ed.state.preset, spot, {}))
+    click(ed, at=at("ies_choose"))
+    assert ed.browser.mode == "open" and ed.browser.suffixes == (".ies",)
+    (tmp_path / "bad.ies").write_text("IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 2 1 3 1 0 0 0\n1 1 1\n0 90\n0\n5 4\n")
+    ed.browser.folder, ed.browser.name = tmp_path, "bad.ies"
+    frames(ed, 2)
+    click(ed, "browser.ok")
+    assert "bad.ies" in ed.state.last_error and "type" in ed.state.last_error, ed.state.last_error
+    assert ed.state.preset.lights[spot].ies is None                     # nothing changed
+    frames(ed, 2)
+    click(ed, at=at("ies_choose"))
+    ed.browser.folder, ed.browser.name = data_dir("presets") / "ies", "batwing.ies"
+    frames(ed, 2)
+    click(ed, "browser.ok")
+    light = ed.state.preset.lights[spot]
+    assert light.profile is not None and Path(light.ies).name == "batwing.ies" and ed.state.last_error == ""
+    assert ed.state.history.undo_label == "IES profile"
+    assert len(build_lines(ed.state.preset, spot, {})) != cone_lines   # the gizmo: the profile's shape
+    frames(ed, 3)
+    drag(ed, f"light{spot}.ies_rotation", 40)
+    turned = ed.state.preset.lights[spot].ies_rotation_deg
+    assert turned != 0.0
+    ed.state.undo()                                                     # the drag: one step
+    assert ed.state.preset.lights[spot].ies_rotation_deg == 0.0 and ed.state.preset.lights[spot].profile is not None
+    ies_panel.OPEN_PLOT[0] = True
+    try:
+        before = ed.state.history.state_id
+        frames(ed, 3)
+        assert "ies_plot" in ies_panel.RECTS and ed.state.history.state_id == before
+    finally:
+        ies_panel.OPEN_PLOT[0] = False
+    frames(ed, 2)
+    click(ed, at=at("ies_clear"))
+    assert ed.state.preset.lights[spot].ies is None and ed.state.preset.lights[spot].profile is None
+    ed.state.undo()
+    assert ed.state.preset.lights[spot].profile is not None

@@ -76,7 +76,7 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
             r = light_range(light, preset)
             length = min(r if math.isfinite(r) else 10.0, 0.25 * np.linalg.norm(p - eye) + 2.0)
             if show.get("cones", True) and profiled(light):          # the profile's shape (editor/ies_gizmo.py)
-                profile_lines(light, p, length, colour, add)
+                profile_lines(light, p, 0.6 * length, colour, add)
             elif show.get("cones", True):
                 for angle, alpha in ((light.inner_cone_deg, 1.0), (light.outer_cone_deg, 0.55)):
                     half = math.radians(min(angle, 179.0)) / 2.0

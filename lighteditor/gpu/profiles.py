@@ -4,8 +4,8 @@ per cell of the table its four corners, so a lookup is one fetch), and each prof
 frame as a texel of its own (its horizontal angle 0 and its profile's run). Evenly spaced
 angles are indexed directly, others searched.
 
-The horizontal symmetry is unfolded here into angles over 0-360 (one angle: round), so the shader folds nothing: bilinear
-interpolation over the unfolded table is the interpolation over the table as written (every
+The horizontal symmetry is unfolded here into angles over 0-360 (one angle: round), so the
+shader folds nothing: bilinear interpolation over the unfolded table is the interpolation over the table as written (every
 fold angle is one of its angles, so no cell straddles a mirror). A light's record holds its
 texel's index + 1 in ``direction.w`` (0: no profile)."""
 
