@@ -475,3 +475,23 @@ def test_the_editor_picks_turns_plots_and_clears_a_profile(ed, tmp_path):
     assert ed.state.preset.lights[spot].ies is None and ed.state.preset.lights[spot].profile is None
     ed.state.undo()
     assert ed.state.preset.lights[spot].profile is not None
+
+
+def test_recovery_copy_and_render_passes_keep_the_profile(tmp_path, gl_ctx, profile_files):
+    from lighteditor.editor.recovery import recovery_text
+    from lighteditor.gpu.light_groups import render_passes
+
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "q.ies").write_bytes(profile_files["quadrant"].read_bytes())
+    p = _scene(_light("point", "q.ies", 20.0, (0.2, -1.0, 0.0), group="key"))
+    p.lights.append(_light("spot", profile_files["full"], 0.0, (0.0, -1.0, 0.0), group="rim"))
+    p.base_dir = tmp_path / "a"
+    (tmp_path / "rec").mkdir()
+    (tmp_path / "rec" / "copy.json").write_text(recovery_text(p, tmp_path / "a" / "s.json"))
+    back = load(tmp_path / "rec" / "copy.json")                  # the copy lives in another folder
+    assert back.lights[1].profile is not None and back.lights[1].profile.symmetry == "quadrant"
+    attach_profiles(p)
+    passes = render_passes(Renderer(gl_ctx), p, SIZE)
+    parts = sum(v for k, v in passes.items() if k not in ("beauty", "background"))
+    assert np.allclose(parts, passes["beauty"], atol=1e-5)
+    assert passes["key"].max() > 0 and passes["rim"].max() > 0

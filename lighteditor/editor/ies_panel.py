@@ -32,25 +32,24 @@ def profile_section(state, i: int, light, k: str, track) -> None:
     """The profile's widgets for point and spot lights (``track``: the panel's gesture tracker)."""
     if not isinstance(light, (PointLight, SpotLight)):
         return
-    imgui.separator_text("IES profile")
-    name = Path(light.ies).name if light.ies else "none"
-    imgui.text(f"profile: {name}")
-    if light.ies and light.profile is None:
-        imgui.same_line()
-        imgui.text_colored(imgui.ImVec4(1.0, 0.5, 0.4, 1.0), "(not read)")
-    if imgui.button("Choose...##ies"):
+    # one line without a profile: the panel stays as short as it was
+    if imgui.small_button("Choose...##ies"):
         PICKS.append(i)
     _rect("ies_choose")
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("an IES photometric file (.ies, LM-63) shapes the light as a real luminaire")
     if light.ies:
         imgui.same_line()
-        if imgui.button("Clear##ies"):
+        if imgui.small_button("Clear##ies"):
             lt = state.edit("clear IES profile", f"{k}.ies").lights[i]
             lt.ies, lt.profile, lt.ies_rotation_deg = None, None, 0.0
             state.history.close()
             return
         _rect("ies_clear")
+    imgui.same_line()
+    imgui.text(f"IES profile: {Path(light.ies).name if light.ies else 'none'}"
+               + (" (not read)" if light.ies and light.profile is None else ""))
     if light.profile is None:
-        imgui.text_disabled("a photometric file (.ies) shapes the light")
         return
     prof = light.profile
     imgui.text(f"peak {prof.peak:,.0f} cd, {_lumens(prof):,.0f} lm ({prof.symmetry})")
@@ -64,14 +63,15 @@ def profile_section(state, i: int, light, k: str, track) -> None:
         state.edit("turn IES profile", f"{k}.ies_rotation").lights[i].ies_rotation_deg = float(turn)
 
 
-_LUMENS: dict[int, float] = {}
+_LUMENS: dict[int, tuple] = {}
 
 
 def _lumens(prof) -> float:
-    k = id(prof)
-    if k not in _LUMENS:
-        _LUMENS[k] = prof.lumens()
-    return _LUMENS[k]
+    """The profile's lumens, integrated once per profile (kept with it: an id is reused)."""
+    got = _LUMENS.get(id(prof))
+    if got is None or got[0] is not prof:
+        got = _LUMENS[id(prof)] = (prof, prof.lumens())
+    return got[1]
 
 
 def serve_pick(editor) -> None:

@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..io import preset_files
+from ..io.ies_lights import ies_path
 from ..io.writes import WriteError, atomic_write, remove_quietly
 from ..scene import presets
 from .settings import config_dir
@@ -290,12 +291,15 @@ class Recovery:
 
 
 def recovery_text(preset, source: Path | None) -> str:
-    """The preset as saved JSON, with its model path made absolute (the copy lives in
-    another folder) and a ``recovery`` object naming the source file and the time."""
+    """The preset as saved JSON, with its model path and its lights' IES files made absolute
+    (the copy lives in another folder) and a ``recovery`` object naming the source file and the time."""
     p = preset.copy()
     model = p.model_path()
     if model is not None:
         p.model = str(model.resolve())
+    for x in p.lights:
+        if getattr(x, "ies", None):
+            x.ies = str(ies_path(x.ies, p.base_dir).resolve())
     body = json.loads(presets.dumps(p))
     info = {"source": str(Path(source).resolve()) if source else None,
             "saved_at": datetime.now().astimezone().isoformat(timespec="seconds")}
