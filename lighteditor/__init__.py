@@ -1,7 +1,7 @@
 """lighteditor: ambient, directional, point and spot lights over an exact forward Phong renderer.
 
 A desktop editor (``lighteditor``), a command line (``lighteditor render``, ``check``,
-``bench``, ``export-gltf``, ``import-gltf``, ``export-usd``, ``import-usd``) and this Python API for scripts and notebooks::
+``audit``, ``bench``, ``export-gltf``, ``import-gltf``, ``export-usd``, ``import-usd``) and this Python API for scripts and notebooks::
 
     import lighteditor as le
 
@@ -25,6 +25,7 @@ shows itself as a rendered thumbnail.
 Tables and conversions: OGRE_TABLE, ogre_row (distance -> coefficients), ogre_match
 (coefficients -> row), kelvin_to_rgb (colour temperature), srgb_to_linear,
 linear_to_srgb. glTF lights (KHR_lights_punctual): import_gltf, export_gltf. USD stages (usd-core): open_usd, import_usd, export_usd.
+Which lights matter: audit (each light's visible footprint), Audit, LightFootprint.
 
 Units and spaces: colours are linear RGB; positions are world units; directions are
 world-space vectors (any non-zero length, the way the light travels); spot cones are
@@ -61,6 +62,8 @@ __all__ = [
     "open_usd", "import_usd", "export_usd", "UsdImportWarning", "UsdError",
     # placing lights by their effect
     "place_light",
+    # which lights matter
+    "audit", "Audit", "LightFootprint",
 ]
 
 # name -> the submodule that defines it, imported on first use so that ``import lighteditor``
@@ -70,6 +73,9 @@ _LAZY = {name: {"GltfError": "io.gltf_lights", "UsdError": "io.usd_files"}.get(n
 if TYPE_CHECKING:
     from .api import (
         KELVIN_MAX,
+        Audit,
+        LightFootprint,
+        audit,
         KELVIN_MIN,
         OGRE_TABLE,
         AmbientLight,

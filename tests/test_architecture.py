@@ -18,7 +18,8 @@ MAX_LINES = 500
 # reference stay independent (the check must not share the code it checks), as do the
 # three doors editor, bench and api. io sits under gpu and reference: both read models;
 # placement (picking, the placement tools) sits on gpu for the model's BVH (numpy only).
-LAYERS = {"scene": 0, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "editor": 3, "bench": 3,
+# footprints (each light's visible footprint, the audit) sits on gpu: it draws each light alone.
+LAYERS = {"scene": 0, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "footprints": 2.5, "editor": 3, "bench": 3,
           "api": 3, "cli": 4, "__main__": 5, "": 5}
 
 

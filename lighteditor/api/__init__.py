@@ -46,6 +46,7 @@ from ..scene.lights import (
 from ..scene.presets import PresetError
 from .gltf import GltfImportWarning, export_gltf, import_gltf, open_gltf  # glTF doors: api/gltf.py
 from .usd import UsdImportWarning, export_usd, import_usd, open_usd  # USD doors: api/usd.py
+from ..footprints import Audit, LightFootprint  # which lights matter: lighteditor/footprints/
 
 if TYPE_CHECKING:
     import moderngl
@@ -68,6 +69,8 @@ __all__ = [
     "import_usd", "export_usd", "open_usd", "UsdImportWarning",
     # placing lights by their effect
     "place_light",
+    # which lights matter
+    "audit", "Audit", "LightFootprint",
 ]
 
 DEFAULT_SIZE = (1280, 720)        # pixels, as ``lighteditor render``
@@ -385,6 +388,18 @@ class Comparison:
 
     def __str__(self) -> str:
         return f"max error {self.max_error} codes over {self.pixels} pixels, PSNR {self.psnr:.2f} dB"
+
+
+def audit(preset: Preset, size: Sequence[int] = (640, 360)) -> Audit:
+    """Every light's visible footprint in the preset's view at ``size`` (width, height):
+    the pixels where removing that light alone moves the 8-bit output by half a step or more
+    (any channel, after the exposure and the encoding), the largest move in steps, and why a
+    light moves nothing (disabled, zero intensity, out of view, facing away, below half a
+    step). ``Audit.visible_per_pixel``: how many lights visibly change each pixel (docs/audit.md)."""
+    from ..footprints import audit as run
+
+    validate(preset)
+    return run(_renderer(), preset, _check_size(size))
 
 
 def compare(a: np.ndarray | Reference, b: np.ndarray | Reference) -> Comparison:

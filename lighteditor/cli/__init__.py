@@ -1,4 +1,4 @@
-"""Command line: open the editor, render, check, bench presets and move lights through glTF and USD.
+"""Command line: open the editor, render, check, audit, bench presets and move lights through glTF and USD.
 ``bench`` holds the bench command, ``common`` what the commands share.
 
 May import: everything below it (``api``, ``bench``, ``editor``, ``io``, ``gpu``, ``scene``);
@@ -11,6 +11,7 @@ import argparse
 import sys
 
 from .. import __version__
+from .audit import add_audit_parser, run_audit
 from .bench import add_bench_parser, run_bench
 from .common import CliError
 from .gltf import add_gltf_parsers, export_gltf_command, import_gltf_command
@@ -35,6 +36,7 @@ examples:
   lighteditor import-usd stage.usda -o lit.json --scene     the stage as a preset
   lighteditor export-usd lit.json --into stage.usda -o lights.usda   a layer of only the lighting
   lighteditor check presets/*.json
+  lighteditor audit presets/hundred_short.json            which lights visibly change the image
   lighteditor bench presets/many_lights.json --size 640x360 --frames 30
 """
 
@@ -71,13 +73,14 @@ def _parser() -> argparse.ArgumentParser:
     add_usd_parsers(sub)
     c = sub.add_parser("check", help="validate preset files")
     c.add_argument("presets", nargs="+")
+    add_audit_parser(sub)
     add_bench_parser(sub)
     return p
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    commands = {"edit", "render", "check", "bench", "export-gltf", "import-gltf", "export-usd", "import-usd"}
+    commands = {"edit", "render", "check", "audit", "bench", "export-gltf", "import-gltf", "export-usd", "import-usd"}
     # the editor is the default command, its options first or not (`lighteditor --camera X a.glb`)
     if not argv or (argv[0] not in commands and argv[0] not in ("-h", "--help", "--version")):
         argv = ["edit", *argv]
@@ -89,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
             return _check(args)
         if args.command == "bench":
             return run_bench(args)
+        if args.command == "audit":
+            return run_audit(args)
         if args.command == "export-gltf":
             return export_gltf_command(args)
         if args.command == "import-gltf":

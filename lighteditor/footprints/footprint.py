@@ -1,0 +1,124 @@
+"""Each light's visible footprint (docs/audit.md): the pixels where removing that light alone
+changes the output by at least half an 8-bit step (any channel, before rounding, after the
+exposure and the encoding), and the largest such change.
+
+How: the whole preset's radiance C once (exact strategy, single sample, shadows as the
+renderer has them); the scene without lights once (a model's emission: what every image holds
+whatever the lights); then each light alone, whose image less that one is its contribution c.
+A light's change at a pixel is ``encode(C) - encode(C - c)`` in steps. Before any light is
+drawn alone, the culling bounds (gpu/culling.py) bound its contribution over every visible
+piece of the scene from above, and everything else's from below; where the encoded difference of
+the two stays under half a step on every visible piece (the encoding is concave and clips at 1,
+so no pixel can move more), the light is not drawn: its footprint is 0. The reason a light
+changes nothing is said where it is known: disabled, zero intensity, out of view, facing away
+(its bound is 0 on every piece in view), below half a step."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..gpu.culling import _bounds, encode_output, visible_pieces
+from ..gpu.geometry import kd_range, ks_bound
+from ..gpu.packing import drawn
+from ..io.ies_lights import attach_profiles
+from ..scene import camera as cam
+from ..scene.lighting import contributes
+from ..scene.lights import AmbientLight, PointLight, Preset, SpotLight
+
+from .results import HALF_STEP, Audit, LightFootprint
+
+__all__ = ["audit"]
+
+
+def _label(x, i: int) -> str:
+    return x.name or f"{x.type} {i}"
+
+
+def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
+    """Per point or spot light (index in the preset) proven to move no pixel by half a step,
+    why: out of view, facing away, below half a step."""
+    parts = r.scene_parts(preset)
+    pieces = parts.pieces
+    w, h = size
+    visible = visible_pieces(pieces, cam.scene_view_proj(preset.camera, w / h, (0.0, 0.0, 0.0)))
+    m = preset.material
+    flat = np.any(pieces.normal != 0, axis=1)[None]
+    shaded = [(i, drawn(x)) for i, x in enumerate(preset.lights)
+              if contributes(x) and isinstance(x, (PointLight, SpotLight))]
+    if not shaded or not visible.any():
+        return {i: "out of view" for i, _ in shaded}
+    kr = kd_range(preset, parts)
+    ups, lows = {}, {}
+    for kind, cls in (("point", PointLight), ("spot", SpotLight)):
+        group = [(i, x) for i, x in shaded if isinstance(x, cls)]
+        if group:
+            up, low = _bounds(kind, [x for _, x in group], pieces, m, np.asarray(preset.camera.position, float), flat,
+                              r.shadows,
+                              kr, ks_bound(preset, parts))
+            for j, (i, _) in enumerate(group):
+                ups[i], lows[i] = up[j], low[j]
+    kd_lo = np.asarray(m.diffuse if kr is None else kr[0], dtype=np.float64)
+    ambient = sum(x.intensity * np.asarray(x.color, dtype=np.float64) for x in preset.lights
+                  if contributes(x) and isinstance(x, AmbientLight))
+    floor = float(np.min(np.asarray(ambient) * kd_lo)) if not isinstance(ambient, int) else 0.0
+    low_all = floor + sum(lows.values())
+    exposure = 2.0 ** preset.exposure_ev
+    out = {}
+    for i, up in ups.items():
+        others = np.maximum(low_all - lows[i], 0.0)
+        err = (encode_output(others + up, preset.encoding, exposure)
+               - encode_output(others, preset.encoding, exposure)) * 255.0
+        if float(err[visible].max(initial=0.0)) < HALF_STEP:
+            if not (up > 0).any():
+                out[i] = "facing away (no surface gets any of it)"
+            elif float(err.max(initial=0.0)) >= HALF_STEP:
+                out[i] = "out of view"
+            else:
+                out[i] = "below half a step (bounded)"
+    return out
+
+
+def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
+    """The footprint of every light of ``preset`` at ``size`` through ``renderer`` (its
+    strategy is set to exact for the images and put back)."""
+    w, h = (int(size[0]), int(size[1]))
+    attach_profiles(preset)
+    r = renderer
+    strategy = r.strategy
+    r.strategy = "exact"
+    try:
+        full = r.render_float(preset, (w, h))
+        dark = preset.copy()
+        dark.lights, dark.background = [], (0.0, 0.0, 0.0)
+        emission = r.render_float(dark, (w, h))
+        settled = _bound_reasons(r, preset, (w, h))
+        k = 2.0 ** preset.exposure_ev
+        enc_full = encode_output(full.astype(np.float64), preset.encoding, k)
+        count = np.zeros((h, w), np.int32)
+        out = []
+        for i, x in enumerate(preset.lights):
+            fp = LightFootprint(i, _label(x, i), x.type, x.enabled)
+            out.append(fp)
+            if not x.enabled:
+                fp.reason = "disabled"
+                continue
+            if not contributes(x):
+                fp.reason = "zero intensity or black"
+                continue
+            if i in settled:
+                fp.reason = settled[i]
+                continue
+            alone = dark.copy()
+            alone.lights = [x]
+            c = r.render_float(alone, (w, h)).astype(np.float64) - emission
+            change = (enc_full - encode_output(np.maximum(full - c, 0.0), preset.encoding, k)) * 255.0
+            change = change.max(axis=-1)
+            moved = change >= HALF_STEP
+            fp.drawn, fp.pixels, fp.max_steps = True, int(moved.sum()), round(float(change.max(initial=0.0)), 4)
+            count += moved
+            if not fp.pixels:
+                fp.reason = "below half a step"
+    finally:
+        r.strategy = strategy
+        r.mark_dirty()
+    return Audit(out, (w, h), count)

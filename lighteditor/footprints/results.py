@@ -1,0 +1,56 @@
+"""What an audit found (numpy only: the API's surface imports it without the GPU): each
+light's footprint, and per pixel how many lights visibly change it."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+__all__ = ["HALF_STEP", "Audit", "LightFootprint"]
+
+HALF_STEP = 0.5          # steps of 8 bits: a light whose removal moves a pixel this much is visible there
+
+
+@dataclass
+class LightFootprint:
+    """One light's footprint: ``pixels`` where removing it moves the output by half a step or
+    more, ``max_steps`` the largest move; ``reason`` why it moves nothing ("" when it does)."""
+
+    index: int
+    name: str
+    type: str
+    enabled: bool
+    pixels: int = 0
+    max_steps: float = 0.0
+    reason: str = ""
+    drawn: bool = False          # drawn alone (False: the bounds settled it, or it contributes nothing)
+
+    @property
+    def visible(self) -> bool:
+        return self.pixels > 0
+
+
+@dataclass
+class Audit:
+    """Every light's footprint, and per pixel how many lights visibly change it."""
+
+    lights: list[LightFootprint]
+    size: tuple[int, int]
+    visible_per_pixel: np.ndarray = field(repr=False, default=None)    # (h, w) int, top row first
+
+    def to_dict(self) -> dict:
+        return {"lights": [{k: v for k, v in asdict(x).items() if k != "drawn"} for x in self.lights],
+                "size": list(self.size)}
+
+    def table(self) -> str:
+        rows = [f"{'#':>3}  {'light':<24} {'type':<11} {'pixels':>8} {'max steps':>9}  note"]
+        for x in self.lights:
+            name = (x.name or "-")[:24]
+            note = "no visible effect: " + x.reason if not x.visible else ""
+            rows.append(f"{x.index:>3}  {name:<24} {x.type:<11} {x.pixels:>8} {x.max_steps:>9.2f}  {note}")
+        silent = sum(1 for x in self.lights if not x.visible)
+        rows.append(f"{len(self.lights)} lights, {silent} with no visible effect; "
+                    f"{int(self.visible_per_pixel.sum()) / max(1, self.visible_per_pixel.size):.2f} "
+                    f"visible per pixel on average")
+        return "\n".join(rows)
