@@ -245,7 +245,7 @@ void main() {
     N = shading_normal();
 #endif
 #if HEATMAP
-    f_color = vec4(light_count_heat(P), 1.0);
+    f_color = vec4(vec3(lights_shaded(P)), 1.0);     // a count, not light
 #elif SURFACE_TEX
     f_color = vec4(shade(P, N) + u_emission * g_emission, 1.0);
 #else

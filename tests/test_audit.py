@@ -114,3 +114,95 @@ def test_the_command_line_and_the_api(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "lighteditor", "audit", str(tmp_path / "none.json")],
                          capture_output=True, text=True)
     assert bad.returncode == 1 and "none.json" in bad.stderr
+
+
+# ---- the editor: the light list's footprints, Edit > Select lights with no visible effect ----
+def _at_rest(ed, limit=200):
+    """Frames at rest until the footprints are measured for the preset as it is."""
+    from tests.test_editor import frames
+
+    for _ in range(limit):
+        ed._last_input = -1e9
+        frames(ed)
+        if ed.footprints.current(ed.state):
+            return ed.footprints.audit
+    raise AssertionError(f"no audit after {limit} frames: {ed.footprints.error or ed.footprints.progress}")
+
+
+def test_editor_greys_lights_with_no_visible_effect_and_deletes_them_in_one_step(ed, tmp_path):
+    import lighteditor as le
+    from lighteditor.editor import footprint_view
+    from lighteditor.editor.panel import RECTS
+    from tests.test_editor import click, frames, key
+
+    f = tmp_path / "rig.json"
+    le.save(rig(), f)
+    assert ed.state.open(f)
+    a = _at_rest(ed)
+    names = [x.name for x in ed.state.preset.lights]
+    silent = [x.name for x in a.lights if not x.visible]
+    assert set(silent) == {"far", "zero", "off", "sky", "faint", "under"}
+    # the audit is of the viewport's view: the same counts as lighteditor.audit at its size
+    p = ed.state.preset.copy()
+    direct = audit(ed.footprints._renderer, p, a.size)
+    assert [x.pixels for x in direct.lights] == [x.pixels for x in a.lights]
+    # greyed, the figure says "none", the tooltip says why
+    frames(ed, 2)
+    far = names.index("far")
+    assert footprint_view.row_begin(ed.state, far) is True
+    import imgui_bundle.imgui as imgui
+
+    imgui.pop_style_color()
+    x0, y0, x1, y1 = RECTS[f"row{far}"]
+    ed.on_mouse_move((x0 + x1) / 2, (y0 + y1) / 2, 0, 0)
+    frames(ed, 3)
+    # Edit > Select lights with no visible effect, then Delete: one undo step
+    label, ready = footprint_view.select_label(ed.state)
+    assert ready and label.endswith("(6)")
+    footprint_view.select_silent(ed.state)
+    assert {names[i] for i in ed.state.marked} == set(silent)
+    frames(ed, 2)
+    key(ed, "DELETE")
+    assert [x.name for x in ed.state.preset.lights] == [n for n in names if n not in silent]
+    assert not ed.state.marked and ed.state.history.undo_label.startswith("delete 6 lights")
+    key(ed, "Z", ctrl=True)
+    assert [x.name for x in ed.state.preset.lights] == names
+    # a click on a row selects that light alone again
+    footprint_view.select_silent(ed.state) if ed.footprints.current(ed.state) else _at_rest(ed)
+    click(ed, f"row{names.index('key')}")
+    assert not ed.state.marked and ed.state.selected == names.index("key")
+
+
+def test_light_complexity_view_counts_lights_shaded_and_visible(ed, tmp_path):
+    import shutil
+
+    from lighteditor.gpu.complexity import lights_shaded
+    from tests.test_editor import ROOT, frames, screen
+
+    many = tmp_path / "many.json"
+    shutil.copy(ROOT / "presets" / "hundred_short.json", many)
+    assert ed.state.open(many)
+    s = ed.state.settings
+    s.complexity = "shaded"
+    ed.state.changed_view()
+    frames(ed, 3)
+    view = ed.complexity
+    assert view.showing == "shaded" and ed.renderer.heatmap
+    gx, gy, gw, gh = ed.gl_viewport()
+    counts = lights_shaded(ed.footprints._renderer or ed.renderer, ed.state.preset, (gw, gh))
+    assert view.shaded[0] == pytest.approx(float(counts.mean()), rel=0.02)
+    assert 0 < view.shaded[0] < len(ed.state.preset.lights)          # culled: far fewer than all
+    vx, vy, w, h = ed.viewport()
+    img = screen(ed)[vy:vy + h, vx:vx + w]
+    assert img.reshape(-1, 3).std(axis=0).max() > 10                  # false colour, not flat
+    s.complexity = "visible"
+    ed.state.changed_view()
+    a = _at_rest(ed, 400)
+    frames(ed, 2)
+    assert view.showing == "visible" and view.visible[0] == pytest.approx(float(a.visible_per_pixel.mean()))
+    assert view.visible[0] < view.shaded[0]         # what culling could still skip
+    assert "Light complexity" in ed.layout.rects
+    s.complexity = "off"
+    ed.state.changed_view()
+    frames(ed, 2)
+    assert view.showing == "off" and not ed.renderer.heatmap

@@ -150,13 +150,26 @@ def test_seed_design_refuses_too_many_lights(gl_ctx):
         Renderer(gl_ctx, "seed").render_image(p, (32, 18))
 
 
-def test_heat_map_shows_light_counts(gl_ctx):
+def test_light_complexity_counts_the_lights_each_pixel_shades(gl_ctx):
+    """The heat-map program writes how many lights its loops run over at each pixel: the
+    length of the piece's lists after culling (plus the directional lights), every light
+    where the renderer does not cull; 0 on the background."""
+    from lighteditor.gpu.complexity import lights_shaded
+    from lighteditor.scene.lights import DirectionalLight
+
     p = generated_scene(40, (7,), area=40.0, seed=8)
+    p.lights.append(DirectionalLight(direction=(0.2, -1.0, 0.1), color=(0.1, 0.1, 0.1)))
     r = Renderer(gl_ctx)
-    r.heatmap = True
-    img = r.render_image(p, (96, 54)).astype(int)
-    # hot (red) where many lights overlap, cool (blue) where few reach
-    assert (img[..., 0] > img[..., 2] + 50).any() and (img[..., 2] > img[..., 0] + 50).any()
+    counts = lights_shaded(r, p, (96, 54))
+    assert not r.heatmap                                            # put back
+    assert np.array_equal(counts, np.round(counts))                 # whole lights
+    per_piece = r.lists.counts()
+    shown = set(np.unique(counts).astype(int))
+    assert shown <= {int(n) + 1 for n in per_piece} | {0}           # a piece's list, and the sun
+    assert 1 < counts.mean() < len(p.lights) and len(shown) > 3     # culled: far fewer than all, and uneven
+    exact = lights_shaded(Renderer(gl_ctx, "exact"), p, (96, 54))
+    assert set(np.unique(exact)) <= {0.0, float(len(p.lights))}     # every light everywhere
+    assert (exact == len(p.lights)).mean() > 0.5
 
 
 def test_one_more_light_does_not_recompile(gl_ctx):

@@ -351,11 +351,12 @@ def test_budget_and_heat_map_controls(ed, tmp_path):
     frames(ed, 3)
     assert ed.renderer.lists is not None and ed.renderer.budget == ed.state.settings.budget
     before = screen(ed).copy()
-    click(ed, "heatmap")
-    assert ed.state.settings.heatmap and ed.renderer.heatmap
+    click(ed, "complexity")
+    assert ed.state.settings.complexity == "shaded" and ed.renderer.heatmap
     frames(ed, 2)
     assert not np.array_equal(before, screen(ed))
-    click(ed, "heatmap")
+    click(ed, "complexity")
+    assert ed.state.settings.complexity == "off"
     mean_before = ed.renderer.lists.counts().mean()
     drag(ed, "budget", 200)                           # a larger budget drops more lights
     assert ed.state.settings.budget > 0.9

@@ -201,6 +201,10 @@ def _bench_suite(args) -> int:
         md += ["## Suite: run time against error", "", bench.table(rows), ""]
         bench.plot_suite(rows, out / "error_vs_time.png")
         md += ["![error against time](error_vs_time.png)", ""]
+        from ..bench.complexity import complexity_table, run_complexity
+
+        md += ["## Lights shaded per pixel against lights visible per pixel (docs/audit.md)", "",
+               complexity_table(run_complexity(ctx, bench.suite_scenes(args.quick), args.size)), ""]
         from ..bench import orbit
 
         orbits = orbit.run_orbit_rows(ctx, bench.suite_scenes(args.quick), args.size, max(args.frames, 30))

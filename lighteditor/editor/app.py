@@ -14,6 +14,8 @@ from ..gpu.resolution import ResolutionScaler, scaled_size
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
+from .complexity_view import ComplexityView, show_viewport
+from .footprint_view import FootprintMonitor
 from .input import WHEEL_PAUSE, Input, keep_escape, window_keys
 from .layout import Layout, draw_ui
 from .menus import SHORTCUTS
@@ -23,18 +25,12 @@ from .screenshots import take_screenshot
 from .settings import Settings
 from .state import EditorState
 from .tools import Tools
-from .ui_scale import UiScale, fit_window
+from .ui_scale import UiScale, fit_window, has_display
 from .viewport import GizmoDrawer, GizmoLines
 
 __all__ = ["SHORTCUTS", "Editor", "create_app", "run_editor"]
 
 AT_REST = 0.15      # seconds without input: the view refines (full resolution, then anti-aliasing)
-
-
-def has_display() -> bool:
-    if sys.platform.startswith("linux"):
-        return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-    return True
 
 
 def run_editor(preset_path: str | None, window: str = "pyglet", camera: str | None = None,
@@ -162,6 +158,8 @@ class Editor(FileActions, Input):
         self.frames = 0
         self._drawn = None
         self.aa = ProgressiveAA()
+        self.footprints = self.state.footprints = FootprintMonitor()
+        self.complexity = ComplexityView()
         self._last_input = time.monotonic()
         self.keys = window_keys(wnd)
         self._drag_mode: str | None = None
@@ -217,7 +215,7 @@ class Editor(FileActions, Input):
         idle = time.monotonic() - self._last_input
         waiting = self.native is not None and self.native.open
         return (idle < 0.5 or waiting or self._drawn != self._view_key() or self.scale < 1.0
-                or self.aa.pending(self.state.settings.samples)
+                or self.aa.pending(self.state.settings.samples) or self.footprints.due(self, idle)
                 or self.aa.prime_due(self.state, self._view_key(), idle))
 
     def _moving(self, changed, idle: float) -> bool:
@@ -235,16 +233,9 @@ class Editor(FileActions, Input):
         return (self.state.version, self.gl_viewport())
 
     def shutdown(self) -> None:
-        s = self.state.settings
-        try:
-            s.window_size = tuple(self.wnd.size)
-            if hasattr(self.wnd, "position"):
-                s.window_position = tuple(self.wnd.position)
-        except Exception:  # noqa: BLE001
-            pass
-        s.screenshot_size = tuple(self.screenshot_size) if all(self.screenshot_size) else None
+        self.state.settings.keep_window(self.wnd, self.screenshot_size)
         self.imgui.save_ini_settings_to_disk(self._ini)
-        s.save()
+        self.state.settings.save()
         self.recovery.close()
         if not self.wnd.is_closing:
             self.wnd.close()
@@ -286,7 +277,7 @@ class Editor(FileActions, Input):
         if self._drawn != key:
             t0 = time.perf_counter()
             self.renderer.budget = self.state.settings.budget
-            self.renderer.heatmap = self.state.settings.heatmap
+            self.renderer.heatmap = self.state.settings.complexity in ("shaded", "visible")
             self.renderer.shadows = self.state.settings.shadows
             changed = self.state.take_changed()
             if changed is None or changed:
@@ -313,13 +304,13 @@ class Editor(FileActions, Input):
             self.aa.step(self.renderer, preset, (w, h), self.state.settings.samples)
         elif self.aa.prime_due(self.state, key, idle):
             self.aa.prime(self.renderer, self.state, preset, key, (w, h))   # its first drag: a relight
+        elif self.footprints.due(self, idle):
+            self.footprints.step(self)           # each light's footprint, at rest (editor/footprint_view.py)
         screen = self.wnd.fbo
         screen.use()
         screen.viewport = (0, 0, W, H)
         screen.clear(0.1, 0.1, 0.11, 1.0)
-        if self.renderer.radiance_texture is not None:
-            self.renderer.clipping = self.state.settings.clipping
-            self.renderer.encode_to(screen, preset.encoding, (vx, vy, w, h), preset.exposure_ev)
+        show_viewport(self, screen, preset, (vx, vy, w, h))     # (or View > Light complexity)
         view_proj = self.renderer.view_proj(preset, (w, h))
         self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h),
                                self.ui_scale.scale)

@@ -124,6 +124,8 @@ def profile_plot(light) -> None:
     if not imgui.collapsing_header("Profile plot"):
         return
     _rect("ies_header")
+    if OPEN_PLOT[0]:
+        imgui.set_scroll_here_y(0.0)         # held open: scrolled into view (ImPlot draws nothing clipped)
     theta = np.linspace(0.0, 180.0, 361)
     width = max(px(120), imgui.get_content_region_avail().x)
     if implot.begin_plot("profile##ies", imgui.ImVec2(width, width), implot.Flags_.equal):

@@ -74,7 +74,7 @@ class Input:
                 actions[getattr(k, name)] = (lambda t=tool: self.tools.set_tool(self, t))
             actions[k.L] = self.toggle_look_through
             if st.selected is not None:
-                actions[k.DELETE] = lambda: st.remove_light(st.selected)
+                actions[k.DELETE] = st.delete_selection
         fn = actions.get(key)
         if fn is None:
             return False

@@ -107,6 +107,7 @@ class Layout:
 def draw_ui(editor) -> None:
     """The frame's interface: menu bar, panel, Screenshot and tool bar windows, the
     selected light's handles, the Help and Timings windows, dialogs."""
+    from .complexity_view import draw_legend
     from .menus import draw_help, draw_menu
     from .ies_panel import serve_pick
     from .panel import draw_panel, draw_quality, draw_status
@@ -139,6 +140,7 @@ def draw_ui(editor) -> None:
         draw_help(editor)
     if editor.show_timings:
         draw_timings(editor)
+    draw_legend(editor)                     # View > Light complexity (editor/complexity_view.py)
     editor.browser.draw()
     if editor.native is not None:
         editor.native.poll()

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from .complexity_view import complexity_menu
 from .files import preset_menu
+from .footprint_view import select_label, select_silent
 from .ui_scale import px
 
 __all__ = ["SHORTCUTS", "draw_help", "draw_menu"]
@@ -12,7 +14,7 @@ __all__ = ["SHORTCUTS", "draw_help", "draw_menu"]
 SHORTCUTS = [
     ("Ctrl+N", "new preset"), ("Ctrl+O", "open"), ("Ctrl+S", "save"), ("Ctrl+Shift+S", "save as"),
     ("Ctrl+Z", "undo"), ("Ctrl+Y / Ctrl+Shift+Z", "redo"), ("Ctrl+D", "duplicate the selected light"),
-    ("Delete", "delete the selected light"), ("F", "frame the scene"), ("F12", "screenshot"),
+    ("Delete", "delete the selected light (the lights Edit > Select lights with no visible effect chose)"), ("F", "frame the scene"), ("F12", "screenshot"),
     ("F1", "this help"), ("Ctrl+Q", "quit"),
     ("left drag", "orbit (on empty viewport) / move the selected light (on its gizmo)"),
     ("middle drag or Shift+left drag", "pan"), ("wheel", "zoom"), ("click a gizmo", "select its light"),
@@ -74,11 +76,19 @@ def draw_menu(editor) -> None:
             editor.state.undo()
         if imgui.menu_item_simple(f"Redo {h.redo_label}", "Ctrl+Y", False, h.can_redo()):
             editor.state.redo()
-        has = editor.state.selected is not None
+        st = editor.state
+        has = st.selected is not None
         if imgui.menu_item_simple("Duplicate light", "Ctrl+D", False, has):
-            editor.state.duplicate_light(editor.state.selected)
-        if imgui.menu_item_simple("Delete light", "Delete", False, has):
-            editor.state.remove_light(editor.state.selected)
+            st.duplicate_light(st.selected)
+        marked = f"Delete {len(st.marked)} selected lights" if st.marked else "Delete light"
+        if imgui.menu_item_simple(marked, "Delete", False, has):
+            st.delete_selection()
+        label, ready = select_label(st)
+        if imgui.menu_item_simple(label, "", False, ready):
+            select_silent(st)
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("the lights whose removal would move no pixel of this view by half a step of 8 bits\n"
+                              "(measured at rest: lighteditor audit); Delete then removes them, one undo step")
         imgui.end_menu()
     if imgui.begin_menu("View"):
         g = editor.state.settings.gizmos
@@ -103,10 +113,7 @@ def draw_menu(editor) -> None:
                               "(a channel at 255 before the clamp): lower the exposure there")
         if clicked:
             s.clipping = clip
-        clicked, heat = imgui.menu_item("Heat map of lights per piece", "", editor.state.settings.heatmap)
-        if clicked:
-            editor.state.settings.heatmap = heat
-            editor.state.changed_view()
+        complexity_menu(editor)
         if imgui.menu_item_simple("Frame scene", "F"):
             editor.frame_scene()
         if imgui.menu_item("Look through selected light", "L", editor.state.look_through is not None)[0]:

@@ -25,6 +25,7 @@ from ..scene.lights import (
     PointLight,
     SpotLight,
 )
+from . import footprint_view
 from .ies_panel import profile_plot, profile_section
 from .state import EditorState, from_yaw_pitch, light_label, order_cones, yaw_pitch
 from .ui_scale import px
@@ -115,10 +116,13 @@ def _light_list(state: EditorState) -> None:
             imgui.set_tooltip("solo: show only this light")
         imgui.same_line()
         label = f"{light_label(light, i)}  [{light.type}]"
-        clicked, _ = imgui.selectable(label, state.selected == i)
+        quiet = footprint_view.row_begin(state, i)     # greyed: no visible effect (editor/footprint_view.py)
+        clicked, _ = imgui.selectable(label, state.selected == i or i in state.marked, 0,
+                                      imgui.ImVec2(footprint_view.row_width(), 0))
         RECTS[f"row{i}"] = _rect()
+        footprint_view.row_end(state, i, quiet)        # its footprint figure; why it has none
         if clicked:
-            state.selected = i
+            state.selected, state.marked = i, set()
         imgui.pop_id()
     imgui.end_child()
     sel = state.selected
@@ -128,8 +132,8 @@ def _light_list(state: EditorState) -> None:
         state.duplicate_light(sel)
     RECTS["duplicate"] = _rect()
     imgui.same_line()
-    if imgui.button("Delete") and has:
-        state.remove_light(sel)
+    if imgui.button(f"Delete {len(state.marked)}" if state.marked else "Delete") and has:
+        state.delete_selection()
     RECTS["delete"] = _rect()
     imgui.same_line()
     if imgui.arrow_button("up", imgui.Dir.up) and has:
@@ -445,7 +449,7 @@ def _material(state: EditorState) -> None:
 
 
 def draw_quality(state: EditorState, lists) -> None:
-    """The culling budget (steps of 8 bits) and the heat map of lights per piece."""
+    """The culling budget (steps of 8 bits) and the light complexity view's switch."""
     s = state.settings
     changed, b = imgui.drag_float("error budget", s.budget, 0.01, 0.1, 16.0, "%.2f steps",
                                   imgui.SliderFlags_.always_clamp)
@@ -456,8 +460,10 @@ def draw_quality(state: EditorState, lists) -> None:
     if changed:
         s.budget = max(0.1, float(b))
         state.changed_view()
-    changed, s.heatmap = _checkbox("heat map: lights evaluated per piece", s.heatmap, "heatmap")
+    changed, on = _checkbox("light complexity: lights shaded per pixel", s.complexity == "shaded", "complexity",
+                            "View > Light complexity: how many lights each pixel evaluates after culling")
     if changed:
+        s.complexity = "shaded" if on else "off"
         state.changed_view()
     if lists is not None:
         c = lists.counts()

@@ -40,6 +40,9 @@ class ProgressiveAA:
 
     def step(self, renderer, preset, size, samples: int) -> None:
         """Draw and accumulate the next pass (one per frame)."""
+        if renderer.heatmap:               # light complexity: counts, not light, to average
+            self.done = samples
+            return
         offset = sample_offsets(samples)[self.done]
         renderer.accumulate(renderer.draw_radiance(preset, size, offset), clear=self.done == 0,
                             clamp_max=2.0 ** -preset.exposure_ev)

@@ -30,7 +30,8 @@ class Settings:
     screenshot_dir: str = ""
     screenshot_size: tuple[int, int] | None = None
     budget: float = 0.9          # culling error budget, steps of 8 bits
-    heatmap: bool = False
+    footprints: bool = True      # the light list's footprints, measured at rest (editor/footprint_view.py)
+    complexity: str = "off"     # View > Light complexity: "off", "shaded" (per pixel, after culling), "visible"
     shadows: bool = True         # View > Shadows: off draws every light through geometry (faster)
     samples: int = 4             # anti-aliasing samples of the viewport at rest (1: off)
     screenshot_samples: int = 4  # anti-aliasing samples of screenshots
@@ -72,6 +73,17 @@ class Settings:
         except (OSError, ValueError, TypeError):
             pass
         return s
+
+    def keep_window(self, wnd, screenshot_size) -> None:
+        """Remember the window's size and place (where its backend says), and the screenshot
+        size (None: the viewport's), for the next run."""
+        try:
+            self.window_size = tuple(wnd.size)
+            if hasattr(wnd, "position"):
+                self.window_position = tuple(wnd.position)
+        except Exception:  # noqa: BLE001 - a backend without them
+            pass
+        self.screenshot_size = tuple(screenshot_size) if all(screenshot_size) else None
 
     def save(self) -> None:
         d = config_dir()

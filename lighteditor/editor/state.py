@@ -42,12 +42,16 @@ class EditorState:
     version: int = 0            # bumps on every change the renderer must see
     changed: set[int] | None = field(default_factory=set)   # lights edited since the last frame
     check_scene: Callable[[Preset], object] | None = None   # raises if a preset's model cannot load
+    marked: set[int] = field(default_factory=set)   # lights selected together (Edit > Select lights with no
+                                                    # visible effect): Delete removes them; any edit unmarks
+    footprints: object = None   # the editor's FootprintMonitor (editor/footprint_view.py), if it has one
 
     # ---- edits -------------------------------------------------------------------
     def edit(self, label: str, key: str | None = None) -> Preset:
         """Record an undo step (merged by ``key``) and return the preset to change."""
         self.history.record(self.preset, label, key)
         self.version += 1
+        self.marked = set()
         m = _LIGHT_KEY.match(key or "")
         if m and self.changed is not None:
             self.changed.add(int(m.group(1)))      # the renderer re-reads only this light
@@ -81,6 +85,7 @@ class EditorState:
     def _replace(self, preset: Preset) -> None:
         self.preset = preset
         self.changed = None
+        self.marked = set()
         n = len(preset.lights)
         if self.selected is not None and self.selected >= n:
             self.selected = n - 1 if n else None
@@ -131,6 +136,25 @@ class EditorState:
         self.look_through = None
         n = len(p.lights)
         self.selected = None if n == 0 else min(index, n - 1)
+
+    def remove_lights(self, indices) -> None:
+        """Delete several lights in one undo step."""
+        gone = set(indices)
+        if not gone:
+            return
+        p = self.edit(f"delete {len(gone)} light{'s' if len(gone) > 1 else ''}")
+        p.lights = [x for i, x in enumerate(p.lights) if i not in gone]
+        self.solo = self.look_through = None
+        n = len(p.lights)
+        self.selected = None if n == 0 else min(min(gone), n - 1)
+        self.message = f"deleted {len(gone)} light{'s' if len(gone) > 1 else ''} (Ctrl+Z brings them back)"
+
+    def delete_selection(self) -> None:
+        """Delete: the marked lights (one undo step), else the selected one."""
+        if self.marked:
+            self.remove_lights(self.marked)
+        elif self.selected is not None and self.selected < len(self.preset.lights):
+            self.remove_light(self.selected)
 
     def duplicate_light(self, index: int) -> None:
         p = self.edit("duplicate light")
@@ -194,6 +218,7 @@ class EditorState:
         self.selected = 0 if preset.lights else None
         self.solo = None
         self.look_through = None
+        self.marked = set()
         self.history.reset()
         self.last_error = ""
         if scene:
@@ -215,6 +240,7 @@ class EditorState:
         self.selected = 0 if self.preset.lights else None
         self.solo = None
         self.look_through = None
+        self.marked = set()
         self.history.reset()
         # a new document is unsaved until written
         self.history.state_id, self.history.saved_id = -1, 0

@@ -21,8 +21,9 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 
-__all__ = ["ENV", "MAX_SCALE", "MIN_SCALE", "SIZES", "UiScale", "fit_window", "parse_scale", "platform_scale", "px"]
+__all__ = ["ENV", "MAX_SCALE", "MIN_SCALE", "SIZES", "UiScale", "fit_window", "has_display", "parse_scale", "platform_scale", "px"]
 
 ENV = "LIGHTEDITOR_UI_SCALE"
 SIZES = (1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0)   # View > Interface size, besides Auto
@@ -65,6 +66,13 @@ def platform_scale(wnd) -> tuple[float, str]:
         return 1.0, f"the platform scales the window ({ratio:g} pixels a point)"
     name = "Xft.dpi" if os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY") else "display"
     return min(MAX_SCALE, max(1.0, dpi / 96.0)), f"{name} {dpi}"
+
+
+def has_display() -> bool:
+    """Whether a window can open here (Linux: an X or Wayland display named)."""
+    if sys.platform.startswith("linux"):
+        return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    return True
 
 
 def fit_window(wnd, settings, scale: float) -> None:

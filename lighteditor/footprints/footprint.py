@@ -24,10 +24,9 @@ from ..io.ies_lights import attach_profiles
 from ..scene import camera as cam
 from ..scene.lighting import contributes
 from ..scene.lights import AmbientLight, PointLight, Preset, SpotLight
-
 from .results import HALF_STEP, Audit, LightFootprint
 
-__all__ = ["audit"]
+__all__ = ["audit", "audit_steps"]
 
 
 def _label(x, i: int) -> str:
@@ -81,6 +80,19 @@ def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
 def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
     """The footprint of every light of ``preset`` at ``size`` through ``renderer`` (its
     strategy is set to exact for the images and put back)."""
+    steps = audit_steps(renderer, preset, size)
+    while True:
+        try:
+            next(steps)
+        except StopIteration as done:
+            return done.value
+
+
+def audit_steps(renderer, preset: Preset, size=(640, 360)):
+    """:func:`audit` a step at a time (the editor's, at rest: editor/footprint_view.py): a
+    generator yielding (lights done, lights) after the whole image and after each light
+    drawn alone; its return value is the :class:`Audit`. The renderer is the caller's
+    between steps only if it does not draw with it meanwhile."""
     w, h = (int(size[0]), int(size[1]))
     attach_profiles(preset)
     r = renderer
@@ -96,6 +108,8 @@ def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
         enc_full = encode_output(full.astype(np.float64), preset.encoding, k)
         count = np.zeros((h, w), np.int32)
         out = []
+        n = len(preset.lights)
+        yield 0, n
         for i, x in enumerate(preset.lights):
             fp = LightFootprint(i, _label(x, i), x.type, x.enabled)
             out.append(fp)
@@ -118,6 +132,7 @@ def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
             count += moved
             if not fp.pixels:
                 fp.reason = "below half a step"
+            yield i + 1, n
     finally:
         r.strategy = strategy
         r.mark_dirty()

@@ -36,7 +36,6 @@ def cull_into(r, preset: Preset, packed: PackedLights, lights, budget: float) ->
                                exposure=2.0 ** preset.exposure_ev)
     r.lists = lists
     r.visible = visible
-    r._heat_max = int(max(1, lists.counts().max(initial=0)))
     p_off, p_cnt, p_idx = lists.csr("point")
     s_off, s_cnt, s_idx = lists.csr("spot")
     table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
@@ -72,7 +71,6 @@ def bind_frame(r, prog, preset: Preset, packed: PackedLights, parts: SceneParts,
         set_uniform(prog, "u_grid", (float(gx - half - origin[0]), float(gz - half - origin[2]), n / (2.0 * half),
                                      float(n)))
         set_uniform(prog, "u_grid_base", 0)
-        set_uniform(prog, "u_heat_max", r._heat_max)
     if shadows:
         shadows_mod.bind_occluders(prog, parts)
     if parts.mesh is not None:

@@ -60,7 +60,7 @@ class Renderer:
         self._activate()
         self.strategy = strategy
         self.budget = budget          # culling error budget, steps of 8 bits
-        self.heatmap = False          # draw the lights each piece evaluates instead of light
+        self.heatmap = False          # draw how many lights each pixel evaluates instead of light (gpu/complexity.py)
         self.shadows = True           # False: every light passes through geometry (the View toggle)
         # the view is moving (frames at reduced resolution): light lists are bounded without the
         # camera (the specular peak by 1, every piece), looser but fixed, so a moving camera
@@ -80,7 +80,6 @@ class Renderer:
         self._seed = None
         self._aspect = 1.0
         self._culler = Culler()
-        self._heat_max = 1
         self._vp_key: tuple | None = None
         self._vp_bytes = b""
         self._passes = FullScreenPasses(ctx)
@@ -175,7 +174,7 @@ class Renderer:
         ``encode_out`` the 8-bit image written beside the radiance (gpu/direct.py: 1 linear, 2 sRGB)."""
         culled = self.uses_lists(counts)
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
-               int(culled), int(self.strategy == "windowed"), int(culled and self.heatmap),
+               int(culled), int(self.strategy == "windowed"), int(self.heatmap),
                int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
                int(self.light_textures), int(vertex_kd), shadow_pass, *surface, encode_out, self._uploads.ies_mode)
         prog = self._programs.get(key)
@@ -273,19 +272,20 @@ class Renderer:
         self.stats.shadow_builds += int(built)
         # a model's shadows from the shadow cache's bits (gpu/shadow_cache.py): no rays here
         bits = (model_bvh and not gbuffer and cache and self.shadow_cache_on and not self.navigating
-                and ShadowCache.usable(parts, packed))
+                and not self.heatmap and ShadowCache.usable(parts, packed))
         ctx = self.ctx
         if bits:
             fbo = self._shadow_cache.shading_target(self, preset, packed, parts, size, tex)
             model_bvh = 0
             self.clock.mark("shadow")
-        encode_out = 0 if (bits or gbuffer or not direct or blended(parts)) else self._direct.mode(preset.encoding)
+        encode_out = 0 if (bits or gbuffer or not direct or self.heatmap or blended(parts)) \
+            else self._direct.mode(preset.encoding)
         out_scale = 2.0 ** preset.exposure_ev
         if encode_out:
             fbo = self._direct.begin(self._radiance, preset, out_scale)
         else:
             fbo.use()
-            bg = preset.background
+            bg = (0.0, 0.0, 0.0) if self.heatmap else preset.background     # (heat: no lights there)
             fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)   # (the bits' target has depth_mask off: its depth stays)
         ctx.enable_only(moderngl.DEPTH_TEST)
         ctx.depth_func = "==" if bits else "<"

@@ -7,7 +7,6 @@ uniform isampler2D u_index;   // R32I: light indices, row-major, TEX_WIDTH wide
 uniform int u_piece;          // >= 0: this draw is that piece; -1: the floor grid
 uniform vec4 u_grid;          // origin-relative x and z of the grid corner, 1/cell size, cells
 uniform int u_grid_base;      // piece index of the grid's first cell
-uniform int u_heat_max;       // the longest list of any piece (the heat map's red)
 
 // TEX_WIDTH is 1 << TEX_SHIFT: masks and shifts, as integer division is slow on CPU rasterisers
 ivec2 tex_coord(int i) {

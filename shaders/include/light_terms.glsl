@@ -290,11 +290,11 @@ vec3 shade(vec3 P, vec3 N) {
 }
 #endif
 
-#if CULLED
-// Heat map of the lights each piece still evaluates: blue (none) to red (all).
-vec3 light_count_heat(vec3 P) {
-    ivec4 lists = piece_lists(P);
-    float t = clamp(float(lists.y + lists.w) / max(float(u_heat_max), 1.0), 0.0, 1.0);
-    return clamp(vec3(1.5 - abs(4.0 * t - 3.0), 1.5 - abs(4.0 * t - 2.0), 1.5 - abs(4.0 * t - 1.0)), 0.0, 1.0);
+// Light complexity (lighteditor/gpu/complexity.py): how many lights shade() evaluates at P
+// (directional, and the point and spot lights of the piece's lists when CULLED, else all of
+// them): what this pixel costs. The ambient term is one constant and not counted.
+float lights_shaded(vec3 P) {
+    ivec4 lists;
+    ivec3 n = loop_counts(P, lists);
+    return float(n.x + n.y + n.z);
 }
-#endif
