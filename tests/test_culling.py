@@ -155,17 +155,18 @@ def test_light_complexity_counts_the_lights_each_pixel_shades(gl_ctx):
     length of the piece's lists after culling (plus the directional lights), every light
     where the renderer does not cull; 0 on the background."""
     from lighteditor.gpu.complexity import lights_shaded
-    from lighteditor.scene.lights import DirectionalLight
+    from lighteditor.scene.lights import AmbientLight, DirectionalLight
 
     p = generated_scene(40, (7,), area=40.0, seed=8)
     p.lights.append(DirectionalLight(direction=(0.2, -1.0, 0.1), color=(0.1, 0.1, 0.1)))
+    p.lights.append(AmbientLight(color=(0.02, 0.02, 0.02)))         # counted as the audit counts it
     r = Renderer(gl_ctx)
     counts = lights_shaded(r, p, (96, 54))
     assert not r.heatmap                                            # put back
     assert np.array_equal(counts, np.round(counts))                 # whole lights
     per_piece = r.lists.counts()
     shown = set(np.unique(counts).astype(int))
-    assert shown <= {int(n) + 1 for n in per_piece} | {0}           # a piece's list, and the sun
+    assert shown <= {int(n) + 2 for n in per_piece} | {0}           # a piece's list, the sun, the ambient
     assert 1 < counts.mean() < len(p.lights) and len(shown) > 3     # culled: far fewer than all, and uneven
     exact = lights_shaded(Renderer(gl_ctx, "exact"), p, (96, 54))
     assert set(np.unique(exact)) <= {0.0, float(len(p.lights))}     # every light everywhere

@@ -15,7 +15,7 @@ from ..gpu.complexity import lights_shaded
 from ..gpu.renderer import Renderer
 from ..scene.lights import Preset
 
-__all__ = ["complexity_table", "run_complexity"]
+__all__ = ["complexity_fields", "complexity_table", "run_complexity"]
 
 
 def run_complexity(ctx, scenes: list[Preset], size=(640, 360)) -> list[dict]:
@@ -44,3 +44,13 @@ def complexity_table(rows: list[dict]) -> str:
                      f"{r['visible']:.2f} ({r['visible_max']}) | {max(0.0, r['shaded'] - r['visible']):.2f} | "
                      f"{r['silent']} | {r['drawn']}, {r['audit_s']:.1f} |")
     return "\n".join(lines)
+
+
+def complexity_fields(renderer: Renderer, preset: Preset, size) -> dict:
+    """``bench PRESET``'s fields: the lights ``renderer`` (its strategy and budget) shades per
+    pixel, against the lights visible per pixel, both means over the view."""
+    shaded = lights_shaded(renderer, preset, size)
+    a = audit(Renderer(renderer.ctx), preset, size)
+    return {"lights_shaded_per_pixel": round(float(shaded.mean()), 3),
+            "lights_visible_per_pixel": round(float(a.visible_per_pixel.mean()), 3),
+            "lights_with_no_visible_effect": sum(1 for x in a.lights if not x.visible)}

@@ -349,6 +349,9 @@ def run_bench(args) -> int:
         result["passes_ms"] = _passes(r, lambda: bench.time_frames(r, preset, args.size, args.frames, warmup=0,
                                                                    samples=args.samples))
     result.update(_errors(args, lambda: bench.error_stats(read_rgb8(fbo), preset, args.samples)))
+    from ..bench.complexity import complexity_fields
+
+    result.update(complexity_fields(r, preset, args.size))      # what it shades against what shows (docs/audit.md)
     print(json.dumps(result))
     if args.out:
         try:

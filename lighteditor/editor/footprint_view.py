@@ -89,6 +89,7 @@ class FootprintMonitor:
             preset.camera = editor.view_preset().camera      # looking through a light: its view
             if self._renderer is None:
                 self._renderer = type(editor.renderer)(editor.ctx)
+                self._renderer.scenes = editor.renderer.scenes     # one copy of a model's buffers
             self._renderer.shadows = state.settings.shadows
             self._job, self._job_key, self._spent = audit_steps(self._renderer, preset, key[1]), key, 0.0
             self._lights = len(preset.lights)

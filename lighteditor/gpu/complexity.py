@@ -5,8 +5,9 @@ overlay that draws a count per pixel in false colour.
 The count comes from the Phong program itself, compiled with HEATMAP: it writes, instead of
 light, the number of lights its loops run over at that pixel (directional lights, and the
 point and spot lights of the piece's lists where the renderer culls, else all of them;
-shaders/include/light_terms.glsl ``lights_shaded``). The ambient term is one constant and is
-not counted."""
+shaders/include/light_terms.glsl ``lights_shaded``), plus the ambient lights (summed into one
+term, they cost nothing each, but the audit counts them where they visibly change a pixel, so
+they are counted here too: the two counts compare like with like)."""
 
 from __future__ import annotations
 

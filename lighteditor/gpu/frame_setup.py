@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..scene import camera as cam
+from ..scene.lighting import contributes
 from ..scene.lights import Preset
 from . import shadows as shadows_mod
 from .culling import cull_windowed, visible_pieces
@@ -48,6 +49,8 @@ def bind_frame(r, prog, preset: Preset, packed: PackedLights, parts: SceneParts,
     """Set what every draw of this frame shares: material, camera, lights, lists, occluders."""
     m = preset.material
     set_uniform(prog, "u_ambient", tuple(float(x) for x in packed.ambient))
+    if r.heatmap:                    # light complexity: the ambient lights count too (gpu/complexity.py)
+        set_uniform(prog, "u_heat_ambient", float(sum(x.type == "ambient" and contributes(x) for x in preset.lights)))
     set_uniform(prog, "u_kd", tuple(m.diffuse))
     set_uniform(prog, "u_ks", tuple(m.specular))
     set_uniform(prog, "u_shininess", float(m.shininess))

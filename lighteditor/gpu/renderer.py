@@ -89,7 +89,7 @@ class Renderer:
         self._serial, self._change = 0, None           # draws shown so far; where the last one changed it
         self._accumulated = 0
         self._uploads = LightUploads(ctx)
-        self._scenes: dict[str, SceneParts] = {}
+        self.scenes: dict[str, SceneParts] = {}   # geometry by scene key (renderers on one context may share it)
         self._packed: PackedLights | None = None
         self._packed_key: tuple | None = None
         self._dirty = True
@@ -364,13 +364,13 @@ class Renderer:
     def scene_parts(self, preset: Preset) -> SceneParts:
         """The preset's geometry and pieces, built once per scene (or model file)."""
         key = scene_key(preset)
-        if key not in self._scenes:
+        if key not in self.scenes:
             self._activate()
             if key[0] == "model":
-                self._scenes[key] = model_parts(self.ctx, Path(key[1]), ground=key[3])
+                self.scenes[key] = model_parts(self.ctx, Path(key[1]), ground=key[3])
             else:
-                self._scenes[key] = builtin_parts(key[0])
-        return self._scenes[key]
+                self.scenes[key] = builtin_parts(key[0])
+        return self.scenes[key]
 
     def _seed_renderer(self):
         if self._seed is None:

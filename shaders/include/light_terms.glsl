@@ -290,11 +290,15 @@ vec3 shade(vec3 P, vec3 N) {
 }
 #endif
 
+#if HEATMAP
 // Light complexity (lighteditor/gpu/complexity.py): how many lights shade() evaluates at P
 // (directional, and the point and spot lights of the piece's lists when CULLED, else all of
-// them): what this pixel costs. The ambient term is one constant and not counted.
+// them), and the ambient lights (summed into one term: counted, as the audit counts them, at
+// no cost of their own): what this pixel pays.
+uniform float u_heat_ambient;    // the ambient lights that contribute
 float lights_shaded(vec3 P) {
     ivec4 lists;
     ivec3 n = loop_counts(P, lists);
-    return float(n.x + n.y + n.z);
+    return float(n.x + n.y + n.z) + u_heat_ambient;
 }
+#endif
