@@ -150,7 +150,7 @@ def test_editor_greys_lights_with_no_visible_effect_and_deletes_them_in_one_step
     frames(ed, 2)
     far = names.index("far")
     assert footprint_view.row_begin(ed.state, far) is True
-    import imgui_bundle.imgui as imgui
+    from imgui_bundle import imgui
 
     imgui.pop_style_color()
     x0, y0, x1, y1 = RECTS[f"row{far}"]
@@ -188,7 +188,7 @@ def test_light_complexity_view_counts_lights_shaded_and_visible(ed, tmp_path):
     frames(ed, 3)
     view = ed.complexity
     assert view.showing == "shaded" and ed.renderer.heatmap
-    gx, gy, gw, gh = ed.gl_viewport()
+    gw, gh = ed.gl_viewport()[2:]
     counts = lights_shaded(ed.footprints._renderer or ed.renderer, ed.state.preset, (gw, gh))
     assert view.shaded[0] == pytest.approx(float(counts.mean()), rel=0.02)
     assert 0 < view.shaded[0] < len(ed.state.preset.lights)          # culled: far fewer than all

@@ -274,3 +274,45 @@ def test_a_gltf_scene_opens_through_its_own_camera(display, tmp_path):
         assert mid.mean() > 30 and mid.std(axis=(0, 1)).max() < 8
     finally:
         proc.kill()
+
+
+@needs_x
+def test_lights_with_no_visible_effect_are_greyed_selected_and_deleted_in_one_step(display, tmp_path):
+    """The rig of tests/test_audit.py in a real window: at rest the light list greys the six
+    lights that change nothing; Edit > Select lights with no visible effect, Delete, Ctrl+S
+    leaves the four that matter in the file; Ctrl+Z, Ctrl+S brings all ten back."""
+    import lighteditor as le
+    from tests.test_audit import rig
+
+    preset = tmp_path / "rig.json"
+    le.save(rig(), preset)
+    names = [x.name for x in rig().lights]
+    proc, wid, env = start(display, tmp_path, str(preset))
+    try:
+        time.sleep(6.0)                                   # at rest: the footprints are measured
+        img = grab(env, tmp_path / "list.png").astype(int)
+        row = {n: img[52 + 23 * i: 70 + 23 * i, 60:250].max() for i, n in enumerate(names[:9])}
+        assert all(row[n] > 200 for n in ("fill", "key", "spot", "sun")), row          # white text
+        assert all(row[n] < 170 for n in ("far", "zero", "off", "sky", "faint")), row  # greyed
+        subprocess.run(["xdotool", "mousemove", "--window", str(wid), "68", "10", "click", "1"], env=env,
+                       check=True)
+        time.sleep(1.0)
+        grab(env, tmp_path / "menu.png")
+        subprocess.run(["xdotool", "mousemove", "--window", str(wid), "150", "102", "click", "1"], env=env,
+                       check=True)
+        time.sleep(1.0)
+        subprocess.run(["xdotool", "mousemove", "--window", str(wid), "900", "600"], env=env, check=True)
+        press(env, wid, "Delete")
+        press(env, wid, "ctrl+s")
+        assert window_title(env, wid, "rig.json - lighteditor") == "rig.json - lighteditor"
+        kept = [x.name for x in le.load(preset).lights]
+        assert kept == ["fill", "key", "spot", "sun"], (tmp_path / "editor.log").read_text()
+        press(env, wid, "ctrl+z")
+        press(env, wid, "ctrl+s")
+        assert window_title(env, wid, "rig.json - lighteditor") == "rig.json - lighteditor"
+        assert [x.name for x in le.load(preset).lights] == names         # one undo step
+        press(env, wid, "ctrl+q")
+        assert proc.wait(20) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()

@@ -81,7 +81,7 @@ class Settings:
             self.window_size = tuple(wnd.size)
             if hasattr(wnd, "position"):
                 self.window_position = tuple(wnd.position)
-        except Exception:  # noqa: BLE001 - a backend without them
+        except Exception:  # noqa: BLE001, S110 - a backend without them: the last ones stay
             pass
         self.screenshot_size = tuple(screenshot_size) if all(screenshot_size) else None
 
