@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import io
 import json
 import os
@@ -56,18 +57,47 @@ def test_every_public_name_resolves_and_is_documented():
     assert le.Preset is le.scene.lights.Preset and le.PresetError is le.scene.presets.PresetError
 
 
-def test_help_reads_as_documentation():
-    r = subprocess.run([sys.executable, "-c", "import lighteditor; help(lighteditor)"],
-                       capture_output=True, text=True, env=dict(ENV, PAGER="cat", TERM="dumb"), cwd=ROOT)
+@pytest.mark.parametrize("command", ["import lighteditor; help(lighteditor)", "pydoc"])
+def test_help_reads_as_documentation(command):
+    """help(lighteditor) and ``pydoc lighteditor`` document every public name (the lazy
+    exports included) on every supported Python: 3.13's pydoc writes a long signature over
+    several lines, so the signatures are read with the line breaks inside parentheses undone."""
+    args = ["-m", "pydoc", "lighteditor"] if command == "pydoc" else ["-c", command]
+    r = subprocess.run([sys.executable, *args], capture_output=True, text=True,
+                       env=dict(ENV, PAGER="cat", TERM="dumb"), cwd=ROOT)
     assert r.returncode == 0, r.stderr
-    out = r.stdout
+    out = re.sub(r"\(\s+", "(", r.stdout)
     for text in ("Units and spaces", "FULL opening angles in degrees", "render(preset",
                  "render_linear(preset", "class SpotLight", "class PresetError", "ogre_match(",
-                 "kelvin_to_rgb(", "import_gltf(", "docs/api.md"):
+                 "kelvin_to_rgb(", "import_gltf(", "audit(preset", "class Audit", "docs/api.md"):
         assert text in out, text
+    functions = out.split("\nFUNCTIONS\n", 1)[1].split("\nDATA\n", 1)[0]
+    classes = out.split("\nCLASSES\n", 1)[1].split("\nFUNCTIONS\n", 1)[0]
     for name in le.__all__:
-        if name not in ("__version__", "Light"):
+        if name in ("__version__", "Light"):
+            continue
+        value = getattr(le, name)
+        if inspect.isclass(value):
+            assert f"class {name}" in classes, name
+        elif callable(value):
+            assert re.search(rf"^    {name}\(", functions, re.M), name
+        else:
             assert name in out, name
+
+
+def test_the_supported_pythons_agree():
+    """pyproject's classifiers and requires-python, .ci/run's interpreters and the README say
+    the same versions, and this one is among them."""
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    classified = sorted(c.rsplit(" :: ", 1)[1] for c in project["classifiers"]
+                        if re.fullmatch(r"Programming Language :: Python :: 3\.\d+", c))
+    ci = re.search(r'^SUPPORTED="([^"]+)"', (ROOT / ".ci" / "run").read_text(encoding="utf-8"), re.M).group(1).split()
+    assert classified == ci == ["3.11", "3.12", "3.13"]
+    assert project["requires-python"] == f">=3.11,<3.{int(ci[-1].split('.')[1]) + 1}"
+    assert "Python **3.11, 3.12 and 3.13**" in (ROOT / "README.md").read_text(encoding="utf-8")
+    assert f"{sys.version_info[0]}.{sys.version_info[1]}" in ci
 
 
 def test_py_typed_marker_is_packaged():

@@ -26,6 +26,9 @@ WATTS_TO_LUMENS = 683.0          # Blender's io_scene_gltf2 (PBR_WATTS_TO_LUMENS
 
 def _bpy_python() -> str:
     exe = os.environ.get("LIGHTEDITOR_BPY_PYTHON") or str(ROOT / ".ci" / "bpy-venv" / "bin" / "python")
+    if exe == "none":
+        pytest.skip("Blender tests off for this run (LIGHTEDITOR_BPY_PYTHON=none: .ci/run runs them once, "
+                    "under the first Python)")
     if not Path(exe).exists():
         pytest.skip(f"no Blender Python: {exe} is missing (.ci/run installs bpy 4.5 into .ci/bpy-venv)")
     r = subprocess.run([exe, "-c", "import bpy; print(bpy.app.version_string)"], capture_output=True, text=True,
