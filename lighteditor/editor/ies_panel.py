@@ -108,6 +108,7 @@ def pick_profile(state, i: int, path) -> bool:
 
 
 OPEN_PLOT = [False]      # hold the plot's header open (tests and screenshots open it)
+_HELD_SCROLL: list[float | None] = [None]    # the panel's scroll before it was held open
 PLANES = (0.0, 45.0, 90.0)
 
 
@@ -121,11 +122,16 @@ def profile_plot(light) -> None:
 
     if OPEN_PLOT[0]:
         imgui.set_next_item_open(True, imgui.Cond_.always)
+    elif _HELD_SCROLL[0] is not None:        # let go: the panel scrolls back to where it was
+        imgui.set_scroll_y(_HELD_SCROLL[0])
+        _HELD_SCROLL[0] = None
     if not imgui.collapsing_header("Profile plot"):
         return
     _rect("ies_header")
-    if OPEN_PLOT[0]:
-        imgui.set_scroll_here_y(0.0)         # held open: scrolled into view (ImPlot draws nothing clipped)
+    if OPEN_PLOT[0]:                          # held open: scrolled into view (ImPlot draws nothing clipped)
+        if _HELD_SCROLL[0] is None:
+            _HELD_SCROLL[0] = imgui.get_scroll_y()
+        imgui.set_scroll_here_y(0.0)
     theta = np.linspace(0.0, 180.0, 361)
     width = max(px(120), imgui.get_content_region_avail().x)
     if implot.begin_plot("profile##ies", imgui.ImVec2(width, width), implot.Flags_.equal):
