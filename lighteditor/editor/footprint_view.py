@@ -49,6 +49,7 @@ class FootprintMonitor:
         self._job = None
         self._job_key = None
         self._renderer = None
+        self._lights = 0                # how many lights the preset under audit has
         self._spent = 0.0
         self._settle = 0                # frames still to draw after an audit finished
 
