@@ -30,10 +30,15 @@ def test_single_bench_reports_error_for_plane_scenes(tmp_path, capsys):
 
     f = tmp_path / "p.json"
     save(generated_scene(10), f)
+    shaded = {}
     for strategy in ("seed", "culled"):
         assert main(["bench", str(f), "--strategy", strategy, "--frames", "2", "--size", "64x36"]) == 0
         d = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
         assert d["strategy"] == strategy and d["max_error_steps"] <= 1 and d["median_ms"] > 0
+        # what it shades per pixel against what visibly changes a pixel (docs/audit.md)
+        assert 0 < d["lights_visible_per_pixel"] <= d["lights_shaded_per_pixel"] <= 10
+        shaded[strategy] = d["lights_shaded_per_pixel"]
+    assert shaded["culled"] <= shaded["seed"]        # the seed design shades every light everywhere
 
 
 def test_bench_needs_a_preset_or_a_suite(capsys):

@@ -22,7 +22,12 @@ __all__ = ["ComplexityOverlay", "lights_shaded"]
 
 def lights_shaded(renderer, preset: Preset, size: tuple[int, int]) -> np.ndarray:
     """(h, w) float32, top row first: the lights ``renderer`` evaluates at each pixel's centre
-    (0 on the background)."""
+    (0 on the background). The seed design evaluates every light everywhere, as the exact
+    strategy does: its count is the exact strategy's."""
+    if renderer.strategy == "seed":
+        from .renderer import Renderer
+
+        renderer = Renderer(renderer.ctx, "exact")
     heat = renderer.heatmap
     renderer.heatmap = True
     try:
