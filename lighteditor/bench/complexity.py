@@ -26,18 +26,16 @@ def run_complexity(ctx, scenes: list[Preset], size=(640, 360)) -> list[dict]:
         t0 = time.perf_counter()
         a = audit(Renderer(ctx), preset, size)
         seconds = time.perf_counter() - t0
-        vis = a.visible_per_pixel
         rows.append({"scene": preset.name, "lights": len(preset.lights), "exact": float(exact.mean()),
                      "shaded": float(culled.mean()), "shaded_max": float(culled.max(initial=0.0)),
-                     "visible": float(vis.mean()), "visible_max": int(vis.max(initial=0)),
-                     "silent": sum(1 for x in a.lights if not x.visible),
+                     "visible": a.visible_mean, "visible_max": a.visible_max, "silent": len(a.silent),
                      "drawn": sum(1 for x in a.lights if x.drawn), "audit_s": seconds})
     return rows
 
 
 def complexity_table(rows: list[dict]) -> str:
-    lines = ["| scene | lights | shaded per pixel, exact | shaded per pixel, culled (max) | visible per pixel (max) "
-             "| culling could still skip | lights with no visible effect | audit: lights drawn alone, s |",
+    lines = [("| scene | lights | shaded per pixel, exact | shaded per pixel, culled (max) | visible per pixel (max) "
+              "| culling could still skip | lights with no visible effect | audit: lights drawn alone, s |"),
              "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         lines.append(f"| {r['scene']} | {r['lights']} | {r['exact']:.2f} | {r['shaded']:.2f} ({r['shaded_max']:.0f}) | "
@@ -52,5 +50,5 @@ def complexity_fields(renderer: Renderer, preset: Preset, size) -> dict:
     shaded = lights_shaded(renderer, preset, size)
     a = audit(Renderer(renderer.ctx), preset, size)
     return {"lights_shaded_per_pixel": round(float(shaded.mean()), 3),
-            "lights_visible_per_pixel": round(float(a.visible_per_pixel.mean()), 3),
-            "lights_with_no_visible_effect": sum(1 for x in a.lights if not x.visible)}
+            "lights_visible_per_pixel": round(a.visible_mean, 3),
+            "lights_with_no_visible_effect": len(a.silent)}

@@ -78,9 +78,8 @@ class ComplexityView:
         audit = editor.footprints.audit
         if mode == "visible" and audit is not None and editor.footprints.lights == len(editor.state.preset.lights):
             if self._visible_of is not audit:
-                counts = audit.visible_per_pixel
-                self.visible = (float(counts.mean()), float(counts.max(initial=0)))
-                self._visible_tex = ov.counts_texture(counts.astype(np.float32))
+                self.visible = (audit.visible_mean, float(audit.visible_max))
+                self._visible_tex = ov.counts_texture(audit.visible_per_pixel.astype(np.float32))
                 self._visible_of = audit
             tex, self.showing = self._visible_tex, "visible"
         else:
@@ -150,11 +149,10 @@ def draw_legend(editor) -> None:
     imgui.text_disabled(f"  (most {view.shaded[1]:.0f} of {n} lights)")
     mon = editor.footprints
     if mon.current(editor.state) and mon.audit is not None:
-        vis = mon.audit.visible_per_pixel
-        vmean = float(vis.mean())
-        imgui.text(f"visible: {vmean:.2f} per pixel")
-        imgui.text_disabled(f"  (most {int(vis.max(initial=0))})")
-        imgui.text(f"culling could still skip {max(0.0, view.shaded[0] - vmean):.2f}")
+        a = mon.audit
+        imgui.text(f"visible: {a.visible_mean:.2f} per pixel")
+        imgui.text_disabled(f"  (most {a.visible_max})")
+        imgui.text(f"culling could still skip {max(0.0, view.shaded[0] - a.visible_mean):.2f}")
     elif mon.progress:
         imgui.text_disabled(f"visible: measuring {mon.progress[0]}/{mon.progress[1]}")
     elif mon.error:

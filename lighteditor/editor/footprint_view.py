@@ -165,7 +165,7 @@ def select_silent(state) -> None:
     mon = state.footprints
     if mon is None or not mon.current(state):
         return
-    silent = {x.index for x in mon.audit.lights if not x.visible}
+    silent = {x.index for x in mon.audit.silent}
     state.marked = silent
     if not silent:
         state.message = "every light visibly changes this view"
@@ -181,7 +181,6 @@ def select_label(state) -> tuple[str, bool]:
     if mon is None or not (state.settings.footprints or mon.current(state)):
         return "Select lights with no visible effect (View > Light complexity: measure)", False
     if mon.current(state):
-        n = sum(1 for x in mon.audit.lights if not x.visible)
-        return f"Select lights with no visible effect ({n})", True
+        return f"Select lights with no visible effect ({len(mon.audit.silent)})", True
     done = f" (measuring: {mon.progress[0]}/{mon.progress[1]})" if mon.progress else " (measured at rest)"
     return "Select lights with no visible effect" + done, False

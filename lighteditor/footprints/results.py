@@ -39,6 +39,21 @@ class Audit:
     size: tuple[int, int]
     visible_per_pixel: np.ndarray = field(repr=False, default=None)    # (h, w) int, top row first
 
+    @property
+    def silent(self) -> list[LightFootprint]:
+        """The lights with no visible effect."""
+        return [x for x in self.lights if not x.visible]
+
+    @property
+    def visible_mean(self) -> float:
+        """Lights visibly changing a pixel, on average over the view."""
+        return float(self.visible_per_pixel.mean())
+
+    @property
+    def visible_max(self) -> int:
+        """The most lights visibly changing any one pixel."""
+        return int(self.visible_per_pixel.max(initial=0))
+
     def to_dict(self) -> dict:
         return {"lights": [{k: v for k, v in asdict(x).items() if k != "drawn"} for x in self.lights],
                 "size": list(self.size)}
@@ -49,8 +64,6 @@ class Audit:
             name = (x.name or "-")[:24]
             note = "no visible effect: " + x.reason if not x.visible else ""
             rows.append(f"{x.index:>3}  {name:<24} {x.type:<11} {x.pixels:>8} {x.max_steps:>9.2f}  {note}")
-        silent = sum(1 for x in self.lights if not x.visible)
-        rows.append(f"{len(self.lights)} lights, {silent} with no visible effect; "
-                    f"{int(self.visible_per_pixel.sum()) / max(1, self.visible_per_pixel.size):.2f} "
-                    f"visible per pixel on average")
+        rows.append(f"{len(self.lights)} lights, {len(self.silent)} with no visible effect; "
+                    f"{self.visible_mean:.2f} visible per pixel on average")
         return "\n".join(rows)
