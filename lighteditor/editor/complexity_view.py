@@ -68,8 +68,9 @@ class ComplexityView:
         tex = editor.renderer.radiance_texture
         key = (editor._drawn, tex.glo)
         if key != self._shaded_key:
-            counts = np.frombuffer(tex.read(), np.float32).reshape(tex.size[1], tex.size[0], 4)[..., 0]
-            self.shaded, self._shaded_key = (float(counts.mean()), float(counts.max(initial=0.0))), key
+            from ..gpu.complexity import count_range
+
+            self.shaded, self._shaded_key = count_range(tex), key
 
     def draw(self, editor, screen, rect, mode: str) -> None:
         ctx, r = editor.ctx, editor.renderer

@@ -15,9 +15,10 @@ import moderngl
 import numpy as np
 
 from ..scene.lights import Preset
+from .passes import read_float
 from .programs import make_program
 
-__all__ = ["ComplexityOverlay", "lights_shaded"]
+__all__ = ["ComplexityOverlay", "count_range", "lights_shaded"]
 
 
 def lights_shaded(renderer, preset: Preset, size: tuple[int, int]) -> np.ndarray:
@@ -34,6 +35,12 @@ def lights_shaded(renderer, preset: Preset, size: tuple[int, int]) -> np.ndarray
         return renderer.render_float(preset, size)[..., 0].copy()
     finally:
         renderer.heatmap = heat
+
+
+def count_range(tex: moderngl.Texture) -> tuple[float, float]:
+    """(mean, most) of a count texture's red channel (a heat-map pass's radiance target)."""
+    counts = read_float(tex)[..., 0]
+    return float(counts.mean()), float(counts.max(initial=0.0))
 
 
 class ComplexityOverlay:

@@ -26,6 +26,12 @@ def read_rgb8(fbo: moderngl.Framebuffer) -> np.ndarray:
     return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
 
 
+def read_float(tex: moderngl.Texture) -> np.ndarray:
+    """(H, W, 4) float32 of an RGBA32F texture, top row first (a view of the bytes read)."""
+    w, h = tex.size
+    return np.frombuffer(tex.read(), np.float32).reshape(h, w, 4)[::-1]
+
+
 def _release(fbo: moderngl.Framebuffer) -> None:
     for a in fbo.color_attachments:
         a.release()

@@ -36,7 +36,7 @@ from .direct import DirectEncode
 from .frame_setup import bind_frame, cull_into
 from .geometry import SceneParts, builtin_parts, model_parts, scene_key, vertex_kd
 from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
-from .passes import FullScreenPasses, float_texture, read_rgb8
+from .passes import FullScreenPasses, float_texture, read_float, read_rgb8
 from .programs import phong_program, set_uniform
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
@@ -425,7 +425,7 @@ class Renderer:
         exposed 8-bit value clips, or of unclamped ones without ``clamp``). The exposure
         is not applied."""
         tex = self.draw_samples(preset, size, samples, clamp)
-        data = np.frombuffer(tex.read(), np.float32).reshape(size[1], size[0], 4)[::-1, :, :3]
+        data = read_float(tex)[..., :3]
         return data * np.float32(self._shown_scale)
 
     def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
