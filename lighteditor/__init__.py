@@ -68,7 +68,7 @@ __all__ = [
 
 # name -> the submodule that defines it, imported on first use so that ``import lighteditor``
 # loads neither numpy nor moderngl (PEP 562)
-_LAZY = {name: {"GltfError": "io.gltf_lights", "UsdError": "io.usd_files"}.get(name, "api") for name in __all__[1:]}
+_LAZY = {name: {"GltfError": "io.gltf.lights", "UsdError": "io.usd.stage"}.get(name, "api") for name in __all__[1:]}
 
 if TYPE_CHECKING:
     from .api import (
@@ -121,8 +121,8 @@ if TYPE_CHECKING:
         srgb_to_linear,
         validate,
     )
-    from .io.gltf_lights import GltfError
-    from .io.usd_files import UsdError
+    from .io.gltf.lights import GltfError
+    from .io.usd.stage import UsdError
 
 
 if not TYPE_CHECKING:      # type checkers see the imports above; typos stay errors for them

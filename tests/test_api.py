@@ -18,6 +18,7 @@ from PIL import Image
 
 import lighteditor as le
 from lighteditor import api
+from lighteditor.api import rendering
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "api.md"
@@ -31,7 +32,7 @@ def _blocks() -> list[str]:
 @pytest.fixture(scope="module")
 def gl():
     try:
-        api._context()
+        rendering._context()
     except le.NoContextError as e:
         pytest.skip(f"no OpenGL context: {e}")
 
@@ -197,9 +198,9 @@ def test_edits_in_place_are_rendered(gl):
 
 
 def test_one_context_reused(gl):
-    ctx, renderer = api._context(), api._renderer()
+    ctx, renderer = rendering._context(), rendering._renderer()
     le.render(le.Preset(), (8, 8))
-    assert api._context() is ctx and api._renderer() is renderer
+    assert rendering._context() is ctx and rendering._renderer() is renderer
 
 
 def test_render_checks_its_arguments(gl):
@@ -231,8 +232,8 @@ def test_no_gl_is_a_clear_error(monkeypatch):
     def fail():
         raise rmod.RenderError("no OpenGL 3.3 context available (EGL: none)")
 
-    monkeypatch.setattr(api, "_ctx", None)
-    monkeypatch.setattr(api, "_shared", None)
+    monkeypatch.setattr(rendering, "_ctx", None)
+    monkeypatch.setattr(rendering, "_shared", None)
     monkeypatch.setattr(rmod, "create_headless_context", fail)
     with pytest.raises(le.NoContextError, match="no OpenGL 3.3 context.*install EGL"):
         le.render(le.Preset(), (8, 8))
@@ -242,7 +243,7 @@ def test_no_gl_is_a_clear_error(monkeypatch):
 
 def test_thumbnail_for_jupyter(gl):
     png = le.load(le.shipped_preset("spot_stage"))._repr_png_()
-    assert Image.open(io.BytesIO(png)).size == api.THUMBNAIL_SIZE
+    assert Image.open(io.BytesIO(png)).size == rendering.THUMBNAIL_SIZE
 
 
 def test_save_png(gl, tmp_path):

@@ -1,6 +1,8 @@
 """The package's layout holds: dependencies run one way (scene <- io <- gpu, reference
 <- editor, bench, api <- cli), no import cycles anywhere (lazy imports inside functions
-included), no module over 500 lines, and each subpackage says what it holds and may import.
+included), no module over 500 lines, each subpackage says what it holds and may import, io/
+has one room per format importing one way, and the doors api/ and bench/ re-export modules
+of one job each.
 docs/architecture.md describes the same layers."""
 
 from __future__ import annotations
@@ -19,8 +21,14 @@ MAX_LINES = 500
 # three doors editor, bench and api. io sits under gpu and reference: both read models;
 # placement (picking, the placement tools) sits on gpu for the model's BVH (numpy only).
 # footprints (each light's visible footprint, the audit) sits on gpu: it draws each light alone.
-LAYERS = {"scene": 0, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "footprints": 2.5, "editor": 3, "bench": 3,
+LAYERS = {"scene": 0, "progress": 0, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "footprints": 2.5, "editor": 3, "bench": 3,
           "api": 3, "cli": 4, "__main__": 5, "": 5}
+
+
+# io/ has one room per format; a room imports what the formats share (io/*.py), itself, and the
+# rooms named here: glTF and USD carry IES profiles, and a USD stage reuses glTF's instance
+# placement, PBR mapping and scene finishing. Never the other way.
+ROOMS = {"gltf": {"ies"}, "usd": {"gltf", "ies"}, "obj": set(), "ies": set()}
 
 
 def module_name(path: Path) -> str:
@@ -170,3 +178,56 @@ def test_every_subpackage_is_installed():
                  ["tool"]["setuptools"]["packages"])
     folders = {module_name(p) for p in PKG.rglob("__init__.py")}
     assert folders - listed == set()
+
+
+def room(mod: str) -> str | None:
+    """The io format room of a module (``lighteditor.io.gltf.mesh`` -> "gltf"), or None."""
+    parts = mod.split(".")
+    return parts[2] if len(parts) > 3 and parts[1] == "io" else None
+
+
+def against_rooms(g: dict[str, set[str]]) -> list[str]:
+    bad = []
+    for a, targets in g.items():
+        ra = room(a)
+        for b in targets:
+            rb = room(b)
+            if ra is not None and rb is not None and rb != ra and rb not in ROOMS[ra]:
+                bad.append(f"{a} imports {b} (io/{ra} may not import io/{rb})")
+    return sorted(bad)
+
+
+def test_io_has_a_room_per_format():
+    """Each format its own subpackage (named in ROOMS), the modules beside them shared: no
+    format prefix is left on a flat module of io/ (a prefix is a folder waiting to happen)."""
+    rooms = {p.parent.name for p in (PKG / "io").glob("*/__init__.py")}
+    assert rooms == set(ROOMS)
+    flat = [p.stem for p in (PKG / "io").glob("*.py") if p.stem != "__init__"]
+    prefixed = [m for m in flat if m.split("_")[0] in ROOMS]
+    assert prefixed == [], f"io/{prefixed}: move into its format's room"
+    for r in rooms:
+        for p in (PKG / "io" / r).glob("*.py"):
+            assert not p.stem.startswith(r + "_"), f"io/{r}/{p.name}: name it for its job, not its format"
+
+
+def test_format_rooms_import_one_way():
+    assert against_rooms(graph()) == []
+    fake = {"lighteditor.io.gltf.mesh": {"lighteditor.io.usd.stage"},
+            "lighteditor.io.obj.mesh": {"lighteditor.io.gltf.mesh", "lighteditor.io.models"}}
+    assert against_rooms(fake) == ["lighteditor.io.gltf.mesh imports lighteditor.io.usd.stage "
+                                   "(io/gltf may not import io/usd)",
+                                   "lighteditor.io.obj.mesh imports lighteditor.io.gltf.mesh "
+                                   "(io/obj may not import io/gltf)"]
+    real = graph()
+    assert "lighteditor.io.gltf.mesh" in real["lighteditor.io.usd.mesh"]        # what USD reuses
+
+
+@pytest.mark.parametrize("door", ["api", "bench"])
+def test_doors_init_only_reexports(door):
+    """api/ and bench/: one module per job; their __init__ defines nothing, it re-exports."""
+    tree = ast.parse((PKG / door / "__init__.py").read_text(encoding="utf-8"))
+    defined = [n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef, ast.AsyncFunctionDef))]
+    assert defined == []
+    names = {a.asname or a.name for n in tree.body if isinstance(n, ast.ImportFrom) for a in n.names}
+    exported = next(n for n in tree.body if isinstance(n, ast.Assign) and n.targets[0].id == "__all__")
+    assert set(ast.literal_eval(exported.value)) <= names

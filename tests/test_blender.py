@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lighteditor.io.gltf_lights import export_fits, export_lights, import_lights
+from lighteditor.io.gltf.lights import export_fits, export_lights, import_lights
 from lighteditor.io.photometry import IMPORT_KC, from_gltf_intensity
 from lighteditor.scene.lights import Attenuation, DirectionalLight, PointLight, SpotLight
 

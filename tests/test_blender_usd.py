@@ -19,8 +19,8 @@ import pytest
 pytest.importorskip("pxr", reason="usd-core is a test extra (pip install '.[test]')")
 from test_blender import _bpy_python
 
-from lighteditor.io.usd_layer import write_usd_lights
-from lighteditor.io.usd_scene import open_usd_scene
+from lighteditor.io.usd.layer import write_usd_lights
+from lighteditor.io.usd.scene import open_usd_scene
 from lighteditor.scene.lights import AmbientLight, DirectionalLight, PointLight, SpotLight
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -149,7 +149,7 @@ def test_every_shipped_preset_through_blender_and_back(tmp_path):
         got = {x.name: x for x in back.lights if not isinstance(x, AmbientLight)}
         assert len(got) == len(want), (path.name, sorted(got))
         for light in want:
-            prim = re.sub(r"[^A-Za-z0-9_]", "_", light.name)       # its prim's name (io/usd_layer.py)
+            prim = re.sub(r"[^A-Za-z0-9_]", "_", light.name)       # its prim's name (io/usd/layer.py)
             match = [g for g in got.values() if g.name in (prim, light.name)]
             assert match, (path.name, light.name, sorted(got))
             assert match[0].type == light.type, (path.name, light.name)

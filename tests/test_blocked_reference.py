@@ -125,11 +125,13 @@ def test_the_near_light_rule_on_a_light_that_touches_a_surface():
 
 
 def test_a_long_reference_shows_a_progress_bar_and_a_short_one_does_not(capsys, monkeypatch):
+    """The bar is tqdm's (lighteditor/progress.py): silent for a quick reference, then the
+    blocks done, the label, and a line ended at 100 %."""
     import io
 
     import lighteditor as le
+    from lighteditor import progress as bar
     from lighteditor.bench import generated_scene
-    from lighteditor.io import progress as bar
 
     p = generated_scene(300, (7, 13), area=20.0, seed=3)
     quiet = io.StringIO()
@@ -139,9 +141,11 @@ def test_a_long_reference_shows_a_progress_bar_and_a_short_one_does_not(capsys, 
     ref.render_scene(p, 64, 36, progress=bar.ProgressBar("ref", stream=shown, delay=0.0))
     text = shown.getvalue()
     assert "blocks" in text and "ref" in text and text.endswith("\n")
-    assert text.rstrip().split("\r")[-1].startswith("[" + "#" * bar.WIDTH + "]")   # ends full
+    last = text.rstrip().split("\r")[-1]
+    assert "100%" in last and "#" * 10 in last                                  # ends full
+    total = last.split("/")[1].split(" ")[0]
+    assert last.split("|")[2].strip().startswith(f"{total}/{total}")
     monkeypatch.setattr(bar, "DELAY", 0.0)
-    monkeypatch.setattr(bar.ProgressBar.__init__, "__defaults__", ("", None, 0.0, "blocks"))
     le.render_reference(p, (64, 36), samples=1, progress=True)
     assert "blocks" in capsys.readouterr().err
     le.render_reference(p, (64, 36), samples=1)

@@ -382,7 +382,7 @@ def test_open_model_and_a_broken_one(ed, tmp_path):
 
 
 def test_import_gltf_lights_into_the_editor(ed, tmp_path):
-    from lighteditor.io.gltf_lights import export_lights
+    from lighteditor.io.gltf.lights import export_lights
     from lighteditor.io.preset_files import load
 
     stage = load(ROOT / "presets" / "spot_stage.json")

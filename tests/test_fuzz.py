@@ -18,7 +18,7 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from lighteditor.io.gltf_lights import GltfError, export_lights, import_lights
+from lighteditor.io.gltf.lights import GltfError, export_lights, import_lights
 from lighteditor.io.models import Mesh, ModelError, load_mesh
 from lighteditor.io.preset_files import load
 from lighteditor.scene.presets import PresetError, loads, preset_from_dict
@@ -129,7 +129,7 @@ def test_preset_from_random_bytes(tmp_path_factory, data):
 
 # ---- glTF lights ------------------------------------------------------------------------------
 def _valid_gltf() -> dict:
-    from lighteditor.io.gltf_lights import to_gltf
+    from lighteditor.io.gltf.lights import to_gltf
     from lighteditor.scene.presets import preset_from_dict as parse
 
     g = to_gltf(parse(EXAMPLE).lights)

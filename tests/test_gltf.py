@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from lighteditor.cli import main
-from lighteditor.io.gltf_lights import (
+from lighteditor.io.gltf.lights import (
     GltfError,
     export_lights,
     import_lights,
@@ -49,7 +49,7 @@ def test_export_follows_the_extension(tmp_path):
     assert nodes[1]["translation"] == [2.0, 1.5, 1.0]
     # the spot node's rotation takes -Z to the spot's direction
     q = nodes[2]["rotation"]
-    from lighteditor.io.gltf_lights import _quat_matrix
+    from lighteditor.io.gltf.lights import _quat_matrix
 
     d = _quat_matrix(q) @ np.array([0, 0, -1.0])
     want = np.array([0.3, -1, 0.1]) / np.linalg.norm([0.3, -1, 0.1])
@@ -131,7 +131,7 @@ def test_nearest_ogre_row():
 
 
 def test_quaternion_maps_minus_z():
-    from lighteditor.io.gltf_lights import _quat_matrix
+    from lighteditor.io.gltf.lights import _quat_matrix
 
     for d in ([0, 0, -1], [0, 0, 1], [1, 2, 3], [0, -1, 0]):
         m = _quat_matrix(quaternion_from_minus_z(d))

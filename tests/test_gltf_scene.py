@@ -17,8 +17,8 @@ import pytest
 
 import lighteditor as le
 from lighteditor.cli import main
-from lighteditor.io.gltf_lights import GltfError
-from lighteditor.io.gltf_scene import open_scene
+from lighteditor.io.gltf.lights import GltfError
+from lighteditor.io.gltf.scene import open_scene
 from lighteditor.scene.presets import dumps
 from test_normals import cube_authored, quat, write_glb
 

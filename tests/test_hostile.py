@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from lighteditor.cli import main
-from lighteditor.io.gltf_lights import GltfError, export_lights, import_lights
+from lighteditor.io.gltf.lights import GltfError, export_lights, import_lights
 from lighteditor.io.models import MAX_BYTES as MODEL_LIMIT
 from lighteditor.io.models import ModelError, load_mesh
 from lighteditor.io.preset_files import load

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from lighteditor.io.ies import MAX_BYTES, IesError, parse_ies, read_ies
+from lighteditor.io.ies.lm63 import MAX_BYTES, IesError, parse_ies, read_ies
 
 
 def ies(vertical, horizontal, candela, header="IESNA:LM-63-2002", tilt="TILT=NONE", multiplier=1.0,

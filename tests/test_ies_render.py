@@ -17,8 +17,8 @@ from lighteditor import reference as ref
 from lighteditor.gpu.packing import drawn, pack
 from lighteditor.gpu.profiles import unfolded
 from lighteditor.gpu.renderer import Renderer
-from lighteditor.io.ies import parse_ies
-from lighteditor.io.ies_lights import attach_profiles
+from lighteditor.io.ies.lm63 import parse_ies
+from lighteditor.io.ies.lights import attach_profiles
 from lighteditor.io.preset_files import load, save
 from lighteditor.io.resources import data_dir
 from lighteditor.reference.light_terms import ies_factor
@@ -284,7 +284,7 @@ def test_a_missing_or_bad_ies_file_names_the_preset_the_light_and_the_file(tmp_p
 # ---- glTF ----------------------------------------------------------------------------------------
 
 def test_gltf_export_writes_a_spot_covering_the_profile_and_import_reads_it_back(tmp_path):
-    from lighteditor.io.gltf_lights import export_lights, export_report, import_lights
+    from lighteditor.io.gltf.lights import export_lights, export_report, import_lights
 
     shipped = data_dir("presets") / "ies"
     p = _scene(PointLight(position=(1.0, 3.0, 0.0), intensity=2.0, ies=str(shipped / "batwing.ies"),
@@ -328,8 +328,8 @@ def test_usd_shaping_ies_file_both_ways(tmp_path):
     pytest.importorskip("pxr")
     from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux
 
-    from lighteditor.io.usd_layer import write_usd_lights
-    from lighteditor.io.usd_scene import open_usd_scene
+    from lighteditor.io.usd.layer import write_usd_lights
+    from lighteditor.io.usd.scene import open_usd_scene
 
     shipped = data_dir("presets") / "ies"
     (tmp_path / "ies").mkdir()

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from lighteditor.io import photometry as interop
-from lighteditor.io.gltf_lights import export_lights, import_lights, to_gltf
+from lighteditor.io.gltf.lights import export_lights, import_lights, to_gltf
 from lighteditor.io.photometry import IMPORT_KC, fit_light
 from lighteditor.reference.khr_viewer import plane_comparison
 from lighteditor.scene.lights import Attenuation, DirectionalLight, PointLight, SpotLight

@@ -24,16 +24,17 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 BEFORE_MOVE = "31141f9"      # main before issue 15: 27 modules side by side in lighteditor/
 
-def _old_tree(tmp: Path) -> Path:
+def _old_tree(tmp: Path, commit: str = BEFORE_MOVE) -> Path:
+    """The package, shaders and presets of ``commit``, extracted into ``tmp/old``."""
     if shutil.which("git") is None or not (ROOT / ".git").exists():
-        pytest.skip("no git checkout: cannot recompute the images from before the move")
-    ok = subprocess.run(["git", "cat-file", "-e", f"{BEFORE_MOVE}^{{commit}}"], cwd=ROOT,
+        pytest.skip("no git checkout: cannot recompute the outputs from before the move")
+    ok = subprocess.run(["git", "cat-file", "-e", f"{commit}^{{commit}}"], cwd=ROOT,
                         capture_output=True).returncode == 0
     if not ok:
-        pytest.skip(f"commit {BEFORE_MOVE} is not in this clone (shallow?)")
+        pytest.skip(f"commit {commit} is not in this clone (shallow?)")
     old = tmp / "old"
     old.mkdir()
-    archive = subprocess.run(["git", "archive", BEFORE_MOVE, "lighteditor", "shaders", "presets"],
+    archive = subprocess.run(["git", "archive", commit, "lighteditor", "shaders", "presets"],
                              cwd=ROOT, capture_output=True, check=True).stdout
     subprocess.run(["tar", "-x", "-C", str(old)], input=archive, check=True)
     return old

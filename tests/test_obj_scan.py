@@ -1,5 +1,5 @@
-"""The OBJ reader's two scanners agree: where the numpy one (io/obj_scan.py) reads a file,
-its records equal the line reader's (io/obj_mesh.py _scan_lines): numbers, corners with
+"""The OBJ reader's two scanners agree: where the numpy one (io/obj/scan.py) reads a file,
+its records equal the line reader's (io/obj/mesh.py _scan_lines): numbers, corners with
 negative indices resolved, faces' sizes, materials, smoothing groups and line numbers."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_normals import cube_obj, hex_prism_obj
 
-from lighteditor.io.obj_mesh import _scan_lines
-from lighteditor.io.obj_scan import scan
+from lighteditor.io.obj.mesh import _scan_lines
+from lighteditor.io.obj.scan import scan
 
 
 def _same(data: bytes) -> bool:
@@ -86,9 +86,9 @@ def test_random_files_are_read_alike(data):
 
 
 def _words(text: str):
-    """The decimal reader's arguments for ``text`` as io/obj_scan.py gives them."""
-    from lighteditor.io.obj_scan import _count, _dots
-    from lighteditor.io.obj_scan import _words as words
+    """The decimal reader's arguments for ``text`` as io/obj/scan.py gives them."""
+    from lighteditor.io.obj.scan import _count, _dots
+    from lighteditor.io.obj.scan import _words as words
 
     w = bytearray(b" " * 8 + text.encode())
     spans = [(8, len(w))]
@@ -100,9 +100,9 @@ def _words(text: str):
 @given(st.lists(st.floats(-1e7, 1e7, allow_nan=False), min_size=1, max_size=40),
        st.sampled_from(["%.6f", "%.3f", "%.8f", "%.0f", "%.1f", "%g", "%d"]))
 def test_the_decimal_parser_gives_numpys_numbers_bit_for_bit(xs, fmt):
-    """The SWAR reader of io/obj_scan.py and numpy's strtod agree on every word they both
+    """The SWAR reader of io/obj/scan.py and numpy's strtod agree on every word they both
     take (signs and negative zeros included); words beyond its fast path it declines."""
-    from lighteditor.io.obj_scan import _decimals
+    from lighteditor.io.obj.scan import _decimals
 
     text = " ".join(fmt % x for x in xs)
     got = _decimals(*_words(text))
@@ -114,7 +114,7 @@ def test_the_decimal_parser_gives_numpys_numbers_bit_for_bit(xs, fmt):
 
 
 def test_the_decimal_parser_declines_what_is_not_a_plain_decimal():
-    from lighteditor.io.obj_scan import _decimals
+    from lighteditor.io.obj.scan import _decimals
 
     for text in ["1.2.3", "-", ".", "5-", "--5", "-.", "123456789", "0.123456789", "1234567890123456"]:
         assert _decimals(*_words(text)) is None, text
@@ -152,7 +152,7 @@ def test_random_files_are_read_alike_in_halves_and_gathered(data):
     and every kind's lines gathered out of their runs (as files of many objects are)."""
     from unittest import mock
 
-    from lighteditor.io import obj_scan
+    from lighteditor.io.obj import scan as obj_scan
 
     with mock.patch.object(obj_scan, "_SPLIT", 1), mock.patch.object(obj_scan, "_RUNS", 0):
         _same(data)

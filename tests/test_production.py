@@ -241,7 +241,7 @@ def test_a_ground_under_a_far_model_is_exact_too(renderer, tmp_path, axis):
 def test_too_many_triangles_at_their_instances_are_refused_before_they_are_built(tmp_path, monkeypatch):
     """The limit counts a mesh's triangles times its instances before any is placed (a
     million instances of a box, 12M triangles, are refused in a second, not after 2 GB)."""
-    import lighteditor.io.gltf_mesh as gm
+    import lighteditor.io.gltf.mesh as gm
     from lighteditor.io import models
     from lighteditor.io.models import ModelError
 

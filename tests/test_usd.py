@@ -20,9 +20,9 @@ pxr = pytest.importorskip("pxr", reason="usd-core is a test extra (pip install '
 from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade
 
 from lighteditor.io.models import load_mesh
-from lighteditor.io.usd_files import UsdError
-from lighteditor.io.usd_layer import write_usd_lights
-from lighteditor.io.usd_scene import open_usd_scene
+from lighteditor.io.usd.stage import UsdError
+from lighteditor.io.usd.layer import write_usd_lights
+from lighteditor.io.usd.scene import open_usd_scene
 from lighteditor.scene.lights import AmbientLight, Attenuation, PointLight, SpotLight
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -347,7 +347,7 @@ def test_a_textured_preview_surface(tmp_path):
     metallic and roughness to the Phong terms, emission, a normal map."""
     from PIL import Image
 
-    from lighteditor.io.gltf_mesh import phong_from_pbr
+    from lighteditor.io.gltf.mesh import phong_from_pbr
 
     Image.fromarray(np.array([[[255, 0, 0, 255], [0, 255, 0, 255]], [[0, 0, 255, 255], [255, 255, 255, 255]]],
                              np.uint8)).save(tmp_path / "tex.png")

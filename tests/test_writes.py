@@ -208,7 +208,7 @@ def test_real_disk_full(tmp_path):
 
 def test_every_writer_goes_through_the_helper(tmp_path, example_doc):
     """presets, PNGs, glTF and settings keep a replaced file's mode: they all use atomic_write."""
-    from lighteditor.io.gltf_lights import export_lights
+    from lighteditor.io.gltf.lights import export_lights
     from lighteditor.io.images import save_png
     from lighteditor.io.preset_files import save
     from lighteditor.scene.presets import loads

@@ -4,7 +4,7 @@ plain (no manufacturer's data). Run from the repository root:
 
     python docs/ies/make_profiles.py [FOLDER]      (default presets/ies)
 
-Each file's lumens per lamp is the flux of its own table (lighteditor.io.ies).
+Each file's lumens per lamp is the flux of its own table (lighteditor.io.ies.lm63).
 
 - downlight.ies: a round recessed downlight, cos^3 falling to nothing by 70 degrees;
 - narrow_spot.ies: a round 24-degree (half-peak) spot, a Gaussian beam;
@@ -30,7 +30,7 @@ sys.path.insert(0, str(ROOT))
 
 def write(name: str, title: str, vertical, horizontal, candela, lumens: float | None = None) -> None:
     """The profile as LM-63-2002 (CRLF, ten numbers a line); its lumens its table's flux."""
-    from lighteditor.io.ies import parse_ies
+    from lighteditor.io.ies.lm63 import parse_ies
 
     candela = np.round(np.asarray(candela, dtype=np.float64), 1)
     if lumens is None:

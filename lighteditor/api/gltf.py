@@ -30,7 +30,7 @@ def import_gltf(path: str | os.PathLike[str], into: Preset | None = None) -> Pre
     of that preset; otherwise to a new preset named after the file. A file that cannot be
     read raises ``GltfError`` (``lighteditor.GltfError``, a ValueError).
     """
-    from ..io.gltf_lights import import_lights
+    from ..io.gltf.lights import import_lights
 
     lights, messages = import_lights(path)
     for m in messages:
@@ -45,17 +45,17 @@ def export_gltf(preset: Preset | Sequence[Light], path: str | os.PathLike[str], 
     """Write a preset's lights (or a list of lights) as .gltf (JSON) or .glb (binary),
     atomically; returns the path. Cones become half-angles in radians, intensity and
     ``range`` those a KHR viewer shows closest to ours (exact for inverse-square lights, a
-    fit for others: ``lighteditor.io.gltf_lights.export_report``), and the exact light goes in
+    fit for others: ``lighteditor.io.gltf.lights.export_report``), and the exact light goes in
     ``extras`` (ambient lights, which glTF lacks, in the asset's), so
     :func:`import_gltf` reads our own files back exactly. With ``into`` (a .gltf/.glb),
     ``path`` is a copy of that file with its lights replaced by these and everything else
-    kept as it was (``lighteditor.io.gltf_into``); ``path`` may be ``into`` itself only with
+    kept as it was (``lighteditor.io.gltf.into``); ``path`` may be ``into`` itself only with
     ``in_place`` (written atomically)."""
-    from ..io.gltf_lights import export_lights
+    from ..io.gltf.lights import export_lights
 
     lights = preset.lights if isinstance(preset, Preset) else list(preset)
     if into is not None:
-        from ..io.gltf_into import write_lights_into
+        from ..io.gltf.into import write_lights_into
 
         write_lights_into(lights, into, path, in_place=in_place)
         return Path(path)
@@ -69,7 +69,7 @@ def open_gltf(path: str | os.PathLike[str], camera: str | None = None) -> Preset
     zfar); without one the model is framed. Physical light units get an exposure
     (``output.exposure_ev``) that maps the brightest light at the model's centre to
     mid-grey. What was mapped is a :class:`GltfImportWarning`; ``GltfError`` names the file."""
-    from ..io.gltf_scene import open_scene
+    from ..io.gltf.scene import open_scene
 
     preset, messages = open_scene(path, camera)
     for m in messages:

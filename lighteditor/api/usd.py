@@ -24,7 +24,7 @@ def open_usd(path: str | os.PathLike[str], camera: str | None = None) -> Preset:
     its UsdLux lights and its first camera (or the one whose prim path or name is
     ``camera``); a Z-up stage is turned to Y up. What was mapped is a
     :class:`UsdImportWarning`; ``UsdError`` names the file."""
-    from ..io.usd_scene import open_usd_scene
+    from ..io.usd.scene import open_usd_scene
 
     preset, messages = open_usd_scene(path, camera)
     for m in messages:
@@ -34,8 +34,8 @@ def open_usd(path: str | os.PathLike[str], camera: str | None = None) -> Preset:
 
 def import_usd(path: str | os.PathLike[str], into: Preset | None = None) -> Preset:
     """The UsdLux lights of a stage as a preset (added to a copy of ``into`` if given)."""
-    from ..io.usd_files import open_stage, stage_axes
-    from ..io.usd_lights import read_lights
+    from ..io.usd.lights import read_lights
+    from ..io.usd.stage import open_stage, stage_axes
 
     stage = open_stage(path)
     turn, said = stage_axes(stage)
@@ -53,6 +53,6 @@ def export_usd(preset: Preset, path: str | os.PathLike[str], *, into: str | os.P
     with ``into`` a layer over that stage holding only the lighting (overs on its edited
     lights, new prims under ``root``, ``active = false`` for removed ones; the stage's file
     untouched, ``path`` may be it only with ``in_place``). Returns a line per change."""
-    from ..io.usd_layer import write_usd_lights
+    from ..io.usd.layer import write_usd_lights
 
     return write_usd_lights(preset, path, into=into, in_place=in_place, root=root)

@@ -112,7 +112,10 @@ def run_orbit_rows(ctx, scenes, size, frames: int = 20, budgets=SUITE_BUDGETS) -
     """The suite's orbit rows: per scene with a light to drag, the culled renderer drags
     one light, then orbits at the resolution that holds each of ``budgets`` (ms); the
     at-rest frame's error against the reference."""
-    from . import drag_light_index, error_stats, median, run_drag
+    from .drag import run_drag
+    from .errors import error_stats
+    from .frames import median
+    from .scenes import drag_light_index
 
     rows = []
     for preset in scenes:

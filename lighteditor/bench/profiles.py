@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..gpu.renderer import Renderer
-from ..io.ies_lights import attach_profiles
+from ..io.ies.lights import attach_profiles
 from ..scene.lights import Preset
 
 __all__ = ["unprofiled", "run_profiles"]
@@ -34,7 +34,7 @@ def run_profiles(renderer: Renderer, preset: Preset, size, frames: int = 10, rep
     """Median ms per edit frame with and without the profiles (``repeats`` rounds of
     ``frames``, alternating which goes first), their ratio per round, and the lights
     evaluated per piece."""
-    from . import median, time_frames
+    from .frames import median, time_frames
 
     attach_profiles(preset)
     shaped = sum(1 for x in preset.lights if getattr(x, "profile", None) is not None)

@@ -34,7 +34,7 @@ def load_preset(path: str):
 
 def renderer():
     """A renderer of its own (bench sets its strategy) on the API's shared headless context."""
-    from ..api import NoContextError, _context
+    from ..api.rendering import NoContextError, _context
     from ..gpu.renderer import Renderer, RenderError
 
     try:

@@ -28,12 +28,12 @@ def add_gltf_parsers(sub) -> None:
 
 def export_gltf_command(args) -> int:
     from ..api import export_gltf
-    from ..io.gltf_lights import GROUND_NOT_EXPORTED, GltfError, export_report
+    from ..io.gltf.lights import GROUND_NOT_EXPORTED, GltfError, export_report
 
     preset = load_preset(args.preset)
     check_export_args(args)
     if args.into:
-        from ..io.gltf_into import write_lights_into
+        from ..io.gltf.into import write_lights_into
 
         try:
             report = write_lights_into(preset.lights, args.into, args.output, in_place=args.in_place)
@@ -58,7 +58,7 @@ def export_gltf_command(args) -> int:
 
 
 def import_gltf_command(args) -> int:
-    from ..io.gltf_lights import GltfError, import_lights
+    from ..io.gltf.lights import GltfError, import_lights
     from ..io.preset_files import save
     from ..scene.lights import Preset
     from ..scene.presets import PresetError
@@ -66,7 +66,7 @@ def import_gltf_command(args) -> int:
     check_import_args(args)
     try:
         if args.scene:
-            from ..io.gltf_scene import open_scene
+            from ..io.gltf.scene import open_scene
 
             preset, messages = open_scene(args.gltf, args.camera)
             lights = preset.lights

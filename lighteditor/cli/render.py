@@ -45,8 +45,8 @@ def _format(args, out: Path, many: bool) -> str:
 
 
 def run_render(args) -> int:
-    from .. import api
-    from ..io.progress import ProgressBar
+    from ..api import rendering as api
+    from ..progress import ProgressBar
 
     progress = ProgressBar(delay=0.0, unit="images")
 

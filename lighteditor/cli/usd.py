@@ -33,7 +33,7 @@ def add_usd_parsers(sub) -> None:
 
 def export_usd_command(args) -> int:
     from ..api import export_usd
-    from ..io.usd_files import UsdError
+    from ..io.usd.stage import UsdError
 
     preset = load_preset(args.preset)
     check_export_args(args)
@@ -51,7 +51,7 @@ def export_usd_command(args) -> int:
 def import_usd_command(args) -> int:
     from ..api import UsdImportWarning, import_usd, open_usd
     from ..io.preset_files import save
-    from ..io.usd_files import UsdError
+    from ..io.usd.stage import UsdError
     from ..scene.presets import PresetError
 
     check_import_args(args)

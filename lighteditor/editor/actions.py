@@ -7,9 +7,9 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from ..io.gltf_lights import GROUND_NOT_EXPORTED, GltfError, export_lights, import_lights
+from ..io.gltf.lights import GROUND_NOT_EXPORTED, GltfError, export_lights, import_lights
 from ..io.models import MODEL_SUFFIXES
-from ..io.usd_files import USD_SUFFIXES
+from ..io.usd.stage import USD_SUFFIXES
 
 __all__ = ["FileActions"]
 
@@ -112,7 +112,7 @@ class FileActions:
 
     def export_into_dialog(self) -> None:
         """File > Export lights into...: a copy of the model's glTF with these lights, or
-        for a USD stage a layer over it holding only the lighting (io/usd_layer.py)."""
+        for a USD stage a layer over it holding only the lighting (io/usd/layer.py)."""
         p = self.state.preset
         src = p.model_path() if p.scene == "model" else None
         suffix = src.suffix.lower() if src is not None else ""
@@ -127,9 +127,9 @@ class FileActions:
                          title=f"Export lights {'as a layer over' if usd else 'into a copy of'} {src.name}")
 
     def export_into(self, src: Path, path: Path) -> bool:
-        from ..io.gltf_into import write_lights_into
-        from ..io.usd_files import UsdError
-        from ..io.usd_layer import write_usd_lights
+        from ..io.gltf.into import write_lights_into
+        from ..io.usd.stage import UsdError
+        from ..io.usd.layer import write_usd_lights
 
         try:
             if src.suffix.lower() in USD_SUFFIXES:

@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..io import preset_files
-from ..io.ies_lights import ies_path
+from ..io.ies.lights import ies_path
 from ..io.writes import WriteError, atomic_write, remove_quietly
 from ..scene import presets
 from .settings import config_dir

@@ -15,7 +15,7 @@ from typing import Callable
 
 from ..io import preset_files
 from ..io.resources import data_dir, default_preset
-from ..io.usd_files import USD_SUFFIXES
+from ..io.usd.stage import USD_SUFFIXES
 from ..scene import presets
 from ..scene.lights import LIGHT_CLASSES, AmbientLight, DirectionalLight, Light, PointLight, Preset, SpotLight
 from .commands import History
@@ -189,18 +189,18 @@ class EditorState:
 
     # ---- files ---------------------------------------------------------------------
     def open(self, path: str | Path, camera: str | None = None) -> bool:
-        """Load ``path`` (a preset, or a glTF scene or USD stage whole: io/gltf_scene.py,
-        io/usd_scene.py, as a new and unsaved preset, ``camera`` naming the file's camera);
+        """Load ``path`` (a preset, or a glTF scene or USD stage whole: io/gltf/scene.py,
+        io/usd/scene.py, as a new and unsaved preset, ``camera`` naming the file's camera);
         on error keep everything as it was and show the message."""
         suffix = Path(path).suffix.lower()
         scene = suffix in (".gltf", ".glb", *USD_SUFFIXES)
         try:
             if suffix in USD_SUFFIXES:
-                from ..io.usd_scene import open_usd_scene
+                from ..io.usd.scene import open_usd_scene
 
                 preset, notes = open_usd_scene(path, camera)
             elif scene:
-                from ..io.gltf_scene import open_scene
+                from ..io.gltf.scene import open_scene
 
                 preset, notes = open_scene(path, camera)
             else:

@@ -20,7 +20,7 @@ import numpy as np
 from ..gpu.culling import _bounds, encode_output, visible_pieces
 from ..gpu.geometry import kd_range, ks_bound
 from ..gpu.packing import drawn
-from ..io.ies_lights import attach_profiles
+from ..io.ies.lights import attach_profiles
 from ..scene import camera as cam
 from ..scene.lighting import contributes
 from ..scene.lights import AmbientLight, PointLight, Preset, SpotLight

@@ -17,7 +17,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
-from ..io.ies_lights import attach_profiles
+from ..io.ies.lights import attach_profiles
 from ..scene import camera as cam
 from ..scene.lights import Preset
 from ..scene.samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
@@ -131,7 +131,7 @@ class Renderer:
         """Pack ``lights`` (of ``preset``'s scene), upload them and, when culling, their lists
         for ``budget``; the next pass draws them. (The relighter draws a subset this way.)"""
         origin = self.scene_parts(preset).origin
-        attach_profiles(preset)                          # IES files named and not read yet (io/ies_lights.py)
+        attach_profiles(preset)                          # IES files named and not read yet (io/ies/lights.py)
         packed = pack(lights, origin, shadows=self.shadows)
         if self.shadows and casts_shadows(packed):
             _, dirs, points, spots = live_lights(lights)

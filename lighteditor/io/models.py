@@ -1,5 +1,5 @@
 """The user's own model (glTF/GLB, OBJ or a USD stage) as one mesh, as its file describes it: the
-readers in gltf_mesh.py and obj_mesh.py take the file's vertices and normals as written
+readers in gltf/mesh.py and obj/mesh.py take the file's vertices and normals as written
 (flat where it has none), and each mesh's own base colour (glTF ``baseColorFactor`` and
 ``baseColorTexture``, OBJ/MTL ``Kd`` and ``map_Kd``), which the renderer uses as kd where
 the preset's ``material.model_colors`` says so. Numpy only: the renderer makes the GPU
@@ -14,15 +14,15 @@ from pathlib import Path
 import numpy as np
 
 from ..scene.presets import one_line
-from .gltf_check import GltfStructureError, check_document, read_document
-from .gltf_mesh import gltf_parts
+from .gltf.check import GltfStructureError, check_document, read_document
+from .gltf.mesh import gltf_parts
 from .mesh_common import FormatError
-from .obj_mesh import obj_parts
+from .obj.mesh import obj_parts
 from .reads import TooLarge, read_limited, read_or_fail
 from .surface_table import Atlas, pack_surfaces, twin_faces
 from .texels import srgb_decode
-from .usd_files import USD_SUFFIXES, UsdError
-from .usd_mesh import usd_parts
+from .usd.mesh import usd_parts
+from .usd.stage import USD_SUFFIXES, UsdError
 
 MODEL_SUFFIXES = (".glb", ".gltf", ".obj", *USD_SUFFIXES)
 
@@ -110,8 +110,8 @@ LARGEST = 1e15                    # coordinates, as the preset's numbers (float3
 
 
 def load_mesh(path: str | Path) -> Mesh:
-    """All triangles of the file in one mesh, as the file describes them (io/gltf_mesh.py,
-    io/obj_mesh.py: scene-graph transforms applied, vertices and normals as written, flat
+    """All triangles of the file in one mesh, as the file describes them (io/gltf/mesh.py,
+    io/obj/mesh.py: scene-graph transforms applied, vertices and normals as written, flat
     where none). Read once per file version: a second call for the same file, unchanged
     (same size and modification time), returns the same Mesh (do not modify it). Every
     failure is a :class:`ModelError` naming the file: a folder, an empty, truncated or

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..scene.lights import Preset
 from ..scene.presets import MAX_BYTES, PresetError, dumps, loads
-from .ies_lights import attach_profiles, ies_path
+from .ies.lights import attach_profiles, ies_path
 from .reads import read_or_fail
 from .writes import WriteError, Written, atomic_write
 

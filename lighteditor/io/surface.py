@@ -1,7 +1,7 @@
 """A mesh's surface beyond its base colour, as a reader found it (glTF materials, OBJ/MTL):
 which sides are drawn, its normal map and tangents, its emission, metallic-roughness and
 occlusion textures, and each texture's coordinates and sampler. Numpy only; the readers
-(gltf_surface.py, obj_mesh.py) fill it, models.py packs every mesh's into one table
+(gltf/surface.py, obj/mesh.py) fill it, models.py packs every mesh's into one table
 (surface_table.py), the renderer and the reference read that table.
 
 Texture coordinates here are per vertex, with the texture's own transform applied

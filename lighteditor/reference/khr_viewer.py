@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ..io.gltf_lights import to_gltf
+from ..io.gltf.lights import to_gltf
 from ..io.photometry import khr_falloff, khr_spot
 from ..scene.camera import basis
 from ..scene.lights import Camera, Material, Preset

@@ -73,7 +73,7 @@ def _att(light, d: np.ndarray) -> np.ndarray:
 def ies_factor(light, out_dir: np.ndarray) -> np.ndarray:
     """A profiled light's IES profile (over its peak) toward unit ``out_dir`` (light to point):
     the angles in the light's frame (scene/lighting.profile_frame), the table as written, folded
-    by its symmetry (io/ies.py's IesProfile.shape). 1 without a profile."""
+    by its symmetry (io/ies/lm63.py's IesProfile.shape). 1 without a profile."""
     if light.profile is None:
         return np.ones(out_dir.shape[:-1])
     X, Z, D = profile_frame(light.direction, light.ies_rotation_deg)

@@ -203,8 +203,8 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     HDR output: the plain mean). ``geometry``: what the rays meet,
     where the caller read the model itself (:meth:`Geometry.of_triangles`); by default the
     preset's scene or model file. ``progress``: called with (blocks done, blocks in all)
-    as the lights are summed (io/progress.py draws a bar of it)."""
-    from ..io.ies_lights import attach_profiles
+    as the lights are summed (progress.py draws a bar of it)."""
+    from ..io.ies.lights import attach_profiles
     from ..scene.samples import sample_offsets
 
     attach_profiles(preset)                    # IES files named and not read yet

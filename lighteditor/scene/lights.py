@@ -93,7 +93,7 @@ class PointLight:
     ies: str | None = None            # an IES profile (format v4): the file, as written (relative to the preset)
     ies_rotation_deg: float = 0.0     # the profile turned about the light's direction (scene/lighting.py)
     direction: Vec3 = (0.0, -1.0, 0.0)   # with a profile: its vertical angle 0 (nadir)
-    profile: object = field(default=None, compare=False, repr=False)   # the IesProfile read (io/ies_lights.py)
+    profile: object = field(default=None, compare=False, repr=False)   # the IesProfile read (io/ies/lights.py)
     type: Literal["point"] = field(default="point", init=False, repr=False)
 
 
@@ -120,7 +120,7 @@ class SpotLight:
     range: float | None = None        # world units: att * clamp(1 - (d/range)^4, 0, 1)^2 (glTF's window); None: none
     ies: str | None = None            # an IES profile (format v4): the file, as written (relative to the preset)
     ies_rotation_deg: float = 0.0     # the profile turned about the light's direction (scene/lighting.py)
-    profile: object = field(default=None, compare=False, repr=False)   # the IesProfile read (io/ies_lights.py)
+    profile: object = field(default=None, compare=False, repr=False)   # the IesProfile read (io/ies/lights.py)
     type: Literal["spot"] = field(default="spot", init=False, repr=False)
 
 

@@ -1,5 +1,5 @@
 """UsdLux lights both ways (docs/interop.md, "USD"): a stage's lights as ours, and ours as
-UsdLux prims of a layer of their own (io/usd_layer.py writes it).
+UsdLux prims of a layer of their own (io/usd/layer.py writes it).
 
 Units. UsdLux's ``intensity`` (times ``2^exposure``, the colour and, with
 ``enableColorTemperature``, the schema's black body colour relative to 6500 K: temperature_tint)
@@ -33,10 +33,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
-from ..scene.presets import VERSION, _light_dict, _parse_light
-from .ies_interop import profile_axis, read_profiles, rotation_of
-from .usd_files import matrix, pxr
+from ...scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from ...scene.presets import VERSION, _light_dict, _parse_light
+from ..ies.interop import profile_axis, read_profiles, rotation_of
+from .stage import matrix, pxr
 
 __all__ = ["LUMENS_PER_WATT", "from_usd", "read_lights", "temperature_tint", "to_usd_values"]
 
@@ -239,7 +239,7 @@ def light_json(light: Light) -> str:
 
 def _ies_in(prim, light, world: np.ndarray, forward, said: list) -> None:
     """ShapingAPI's ``inputs:shaping:ies:file``: the light's profile (the file as the stage
-    resolves it; read by io/ies_interop.read_profiles), its vertical angle 0 along the
+    resolves it; read by io/ies/interop.read_profiles), its vertical angle 0 along the
     light's -Z and horizontal angle 0 along its local +X."""
     asset = _input(prim, "shaping:ies:file", None)
     name = getattr(asset, "path", "") if asset is not None else ""
@@ -247,7 +247,7 @@ def _ies_in(prim, light, world: np.ndarray, forward, said: list) -> None:
         return
     resolved = getattr(asset, "resolvedPath", "") or ""
     if not resolved:
-        from .usd_files import pxr as _pxr
+        from .stage import pxr as _pxr
 
         Sdf = _pxr()[4]
         for spec in prim.GetAttribute("inputs:shaping:ies:file").GetPropertyStack():

@@ -6,13 +6,13 @@ invisible and whose purpose is default or render:
 - ``points``, ``faceVertexCounts`` and ``faceVertexIndices``, each polygon a fan of
   triangles (faces of fewer than 3 vertices dropped); ``orientation = "leftHanded"``
   reverses the winding; the world transform from ``UsdGeom.XformCache`` (a mirroring one
-  reverses it too), then the stage's axes turned to Y up (io/usd_files.py);
+  reverses it too), then the stage's axes turned to Y up (io/usd/stage.py);
 - normals from ``primvars:normals`` or else ``normals``, with their interpolation (vertex,
   varying, faceVarying, uniform, constant) and indices; without normals, flat faces where
   ``subdivisionScheme`` is "none", else smooth vertex normals (the control mesh: said);
 - ``doubleSided`` (USD's default: one-sided);
 - the bound ``UsdPreviewSurface``, mapped as glTF's metallic-roughness is
-  (io/gltf_mesh.phong_from_pbr): ``diffuseColor`` (a value, or a ``UsdUVTexture`` read
+  (io/gltf/mesh.phong_from_pbr): ``diffuseColor`` (a value, or a ``UsdUVTexture`` read
   through the ``UsdPrimvarReader_float2`` of its ``st``), ``metallic``, ``roughness``,
   ``emissiveColor`` (a value), ``normal`` (a texture: a normal map, tangents from the
   coordinates); without a material ``primvars:displayColor`` is the mesh's colour.
@@ -27,11 +27,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .gltf_instances import place
-from .gltf_mesh import phong_from_pbr
-from .mesh_common import FormatError, split_bad_normals
-from .surface import Slot, Surface, tangents_from_uv
-from .usd_files import matrix, open_stage, pxr, stage_axes
+from ..gltf.instances import place
+from ..gltf.mesh import phong_from_pbr
+from ..mesh_common import FormatError, split_bad_normals
+from ..surface import Slot, Surface, tangents_from_uv
+from .stage import matrix, open_stage, pxr, stage_axes
 
 __all__ = ["usd_parts"]
 

@@ -29,15 +29,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene.attenuation import OGRE_TABLE, one_step_linear, reach
-from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
-from ..scene.presets import VERSION, PresetError, _brief, _Invalid, _light_dict, _parse_light, one_line
-from .gltf_check import GltfStructureError, check_document, read_document
-from .ies_interop import gltf_cone, profile_file, profile_note, read_profiles
-from .models import MAX_BYTES
-from .photometry import IMPORT_KC, Fit, cone_difference, fit_light, from_gltf_intensity
-from .reads import read_or_fail
-from .writes import WriteError, atomic_write
+from ...scene.attenuation import OGRE_TABLE, one_step_linear, reach
+from ...scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
+from ...scene.presets import VERSION, PresetError, _brief, _Invalid, _light_dict, _parse_light, one_line
+from ..ies.interop import gltf_cone, profile_file, profile_note, read_profiles
+from ..models import MAX_BYTES
+from ..photometry import IMPORT_KC, Fit, cone_difference, fit_light, from_gltf_intensity
+from ..reads import read_or_fail
+from ..writes import WriteError, atomic_write
+from .check import GltfStructureError, check_document, read_document
 
 EXT = "KHR_lights_punctual"
 
@@ -124,7 +124,7 @@ def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None, folder: P
     """A pygltflib GLTF2 holding ``lights`` as KHR_lights_punctual nodes (``fits``: from
     :func:`export_fits`, computed when not given). ``folder``: where the file goes (IES
     files are named relative to it); a profiled point light lighting at most 90 degrees from
-    its direction is a spot covering its profile (io/ies_interop.py)."""
+    its direction is a spot covering its profile (io/ies/interop.py)."""
     from pygltflib import GLTF2, Asset, Node, Scene
 
     fits = export_fits(lights) if fits is None else fits
@@ -255,7 +255,7 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         raise _Invalid("extras.lighteditor", "must be an object with a list of ambient lights")
     for i, d in enumerate(extras.get("ambient", [])):
         lights.append(_parse_light(d, f"extras.lighteditor.ambient[{i}]", VERSION))
-    # lights written into a user's file (io/gltf_into.py) keep ambient ones in the extension's extras
+    # lights written into a user's file (io/gltf/into.py) keep ambient ones in the extension's extras
     inner = ext.get("extras") if isinstance(ext.get("extras"), dict) else {}
     inner = inner.get("lighteditor", {})
     if not isinstance(inner, dict) or not isinstance(inner.get("ambient", []), list):

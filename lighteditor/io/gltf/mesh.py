@@ -23,13 +23,20 @@ from urllib.parse import unquote
 
 import numpy as np
 
-from ..scene.presets import one_line
-from .gltf_check import CHUNK_JSON, glb_json_chunk
-from .gltf_instances import mesh_instances, node_worlds, place
-from .gltf_surface import Unsupported, check_required, finite_number, finite_vector, primitive_surface, texture_slot
-from .mesh_common import FormatError as _Bad
-from .mesh_common import bad_normals_note, split_bad_normals
-from .surface import tangents_from_uv
+from ...scene.presets import one_line
+from ..mesh_common import FormatError as _Bad
+from ..mesh_common import bad_normals_note, split_bad_normals
+from ..surface import tangents_from_uv
+from .check import CHUNK_JSON, glb_json_chunk
+from .instances import mesh_instances, node_worlds, place
+from .surface import (
+    Unsupported,
+    check_required,
+    finite_number,
+    finite_vector,
+    primitive_surface,
+    texture_slot,
+)
 
 __all__ = ["gltf_parts"]
 
@@ -180,7 +187,7 @@ def accessor(doc: dict, buffers: Buffers, i, path: str, attribute: bool = True) 
 
 def scene_nodes(doc: dict):
     """(node index, world matrix) of every node of the default scene, depth first in file
-    order (io/gltf_instances.py computes them all at once)."""
+    order (io/gltf/instances.py computes them all at once)."""
     order, world = node_worlds(doc)
     yield from zip(order, world)
 
@@ -289,8 +296,8 @@ def gltf_parts(doc: dict, glb: bytes | None, read_file, notes: list[str],
                max_triangles: int | None = None) -> list[tuple]:
     """Every primitive drawn, as (positions, normals, triangles, (factor, image, uv, spec),
     surface.Surface), world space, float64: each mesh's primitive read once and placed at
-    all of its instances at once (io/gltf_instances.py); ``doc`` was checked by
-    gltf_check.check_document. More than ``max_triangles`` at their instances is refused
+    all of its instances at once (io/gltf/instances.py); ``doc`` was checked by
+    gltf/check.check_document. More than ``max_triangles`` at their instances is refused
     before they are placed (a million instances of a box: no 12M triangles built first)."""
     check_required(doc)
     buffers = Buffers(doc, glb, read_file)

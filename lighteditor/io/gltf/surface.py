@@ -6,7 +6,7 @@
 texture's ``texCoord`` (0 or 1), ``KHR_texture_transform`` and sampler. What a file uses
 and we do not draw is counted (``Unsupported``) and said once per feature.
 
-The caller (gltf_mesh.py) hands in how to read an attribute and a texture's image, so this
+The caller (gltf/mesh.py) hands in how to read an attribute and a texture's image, so this
 module imports no other reader."""
 
 from __future__ import annotations
@@ -15,15 +15,15 @@ import math
 
 import numpy as np
 
-from .mesh_common import FormatError
-from .surface import Slot, Surface, sampler_bits, texture_matrix
+from ..mesh_common import FormatError
+from ..surface import Slot, Surface, sampler_bits, texture_matrix
 
 __all__ = ["DRAWN_EXTENSIONS", "Unsupported", "check_required", "finite_number", "finite_vector", "primitive_surface",
            "texture_slot"]
 
-# extensions whose meaning is drawn (or, for the punctual lights, read by gltf_lights.py);
+# extensions whose meaning is drawn (or, for the punctual lights, read by gltf/lights.py);
 # KHR_mesh_quantization only widens accessor types, which the accessor reader takes;
-# EXT_mesh_gpu_instancing is read by gltf_instances.py
+# EXT_mesh_gpu_instancing is read by gltf/instances.py
 DRAWN_EXTENSIONS = {"KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform",
                     "KHR_mesh_quantization", "EXT_mesh_gpu_instancing"}
 
@@ -107,7 +107,7 @@ def texture_slot(doc: dict, info, attr, image, path: str, unsupported: Unsupport
 
 def primitive_surface(doc: dict, mat: dict | None, mat_key, attr, image, path: str,
                       unsupported: Unsupported) -> Surface:
-    """The Surface of one primitive, in its mesh's space (gltf_instances.place turns the
+    """The Surface of one primitive, in its mesh's space (gltf/instances.place turns the
     tangents with each instance). ``attr(name)``: its attribute as float64 (n, width), or
     None; ``image(texture index, path)``: that texture's RGBA pixels or None."""
     surf = Surface(double_sided=False)

@@ -6,7 +6,7 @@ two halves beside the numbers, in threads (numpy lets go of the GIL in its loops
 
 ``scan`` returns None for what it does not take (a backslash continuing a line, bare CR line
 ends, leading blanks, fewer values than a line needs, faces of mixed corner formats,
-anything that is not a number): io/obj_mesh.py then reads the file line by line, with its
+anything that is not a number): io/obj/mesh.py then reads the file line by line, with its
 messages. Where both read a file, they give the same records (tests/test_obj_scan.py)."""
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ _TABLE = bytes(_TABLE)
 
 @dataclass
 class ObjRecords:
-    """What obj_mesh.obj_parts builds its meshes from."""
+    """What obj/mesh.obj_parts builds its meshes from."""
 
     pos: np.ndarray                  # (V, 3) float64
     uvs: np.ndarray                  # (T, 2)

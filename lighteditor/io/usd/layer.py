@@ -3,7 +3,7 @@
 - alone (``-o lights.usda``): a Y-up layer with every light defined under ``/Lights``;
 - over a stage (``--into SCENE -o OUT``): a layer that sublayers SCENE (by a path relative
   to OUT) and holds only the lighting: ``over``s on the stage's own light prims we edited
-  (matched by name: io/usd_lights.read_lights names each by its prim's name, or its path
+  (matched by name: io/usd/lights.read_lights names each by its prim's name, or its path
   where two share one), new prims under ``/Lights`` (or ``root``) for added lights,
   ``active = false`` for the stage's lights we no longer have. Lights we do not draw
   (area lights, textured domes) and everything else are left as they are; SCENE's bytes
@@ -11,7 +11,7 @@
   layer instead (the same edits, no sublayer).
 
 Each light's transform is one ``xformOp:transform`` in its parent's space (the stage's axes:
-a Z-up stage gets Z-up lights); values as io/usd_lights.py converts them, our exact light in
+a Z-up stage gets Z-up lights); values as io/usd/lights.py converts them, our exact light in
 ``customData["lighteditor"]``. Written atomically (io/writes.py)."""
 
 from __future__ import annotations
@@ -22,11 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene.lights import AmbientLight, DirectionalLight, Light, Preset, SpotLight
-from .ies_interop import profile_axis, profile_file
-from .usd_files import UsdError, matrix, open_stage, pxr, stage_axes
-from .usd_lights import light_json, read_lights, to_usd_values
-from .writes import WriteError, atomic_write
+from ...scene.lights import AmbientLight, DirectionalLight, Light, Preset, SpotLight
+from ..ies.interop import profile_axis, profile_file
+from ..writes import WriteError, atomic_write
+from .lights import light_json, read_lights, to_usd_values
+from .stage import UsdError, matrix, open_stage, pxr, stage_axes
 
 __all__ = ["write_usd_lights"]
 

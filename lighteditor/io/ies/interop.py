@@ -12,10 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene.lighting import profile_frame
-from ..scene.lights import Light, PointLight
-from .ies import IesError
-from .ies_lights import ies_path, load_profile
+from ...scene.lighting import profile_frame
+from ...scene.lights import Light, PointLight
+from .lights import ies_path, load_profile
+from .lm63 import IesError
 
 __all__ = ["gltf_cone", "profile_axis", "profile_file", "profile_note", "read_profiles", "rotation_of"]
 

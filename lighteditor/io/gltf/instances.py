@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mesh_common import FormatError
+from ..mesh_common import FormatError
 
 __all__ = ["mesh_instances", "node_worlds", "place", "trs_matrices"]
 
@@ -36,7 +36,7 @@ def trs_matrices(t: np.ndarray, q: np.ndarray, s: np.ndarray) -> np.ndarray:
 
 
 def _locals(nodes: list) -> np.ndarray:
-    """(K, 4, 4) local matrices of ``nodes`` (dicts, checked by gltf_check: TRS lists of
+    """(K, 4, 4) local matrices of ``nodes`` (dicts, checked by gltf/check: TRS lists of
     numbers), each field gathered for all nodes and converted once."""
     k = len(nodes)
     fields = {}

@@ -14,7 +14,7 @@
   ``Ke`` and ``map_Ke`` (emission), ``norm`` or ``map_Bump``/``bump`` (a tangent-space normal
   map, ``-bm`` its scale: io/surface.py); faces are drawn from both sides.
 
-The records come from io/obj_scan.py (the whole file at numpy speed) where it takes the
+The records come from io/obj/scan.py (the whole file at numpy speed) where it takes the
 file, else from ``_scan_lines`` here, line by line, whose messages name the line."""
 
 from __future__ import annotations
@@ -24,9 +24,9 @@ import math
 
 import numpy as np
 
-from .mesh_common import FormatError, bad_normals_note, face_normals, split_bad_normals, unique_rows
-from .obj_scan import ObjRecords, scan
-from .surface import Slot, Surface, tangents_from_uv
+from ..mesh_common import FormatError, bad_normals_note, face_normals, split_bad_normals, unique_rows
+from ..surface import Slot, Surface, tangents_from_uv
+from .scan import ObjRecords, scan
 
 __all__ = ["obj_parts"]
 

@@ -1,11 +1,11 @@
 """A USD stage opened whole (``lighteditor scene.usda``, File > Open, ``open_usd``,
-``import-usd --scene``): a preset whose model is the stage (its meshes: io/usd_mesh.py),
-whose lights are its UsdLux lights (io/usd_lights.py) and whose camera is its first
+``import-usd --scene``): a preset whose model is the stage (its meshes: io/usd/mesh.py),
+whose lights are its UsdLux lights (io/usd/lights.py) and whose camera is its first
 ``UsdGeom.Camera`` (traversal order) or the one named (a prim path or a prim name): its
 world position and -Z forward, +Y up, the vertical field of view from ``focalLength`` and
 ``verticalAperture``, ``clippingRange``. As a glTF scene: framed where it has no camera, a
 sun and a fill where it has no light. Its lights read as Blender reads them and converted
-at 683 lm/W (io/usd_lights.py), the exposure is -log2(683) EV: the stage's picture is
+at 683 lm/W (io/usd/lights.py), the exposure is -log2(683) EV: the stage's picture is
 Blender's (its Standard view)."""
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene.lights import Material, Preset
-from .gltf_scene import finish_scene, view_camera
-from .models import ModelError, load_mesh
-from .usd_files import UsdError, is_usd, matrix, open_stage, pxr, stage_axes
-from .usd_lights import LUMENS_PER_WATT, read_lights
+from ...scene.lights import Material, Preset
+from ..gltf.scene import finish_scene, view_camera
+from ..models import ModelError, load_mesh
+from .lights import LUMENS_PER_WATT, read_lights
+from .stage import UsdError, is_usd, matrix, open_stage, pxr, stage_axes
 
 __all__ = ["open_usd_scene", "stage_camera"]
 

@@ -1,6 +1,6 @@
 """A glTF scene opened whole (``lighteditor scene.glb``, File > Open, ``open_gltf``): a
 preset whose model is the file, whose lights are its KHR_lights_punctual lights (as
-``import-gltf`` converts them, io/gltf_lights.py) and whose camera is the file's camera:
+``import-gltf`` converts them, io/gltf/lights.py) and whose camera is the file's camera:
 the first camera node of the scene (depth first, in file order) or the one named, its
 world position, its forward (-Z) and up (+Y) from the node's world transform, ``yfov``
 in degrees, ``znear`` and ``zfar``. Without a camera the model is framed as File > Open
@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scene import camera as cam
-from ..scene.exposure import MID_GREY, exposure_for
-from ..scene.lights import Camera, Material, Preset
-from .gltf_lights import GltfError, import_lights, read_gltf
-from .gltf_mesh import scene_nodes
-from .mesh_common import FormatError
-from .models import ModelError, load_mesh
+from ...scene import camera as cam
+from ...scene.exposure import MID_GREY, exposure_for
+from ...scene.lights import Camera, Material, Preset
+from ..mesh_common import FormatError
+from ..models import ModelError, load_mesh
+from .lights import GltfError, import_lights, read_gltf
+from .mesh import scene_nodes
 
 __all__ = ["file_camera", "finish_scene", "open_scene", "view_camera"]
 
@@ -109,7 +109,7 @@ def view_camera(eye, fwd, up, yfov: float, near: float, far: float | None, lo, h
 def default_lights() -> list:
     """What a scene without lights is shown by: a sun from above and behind the camera's
     left, and a dim fill (named so the user sees they are ours)."""
-    from ..scene.lights import AmbientLight, DirectionalLight
+    from ...scene.lights import AmbientLight, DirectionalLight
 
     return [AmbientLight(color=(0.08, 0.08, 0.09), name="fill (added)"),
             DirectionalLight(color=(0.9, 0.88, 0.82), direction=(-0.4, -1.0, -0.55), name="sun (added)",

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..scene.lights import Preset
-from ..scene.presets import PresetError
-from .ies import IesError, IesProfile, read_ies
+from ...scene.lights import Preset
+from ...scene.presets import PresetError
+from .lm63 import IesError, IesProfile, read_ies
 
 __all__ = ["attach_profiles", "ies_path", "load_profile"]
 

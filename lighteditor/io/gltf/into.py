@@ -8,7 +8,7 @@ lights replaced by the preset's, everything else kept as it was.
   mesh, a camera, a skin or children, or that an animation or a skin refers to, stays and
   only loses its light), and every node index in the file (scene roots, children, skin
   joints and skeletons, animation targets) follows; the new lights are nodes of their own
-  appended under the scene's root, as ``export-gltf`` writes them (io/gltf_lights.py).
+  appended under the scene's root, as ``export-gltf`` writes them (io/gltf/lights.py).
 - A .glb keeps its binary chunk byte for byte; a .gltf keeps its ``uri``s as written,
   so a copy into another folder is refused while it refers to files by relative path.
 - Refused (nothing written): writing over the input unless ``in_place``; another
@@ -21,11 +21,11 @@ import os
 import struct
 from pathlib import Path
 
-from ..scene.lights import AmbientLight, Light
-from ..scene.presets import _light_dict
-from .gltf_check import CHUNK_JSON, GLB_MAGIC
-from .gltf_lights import EXT, GltfError, export_fits, export_report, read_gltf, to_gltf
-from .writes import WriteError, atomic_write
+from ...scene.lights import AmbientLight, Light
+from ...scene.presets import _light_dict
+from ..writes import WriteError, atomic_write
+from .check import CHUNK_JSON, GLB_MAGIC
+from .lights import EXT, GltfError, export_fits, export_report, read_gltf, to_gltf
 
 __all__ = ["replace_lights", "write_lights_into"]
 

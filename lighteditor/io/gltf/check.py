@@ -1,6 +1,6 @@
 """Structural checks of a glTF 2.0 document before any library walks it.
 
-Both the model reader (gltf_mesh.py) and the light importer (pygltflib) read glTF; neither
+Both the model reader (gltf/mesh.py) and the light importer (pygltflib) read glTF; neither
 says clearly what is wrong with an empty or truncated GLB, and a node graph whose
 children form a cycle can send a walker round forever. :func:`read_document` parses the
 JSON (of a ``.gltf``, or the first chunk of a ``.glb``) and :func:`check_document`
@@ -14,7 +14,7 @@ import json
 import struct
 from typing import Any
 
-from ..scene.presets import json_text_depth  # one nesting check for every JSON we read
+from ...scene.presets import json_text_depth  # one nesting check for every JSON we read
 
 GLB_MAGIC = b"glTF"
 CHUNK_JSON = 0x4E4F534A
