@@ -17,6 +17,7 @@ import pytest
 
 from lighteditor.io.gltf.lights import export_fits, export_lights, import_lights
 from lighteditor.io.photometry import IMPORT_KC, from_gltf_intensity
+from lighteditor.scene.lighting import blend_of_cone
 from lighteditor.scene.lights import Attenuation, DirectionalLight, PointLight, SpotLight
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -47,7 +48,19 @@ LIGHTS = [
               inner_cone_deg=25.0, outer_cone_deg=40.0),
     SpotLight(name="ogre", intensity=2.0, position=(1.0, 7.0, 3.0), direction=(0.0, -1.0, 0.2),
               attenuation=Attenuation(1.0, 0.14, 0.07), inner_cone_deg=10.0, outer_cone_deg=60.0),
+    SpotLight(name="blended", intensity=3.0, position=(0.0, 4.0, 2.0), direction=(0.1, -1.0, 0.0),
+              attenuation=Attenuation(IMPORT_KC, 0.0, 1.0), inner_cone_deg=50.0, outer_cone_deg=70.0,
+              cone_falloff="smooth"),
 ]
+
+
+def blender_blend(light) -> float:
+    """The spot blend Blender should hold for our spot: a smooth edge's own (cosines), a linear
+    one's 1 - inner / outer (Blender's glTF importer)."""
+    if light.cone_falloff == "smooth":
+        co, ci = (math.cos(math.radians(a) / 2) for a in (light.outer_cone_deg, light.inner_cone_deg))
+        return (ci - co) / (1 - co)
+    return 1 - light.inner_cone_deg / light.outer_cone_deg
 
 
 def _z_up(v) -> np.ndarray:
@@ -92,7 +105,7 @@ def test_lights_stand_and_point_in_blender_as_here(blender):
             assert np.allclose(b["direction"], _z_up(_unit(light.direction)), atol=1e-5), light.name
         if light.type == "spot":
             assert b["spot_size"] == pytest.approx(math.radians(light.outer_cone_deg), rel=1e-6)
-            assert b["spot_blend"] == pytest.approx(1 - light.inner_cone_deg / light.outer_cone_deg, rel=1e-5)
+            assert b["spot_blend"] == pytest.approx(blender_blend(light), rel=1e-5)
 
 
 def test_round_trip_through_blender(blender):
@@ -116,8 +129,12 @@ def test_round_trip_through_blender(blender):
         if light.type != "point":
             assert np.allclose(got.direction, _unit(light.direction), atol=1e-5)
         if light.type == "spot":
-            assert got.inner_cone_deg == pytest.approx(light.inner_cone_deg, rel=1e-5)
+            # Blender's file: its smooth edge with the blend it held (a smooth spot of ours exactly)
+            assert got.cone_falloff == "smooth"
             assert got.outer_cone_deg == pytest.approx(light.outer_cone_deg, rel=1e-5)
+            assert blend_of_cone(got.inner_cone_deg, got.outer_cone_deg) == pytest.approx(blender_blend(light), rel=1e-5)
+            if light.cone_falloff == "smooth":
+                assert got.inner_cone_deg == pytest.approx(light.inner_cone_deg, rel=1e-5)
             assert got.range is None           # Blender has no range: it does not come back
     assert sum("skipped" in m for m in messages) == 0
 

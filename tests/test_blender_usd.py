@@ -79,7 +79,10 @@ def test_a_blender_stage_opens_where_blender_put_everything(stage):
             assert light.intensity == pytest.approx(683.0 * b["energy"] / math.pi, rel=1e-6)
         if b["type"] == "SPOT":
             assert light.outer_cone_deg == pytest.approx(math.degrees(b["spot_size"]), rel=1e-6)
-            assert light.inner_cone_deg == pytest.approx(light.outer_cone_deg * (1 - b["spot_blend"]), rel=1e-6)
+            # Blender's blend as Cycles draws it: smoothstep up to cos = co + (1 - co) blend
+            co = math.cos(b["spot_size"] / 2)
+            full = 2 * math.degrees(math.acos(co + (1 - co) * b["spot_blend"]))
+            assert light.cone_falloff == "smooth" and light.inner_cone_deg == pytest.approx(full, rel=1e-6)
     assert any("Z up (turned to Y up)" in m for m in msgs)
     assert preset.exposure_ev == pytest.approx(-math.log2(683.0))      # Blender's picture of it
 
@@ -121,8 +124,10 @@ def _usd_terms(light) -> dict:
     if isinstance(light, (DirectionalLight, SpotLight)):
         d = np.asarray(light.direction, dtype=np.float64)
         out["direction"] = list(d / np.linalg.norm(d))
-    if isinstance(light, SpotLight):
-        out["cone"] = [light.inner_cone_deg, light.outer_cone_deg]
+    if isinstance(light, SpotLight):         # shaping:cone:angle and softness (Blender's blend)
+        co, ci = (math.cos(math.radians(a) / 2) for a in (light.outer_cone_deg, light.inner_cone_deg))
+        soft = (ci - co) / (1 - co) if light.cone_falloff == "smooth" else 1 - light.inner_cone_deg / light.outer_cone_deg
+        out["cone"] = [light.outer_cone_deg / 2, soft]
     return out
 
 

@@ -88,6 +88,36 @@ def test_add_spot_and_drag_outer_below_inner(ed):
     assert spot.outer_cone_deg > 90
 
 
+def test_a_spot_takes_blenders_smooth_edge_and_blend_one_step_each(ed):
+    """The cone edge combo (linear, smooth), then Blender's blend slider: each one undo step;
+    the blend moves the inner cone where Cycles' smoothstep reaches full; the image changes."""
+    from lighteditor.scene.lighting import blend_of_cone
+
+    click(ed, "add.spot")
+    n = len(ed.state.preset.lights) - 1
+    frames(ed, 2)
+    k = f"light{n}"
+    before = ed.state.preset.copy()
+    shot = screen(ed)
+    click(ed, f"{k}.cone_falloff")                        # opens the combo
+    click(ed, f"{k}.cone_falloff.item1")                  # smooth (Blender)
+    spot = ed.state.preset.lights[n]
+    assert spot.cone_falloff == "smooth" and spot.inner_cone_deg == before.lights[n].inner_cone_deg
+    frames(ed, 4)
+    view = slice(shot.shape[1] // 2, None)                # the viewport's right half: no panel there
+    assert np.abs(screen(ed)[:, view].astype(int) - shot[:, view].astype(int)).max() >= 3
+    smooth = ed.state.preset.copy()
+    blend = blend_of_cone(spot.inner_cone_deg, spot.outer_cone_deg)
+    drag(ed, f"{k}.blend", 80, steps=10)
+    spot = ed.state.preset.lights[n]
+    assert blend_of_cone(spot.inner_cone_deg, spot.outer_cone_deg) > blend + 0.05
+    assert spot.outer_cone_deg == before.lights[n].outer_cone_deg
+    key(ed, "Z", ctrl=True)
+    assert ed.state.preset == smooth                       # the drag: one step
+    key(ed, "Z", ctrl=True)
+    assert ed.state.preset == before                       # the edge: one step
+
+
 def test_slider_drag_is_one_undo_step(ed):
     click(ed, "add.spot")
     n = len(ed.state.preset.lights) - 1

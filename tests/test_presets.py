@@ -30,7 +30,7 @@ _DELETE = object()
 BAD = [
     ("format", "other", "format: must be 'lighteditor-preset'"),
     ("format", _DELETE, "format: missing"),
-    ("version", 5, "version: unsupported version 5 (this build reads 1, 2, 3 and 4)"),
+    ("version", 6, "version: unsupported version 6 (this build reads 1, 2, 3, 4 and 5)"),
     ("version", _DELETE, "version: missing"),
     ("version", True, "version: unsupported"),
     ("colour", 1, "colour: unknown key"),
@@ -202,3 +202,30 @@ def test_temperature_is_kept_and_checked(example_doc, tmp_path):
     example_doc["lights"][2]["temperature_k"] = 500
     with pytest.raises(PresetError, match=r"lights\[2\].temperature_k: must be >= 1000"):
         loads(json.dumps(example_doc))
+
+
+def test_a_smooth_cone_is_format_5_and_read_back(example_doc, tmp_path):
+    """A spot's cone_falloff (format v5): "smooth" saved as version 5 and read back, "linear"
+    left out (the file stays at its lower version); refused before v5, on other lights, and
+    for any other value, each naming the field."""
+    spot = next(i for i, x in enumerate(example_doc["lights"]) if x["type"] == "spot")
+    p = loads(json.dumps(example_doc))
+    low = json.loads(dumps(p))["version"]
+    assert low < 5 and "cone_falloff" not in json.dumps(json.loads(dumps(p))["lights"])
+    p.lights[spot].cone_falloff = "smooth"
+    doc = json.loads(dumps(p))
+    assert doc["version"] == 5 and doc["lights"][spot]["cone_falloff"] == "smooth"
+    save(p, tmp_path / "smooth.json")
+    assert load(tmp_path / "smooth.json").lights[spot].cone_falloff == "smooth"
+    doc["version"] = 4
+    with pytest.raises(PresetError, match=rf'lights\[{spot}\]\.cone_falloff: needs "version": 5'):
+        loads(json.dumps(doc), "old.json")
+    doc["version"] = 5
+    doc["lights"][spot]["cone_falloff"] = "cosine"
+    with pytest.raises(PresetError, match=rf"x.json: lights\[{spot}\]\.cone_falloff: must be one of 'linear', 'smooth'"):
+        loads(json.dumps(doc), "x.json")
+    other = next(i for i, x in enumerate(doc["lights"]) if x["type"] == "point")
+    doc["lights"][spot]["cone_falloff"] = "linear"
+    doc["lights"][other]["cone_falloff"] = "smooth"
+    with pytest.raises(PresetError, match=rf"lights\[{other}\]\.cone_falloff: unknown key"):
+        loads(json.dumps(doc))

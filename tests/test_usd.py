@@ -168,7 +168,10 @@ def test_camera_and_lights_by_the_documented_mapping(tmp_path):
     spot = by["spot"]
     assert isinstance(spot, SpotLight)
     assert spot.intensity == pytest.approx(K * 10.0 * 4 * math.pi * 0.2 ** 2 / (4 * math.pi), rel=1e-6)
-    assert spot.outer_cone_deg == pytest.approx(60.0) and spot.inner_cone_deg == pytest.approx(30.0)
+    # softness 0.5 as Blender's blend: Cycles' smoothstep reaches 1 at cos = cos 30 + (1 - cos 30) 0.5
+    full = 2 * math.degrees(math.acos(math.cos(math.radians(30)) + (1 - math.cos(math.radians(30))) * 0.5))
+    assert spot.outer_cone_deg == pytest.approx(60.0) and spot.inner_cone_deg == pytest.approx(full)
+    assert spot.cone_falloff == "smooth" and 42.0 < full < 42.3
     assert spot.direction == pytest.approx((0, -1, 0), abs=1e-9)
     sun = by["sun"]
     assert not sun.enabled and sun.intensity == pytest.approx(4 * K * 2.0 / math.pi)

@@ -26,8 +26,9 @@ from ..scene.lights import (
     SpotLight,
 )
 from . import footprint_view
+from .cone_panel import cone_section
 from .ies_panel import profile_plot, profile_section
-from .state import EditorState, from_yaw_pitch, light_label, order_cones, yaw_pitch
+from .state import EditorState, from_yaw_pitch, light_label, yaw_pitch
 from .ui_scale import px
 
 RECTS: dict[str, tuple[float, float, float, float]] = {}
@@ -216,7 +217,7 @@ def _light_properties(state: EditorState, i: int) -> None:
     if isinstance(light, (PointLight, SpotLight)):
         _attenuation(state, i, light, k)
     if isinstance(light, SpotLight):
-        _cones(state, i, light, k)
+        cone_section(state, i, light, k, _track)                # editor/cone_panel.py
     profile_section(state, i, light, k, _track)                 # editor/ies_panel.py
     if isinstance(light, (PointLight, SpotLight)):
         _falloff_plots(state, light)
@@ -380,20 +381,6 @@ def _falloff_plots(state: EditorState, light) -> None:
             implot.plot_line("glTF (squared)", ang, theirs, implot.Spec(line_weight=2.0))
             implot.plot_inf_lines("inner, outer", np.array([light.inner_cone_deg / 2, light.outer_cone_deg / 2]))
             implot.end_plot()
-
-
-def _cones(state, i, light, k):
-    changed, inner = imgui.slider_float("inner cone", light.inner_cone_deg, 0.0, 180.0, "%.2f deg")
-    _track(state, f"{k}.inner")
-    if changed:
-        lt = state.edit("spot cone", f"{k}.inner").lights[i]
-        lt.inner_cone_deg, lt.outer_cone_deg = order_cones(inner, lt.outer_cone_deg, "inner")
-    changed, outer = imgui.slider_float("outer cone", light.outer_cone_deg, 0.01, 180.0, "%.2f deg")
-    _track(state, f"{k}.outer")
-    if changed:
-        lt = state.edit("spot cone", f"{k}.outer").lights[i]
-        lt.inner_cone_deg, lt.outer_cone_deg = order_cones(lt.inner_cone_deg, outer, "outer")
-    imgui.text_disabled("full opening angles; inner <= outer")
 
 
 def _material(state: EditorState) -> None:

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..scene.lighting import cone_cosines, profiled, unit
+from ..scene.lighting import cone_cosines, profiled, spot_ramp, unit
 from ..scene.lights import Material
 from .packing import light_key, light_range, live_lights
 from .profile_bounds import profile_bounds
@@ -103,8 +103,16 @@ def _facing(dmin, dmax, h_min, h_max, flat):
     return up, low
 
 
+def _cones(group) -> np.ndarray:
+    """(n, 4): each spot's (cos_inner, cos_outer, hard, smooth)."""
+    return np.array([(*cone_cosines(x.inner_cone_deg, x.outer_cone_deg), x.cone_falloff == "smooth")
+                     for x in group], dtype=float)
+
+
 def _spot_bounds(pos, dirs, cones, pieces: Pieces):
-    """Upper and lower bounds of the spot factor over each piece's bounding sphere."""
+    """Upper and lower bounds of the spot factor over each piece's bounding sphere: of the
+    linear ramp over the piece's range of cos(theta), then through the smoothstep for a smooth
+    cone (increasing on [0, 1], so the ramp's bounds are its bounds)."""
     c = pieces.centre[None]
     r = pieces.radius[None]
     v = c - pos[:, None, :]
@@ -132,6 +140,9 @@ def _spot_bounds(pos, dirs, cones, pieces: Pieces):
     with np.errstate(divide="ignore", invalid="ignore"):
         soft_up = np.clip((cmax + 1e-6 - co) / (ci - co), 0.0, 1.0)
         soft_low = np.clip((cmin - 1e-6 - co) / (ci - co), 0.0, 1.0)
+    smooth = cones[:, 3:4] > 0.5
+    soft_up = np.where(smooth, spot_ramp(soft_up, True), soft_up)
+    soft_low = np.where(smooth, spot_ramp(soft_low, True), soft_low)
     up = np.where(hard, (cmax >= co - 1e-6).astype(float), soft_up)
     low = np.where(hard, (cmin > co + 1e-6).astype(float), soft_low)
     return up, low
@@ -243,8 +254,7 @@ def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, sha
     s_up = s_low = 1.0
     if kind == "spot":
         dirs = np.array([unit(x.direction) for x in group])
-        cones = np.array([cone_cosines(x.inner_cone_deg, x.outer_cone_deg) for x in group], dtype=float)
-        s_up, s_low = _spot_bounds(pos, dirs, cones, pieces)
+        s_up, s_low = _spot_bounds(pos, dirs, _cones(group), pieces)
         if any(profiled(x) for x in group):                  # an IES profile's own bounds (gpu/profile_bounds.py)
             p_up, p_low = profile_bounds(group, pieces)
             s_up, s_low = s_up * p_up, s_low * p_low
@@ -401,7 +411,7 @@ class OneLightBounds:
         cmax = np.cos(np.where(inside, 0.0, np.maximum(theta - half, 0.0)))
         if hard:
             return (cmax >= co - 1e-6).astype(float)
-        return np.clip((cmax + 1e-6 - co) / (ci - co), 0.0, 1.0)
+        return spot_ramp((cmax + 1e-6 - co) / (ci - co), light.cone_falloff == "smooth")
 
 
 def keep_one(up: np.ndarray, kept_low: np.ndarray, encoding: str, budget: float,
@@ -456,8 +466,7 @@ def cull_windowed(lights, pieces: Pieces) -> LightLists:
         keep = (dmin <= window_ranges(group)[:, None]) & (f_up > 0)
         if kind == "spot":
             dirs = np.array([unit(x.direction) for x in group])
-            cones = np.array([cone_cosines(x.inner_cone_deg, x.outer_cone_deg) for x in group], dtype=float)
-            keep &= _spot_bounds(pos, dirs, cones, pieces)[0] > 0
+            keep &= _spot_bounds(pos, dirs, _cones(group), pieces)[0] > 0
         keeps.append(keep.T)
     return LightLists(keeps[0], keeps[1])
 

@@ -20,7 +20,8 @@ NO_RANGE = 1e30        # att.w of a light without a range: (d / 1e30)^4 is 0 in 
 
 DIR_DTYPE = np.dtype([("color", "<f4", 4), ("L", "<f4", 4)])
 POINT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4)])
-# cone = (cos_outer, cos_inner, 1/(cos_inner - cos_outer) or 0 for a hard edge, unused);
+# cone = (cos_outer, cos_inner, 1/(cos_inner - cos_outer) or 0 for a hard edge, 1 for a smooth
+# (Blender's smoothstep) edge or 0 for the seed's linear one);
 # direction.w: the light's texel in the IES table + 1 (gpu/profiles.py), 0 for none
 SPOT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4),
                        ("direction", "<f4", 4), ("cone", "<f4", 4)])
@@ -138,7 +139,7 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
             co = -2.0 if hard and co <= -1.0 + 1e-12 else co    # a full turn: every direction, float32 too
             if x.profile is not None:
                 rec["direction"][3] = profiles.slot(x.profile, profile_frame(x.direction, x.ies_rotation_deg)[0])
-            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 0.0))
+            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if x.cone_falloff == "smooth" else 0.0))
         s["cone"] = cones
     casting = ()
     all_cached = True

@@ -56,6 +56,10 @@ class SeedRenderer:
         if shaped is not None:
             raise RenderError(f"light {shaped.name or preset.lights.index(shaped)}: an IES profile; the seed design "
                               "draws none (use the exact or culled strategy)")
+        smooth = next((x for x in lights if getattr(x, "cone_falloff", "linear") != "linear"), None)
+        if smooth is not None:
+            raise RenderError(f"light {smooth.name or preset.lights.index(smooth)}: a smooth (Blender) cone edge; the "
+                              "seed design draws its linear one only (use the exact or culled strategy)")
         for i, light in enumerate(lights):
             name = f"u_lights[{i}]"
             kind = {AmbientLight: 0, DirectionalLight: 1, PointLight: 2, SpotLight: 3}[type(light)]

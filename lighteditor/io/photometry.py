@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..scene.attenuation import one_step_linear, reach
+from ..scene.lighting import blend_of_cone, spot_ramp
 
 IMPORT_KC = 1e-4          # Kc of an imported inverse-square light (world units squared)
 GLTF_PER_OURS = math.pi   # glTF intensity (cd, lux) per unit of ours
@@ -69,13 +70,14 @@ def khr_falloff(d, range_: float | None = None, d2_min: float = IMPORT_KC):
     return a
 
 
-def our_spot(cos_theta, inner_deg: float, outer_deg: float):
-    """Our cone: linear in cos between cos(outer/2) and cos(inner/2) (full angles in degrees)."""
+def our_spot(cos_theta, inner_deg: float, outer_deg: float, falloff: str = "linear"):
+    """Our cone: linear in cos between cos(outer/2) and cos(inner/2) (full angles in degrees),
+    or through Blender's smoothstep for a ``smooth`` falloff."""
     ci, co = math.cos(math.radians(inner_deg) / 2), math.cos(math.radians(outer_deg) / 2)
     c = np.asarray(cos_theta, dtype=np.float64)
     if ci - co < 1e-6:
         return (c >= co).astype(np.float64)
-    return np.clip((c - co) / (ci - co), 0.0, 1.0)
+    return spot_ramp((c - co) / (ci - co), falloff == "smooth")
 
 
 def khr_spot(cos_theta, inner_rad: float, outer_rad: float):
@@ -272,4 +274,7 @@ def spot_profile(light, n: int = 256):
     c = np.cos(np.radians(ang))
     inner_rad = math.radians(light.inner_cone_deg) / 2
     outer_rad = math.radians(light.outer_cone_deg) / 2
-    return ang, our_spot(c, light.inner_cone_deg, light.outer_cone_deg), khr_spot(c, min(inner_rad, outer_rad * (1 - 1e-9)), outer_rad)
+    if light.cone_falloff == "smooth":                # what a glTF viewer gets: Blender's angles (io/gltf/cones.py)
+        inner_rad = outer_rad * (1.0 - blend_of_cone(light.inner_cone_deg, light.outer_cone_deg))
+    return ang, our_spot(c, light.inner_cone_deg, light.outer_cone_deg, light.cone_falloff), khr_spot(
+        c, min(inner_rad, outer_rad * (1 - 1e-9)), outer_rad)

@@ -53,6 +53,7 @@ class LightBlock:
             self.co = np.array([c[1] for c in cc])[:, None]
             self.hard = np.array([c[2] for c in cc])[:, None]
             self.span = np.where(self.hard, 1.0, self.ci - self.co)
+            self.smooth = np.array([x.cone_falloff == "smooth" for x in lights])[:, None]
 
 
 def _blocks(lights, kind) -> list[LightBlock]:
@@ -105,12 +106,21 @@ def _terms(b: LightBlock, P, N, V, ndv, shininess):
             cos[li, pi] = -np.einsum("ij,ij->i", N[pi], b.axis[li])
     if b.spot:
         if b.hard.any():
-            att *= np.where(b.hard, (cos >= b.co).astype(np.float64), np.clip((cos - b.co) / b.span, 0.0, 1.0))
+            att *= np.where(b.hard, (cos >= b.co).astype(np.float64),
+                            _edge(np.clip((cos - b.co) / b.span, 0.0, 1.0), b.smooth))
         else:
             cos -= b.co
             cos /= b.span
-            att *= np.clip(cos, 0.0, 1.0, out=cos)
+            att *= _edge(np.clip(cos, 0.0, 1.0, out=cos), b.smooth)
     return _direct(att, ndl, ldv, ndv, shininess)
+
+
+def _edge(t, smooth):
+    """The cone's edge from its clamped ramp t: t, or Blender's smoothstep t^2 (3 - 2t) where
+    ``smooth`` (per light), as spot_factor."""
+    if not smooth.any():
+        return t
+    return np.where(smooth, t * t * (3.0 - 2.0 * t), t)
 
 
 def _direct(att, ndl, ldv, ndv, shininess):

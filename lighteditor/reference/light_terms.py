@@ -26,11 +26,14 @@ def attenuation(att, d: np.ndarray, range_: float | None = None) -> np.ndarray:
     return a * (w * w)
 
 
-def spot_factor(cos_theta: np.ndarray, inner_deg: float, outer_deg: float) -> np.ndarray:
+def spot_factor(cos_theta: np.ndarray, inner_deg: float, outer_deg: float, falloff: str = "linear") -> np.ndarray:
+    """The cone: 1 inside the inner cone, 0 outside the outer; between, the linear ramp t in
+    cos(theta), or for a ``smooth`` falloff Blender's smoothstep t^2 (3 - 2t)."""
     ci, co, hard = cone_cosines(inner_deg, outer_deg)
     if hard:
         return (cos_theta >= co).astype(np.float64)
-    return np.clip((cos_theta - co) / (ci - co), 0.0, 1.0)
+    t = np.clip((cos_theta - co) / (ci - co), 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t) if falloff == "smooth" else t
 
 
 def direct_light(radiance: np.ndarray, L: np.ndarray, N: np.ndarray, V: np.ndarray,
@@ -91,7 +94,8 @@ def point_light(light: PointLight, P, N, V, material: Material, kd=None, ks=None
 
 def spot_light(light: SpotLight, P, N, V, material: Material, kd=None, ks=None, shininess=None) -> np.ndarray:
     L, d = light_vector(light.position, P, N)
-    spot = spot_factor(_dot(-L, unit(light.direction)), light.inner_cone_deg, light.outer_cone_deg)
+    spot = spot_factor(_dot(-L, unit(light.direction)), light.inner_cone_deg, light.outer_cone_deg,
+                       light.cone_falloff)
     spot = spot * ies_factor(light, -L)
     return direct_light(_radiance(light) * (_att(light, d) * spot)[..., None], L, N, V, material, kd, ks,
                         shininess)

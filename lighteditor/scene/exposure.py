@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from .lighting import cone_cosines, contributes, unit
+from .lighting import cone_cosines, contributes, spot_ramp, unit
 from .lights import AmbientLight, DirectionalLight, Light, Material, SpotLight
 
 MID_GREY = 0.18        # linear radiance: 18 % grey, about 118 of 255 in sRGB
@@ -34,7 +34,8 @@ def contribution_at(light: Light, point, material: Material) -> float:
     if isinstance(light, SpotLight) and d > 0:
         ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
         cos = float(np.dot(v / d, unit(light.direction)))
-        c *= (1.0 if cos >= co else 0.0) if hard else min(max((cos - co) / (ci - co), 0.0), 1.0)
+        c *= (1.0 if cos >= co else 0.0) if hard else float(spot_ramp((cos - co) / (ci - co),
+                                                                         light.cone_falloff == "smooth"))
     return c
 
 

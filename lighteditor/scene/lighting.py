@@ -11,7 +11,8 @@ import numpy as np
 
 from .lights import Light
 
-__all__ = ["HARD_EDGE_EPS", "NEAR_LIGHT_EPS", "cone_cosines", "contributes", "profile_frame", "profiled", "unit"]
+__all__ = ["CONE_FALLOFFS", "HARD_EDGE_EPS", "NEAR_LIGHT_EPS", "blend_of_cone", "cone_cosines", "contributes",
+           "inner_of_blend", "profile_frame", "profiled", "spot_ramp", "unit"]
 
 HARD_EDGE_EPS = 1e-6   # ci - co below this: a hard spot edge (model definition)
 NEAR_LIGHT_EPS = 1e-5  # a light this close to the surface uses L = N, att = 1/Kc
@@ -26,6 +27,31 @@ def cone_cosines(inner_deg: float, outer_deg: float) -> tuple[float, float, bool
     ci = math.cos(math.radians(inner_deg) / 2.0)
     co = math.cos(math.radians(outer_deg) / 2.0)
     return ci, co, (ci - co) < HARD_EDGE_EPS
+
+
+CONE_FALLOFFS = ("linear", "smooth")   # a spot's edge: the seed's ramp, Blender's smoothstep
+
+
+def spot_ramp(t, smooth: bool):
+    """A spot's factor from its linear ramp ``t`` (clamped to [0, 1] here): t itself, or
+    Blender's smoothstep t^2 (3 - 2t) (Cycles ``spot_light_attenuation``). Numbers or arrays."""
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t) if smooth else t
+
+
+def blend_of_cone(inner_deg: float, outer_deg: float) -> float:
+    """Blender's spot blend for a smooth cone: (cos(inner/2) - cos(outer/2)) / (1 - cos(outer/2)),
+    in [0, 1] (0 for a cone of 0 degrees)."""
+    ci, co, _ = cone_cosines(inner_deg, outer_deg)
+    return 0.0 if co >= 1.0 else min(max((ci - co) / (1.0 - co), 0.0), 1.0)
+
+
+def inner_of_blend(outer_deg: float, blend: float) -> float:
+    """The inner cone (full angle, degrees) where Blender's smoothstep reaches 1: cos(inner/2) =
+    cos(outer/2) + (1 - cos(outer/2)) blend (Cycles: t = (cos - cos(size/2)) / ((1 - cos(size/2)) blend))."""
+    co = math.cos(math.radians(outer_deg) / 2.0)
+    ci = min(co + (1.0 - co) * min(max(float(blend), 0.0), 1.0), 1.0)
+    return min(2.0 * math.degrees(math.atan2(math.sqrt(max(1.0 - ci * ci, 0.0)), ci)), float(outer_deg))
 
 
 def unit(v) -> np.ndarray:

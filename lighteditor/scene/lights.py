@@ -102,7 +102,11 @@ class SpotLight:
     """A point light limited to a cone around ``direction``.
 
     ``inner_cone_deg``/``outer_cone_deg`` are FULL opening angles in degrees
-    (the seed's ``cos(spotcone_fov/2)``); 0 <= inner <= outer <= 180.
+    (the seed's ``cos(spotcone_fov/2)``); 0 <= inner <= outer <= 180. ``cone_falloff``: how
+    the factor rises from 0 at the outer cone to 1 at the inner one, over t = (cos theta -
+    cos(outer/2)) / (cos(inner/2) - cos(outer/2)): "linear" (the seed's ramp, t) or "smooth"
+    (Blender's and Cycles' blend, smoothstep t^2 (3 - 2t); Blender's spot size is the outer
+    cone and its blend (cos(inner/2) - cos(outer/2)) / (1 - cos(outer/2)): scene/lighting.py).
     """
 
     color: Vec3 = (1.0, 1.0, 1.0)
@@ -121,6 +125,7 @@ class SpotLight:
     ies: str | None = None            # an IES profile (format v4): the file, as written (relative to the preset)
     ies_rotation_deg: float = 0.0     # the profile turned about the light's direction (scene/lighting.py)
     profile: object = field(default=None, compare=False, repr=False)   # the IesProfile read (io/ies/lights.py)
+    cone_falloff: Literal["linear", "smooth"] = "linear"   # the cone's edge (format v5): see above
     type: Literal["spot"] = field(default="spot", init=False, repr=False)
 
 

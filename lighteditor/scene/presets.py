@@ -1,4 +1,4 @@
-"""The preset format (JSON, versions 1 to 4): strict validation of text or parsed JSON
+"""The preset format (JSON, versions 1 to 5): strict validation of text or parsed JSON
 into a :class:`~lighteditor.scene.lights.Preset`, and back to indented JSON. Files are read
 and written by lighteditor/io/preset_files.py.
 
@@ -16,6 +16,7 @@ from typing import Any
 
 from .colour import KELVIN_MAX, KELVIN_MIN
 from .groups import group_problem
+from .lighting import CONE_FALLOFFS
 from .preset_fields import (
     LARGEST,  # noqa: F401 - part of the format (docs/preset-format.md)
     PresetError,
@@ -47,10 +48,10 @@ from .lights import (
 )
 
 FORMAT = "lighteditor-preset"
-VERSION = 4          # the newest version this build writes; it reads every version in VERSIONS
-VERSIONS = (1, 2, 3, 4)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
+VERSION = 5          # the newest version this build writes; it reads every version in VERSIONS
+VERSIONS = (1, 2, 3, 4, 5)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
                       # "output.exposure_ev" and "scene.ground"; 4 a point or spot light's "ies" profile,
-                      # "ies_rotation_deg" and a profiled point light's "direction";
+                      # "ies_rotation_deg" and a profiled point light's "direction"; 5 a spot's "cone_falloff";
                       # a file is saved as the lowest version that holds it
 
 
@@ -76,6 +77,7 @@ _V2_RANGE = {"range"}               # point and spot lights, from version 2 (glT
 _V2_MATERIAL = {"model_colors"}     # from version 2: a model's own base colours
 _V3_LIGHT_KEYS = {"group"}          # every light, from version 3: its light group (scene/groups.py)
 _V4_IES = {"ies", "ies_rotation_deg"}   # point and spot lights, from version 4 (an IES profile)
+_V5_SPOT = {"cone_falloff"}         # spot lights, from version 5: "linear" or "smooth" (Blender's blend)
 _OUTPUT = {"encoding"}
 _V3_OUTPUT = {"exposure_ev"}        # from version 3
 EXPOSURE_LIMIT = 32.0               # |exposure_ev| at most: 2^32 keeps float32 radiance finite
@@ -109,10 +111,13 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
             raise _Invalid(_join(path, "range"), f'needs "version": 2 (this file says {version})')
     if "group" in v and version < 3:
         raise _Invalid(_join(path, "group"), f'needs "version": 3 (this file says {version})')
+    if "cone_falloff" in v and kind == "spot" and version < 5:
+        raise _Invalid(_join(path, "cone_falloff"), f'needs "version": 5 (this file says {version})')
     profile_keys = _check_ies_keys(v, path, kind, version)
     _object(v, path, _LIGHT_KEYS[kind] | (_V2_LIGHT_KEYS if version >= 2 and kind != "ambient" else set())
             | (_V2_RANGE if version >= 2 and kind in ("point", "spot") else set())
-            | (_V3_LIGHT_KEYS if version >= 3 else set()) | profile_keys)
+            | (_V3_LIGHT_KEYS if version >= 3 else set()) | profile_keys
+            | (_V5_SPOT if version >= 5 and kind == "spot" else set()))
     common = dict(
         color=_vec3(v, "color", path, non_negative=True),
         intensity=_number(v, "intensity", path, default=1.0, minimum=0.0),
@@ -151,8 +156,9 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
     if inner > outer:
         raise _Invalid(_join(path, "inner_cone_deg"),
                        f"must be <= outer_cone_deg ({_fmt(outer)}), got {_fmt(inner)}")
+    falloff = _string(v, "cone_falloff", path, default="linear", choices=CONE_FALLOFFS)
     return SpotLight(position=position, direction=_vec3(v, "direction", path, non_zero=True),
-                     attenuation=att, inner_cone_deg=inner, outer_cone_deg=outer, **common)
+                     attenuation=att, inner_cone_deg=inner, outer_cone_deg=outer, cone_falloff=falloff, **common)
 
 
 def _check_ies_keys(v: dict, path: str, kind: str, version: int) -> set:
@@ -359,6 +365,8 @@ def _light_dict(light: Light) -> dict:
     if isinstance(light, SpotLight):
         d["inner_cone_deg"] = light.inner_cone_deg
         d["outer_cone_deg"] = light.outer_cone_deg
+        if light.cone_falloff != "linear":
+            d["cone_falloff"] = light.cone_falloff
     if getattr(light, "cast_shadows", False):
         d["cast_shadows"] = True
     if getattr(light, "range", None) is not None:
@@ -375,10 +383,12 @@ def _light_dict(light: Light) -> dict:
 
 
 def format_version(preset: Preset) -> int:
-    """The lowest format version that holds ``preset`` (4 with an IES profile; 3 with a light group, an exposure
+    """The lowest format version that holds ``preset`` (5 with a smooth spot cone; 4 with an IES profile; 3 with a light group, an exposure
     or a ground under the model; else 1 unless a light casts shadows or has a range, or the material takes a
     model's own colours), so that files without the newer fields stay readable by older
     builds."""
+    if any(getattr(x, "cone_falloff", "linear") != "linear" for x in preset.lights):
+        return 5
     if any(getattr(x, "ies", None) for x in preset.lights):
         return 4
     if preset.exposure_ev != 0.0 or any(x.group for x in preset.lights) or _has_ground(preset):

@@ -18,7 +18,8 @@ float spot_factor(float cos_theta, vec4 cone) {
     if (cone.z == 0.0) {                     // a hard edge
         return cos_theta >= cone.x ? 1.0 : 0.0;
     }
-    return clamp((cos_theta - cone.x) * cone.z, 0.0, 1.0);
+    float t = clamp((cos_theta - cone.x) * cone.z, 0.0, 1.0);
+    return cone.w > 0.5 ? t * t * (3.0 - 2.0 * t) : t;   // smooth: Blender's blend (Cycles' smoothstep)
 }
 
 // Diffuse + specular of one light of radiance `radiance` arriving along unit L.

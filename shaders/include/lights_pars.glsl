@@ -17,7 +17,7 @@ struct SpotLight {
     vec4 color;
     vec4 att;
     vec4 direction;  // xyz: unit spot direction D
-    vec4 cone;       // x: cos(outer/2), y: cos(inner/2), z: 1/(y-x) (soft), w: 1 if hard edge
+    vec4 cone;       // x: cos(outer/2), y: cos(inner/2), z: 1/(y-x) (soft; 0: a hard edge), w: 1 for a smooth (Blender) edge
 };
 
 uniform vec3 u_ambient;   // sum of ambient lights (linear rgb)

@@ -34,10 +34,11 @@ from ...scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, 
 from ...scene.presets import VERSION, PresetError, _brief, _Invalid, _light_dict, _parse_light, one_line
 from ..ies.interop import gltf_cone, profile_file, profile_note, read_profiles
 from ..models import MAX_BYTES
-from ..photometry import IMPORT_KC, Fit, cone_difference, fit_light, from_gltf_intensity
+from ..photometry import IMPORT_KC, Fit, fit_light, from_gltf_intensity
 from ..reads import read_or_fail
 from ..writes import WriteError, atomic_write
 from .check import GltfStructureError, check_document, read_document
+from .cones import cone_report, from_blender, gltf_spot, spot_from_gltf
 
 EXT = "KHR_lights_punctual"
 
@@ -111,8 +112,7 @@ def export_report(lights: list[Light], fits: list[Fit | None] | None = None) -> 
             continue
         line = f"{label}: {f.describe()}"
         if isinstance(light, SpotLight):
-            line += (f"; cone edge: glTF squares it, ours is linear (up to "
-                     f"{100 * cone_difference(light.inner_cone_deg, light.outer_cone_deg):.0f} % of the light darker mid-edge)")
+            line += "; " + cone_report(light)
         out.append(line)
         note = profile_note(light, label)
         if note:
@@ -152,10 +152,7 @@ def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None, folder: P
         if cone is not None:
             d["spot"] = {"innerConeAngle": cone * (1 - 1e-9), "outerConeAngle": cone}
         if isinstance(light, SpotLight):
-            outer = math.radians(light.outer_cone_deg) / 2
-            inner = math.radians(light.inner_cone_deg) / 2
-            # the extension wants inner < outer; a hard edge (equal) is exact in extras
-            d["spot"] = {"innerConeAngle": min(inner, outer * (1 - 1e-9)), "outerConeAngle": outer}
+            d["spot"] = gltf_spot(light)            # io/gltf/cones.py: Blender's convention for a smooth edge
         defs.append(d)
         nodes.append(node)
     g.nodes = nodes
@@ -298,7 +295,7 @@ def _import(g, p: Path) -> tuple[list[Light], list[str]]:
         used.add(k)
         path = f"extensions.{EXT}.lights[{k}]"
         try:
-            light = _light_from(defs[k], path, world, node.name, msgs)
+            light = _light_from(defs[k], path, world, node.name, msgs, from_blender(g))
         except _Invalid as e:
             name = defs[k].get("name") if isinstance(defs[k], dict) else None
             msgs.append(f"{e}: {f'light {name!r} ' if isinstance(name, str) and name else ''}skipped")
@@ -322,10 +319,10 @@ def _label(d, path: str) -> str:
     return f"{path} ({name!r})" if isinstance(name, str) and name else path
 
 
-def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light:
+def _light_from(d, path: str, world: np.ndarray, node_name, msgs: list[str], blender: bool = False) -> Light:
     """The light, checked as a preset's light would be (finite, within 1e15, cones);
     raises _Invalid naming the field for a light that cannot be taken."""
-    light = _light_from_gltf(d, path, world, node_name, msgs)
+    light = _light_from_gltf(d, path, world, node_name, msgs, blender)
     _parse_light(_light_dict(light), path, VERSION)   # raises _Invalid naming the field
     return light
 
@@ -363,13 +360,13 @@ def _ours_agrees(ours: Light, d: dict, world: np.ndarray) -> str | None:
         spot = d.get("spot") if isinstance(d.get("spot"), dict) else {}
         if not math.isclose(spot.get("outerConeAngle", -1.0), math.radians(ours.outer_cone_deg) / 2, rel_tol=1e-6):
             return "spot.outerConeAngle"
-        if not math.isclose(spot.get("innerConeAngle", -1.0), math.radians(ours.inner_cone_deg) / 2,
+        if not math.isclose(spot.get("innerConeAngle", -1.0), gltf_spot(ours)["innerConeAngle"],
                             rel_tol=1e-6, abs_tol=1e-9):
             return "spot.innerConeAngle"
     return None
 
 
-def _light_from_gltf(d, path: str, world: np.ndarray, node_name, msgs: list[str]) -> Light:
+def _light_from_gltf(d, path: str, world: np.ndarray, node_name, msgs: list[str], blender: bool = False) -> Light:
     if not isinstance(d, dict):
         raise _Invalid(path, "not an object")
     ours = (d.get("extras") or {}).get("lighteditor") if isinstance(d.get("extras"), dict) else None
@@ -439,12 +436,10 @@ def _light_from_gltf(d, path: str, world: np.ndarray, node_name, msgs: list[str]
         raise _Invalid(f"{path}.spot", f"needs 0 <= innerConeAngle < outerConeAngle <= pi/2, got {inner:g}, {outer:g}")
     if inner == outer:
         msgs.append(f"{label}: innerConeAngle = outerConeAngle (the validator wants inner < outer): a hard edge")
-    inner_deg, outer_deg = min(180.0, math.degrees(2 * inner)), min(180.0, math.degrees(2 * outer))
-    msgs.append(f"{mapped}; cone {inner_deg:.4g} to {outer_deg:.4g} degrees (full angles); its edge is linear here, "
-                f"squared in glTF: up to {100 * cone_difference(inner_deg, outer_deg):.0f} % of the light "
-                f"brighter mid-edge here")
+    inner_deg, outer_deg, falloff, what = spot_from_gltf(inner, outer, blender)
+    msgs.append(f"{mapped}; {what}")
     return SpotLight(position=position, direction=direction, attenuation=att, range=rng,
-                     inner_cone_deg=inner_deg, outer_cone_deg=outer_deg, **common)
+                     inner_cone_deg=inner_deg, outer_cone_deg=outer_deg, cone_falloff=falloff, **common)
 
 
 __all__ = ["GltfError", "export_lights", "import_lights", "to_gltf", "nearest_ogre", "gltf_range", "export_fits",

@@ -18,8 +18,10 @@ are exact:
 An unnormalized SphereLight of radius r > 0 emits ``4 pi r^2`` times its normalized self
 (the schema's surface area), an unnormalized DistantLight of angle a ``pi sin^2(a/2)``
 times. Falloff: inverse square, as our glTF import (Kc 1e-4, Kl 0, Kq 1). A SphereLight with
-``ShapingAPI`` and a cone angle under 90 degrees is a spot: outer = 2 x angle, inner =
-outer x (1 - softness) (Blender's spot size and blend). Position and direction (-Z) from the
+``ShapingAPI`` and a cone angle under 90 degrees is a spot: outer = 2 x angle and a smooth edge
+with softness as Blender's blend (Blender writes its spot size and blend there; Cycles draws
+smoothstep((cos - cos(angle)) / ((1 - cos(angle)) softness)): scene/lighting.py); ours are
+written the same way, a linear edge with softness = 1 - inner / outer. Position and direction (-Z) from the
 world transform, turned to Y up. Invisible lights are disabled ones. Our fields UsdLux has
 no place for (an Ogre attenuation, range, group, the temperature, cast_shadows) ride in the
 prim's ``customData["lighteditor"]`` (JSON): a light whose UsdLux values still match it is
@@ -33,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...scene.lighting import blend_of_cone, inner_of_blend
 from ...scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from ...scene.presets import VERSION, _light_dict, _parse_light
 from ..ies.interop import profile_axis, read_profiles, rotation_of
@@ -147,9 +150,10 @@ def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
             softness = min(max(float(_input(prim, "shaping:cone:softness", 0.0)), 0.0), 1.0)
             outer = 2.0 * cone
             light = SpotLight(color=_rgb(colour), intensity=SPHERE * L, position=pos, direction=forward,
-                              attenuation=att, inner_cone_deg=outer * (1.0 - softness), outer_cone_deg=outer)
+                              attenuation=att, inner_cone_deg=inner_of_blend(outer, softness), outer_cone_deg=outer,
+                              cone_falloff="smooth")
             said.insert(0, f"spot {L:g} -> intensity {SPHERE * L:.6g} (683 L / 4 pi), cone {outer:g} deg, "
-                           f"softness {softness:g}")
+                           f"softness {softness:g} as Blender's blend (smooth edge)")
         else:
             light = PointLight(color=_rgb(colour), intensity=SPHERE * L, position=pos, attenuation=att)
             said.insert(0, f"point {L:g} -> intensity {SPHERE * L:.6g} (683 L / 4 pi)")
@@ -228,7 +232,9 @@ def to_usd_values(light: Light) -> dict:
             out["ies_axis"] = tuple(float(v) for v in profile_axis(light))
         if isinstance(light, SpotLight):
             outer = light.outer_cone_deg
-            out["cone"] = (0.5 * outer, 1.0 - light.inner_cone_deg / outer if outer > 0 else 0.0)
+            softness = (blend_of_cone(light.inner_cone_deg, outer) if light.cone_falloff == "smooth"
+                        else 1.0 - light.inner_cone_deg / outer if outer > 0 else 0.0)
+            out["cone"] = (0.5 * outer, softness)
     return out
 
 
