@@ -84,6 +84,7 @@ def ed(app, tmp_path):
     app.browser.close()
     app.confirm.action = None
     app.state.settings.screenshot_dir = str(tmp_path)
+    app.state.settings.budget = type(app.state.settings)().budget   # a test's budget drag stays in that test
     for _ in range(3):
         app.wnd.render(0.0, 1 / 60)
     return app
