@@ -45,15 +45,22 @@ def start(display, tmp_path, *args):
     proc = subprocess.Popen([sys.executable, "-m", "lighteditor", *args], env=env, cwd=tmp_path,
                             stdout=log, stderr=subprocess.STDOUT, text=True)
     deadline = time.monotonic() + 60
-    ids: list[str] = []
-    while not ids and time.monotonic() < deadline:
+    wid, seen = None, None
+    while time.monotonic() < deadline:
         assert proc.poll() is None, (tmp_path / "editor.log").read_text()
         out = subprocess.run(["xdotool", "search", "--onlyvisible", "--name", "lighteditor"], env=env,
                              capture_output=True, text=True)
         ids = out.stdout.split()
+        # the same window twice, 0.3 s apart, that answers to its name: on a loaded machine the
+        # first visible window can be replaced (a window re-made at the display's scale)
+        named = ids and subprocess.run(["xdotool", "getwindowname", ids[-1]], env=env, capture_output=True,
+                                       text=True).returncode == 0
+        if named and ids[-1] == seen:
+            wid = int(seen)
+            break
+        seen = ids[-1] if named else None
         time.sleep(0.3)
-    assert ids, "no editor window appeared"
-    wid = int(ids[-1])
+    assert wid is not None, "no editor window appeared"
     time.sleep(2.0)
     return proc, wid, env
 
