@@ -15,7 +15,9 @@ this machine and GL, for
 - ``check`` of every preset and ``audit --json`` of one.
 
 The progress bar (stderr, now tqdm's) is not compared: it is the one thing item 5 changes.
-Where the clone has no git or not that commit (a shallow clone), the test skips.
+Where the clone has no git or not that commit (a shallow clone), the test skips. Outputs a later
+issue changes on purpose leave the comparison then, saying why (as tests/test_move_identical.py
+did for models): the stage's rect light, noted and not drawn today, is the first such (#41).
 """
 
 from __future__ import annotations
