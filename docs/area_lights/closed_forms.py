@@ -141,10 +141,32 @@ def bracket(poly: np.ndarray, w: np.ndarray, s: float) -> tuple[float, float, fl
     return math.exp(lower), math.exp(0.5 * (lower + upper)), math.exp(upper)
 
 
+def moment_zonal(poly: np.ndarray, w: np.ndarray, s: float, nodes: int = 64) -> float:
+    """tau_s for any real s >= 0 by the zonal edge formula: for a lobe g(w.u) with
+    G(t) = integral_(-1)^t g, the divergence theorem with the field G(t) / (1 - t^2) grad t gives
+    tau = sum_i (w.n_i) integral over edge i of G(t) / (1 - t^2) dtheta, plus 2 pi G(1) where the
+    polygon holds w; for g = max(t, 0)^s, G = t^(s+1) / (s + 1). One smooth 1D integral per edge
+    (here Gauss-Legendre with ``nodes`` points): a route for a non-integer shininess whose error
+    bound is still to be proven (the integrand peaks as an edge passes near w)."""
+    if len(poly) < 3:
+        return 0.0
+    u, theta, side, tangent = _edges(poly)
+    x, wt = np.polynomial.legendre.leggauss(nodes)
+    total = 0.0
+    for i in range(len(u)):
+        t = 0.5 * theta[i] * (x + 1)
+        c = np.clip(np.cos(t) * (u[i] @ w) + np.sin(t) * (tangent[i] @ w), 0.0, 1.0)
+        total += float(side[i] @ w) * 0.5 * theta[i] * float(wt @ (c ** (s + 1) / (1 - c * c)))
+    if np.all(side @ w < 0) and u.sum(axis=0) @ w > 0:
+        total += 2 * math.pi
+    return total / (s + 1)
+
+
 def main() -> None:
     rng = np.random.default_rng(41)
     worst_int = 0.0
     gaps = {}
+    zonal: list[float] = []
     cases = 0
     for trial in range(40):
         centre = rng.normal(size=3) * [2, 1, 2] + [0, 1.2, 0]
@@ -171,11 +193,15 @@ def main() -> None:
         for s in (1.5, 7.5, 64.5, 300.5):
             lo, est, hi = bracket(poly, R, s)
             ref = quadrature(corners, P, N, R, s)
+            if s < 10 and ref > 1e-9:
+                zonal.append(abs(moment_zonal(poly, R, s) - ref) / ref)
             if ref > 1e-9:
                 assert lo <= ref * (1 + 1e-6) and ref <= hi * (1 + 1e-6), (s, lo, ref, hi)
                 gaps.setdefault(s, []).append((hi - lo) / ref)
     print(f"integer exponents (1, 2, 7, 64, 300; {cases} cases, horizons included): worst relative "
           f"difference from quadrature {worst_int:.2e}")
+    print(f"zonal edge formula, shininess 1.5 and 7.5 (64 nodes an edge): worst relative difference "
+          f"from quadrature {max(zonal):.2e}")
     for s, g in gaps.items():
         print(f"shininess {s:g}: bracket width relative to the value: median {np.median(g):.2e}, max {max(g):.2e}")
 
