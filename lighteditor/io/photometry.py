@@ -224,7 +224,7 @@ def cone_difference(inner_deg: float, outer_deg: float) -> float:
 
 __all__ = ["IMPORT_KC", "Fit", "fit_light", "fit_falloff", "to_gltf_intensity", "from_gltf_intensity",
            "our_falloff", "khr_falloff", "our_spot", "khr_spot", "cone_difference",
-           "light_reach", "falloff_curves", "spot_profile", "FalloffCurves"]
+           "light_reach", "falloff_curves", "spot_profile", "gltf_cone_angles", "FalloffCurves"]
 
 
 # ---- curves for the panel's plots and the docs' figures ---------------------------------------
@@ -267,14 +267,23 @@ def falloff_curves(light, encoding: str = "srgb", n: int = 256, far: float | Non
     return FalloffCurves(d, ours, gltf, rows, below, step, fit)
 
 
+def gltf_cone_angles(light) -> tuple[float, float]:
+    """(innerConeAngle, outerConeAngle) in radians that export writes for one of our spots: its
+    half-angles, or for a smooth edge Blender's convention inner = outer (1 - blend) (so Blender
+    reads the same blend: io/gltf/cones.py); inner < outer, as the glTF-Validator wants."""
+    outer = math.radians(light.outer_cone_deg) / 2
+    if light.cone_falloff == "smooth":
+        inner = outer * (1.0 - blend_of_cone(light.inner_cone_deg, light.outer_cone_deg))
+    else:
+        inner = math.radians(light.inner_cone_deg) / 2
+    return min(inner, outer * (1 - 1e-9)), outer
+
+
 def spot_profile(light, n: int = 256):
-    """(angle from the axis in degrees, our cone factor, glTF's squared one) over 0..outer/2 * 1.15."""
+    """(angle from the axis in degrees, our cone factor, glTF's squared one between the angles
+    export writes) over 0..outer/2 * 1.15."""
     outer = light.outer_cone_deg / 2
     ang = np.linspace(0.0, min(90.0, outer * 1.15), n)
     c = np.cos(np.radians(ang))
-    inner_rad = math.radians(light.inner_cone_deg) / 2
-    outer_rad = math.radians(light.outer_cone_deg) / 2
-    if light.cone_falloff == "smooth":                # what a glTF viewer gets: Blender's angles (io/gltf/cones.py)
-        inner_rad = outer_rad * (1.0 - blend_of_cone(light.inner_cone_deg, light.outer_cone_deg))
     return ang, our_spot(c, light.inner_cone_deg, light.outer_cone_deg, light.cone_falloff), khr_spot(
-        c, min(inner_rad, outer_rad * (1 - 1e-9)), outer_rad)
+        c, *gltf_cone_angles(light))

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 from ...scene.lighting import blend_of_cone, inner_of_blend
-from ..photometry import cone_difference
+from ..photometry import cone_difference, gltf_cone_angles
 
 __all__ = ["BLENDER_GENERATOR", "cone_report", "from_blender", "gltf_spot", "spot_from_gltf"]
 
@@ -26,14 +26,10 @@ def from_blender(gltf) -> bool:
 
 
 def gltf_spot(light) -> dict:
-    """The extension's spot object for one of our spot lights (inner < outer, as the validator
-    wants: a hard edge is exact in our extras)."""
-    outer = math.radians(light.outer_cone_deg) / 2
-    if light.cone_falloff == "smooth":
-        inner = outer * (1.0 - blend_of_cone(light.inner_cone_deg, light.outer_cone_deg))
-    else:
-        inner = math.radians(light.inner_cone_deg) / 2
-    return {"innerConeAngle": min(inner, outer * (1 - 1e-9)), "outerConeAngle": outer}
+    """The extension's spot object for one of our spot lights (io/photometry.gltf_cone_angles: a
+    hard edge is exact in our extras)."""
+    inner, outer = gltf_cone_angles(light)
+    return {"innerConeAngle": inner, "outerConeAngle": outer}
 
 
 def spot_from_gltf(inner: float, outer: float, blender: bool) -> tuple[float, float, str, str]:
