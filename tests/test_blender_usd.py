@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 pytest.importorskip("pxr", reason="usd-core is a test extra (pip install '.[test]')")
-from test_blender import _bpy_python
+from test_blender import _bpy_python, blender_blend
 
 from lighteditor.io.usd.layer import write_usd_lights
 from lighteditor.io.usd.scene import open_usd_scene
@@ -125,9 +125,7 @@ def _usd_terms(light) -> dict:
         d = np.asarray(light.direction, dtype=np.float64)
         out["direction"] = list(d / np.linalg.norm(d))
     if isinstance(light, SpotLight):         # shaping:cone:angle and softness (Blender's blend)
-        co, ci = (math.cos(math.radians(a) / 2) for a in (light.outer_cone_deg, light.inner_cone_deg))
-        soft = (ci - co) / (1 - co) if light.cone_falloff == "smooth" else 1 - light.inner_cone_deg / light.outer_cone_deg
-        out["cone"] = [light.outer_cone_deg / 2, soft]
+        out["cone"] = [light.outer_cone_deg / 2, blender_blend(light)]
     return out
 
 
