@@ -14,7 +14,8 @@ A desktop editor (``lighteditor``), a command line (``lighteditor render``, ``ch
 Presets: load, loads, save, dumps, validate (errors are PresetError, naming the field),
 shipped_preset, shipped_presets. The data are plain dataclasses: Preset (lights, camera,
 material, scene, output encoding, background), AmbientLight, DirectionalLight,
-PointLight, SpotLight, Attenuation, Material, Camera.
+PointLight, SpotLight, the lights with a size RectLight, DiskLight, SphereLight and
+TubeLight, Attenuation, Material, Camera.
 
 Images: render (uint8, the same image as ``lighteditor render``), render_linear
 (float32 linear radiance), render_reference (the float64 reference), compare (max
@@ -48,8 +49,8 @@ __all__ = [
     # presets
     "load", "loads", "save", "dumps", "validate", "PresetError", "shipped_preset", "shipped_presets",
     # the data
-    "Preset", "AmbientLight", "DirectionalLight", "PointLight", "SpotLight", "Attenuation",
-    "Material", "Camera", "Light",
+    "Preset", "AmbientLight", "DirectionalLight", "PointLight", "SpotLight", "RectLight", "DiskLight",
+    "SphereLight", "TubeLight", "Attenuation", "Material", "Camera", "Light",
     # images
     "render", "render_linear", "render_passes", "render_reference", "compare", "save_png", "Reference", "Comparison",
     "RenderError", "NoContextError",
@@ -95,6 +96,10 @@ if TYPE_CHECKING:
         Reference,
         RenderError,
         SpotLight,
+        RectLight,
+        DiskLight,
+        SphereLight,
+        TubeLight,
         compare,
         dumps,
         export_gltf,

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..scene.area_lights import drawn_with_size
 from ..scene.lighting import NEAR_LIGHT_EPS, cone_cosines, contributes, profile_frame, unit
 from ..scene.lights import AmbientLight, DirectionalLight, Material, PointLight, Preset, SpotLight
 
@@ -121,6 +122,13 @@ def shade(preset: Preset, P: np.ndarray, N: np.ndarray) -> np.ndarray:
             c = c + direct_light(_radiance(light), L, N, V, m)
         elif isinstance(light, PointLight):
             c = c + point_light(light, P, N, V, m)
-        elif isinstance(light, SpotLight):
+        elif isinstance(light, SpotLight) and not drawn_with_size(light):
             c = c + spot_light(light, P, N, V, m)
+        elif drawn_with_size(light):                      # over the light's surface (area_lights.py)
+            from .area_lights import area_light
+
+            shape = np.broadcast_shapes(P.shape, N.shape)
+            Pb, Nb, Vb = (np.broadcast_to(a, shape).reshape(-1, 3) for a in (P, N, V))
+            c = c + area_light(light, Pb, Nb, Vb, kd, np.asarray(m.specular, dtype=np.float64),
+                               m.shininess).reshape(shape)
     return c

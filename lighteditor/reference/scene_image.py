@@ -8,8 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..scene.area_lights import drawn_with_size
 from ..scene.lighting import cone_cosines, contributes, profiled, unit
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
+from .area_lights import area_terms
 from .blocked import direct_sum
 from .light_terms import _dot, _radiance, direct_light, light_vector, point_light, spot_light
 from .plane import PlaneImage, _discontinuities
@@ -67,16 +69,21 @@ def shade_scene(preset: Preset, hits: Hits, geom: Geometry | None, progress=None
         c = c + hits.emission
     # every light that casts no shadow here: in blocks of lights against blocks of pixels
     # (and every light shaped by an IES profile: one by one, through light_terms.py's ies_factor)
-    casting = [x for x in preset.lights if contributes(x) and (geom is not None and getattr(x, "cast_shadows", False)
-                                                              or profiled(x))]
-    plain = [x for x in preset.lights if contributes(x) and not isinstance(x, AmbientLight) and x not in casting]
-    if plain and covered.any():
+    casting = [x for x in preset.lights if contributes(x) and not drawn_with_size(x)
+               and (geom is not None and getattr(x, "cast_shadows", False) or profiled(x))]
+    plain = [x for x in preset.lights if contributes(x) and not isinstance(x, AmbientLight) and x not in casting
+             and not drawn_with_size(x)]
+    areas = [x for x in preset.lights if contributes(x) and drawn_with_size(x)]
+    if (plain or areas) and covered.any():
         pick = covered.reshape(-1)
         flat = lambda a: a.reshape(-1, *a.shape[2:])[pick]          # noqa: E731
         ks = np.asarray(m.specular, dtype=np.float64) if hits.ks is None else flat(hits.ks)
         s = m.shininess if hits.shininess is None else flat(hits.shininess)
         kd_p = kd if hits.kd is None else flat(hits.kd)
-        c.reshape(-1, 3)[pick] += direct_sum(plain, flat(P), flat(Nn), flat(V), kd_p, ks, s, progress)
+        if plain:
+            c.reshape(-1, 3)[pick] += direct_sum(plain, flat(P), flat(Nn), flat(V), kd_p, ks, s, progress)
+        for light in areas:                     # lights with a size: over their surface (area_lights.py)
+            c.reshape(-1, 3)[pick] += area_terms(light, flat(P), flat(Nn), flat(V), kd_p, ks, s)
     for light in casting:                       # each with its shadow rays, where it reaches
         term, _, _, vis = _light_terms(preset, light, P, Nn, V, geom, hits)
         c = c + term

@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from .area_lights import drawn_with_size, projected_area, radiance
 from .lighting import cone_cosines, contributes, spot_ramp, unit
 from .lights import AmbientLight, DirectionalLight, Light, Material, SpotLight
 
@@ -30,7 +31,10 @@ def contribution_at(light: Light, point, material: Material) -> float:
         return c
     v = np.asarray(point, dtype=np.float64) - np.asarray(light.position, dtype=np.float64)
     d = float(np.linalg.norm(v))
-    c *= light.attenuation.at(d, light.range)
+    if drawn_with_size(light):           # its peak intensity (radiance x A), falling as the solid angle
+        c = luminance(radiance(light)) * projected_area(light) * luminance(material.diffuse) / max(d * d, 1e-30)
+    else:
+        c *= light.attenuation.at(d, light.range)
     if isinstance(light, SpotLight) and d > 0:
         ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
         cos = float(np.dot(v / d, unit(light.direction)))

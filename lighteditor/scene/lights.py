@@ -1,4 +1,4 @@
-"""Plain data: the four light types, the material, the camera and the preset.
+"""Plain data: the light types (the area lights in area_lights.py), the material, the camera and the preset.
 
 No GPU state lives here. All colours are linear RGB; positions are world units;
 directions are world-space vectors (any non-zero length); angles are degrees.
@@ -11,12 +11,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal, Union
 
+from .area_lights import AREA_CLASSES, AREA_TYPES, DiskLight, RectLight, SphereLight, TubeLight
 from .attenuation import DEFAULT_DISTANCE, row_for_distance
 
 Vec3 = tuple[float, float, float]
 SCENES = ("showcase", "plane")        # built in; "model" is the user's own (Preset.model)
 ENCODINGS = ("srgb", "linear")
-LIGHT_TYPES = ("ambient", "directional", "point", "spot")
+LIGHT_TYPES = ("ambient", "directional", "point", "spot") + AREA_TYPES   # the area lights: scene/area_lights.py
 
 
 @dataclass
@@ -126,15 +127,17 @@ class SpotLight:
     ies_rotation_deg: float = 0.0     # the profile turned about the light's direction (scene/lighting.py)
     profile: object = field(default=None, compare=False, repr=False)   # the IesProfile read (io/ies/lights.py)
     cone_falloff: Literal["linear", "smooth"] = "linear"   # the cone's edge (format v5): see above
+    radius: float = 0.0               # > 0 (format v5): a sphere light shaped by the cone (scene/area_lights.py)
     type: Literal["spot"] = field(default="spot", init=False, repr=False)
 
 
-Light = Union[AmbientLight, DirectionalLight, PointLight, SpotLight]
+Light = Union[AmbientLight, DirectionalLight, PointLight, SpotLight, RectLight, DiskLight, SphereLight, TubeLight]
 LIGHT_CLASSES: dict[str, type] = {
     "ambient": AmbientLight,
     "directional": DirectionalLight,
     "point": PointLight,
     "spot": SpotLight,
+    **AREA_CLASSES,
 }
 
 

@@ -160,6 +160,28 @@ def _object(v: Any, path: str, allowed: set[str]) -> dict:
     return v
 
 
+def light_common(v: dict, path: str) -> dict:
+    """The fields every light has (colour, intensity, name, enabled; a group and a temperature
+    where given), checked: keyword arguments for its dataclass."""
+    from .colour import KELVIN_MAX, KELVIN_MIN
+    from .groups import group_problem
+
+    common = dict(
+        color=_vec3(v, "color", path, non_negative=True),
+        intensity=_number(v, "intensity", path, default=1.0, minimum=0.0),
+        name=_string(v, "name", path, default=""),
+        enabled=_bool(v, "enabled", path, True),
+    )
+    if "group" in v:
+        common["group"] = _string(v, "group", path)
+        problem = group_problem(common["group"])
+        if problem:
+            raise _Invalid(_join(path, "group"), problem)
+    if "temperature_k" in v:
+        common["temperature_k"] = _number(v, "temperature_k", path, minimum=KELVIN_MIN, maximum=KELVIN_MAX)
+    return common
+
+
 def _close_match(key: str, allowed: set[str]) -> str | None:
     import difflib
 

@@ -14,9 +14,21 @@ import math
 import re
 from typing import Any
 
-from .colour import KELVIN_MAX, KELVIN_MIN
-from .groups import group_problem
+from .area_lights import AREA_TYPES, SIZE_FIELDS, is_area, parse_area
 from .lighting import CONE_FALLOFFS
+from .lights import (
+    ENCODINGS,
+    SCENES,
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Light,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
 from .preset_fields import (
     LARGEST,  # noqa: F401 - part of the format (docs/preset-format.md)
     PresetError,
@@ -31,27 +43,16 @@ from .preset_fields import (
     _object,
     _string,
     _vec3,
+    light_common,
     one_line,
-)
-from .lights import (
-    ENCODINGS,
-    SCENES,
-    AmbientLight,
-    Attenuation,
-    Camera,
-    DirectionalLight,
-    Light,
-    Material,
-    PointLight,
-    Preset,
-    SpotLight,
 )
 
 FORMAT = "lighteditor-preset"
 VERSION = 5          # the newest version this build writes; it reads every version in VERSIONS
 VERSIONS = (1, 2, 3, 4, 5)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
                       # "output.exposure_ev" and "scene.ground"; 4 a point or spot light's "ies" profile,
-                      # "ies_rotation_deg" and a profiled point light's "direction"; 5 a spot's "cone_falloff";
+                      # "ies_rotation_deg" and a profiled point light's "direction"; 5 a spot's "cone_falloff" and
+                      # the rect, disk, sphere and tube lights;
                       # a file is saved as the lowest version that holds it
 
 
@@ -71,13 +72,18 @@ _LIGHT_KEYS = {
     "directional": _COMMON | {"direction"},
     "point": _COMMON | {"position", "attenuation"},
     "spot": _COMMON | {"position", "direction", "attenuation", "inner_cone_deg", "outer_cone_deg"},
+    # version 5: lights with a size (scene/area_lights.py); every one has a group
+    "rect": _COMMON | {"group", "position", "direction", "tangent", "width", "height", "normalize"},
+    "disk": _COMMON | {"group", "position", "direction", "radius", "normalize"},
+    "sphere": _COMMON | {"group", "position", "radius", "normalize"},
+    "tube": _COMMON | {"group", "position", "direction", "length", "radius", "normalize"},
 }
 _V2_LIGHT_KEYS = {"cast_shadows"}   # directional, point and spot lights, from version 2
 _V2_RANGE = {"range"}               # point and spot lights, from version 2 (glTF's window)
 _V2_MATERIAL = {"model_colors"}     # from version 2: a model's own base colours
 _V3_LIGHT_KEYS = {"group"}          # every light, from version 3: its light group (scene/groups.py)
 _V4_IES = {"ies", "ies_rotation_deg"}   # point and spot lights, from version 4 (an IES profile)
-_V5_SPOT = {"cone_falloff"}         # spot lights, from version 5: "linear" or "smooth" (Blender's blend)
+_V5_SPOT = {"cone_falloff", "radius"}   # spot lights, from version 5: "linear" or "smooth" (Blender's blend), a radius
 _OUTPUT = {"encoding"}
 _V3_OUTPUT = {"exposure_ev"}        # from version 3
 EXPOSURE_LIMIT = 32.0               # |exposure_ev| at most: 2^32 keeps float32 radiance finite
@@ -99,6 +105,8 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
     if not isinstance(v, dict):
         raise _Invalid(path, f"must be an object, got {_kind(v)}")
     kind = _string(v, "type", path, choices=tuple(_LIGHT_KEYS))
+    if kind in AREA_TYPES:
+        return parse_area(v, path, kind, version, _LIGHT_KEYS[kind])       # scene/area_lights.py
     if "cast_shadows" in v:
         if kind == "ambient":
             raise _Invalid(_join(path, "cast_shadows"), "ambient lights cast no shadows")
@@ -111,26 +119,15 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
             raise _Invalid(_join(path, "range"), f'needs "version": 2 (this file says {version})')
     if "group" in v and version < 3:
         raise _Invalid(_join(path, "group"), f'needs "version": 3 (this file says {version})')
-    if "cone_falloff" in v and kind == "spot" and version < 5:
-        raise _Invalid(_join(path, "cone_falloff"), f'needs "version": 5 (this file says {version})')
+    for key in ("cone_falloff", "radius"):
+        if key in v and kind == "spot" and version < 5:
+            raise _Invalid(_join(path, key), f'needs "version": 5 (this file says {version})')
     profile_keys = _check_ies_keys(v, path, kind, version)
     _object(v, path, _LIGHT_KEYS[kind] | (_V2_LIGHT_KEYS if version >= 2 and kind != "ambient" else set())
             | (_V2_RANGE if version >= 2 and kind in ("point", "spot") else set())
             | (_V3_LIGHT_KEYS if version >= 3 else set()) | profile_keys
             | (_V5_SPOT if version >= 5 and kind == "spot" else set()))
-    common = dict(
-        color=_vec3(v, "color", path, non_negative=True),
-        intensity=_number(v, "intensity", path, default=1.0, minimum=0.0),
-        name=_string(v, "name", path, default=""),
-        enabled=_bool(v, "enabled", path, True),
-    )
-    if "group" in v:
-        common["group"] = _string(v, "group", path)
-        problem = group_problem(common["group"])
-        if problem:
-            raise _Invalid(_join(path, "group"), problem)
-    if "temperature_k" in v:
-        common["temperature_k"] = _number(v, "temperature_k", path, minimum=KELVIN_MIN, maximum=KELVIN_MAX)
+    common = light_common(v, path)
     if kind == "ambient":
         return AmbientLight(**common)
     if kind != "ambient":
@@ -157,8 +154,15 @@ def _parse_light(v: Any, path: str, version: int = 1) -> Light:
         raise _Invalid(_join(path, "inner_cone_deg"),
                        f"must be <= outer_cone_deg ({_fmt(outer)}), got {_fmt(inner)}")
     falloff = _string(v, "cone_falloff", path, default="linear", choices=CONE_FALLOFFS)
+    radius = _number(v, "radius", path, default=0.0, minimum=0.0)
+    if radius > 0 and common.get("cast_shadows"):
+        raise _Invalid(_join(path, "cast_shadows"), "a spot with a radius casts no shadows yet (its soft shadows are "
+                                                    "to come)")
+    if radius > 0 and "ies" in common:
+        raise _Invalid(_join(path, "radius"), "a spot with an IES profile has no radius (a profile shapes a point)")
     return SpotLight(position=position, direction=_vec3(v, "direction", path, non_zero=True),
-                     attenuation=att, inner_cone_deg=inner, outer_cone_deg=outer, cone_falloff=falloff, **common)
+                     attenuation=att, inner_cone_deg=inner, outer_cone_deg=outer, cone_falloff=falloff,
+                     radius=radius, **common)
 
 
 def _check_ies_keys(v: dict, path: str, kind: str, version: int) -> set:
@@ -353,6 +357,19 @@ def _light_dict(light: Light) -> dict:
     if light.temperature_k is not None:
         d["temperature_k"] = light.temperature_k
     d["intensity"] = light.intensity
+    if is_area(light):
+        d["position"] = list(light.position)
+        if light.type != "sphere":
+            d["direction"] = list(light.direction)
+        if light.type == "rect":
+            d["tangent"] = list(light.tangent)
+        for key in SIZE_FIELDS[light.type]:
+            d[key] = getattr(light, key)
+        if not light.normalize:
+            d["normalize"] = False
+        if light.group:
+            d["group"] = light.group
+        return d
     if isinstance(light, DirectionalLight):
         d["direction"] = list(light.direction)
     if isinstance(light, (PointLight, SpotLight)):
@@ -367,6 +384,8 @@ def _light_dict(light: Light) -> dict:
         d["outer_cone_deg"] = light.outer_cone_deg
         if light.cone_falloff != "linear":
             d["cone_falloff"] = light.cone_falloff
+        if light.radius > 0:
+            d["radius"] = light.radius
     if getattr(light, "cast_shadows", False):
         d["cast_shadows"] = True
     if getattr(light, "range", None) is not None:
@@ -383,11 +402,12 @@ def _light_dict(light: Light) -> dict:
 
 
 def format_version(preset: Preset) -> int:
-    """The lowest format version that holds ``preset`` (5 with a smooth spot cone; 4 with an IES profile; 3 with a light group, an exposure
+    """The lowest format version that holds ``preset`` (5 with a smooth spot cone or a light with a size; 4 with an IES profile; 3 with a light group, an exposure
     or a ground under the model; else 1 unless a light casts shadows or has a range, or the material takes a
     model's own colours), so that files without the newer fields stay readable by older
     builds."""
-    if any(getattr(x, "cone_falloff", "linear") != "linear" for x in preset.lights):
+    if any(getattr(x, "cone_falloff", "linear") != "linear" or is_area(x) or getattr(x, "radius", 0.0) > 0
+           for x in preset.lights):
         return 5
     if any(getattr(x, "ies", None) for x in preset.lights):
         return 4
