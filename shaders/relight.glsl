@@ -55,6 +55,8 @@ void main() {
     c = point_light(get_point(0), P, N, V);
 #elif SPOT_CAP > 0
     c = spot_light(get_spot(0), P, N, V);
+#elif AREA_CAP > 0
+    c = area_lights(P, N, V);     // one light with a size (include/area.glsl)
 #endif
     f_color = vec4(base.rgb + c, 1.0);
 }

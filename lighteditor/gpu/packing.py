@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..scene.area_lights import AREA_TYPES, drawn_with_size, frame, radiance, sized_spot
 from ..scene.lighting import cone_cosines, contributes, profile_frame, unit
 from ..scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from .profiles import ProfileTable
@@ -25,10 +26,17 @@ POINT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f
 # direction.w: the light's texel in the IES table + 1 (gpu/profiles.py), 0 for none
 SPOT_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("att", "<f4", 4),
                        ("direction", "<f4", 4), ("cone", "<f4", 4)])
+# a light with a size (shaders/include/area.glsl): position.w its shape (AREA_TYPES' index:
+# 0 rect, 1 disk, 2 sphere, 3 tube), color.rgb its radiance Le; a, b: a rect's half-width and
+# half-height vectors (T w/2, B h/2), a disk's T r and B r, a tube's half axis D l/2 with a.w its
+# radius; a sphere's radius in a.w (a spot with a radius: a sphere with color.w 1, its axis in
+# a.xyz and its cone in b, as a spot record's)
+AREA_DTYPE = np.dtype([("position", "<f4", 4), ("color", "<f4", 4), ("a", "<f4", 4), ("b", "<f4", 4)])
 assert DIR_DTYPE.itemsize == 32
 assert POINT_DTYPE.itemsize == 48
 assert SPOT_DTYPE.itemsize == 80
-DTYPES = {"directional": DIR_DTYPE, "point": POINT_DTYPE, "spot": SPOT_DTYPE}
+assert AREA_DTYPE.itemsize == 64
+DTYPES = {"directional": DIR_DTYPE, "point": POINT_DTYPE, "spot": SPOT_DTYPE, "area": AREA_DTYPE}
 
 
 _SKIP = {"name", "temperature_k", "group", "ies"}     # fields that do not change the image (the profile does)
@@ -79,15 +87,31 @@ class PackedLights:
     directional: np.ndarray
     point: np.ndarray
     spot: np.ndarray
+    area: np.ndarray = None         # AREA_DTYPE records (None: none)
+    area_spec: bool = True          # their specular term is drawn (False: no surface has a ks)
     ies: np.ndarray | None = None   # the IES profiles' table (gpu/profiles.py), (texels, 4) float32
     ies_mode: int = 0               # the shaders' IES define (ProfileTable.mode)
     casting: tuple = ()          # per shadow-cache bit k, the geometry key of the light with flag 1 + k
     all_cached: bool = True      # every casting light has a bit (at most CACHE_BITS of them)
 
     @property
+    def area_counts(self) -> tuple[int, int, int, int]:
+        """How many rect, disk, sphere and tube lights (the area records' order)."""
+        if self.area is None or not len(self.area):
+            return (0, 0, 0, 0)
+        kinds = np.rint(self.area["position"][:, 3]).astype(int)
+        return tuple(int((kinds == k).sum()) for k in range(4))
+
+    @property
+    def area_kinds(self) -> int:
+        """The shaders' AREA_KINDS: bit k set where the scene has AREA_TYPES[k]."""
+        return sum(1 << k for k, n in enumerate(self.area_counts) if n)
+
+    @property
     def counts(self) -> dict[str, int]:
         return {"directional": len(self.directional), "point": len(self.point),
-                "spot": len(self.spot)}
+                "spot": len(self.spot), "area": 0 if self.area is None else len(self.area),
+                "area_kinds": self.area_kinds, "area_spec": self.area_spec}
 
 
 def live_lights(lights: list[Light]):
@@ -102,7 +126,53 @@ def _by_type(live: list[Light]):
         if isinstance(a, AmbientLight):
             ambient += a.intensity * np.asarray(a.color, dtype=np.float64)
     return (ambient, [x for x in live if isinstance(x, DirectionalLight)],
-            [x for x in live if isinstance(x, PointLight)], [x for x in live if isinstance(x, SpotLight)])
+            [x for x in live if isinstance(x, PointLight)],
+            [x for x in live if isinstance(x, SpotLight) and not sized_spot(x)])   # (a spot with a radius: area)
+
+
+def area_spec(preset) -> bool:
+    """Whether the lights with a size need their specular term compiled in: some surface has a
+    ks (the material's, or a model's own)."""
+    return max(preset.material.specular) > 0 or preset.scene == "model"
+
+
+def spot_cone(x) -> tuple[float, float, float, float]:
+    """A spot's ``cone`` vec4 (SPOT_DTYPE's, and a spot with a radius's ``b``)."""
+    ci, co, hard = cone_cosines(x.inner_cone_deg, x.outer_cone_deg)
+    co = -2.0 if hard and co <= -1.0 + 1e-12 else co    # a full turn: every direction, float32 too
+    return (co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if x.cone_falloff == "smooth" else 0.0)
+
+
+def _shape(x) -> int:
+    """A light with a size's index in AREA_TYPES (a spot with a radius is a sphere)."""
+    return AREA_TYPES.index("sphere" if x.type == "spot" else x.type)
+
+
+def pack_area(lights: list, origin) -> np.ndarray:
+    """The lights with a size among ``lights`` (those that contribute; a spot with a radius is a
+    sphere shaped by its cone) as AREA_DTYPE records, sorted by shape (rect, disk, sphere, tube:
+    the shader's loops, include/area.glsl), stable."""
+    o = np.asarray(origin, dtype=np.float64)
+    live = sorted((x for x in lights if drawn_with_size(x) and contributes(x)), key=_shape)
+    a = np.zeros(len(live), AREA_DTYPE)
+    for x, rec in zip(live, a):
+        t, b, d = frame(x)
+        rec["position"] = (*(np.asarray(x.position, dtype=np.float64) - o), _shape(x))
+        rec["color"][:3] = radiance(x)
+        if x.type == "spot":            # a sphere shaped by the cone: its axis in a.xyz, the cone in b
+            rec["color"][3] = 1.0
+            rec["a"] = (*unit(x.direction), x.radius)
+            rec["b"] = spot_cone(x)
+            continue
+        if x.type == "rect":
+            rec["a"][:3], rec["b"][:3] = 0.5 * x.width * t, 0.5 * x.height * b
+        elif x.type == "disk":
+            rec["a"][:3], rec["b"][:3] = x.radius * t, x.radius * b
+        elif x.type == "tube":
+            rec["a"] = (*(0.5 * x.length * d), x.radius)
+        else:
+            rec["a"][3] = x.radius
+    return a
 
 
 def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> PackedLights:
@@ -133,14 +203,10 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
         s["att"] = [(x.attenuation.constant, x.attenuation.linear, x.attenuation.quadratic, light_range(x))
                     for x in spots]
         s["direction"][:, :3] = [unit(x.direction) for x in spots]
-        cones = []
         for x, rec in zip(spots, s):
-            ci, co, hard = cone_cosines(x.inner_cone_deg, x.outer_cone_deg)
-            co = -2.0 if hard and co <= -1.0 + 1e-12 else co    # a full turn: every direction, float32 too
             if x.profile is not None:
                 rec["direction"][3] = profiles.slot(x.profile, profile_frame(x.direction, x.ies_rotation_deg)[0])
-            cones.append((co, ci, 0.0 if hard else 1.0 / (ci - co), 1.0 if x.cone_falloff == "smooth" else 0.0))
-        s["cone"] = cones
+        s["cone"] = [spot_cone(x) for x in spots]
     casting = ()
     all_cached = True
     if shadows:
@@ -160,7 +226,8 @@ def pack(lights: list[Light], origin=(0.0, 0.0, 0.0), shadows: bool = True) -> P
         s["position"][:, 3] = [flag(x) for x in spots]
         casting = tuple(shadow_key(x) for x in order[:CACHE_BITS])
         all_cached = len(order) <= CACHE_BITS
-    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s, ies=profiles.data(),
+    return PackedLights(ambient=ambient.astype(np.float32), directional=d, point=p, spot=s,
+                        area=pack_area(lights, o), ies=profiles.data(),
                         ies_mode=profiles.mode,
                         casting=casting, all_cached=all_cached)
 

@@ -27,7 +27,7 @@ _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 # phong.glsl's switches, in the order of a program key after its three light capacities
 PHONG_FLAGS = ("CULLED", "WINDOWED", "HEATMAP", "SHADOWS", "MODEL_BVH", "IMPOSTOR", "GBUFFER",
                "LIGHT_TEXTURES", "VERTEX_KD", "SHADOW_PASS", "NORMAL_MAP", "SURFACE_TEX",
-               "ALPHA_MASK", "ALPHA_BLEND", "ENCODE_OUT", "IES")
+               "ALPHA_MASK", "ALPHA_BLEND", "ENCODE_OUT", "IES", "AREA_CAP", "AREA_KINDS", "AREA_SPEC")
 
 
 def shader_source(name: str, defines: dict[str, int] | None = None) -> str:
@@ -61,8 +61,8 @@ def make_program(ctx: moderngl.Context, name: str, defines: dict[str, int] | Non
 
 
 def phong_program(ctx: moderngl.Context, key: tuple[int, ...]) -> moderngl.Program:
-    """phong.glsl for a program key: (directional, point, spot capacities, *PHONG_FLAGS),
-    its light blocks bound to 0, 1, 2."""
+    """phong.glsl for a program key: (directional, point, spot capacities, *PHONG_FLAGS; the
+    area lights' capacity and their shapes, AREA_KINDS, the last flags), its light blocks bound to 0, 1, 2, 3."""
     defines = {"DIR_CAP": key[0], "POINT_CAP": key[1], "SPOT_CAP": key[2]}
     defines.update(zip(PHONG_FLAGS, key[3:]))
     shadow_pass = defines.pop("SHADOW_PASS")     # gpu/shadow_cache.py: 1 shade from bits, 2 ids, 3 rays
@@ -71,7 +71,10 @@ def phong_program(ctx: moderngl.Context, key: tuple[int, ...]) -> moderngl.Progr
     defines.update({"MODEL_ID": MODEL_ID, "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT,
                     "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT})
     prog = make_program(ctx, "phong.glsl", defines)
-    for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
+    defines.setdefault("AREA_CAP", 0)
+    defines.setdefault("AREA_KINDS", 0)
+    defines.setdefault("AREA_SPEC", 1)
+    for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock", "AreaBlock")):
         if block in prog:
             prog[block].binding = binding
     return prog

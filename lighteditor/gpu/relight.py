@@ -43,15 +43,18 @@ import moderngl
 import numpy as np
 
 from ..scene import camera as cam
+from ..scene.area_lights import drawn_with_size
 from ..scene.lighting import contributes
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, SpotLight
 from . import shadows as shadows_mod
 from .culling import OneLightBounds, Pieces, keep_one
-from .packing import DTYPES, casts_shadows, drawn, light_key, pack
+from .packing import DTYPES, area_spec, casts_shadows, drawn, light_key, pack
 from .uploads import LightUploads
 
 ACTIVE_SHARE = 0.2      # steps of the budget kept for the active light
 def _kind(light) -> str:
+    if drawn_with_size(light):
+        return "area"
     return {DirectionalLight: "directional", PointLight: "point", SpotLight: "spot"}[type(light)]
 
 
@@ -304,8 +307,8 @@ class Relighter:
         if light is None:
             return None
         w, h = size
-        if isinstance(light, DirectionalLight) or self._kept_low is None:
-            return (0, 0, w, h)
+        if isinstance(light, DirectionalLight) or drawn_with_size(light) or self._kept_low is None:
+            return (0, 0, w, h)             # (a light with a size: no culling bound yet, everywhere)
         if self._pieces is None:    # the pieces in view, fixed while the context stands
             pieces = r.scene_parts(preset).pieces
             vis = self._visible if self._visible is not None else np.ones(len(pieces), bool)
@@ -346,7 +349,12 @@ class Relighter:
         from .surfaces import bind_surface, surface_flags
 
         mask = bool(shadows and model_bvh and surface_flags(preset, parts)[2])   # cut-outs in shadow rays
-        prog = self._program(kind, shadows, model_bvh, self._vertex_kd, mask, 0 if packed is None else packed.ies_mode)
+        area = (packed.area_kinds, int(area_spec(preset))) if kind == "area" else (0, 1)
+        prog = self._program(kind, shadows, model_bvh, self._vertex_kd, mask, 0 if packed is None else packed.ies_mode,
+                             area)
+        if kind == "area":
+            if "u_area_counts" in prog:
+                prog["u_area_counts"].value = packed.area_counts
         if packed is not None:
             arr = getattr(packed, kind)
             if shadows:
@@ -359,7 +367,7 @@ class Relighter:
             if self._ubo.size != len(data):
                 self._ubo.orphan(len(data))
             self._ubo.write(data)
-            self._ubo.bind_to_uniform_block({"directional": 0, "point": 1, "spot": 2}[kind])
+            self._ubo.bind_to_uniform_block({"directional": 0, "point": 1, "spot": 2, "area": 3}[kind])
         base, gpos, gnormal, _, _, _, fbo_c, gkd, gspec = self._targets
         origin = np.asarray(parts.origin, dtype=np.float64)
         m = preset.material
@@ -402,8 +410,8 @@ class Relighter:
         self.r.clock.mark("relight")
 
     def _program(self, kind, shadows: bool, model_bvh: int, vertex_kd: bool, mask: bool = False,
-                 ies: int = 0) -> moderngl.Program:
-        key = (kind, shadows, model_bvh, vertex_kd, mask, ies)
+                 ies: int = 0, area=(0, 1)) -> moderngl.Program:
+        key = (kind, shadows, model_bvh, vertex_kd, mask, ies, area)
         prog = self._programs.get(key)
         if prog is None:
             from ..io.models import TEXEL_SHIFT, TEXEL_WIDTH
@@ -416,9 +424,9 @@ class Relighter:
                        "LIGHT_TEXTURES": 0, "VERTEX_KD": int(vertex_kd), "SHADOW_BITS": 0, "ID_PASS": 0, "VIS_PASS": 0, "MODEL_ID": MODEL_ID,
                        "TEX_WIDTH": TEX_WIDTH, "TEX_SHIFT": TEX_SHIFT, "NORMAL_MAP": 0, "SURFACE_TEX": 0,
                        "ALPHA_MASK": int(mask), "ALPHA_BLEND": 0, "TEXEL_WIDTH": TEXEL_WIDTH, "TEXEL_SHIFT": TEXEL_SHIFT,
-                       "IES": ies}
+                       "IES": ies, "AREA_CAP": int(kind == "area"), "AREA_KINDS": area[0], "AREA_SPEC": area[1]}
             prog = make_program(self.ctx, "relight.glsl", defines)
-            for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock")):
+            for binding, block in enumerate(("DirBlock", "PointBlock", "SpotBlock", "AreaBlock")):
                 if block in prog:
                     prog[block].binding = binding
             self._programs[key] = prog

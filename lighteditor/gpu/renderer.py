@@ -35,7 +35,7 @@ from .culling import (
 from .direct import DirectEncode
 from .frame_setup import bind_frame, cull_into
 from .geometry import SceneParts, builtin_parts, model_parts, scene_key, vertex_kd
-from .packing import PackedLights, bucket, casts_shadows, live_lights, pack
+from .packing import PackedLights, area_spec, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_float, read_rgb8
 from .programs import phong_program, set_uniform
 from .shadow_cache import SHADE_PASS, ShadowCache
@@ -133,6 +133,8 @@ class Renderer:
         origin = self.scene_parts(preset).origin
         attach_profiles(preset)                          # IES files named and not read yet (io/ies/lights.py)
         packed = pack(lights, origin, shadows=self.shadows)
+        # the area lights' specular compiled in only where some surface has one (a model's own ks)
+        packed.area_spec = area_spec(preset)
         if self.shadows and casts_shadows(packed):
             _, dirs, points, spots = live_lights(lights)
             md, mp, ms = shadows_mod.occluder_masks(self.scene_parts(preset), dirs, points, spots)
@@ -176,7 +178,8 @@ class Renderer:
         key = (bucket(counts["directional"]), bucket(counts["point"]), bucket(counts["spot"]),
                int(culled), int(self.strategy == "windowed"), int(self.heatmap),
                int(shadows), model_bvh if shadows else 0, int(impostor), int(gbuffer),
-               int(self.light_textures), int(vertex_kd), shadow_pass, *surface, encode_out, self._uploads.ies_mode)
+               int(self.light_textures), int(vertex_kd), shadow_pass, *surface, encode_out, self._uploads.ies_mode,
+               bucket(counts.get("area", 0)), counts.get("area_kinds", 0), int(counts.get("area_spec", True)))
         prog = self._programs.get(key)
         if prog is None:
             prog = phong_program(self.ctx, key)

@@ -7,6 +7,7 @@ import moderngl
 from moderngl_window import geometry
 
 from ..scene import camera as cam
+from ..scene.area_lights import drawn_with_size
 from ..scene.lighting import cone_cosines
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
 from .context import RenderError
@@ -60,6 +61,10 @@ class SeedRenderer:
         if smooth is not None:
             raise RenderError(f"light {smooth.name or preset.lights.index(smooth)}: a smooth (Blender) cone edge; the "
                               "seed design draws its linear one only (use the exact or culled strategy)")
+        sized = next((x for x in lights if drawn_with_size(x)), None)
+        if sized is not None:
+            raise RenderError(f"light {sized.name or preset.lights.index(sized)}: a {sized.type} light; the seed design "
+                              "draws lights without a size only (use the exact or culled strategy)")
         for i, light in enumerate(lights):
             name = f"u_lights[{i}]"
             kind = {AmbientLight: 0, DirectionalLight: 1, PointLight: 2, SpotLight: 3}[type(light)]

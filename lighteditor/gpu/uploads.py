@@ -12,10 +12,10 @@ from .programs import TEX_WIDTH, set_uniform
 
 __all__ = ["KINDS", "LightUploads"]
 
-KINDS = ("directional", "point", "spot")      # block bindings 0, 1, 2; light textures 5, 6, 7
+KINDS = ("directional", "point", "spot", "area")   # block bindings 0, 1, 2, 3; light textures 5, 6, 7, 8
 IES_UNIT = 15                                 # the IES profiles' table (gpu/profiles.py)
-_COUNT = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot"}
-_TEXTURE = {"directional": "u_dir_tex", "point": "u_point_tex", "spot": "u_spot_tex"}
+_COUNT = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot", "area": "u_num_area"}
+_TEXTURE = {"directional": "u_dir_tex", "point": "u_point_tex", "spot": "u_spot_tex", "area": "u_area_tex"}
 
 
 class LightUploads:
@@ -38,9 +38,10 @@ class LightUploads:
         """Upload every type's records; returns the number of uploads made."""
         uploads = self.upload_profiles(packed.ies)
         self.ies_mode = packed.ies_mode
-        self.light_textures = any(packed.counts[k] > self.max_lights(k) for k in DTYPES)
+        self.light_textures = any(packed.counts[k] > self.max_lights(k) for k in DTYPES)   # (area_kinds: no record)
+        area = np.zeros(0, DTYPES["area"]) if packed.area is None else packed.area
         for kind, arr in (("directional", packed.directional), ("point", packed.point),
-                          ("spot", packed.spot)):
+                          ("spot", packed.spot), ("area", area)):
             if self.light_textures:     # records one vec4 field a texel: no uniform-block cap
                 self.upload_rows(f"lights_{kind}", np.ascontiguousarray(arr).view(np.float32).reshape(-1, 4),
                                  4, "f4")
@@ -100,6 +101,8 @@ class LightUploads:
             n = packed.counts[kind]
             if n:
                 set_uniform(prog, _COUNT[kind], n)
+                if kind == "area":
+                    set_uniform(prog, "u_area_counts", packed.area_counts)
                 if self.light_textures:
                     self.textures[f"lights_{kind}"].use(5 + binding)
                     set_uniform(prog, _TEXTURE[kind], 5 + binding)

@@ -202,6 +202,19 @@ void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
 #endif
 
 
+#if AREA_CAP > 0
+#include "include/area.glsl"
+#endif
+
+// Every light with a size at P (include/area.glsl): evaluated everywhere (no lists), no shadows yet.
+vec3 area_lights(vec3 P, vec3 N, vec3 V) {
+    vec3 c = vec3(0.0);
+#if AREA_CAP > 0
+    c = area_sum(P, N, V);
+#endif
+    return c;
+}
+
 // Sum of every light at origin-relative position P with unit normal N. With CULLED,
 // only the point and spot lights on this piece's lists (those that can matter here).
 #if !(SHADOWS && MODEL_BVH)
@@ -241,6 +254,7 @@ vec3 shade(vec3 P, vec3 N) {
     }
 #endif
 #endif
+    c += area_lights(P, N, V);
     return c;
 }
 #else
@@ -287,6 +301,7 @@ vec3 shade(vec3 P, vec3 N) {
 #endif
         c += shadowed(term, flags.x, flags.y, P, L, d);
     }
+    c += area_lights(P, N, V);
     return c;
 }
 #endif
@@ -300,6 +315,10 @@ uniform float u_heat_ambient;    // the ambient lights that contribute
 float lights_shaded(vec3 P) {
     ivec4 lists;
     ivec3 n = loop_counts(P, lists);
+#if AREA_CAP > 0
+    return float(n.x + n.y + n.z + u_num_area) + u_heat_ambient;
+#else
     return float(n.x + n.y + n.z) + u_heat_ambient;
+#endif
 }
 #endif

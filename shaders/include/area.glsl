@@ -1,0 +1,617 @@
+// Lights with a size (lighteditor/scene/area_lights.py; docs/lighting-model.md, "Lights with a size"):
+// a uniform emitter of radiance Le adds Le (kd tau_1(N) + ks tau_s(R)) at P, R = reflect(-V, N),
+//     tau_n(w) = integral over the directions u that see the light, N.u > 0 and w.u > 0, of (w.u)^n.
+// Every shape is a spherical polygon seen from P (straight 3D edges are great arcs), clipped to
+// both hemispheres in 3D (Sutherland-Hodgman), then
+//   tau_1: Lambert's formula, -1/2 sum_i (w.n_i) theta_i (n_i: the edge's outward side normal);
+//   tau_n, integer n: Arvo's axial moments, by the recurrence tau_n = ((n-1) tau_(n-2) - S_(n-1)) / (n+1),
+//     S_k = sum_i (w.n_i) E_i^k, E^k = integral over the edge's arc of (w.u)^k (its own two-term
+//     recurrence), which telescopes to (n+1) tau_n = (b+1) tau_b - sum_(k = b+1, b+3 .. n-1) S_k
+//     (b = n mod 2; tau_0 the solid angle);
+//   a non-integer shininess: log tau_s is convex in s (Hoelder), so the closed forms at the four
+//     integers around s bracket it (the chord above, the secants below); the estimate is the cubic
+//     through their logarithms, clamped into that bracket.
+// Rects are exact polygons. A disk and a sphere's cap are drawn as their equal-area polygons
+// (DISK_EDGES, CAP_EDGES), which lie between the inscribed and the circumscribed ones: the
+// integrands are >= 0 and the sets nest, so the shape's integral and the drawn one share that
+// bracket (the proven bound). A sphere's diffuse term is exact (the cap's closed form with its
+// horizon), and a disk's wherever it lies wholly above the horizon (its Lambert vector). A tube is
+// the polygon of its front-facing side: its two silhouette lines exact, its end arcs as
+// ARC_CHORDS chords and as tangent lines, weighed 1/3 and 2/3. A spot with a radius is a sphere
+// shaped by its cone (shaped_sphere). The specular is skipped where a bound over the light's
+// bounding cone says it is under SPEC_SKIP of that cone's weight (lobe_reaches). A light that
+// subtends under POINT_LIMIT / (1 + s) radians is its point limit (relative error about its
+// square / 8). Angles by atan2, never acos. Mirrored by reference/area_lights.py, which
+// integrates over the light's surface instead.
+#ifndef AREA_KINDS
+#define AREA_KINDS 15
+#endif
+#ifndef AREA_SPEC
+#define AREA_SPEC 1
+#endif
+
+#define DISK_EDGES 16          // a disk's polygon (measured: 7.8e-4 of the value at worst, at the horizon)
+#define CAP_EDGES 12           // a sphere's cap's (1e-4)
+#define ARC_CHORDS 4           // a tube's end arcs, each (9.4e-4)
+#define AREA_MAXV 28
+const float SPEC_SKIP = 1e-6;  // the specular is skipped where its bound is under this share of Le x the light's solid angle
+#define AREA_RECT 0
+#define AREA_DISK 1
+#define AREA_SPHERE 2
+#define AREA_TUBE 3
+const float AREA_PI = 3.14159265358979;
+const float POINT_LIMIT = 0.03;
+
+// The polygon being integrated, counter-clockwise seen from P: vertex i at g_c + g_poly[i]
+// (relative to P). Kept as offsets from a centre so that the cross products of nearly parallel
+// directions (a small or far light) lose nothing: v_i x v_j = c x (e_j - e_i) + e_i x e_j.
+vec3 g_c;
+vec3 g_poly[AREA_MAXV];
+vec3 g_tmp[AREA_MAXV];
+int g_n;
+
+// g_poly clipped to w.x >= 0.
+void clip_poly(vec3 w) {
+    int m = 0;
+    float dc = dot(g_c, w);
+    for (int i = 0; i < g_n; ++i) {
+        vec3 p = g_poly[i];
+        vec3 q = g_poly[i + 1 < g_n ? i + 1 : 0];
+        float dp = dc + dot(p, w);
+        float dq = dc + dot(q, w);
+        if (dp >= 0.0 && m < AREA_MAXV) {
+            g_tmp[m++] = p;
+        }
+        if ((dp >= 0.0) != (dq >= 0.0) && m < AREA_MAXV) {
+            g_tmp[m++] = p + (q - p) * (dp / (dp - dq));
+        }
+    }
+    for (int i = 0; i < m; ++i) {
+        g_poly[i] = g_tmp[i];
+    }
+    g_n = m;
+}
+
+// v_i x v_j for offsets e_i, e_j from g_c.
+vec3 edge_cross(vec3 ei, vec3 ej) {
+    return cross(g_c, ej - ei) + cross(ei, ej);
+}
+
+// Lambert's formula: tau_1(w) of g_poly (clipped to w.x >= 0).
+float lambert(vec3 w) {
+    float t = 0.0;
+    if (g_n < 3) {
+        return 0.0;
+    }
+    vec3 e = g_poly[0];
+    float l = length(g_c + e);
+    for (int i = 0; i < g_n; ++i) {
+        vec3 f = g_poly[i + 1 < g_n ? i + 1 : 0];
+        float lf = length(g_c + f);
+        vec3 c = edge_cross(e, f);
+        float cl = length(c);
+        if (cl > 0.0) {
+            t += atan(cl / (l * lf), dot(g_c + e, g_c + f) / (l * lf)) * dot(w, c) / cl;
+        }
+        e = f;
+        l = lf;
+    }
+    return max(-0.5 * t, 0.0);
+}
+
+// The solid angle of g_poly (Van Oosterom and Strackee over a fan, signed: any simple polygon;
+// the triple product from the offsets' differences).
+float solid_angle() {
+    float t = 0.0;
+    vec3 ea = g_poly[0];
+    vec3 a = g_c + ea;
+    float la = length(a);
+    vec3 eb = g_poly[1];
+    vec3 b = g_c + eb;
+    float lb = length(b);
+    for (int i = 2; i < g_n; ++i) {
+        vec3 ec = g_poly[i];
+        vec3 c = g_c + ec;
+        float lc = length(c);
+        float triple = dot(a, cross(eb - ea, ec - ea));
+        float den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+        t += 2.0 * atan(-triple, den);
+        eb = ec;
+        b = c;
+        lb = lc;
+    }
+    return t;
+}
+
+// Integer moments of g_poly about w from the telescoped recurrence: with `both`, tau_lo ..
+// tau_(lo+3) (lo >= 0: what a non-integer exponent's bracket needs) in .xyzw; else tau_hi in .x.
+vec4 moments(vec3 w, int lo, int hi, bool both) {
+    vec4 tau = vec4(0.0);
+    if (g_n < 3) {
+        return tau;
+    }
+    float omega = solid_angle();
+    // U_n = (n+1) tau_n: U_n = U_(n-2) - S_(n-1), U_(-1) = 0, U_0 = omega
+    vec4 acc = vec4(0.0);                 // per wanted n: sum over edges of (w.n_i) sum_k E_i^k
+    vec3 e = g_poly[0];
+    for (int i = 0; i < g_n; ++i) {
+        vec3 f = g_poly[i + 1 < g_n ? i + 1 : 0];
+        vec3 u = normalize(g_c + e);
+        vec3 v = normalize(g_c + f);
+        vec3 c = edge_cross(e, f);
+        float cl = length(c);
+        e = f;
+        if (cl <= 0.0) {
+            continue;
+        }
+        vec3 nrm = c / cl;                                 // the edge's side normal (outward)
+        float T = atan(length(cross(u, v)), dot(u, v));
+        vec3 tang = cross(nrm, u);                         // the arc's unit tangent at u
+        float a = dot(w, u);
+        float b = dot(w, tang);
+        float wn = dot(w, nrm);
+        float c2 = a * a + b * b;
+        float cT = cos(T);
+        float sT = sin(T);
+        float fT = a * cT + b * sT;
+        float dT = -a * sT + b * cT;
+        // E^0, E^1 and the powers f^(k-1) at both ends, stepped together
+        float e_even = T;                                  // E^0
+        float e_odd = a * sT + b * (1.0 - cT);             // E^1
+        float sum_even = e_even;                           // sum of E^0, E^2, ..
+        float sum_odd = e_odd;                             // sum of E^1, E^3, ..
+        float pT_even = fT;                                // f^(k-1) at T for the next even k (k = 2)
+        float p0_even = a;
+        float pT_odd = fT * fT;                            // for the next odd k (k = 3)
+        float p0_odd = a * a;
+        int top = both ? lo + 2 : hi - 1;                  // the largest k wanted
+        if (!both) {                                       // one parity's chain only: k = top, top - 2, ..
+            if (top < 0) {
+                continue;
+            }
+            int par = top & 1;
+            float e = par == 0 ? e_even : e_odd;
+            float sum = e;
+            float pT = par == 0 ? pT_even : pT_odd;
+            float p0 = par == 0 ? p0_even : p0_odd;
+            for (int k = par + 2; k <= top; k += 2) {
+                e = (float(k - 1) * c2 * e - (pT * dT - p0 * b)) / float(k);
+                sum += e;
+                pT *= fT * fT;
+                p0 *= a * a;
+            }
+            acc.x += wn * sum;
+            continue;
+        }
+        // k = n - 1 for n = lo .. lo+3 (both) or n = hi
+        if (both) {
+            for (int q = 0; q < 4; ++q) {
+                int k = lo + q - 1;
+                if (k == 0) acc[q] += wn * sum_even;
+                if (k == 1) acc[q] += wn * sum_odd;
+            }
+        } else {
+            if (top == 0) acc.x += wn * sum_even;
+            if (top == 1) acc.x += wn * sum_odd;
+        }
+        for (int k = 2; k <= top; ++k) {
+            if ((k & 1) == 0) {
+                e_even = (float(k - 1) * c2 * e_even - (pT_even * dT - p0_even * b)) / float(k);
+                sum_even += e_even;
+                pT_even *= fT * fT;
+                p0_even *= a * a;
+            } else {
+                e_odd = (float(k - 1) * c2 * e_odd - (pT_odd * dT - p0_odd * b)) / float(k);
+                sum_odd += e_odd;
+                pT_odd *= fT * fT;
+                p0_odd *= a * a;
+            }
+            float s = (k & 1) == 0 ? sum_even : sum_odd;
+            if (both) {
+                for (int q = 0; q < 4; ++q) {
+                    if (lo + q - 1 == k) acc[q] += wn * s;
+                }
+            } else if (k == top) {
+                acc.x += wn * s;
+            }
+        }
+    }
+    if (both) {
+        for (int q = 0; q < 4; ++q) {
+            int n = lo + q;
+            tau[q] = n == 0 ? omega : ((n & 1) == 0 ? omega - acc[q] : -acc[q]) / float(n + 1);
+        }
+    } else {
+        tau.x = hi == 0 ? omega : ((hi & 1) == 0 ? omega - acc.x : -acc.x) / float(hi + 1);
+    }
+    return max(tau, vec4(0.0));
+}
+
+// tau_s(w) of g_poly (clipped to both hemispheres), any s > 0; for a non-integer s, (lower,
+// estimate, upper) of the bracket in .xyz (an integer: all three the closed form).
+vec3 lobe(vec3 w, float s) {
+    float a = floor(s);
+    if (s == a) {
+        float t = moments(w, 0, int(a), false).x;
+        return vec3(t);
+    }
+    int lo = a >= 1.0 ? int(a) - 1 : 0;
+    vec4 t = moments(w, lo, 0, true);
+    vec4 l = log(max(t, vec4(1e-37)));
+    float x = s - float(lo);                  // s in units from lo: between 1 and 2 (or 0 and 1 from 0)
+    // the bracket from log-convexity
+    float up, low;
+    if (a >= 1.0) {                           // lo = a-1: chord over (1, 2), secants (0, 1) and (2, 3)
+        float lam = x - 1.0;
+        up = mix(l.y, l.z, lam);
+        low = max(l.y + lam * (l.y - l.x), l.z + (lam - 1.0) * (l.w - l.z));
+    } else {                                  // 0 < s < 1: chord over (0, 1), the secant (1, 2)
+        up = mix(l.x, l.y, x);
+        low = l.y + (x - 1.0) * (l.z - l.y);
+    }
+    // the cubic through the four logarithms at 0, 1, 2, 3 (in units from lo)
+    float c0 = -(x - 1.0) * (x - 2.0) * (x - 3.0) / 6.0;
+    float c1 = x * (x - 2.0) * (x - 3.0) / 2.0;
+    float c2 = -x * (x - 1.0) * (x - 3.0) / 2.0;
+    float c3 = x * (x - 1.0) * (x - 2.0) / 6.0;
+    float est = clamp(c0 * l.x + c1 * l.y + c2 * l.z + c3 * l.w, low, up);
+    return exp(vec3(low, est, up));
+}
+
+// (tau_1(N), tau_s(R)) of the polygon in g_poly (the specular only with `spec`).
+vec2 poly_terms(vec3 N, vec3 R, float s, bool spec) {
+    clip_poly(N);
+    float d = lambert(N);
+    float t = 0.0;
+    if (spec && g_n >= 3) {
+        clip_poly(R);
+        t = lobe(R, s).y;
+    }
+    return vec2(d, t);
+}
+
+// A regular n-gon: centre o (g_c), vertices o + x cos + y sin (counter-clockwise seen from P for
+// the right x, y).
+void ngon(vec3 o, vec3 x, vec3 y, int n) {
+    g_c = o;
+    for (int k = 0; k < n; ++k) {
+        float phi = 2.0 * AREA_PI * float(k) / float(n);
+        g_poly[k] = x * cos(phi) + y * sin(phi);
+    }
+    g_n = n;
+}
+
+// Whether the specular lobe about R can matter for a light inside the ball of radius e about c
+// (relative to P): its largest value over the ball's cone, times that cone's solid angle, is
+// at least SPEC_SKIP of the cone's solid angle (a bound: the light's directions lie in the cone).
+bool lobe_reaches(vec3 c, float e, vec3 R, float s) {
+    float d = length(c);
+    if (e >= d) {
+        return true;
+    }
+    float sin_b = e / d;
+    float cos_b = sqrt(1.0 - sin_b * sin_b);
+    float cos_g = dot(R, c) / d;
+    float sin_g = sqrt(max(1.0 - cos_g * cos_g, 0.0));
+    if (cos_g >= cos_b) {
+        return true;                        // R inside the cone
+    }
+    float m = cos_g * cos_b + sin_g * sin_b;  // cos(gamma - beta): the nearest direction's
+    return m > 0.0 && s * log(m) > log(SPEC_SKIP);
+}
+
+// The exact diffuse term of a uniform cap of sin(half angle)^2 sin2 about unit axis A: the
+// projected solid angle, with its horizon (Snyder 1996; the form of Lagarde and de Rousiers 2014).
+float cap_diffuse(vec3 N, vec3 A, float sin2) {
+    float ct = dot(N, A);
+    if (ct * ct > sin2) {
+        return AREA_PI * sin2 * max(ct, 0.0);
+    }
+    float st = sqrt(max(1.0 - ct * ct, 0.0));
+    float x = sqrt(max(1.0 / sin2 - 1.0, 0.0));
+    float y = -x * ct / max(st, 1e-30);
+    float sy = sqrt(max(1.0 - y * y, 0.0));
+    float v = (ct * atan(sy, y) - x * st * sy) * sin2 + atan(st * sy, x);
+    return max(v, 0.0);
+}
+
+// Le's factor at the point limit: a light of projected area `area` along unit l at distance d.
+vec2 point_limit(vec3 l, float d, float area, vec3 N, vec3 R, float s, bool spec) {
+    float nl = dot(N, l);
+    if (nl <= 0.0 || area <= 0.0) {
+        return vec2(0.0);
+    }
+    float w = area / (d * d);
+    float rl = max(dot(R, l), 0.0);
+    return w * vec2(nl, spec && rl > 0.0 ? pow(rl, s) : 0.0);
+}
+
+vec2 rect_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
+    vec3 c = light.position.xyz - P;
+    vec3 ex = light.a.xyz;
+    vec3 ey = light.b.xyz;
+    vec3 n = cross(ex, ey);
+    float area = 4.0 * length(n);
+    n = normalize(n);
+    float cl = -dot(n, c);                 // > 0: P is in front of the emitting side
+    if (cl <= 0.0) {
+        return vec2(0.0);
+    }
+    float d = length(c);
+    if (length(ex) + length(ey) < d * POINT_LIMIT / (1.0 + s)) {
+        return point_limit(c / d, d, area * cl / d, N, R, s, spec);
+    }
+    spec = spec && lobe_reaches(c, length(ex + ey), R, s);
+    g_c = c;
+    g_poly[0] = -ex - ey;
+    g_poly[1] = ex - ey;
+    g_poly[2] = ex + ey;
+    g_poly[3] = -ex + ey;
+    g_n = 4;
+    return poly_terms(N, R, s, spec);
+}
+
+// A disk's Lambert vector in closed form (the form factors of a differential element parallel
+// and perpendicular to a disk, Howell's catalogue, rearranged without cancellation): P at
+// height h in front of the disk (centre c relative to P, normal n, radius r), rho from its
+// axis; its diffuse term is N . F wherever the whole disk lies above P's horizon.
+float disk_diffuse(vec3 c, vec3 n, float r, vec3 N) {
+    float h = -dot(c, n);                   // > 0: in front
+    vec3 radial = -c - h * n;               // from the axis to P, in the disk's plane
+    float rho = length(radial);
+    vec3 u = rho > 0.0 ? radial / rho : vec3(0.0);
+    float r2 = r * r;
+    float A = h * h + rho * rho + r2;
+    float D = sqrt(max(A * A - 4.0 * r2 * rho * rho, 0.0));
+    float f_par = r2 * (1.0 - 2.0 * rho * rho / (A + D)) / D;
+    float f_perp = 2.0 * h * r2 * rho / (D * (A + D));
+    return max(AREA_PI * (f_par * dot(N, -n) + f_perp * dot(N, -u)), 0.0);
+}
+
+// The scale of a regular n-gon's vertices over a circle's radius at which its area is the
+// circle's: between the inscribed (1) and the circumscribed (1 / cos(pi / n)), so its integral
+// lies between theirs (the integrands are >= 0 and the sets nest): their bracket bounds it.
+float equal_area(int n) {
+    float a = 2.0 * AREA_PI / float(n);
+    return sqrt(a / sin(a));
+}
+
+// A disk as its equal-area DISK_EDGES-gon.
+vec2 disk_polygons(vec3 c, vec3 ex, vec3 ey, vec3 N, vec3 R, float s, bool spec) {
+    float k = equal_area(DISK_EDGES);
+    ngon(c, ex * k, ey * k, DISK_EDGES);
+    return poly_terms(N, R, s, spec);
+}
+
+vec2 disk_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
+    vec3 c = light.position.xyz - P;
+    vec3 ex = light.a.xyz;
+    vec3 ey = light.b.xyz;
+    vec3 n = normalize(cross(ex, ey));
+    float cl = -dot(n, c);
+    if (cl <= 0.0) {
+        return vec2(0.0);
+    }
+    float d = length(c);
+    float r = length(ex);
+    if (r < d * POINT_LIMIT / (1.0 + s)) {
+        return point_limit(c / d, d, AREA_PI * r * r * cl / d, N, R, s, spec);
+    }
+    spec = spec && lobe_reaches(c, r, R, s);
+    vec3 Nt = N - dot(N, n) * n;
+    if (dot(N, c) >= r * length(Nt)) {      // the whole disk above P's horizon: its diffuse exactly
+        float diff = disk_diffuse(c, n, r, N);
+        float t = 0.0;
+        if (spec) {
+            t = disk_polygons(c, ex, ey, N, R, s, true).y;
+        }
+        return vec2(diff, t);
+    }
+    return disk_polygons(c, ex, ey, N, R, s, spec);
+}
+
+vec2 sphere_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
+    vec3 c = light.position.xyz - P;
+    float r = light.a.w;
+    float d = length(c);
+    if (d <= r) {
+        return vec2(0.0);                  // inside the sphere: its surface emits outward
+    }
+    vec3 A = c / d;
+    float sin_a = r / d;
+    float sin2 = sin_a * sin_a;
+    float diff = cap_diffuse(N, A, sin2);
+    float t = 0.0;
+    if (spec && dot(N, A) > -sin_a && lobe_reaches(c, r, R, s)) {
+        if (sin_a < POINT_LIMIT / (1.0 + s)) {
+            float rl = max(dot(R, A), 0.0);
+            t = dot(N, A) > 0.0 && rl > 0.0 ? AREA_PI * sin2 * pow(rl, s) : 0.0;
+        } else {
+            float cos_a = sqrt(1.0 - sin2);
+            vec3 e1 = normalize(abs(A.x) < 0.9 ? cross(A, vec3(1.0, 0.0, 0.0)) : cross(A, vec3(0.0, 0.0, 1.0)));
+            vec3 e2 = cross(e1, A);
+            // the cap's equal-area polygon in its tangent plane (vertices at tan(psi) = k tan(alpha),
+            // between the inscribed, on the rim, and the circumscribed, k = 1 / cos(pi / N))
+            float tan_p = sin_a / cos_a * equal_area(CAP_EDGES);
+            float cp = inversesqrt(1.0 + tan_p * tan_p);
+            ngon(A * cp, e1 * (tan_p * cp), e2 * (tan_p * cp), CAP_EDGES);
+            t = poly_terms(N, R, s, true).y;
+        }
+    }
+    return vec2(diff, t);
+}
+
+// The front-facing side of a tube as a polygon: its silhouette lines (exact) and its end arcs
+// as chords (tangent = false) or tangent lines (true), counter-clockwise seen from P.
+void tube_poly(vec3 c, vec3 h, vec3 e1, vec3 e2, float r, float delta, bool tangent) {
+    int m = ARC_CHORDS;
+    float step = 2.0 * delta / float(m);
+    float k = tangent ? 1.0 / cos(0.5 * step) : 1.0;
+    int n = 0;
+    g_c = c;
+    for (int end = 0; end < 2; ++end) {
+        vec3 o = end == 0 ? -h : h;
+        float dir = end == 0 ? 1.0 : -1.0;
+        float start = -dir * delta;
+        g_poly[n++] = o + r * (e1 * cos(start) + e2 * sin(start));
+        if (tangent) {
+            for (int j = 0; j < m; ++j) {
+                float phi = start + dir * step * (float(j) + 0.5);
+                g_poly[n++] = o + (r * k) * (e1 * cos(phi) + e2 * sin(phi));
+            }
+        } else {
+            for (int j = 1; j < m; ++j) {
+                float phi = start + dir * step * float(j);
+                g_poly[n++] = o + r * (e1 * cos(phi) + e2 * sin(phi));
+            }
+        }
+        g_poly[n++] = o + r * (e1 * cos(-start) + e2 * sin(-start));
+    }
+    g_n = n;
+}
+
+vec2 tube_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
+    vec3 c = light.position.xyz - P;
+    vec3 h = light.a.xyz;
+    float r = light.a.w;
+    float hl = length(h);
+    vec3 t = h / hl;
+    vec3 p = -c;                           // P relative to the centre
+    vec3 rho = p - dot(p, t) * t;
+    float rl = length(rho);
+    if (rl <= r) {
+        return vec2(0.0);                  // inside the tube's radius: its side faces away
+    }
+    float d = length(c);
+    if (hl + r < d * POINT_LIMIT / (1.0 + s)) {
+        vec3 l = c / d;
+        float sin_g = length(cross(l, t));
+        return point_limit(l, d, 2.0 * r * (2.0 * hl) * sin_g, N, R, s, spec);
+    }
+    spec = spec && lobe_reaches(c, hl + r, R, s);
+    vec3 e1 = rho / rl;
+    vec3 e2 = cross(t, e1);
+    float delta = atan(sqrt(rl * rl - r * r), r);
+    tube_poly(c, h, e1, e2, r, delta, false);
+    vec2 lo = poly_terms(N, R, s, spec);
+    tube_poly(c, h, e1, e2, r, delta, true);
+    vec2 hi = poly_terms(N, R, s, spec);
+    return (lo + 2.0 * hi) / 3.0;
+}
+
+// Le (kd tau_1 + ks tau_s) of one light with a size, its shape's terms `t`.
+vec3 area_colour(AreaLight light, vec2 t) {
+    return light.color.rgb * (g_kd * t.x + g_ks * t.y);
+}
+
+// A spot with a radius (Cycles 4.x: a sphere whose emission toward P along -w is the cone's
+// factor of that direction, spot_light_attenuation of the sampled ray): where the whole cap's
+// directions lie inside the inner cone or outside the outer one the factor is 1 or 0 over all of
+// it (the sphere's exact terms times it); where the cone's edge crosses the cap, the cap is
+// integrated in direction space, a polar rule about its axis (SPOT_RINGS Gauss-Legendre rings
+// in the angle from the axis, SPOT_SPOKES equal steps around: exact for the periodic part).
+#define SPOT_RINGS 8
+#define SPOT_SPOKES 24
+vec3 shaped_sphere(AreaLight l, vec3 P, vec3 N, vec3 R, float s, bool spec) {
+    vec3 c = l.position.xyz - P;
+    float r = l.a.w;
+    float d = length(c);
+    if (d <= r) {
+        return vec3(0.0);
+    }
+    vec3 A = c / d;
+    float sin_a = r / d;
+    float cos_a = sqrt(1.0 - sin_a * sin_a);
+    vec3 axis = l.a.xyz;
+    vec4 cone = l.b;
+    float cb = dot(-A, axis);                       // the centre's direction toward P against the axis
+    float sb = sqrt(max(1.0 - cb * cb, 0.0));
+    float c_near = cb * cos_a + sb * sin_a;         // cos(beta - alpha): the cap's nearest to the axis
+    float c_far = cb * cos_a - sb * sin_a;          // cos(beta + alpha): its farthest
+    if (sb <= sin_a && cb > 0.0) {
+        c_near = 1.0;                               // the axis within the cap
+    }
+    if (c_far >= cone.y && cone.z != 0.0 || (cone.z == 0.0 && c_far >= cone.x)) {
+        return area_colour(l, sphere_terms(l, P, N, R, s, spec));                 // all inside: 1
+    }
+    if (c_near <= cone.x) {
+        return vec3(0.0);                                                          // all outside: 0
+    }
+    vec3 e1 = normalize(abs(A.x) < 0.9 ? cross(A, vec3(1.0, 0.0, 0.0)) : cross(A, vec3(0.0, 0.0, 1.0)));
+    vec3 e2 = cross(A, e1);
+    float alpha = atan(sin_a, cos_a);
+    // Gauss-Legendre on [0, 1], 8 points
+    const float X[8] = float[8](0.019855071751232, 0.101666761293187, 0.237233795041836, 0.408282678752175,
+                                0.591717321247825, 0.762766204958164, 0.898333238706813, 0.980144928248768);
+    const float WT[8] = float[8](0.050614268145189, 0.111190517226687, 0.156853322938943, 0.181341891689181,
+                                 0.181341891689181, 0.156853322938943, 0.111190517226687, 0.050614268145189);
+    vec2 t = vec2(0.0);
+    for (int q = 0; q < SPOT_RINGS; ++q) {
+        float rho = alpha * X[q];
+        float w_ring = WT[q] * alpha * sin(rho) * (2.0 * AREA_PI / float(SPOT_SPOKES));
+        float cr = cos(rho);
+        float sr = sin(rho);
+        for (int j = 0; j < SPOT_SPOKES; ++j) {
+            float phi = (float(j) + 0.5) * 2.0 * AREA_PI / float(SPOT_SPOKES);
+            vec3 w = cr * A + sr * (cos(phi) * e1 + sin(phi) * e2);
+            float f = spot_factor(dot(-w, axis), cone);
+            float nw = dot(N, w);
+            if (f > 0.0 && nw > 0.0) {
+                float rw = max(dot(R, w), 0.0);
+                t += w_ring * f * vec2(nw, spec && rw > 0.0 ? pow(rw, s) : 0.0);
+            }
+        }
+    }
+    return area_colour(l, t);
+}
+
+bool area_spec() {
+#if AREA_SPEC
+    return max(max(g_ks.r, g_ks.g), g_ks.b) > 0.0;
+#else
+    return false;                       // no surface has a specular: compiled out
+#endif
+}
+
+// Every light with a size at P, one loop per shape (the records sorted by shape; u_area_counts:
+// how many of each), each compiled in only where the scene has that shape (AREA_KINDS: bit k for
+// AREA_TYPES[k]): llvmpipe runs every inlined branch under a mask, so a shape's code costs
+// even where no light has it.
+vec3 area_sum(vec3 P, vec3 N, vec3 V) {
+    vec3 c = vec3(0.0);
+    vec3 R = reflect(-V, N);
+    bool spec = area_spec();
+    float s = g_shininess;
+    int i = 0;
+#if (AREA_KINDS & 1) != 0
+    for (int k = 0; k < u_area_counts.x; ++k) {
+        AreaLight l = get_area(i++);
+        c += area_colour(l, rect_terms(l, P, N, R, s, spec));
+    }
+#else
+    i += u_area_counts.x;
+#endif
+#if (AREA_KINDS & 2) != 0
+    for (int k = 0; k < u_area_counts.y; ++k) {
+        AreaLight l = get_area(i++);
+        c += area_colour(l, disk_terms(l, P, N, R, s, spec));
+    }
+#else
+    i += u_area_counts.y;
+#endif
+#if (AREA_KINDS & 4) != 0
+    for (int k = 0; k < u_area_counts.z; ++k) {
+        AreaLight l = get_area(i++);
+        c += l.color.w > 0.5 ? shaped_sphere(l, P, N, R, s, spec) : area_colour(l, sphere_terms(l, P, N, R, s, spec));
+    }
+#else
+    i += u_area_counts.z;
+#endif
+#if (AREA_KINDS & 8) != 0
+    for (int k = 0; k < u_area_counts.w; ++k) {
+        AreaLight l = get_area(i++);
+        c += area_colour(l, tube_terms(l, P, N, R, s, spec));
+    }
+#endif
+    return c;
+}
