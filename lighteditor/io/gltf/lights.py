@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...scene.area_lights import is_area
 from ...scene.attenuation import OGRE_TABLE, one_step_linear, reach
 from ...scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from ...scene.presets import VERSION, PresetError, _brief, _Invalid, _light_dict, _parse_light, one_line
@@ -37,6 +38,7 @@ from ..models import MAX_BYTES
 from ..photometry import IMPORT_KC, Fit, fit_light, from_gltf_intensity
 from ..reads import read_or_fail
 from ..writes import WriteError, atomic_write
+from .area_lights import area_agrees, area_gltf, area_report
 from .check import GltfStructureError, check_document, read_document
 from .cones import cone_report, from_blender, gltf_spot, spot_from_gltf
 
@@ -98,7 +100,7 @@ def gltf_range(light) -> float | None:
 
 def export_fits(lights: list[Light]) -> list[Fit | None]:
     """Per light, the glTF intensity and range it is exported with (None: ambient, not glTF)."""
-    return [None if isinstance(x, AmbientLight) else fit_light(x) for x in lights]
+    return [None if isinstance(x, AmbientLight) or is_area(x) else fit_light(x) for x in lights]
 
 
 def export_report(lights: list[Light], fits: list[Fit | None] | None = None) -> list[str]:
@@ -107,6 +109,9 @@ def export_report(lights: list[Light], fits: list[Fit | None] | None = None) -> 
     out = []
     for i, (light, f) in enumerate(zip(lights, fits)):
         label = light.name or f"lights[{i}] ({light.type})"
+        if is_area(light):
+            out.append(area_report(light, label))       # io/gltf/area_lights.py
+            continue
         if f is None:
             out.append(f"{label}: ambient: glTF has no ambient light; kept in the asset's extras only")
             continue
@@ -135,6 +140,18 @@ def to_gltf(lights: list[Light], fits: list[Fit | None] | None = None, folder: P
             ambient.append(_light_dict(light))
             continue
         ours = _light_dict(light)
+        if is_area(light):                            # the nearest punctual light (io/gltf/area_lights.py)
+            d, faced = area_gltf(light)
+            d["extras"] = {"lighteditor": ours}
+            if light.name:
+                d["name"] = light.name
+            node = Node(name=light.name or light.type, extensions={EXT: {"light": len(defs)}},
+                        translation=[float(v) for v in light.position])
+            if faced:
+                node.rotation = quaternion_from_minus_z(light.direction)
+            defs.append(d)
+            nodes.append(node)
+            continue
         if profile_file(light, folder):
             ours["ies"] = profile_file(light, folder)
         cone = gltf_cone(light)
@@ -334,6 +351,8 @@ def _finite(v) -> bool:
 def _ours_agrees(ours: Light, d: dict, world: np.ndarray) -> str | None:
     """None when the glTF fields are what we would export for ``ours`` (the file was not
     edited elsewhere since), else what differs."""
+    if is_area(ours):
+        return area_agrees(ours, d, world)
     # a profiled point light is written as a spot covering its profile (not read yet here)
     shaped = isinstance(ours, PointLight) and bool(ours.ies) and d.get("type") == "spot"
     if ours.type != d.get("type") and not shaped:

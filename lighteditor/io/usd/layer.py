@@ -22,9 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ...scene.area_lights import is_area
 from ...scene.lights import AmbientLight, DirectionalLight, Light, Preset, SpotLight
 from ..ies.interop import profile_axis, profile_file
 from ..writes import WriteError, atomic_write
+from .area_lights import area_frame, area_usd_kind, author_area
 from .lights import light_json, read_lights, to_usd_values
 from .stage import UsdError, matrix, open_stage, pxr, stage_axes
 
@@ -141,6 +143,8 @@ def _plain(light: Light) -> bool:
 def _frame(light: Light) -> np.ndarray:
     """Our world transform of a light: its position, -Z along its direction."""
     m = np.eye(4)
+    if is_area(light):
+        return area_frame(light)
     if isinstance(light, AmbientLight):
         return m
     if not isinstance(light, DirectionalLight):
@@ -167,7 +171,7 @@ def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light 
     """Define the light at ``path``, or (``old``: the stage's light there, as we read it) an
     ``over`` with only what changed. ``folder``: the layer's (IES files are named relative to it)."""
     _, UsdGeom, UsdLux, _, Sdf, Gf = pxr()
-    kind = _KIND[light.type]
+    kind = area_usd_kind(light) if is_area(light) else _KIND[light.type]
     prim = stage.DefinePrim(path, kind) if old is None else stage.OverridePrim(path)
     new = to_usd_values(light)
     was = {} if old is None else to_usd_values(old)
@@ -175,16 +179,20 @@ def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light 
     if old is None or _differs(was.get("intensity"), new["intensity"]):
         lux.CreateIntensityAttr().Set(float(new["intensity"]))
         lux.CreateExposureAttr().Set(0.0)
-        if old is None:
-            lux.CreateNormalizeAttr().Set(True)
+        if old is None or is_area(light):
+            lux.CreateNormalizeAttr().Set(bool(getattr(light, "normalize", True)))
     if old is None or _differs(was.get("color"), new["color"]):
         lux.CreateColorAttr().Set(Gf.Vec3f(*new["color"]))
         lux.CreateEnableColorTemperatureAttr().Set(False)
-    if kind == "SphereLight":
+    if is_area(light):
+        if old is None or _differs(was.get("size"), new.get("size")):
+            author_area(prim, light, UsdLux)
+    elif kind == "SphereLight":
         sphere = UsdLux.SphereLight(prim)
-        if old is None:
-            sphere.CreateRadiusAttr().Set(0.0)
-            sphere.CreateTreatAsPointAttr().Set(True)
+        radius = float(getattr(light, "radius", 0.0))
+        if old is None or _differs(was.get("radius"), new.get("radius")):
+            sphere.CreateRadiusAttr().Set(radius)                 # a spot with a radius: its sphere
+            sphere.CreateTreatAsPointAttr().Set(radius <= 0.0)
         if ("cone" in new or "cone" in was) and (old is None or _differs(was.get("cone"), new.get("cone"))):
             shaping = UsdLux.ShapingAPI.Apply(prim)
             angle, softness = new.get("cone", (180.0, 0.0))
@@ -201,7 +209,8 @@ def _author(stage, path: str, light: Light, back: np.ndarray, cache, old: Light 
         UsdLux.ShadowAPI.Apply(prim).CreateShadowEnableAttr().Set(shadows)
     if kind != "DomeLight" and (old is None or _differs(was.get("position"), new.get("position"))
                                 or _differs(was.get("direction"), new.get("direction"))
-                                or _differs(was.get("ies_axis"), new.get("ies_axis"))):
+                                or _differs(was.get("ies_axis"), new.get("ies_axis"))
+                                or _differs(was.get("tangent"), new.get("tangent"))):
         world = back @ _frame(light)
         parent = prim.GetParent()
         pw = matrix(cache.GetLocalToWorldTransform(parent)) if parent and not parent.IsPseudoRoot() else np.eye(4)

@@ -35,10 +35,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ...scene.area_lights import is_area
 from ...scene.lighting import blend_of_cone, inner_of_blend
 from ...scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, PointLight, SpotLight
 from ...scene.presets import VERSION, _light_dict, _parse_light
 from ..ies.interop import profile_axis, read_profiles, rotation_of
+from .area_lights import AREA_KINDS, area_from_usd, area_usd_values
 from .stage import matrix, pxr
 
 __all__ = ["LUMENS_PER_WATT", "from_usd", "read_lights", "temperature_tint", "to_usd_values"]
@@ -48,7 +50,7 @@ SPHERE = LUMENS_PER_WATT / (4.0 * math.pi)
 DISTANT = 4.0 * LUMENS_PER_WATT / math.pi
 DOME = LUMENS_PER_WATT
 INVERSE_SQUARE = (1e-4, 0.0, 1.0)
-NOT_DRAWN = ("RectLight", "DiskLight", "CylinderLight", "GeometryLight", "PortalLight", "PluginLight")
+NOT_DRAWN = ("GeometryLight", "PortalLight", "PluginLight")
 KEY = "lighteditor"
 
 
@@ -80,7 +82,7 @@ def read_lights(stage, turn: np.ndarray) -> tuple[list[tuple[str, Light]], list[
             what = "a textured DomeLight" if kind == "DomeLight" else f"a {kind}"
             notes.append(f"not drawn: {path}: {what} (kept as it is when lights are written back)")
             continue
-        if kind not in ("SphereLight", "DistantLight", "DomeLight"):
+        if kind not in ("SphereLight", "DistantLight", "DomeLight") + AREA_KINDS:
             notes.append(f"not drawn: {path}: a {kind or 'typeless light'}")
             continue
         world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
@@ -107,15 +109,22 @@ LARGEST = 1e30        # a light's numbers at most (float32 on the GPU), as the p
 
 def _problem(prim, world: np.ndarray) -> str:
     """Why a light prim's numbers cannot be drawn ("" if they can): not finite, negative
-    intensity or colour, an exposure whose 2^EV is beyond float32, a singular transform."""
+    intensity or colour, an exposure whose 2^EV is beyond float32, a light with a size of an
+    authored size <= 0, a singular transform."""
+    sized = str(prim.GetTypeName()) in AREA_KINDS
     for name, default in (("intensity", 1.0), ("exposure", 0.0), ("color", (1.0, 1.0, 1.0)), ("radius", 0.5),
                           ("angle", 0.53), ("colorTemperature", 6500.0), ("shaping:cone:angle", 180.0),
-                          ("shaping:cone:softness", 0.0)):
+                          ("shaping:cone:softness", 0.0), ("width", 1.0), ("height", 1.0), ("length", 1.0)):
         v = np.asarray(_input(prim, name, default), dtype=np.float64)
         if not np.all(np.isfinite(v)):
             return f"inputs:{name} is not a finite number"
         if name in ("intensity", "color", "radius") and np.any(v < 0):
             return f"inputs:{name} must be >= 0"
+        size = name in ("width", "height", "length", "radius")
+        if size and sized and prim.GetAttribute(f"inputs:{name}") and float(v) <= 0:
+            return f"inputs:{name} must be > 0 (a light with a size)"
+        if size and float(np.max(np.abs(v))) > LARGEST:
+            return f"inputs:{name} is beyond {LARGEST:g}"
     ev = float(_input(prim, "exposure", 0.0))
     if abs(ev) > 64 or float(_input(prim, "intensity", 1.0)) * 2.0 ** ev > LARGEST:
         return f"inputs:intensity x 2^exposure is beyond {LARGEST:g}"
@@ -136,14 +145,18 @@ def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
     said = []
     pos = tuple(float(v) for v in world[:3, 3])
     forward = _unit(world[:3, :3] @ np.array([0.0, 0.0, -1.0]))
-    if kind == "SphereLight":
+    if kind in AREA_KINDS or (kind == "SphereLight" and _sized_sphere(prim)):
+        light, said_area = area_from_usd(prim, kind, world, L, colour, normalize)
+        said.append(said_area)
+    elif kind == "SphereLight":
         radius = float(_input(prim, "radius", 0.5))
         as_point = bool(prim.GetAttribute("treatAsPoint").Get()) if prim.GetAttribute("treatAsPoint") else False
         if not normalize and radius > 0 and not as_point:
             L *= 4.0 * math.pi * radius * radius
             said.append(f"not normalized: x 4 pi r^2 (r {radius:g})")
-        elif radius > 0 and not as_point:
-            said.append(f"radius {radius:g} drawn as a point")
+        sized = radius > 0 and not as_point and not _input(prim, "shaping:ies:file", None)
+        if radius > 0 and not as_point and not sized:
+            said.append(f"radius {radius:g} drawn as a point (a profile shapes a point)")
         cone = float(_input(prim, "shaping:cone:angle", 180.0))
         att = Attenuation(*INVERSE_SQUARE)
         if cone < 90.0:
@@ -151,7 +164,9 @@ def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
             outer = 2.0 * cone
             light = SpotLight(color=_rgb(colour), intensity=SPHERE * L, position=pos, direction=forward,
                               attenuation=att, inner_cone_deg=inner_of_blend(outer, softness), outer_cone_deg=outer,
-                              cone_falloff="smooth")
+                              cone_falloff="smooth", radius=radius * _scale(world) if sized else 0.0)
+            if sized:
+                said.append(f"a sphere of radius {light.radius:g} shaped by the cone, no shadow yet")
             said.insert(0, f"spot {L:g} -> intensity {SPHERE * L:.6g} (683 L / 4 pi), cone {outer:g} deg, "
                            f"softness {softness:g} as Blender's blend (smooth edge)")
         else:
@@ -174,6 +189,19 @@ def from_usd(prim, kind: str, world: np.ndarray) -> tuple[Light, str]:
     if ours is not None:
         return ours, "our own light, read back exactly (customData)"
     return light, ", ".join(said)
+
+
+def _scale(world: np.ndarray) -> float:
+    """The mean scale of a transform's axes (a radius in world units)."""
+    return float(np.linalg.norm(world[:3, :3], axis=0).mean())
+
+
+def _sized_sphere(prim) -> bool:
+    """A SphereLight drawn as our sphere light: a radius, not treated as a point, no cone
+    (a spot with a radius is a spot: its radius noted)."""
+    as_point = prim.GetAttribute("treatAsPoint")
+    return (float(_input(prim, "radius", 0.5)) > 0 and not (as_point and as_point.Get())
+            and float(_input(prim, "shaping:cone:angle", 180.0)) >= 90.0)
 
 
 def temperature_tint(kelvin: float) -> np.ndarray:
@@ -218,7 +246,9 @@ def to_usd_values(light: Light) -> dict:
     """What a light is in UsdLux terms (the writer's values, and the test that customData
     still describes the prim): intensity, colour, position, direction, cone."""
     out: dict = {"color": tuple(float(c) for c in light.color)}
-    if isinstance(light, AmbientLight):
+    if is_area(light):
+        out.update(area_usd_values(light))
+    elif isinstance(light, AmbientLight):
         out["intensity"] = light.intensity / DOME
     elif isinstance(light, DirectionalLight):
         out["intensity"] = light.intensity / DISTANT
@@ -231,6 +261,7 @@ def to_usd_values(light: Light) -> dict:
         if getattr(light, "ies", None):
             out["ies_axis"] = tuple(float(v) for v in profile_axis(light))
         if isinstance(light, SpotLight):
+            out["radius"] = float(light.radius)
             outer = light.outer_cone_deg
             softness = (blend_of_cone(light.inner_cone_deg, outer) if light.cone_falloff == "smooth"
                         else 1.0 - light.inner_cone_deg / outer if outer > 0 else 0.0)
