@@ -23,6 +23,7 @@ inside functions); never ``editor``, ``bench`` or ``cli``.
 from __future__ import annotations
 
 from ..footprints import Audit, LightFootprint  # which lights matter: lighteditor/footprints/
+from ..scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight
 from ..scene.attenuation import OGRE_TABLE, OgreRow
 from ..scene.colour import KELVIN_MAX, KELVIN_MIN
 from ..scene.lights import (
@@ -50,7 +51,8 @@ __all__ = [
     # presets
     "load", "loads", "save", "dumps", "validate", "PresetError", "shipped_preset", "shipped_presets",
     # the data
-    "Preset", "AmbientLight", "DirectionalLight", "PointLight", "SpotLight", "Attenuation",
+    "Preset", "AmbientLight", "DirectionalLight", "PointLight", "SpotLight", "RectLight", "DiskLight",
+    "SphereLight", "TubeLight", "Attenuation",
     "Material", "Camera", "Light",
     # images
     "render", "render_linear", "render_passes", "render_reference", "compare", "save_png", "Reference", "Comparison",

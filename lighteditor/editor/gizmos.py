@@ -11,10 +11,12 @@ import math
 
 import numpy as np
 
-from ..placement.tools import light_origin as anchor   # the world point a light is drawn at
+from ..placement.tools import light_origin as anchor  # the world point a light is drawn at
+from ..scene.area_lights import is_area
 from ..scene.attenuation import one_step_linear, reach
 from ..scene.lighting import profiled, unit
 from ..scene.lights import DirectionalLight, PointLight, Preset, SpotLight
+from .area_gizmo import shape_lines
 from .ies_gizmo import profile_lines
 
 SELECTED = (1.0, 0.85, 0.1, 1.0)
@@ -55,6 +57,10 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
         if not light.enabled:
             base = (0.4, 0.4, 0.4, 1.0)
         colour = SELECTED if i == selected else base
+        if is_area(light):                      # its shape (editor/area_gizmo.py)
+            if show.get("icons", True):
+                shape_lines(light, colour, add, _circle)
+            continue
         if isinstance(light, (PointLight, SpotLight)):
             p = np.asarray(light.position, dtype=np.float64)
             size = 0.04 * np.linalg.norm(p - eye)
@@ -70,6 +76,9 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
                     for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]),
                                  (np.eye(3)[1], np.eye(3)[2])):
                         add(_circle(p, u, v, r), colour[:3] + (0.6,))
+        if isinstance(light, SpotLight) and light.radius > 0 and show.get("icons", True):   # its sphere
+            for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]), (np.eye(3)[1], np.eye(3)[2])):
+                add(_circle(p, u, v, light.radius), colour)
         if isinstance(light, SpotLight) or profiled(light):
             d = unit(light.direction)
             u, v = _perp(d)

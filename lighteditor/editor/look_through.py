@@ -1,6 +1,7 @@
 """Looking through a light (View > Look through selected light): the viewport's camera is
-the selected spot or directional light (a spot at its position with its outer cone as the
-field of view; a directional light from its gizmo's anchor), and orbit, pan and zoom move
+the selected spot, rect, disk or directional light (a spot at its position with its outer
+cone as the field of view; a rect or disk from its centre along its face, 90 degrees; a
+directional light from its gizmo's anchor), and orbit, pan and zoom move
 and aim the light instead of the camera, each drag one undo step. The preset's camera is
 never touched, so leaving the mode gives it back as it was."""
 
@@ -12,6 +13,7 @@ import numpy as np
 
 from ..placement.picking import cast
 from ..placement.tools import light_origin
+from ..scene.area_lights import DiskLight, RectLight
 from ..scene.lighting import unit
 from ..scene.lights import Camera, DirectionalLight, Preset, SpotLight
 from . import navigation
@@ -19,8 +21,11 @@ from . import navigation
 __all__ = ["aim_point", "can_look_through", "light_camera", "steer", "toggle", "view_preset"]
 
 
+FACE_FOV = 90.0       # looking through a rect or disk light: the view its face has at the centre
+
+
 def can_look_through(light) -> bool:
-    return isinstance(light, (SpotLight, DirectionalLight))
+    return isinstance(light, (SpotLight, DirectionalLight, RectLight, DiskLight))
 
 
 def aim_point(light, preset: Preset) -> np.ndarray:
@@ -39,7 +44,8 @@ def light_camera(light, preset: Preset) -> Camera:
     o, d = light_origin(light, preset), unit(light.direction)
     up = (0.0, 1.0, 0.0) if abs(d[1]) < 0.999 else (0.0, 0.0, -1.0)
     c = preset.camera
-    fov = min(max(light.outer_cone_deg, 1.0), 170.0) if isinstance(light, SpotLight) else c.fov_y_deg
+    fov = (min(max(light.outer_cone_deg, 1.0), 170.0) if isinstance(light, SpotLight)
+           else FACE_FOV if isinstance(light, (RectLight, DiskLight)) else c.fov_y_deg)
     target = aim_point(light, preset)
     return Camera(position=tuple(float(x) for x in o), target=tuple(float(x) for x in target), up=up,
                   fov_y_deg=fov, near=c.near, far=c.far)
@@ -62,7 +68,7 @@ def view_preset(state) -> Preset:
 
 
 def toggle(state) -> None:
-    """Look through the selected spot or directional light, or give the camera back."""
+    """Look through the selected spot, rect, disk or directional light, or give the camera back."""
     if state.look_through is not None:
         state.look_through = None
         state.message = "the viewport's camera is back"
@@ -70,7 +76,7 @@ def toggle(state) -> None:
         state.look_through = state.selected
         state.message = "looking through the light: orbit, pan and zoom steer it (L to leave)"
     else:
-        state.message = "Look through: select a spot or directional light first"
+        state.message = "Look through: select a spot, rect, disk or directional light first"
     state.changed_view()
 
 
@@ -95,5 +101,5 @@ def steer(state, index: int, kind: str, *args, key: str | None = None) -> None:
     placed = state.edit(f"{kind} light", key).lights[index]
     d = np.asarray(new.target, dtype=np.float64) - np.asarray(new.position, dtype=np.float64)
     placed.direction = tuple(float(x) for x in unit(d))
-    if isinstance(placed, SpotLight):
+    if isinstance(placed, (SpotLight, RectLight, DiskLight)):
         placed.position = new.position

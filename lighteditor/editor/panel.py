@@ -13,6 +13,7 @@ import math
 import numpy as np
 from imgui_bundle import imgui
 
+from ..scene.area_lights import AREA_TYPES, drawn_with_size, is_area
 from ..scene.attenuation import OGRE_TABLE, match_row
 from ..scene.colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
 from ..scene.groups import group_problem
@@ -26,6 +27,7 @@ from ..scene.lights import (
     SpotLight,
 )
 from . import footprint_view
+from .area_panel import add_row, area_section, same_line_or_wrap, spot_radius
 from .cone_panel import cone_section
 from .ies_panel import profile_plot, profile_section
 from .state import EditorState, from_yaw_pitch, light_label, yaw_pitch
@@ -93,13 +95,17 @@ def draw_panel(state: EditorState, top: float, height: float, status, layout) ->
 
 
 def _light_list(state: EditorState) -> None:
-    imgui.text("Lights   add:")
+    right = imgui.get_cursor_screen_pos().x + imgui.get_content_region_avail().x     # the row's right edge
+    imgui.text("add:")
     for kind in LIGHT_TYPES:
-        imgui.same_line()
+        if kind in AREA_TYPES:
+            continue
+        same_line_or_wrap(kind, right)                # (editor/area_panel.py)
         if imgui.small_button(kind):
             state.add_light(kind)
         a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         RECTS[f"add.{kind}"] = (a.x, a.y, b.x, b.y)
+    add_row(state, RECTS, _rect, right)               # "sized": the lights with a size (editor/area_panel.py)
     lights = state.preset.lights
     imgui.begin_child("light list", imgui.ImVec2(0, min(px(220), imgui.get_frame_height_with_spacing() * len(lights)
                                         + 2 * imgui.get_style().window_padding.y)),
@@ -208,21 +214,28 @@ def _light_properties(state: EditorState, i: int) -> None:
     _track(state, f"{k}.intensity")
     if changed:
         state.edit("light intensity", f"{k}.intensity").lights[i].intensity = max(0.0, v)
-    if isinstance(light, (PointLight, SpotLight)):
+    if isinstance(light, (PointLight, SpotLight)) or is_area(light):
         changed, p = _vec3_widget(state, "position", light.position, f"{k}.position")
         if changed:
             state.edit("move light", f"{k}.position").lights[i].position = p
-    if isinstance(light, (DirectionalLight, SpotLight)) or getattr(light, "ies", None):   # (a profiled point light too)
+    if isinstance(light, (DirectionalLight, SpotLight)) or getattr(light, "ies", None) or (
+            is_area(light) and light.type != "sphere"):   # (a profiled point light too)
         _direction(state, i, light, k)
-    if isinstance(light, (PointLight, SpotLight)):
+    if is_area(light):
+        area_section(state, i, light, k, _track)               # editor/area_panel.py
+    point_like = isinstance(light, (PointLight, SpotLight)) and not drawn_with_size(light)   # (not a sized spot)
+    if point_like:
         _attenuation(state, i, light, k)
     if isinstance(light, SpotLight):
         cone_section(state, i, light, k, _track)                # editor/cone_panel.py
-    profile_section(state, i, light, k, _track)                 # editor/ies_panel.py
-    if isinstance(light, (PointLight, SpotLight)):
+        if not getattr(light, "ies", None):
+            spot_radius(state, i, light, k, _track)             # editor/area_panel.py
+    if not drawn_with_size(light):
+        profile_section(state, i, light, k, _track)             # editor/ies_panel.py
+    if point_like:
         _falloff_plots(state, light)
         profile_plot(light)
-    if not isinstance(light, AmbientLight):
+    if not isinstance(light, AmbientLight) and not drawn_with_size(light):
         changed, cast = _checkbox("cast shadows", light.cast_shadows, "cast_shadows",
                                   "hard shadows: scene geometry blocks this light\n"
                                   "(View > Shadows turns all shadows off)")
@@ -464,7 +477,8 @@ def draw_status(state: EditorState, frame_ms: np.ndarray, renderer_name: str) ->
     counts = {t: 0 for t in LIGHT_TYPES}
     for light in state.preset.lights:
         counts[light.type] += 1
-    imgui.text("  ".join(f"{t}: {n}" for t, n in counts.items()))
+    # the four first always, the lights with a size where the scene has them; wrapped, never cut
+    imgui.text_wrapped("  ".join(f"{t}: {n}" for t, n in counts.items() if n or t not in AREA_TYPES))
     if len(frame_ms):
         imgui.plot_lines("##frames", frame_ms.astype(np.float32), 0,
                          f"frame {frame_ms[-1]:.1f} ms (median {np.median(frame_ms):.1f})",

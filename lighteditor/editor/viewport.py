@@ -10,7 +10,9 @@ import numpy as np
 
 from ..gpu.programs import make_program, write_matrix
 from ..scene import camera as cam
+from ..scene.area_lights import is_area
 from ..scene.lights import PointLight, SpotLight
+from .area_gizmo import handle_frame, sizes_of_frame, turn_of_frame
 from .gizmos import build_lines, pick
 from .ui_scale import px
 
@@ -92,7 +94,8 @@ class GizmoLines:
 
 
 def translate_gizmo(state, imgui, rect: tuple[int, int, int, int], camera=None) -> bool:
-    """ImGuizmo's translate handle on the selected point or spot light (``rect``: the
+    """ImGuizmo's translate handle on the selected point or spot light, and on a light with a
+    size ImGuizmo's universal handle (move, turn and resize it: editor/area_gizmo.py) (``rect``: the
     viewport, window coordinates); a drag is one undo step. True while the handle is in use
     or under the mouse (the viewport then ignores the press). ``camera``: the viewport's
     (default the preset's)."""
@@ -104,7 +107,8 @@ def translate_gizmo(state, imgui, rect: tuple[int, int, int, int], camera=None) 
     if st.selected is None or st.selected >= len(st.preset.lights):
         return False
     light = st.preset.lights[st.selected]
-    if not isinstance(light, (PointLight, SpotLight)):
+    sized = is_area(light)
+    if not isinstance(light, (PointLight, SpotLight)) and not sized:
         return False
     x, y, w, h = rect
     camera = st.preset.camera if camera is None else camera
@@ -113,11 +117,25 @@ def translate_gizmo(state, imgui, rect: tuple[int, int, int, int], camera=None) 
     view = gz.Matrix16(cam.view_relative(camera).astype(np.float32).ravel().tolist())
     proj = gz.Matrix16(cam.projection(camera, w / h).astype(np.float32).ravel().tolist())
     rel = np.asarray(light.position) - np.asarray(camera.position)
-    obj = gz.Matrix16([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, float(rel[0]), float(rel[1]), float(rel[2]), 1])
+    axes = handle_frame(light) if sized else np.eye(3)        # a light with a size: resized too
+    m = np.eye(4)
+    m[:3, :3], m[:3, 3] = axes, rel
+    obj = gz.Matrix16([float(v) for v in m.T.reshape(-1)])
     key = f"light{st.selected}.position"
-    if gz.manipulate(view, proj, gz.OPERATION.translate, gz.MODE.world, obj):
-        t = np.asarray(obj.values[12:15], dtype=np.float64) + np.asarray(camera.position)
-        st.edit("move light", key).lights[st.selected].position = tuple(float(x) for x in t)
+    op = gz.OPERATION.universal if sized else gz.OPERATION.translate
+    if gz.manipulate(view, proj, op, gz.MODE.local if sized else gz.MODE.world, obj):
+        vals = np.asarray(obj.values, dtype=np.float64).reshape(4, 4).T
+        t = vals[:3, 3] + np.asarray(camera.position)
+        lt = st.edit("move light", key).lights[st.selected]
+        lt.position = tuple(float(x) for x in t)
+        if sized:
+            for field, v in sizes_of_frame(light, vals[:3, :3]).items():
+                setattr(lt, field, min(max(v, 1e-4), 1e4))
+            turned = turn_of_frame(light, vals[:3, :3])
+            if turned is not None:
+                lt.direction = turned[0]
+                if light.type == "rect":
+                    lt.tangent = turned[1]
     active = False
     if gz.is_using():
         st.history.hold(key)

@@ -1,10 +1,12 @@
 """The placement tools: one light moved or aimed from picked points, in float64.
 
-- **target**: a spot or directional light aims at the point (a spot from where it is; a
-  directional light from its gizmo's anchor, so the gizmo points at the click);
+- **target**: a spot, rect, disk or directional light aims at the point (a spot, rect or
+  disk from where it is; a directional light from its gizmo's anchor, so the gizmo points at
+  the click);
 - **specular**: the light goes where its Phong highlight, seen from the camera, peaks at the
   point: onto the view ray mirrored about the normal, at its current distance from the point
-  (a spot also aims at it); a directional light takes the mirrored direction;
+  (a spot, rect or disk also aims at it: a rect's highlight is then centred there); a
+  directional light takes the mirrored direction;
 - **diffuse**: onto the surface normal at its current distance (a spot aims back at the
   point; a directional light shines along -N);
 - **shadow**: onto the line from the shadow point through the occluder point, past the
@@ -20,6 +22,7 @@ import numbers
 import numpy as np
 
 from ..scene import camera as cam
+from ..scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight
 from ..scene.lighting import profiled, unit
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
 from .picking import Hit, pick
@@ -27,14 +30,17 @@ from .picking import Hit, pick
 __all__ = ["MODES", "apply", "check", "directional_anchor", "light_origin", "place_from_hits", "place_light"]
 
 MODES = ("target", "specular", "diffuse", "shadow")
-_FITS = {"target": (SpotLight, DirectionalLight), "specular": (PointLight, SpotLight, DirectionalLight),
-         "diffuse": (PointLight, SpotLight, DirectionalLight), "shadow": (PointLight, SpotLight, DirectionalLight)}
+_PLACED = (PointLight, SpotLight, DirectionalLight, RectLight, DiskLight, SphereLight, TubeLight)
+_FITS = {"target": (SpotLight, DirectionalLight, RectLight, DiskLight), "specular": _PLACED, "diffuse": _PLACED,
+         "shadow": _PLACED}
+_POSITIONED = (PointLight, SpotLight, RectLight, DiskLight, SphereLight, TubeLight)
 
 
 def _aims(light) -> bool:
-    """Whether placing the light turns it too: a spot, or a point light shaped by an IES
-    profile (its vertical angle 0 is aimed at the point, as a spot's axis)."""
-    return isinstance(light, SpotLight) or profiled(light)
+    """Whether placing the light turns it too: a spot, a rect or disk light (its face turned to
+    the point), or a point light shaped by an IES profile (its vertical angle 0 is aimed at the
+    point, as a spot's axis)."""
+    return isinstance(light, (SpotLight, RectLight, DiskLight)) or profiled(light)
 
 
 def _tuple(v) -> tuple[float, float, float]:
@@ -42,7 +48,7 @@ def _tuple(v) -> tuple[float, float, float]:
 
 
 def _distance(light, point: np.ndarray, fallback: float) -> float:
-    if isinstance(light, (PointLight, SpotLight)):
+    if isinstance(light, _POSITIONED):
         d = float(np.linalg.norm(np.asarray(light.position, dtype=np.float64) - point))
         return d if d > 1e-9 else fallback
     return fallback
@@ -57,9 +63,9 @@ def directional_anchor(light: DirectionalLight, preset: Preset) -> np.ndarray:
 
 
 def light_origin(light, preset: Preset) -> np.ndarray | None:
-    """The world point a light is drawn at and aimed from: a point or spot light's position,
-    a directional light's anchor; None for an ambient light."""
-    if isinstance(light, (PointLight, SpotLight)):
+    """The world point a light is drawn at and aimed from: a positioned light's position (a
+    light with a size: its centre), a directional light's anchor; None for an ambient light."""
+    if isinstance(light, _POSITIONED):
         return np.asarray(light.position, dtype=np.float64)
     if isinstance(light, DirectionalLight):
         return directional_anchor(light, preset)
@@ -76,7 +82,7 @@ def check(preset: Preset, index: int, mode: str):
     if isinstance(light, AmbientLight):
         raise ValueError(f"light {index} is ambient: it has no position or direction to place")
     if not isinstance(light, _FITS[mode]) and not (mode == "target" and profiled(light)):
-        raise ValueError(f"{mode} aims a spot or directional light; light {index} is a {light.type} light")
+        raise ValueError(f"{mode} aims a spot, directional, rect or disk light; light {index} is a {light.type} light")
     return light
 
 
