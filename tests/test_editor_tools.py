@@ -178,7 +178,7 @@ def test_look_through_needs_a_spot_or_directional_light(ed):
     st = ed.state
     st.selected = _index(st, "point")
     ed.toggle_look_through()
-    assert st.look_through is None and "select a spot or directional light" in st.message
+    assert st.look_through is None and "select a spot, rect, disk or directional light" in st.message
 
 
 @pytest.mark.parametrize("tool", ["T", "H", "N", "B"])

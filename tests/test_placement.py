@@ -198,7 +198,7 @@ def test_clear_errors():
         le.place_light(p, 1, "specular", (80.5, 1.5), SIZE)
     with pytest.raises(ValueError, match="light 0 is ambient"):
         le.place_light(p, 0, "diffuse", (80.5, 60.5), SIZE)
-    with pytest.raises(ValueError, match="target aims a spot or directional light; light 1 is a point light"):
+    with pytest.raises(ValueError, match="target aims a spot, directional, rect or disk light; light 1 is a point light"):
         le.place_light(p, 1, "target", (80.5, 60.5), SIZE)
     with pytest.raises(ValueError, match="mode must be one of"):
         le.place_light(p, 1, "glow", (80.5, 60.5), SIZE)

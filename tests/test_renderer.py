@@ -210,7 +210,7 @@ def test_disabled_and_black_lights_are_not_uploaded(renderer):
     lights = [PointLight(enabled=False), PointLight(color=(0, 0, 0)), PointLight(intensity=0),
               PointLight(), AmbientLight(color=(0.1, 0.1, 0.1)), AmbientLight(color=(0.2, 0, 0))]
     packed = pack(lights)
-    assert packed.counts == {"directional": 0, "point": 1, "spot": 0}
+    assert packed.counts == {"directional": 0, "point": 1, "spot": 0, "area": 0, "area_kinds": 0, "area_spec": True}
     assert np.allclose(packed.ambient, [0.3, 0.1, 0.1])
 
 

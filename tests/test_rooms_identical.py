@@ -17,7 +17,8 @@ this machine and GL, for
 The progress bar (stderr, now tqdm's) is not compared: it is the one thing item 5 changes.
 Where the clone has no git or not that commit (a shallow clone), the test skips. Outputs a later
 issue changes on purpose leave the comparison then, saying why (as tests/test_move_identical.py
-did for models): the stage's rect light, noted and not drawn today, is the first such (#41).
+did for models): the stage's rect light, noted and not drawn then, is the first such (#41:
+CHANGED_ON_PURPOSE).
 """
 
 from __future__ import annotations
@@ -155,4 +156,19 @@ def test_every_output_is_as_before_io_by_format(tmp_path):
     assert usd["scene"]["model"].endswith("stage.usda") and len(usd["lights"]) >= 2
     assert len({after[k] for k in after if k.startswith("render s1/")}) == shipped + 2   # every image its own
     differ = {k: (before[k][:300], after[k][:300]) for k in before if before[k] != after[k]}
+    on_purpose = {k: why for k, why in CHANGED_ON_PURPOSE.items() if k in differ}
+    assert set(on_purpose) == set(CHANGED_ON_PURPOSE), "each output changed on purpose did change"
+    for k in on_purpose:
+        del differ[k]
     assert differ == {}, f"changed by the move: {differ}"
+
+
+# Outputs a later issue changed on purpose, and why: they leave the comparison (and must differ).
+_AREA = "#41: the stage's rect light and its sphere of radius 0.1 are drawn now, as a rect and a sphere light"
+CHANGED_ON_PURPOSE = {
+    "import-usd --scene": _AREA,
+    "render usd scene": _AREA,
+    "import-usd": _AREA,
+    "import-usd stdout": _AREA,
+    "export-usd --into stdout": _AREA,
+}

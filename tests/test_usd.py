@@ -153,14 +153,27 @@ def test_camera_and_lights_by_the_documented_mapping(tmp_path):
     UsdLux.DomeLight.Define(stage, "/sky").CreateIntensityAttr(0.01)
     tex = UsdLux.DomeLight.Define(stage, "/hdri")
     tex.CreateTextureFileAttr(Sdf.AssetPath("sky.hdr"))
-    UsdLux.RectLight.Define(stage, "/panel")
+    UsdLux.RectLight.Define(stage, "/panel")               # the schema's 1 x 1, intensity 1, not normalized
+    disk = UsdLux.DiskLight.Define(stage, "/disk")
+    disk.CreateRadiusAttr(0.25)
+    disk.CreateIntensityAttr(4.0)
+    disk.CreateNormalizeAttr(True)
+    xf = UsdGeom.Xformable(disk)
+    xf.AddTranslateOp().Set(Gf.Vec3d(0, 3, 0))
+    xf.AddScaleOp().Set(Gf.Vec3f(2, 2, 2))                  # world size: radius 0.5
+    UsdLux.PortalLight.Define(stage, "/portal")
     stage.GetRootLayer().Save()
     preset, msgs = open_usd_scene(path)
     c = preset.camera
     assert c.position == pytest.approx((0, 2, 10)) and c.near == pytest.approx(0.5) and c.far == pytest.approx(500)
     assert c.fov_y_deg == pytest.approx(math.degrees(2 * math.atan(12.0 / 50.0)))
     by = {x.name: x for x in preset.lights}
-    assert set(by) == {"bulb", "spot", "sun", "sky"}
+    assert set(by) == {"bulb", "spot", "sun", "sky", "panel", "disk"}
+    panel, disk = by["panel"], by["disk"]
+    assert (panel.type, panel.width, panel.height, panel.normalize) == ("rect", 1.0, 1.0, False)
+    assert panel.intensity == pytest.approx(K / math.pi) and panel.direction == pytest.approx((0, 0, -1))
+    assert (disk.type, disk.normalize) == ("disk", True) and disk.radius == pytest.approx(0.5)
+    assert disk.intensity == pytest.approx(K * 4.0 / math.pi) and disk.position == pytest.approx((0, 3, 0))
     bulb = by["bulb"]
     assert isinstance(bulb, PointLight) and bulb.intensity == pytest.approx(K * 200.0 / (4 * math.pi))
     assert bulb.color == pytest.approx((1, 0.5, 0.25)) and bulb.position == pytest.approx((1, 3, 2))
@@ -179,7 +192,7 @@ def test_camera_and_lights_by_the_documented_mapping(tmp_path):
     assert sun.color == pytest.approx(tuple(np.asarray(UsdLux.BlackbodyTemperatureAsRgb(3000.0)) / white), rel=1e-6)
     assert isinstance(by["sky"], AmbientLight) and by["sky"].intensity == pytest.approx(K * 0.01)
     text = "\n".join(msgs)
-    assert "not drawn: /hdri: a textured DomeLight" in text and "not drawn: /panel: a RectLight" in text
+    assert "not drawn: /hdri: a textured DomeLight" in text and "not drawn: /portal: a PortalLight" in text
 
 
 def test_a_layer_over_the_stage_holds_only_the_lighting(tmp_path):
@@ -193,7 +206,7 @@ def test_a_layer_over_the_stage_holds_only_the_lighting(tmp_path):
         s.CreateNormalizeAttr(True)
         s.CreateTreatAsPointAttr(True)
         UsdGeom.Xformable(s).AddTranslateOp().Set(Gf.Vec3d(x, 0, 4))
-    UsdLux.RectLight.Define(stage, "/World/panel")
+    UsdLux.PortalLight.Define(stage, "/World/panel")        # a light we do not draw
     stage.GetRootLayer().Save()
     before = hashlib.sha256(scene.read_bytes()).hexdigest()
     preset, _ = open_usd_scene(scene)

@@ -1,5 +1,5 @@
-"""Groundwork for issue 41's area lights (not wired into the renderer yet): the closed forms a
-rect light's Phong terms need, in float64 numpy, checked against quadrature over the light's
+"""Groundwork for issue 41's area lights (the renderer's are in shaders/include/area.glsl): the
+closed forms a rect light's Phong terms need, in float64 numpy, checked against quadrature over the light's
 surface, and what the interpolation for a non-integer shininess leaves open. Run it:
 
     python docs/area_lights/closed_forms.py

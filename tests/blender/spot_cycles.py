@@ -14,21 +14,14 @@ import os
 import sys
 
 import bpy
+from cycles_direct import add_camera, diffuse_material, direct_light_only
 
 out, w, h, size, blend = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5])
 bpy.ops.wm.read_factory_settings(use_empty=True)
 scene = bpy.context.scene
 bpy.ops.mesh.primitive_plane_add(size=10.0, location=(0.0, 0.0, 0.0))
 floor = bpy.context.active_object
-mat = bpy.data.materials.new("floor")
-mat.use_nodes = True
-nodes = mat.node_tree.nodes
-nodes.clear()
-bsdf = nodes.new("ShaderNodeBsdfDiffuse")
-bsdf.inputs["Color"].default_value = (0.8, 0.8, 0.8, 1.0)
-outp = nodes.new("ShaderNodeOutputMaterial")
-mat.node_tree.links.new(bsdf.outputs["BSDF"], outp.inputs["Surface"])
-floor.data.materials.append(mat)
+floor.data.materials.append(diffuse_material("floor"))
 
 light = bpy.data.lights.new("spot", "SPOT")
 light.energy = 500.0
@@ -42,28 +35,9 @@ lamp.location = (0.3, -0.2, 3.0)
 lamp.rotation_euler = (math.radians(8.0), math.radians(-5.0), 0.0)
 scene.collection.objects.link(lamp)
 
-cam = bpy.data.cameras.new("camera")
-cam.lens = 30.0
-camera = bpy.data.objects.new("camera", cam)
-camera.location = (0.0, -3.0, 6.0)
-camera.rotation_euler = (math.radians(26.0), 0.0, 0.0)
-scene.collection.objects.link(camera)
-scene.camera = camera
-
-scene.render.engine = "CYCLES"
-scene.cycles.device = "CPU"
-scene.cycles.samples = 256
-scene.cycles.use_denoising = False
-scene.cycles.max_bounces = 0
-scene.cycles.filter_width = 0.01
+add_camera(scene, 30.0, (0.0, -3.0, 6.0), (26.0, 0.0, 0.0))
+direct_light_only(scene, w, h, 256)
 scene.cycles.seed = 1
-scene.render.resolution_x, scene.render.resolution_y = w, h
-scene.render.resolution_percentage = 100
-scene.view_settings.view_transform = "Standard"
-scene.world = bpy.data.worlds.new("black")
-scene.world.color = (0.0, 0.0, 0.0)
-scene.render.image_settings.file_format = "OPEN_EXR"
-scene.render.image_settings.color_depth = "32"
 scene.render.filepath = os.path.join(out, "cycles.exr")
 bpy.ops.render.render(write_still=True)
 bpy.ops.wm.usd_export(filepath=os.path.join(out, "scene.usda"), export_lights=True, export_cameras=True)

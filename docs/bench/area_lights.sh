@@ -1,0 +1,74 @@
+#!/bin/bash
+# Issue 41's figure of docs/benchmarks.md: the frame cost of each light with a size against a
+# point light of the same intensity at the same place (inverse square), on the showcase at
+# 640x360 with an ambient fill: edit frames (bench's time_frames: the light nudged, re-pack,
+# upload, draw, encode, ctx.finish()), rounds side by side in one process, the order turned
+# each round; medians and the ratio to the point light, with the material's specular (s = 32)
+# and Lambert only (the area lights' specular compiled out); and each type's largest difference
+# from the float64 reference (reference/area_lights.py) over a 48x36 plane image, relative to
+# the value. llvmpipe here.
+cd "$(dirname "$0")/../.." || exit 1
+. .venv/bin/activate
+python - <<'PY'
+import copy
+import json
+import statistics
+
+import numpy as np
+
+import lighteditor as le
+from lighteditor.api.rendering import _context
+from lighteditor.bench import time_frames
+from lighteditor.gpu.renderer import Renderer
+from lighteditor.reference.area_lights import area_light
+from lighteditor.reference.plane import _hit_plane, pixel_rays
+from lighteditor.scene.lights import AmbientLight, Attenuation, Camera, PointLight, Preset, SpotLight
+
+ctx = _context()
+size, frames, rounds = (640, 360), 4, 5
+at = (0.5, 2.2, 1.0)
+lights = {
+    "point": PointLight(position=at, intensity=3.0, attenuation=Attenuation(1e-9, 0.0, 1.0)),
+    "rect": le.RectLight(position=at, direction=(0, -1, -0.3), width=1.5, height=0.8, intensity=3.0),
+    "disk": le.DiskLight(position=at, direction=(0, -1, -0.3), radius=0.6, intensity=3.0),
+    "sphere": le.SphereLight(position=at, radius=0.4, intensity=3.0),
+    "tube": le.TubeLight(position=at, direction=(1, 0, 0.3), length=1.5, radius=0.08, intensity=3.0),
+    "spot r": SpotLight(position=at, direction=(0, -1, -0.3), radius=0.4, inner_cone_deg=50, outer_cone_deg=80,
+                        cone_falloff="smooth", intensity=3.0),
+}
+for spec in (True, False):
+    presets = {}
+    for name, light in lights.items():
+        p = Preset(scene="showcase", lights=[AmbientLight(), copy.deepcopy(light)])
+        if not spec:
+            p.material.specular = (0.0, 0.0, 0.0)
+        presets[name] = p
+    renderers = {n: Renderer(ctx, "exact") for n in presets}
+    times = {n: [] for n in presets}
+    for k in range(rounds):
+        order = list(presets) if k % 2 == 0 else list(reversed(presets))
+        for n in order:
+            times[n].append(statistics.median(time_frames(renderers[n], presets[n], size, frames)))
+    base = statistics.median(times["point"])
+    for n in presets:
+        ms = statistics.median(times[n])
+        ratios = [round(a / b, 2) for a, b in zip(times[n], times["point"])]
+        row = {"light": n, "specular": spec, "ms": round(1000 * ms, 1), "ratio_to_point": round(ms / base, 2),
+               "ratio_rounds": ratios}
+        if n != "point" and spec:
+            plane = Preset(scene="plane", lights=[copy.deepcopy(lights[n])], background=(0, 0, 0),
+                           camera=Camera(position=(0.0, 4.0, 6.0), target=(0.0, 0.0, 0.0)))
+            img = le.render_linear(plane, (48, 36), samples=1).astype(np.float64)
+            P, ok = _hit_plane(plane, pixel_rays(plane, 48, 36))
+            idx = np.flatnonzero(ok.reshape(-1))[::4]
+            Pp = P.reshape(-1, 3)[idx]
+            N = np.tile([0.0, 1.0, 0.0], (len(Pp), 1))
+            V = np.asarray(plane.camera.position) - Pp
+            V /= np.linalg.norm(V, axis=1, keepdims=True)
+            m = plane.material
+            ref = area_light(plane.lights[0], Pp, N, V, m.diffuse, np.asarray(m.specular), m.shininess)
+            err = np.abs(img.reshape(-1, 3)[idx] - ref).max(axis=1) / np.maximum(ref.max(axis=1), 0.02)
+            row["max_rel_error"] = float(f"{err.max():.2e}")
+        row.update({"size": list(size), "renderer": ctx.info["GL_RENDERER"]})
+        print(json.dumps(row))
+PY
