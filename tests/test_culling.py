@@ -190,7 +190,7 @@ def test_one_light_bounds_are_the_culling_bounds(seed):
     # relighting's OneLightBounds re-states _bounds for one light (for speed): they must agree
     import random
 
-    from lighteditor.gpu.culling import OneLightBounds
+    from lighteditor.gpu.one_light_bounds import OneLightBounds
     from lighteditor.scene.lights import SpotLight
 
     rng = random.Random(seed)

@@ -210,7 +210,8 @@ def test_relighting_uses_the_colours_of_the_deep_framebuffer(gl_ctx, folder):
 
 
 def test_bounds_take_the_largest_kd_up_and_the_smallest_down():
-    from lighteditor.gpu.culling import Culler, OneLightBounds, _bounds, floor_grid
+    from lighteditor.gpu.culling import Culler, _bounds, floor_grid
+    from lighteditor.gpu.one_light_bounds import OneLightBounds
     from lighteditor.scene.lights import Material
 
     pieces = floor_grid(4.0, 4)

@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..gpu.culling import _bounds, encode_output, visible_pieces
+from ..gpu.culling import _bounds, encode_output, sized_bounds, visible_pieces
 from ..gpu.geometry import kd_range, ks_bound
 from ..gpu.packing import drawn
 from ..io.ies.lights import attach_profiles
 from ..scene import camera as cam
+from ..scene.area_lights import drawn_with_size
 from ..scene.lighting import contributes
 from ..scene.lights import AmbientLight, PointLight, Preset, SpotLight
 from .results import HALF_STEP, Audit, LightFootprint
@@ -34,7 +35,7 @@ def _label(x, i: int) -> str:
 
 
 def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
-    """Per point or spot light (index in the preset) proven to move no pixel by half a step,
+    """Per point, spot or light with a size (index in the preset) proven to move no pixel by half a step,
     why: out of view, facing away, below half a step."""
     parts = r.scene_parts(preset)
     pieces = parts.pieces
@@ -43,17 +44,20 @@ def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
     m = preset.material
     flat = np.any(pieces.normal != 0, axis=1)[None]
     shaded = [(i, drawn(x)) for i, x in enumerate(preset.lights)
-              if contributes(x) and isinstance(x, (PointLight, SpotLight))]
+              if contributes(x) and (isinstance(x, (PointLight, SpotLight)) or drawn_with_size(x))]
     if not shaded or not visible.any():
         return {i: "out of view" for i, _ in shaded}
     kr = kd_range(preset, parts)
     ups, lows = {}, {}
-    for kind, cls in (("point", PointLight), ("spot", SpotLight)):
-        group = [(i, x) for i, x in shaded if isinstance(x, cls)]
+    eye = np.asarray(preset.camera.position, float)
+    for kind in ("point", "spot", "area"):
+        group = [(i, x) for i, x in shaded if (kind == "area") == drawn_with_size(x) and (kind == "area" or x.type == kind)]
         if group:
-            up, low = _bounds(kind, [x for _, x in group], pieces, m, np.asarray(preset.camera.position, float), flat,
-                              r.shadows,
-                              kr, ks_bound(preset, parts))
+            if kind == "area":      # a light with a size (a spot with a radius among them): gpu/area_bounds.py
+                up, low = sized_bounds([x for _, x in group], pieces, m, eye, flat, kr, ks_bound(preset, parts))
+            else:
+                up, low = _bounds(kind, [x for _, x in group], pieces, m, eye, flat, r.shadows, kr,
+                                  ks_bound(preset, parts))
             for j, (i, _) in enumerate(group):
                 ups[i], lows[i] = up[j], low[j]
     kd_lo = np.asarray(m.diffuse if kr is None else kr[0], dtype=np.float64)

@@ -22,9 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..scene.area_lights import AREA_TYPES, drawn_with_size
 from ..scene.lighting import cone_cosines, profiled, spot_ramp, unit
 from ..scene.lights import Material
-from .packing import light_key, light_range, live_lights
+from .area_bounds import area_bounds, area_lower
+from .packing import area_lights, light_key, light_range, live_lights
 from .profile_bounds import profile_bounds
 
 DEFAULT_BUDGET = 0.9   # steps of 8 bits: below 1, so after rounding every pixel stays within 1 step
@@ -150,23 +152,29 @@ def _spot_bounds(pos, dirs, cones, pieces: Pieces):
 
 @dataclass
 class LightLists:
-    """Per piece, which packed point and spot lights are still evaluated: ``keep_point``
-    (P, n_point) and ``keep_spot`` (P, n_spot) boolean masks."""
+    """Per piece, which packed point, spot and area lights (the lights with a size, in their
+    records' order) are still evaluated: ``keep_point`` (P, n_point), ``keep_spot`` (P, n_spot)
+    and ``keep_area`` (P, n_area) boolean masks."""
 
     keep_point: np.ndarray
     keep_spot: np.ndarray
     kept_low: np.ndarray | None = None   # (P,) lower bound of what each piece still evaluates
+    keep_area: np.ndarray | None = None  # None: no lights with a size
+
+    def __post_init__(self) -> None:
+        if self.keep_area is None:
+            self.keep_area = np.zeros((len(self.keep_point), 0), bool)
 
     @property
     def total(self) -> int:
-        return self.keep_point.shape[1] + self.keep_spot.shape[1]
+        return self.keep_point.shape[1] + self.keep_spot.shape[1] + self.keep_area.shape[1]
 
     def counts(self) -> np.ndarray:
-        return self.keep_point.sum(axis=1) + self.keep_spot.sum(axis=1)
+        return self.keep_point.sum(axis=1) + self.keep_spot.sum(axis=1) + self.keep_area.sum(axis=1)
 
     def csr(self, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(offsets, counts, indices): piece p evaluates indices[offsets[p]:offsets[p]+counts[p]]."""
-        keep = self.keep_point if kind == "point" else self.keep_spot
+        keep = {"point": self.keep_point, "spot": self.keep_spot, "area": self.keep_area}[kind]
         counts = keep.sum(axis=1).astype(np.int32)
         offsets = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int32)
         indices = np.nonzero(keep)[1].astype(np.int32)     # row-major: grouped by piece
@@ -270,6 +278,28 @@ def _bounds(kind: str, group, pieces: Pieces, material: Material, eye, flat, sha
     return up, low
 
 
+def _area_up(group, pieces: Pieces, shininess: float, flat, kd_hi, ks_hi, eye=None) -> np.ndarray:
+    """(L, P) upper bounds of lights with a size (gpu/area_bounds.py), a spot with a radius's
+    times its cone's over the piece grown by its radius (the directions from its sphere's
+    points to the piece)."""
+    up = area_bounds(group, pieces, shininess, flat, kd_hi, ks_hi, eye)
+    for i, x in enumerate(group):
+        if x.type == "spot":
+            grown = Pieces(pieces.lo - x.radius, pieces.hi + x.radius, pieces.normal)
+            pos = np.asarray(x.position, dtype=np.float64)[None]
+            up[i] = up[i] * _spot_bounds(pos, unit(x.direction)[None], _cones([x]), grown)[0][0]
+    return up
+
+
+def sized_bounds(group, pieces: Pieces, material: Material, eye, flat, kd_range=None, ks_hi=None):
+    """(upper, lower) bounds (L, P) of lights with a size over pieces, as ``_bounds`` gives them
+    for point and spot lights (gpu/area_bounds.py; they cast no shadows yet)."""
+    kd_lo, kd_hi = _kd(material, kd_range)
+    up = _area_up(group, pieces, material.shininess, flat, kd_hi, material.specular if ks_hi is None else ks_hi,
+                  None if eye is None else np.asarray(eye, dtype=np.float64))
+    return up, area_lower(group, pieces, flat, kd_lo)
+
+
 class Culler:
     """Computes light lists, keeping each light's bounds until that light, the material,
     the camera or the pieces change, so an edit of one light bounds one light again."""
@@ -310,12 +340,16 @@ class Culler:
             rad = d.intensity * np.asarray(d.color, dtype=np.float64)
             low_total += np.where(flat[0][:, None], ndl[:, None] * rad * kd, 0.0)
         ups, lows = [], []
-        for kind, group in (("point", points), ("spot", spots)):
-            keys = [(light_key(x), shadows and x.cast_shadows) for x in group]
+        sized = area_lights(lights)
+        for kind, group in (("point", points), ("spot", spots), ("area", sized)):
+            keys = [(light_key(x), shadows and getattr(x, "cast_shadows", False)) for x in group]
             missing = [i for i, k in enumerate(keys) if k not in self._rows]
             if missing:
-                up, low = _bounds(kind, [group[i] for i in missing], sub, material, eye, flat, shadows,
-                                  kd_range, ks_hi)
+                todo = [group[i] for i in missing]
+                if kind == "area":
+                    up, low = sized_bounds(todo, sub, material, eye, flat, kd_range, ks_hi)
+                else:
+                    up, low = _bounds(kind, todo, sub, material, eye, flat, shadows, kd_range, ks_hi)
                 for j, i in enumerate(missing):
                     self._rows[keys[i]] = (up[j].astype(np.float32), low[j].astype(np.float32))
             ups += [self._rows[k][0] for k in keys]
@@ -323,10 +357,11 @@ class Culler:
         n_point, n_spot = len(points), len(spots)
         out_point = np.zeros((P, n_point), bool)
         out_spot = np.zeros((P, n_spot), bool)
+        out_area = np.zeros((P, len(sized)), bool)
         kept_low_all = np.zeros(P)
         if not ups or not len(sub):
             kept_low_all[visible] = low_total.min(axis=1) if len(sub) else 0.0
-            return LightLists(out_point, out_spot, kept_low_all)
+            return LightLists(out_point, out_spot, kept_low_all, out_area)
         up = np.stack(ups, axis=1)                                  # (V, L) float32
         low = np.stack(lows, axis=1)
         low_all = low_total.min(axis=1) + low.sum(axis=1)           # (V,)
@@ -340,88 +375,11 @@ class Culler:
         np.put_along_axis(rank, order, np.broadcast_to(np.arange(order.shape[1]), order.shape), axis=1)
         keep = rank >= n_drop[:, None]                              # (V, L), lights in pack order
         out_point[visible] = keep[:, :n_point]
-        out_spot[visible] = keep[:, n_point:]
+        out_spot[visible] = keep[:, n_point:n_point + n_spot]
+        out_area[visible] = keep[:, n_point + n_spot:]
         final = np.where(n_drop > 0, kept_low[np.arange(len(n_drop)), np.maximum(n_drop - 1, 0)], low_all)
         kept_low_all[visible] = final
-        return LightLists(out_point, out_spot, kept_low_all)
-
-
-class OneLightBounds:
-    """Upper bounds of one point or spot light over fixed pieces, for edit frames: the same
-    bounds as ``_bounds`` (distance, facing, the specular cone towards the eye, the spot
-    cone), with everything that does not depend on the light computed once per set of
-    pieces, material and eye, so an edit costs a few dozen array operations."""
-
-    def __init__(self, pieces: Pieces, material: Material, eye, kd_hi=None, ks_hi=None) -> None:
-        """``kd_hi``, ``ks_hi``: the largest kd and ks per channel where they vary (a model's
-        own colours and specular)."""
-        self.pieces = pieces
-        self.lo, self.hi, self.n = pieces.lo, pieces.hi, pieces.normal
-        self.flat = np.any(self.n != 0, axis=1)
-        self.hi_dot = np.sum(np.where(self.n > 0, self.n * self.lo, self.n * self.hi), axis=1)
-        self.c, self.r = pieces.centre, pieces.radius
-        self.kd = np.asarray(material.diffuse if kd_hi is None else kd_hi, dtype=np.float64)
-        self.ks = np.asarray(material.specular if ks_hi is None else ks_hi, dtype=np.float64)
-        self.shininess = material.shininess
-        ev = np.asarray(eye, dtype=np.float64)[None, :] - self.c
-        self.v_axis, self.v_half = _cone_of(ev, np.linalg.norm(ev, axis=1), self.r)
-
-    def up(self, light, kind: str) -> np.ndarray:
-        # the operations of _positional_bounds, _facing, _spec_bound and _bounds for one light,
-        # with np.minimum/np.maximum for np.clip (a tenth of its call overhead at this size)
-        mn, mx = np.minimum, np.maximum
-        p = np.asarray(light.position, dtype=np.float64)
-        gap_to_box = p - mn(mx(p, self.lo), self.hi)
-        dmin = np.sqrt(np.einsum("ij,ij->i", gap_to_box, gap_to_box))
-        h_max = self.n @ p - self.hi_dot
-        with np.errstate(divide="ignore", invalid="ignore"):
-            f = np.where(dmin > 1e-12, mn(mx(h_max / dmin, 0.0), 1.0), 1.0)
-            f_up = np.where(self.flat, np.where(h_max <= 0, 0.0, f), 1.0)
-            a = light.attenuation
-            att = _window(dmin, light_range(light)) / (a.constant + a.linear * dmin + a.quadratic * dmin * dmin)
-            # the specular peak: R within a cone around the mirrored axis to the light, V around the eye's
-            lv = p[None, :] - self.c
-            dist = np.sqrt(np.einsum("ij,ij->i", lv, lv))
-            l_axis = lv / dist[:, None]
-            l_axis = np.where(np.isfinite(l_axis), l_axis, 0.0)
-            l_half = np.where(dist > self.r, np.arcsin(mn(self.r / dist, 1.0)), math.pi)
-            r_axis = 2.0 * np.einsum("ij,ij->i", l_axis, self.n)[:, None] * self.n - l_axis
-            cos_rv = mn(mx(np.einsum("ij,ij->i", r_axis, self.v_axis), -1.0), 1.0)
-            gap = mx(np.arccos(cos_rv) - l_half - self.v_half, 0.0)
-            peak = np.where(gap < math.pi / 2, np.power(np.cos(mn(gap, math.pi / 2)), self.shininess), 0.0)
-        spec = np.where(self.flat & (f_up > 0), mn(peak * (1 + 1e-6) + 1e-9, 1.0), np.where(f_up > 0, 1.0, 0.0))
-        rad = np.multiply(light.color, light.intensity)
-        up = np.max((rad * self.kd)[None, :] * f_up[:, None] + (rad * self.ks)[None, :] * spec[:, None], axis=1)
-        up = up * att
-        if kind == "spot":
-            up = up * self._spot_up(p, unit(light.direction), light)
-            if profiled(light):
-                up = up * profile_bounds([light], self.pieces)[0][0]
-        return up
-
-    def _spot_up(self, p, d, light) -> np.ndarray:
-        ci, co, hard = cone_cosines(light.inner_cone_deg, light.outer_cone_deg)
-        v = self.c - p[None, :]
-        dist = np.linalg.norm(v, axis=1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cos_c = (v @ d) / dist
-            half = np.arcsin(np.clip(self.r / dist, 0.0, 1.0))
-        theta = np.arccos(np.clip(np.nan_to_num(cos_c, nan=1.0), -1.0, 1.0))
-        inside = dist <= self.r * (1 + 1e-9)
-        cmax = np.cos(np.where(inside, 0.0, np.maximum(theta - half, 0.0)))
-        if hard:
-            return (cmax >= co - 1e-6).astype(float)
-        return spot_ramp((cmax + 1e-6 - co) / (ci - co), light.cone_falloff == "smooth")
-
-
-def keep_one(up: np.ndarray, kept_low: np.ndarray, encoding: str, budget: float,
-             exposure: float = 1.0) -> np.ndarray:
-    """Pieces where one light of upper bound ``up``, drawn on its own over lists that keep
-    ``kept_low``, must be evaluated for its dropped bound to stay within ``budget`` steps:
-    encode(kept_low + up) - encode(kept_low) > budget (never where ``up`` is 0), radiance
-    times ``exposure`` before the encoding."""
-    err = (encode_output(kept_low + up, encoding, exposure) - encode_output(kept_low, encoding, exposure)) * 255.0
-    return (up > 0) & (err > budget)
+        return LightLists(out_point, out_spot, kept_low_all, out_area)
 
 
 def cull(lights, material: Material, encoding: str, pieces: Pieces,
@@ -433,6 +391,7 @@ def cull(lights, material: Material, encoding: str, pieces: Pieces,
 
 WINDOW_FRACTION = 0.012   # the windowed falloff reaches 0 where att falls to 1.2 % (Ogre's ranges)
 MIN_LIGHTS_TO_CULL = 8    # below this many point and spot lights, lists cost more than they save
+AREA_WEIGHT = 4           # a light with a size, in point lights (it costs 10 to 57 of them: docs/benchmarks.md)
 
 
 def window_ranges(group) -> np.ndarray:
@@ -468,17 +427,29 @@ def cull_windowed(lights, pieces: Pieces) -> LightLists:
             dirs = np.array([unit(x.direction) for x in group])
             keep &= _spot_bounds(pos, dirs, _cones(group), pieces)[0] > 0
         keeps.append(keep.T)
-    return LightLists(keeps[0], keeps[1])
+    sized = area_lights(lights)                   # no window: kept wherever they reach at all
+    area = (_area_up(sized, pieces, 1.0, flat, (1.0,) * 3, (1.0,) * 3) > 0 if sized
+            else np.zeros((0, len(pieces)), bool))
+    return LightLists(keeps[0], keeps[1], None, area.T)
+
+
+def worth_lists(n_point_spot: int, n_area: int) -> bool:
+    """Whether per-piece lists pay for this many point and spot lights and lights with a size
+    (each of those counting ``AREA_WEIGHT``)."""
+    return n_point_spot + AREA_WEIGHT * n_area >= MIN_LIGHTS_TO_CULL
 
 
 def many_lights(lights) -> bool:
-    """Enough enabled point and spot lights (``MIN_LIGHTS_TO_CULL``) for per-piece lists and
-    relighting to pay: with fewer, a whole frame costs about what one light over the whole
-    image does."""
-    n = 0
+    """Enough enabled point and spot lights and lights with a size (``worth_lists``) for
+    per-piece lists and relighting to pay: with fewer, a whole frame costs about what one
+    light over the whole image does."""
+    n = a = 0
     for x in lights:
-        if x.enabled and x.type in ("point", "spot"):
-            n += 1
-            if n >= MIN_LIGHTS_TO_CULL:
+        if x.enabled and x.type in ("point", "spot", *AREA_TYPES):
+            if drawn_with_size(x):
+                a += 1
+            else:
+                n += 1
+            if worth_lists(n, a):
                 return True
     return False

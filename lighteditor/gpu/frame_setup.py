@@ -16,7 +16,7 @@ from .packing import PackedLights
 from .programs import set_bytes, set_uniform
 from .surfaces import bind_surface
 
-__all__ = ["bind_frame", "cull_into"]
+__all__ = ["area_table", "bind_frame", "cull_into"]
 
 
 def cull_into(r, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
@@ -39,9 +39,26 @@ def cull_into(r, preset: Preset, packed: PackedLights, lights, budget: float) ->
     r.visible = visible
     p_off, p_cnt, p_idx = lists.csr("point")
     s_off, s_cnt, s_idx = lists.csr("spot")
+    a_off, a_cnt, a_idx = lists.csr("area")
     table = np.stack([p_off, p_cnt, s_off + len(p_idx), s_cnt], axis=1).astype(np.int32)
-    r._uploads.upload_lists(table, np.concatenate([p_idx, s_idx]).astype(np.int32))
+    area = area_table(lists.keep_area, a_off + len(p_idx) + len(s_idx), packed.area_counts) \
+        if packed.counts["area"] else None
+    r._uploads.upload_lists(table, np.concatenate([p_idx, s_idx, a_idx]).astype(np.int32), area)
     r.stats.culls += 1
+
+
+def area_table(keep: np.ndarray, offsets: np.ndarray, shapes) -> np.ndarray:
+    """(P, 4) int32, per piece: the offset of its list of lights with a size in the index
+    texture, its rect | disk << 16 and sphere | tube << 16 counts (``keep``'s columns are the
+    records, sorted by shape, ``shapes`` of each: the list is sorted likewise), and how many."""
+    edges = np.cumsum([0, *shapes])
+    if edges[-1] != keep.shape[1]:
+        raise ValueError(f"{keep.shape[1]} lights with a size on the lists, {edges[-1]} records")
+    n = np.stack([keep[:, edges[k]:edges[k + 1]].sum(axis=1) for k in range(4)], axis=1)
+    if n.size and n.max() > 0xFFFF:
+        raise ValueError(f"{n.max()} lights of one shape on one piece: the lists hold at most 65535")
+    return np.stack([offsets, n[:, 0] | (n[:, 1] << 16), n[:, 2] | (n[:, 3] << 16), n.sum(axis=1)],
+                    axis=1).astype(np.int32)
 
 
 def bind_frame(r, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,

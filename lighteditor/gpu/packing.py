@@ -148,12 +148,17 @@ def _shape(x) -> int:
     return AREA_TYPES.index("sphere" if x.type == "spot" else x.type)
 
 
+def area_lights(lights: list) -> list:
+    """The lights with a size among ``lights`` that contribute, in their records' order: sorted
+    by shape (rect, disk, sphere, tube: the shader's loops, include/area.glsl), stable."""
+    return sorted((x for x in lights if drawn_with_size(x) and contributes(x)), key=_shape)
+
+
 def pack_area(lights: list, origin) -> np.ndarray:
-    """The lights with a size among ``lights`` (those that contribute; a spot with a radius is a
-    sphere shaped by its cone) as AREA_DTYPE records, sorted by shape (rect, disk, sphere, tube:
-    the shader's loops, include/area.glsl), stable."""
+    """:func:`area_lights` of ``lights`` (a spot with a radius is a sphere shaped by its cone) as
+    AREA_DTYPE records."""
     o = np.asarray(origin, dtype=np.float64)
-    live = sorted((x for x in lights if drawn_with_size(x) and contributes(x)), key=_shape)
+    live = area_lights(lights)
     a = np.zeros(len(live), AREA_DTYPE)
     for x, rec in zip(live, a):
         t, b, d = frame(x)

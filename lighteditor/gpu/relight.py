@@ -47,7 +47,8 @@ from ..scene.area_lights import drawn_with_size
 from ..scene.lighting import contributes
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, SpotLight
 from . import shadows as shadows_mod
-from .culling import OneLightBounds, Pieces, keep_one
+from .culling import Pieces
+from .one_light_bounds import OneLightBounds, keep_one
 from .packing import DTYPES, area_spec, casts_shadows, drawn, light_key, pack
 from .uploads import LightUploads
 
@@ -307,8 +308,8 @@ class Relighter:
         if light is None:
             return None
         w, h = size
-        if isinstance(light, DirectionalLight) or drawn_with_size(light) or self._kept_low is None:
-            return (0, 0, w, h)             # (a light with a size: no culling bound yet, everywhere)
+        if isinstance(light, DirectionalLight) or self._kept_low is None:
+            return (0, 0, w, h)
         if self._pieces is None:    # the pieces in view, fixed while the context stands
             pieces = r.scene_parts(preset).pieces
             vis = self._visible if self._visible is not None else np.ones(len(pieces), bool)

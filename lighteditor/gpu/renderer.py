@@ -26,11 +26,11 @@ from .chooser import PathChooser, edit_frame
 from .context import RenderError, activate, create_headless_context
 from .culling import (
     DEFAULT_BUDGET,
-    MIN_LIGHTS_TO_CULL,
     Culler,
     LightLists,
     many_lights,
     window_ranges,
+    worth_lists,
 )
 from .direct import DirectEncode
 from .frame_setup import bind_frame, cull_into
@@ -162,7 +162,7 @@ class Renderer:
         enough lights; a handful of lights is cheaper to evaluate everywhere, exactly)."""
         if self.strategy == "windowed":
             return True
-        return self.strategy == "culled" and counts["point"] + counts["spot"] >= MIN_LIGHTS_TO_CULL
+        return self.strategy == "culled" and worth_lists(counts["point"] + counts["spot"], counts.get("area", 0))
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
                     impostor: bool = False, gbuffer: bool = False,

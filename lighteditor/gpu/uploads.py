@@ -12,7 +12,9 @@ from .programs import TEX_WIDTH, set_uniform
 
 __all__ = ["KINDS", "LightUploads"]
 
-KINDS = ("directional", "point", "spot", "area")   # block bindings 0, 1, 2, 3; light textures 5, 6, 7, 8
+KINDS = ("directional", "point", "spot", "area")   # block bindings 0, 1, 2, 3
+# the texture units of the light textures (8 is the model's texels: gpu/surfaces.py's TEXELS_UNIT)
+LIGHT_UNITS = {"directional": 5, "point": 6, "spot": 7, "area": 9}
 IES_UNIT = 15                                 # the IES profiles' table (gpu/profiles.py)
 _COUNT = {"directional": "u_num_dir", "point": "u_num_point", "spot": "u_num_spot", "area": "u_num_area"}
 _TEXTURE = {"directional": "u_dir_tex", "point": "u_point_tex", "spot": "u_spot_tex", "area": "u_area_tex"}
@@ -26,6 +28,7 @@ class LightUploads:
         self.ubos = {k: ctx.buffer(reserve=16) for k in DTYPES}
         self.textures: dict[str, moderngl.Texture] = {}
         self.light_textures = False   # the lights last uploaded are in textures (beyond the block cap)
+        self.area_base = 0            # the table's texel where the lights with a size's table starts
         self._ies = b""               # the IES table last uploaded
         self.ies_mode = 0             # its shaders' IES define (gpu/profiles.py)
 
@@ -75,9 +78,12 @@ class LightUploads:
         self.textures["ies"].use(IES_UNIT)
         set_uniform(prog, "u_ies", IES_UNIT)
 
-    def upload_lists(self, table: np.ndarray, index: np.ndarray) -> None:
-        """The per-piece (offset, count) table and the light indices it points into."""
-        self.upload_rows("table", table, 4)
+    def upload_lists(self, table: np.ndarray, index: np.ndarray, area: np.ndarray | None = None) -> None:
+        """The per-piece (offset, count) table, the light indices it points into and, with
+        lights with a size, their table (gpu/frame_setup.area_table) after it in the same texture
+        (from texel ``area_base``)."""
+        self.area_base = len(table)
+        self.upload_rows("table", table if area is None else np.concatenate([table, area]), 4)
         self.upload_rows("index", index, 1)
 
     def upload_rows(self, name: str, data: np.ndarray, components: int, dtype: str = "i4") -> None:
@@ -104,8 +110,8 @@ class LightUploads:
                 if kind == "area":
                     set_uniform(prog, "u_area_counts", packed.area_counts)
                 if self.light_textures:
-                    self.textures[f"lights_{kind}"].use(5 + binding)
-                    set_uniform(prog, _TEXTURE[kind], 5 + binding)
+                    self.textures[f"lights_{kind}"].use(LIGHT_UNITS[kind])
+                    set_uniform(prog, _TEXTURE[kind], LIGHT_UNITS[kind])
                 else:
                     self.ubos[kind].bind_to_uniform_block(binding)
 
@@ -114,3 +120,4 @@ class LightUploads:
         self.textures["index"].use(2)
         set_uniform(prog, "u_table", 1)
         set_uniform(prog, "u_index", 2)
+        set_uniform(prog, "u_area_base", self.area_base)

@@ -574,42 +574,55 @@ bool area_spec() {
 }
 
 // Every light with a size at P, one loop per shape (the records sorted by shape; u_area_counts:
-// how many of each), each compiled in only where the scene has that shape (AREA_KINDS: bit k for
-// AREA_TYPES[k]): llvmpipe runs every inlined branch under a mask, so a shape's code costs
-// even where no light has it.
+// how many of each; with CULLED the piece's list, sorted likewise: include/culling_pars.glsl),
+// each compiled in only where the scene has that shape (AREA_KINDS: bit k for AREA_TYPES[k]):
+// llvmpipe runs every inlined branch under a mask, so a shape's code costs even where no light
+// has it.
+#if CULLED
+#define AREA_AT(i) get_area(light_index(first + (i)))
+#else
+#define AREA_AT(i) get_area(i)
+#endif
 vec3 area_sum(vec3 P, vec3 N, vec3 V) {
     vec3 c = vec3(0.0);
     vec3 R = reflect(-V, N);
     bool spec = area_spec();
     float s = g_shininess;
+#if CULLED
+    ivec4 lists = piece_area_lists(P);
+    int first = lists.x;
+    ivec4 n = ivec4(lists.y & 0xFFFF, lists.y >> 16, lists.z & 0xFFFF, lists.z >> 16);
+#else
+    ivec4 n = u_area_counts;
+#endif
     int i = 0;
 #if (AREA_KINDS & 1) != 0
-    for (int k = 0; k < u_area_counts.x; ++k) {
-        AreaLight l = get_area(i++);
+    for (int k = 0; k < n.x; ++k) {
+        AreaLight l = AREA_AT(i++);
         c += area_colour(l, rect_terms(l, P, N, R, s, spec));
     }
 #else
-    i += u_area_counts.x;
+    i += n.x;
 #endif
 #if (AREA_KINDS & 2) != 0
-    for (int k = 0; k < u_area_counts.y; ++k) {
-        AreaLight l = get_area(i++);
+    for (int k = 0; k < n.y; ++k) {
+        AreaLight l = AREA_AT(i++);
         c += area_colour(l, disk_terms(l, P, N, R, s, spec));
     }
 #else
-    i += u_area_counts.y;
+    i += n.y;
 #endif
 #if (AREA_KINDS & 4) != 0
-    for (int k = 0; k < u_area_counts.z; ++k) {
-        AreaLight l = get_area(i++);
+    for (int k = 0; k < n.z; ++k) {
+        AreaLight l = AREA_AT(i++);
         c += l.color.w > 0.5 ? shaped_sphere(l, P, N, R, s, spec) : area_colour(l, sphere_terms(l, P, N, R, s, spec));
     }
 #else
-    i += u_area_counts.z;
+    i += n.z;
 #endif
 #if (AREA_KINDS & 8) != 0
-    for (int k = 0; k < u_area_counts.w; ++k) {
-        AreaLight l = get_area(i++);
+    for (int k = 0; k < n.w; ++k) {
+        AreaLight l = AREA_AT(i++);
         c += area_colour(l, tube_terms(l, P, N, R, s, spec));
     }
 #endif

@@ -206,7 +206,7 @@ void vis_trace_all(vec3 P, vec3 N, inout uvec2 vis) {
 #include "include/area.glsl"
 #endif
 
-// Every light with a size at P (include/area.glsl): evaluated everywhere (no lists), no shadows yet.
+// Every light with a size at P (include/area.glsl): with CULLED those on the piece's list; no shadows yet.
 vec3 area_lights(vec3 P, vec3 N, vec3 V) {
     vec3 c = vec3(0.0);
 #if AREA_CAP > 0
@@ -315,7 +315,9 @@ uniform float u_heat_ambient;    // the ambient lights that contribute
 float lights_shaded(vec3 P) {
     ivec4 lists;
     ivec3 n = loop_counts(P, lists);
-#if AREA_CAP > 0
+#if AREA_CAP > 0 && CULLED
+    return float(n.x + n.y + n.z + piece_area_lists(P).w) + u_heat_ambient;
+#elif AREA_CAP > 0
     return float(n.x + n.y + n.z + u_num_area) + u_heat_ambient;
 #else
     return float(n.x + n.y + n.z) + u_heat_ambient;
