@@ -201,3 +201,26 @@ def test_the_audit_settles_lights_with_a_size_by_their_bounds(gl_ctx):
     away, spot = a.lights
     assert away.reason.startswith("facing away") and not away.drawn
     assert spot.drawn and spot.pixels > 20 and not spot.reason
+
+
+def test_the_reach_drawn_is_where_the_bound_falls_under_a_step():
+    """View > Light reach for a light with a size: beyond it the culling bound, and so the
+    reference, stays under one 8-bit step above black; the gizmo draws it as three circles."""
+    from lighteditor.editor.gizmos import build_lines, light_range
+    from lighteditor.scene.attenuation import one_step_linear
+
+    m = Material()
+    step = one_step_linear("srgb")
+    for light in (RectLight(position=(0, 1, 0), width=1, height=0.5, intensity=3.0),
+                  SphereLight(position=(0, 1, 0), radius=0.2, intensity=3.0),
+                  SpotLight(position=(0, 1, 0), direction=(0, -1, 0), radius=0.2, intensity=3.0)):
+        p = Preset(scene="plane", lights=[light], material=m, camera=Camera(position=(0, 1, 30)))
+        r = light_range(light, p)
+        assert 5 < r < 1e3, (light.type, r)
+        for d in (1.001 * r, 2 * r):       # the reference at points that far, on every side it lights
+            P = np.array([[d, 1.0, 0.0], [0.0, 1.0 - d, 0.0], [0.0, 1.0, d]])
+            N = -(P - np.array(light.position)) / d
+            assert ref.shade(p, P, N).max() < step
+        lines = build_lines(p, None, {"ranges": True, "icons": False, "cones": False})
+        radii = np.linalg.norm(lines[:, :3] + np.asarray(p.camera.position) - np.array(light.position), axis=1)
+        assert (np.abs(radii - r) < 1e-3 * r).sum() >= 3 * 48

@@ -11,8 +11,9 @@ import math
 
 import numpy as np
 
+from ..gpu.area_bounds import reach as area_reach
 from ..placement.tools import light_origin as anchor  # the world point a light is drawn at
-from ..scene.area_lights import is_area
+from ..scene.area_lights import drawn_with_size, is_area
 from ..scene.attenuation import one_step_linear, reach
 from ..scene.lighting import profiled, unit
 from ..scene.lights import DirectionalLight, PointLight, Preset, SpotLight
@@ -36,11 +37,21 @@ def _circle(centre, u, v, r, n=48):
 
 
 def light_range(light, preset: Preset) -> float:
-    """Distance where the light's largest contribution falls below one 8-bit step."""
+    """Distance where the light's largest contribution falls below one 8-bit step (a light with
+    a size: its culling bound's, gpu/area_bounds.py)."""
     m = preset.material
+    if drawn_with_size(light):
+        return area_reach(light, max(m.diffuse) + max(m.specular), one_step_linear(preset.encoding))
     peak = light.intensity * max(light.color) * (max(m.diffuse) + max(m.specular))
     a = light.attenuation
     return reach(a.constant, a.linear, a.quadratic, peak, one_step_linear(preset.encoding))
+
+
+def _reach_circles(p, r: float, colour, add) -> None:
+    """Three great circles of radius ``r`` about ``p`` (a light's reach), fainter than the light."""
+    if math.isfinite(r) and r > 0:
+        for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]), (np.eye(3)[1], np.eye(3)[2])):
+            add(_circle(p, u, v, r), colour[:3] + (0.6,))
 
 
 def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> np.ndarray:
@@ -60,6 +71,9 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
         if is_area(light):                      # its shape (editor/area_gizmo.py)
             if show.get("icons", True):
                 shape_lines(light, colour, add, _circle)
+            if show.get("ranges", False):
+                _reach_circles(np.asarray(light.position, dtype=np.float64), light_range(light, preset),
+                               colour, add)
             continue
         if isinstance(light, (PointLight, SpotLight)):
             p = np.asarray(light.position, dtype=np.float64)
@@ -71,11 +85,7 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
                     v = unit(d) * size * 0.6
                     add([p - v, p + v], colour)
             if show.get("ranges", False):
-                r = light_range(light, preset)
-                if math.isfinite(r) and r > 0:
-                    for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]),
-                                 (np.eye(3)[1], np.eye(3)[2])):
-                        add(_circle(p, u, v, r), colour[:3] + (0.6,))
+                _reach_circles(p, light_range(light, preset), colour, add)
         if isinstance(light, SpotLight) and light.radius > 0 and show.get("icons", True):   # its sphere
             for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]), (np.eye(3)[1], np.eye(3)[2])):
                 add(_circle(p, u, v, light.radius), colour)

@@ -93,7 +93,7 @@ def draw_menu(editor) -> None:
     if imgui.begin_menu("View"):
         g = editor.state.settings.gizmos
         for key, label in (("icons", "Light icons"), ("cones", "Spot cones"),
-                           ("directions", "Directions"), ("ranges", "Point light reach (1 step of 8 bits)")):
+                           ("directions", "Directions"), ("ranges", "Light reach (1 step of 8 bits)")):
             clicked, g[key] = imgui.menu_item(label, "", g.get(key, True))
         s = editor.state.settings
         clicked, shadows = imgui.menu_item("Shadows", "", s.shadows)

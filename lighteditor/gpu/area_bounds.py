@@ -43,7 +43,7 @@ import numpy as np
 
 from ..scene.area_lights import frame, radiance
 
-__all__ = ["area_bounds", "area_lower", "ball_radius", "front_area"]
+__all__ = ["area_bounds", "area_lower", "ball_radius", "front_area", "reach"]
 
 
 def ball_radius(x) -> float:
@@ -169,3 +169,25 @@ def area_lower(group, pieces, flat: np.ndarray, kd_lo) -> np.ndarray:
         low = float(np.min(radiance(x) * kd)) * omega * cos_n * (1.0 - 1e-6)
         out[i] = np.where(flat, low, 0.0)
     return out
+
+
+def reach(x, response: float, threshold: float) -> float:
+    """Distance from the light's centre beyond which its bound (kd + ks at most ``response``)
+    stays under ``threshold`` (the gizmo's reach: one 8-bit step above black), by bisection on
+    the decreasing bound Le response Omega(d)."""
+    e = ball_radius(x)
+    area = front_area(x)
+    peak = float(np.max(radiance(x))) * response
+
+    def bound(d: float) -> float:
+        return peak * float(_omega(np.array([d]), e, area)[0])
+
+    if peak <= 0:
+        return 0.0
+    lo, hi = e, max(2.0 * e, 1e-6)
+    while bound(hi) > threshold and hi < 1e12:
+        lo, hi = hi, 2.0 * hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if bound(mid) > threshold else (lo, mid)
+    return hi
