@@ -80,33 +80,12 @@ def _corner_max(v: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return np.sum(np.where(v > 0, v * hi, v * lo), axis=1)
 
 
-def _cone(v: np.ndarray, grow: np.ndarray):
-    """Unit axes of ``v`` (P, 3) and the half-angles of balls of radius ``grow`` seen along them."""
-    dist = np.linalg.norm(v, axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        axis = np.nan_to_num(v / dist[:, None])
-        half = np.where(dist > grow, np.arcsin(np.clip(grow / dist, 0.0, 1.0)), math.pi)
-    return axis, half
-
-
-def _lobe_peak(c, e: float, pieces, eye, shininess: float) -> np.ndarray:
-    """(P,) upper bound of max(R.w, 0)^s over a flat piece's points (R: the view mirrored about
-    N) and the directions w to the light's ball."""
-    centre, r, n = pieces.centre, pieces.radius, pieces.normal
-    l_axis, l_half = _cone(c[None, :] - centre, r + e)
-    v_axis, v_half = _cone(np.asarray(eye, dtype=np.float64)[None, :] - centre, r)
-    r_axis = 2.0 * np.sum(v_axis * n, axis=1)[:, None] * n - v_axis
-    gap = np.maximum(np.arccos(np.clip(np.sum(r_axis * l_axis, axis=1), -1.0, 1.0)) - l_half - v_half, 0.0)
-    peak = np.where(gap < math.pi / 2, np.power(np.cos(np.minimum(gap, math.pi / 2)), shininess), 0.0)
-    return np.clip(peak * (1 + 1e-6) + 1e-9, 0.0, 1.0)
-
-
-def area_bounds(group, pieces, shininess: float, flat: np.ndarray, kd_hi, ks_hi, eye=None) -> np.ndarray:
+def area_bounds(group, pieces, shininess: float, flat: np.ndarray, kd_hi, ks_hi, peak=None) -> np.ndarray:
     """(L, P) upper bounds of each light with a size in ``group`` over each piece, the largest
     channel: ``flat`` (P,) marks the pieces with one exact normal (they take the material's
     ``shininess`` and the facing factors; the others a lobe of at most 2 pi); ``kd_hi``,
-    ``ks_hi``: the largest kd and ks per channel; ``eye``: the camera's position (None: the
-    lobe's peak is bounded by 1)."""
+    ``ks_hi``: the largest kd and ks per channel; ``peak`` (L, P): the lobe's largest value
+    toward the eye over each piece (gpu/culling.py's ``_spec_bound`` with the light's ball; None: 1)."""
     kd = np.asarray(kd_hi, dtype=np.float64)
     ks = np.asarray(ks_hi, dtype=np.float64)
     lo, hi, n = pieces.lo, pieces.hi, pieces.normal
@@ -132,11 +111,10 @@ def area_bounds(group, pieces, shininess: float, flat: np.ndarray, kd_hi, ks_hi,
         # N.(y - p) <= N.c + e - min over the box of N.p: the greatest height of the ball over the plane
         h_max = n @ c + _corner_max(-n, lo, hi)
         facing = np.where(flat, np.clip((h_max + e + margin) * inv, 0.0, 1.0), 1.0)
-        peak = _lobe_peak(c, e, pieces, eye, shininess) if eye is not None else 1.0
-        peak = np.where(flat, peak, 1.0)
+        lobe_peak = 1.0 if peak is None else np.where(flat, peak[i], 1.0)
         le = radiance(x)
         up = np.max(le[None, :] * (kd[None, :] * np.minimum(omega * facing, math.pi)[:, None]
-                                   + ks[None, :] * (np.minimum(omega, lobe) * peak)[:, None]), axis=1)
+                                   + ks[None, :] * (np.minimum(omega, lobe) * lobe_peak)[:, None]), axis=1)
         up = np.where((flat & (h_max + e < -margin)) | behind, 0.0, up)
         out[i] = up
     return out

@@ -25,7 +25,7 @@ import numpy as np
 from ..scene.area_lights import AREA_TYPES, drawn_with_size
 from ..scene.lighting import cone_cosines, profiled, spot_ramp, unit
 from ..scene.lights import Material
-from .area_bounds import area_bounds, area_lower
+from .area_bounds import area_bounds, area_lower, ball_radius
 from .packing import area_lights, light_key, light_range, live_lights
 from .profile_bounds import profile_bounds
 
@@ -189,14 +189,16 @@ def _cone_of(target_dir: np.ndarray, dist: np.ndarray, radius: np.ndarray):
     return np.nan_to_num(axis), half
 
 
-def _spec_bound(pos, pieces: Pieces, eye: np.ndarray | None, shininess: float, flat) -> np.ndarray:
+def _spec_bound(pos, pieces: Pieces, eye: np.ndarray | None, shininess: float, flat, grow=0.0) -> np.ndarray:
     """Upper bound of pow(max(R.V, 0), s) over each flat piece: R, the mirror of L about
-    N, lies in a cone around the mirrored axis; V in a cone around the axis to the eye."""
+    N, lies in a cone around the mirrored axis; V in a cone around the axis to the eye.
+    ``grow`` (L,): the radius of a ball about each light that holds it (a light with a size:
+    L is any direction to its ball)."""
     if eye is None:
         return np.ones((len(pos), len(pieces)))
     c, r, n = pieces.centre, pieces.radius, pieces.normal
     lv = pos[:, None, :] - c[None]
-    l_axis, l_half = _cone_of(lv, np.linalg.norm(lv, axis=2), r[None])
+    l_axis, l_half = _cone_of(lv, np.linalg.norm(lv, axis=2), r[None] + np.reshape(grow, (-1, 1)))
     r_axis = 2.0 * np.sum(l_axis * n[None], axis=2)[..., None] * n[None] - l_axis
     ev = eye[None, :] - c
     v_axis, v_half = _cone_of(ev, np.linalg.norm(ev, axis=1), r)
@@ -282,7 +284,12 @@ def _area_up(group, pieces: Pieces, shininess: float, flat, kd_hi, ks_hi, eye=No
     """(L, P) upper bounds of lights with a size (gpu/area_bounds.py), a spot with a radius's
     times its cone's over the piece grown by its radius (the directions from its sphere's
     points to the piece)."""
-    up = area_bounds(group, pieces, shininess, flat, kd_hi, ks_hi, eye)
+    peak = None
+    if eye is not None:               # the lobe toward the eye, as a point's with the cone grown by the ball
+        pos = np.array([x.position for x in group], dtype=np.float64).reshape(-1, 3)
+        peak = _spec_bound(pos, pieces, eye, shininess, np.asarray(flat, bool).reshape(1, -1),
+                           np.array([ball_radius(x) for x in group]))
+    up = area_bounds(group, pieces, shininess, flat, kd_hi, ks_hi, peak)
     for i, x in enumerate(group):
         if x.type == "spot":
             grown = Pieces(pieces.lo - x.radius, pieces.hi + x.radius, pieces.normal)
