@@ -3,14 +3,19 @@
 // passes summed in an anti-aliased image), clamp to [0, 1] and apply the output encoding.
 // Done here, not with GL_FRAMEBUFFER_SRGB, so the UI can be drawn afterwards. With
 // CLIPPING, pixels whose 8-bit value clips (a channel at 255 before the clamp) are
-// drawn in magenta and black stripes instead (View > Clipping).
+// drawn in magenta and black stripes instead (View > Clipping). With VIEW, the preset's view
+// transform (OCIO's GLSL for it, injected below: gpu/view_transform.py) replaces the clamp and
+// the encoding: it takes the exposed radiance, unclamped, and gives the display's values.
 
 #if defined VERTEX_SHADER
 #include "include/fullscreen_vs.glsl"
 
 #elif defined FRAGMENT_SHADER
 #include "include/encode_srgb.glsl"
-// Compiled per (UPSCALE, CLIPPING, SRGB, PASSTHROUGH) (gpu/passes.py): llvmpipe evaluates both sides of
+#if VIEW
+#pragma inject
+#endif
+// Compiled per (UPSCALE, CLIPPING, SRGB, PASSTHROUGH, VIEW) (gpu/passes.py): llvmpipe evaluates both sides of
 // a select, so one program each reads the image once and does only its own work.
 uniform sampler2D u_radiance;
 uniform ivec2 u_offset;    // window pixel of the viewport's lower-left corner
@@ -31,11 +36,15 @@ void main() {
     vec3 r = texelFetch(u_radiance, ivec2(gl_FragCoord.xy) - u_offset, 0).rgb;
 #endif
     vec3 e = r * u_scale;
+#if VIEW
+    vec3 enc = clamp(ocio_view(vec4(max(e, vec3(0.0)), 1.0)).rgb, 0.0, 1.0);
+#else
     vec3 c = clamp(e, 0.0, 1.0);
 #if SRGB
     vec3 enc = encode_srgb(c);
 #else
     vec3 enc = c;
+#endif
 #endif
 #if CLIPPING
     // a channel whose 8-bit value is 255: it rounds up from 254.5 / 255 (the encoding is

@@ -83,19 +83,22 @@ class FullScreenPasses:
 
     def encode(self, tex: moderngl.Texture, scale: float, fbo: moderngl.Framebuffer, encoding: str,
                viewport: tuple[int, int, int, int] | None = None, clipping: bool = False,
-               rect: tuple[int, int, int, int] | None = None) -> None:
+               rect: tuple[int, int, int, int] | None = None, view=None) -> None:
         """``tex`` times ``scale`` (the exposure's 2^EV over the passes summed), clamped and
         encoded, into ``fbo`` (whole, or the viewport); a ``tex`` smaller than the viewport
         (reduced resolution) is upscaled bilinearly. ``clipping`` marks the pixels whose
         8-bit value clips in magenta and black stripes. ``rect``: only that part of the image
-        (the rest of ``fbo`` holds its encoding already)."""
+        (the rest of ``fbo`` holds its encoding already). ``view``: a view transform's GPU side
+        (gpu/view_transform.ViewTextures) instead of the clamp and ``encoding``."""
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         upscale = tuple(tex.size) != (vp[2], vp[3])
-        prog, vao = self._encoder(int(upscale), int(bool(clipping)), int(encoding == "srgb"))
+        prog, vao = self._encoder(int(upscale), int(bool(clipping)), int(encoding == "srgb"), view=view)
         prog["u_scale"].value = float(scale)
+        if view is not None:
+            view.bind(prog)
         if upscale:
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             prog["u_upscale"].value = (float(vp[2]), float(vp[3]))
@@ -112,11 +115,12 @@ class FullScreenPasses:
         if upscale:
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
 
-    def _encoder(self, upscale: int, clipping: int, srgb: int, passthrough: int = 0):
-        key = (upscale, clipping, srgb, passthrough)
+    def _encoder(self, upscale: int, clipping: int, srgb: int, passthrough: int = 0, view=None):
+        key = (upscale, clipping, srgb, passthrough, None if view is None else view.view.key)
         if key not in self._encoders:
             prog = make_program(self.ctx, "encode.glsl", {"UPSCALE": upscale, "CLIPPING": clipping, "SRGB": srgb,
-                                                          "PASSTHROUGH": passthrough})
+                                                          "PASSTHROUGH": passthrough, "VIEW": int(view is not None)},
+                                "" if view is None else view.text)
             self._encoders[key] = (prog, self.ctx.vertex_array(prog, []))
         return self._encoders[key]
 

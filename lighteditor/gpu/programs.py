@@ -30,8 +30,9 @@ PHONG_FLAGS = ("CULLED", "WINDOWED", "HEATMAP", "SHADOWS", "MODEL_BVH", "IMPOSTO
                "ALPHA_MASK", "ALPHA_BLEND", "ENCODE_OUT", "IES", "AREA_CAP", "AREA_KINDS", "AREA_SPEC")
 
 
-def shader_source(name: str, defines: dict[str, int] | None = None) -> str:
-    """Read ``shaders/name``, resolve ``#include "..."`` and add ``#define``s after #version."""
+def shader_source(name: str, defines: dict[str, int] | None = None, inject: str = "") -> str:
+    """Read ``shaders/name``, resolve ``#include "..."`` and add ``#define``s after #version;
+    ``inject`` (generated GLSL: OCIO's view function) replaces the line ``#pragma inject``."""
     root = data_dir("shaders")
 
     def expand(path, seen: tuple[str, ...]) -> str:
@@ -41,15 +42,19 @@ def shader_source(name: str, defines: dict[str, int] | None = None) -> str:
         return _INCLUDE.sub(lambda m: expand(m.group(1), seen + (path,)), text)
 
     src = expand(name, ())
+    if inject:
+        src = src.replace("#pragma inject\n", inject.rstrip("\n") + "\n", 1)
     lines = src.split("\n", 1)
     if (defines or {}).get("MODEL_BVH") == BVH_BUFFERS:   # shader storage buffers: GLSL 4.30
         lines[0] = lines[0].replace("#version 330", "#version 430")
+    if inject:                                            # OCIO writes GLSL 4.0
+        lines[0] = lines[0].replace("#version 330", "#version 400")
     defs = "".join(f"#define {k} {v}\n" for k, v in (defines or {}).items())
     return lines[0] + "\n" + defs + (lines[1] if len(lines) > 1 else "")
 
 
-def make_program(ctx: moderngl.Context, name: str, defines: dict[str, int] | None = None):
-    src = shader_source(name, defines)
+def make_program(ctx: moderngl.Context, name: str, defines: dict[str, int] | None = None, inject: str = ""):
+    src = shader_source(name, defines, inject)
     d = dict(defines or {})
     try:
         return ctx.program(

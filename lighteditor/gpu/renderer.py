@@ -43,6 +43,7 @@ from .stats import Stats
 from .surfaces import blended, draw_blended, draw_item, surface_flags
 from .timing import PassClock
 from .uploads import LightUploads
+from .view_transform import ViewStage
 
 STRATEGIES = ("culled", "exact", "windowed", "seed")
 __all__ = ["DEFAULT_SAMPLES", "MAX_SAMPLES", "STRATEGIES", "RenderError", "Renderer", "Stats",
@@ -84,6 +85,7 @@ class Renderer:
         self._vp_bytes = b""
         self._passes = FullScreenPasses(ctx)
         self._direct = DirectEncode(ctx)   # a single-sample frame's 8 bits from its own pass
+        self._views = ViewStage(ctx)       # the preset's view transform (standard: none)
         self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or a sum of passes
         self._shown_scale = 1.0                        # ... times this (1 / the passes summed)
         self._serial, self._change = 0, None           # draws shown so far; where the last one changed it
@@ -105,6 +107,11 @@ class Renderer:
         """The lights last prepared are in textures (beyond the uniform blocks' capacity)."""
         return self._uploads.light_textures
 
+    @property
+    def view_note(self) -> str:
+        """Why the view the last preset asked for is drawn as standard ("" when it is not)."""
+        return self._views.note
+
     def mark_dirty(self) -> None:
         """Something in the lights or camera changed: re-pack and upload next frame."""
         self._dirty = True
@@ -115,10 +122,11 @@ class Renderer:
         # the preset itself is kept (not its id, which Python reuses once it is freed)
         # while navigating the lists are culled without the camera (_cull), so a camera move
         # alone packs nothing again
+        self._views.use(preset)
         c = preset.camera
         view = None if self.navigating else ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), self._aspect)
         key = (preset, view, scene_key(preset), self.budget, self.strategy, self.shadows, self.navigating,
-               preset.encoding, preset.exposure_ev)
+               preset.encoding, preset.exposure_ev, self._views.view is None)
         if (not self._dirty and self._packed is not None and self._packed_key is not None
                 and key[0] is self._packed_key[0] and key[1:] == self._packed_key[1:]):
             return self._packed
@@ -162,6 +170,8 @@ class Renderer:
         enough lights; a handful of lights is cheaper to evaluate everywhere, exactly)."""
         if self.strategy == "windowed":
             return True
+        if self._views.view is not None:      # culling's steps are sRGB's: a view's are not bounded yet
+            return False
         return self.strategy == "culled" and worth_lists(counts["point"] + counts["spot"], counts.get("area", 0))
 
     def program_for(self, counts: dict[str, int], shadows: bool = False, model_bvh: int = 0,
@@ -281,7 +291,7 @@ class Renderer:
             fbo = self._shadow_cache.shading_target(self, preset, packed, parts, size, tex)
             model_bvh = 0
             self.clock.mark("shadow")
-        encode_out = 0 if (bits or gbuffer or not direct or self.heatmap or blended(parts)) \
+        encode_out = 0 if (bits or gbuffer or not direct or self.heatmap or blended(parts) or self._views.view) \
             else self._direct.mode(preset.encoding)
         out_scale = 2.0 ** preset.exposure_ev
         if encode_out:
@@ -349,7 +359,8 @@ class Renderer:
         linear HDR output); lighteditor/scene/samples.py has the positions."""
         if samples <= 1:
             return self.draw_radiance(preset, size)
-        limit = 2.0 ** -preset.exposure_ev if clamp else 3.0e38
+        self._views.use(preset)
+        limit = 2.0 ** -preset.exposure_ev if clamp and self._views.view is None else 3.0e38
         for k, off in enumerate(sample_offsets(samples)):
             acc = self.accumulate(self.draw_radiance(preset, size, off, encode=False), clear=k == 0, clamp_max=limit)
         return acc
@@ -392,13 +403,15 @@ class Renderer:
         into ``fbo`` (whole, or the given viewport); ``clipping`` marks what clips."""
         tex = self._shown if self._shown is not None else self._radiance[0]
         scale = self._shown_scale * 2.0 ** exposure_ev
-        key = (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping))
+        views = self._views.textures
+        key = (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping,
+                          None if views is None else views.view.key))
         rect = self._direct.change_since(key, self._serial, self._change, fbo is self._passes.owned_target)
         if rect is None and not self._direct.serve(tex, self._serial, scale, encoding, fbo, viewport,
                                                    self.clipping, self._passes):
-            self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping)
+            self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, view=views)
         elif rect:                                 # only where the last frame changed (a relit light)
-            self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, rect)
+            self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, rect, view=views)
         self._direct.encoded(key, self._serial)
         self.clock.mark("encode")
 

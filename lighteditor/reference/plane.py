@@ -12,7 +12,7 @@ import numpy as np
 from ..scene.camera import basis
 from ..scene.lighting import contributes
 from ..scene.lights import AmbientLight, PointLight, Preset, SpotLight
-from .encode import encode, to_8bit
+from .encode import encode, output_encoding, to_8bit
 from .light_terms import _dot, shade
 
 PLANE_HALF = 50.0
@@ -25,7 +25,7 @@ class PlaneImage:
     linear: np.ndarray      # (H, W, 3) float64 radiance on the plane, background elsewhere
     covered: np.ndarray     # (H, W) bool: the pixel centre sees the plane
     reliable: np.ndarray    # (H, W) bool: away from the plane's edges and hard spot edges
-    encoding: str
+    encoding: object        # "srgb", "linear" or a view transform (reference/encode.py)
     exposure: float = 1.0   # 2^exposure_ev: radiance times this before the encoding
 
     @property
@@ -77,7 +77,7 @@ def render_plane(preset: Preset, width: int, height: int) -> PlaneImage:
     reliable &= ~_discontinuities(preset, Ps, N, where=covered)
     bg = np.asarray(preset.background, dtype=np.float64)
     linear = np.where(covered[..., None], lit, bg)
-    return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=preset.encoding,
+    return PlaneImage(linear=linear, covered=covered, reliable=reliable, encoding=output_encoding(preset),
                       exposure=2.0 ** preset.exposure_ev)
 
 
@@ -114,7 +114,7 @@ def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4
     for jit in ((jitter_px, 0.0), (-jitter_px, 0.0), (0.0, jitter_px), (0.0, -jitter_px)):
         P, covered = _hit_plane(preset, pixel_rays(preset, width, height, jit))
         lit = shade(preset, np.where(covered[..., None], P, 0.0), np.broadcast_to(N, P.shape))
-        moved = encode(np.where(covered[..., None], lit, bg) * base.exposure, preset.encoding)
+        moved = encode(np.where(covered[..., None], lit, bg) * base.exposure, base.encoding)
         ok &= (np.abs(moved - enc).max(axis=-1) * 255.0 < tolerance_steps) & (covered == base.covered)
     P, covered = _hit_plane(preset, pixel_rays(preset, width, height))
     P = np.where(covered[..., None], P, 0.0)
@@ -129,8 +129,8 @@ def smooth_mask(preset: Preset, width: int, height: int, jitter_px: float = 1e-4
         reach = to_origin + (np.linalg.norm(np.asarray(light.position) - O)
                           if isinstance(light, (PointLight, SpotLight)) else 0.0)
         delta = (2.0 ** -21 * reach)[..., None] * N
-        here = encode(shade(one, P, Nb) * base.exposure, preset.encoding)
+        here = encode(shade(one, P, Nb) * base.exposure, base.encoding)
         for sign in (1.0, -1.0):
-            moved = encode(shade(one, P + sign * delta, Nb) * base.exposure, preset.encoding)
+            moved = encode(shade(one, P + sign * delta, Nb) * base.exposure, base.encoding)
             ok &= ~covered | (np.abs(moved - here).max(axis=-1) * 255.0 < tolerance_steps)
     return ok

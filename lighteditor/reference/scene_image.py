@@ -13,6 +13,7 @@ from ..scene.lighting import cone_cosines, contributes, profiled, unit
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
 from .area_lights import area_terms
 from .blocked import direct_sum
+from .encode import output_encoding
 from .light_terms import _dot, _radiance, direct_light, light_vector, point_light, spot_light
 from .plane import PlaneImage, _discontinuities
 from .rays import Hits, primary_hits
@@ -101,7 +102,7 @@ class SceneImage:
     linear: np.ndarray
     covered: np.ndarray     # (H, W) the pixel centre sees geometry
     reliable: np.ndarray    # (H, W) where the test compares (see render_scene)
-    encoding: str
+    encoding: object        # "srgb", "linear" or a view transform (reference/encode.py)
     samples: int = 1
     exposure: float = 1.0   # 2^exposure_ev: radiance times this before the encoding
 
@@ -219,6 +220,8 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
     shadow_geom = geom if shadows else None
     offsets = sample_offsets(samples)
     k = 2.0 ** preset.exposure_ev
+    out = output_encoding(preset)                # a view transform takes the radiance unclamped
+    clamp = clamp and isinstance(out, str)
     acc = np.zeros((height, width, 3))
     reliable = np.ones((height, width), bool)
     covered = None
@@ -237,7 +240,7 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
             edge = _edges(ident) | _fold_lines(hits, width) | _spot_edges(preset, hits)
             reliable = ~_dilate(edge | bad, margin_px) & ~_creases(hits, geom)
             covered = hits.obj >= 0
-            return SceneImage(linear, covered, reliable, preset.encoding, 1, k)
+            return SceneImage(linear, covered, reliable, out, 1, k)
         acc += np.clip(linear, 0.0, 1.0 / k) if clamp else linear
         if covered is None:
             covered = hits.obj >= 0
@@ -251,7 +254,7 @@ def render_scene(preset: Preset, width: int, height: int, samples: int = 1, shad
             for b1, b2 in zip(bits, bits2):
                 same &= b1 == b2
             reliable &= same
-    return SceneImage(acc / len(offsets), covered, reliable, preset.encoding, samples, k)
+    return SceneImage(acc / len(offsets), covered, reliable, out, samples, k)
 
 
 def _blend_layer(preset, geom, shadow_geom, hits, linear, width, height, off):

@@ -173,6 +173,11 @@ class Preset:
     material: Material = field(default_factory=Material)
     encoding: str = "srgb"
     exposure_ev: float = 0.0       # radiance times 2^EV before the 8-bit encoding (format v3)
+    view: str = "standard"         # the view transform (format v6): "standard" (clamp, then ``encoding``) or a
+                                   # view of ``display`` in the OCIO config ``color_config`` (lighteditor/color/)
+    look: str = ""                 # an OCIO look applied with the view ("" none)
+    display: str = ""              # the OCIO display ("" the config's default)
+    color_config: str = ""         # "" ($OCIO, else OCIO's built-in CG config), "builtin", "blender" or a path
     background: Vec3 = (0.05, 0.05, 0.07)
     lights: list[Light] = field(default_factory=list)
     model: str | None = None       # scene == "model": the file, as written (relative to base_dir)

@@ -48,11 +48,12 @@ from .preset_fields import (
 )
 
 FORMAT = "lighteditor-preset"
-VERSION = 5          # the newest version this build writes; it reads every version in VERSIONS
-VERSIONS = (1, 2, 3, 4, 5)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
+VERSION = 6          # the newest version this build writes; it reads every version in VERSIONS
+VERSIONS = (1, 2, 3, 4, 5, 6)  # 2 adds "cast_shadows", "range", "material.model_colors"; 3 a light's "group",
                       # "output.exposure_ev" and "scene.ground"; 4 a point or spot light's "ies" profile,
                       # "ies_rotation_deg" and a profiled point light's "direction"; 5 a spot's "cone_falloff" and
-                      # the rect, disk, sphere and tube lights;
+                      # the rect, disk, sphere and tube lights; 6 the output's view transform ("view",
+                      # "look", "display", "config": lighteditor/color/);
                       # a file is saved as the lowest version that holds it
 
 
@@ -86,6 +87,7 @@ _V4_IES = {"ies", "ies_rotation_deg"}   # point and spot lights, from version 4 
 _V5_SPOT = {"cone_falloff", "radius"}   # spot lights, from version 5: "linear" or "smooth" (Blender's blend), a radius
 _OUTPUT = {"encoding"}
 _V3_OUTPUT = {"exposure_ev"}        # from version 3
+_V6_OUTPUT = {"view", "look", "display", "config"}   # from version 6: a view transform through OpenColorIO
 EXPOSURE_LIMIT = 32.0               # |exposure_ev| at most: 2^32 keeps float32 radiance finite
 
 
@@ -265,10 +267,18 @@ def _parse(data: Any) -> Preset:
     if "output" in data:
         if isinstance(data["output"], dict) and "exposure_ev" in data["output"] and version < 3:
             raise _Invalid("output.exposure_ev", f'needs "version": 3 (this file says {version})')
-        o = _object(data["output"], "output", _OUTPUT | (_V3_OUTPUT if version >= 3 else set()))
+        if isinstance(data["output"], dict) and version < 6:
+            for key in sorted(_V6_OUTPUT & set(data["output"])):
+                raise _Invalid(f"output.{key}", f'needs "version": 6 (this file says {version})')
+        o = _object(data["output"], "output", _OUTPUT | (_V3_OUTPUT if version >= 3 else set())
+                    | (_V6_OUTPUT if version >= 6 else set()))
         preset.encoding = _string(o, "encoding", "output", default="srgb", choices=ENCODINGS)
         preset.exposure_ev = _number(o, "exposure_ev", "output", default=0.0, minimum=-EXPOSURE_LIMIT,
                                      maximum=EXPOSURE_LIMIT)
+        preset.view = _string(o, "view", "output", default="standard") or "standard"
+        preset.look = _string(o, "look", "output", default="")
+        preset.display = _string(o, "display", "output", default="")
+        preset.color_config = _string(o, "config", "output", default="")
     if "lights" in data:
         if not isinstance(data["lights"], list):
             raise _Invalid("lights", f"must be a list, got {_kind(data['lights'])}")
@@ -406,6 +416,8 @@ def format_version(preset: Preset) -> int:
     or a ground under the model; else 1 unless a light casts shadows or has a range, or the material takes a
     model's own colours), so that files without the newer fields stay readable by older
     builds."""
+    if _view_fields(preset):
+        return 6
     if any(getattr(x, "cone_falloff", "linear") != "linear" or is_area(x) or getattr(x, "radius", 0.0) > 0
            for x in preset.lights):
         return 5
@@ -416,6 +428,13 @@ def format_version(preset: Preset) -> int:
     v2 = preset.material.model_colors or any(getattr(x, "cast_shadows", False) or getattr(x, "range", None)
                                              is not None for x in preset.lights)
     return 2 if v2 else 1
+
+
+def _view_fields(preset: Preset) -> dict:
+    """The output's view transform fields that differ from the defaults (format v6)."""
+    fields = {"view": (preset.view, "standard"), "look": (preset.look, ""), "display": (preset.display, ""),
+              "config": (preset.color_config, "")}
+    return {k: v for k, (v, default) in fields.items() if v != default}
 
 
 def _has_ground(preset: Preset) -> bool:
@@ -434,7 +453,8 @@ def preset_to_dict(preset: Preset) -> dict:
                    "fov_y_deg": c.fov_y_deg, "near": c.near, "far": c.far},
         "material": {"diffuse": list(m.diffuse), "specular": list(m.specular),
                      "shininess": m.shininess, **({"model_colors": True} if m.model_colors else {})},
-        "output": {"encoding": preset.encoding, **({"exposure_ev": preset.exposure_ev} if preset.exposure_ev else {})},
+        "output": {"encoding": preset.encoding, **({"exposure_ev": preset.exposure_ev} if preset.exposure_ev else {}),
+                   **_view_fields(preset)},
         "background": list(preset.background),
         "lights": [_light_dict(light) for light in preset.lights],
     }
