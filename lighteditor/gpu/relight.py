@@ -199,10 +199,11 @@ class Relighter:
         r._activate()
         self._ensure_targets(size)
         c, m = preset.camera, preset.material
+        from ..color import spec_of
         from .geometry import scene_key
 
         context = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), tuple(m.diffuse), tuple(m.specular),
-                   m.shininess, scene_key(preset), preset.encoding, preset.exposure_ev, tuple(preset.background), size, r.budget,
+                   m.shininess, scene_key(preset), preset.encoding, spec_of(preset), preset.exposure_ev, tuple(preset.background), size, r.budget,
                    r.strategy, r.shadows, getattr(m, "model_colors", None))
         if context != self._context or self._index_keys is None:
             self._context = context
@@ -323,8 +324,11 @@ class Relighter:
             self._bounds = OneLightBounds(self._pieces, preset.material, preset.camera.position,
                                           None if kd is None else kd[1], ks_bound(preset, r.scene_parts(preset)))
         up = self._bounds.up(light, _kind(light))
-        keep = keep_one(up, self._low, preset.encoding, max(0.0, r.budget - self._spent),
-                        2.0 ** preset.exposure_ev)
+        if r.view is not None:           # a view's steps are not bounded yet: wherever the light reaches
+            keep = up.max(axis=-1) > 0.0 if up.ndim > 1 else up > 0.0
+        else:
+            keep = keep_one(up, self._low, preset.encoding, max(0.0, r.budget - self._spent),
+                            2.0 ** preset.exposure_ev)
         if not keep.any():
             return None
         return screen_rect(self._extents[keep], size)

@@ -108,6 +108,11 @@ class Renderer:
         return self._uploads.light_textures
 
     @property
+    def view(self):
+        """The view transform the last preset is drawn through (color.View; None: standard)."""
+        return self._views.view
+
+    @property
     def view_note(self) -> str:
         """Why the view the last preset asked for is drawn as standard ("" when it is not)."""
         return self._views.note
