@@ -21,7 +21,7 @@ MAX_LINES = 500
 # three doors editor, bench and api. io sits under gpu and reference: both read models;
 # placement (picking, the placement tools) sits on gpu for the model's BVH (numpy only).
 # footprints (each light's visible footprint, the audit) sits on gpu: it draws each light alone.
-LAYERS = {"scene": 0, "progress": 0, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "footprints": 2.5, "editor": 3, "bench": 3,
+LAYERS = {"scene": 0, "progress": 0, "color": 0.5, "io": 1, "gpu": 2, "reference": 2, "placement": 2.5, "footprints": 2.5, "editor": 3, "bench": 3,
           "api": 3, "cli": 4, "__main__": 5, "": 5}
 
 

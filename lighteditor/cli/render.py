@@ -79,6 +79,7 @@ def run_render(args) -> int:
                 target = out / f"{stem}.{fmt}"
             jobs.append((path, view, target))
     _check_models(presets)
+    _check_views(presets)
     try:
         api._context()                     # no GL: one message before any image
     except api.NoContextError as e:
@@ -141,6 +142,17 @@ def _check_models(presets) -> None:
             raise CliError(f"{path}: scene.model: {e}") from None
         for note in mesh.notes:
             print(f"lighteditor: note: {model}: {note}", file=sys.stderr)
+
+
+def _check_views(presets) -> None:
+    """A view transform that cannot be applied is a note, and the image is drawn as standard."""
+    from ..color import ViewError, resolve, spec_of
+
+    for path, preset in presets:
+        try:
+            resolve(spec_of(preset))
+        except ViewError as e:
+            print(f"lighteditor: note: {path}: {e}; drawn as standard", file=sys.stderr)
 
 
 def turntable(preset, n: int) -> list:

@@ -32,6 +32,7 @@ from .cone_panel import cone_section
 from .ies_panel import profile_plot, profile_section
 from .state import EditorState, from_yaw_pitch, light_label, yaw_pitch
 from .ui_scale import px
+from .view_panel import view_section
 
 RECTS: dict[str, tuple[float, float, float, float]] = {}
 ATT_ITEMS = ["custom"] + [f"Ogre {r.distance}  ({r.constant:g}, {r.linear:g}, {r.quadratic:g})"
@@ -436,6 +437,7 @@ def _material(state: EditorState) -> None:
                           "View > Clipping shows what clips; double-click to type")
     if changed:
         state.edit("exposure", "output.exposure_ev").exposure_ev = max(-32.0, min(32.0, float(ev)))
+    view_section(state, RECTS, _rect)                 # the view transform (editor/view_panel.py)
     changed, c = _colour_widget(state, "background", p.background, "background")
     if changed:
         state.edit("background", "background").background = c

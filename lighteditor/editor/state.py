@@ -35,6 +35,7 @@ class EditorState:
     selected: int | None = None
     solo: int | None = None
     look_through: int | None = None   # the light the viewport looks through (editor/look_through.py)
+    view_before: bool = False          # show the picture through standard, not the preset's view (editor/view_panel.py)
     history: History = field(default_factory=History)
     settings: Settings = field(default_factory=Settings)
     last_error: str = ""
@@ -180,11 +181,15 @@ class EditorState:
         self.changed_view()
 
     def render_preset(self) -> Preset:
-        """What the viewport shows: the preset, or only the solo light."""
-        if self.solo is None:
+        """What the viewport shows: the preset, or only the solo light; through standard while
+        the view panel's "before" is on."""
+        if self.solo is None and not (self.view_before and self.preset.view != "standard"):
             return self.preset
         view = copy.copy(self.preset)
-        view.lights = [x for i, x in enumerate(self.preset.lights) if i == self.solo]
+        if self.solo is not None:
+            view.lights = [x for i, x in enumerate(self.preset.lights) if i == self.solo]
+        if self.view_before:
+            view.view = "standard"
         return view
 
     # ---- files ---------------------------------------------------------------------

@@ -51,6 +51,11 @@ def exr_attributes(preset, samples: int, passes: list[str] | None) -> dict:
         "comments": (f"linear scene radiance (linear sRGB primaries), unclamped; exposure_ev "
                      f"{preset.exposure_ev:g} recorded, not applied"),
     }
+    if getattr(preset, "view", "standard") != "standard":   # recorded, not applied: the EXR stays scene-linear
+        attrs["lighteditorView"] = "; ".join(f"{k} {v}" for k, v in (
+            ("view", preset.view), ("look", preset.look), ("display", preset.display),
+            ("config", preset.color_config)) if v)
+        attrs["comments"] += f"; view transform {preset.view!r} recorded, not applied"
     if passes:
         attrs["lighteditorLayers"] = "beauty: R, G, B; " + ", ".join(passes) + " (they add up to the beauty)"
     return attrs
