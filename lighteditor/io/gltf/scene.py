@@ -19,6 +19,7 @@ import numpy as np
 from ...scene import camera as cam
 from ...scene.exposure import MID_GREY, exposure_for
 from ...scene.lights import Camera, Material, Preset
+from ..blender_view import blender_view
 from ..mesh_common import FormatError
 from ..models import ModelError, load_mesh
 from .lights import GltfError, import_lights, read_gltf
@@ -141,6 +142,7 @@ def open_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[Pres
             light_msgs = [str(e)]
         msgs += light_msgs
     finish_scene(preset, found, lo, hi, msgs, "KHR_lights_punctual lights")
+    blender_view(preset, msgs, (doc.get("asset") or {}).get("generator"))
     return preset, msgs
 
 

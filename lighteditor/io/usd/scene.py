@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ...scene.lights import Material, Preset
+from ..blender_view import blender_view
 from ..gltf.scene import finish_scene, view_camera
 from ..models import ModelError, load_mesh
 from .lights import LUMENS_PER_WATT, read_lights
@@ -86,4 +87,5 @@ def open_usd_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[
     finish_scene(preset, found, lo, hi, msgs, "UsdLux lights",
                  (-math.log2(LUMENS_PER_WATT), "the stage as Blender shows it (UsdLux read as Blender reads it, "
                                                "683 lm/W: docs/interop.md)"))
+    blender_view(preset, msgs, stage.GetRootLayer().documentation)
     return preset, msgs
