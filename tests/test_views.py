@@ -182,3 +182,28 @@ def test_presets_carry_the_view(tmp_path):
     with pytest.raises(PresetError) as e:
         loads(json.dumps(doc), "bad.json")
     assert "output.view" in str(e.value) and "string" in str(e.value)
+
+
+def test_the_audit_counts_steps_after_the_view(renderer):
+    """A small lamp on a floor that standard clips moves no pixel there; through a view it
+    does, and the audit counts what the reference through OCIO's CPU processor counts."""
+    from lighteditor.footprints.footprint import audit
+    from lighteditor.scene.lights import Attenuation
+
+    lamp = PointLight(color=(0.6, 0.5, 0.4), position=(0.5, 0.3, 2.0), name="lamp", attenuation=Attenuation.ogre(7))
+    std = lit_preset()
+    std.lights.append(lamp)
+    view = lit_preset(view="ACES 2.0 - SDR 100 nits (Rec.709)", color_config="builtin")
+    view.lights.append(lamp)
+    size = (96, 64)
+    got = {x.name: x for x in audit(renderer, view, size).lights}["lamp"]
+    before = {x.name: x for x in audit(renderer, std, size).lights}["lamp"]
+    v = resolve(ViewSpec(view.view, config="builtin"))
+    k = 2.0 ** view.exposure_ev
+    full = render_scene(view, *size).linear
+    without = view.copy()
+    without.lights = without.lights[:-1]
+    change = np.abs(v.apply(full * k) - v.apply(render_scene(without, *size).linear * k)).max(axis=-1) * 255.0
+    want = int((change >= 0.5).sum())
+    assert want > 50 and abs(got.pixels - want) <= max(3, 0.02 * want), (got.pixels, want)
+    assert got.pixels > before.pixels + 20, (got.pixels, before.pixels)

@@ -81,6 +81,17 @@ def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
     return out
 
 
+def resolve_or_standard(preset: Preset):
+    """``preset``'s view transform (color.View), or None for standard and for a view that
+    cannot be applied (the image is drawn as standard then: gpu/view_transform.py)."""
+    from ..color import ViewError, resolve, spec_of
+
+    try:
+        return resolve(spec_of(preset))
+    except ViewError:
+        return None
+
+
 def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
     """The footprint of every light of ``preset`` at ``size`` through ``renderer`` (its
     strategy is set to exact for the images and put back)."""
@@ -107,9 +118,17 @@ def audit_steps(renderer, preset: Preset, size=(640, 360)):
         dark = preset.copy()
         dark.lights, dark.background = [], (0.0, 0.0, 0.0)
         emission = r.render_float(dark, (w, h))
-        settled = _bound_reasons(r, preset, (w, h))
+        view = resolve_or_standard(preset)
+        # a view's steps are not bounded (its slope is OCIO's): every light is measured through it
+        settled = _bound_reasons(r, preset, (w, h)) if view is None else {}
         k = 2.0 ** preset.exposure_ev
-        enc_full = encode_output(full.astype(np.float64), preset.encoding, k)
+
+        def encoded(radiance):
+            if view is None:
+                return encode_output(radiance, preset.encoding, k)
+            return view.apply(np.maximum(radiance * k, 0.0))
+
+        enc_full = encoded(full.astype(np.float64))
         count = np.zeros((h, w), np.int32)
         out = []
         n = len(preset.lights)
@@ -129,7 +148,7 @@ def audit_steps(renderer, preset: Preset, size=(640, 360)):
             alone = dark.copy()
             alone.lights = [x]
             c = r.render_float(alone, (w, h)).astype(np.float64) - emission
-            change = (enc_full - encode_output(np.maximum(full - c, 0.0), preset.encoding, k)) * 255.0
+            change = np.abs(enc_full - encoded(np.maximum(full - c, 0.0))) * 255.0
             change = change.max(axis=-1)
             moved = change >= HALF_STEP
             fp.drawn, fp.pixels, fp.max_steps = True, int(moved.sum()), round(float(change.max(initial=0.0)), 4)
