@@ -557,3 +557,34 @@ def test_view_timings_shows_the_split_and_costs_nothing_closed(ed):
     set_timings(ed, False)
     frames(ed, 2)
     assert not clock.on and not clock.frames
+
+
+def test_view_transform_in_the_output_section(ed):
+    """Config, then view: each one undo step saying what changed; the viewport changes; the
+    before switch shows standard without touching the preset; undo walks back."""
+    ed.state.edit("exposure", "output.exposure_ev").exposure_ev = 2.0      # the floor clips in standard
+    frames(ed, 4)
+    start = ed.state.preset.copy()
+    view = slice(screen(ed).shape[1] // 2, None)
+    shot = screen(ed)[:, view].astype(int)
+    click(ed, "view.config")
+    click(ed, "view.config.item1")                          # OCIO's built-in config
+    assert ed.state.preset.color_config == "builtin" and ed.state.preset.view == "standard"
+    click(ed, "view.view")
+    click(ed, "view.view.item1")                            # its first view: ACES 2.0 SDR
+    p = ed.state.preset
+    assert p.view.startswith("ACES 2.0") and ed.state.history.undo_label.endswith(p.view)
+    frames(ed, 6)
+    through = screen(ed)[:, view].astype(int)
+    assert np.abs(through - shot).max() >= 20
+    assert (shot >= 255).all(axis=-1).mean() > (through >= 255).all(axis=-1).mean() + 0.05
+    click(ed, "view.before")
+    frames(ed, 6)
+    assert ed.state.view_before and ed.state.preset.view.startswith("ACES 2.0")
+    back = np.abs(screen(ed)[:, view].astype(int) - shot).max(axis=-1)
+    assert (back > 2).mean() < 0.02, (back > 2).mean()          # standard again (outlines: the AA passes)
+    click(ed, "view.before")
+    key(ed, "Z", ctrl=True)
+    assert ed.state.preset.view == "standard" and ed.state.preset.color_config == "builtin"
+    key(ed, "Z", ctrl=True)
+    assert ed.state.preset == start

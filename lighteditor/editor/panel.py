@@ -424,7 +424,9 @@ def _material(state: EditorState) -> None:
                                     "shadows (format v3; the preset's material)")
         if changed:
             state.edit("ground" if ground else "no ground").ground = ground
+    imgui.begin_disabled(p.view != "standard")       # a view encodes for its display itself
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
+    imgui.end_disabled()
     RECTS["encoding"] = _rect()
     if changed:
         state.edit("output encoding").encoding = ENCODINGS[idx]
@@ -471,6 +473,9 @@ def draw_quality(state: EditorState, lists) -> None:
         c = lists.counts()
         c = c[c > 0] if (c > 0).any() else c
         imgui.text_disabled(f"lights per piece: mean {c.mean():.1f}, max {c.max()} of {lists.total}")
+    elif state.preset.view != "standard":
+        imgui.text_disabled("under a view transform culling is off: every light is evaluated\n"
+                            "everywhere (its error bound is sRGB's; docs/view-transforms.md)")
     else:
         imgui.text_disabled("few lights: every light is evaluated everywhere")
 

@@ -15,6 +15,7 @@ from ..color import ViewError, ViewSpec, resolve, spec_of, view_choices
 
 __all__ = ["CONFIGS", "view_section"]
 
+STANDARD_LABEL = "standard (clip at 1)"     # ours, not a config's "Standard"
 CONFIGS = ("", "builtin", "blender")          # the config choices besides a typed path
 _CONFIG_LABELS = {"": "default ($OCIO or built-in)", "builtin": "OCIO built-in (ACES 2.0)",
                   "blender": "Blender's (AgX, Filmic, ...)"}
@@ -38,19 +39,34 @@ def _problem(spec: ViewSpec) -> str:
         return str(e)
 
 
+def _combo(label: str, now: int, items: list[str], rects: dict, rect_of, key: str | None = None):
+    """A combo whose items' rectangles are kept (``rects``: "view.<label>.item<k>"): (changed, index)."""
+    key = key or f"view.{label}"
+    pick = now
+    if imgui.begin_combo(label, items[now] if 0 <= now < len(items) else ""):
+        for k, item in enumerate(items):
+            if imgui.selectable(item, k == now)[0]:
+                pick = k
+            rects[f"{key}.item{k}"] = rect_of()
+        imgui.end_combo()
+    rects[key] = rect_of()
+    return pick != now, pick
+
+
 def view_section(state, rects: dict, rect_of) -> None:
     """Config, view, look and before/after for ``state.preset``; each choice one undo step."""
     p = state.preset
     labels = [_CONFIG_LABELS[c] for c in CONFIGS]
     at = CONFIGS.index(p.color_config) if p.color_config in CONFIGS else -1
-    changed, idx = imgui.combo("colour config", at if at >= 0 else 0, labels + ([p.color_config] if at < 0 else []))
-    rects["view.config"] = rect_of()
+    changed, idx = _combo("colour config", at if at >= 0 else len(CONFIGS),
+                          labels + ([p.color_config] if at < 0 else []), rects, rect_of, "view.config")
     if changed and idx < len(CONFIGS) and CONFIGS[idx] != p.color_config:
-        state.edit("colour config", "output.config").color_config = CONFIGS[idx]
+        state.edit(f"colour config {labels[idx]}", "output.config").color_config = CONFIGS[idx]
     views, looks, problem = _choices(p.color_config, p.base_dir, p.display)
     shown = views if p.view in views else [*views, p.view]
-    changed, idx = imgui.combo("view", shown.index(p.view), shown)
-    rects["view.view"] = rect_of()
+    labels = [STANDARD_LABEL if v == "standard" else v for v in shown]
+    now = shown.index(p.view)
+    changed, idx = _combo("view", now, labels, rects, rect_of)
     if imgui.is_item_hovered():
         imgui.set_tooltip("the view transform after the exposure: \"standard\" clips at 1 and encodes\n"
                           "sRGB; AgX and Filmic (Blender's config) and ACES roll highlights off.\n"
@@ -63,8 +79,8 @@ def view_section(state, rects: dict, rect_of) -> None:
     if p.view != "standard":
         names = ["none", *looks]
         cur = names.index(p.look) if p.look in names else 0
-        changed, idx = imgui.combo("look", cur, names if p.look in names or not p.look else [*names, p.look])
-        rects["view.look"] = rect_of()
+        changed, idx = _combo("look", cur, names if p.look in names or not p.look else [*names, p.look],
+                              rects, rect_of, "view.look")
         if changed:
             look = "" if idx == 0 else names[idx] if idx < len(names) else p.look
             if look != p.look:
