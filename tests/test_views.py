@@ -207,3 +207,22 @@ def test_the_audit_counts_steps_after_the_view(renderer):
     want = int((change >= 0.5).sum())
     assert want > 50 and abs(got.pixels - want) <= max(3, 0.02 * want), (got.pixels, want)
     assert got.pixels > before.pixels + 20, (got.pixels, before.pixels)
+
+
+def test_the_reach_of_a_light_ends_at_the_views_step():
+    """A view's one step above black (View.black_step, by bisection through OCIO) is Standard's
+    own where the view is sRGB's clip, and it moves the gizmo's reach circle."""
+    from lighteditor.color.view import resolved
+    from lighteditor.editor.gizmos import light_range
+    from lighteditor.scene.attenuation import one_step_linear
+
+    srgb = one_step_linear("srgb")
+    aces = resolve(ViewSpec("ACES 2.0 - SDR 100 nits (Rec.709)", config="builtin"))
+    untoned = resolve(ViewSpec("Un-tone-mapped", config="builtin"))
+    assert untoned.black_step() == pytest.approx(srgb, rel=0.01)
+    assert aces.black_step() > 5 * srgb              # ACES's toe crushes the first steps
+    p = lit_preset()
+    lamp = p.lights[0]
+    q = lit_preset(view="ACES 2.0 - SDR 100 nits (Rec.709)", color_config="builtin")
+    assert resolved(ViewSpec(q.view, config="builtin")) is not None
+    assert light_range(lamp, q) < 0.6 * light_range(lamp, p)

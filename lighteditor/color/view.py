@@ -8,6 +8,7 @@ values, which the 8-bit image rounds."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -75,6 +76,20 @@ class View:
             self._cpu.applyRGB(flat)
         return np.clip(flat.astype(np.float64), 0.0, 1.0).reshape(a.shape)
 
+    def black_step(self) -> float:
+        """The smallest grey radiance (exposure applied) whose view is one 8-bit code away from
+        black's, by bisection in log2 between 2^-30 and 2^10 (the view's counterpart of
+        scene/attenuation.py's one_step_linear: where a light's reach ends)."""
+        if getattr(self, "_black_step", None) is None:
+            black = self.apply(np.zeros((1, 3)))[0]
+            lo, hi = -30.0, 10.0
+            for _ in range(48):
+                mid = 0.5 * (lo + hi)
+                moved = np.abs(self.apply(np.full((1, 3), 2.0 ** mid))[0] - black).max() * 255.0
+                lo, hi = (mid, hi) if moved < 1.0 else (lo, mid)
+            self._black_step = 2.0 ** hi
+        return self._black_step
+
     def gpu_shader(self, function: str = "ocio_view", prefix: str = "ocio_"):
         """OCIO's GLSL for this view (GLSL 4.0, no 1D textures) as its GpuShaderDesc: the
         text defines ``vec4 function(vec4)`` and the samplers its textures fill."""
@@ -118,6 +133,16 @@ def resolve(spec: ViewSpec) -> View | None:
     except Exception as e:
         raise ViewError(f"output.view: {spec.label()} in {source.label}: {str(e).strip().splitlines()[0]}") from None
     return View(spec, source, processor, display, space)
+
+
+@lru_cache(maxsize=16)
+def resolved(spec: ViewSpec) -> View | None:
+    """:func:`resolve`, kept per spec for what asks every frame (the gizmos' reach); None also
+    where the view cannot be applied (it is drawn as standard then)."""
+    try:
+        return resolve(spec)
+    except ViewError:
+        return None
 
 
 def view_choices(config: str = "", base_dir: Path | None = None, display: str = "") -> tuple[list[str], list[str], str]:

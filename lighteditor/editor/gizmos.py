@@ -38,13 +38,26 @@ def _circle(centre, u, v, r, n=48):
 
 def light_range(light, preset: Preset) -> float:
     """Distance where the light's largest contribution falls below one 8-bit step (a light with
-    a size: its culling bound's, gpu/area_bounds.py)."""
+    a size: its culling bound's, gpu/area_bounds.py; under a view, the view's step)."""
     m = preset.material
+    step = _one_step(preset)
     if drawn_with_size(light):
-        return area_reach(light, max(m.diffuse) + max(m.specular), one_step_linear(preset.encoding))
+        return area_reach(light, max(m.diffuse) + max(m.specular), step)
     peak = light.intensity * max(light.color) * (max(m.diffuse) + max(m.specular))
     a = light.attenuation
-    return reach(a.constant, a.linear, a.quadratic, peak, one_step_linear(preset.encoding))
+    return reach(a.constant, a.linear, a.quadratic, peak, step)
+
+
+def _one_step(preset: Preset) -> float:
+    """One 8-bit step above black in linear radiance: the encoding's, or under a view
+    transform the view's (color/view.py), both before the exposure as the reach has been."""
+    if preset.view != "standard":
+        from ..color.view import resolved, spec_of
+
+        view = resolved(spec_of(preset))
+        if view is not None:
+            return view.black_step()
+    return one_step_linear(preset.encoding)
 
 
 def _reach_circles(p, r: float, colour, add) -> None:
