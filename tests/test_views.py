@@ -226,3 +226,31 @@ def test_the_reach_of_a_light_ends_at_the_views_step():
     q = lit_preset(view="ACES 2.0 - SDR 100 nits (Rec.709)", color_config="builtin")
     assert resolved(ViewSpec(q.view, config="builtin")) is not None
     assert light_range(lamp, q) < 0.6 * light_range(lamp, p)
+
+
+def test_a_config_of_ones_own_in_the_settings(renderer, tmp_path):
+    """The settings' config file is what a preset's default config means (before $OCIO): a
+    config written to disk is read from there, a missing one is a note and standard, and the
+    renderer notices the change although the preset did not change."""
+    import PyOpenColorIO as OCIO
+
+    from lighteditor.color import set_user_config
+    from lighteditor.color.config import BUILTIN, source_of
+
+    mine = tmp_path / "mine.ocio"
+    mine.write_text(OCIO.Config.CreateFromBuiltinConfig(BUILTIN).serialize())
+    p = lit_preset(view="Un-tone-mapped")
+    try:
+        set_user_config(str(mine))
+        assert source_of("").where == str(mine.resolve())
+        v = resolve(ViewSpec("Un-tone-mapped"))
+        assert "settings" in v.describe()
+        a = renderer.render_image(p, (48, 32))
+        assert renderer.view_note == ""
+        set_user_config(str(tmp_path / "gone.ocio"))
+        renderer.render_image(p, (48, 32))
+        assert "gone.ocio" in renderer.view_note
+    finally:
+        set_user_config("")
+    b = renderer.render_image(p, (48, 32))
+    assert renderer.view_note == "" and np.abs(a.astype(int) - b.astype(int)).max() <= 1

@@ -10,8 +10,8 @@ OCIO at all.
 May import: nothing of ours (PyOpenColorIO, numpy); ``gpu``, ``reference``, ``io`` and
 the doors above them import it."""
 
-from .config import ConfigSource, ViewError, blender_config_path, load_config
+from .config import ConfigSource, ViewError, blender_config_path, load_config, set_user_config, user_config
 from .view import STANDARD, View, ViewSpec, resolve, spec_of, view_choices
 
 __all__ = ["STANDARD", "ConfigSource", "View", "ViewError", "ViewSpec", "blender_config_path", "load_config",
-           "resolve", "spec_of", "view_choices"]
+           "resolve", "set_user_config", "spec_of", "user_config", "view_choices"]

@@ -1,6 +1,7 @@
 """Where an OCIO config comes from, and loading it (PyOpenColorIO, ``opencolorio`` 2.x).
 
-A preset's ``output.config`` names it: "" (the default) is ``$OCIO`` where that is set, else
+A preset's ``output.config`` names it: "" (the default) is the editor's settings' config where
+one is set (``set_user_config``: Settings.ocio_config), else ``$OCIO`` where that is set, else
 OCIO's built-in CG config (ACES 2.0 and Un-tone-mapped views of a Linear Rec.709 scene);
 "builtin" is that built-in config always; "blender" is Blender's own (AgX, Filmic, Khronos PBR
 Neutral, Standard, their looks), found where Blender or its ``bpy`` wheel keeps it
@@ -64,8 +65,23 @@ def blender_config_path() -> Path | None:
     return None
 
 
+_USER = {"config": ""}
+
+
+def set_user_config(path: str) -> None:
+    """The config a preset's default ("") means before $OCIO: the editor's settings' path ("": none)."""
+    _USER["config"] = str(path or "")
+
+
+def user_config() -> str:
+    return _USER["config"]
+
+
 def source_of(config: str, base_dir: Path | None = None) -> ConfigSource:
     """What ``output.config`` names (see the module's docstring); ViewError if it names nothing here."""
+    if config in ("", None) and _USER["config"]:
+        p = Path(_USER["config"]).expanduser()
+        return ConfigSource("file", str(p.resolve()), f"the settings' config ({_USER['config']})")
     if config in ("", None):
         env = os.environ.get("OCIO")
         if env:
@@ -125,4 +141,5 @@ def input_space(cfg) -> str:
                     + ", ".join(repr(n) for n in LINEAR_709) + ")")
 
 
-__all__ = ["BUILTIN", "ConfigSource", "ViewError", "blender_config_path", "input_space", "load_config", "source_of"]
+__all__ = ["BUILTIN", "ConfigSource", "ViewError", "blender_config_path", "input_space", "load_config",
+           "set_user_config", "source_of", "user_config"]

@@ -7,13 +7,14 @@ values, which the 8-bit image rounds."""
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
-from .config import ConfigSource, ViewError, input_space, load_config, source_of
+from .config import ConfigSource, ViewError, input_space, load_config, source_of, user_config
 
 STANDARD = "standard"
 
@@ -135,10 +136,15 @@ def resolve(spec: ViewSpec) -> View | None:
     return View(spec, source, processor, display, space)
 
 
-@lru_cache(maxsize=16)
 def resolved(spec: ViewSpec) -> View | None:
-    """:func:`resolve`, kept per spec for what asks every frame (the gizmos' reach); None also
-    where the view cannot be applied (it is drawn as standard then)."""
+    """:func:`resolve`, kept per spec (and what a default config means now) for what asks every
+    frame (the gizmos' reach); None also where the view cannot be applied (it is drawn as
+    standard then)."""
+    return _resolved(spec, user_config(), os.environ.get("OCIO"))
+
+
+@lru_cache(maxsize=16)
+def _resolved(spec: ViewSpec, user: str, env: str | None) -> View | None:
     try:
         return resolve(spec)
     except ViewError:

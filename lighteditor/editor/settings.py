@@ -40,6 +40,7 @@ class Settings:
     clipping: bool = False       # View > Clipping: mark the pixels an 8-bit output clips
     frame_budget_ms: float = 33.0  # View > Navigation: while the view moves, hold frames to this
     adaptive: bool = True        # ... by drawing at reduced resolution (off: always full)
+    ocio_config: str = ""        # a config.ocio a preset's default view config means (before $OCIO): color/config.py
     ui_scale: str | float = "auto"   # View > Interface size: "auto" (the display's) or a scale (editor/ui_scale.py)
     gizmos: dict[str, bool] = field(default_factory=lambda: {
         "icons": True, "cones": True, "directions": True, "ranges": False})

@@ -6,12 +6,23 @@ why in one line, and the picture is drawn as standard (gpu/view_transform.py).""
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from pathlib import Path
 
 from imgui_bundle import imgui
 
-from ..color import ViewError, ViewSpec, resolve, spec_of, view_choices
+from ..color import (
+    ViewError,
+    ViewSpec,
+    load_config,
+    resolve,
+    set_user_config,
+    spec_of,
+    user_config,
+    view_choices,
+)
+from ..color.config import source_of
 
 __all__ = ["CONFIGS", "view_section"]
 
@@ -21,8 +32,12 @@ _CONFIG_LABELS = {"": "default ($OCIO or built-in)", "builtin": "OCIO built-in (
                   "blender": "Blender's (AgX, Filmic, ...)"}
 
 
-@lru_cache(maxsize=32)
 def _choices(config: str, base_dir: Path | None, display: str):
+    return _choices_in(config, base_dir, display, user_config(), os.environ.get("OCIO"))
+
+
+@lru_cache(maxsize=32)
+def _choices_in(config: str, base_dir: Path | None, display: str, user: str, env: str | None):
     try:
         views, looks, display = view_choices(config, base_dir, display)
         return views, looks, ""
@@ -30,8 +45,12 @@ def _choices(config: str, base_dir: Path | None, display: str):
         return ["standard"], [], str(e)
 
 
-@lru_cache(maxsize=32)
 def _problem(spec: ViewSpec) -> str:
+    return _problem_in(spec, user_config(), os.environ.get("OCIO"))
+
+
+@lru_cache(maxsize=32)
+def _problem_in(spec: ViewSpec, user: str, env: str | None) -> str:
     try:
         resolve(spec)
         return ""
@@ -53,9 +72,36 @@ def _combo(label: str, now: int, items: list[str], rects: dict, rect_of, key: st
     return pick != now, pick
 
 
+def _settings_config(state, rects: dict, rect_of) -> None:
+    """The settings' config file (what a preset's default config means before $OCIO): typed,
+    applied on Enter where it loads (else the message says why and the old one stays)."""
+    s = state.settings
+    if user_config() != s.ocio_config:             # the settings as loaded
+        set_user_config(s.ocio_config)
+        state.changed_view()
+    changed, text = imgui.input_text("config file", s.ocio_config, imgui.InputTextFlags_.enter_returns_true)
+    rects["view.config_file"] = rect_of()
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("a config.ocio of your own (Enter to apply): what the default colour\n"
+                          "config means, before $OCIO and OCIO's built-in one; empty for none")
+    if changed and text.strip() != s.ocio_config:
+        path = text.strip()
+        if path:
+            try:
+                load_config(source_of(path))
+            except ViewError as e:
+                state.message = str(e)
+                return
+        s.ocio_config = path
+        set_user_config(path)
+        state.message = f"colour config file: {path or 'none'}"
+        state.changed_view()
+
+
 def view_section(state, rects: dict, rect_of) -> None:
     """Config, view, look and before/after for ``state.preset``; each choice one undo step."""
     p = state.preset
+    _settings_config(state, rects, rect_of)
     labels = [_CONFIG_LABELS[c] for c in CONFIGS]
     at = CONFIGS.index(p.color_config) if p.color_config in CONFIGS else -1
     changed, idx = _combo("colour config", at if at >= 0 else len(CONFIGS),

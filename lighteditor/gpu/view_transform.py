@@ -9,10 +9,13 @@ stderr)."""
 
 from __future__ import annotations
 
+import os
+
 import moderngl
 import numpy as np
 
 from ..color import View, ViewError, resolve, spec_of
+from ..color.config import user_config
 
 __all__ = ["ViewStage", "ViewTextures"]
 
@@ -79,7 +82,7 @@ class ViewStage:
         self.note = ""
 
     def use(self, preset) -> View | None:
-        spec = spec_of(preset)
+        spec = (spec_of(preset), user_config(), os.environ.get("OCIO"))   # what "" means may change
         if spec == self._spec:
             return self.view
         self._spec = spec
@@ -87,7 +90,7 @@ class ViewStage:
             self.textures.release()
         self.view, self.textures, self.note = None, None, ""
         try:
-            view = resolve(spec)
+            view = resolve(spec[0])
             if view is not None:
                 self.textures = ViewTextures(self.ctx, view)
                 self.view = view
