@@ -285,3 +285,15 @@ def test_usd_both_ways_every_shape(tmp_path):
             assert np.allclose(got.direction, d, atol=1e-6)
         if want.type == "rect":                                   # the width's axis kept
             assert np.allclose(frame(got)[0], frame(want)[0], atol=1e-6)
+
+
+@pytest.mark.parametrize("s", [2.0, 64.0, 300.0])
+def test_a_spheres_specular_above_both_horizons_is_exact(s):
+    """A sphere's cap wholly above both horizons takes its Funk-Hecke moments (area.glsl
+    cap_moments), not its 12-gon: the highlight alone (no diffuse) within 5e-5 of its peak
+    from the reference's surface quadrature; the 12-gon was 4.6e-3 off at s = 300."""
+    p = _plane(SphereLight(position=(0, 1, 0), radius=0.5, intensity=3.0), s, ks=(1, 1, 1))
+    p.material.diffuse = (0.0, 0.0, 0.0)
+    gpu, ref = _gpu_and_reference(p, every=3)
+    assert ref.max() > 0.05
+    assert np.abs(gpu - ref).max() <= 5e-5 * ref.max(), np.abs(gpu - ref).max() / ref.max()

@@ -15,7 +15,9 @@
 // (DISK_EDGES, CAP_EDGES), which lie between the inscribed and the circumscribed ones: the
 // integrands are >= 0 and the sets nest, so the shape's integral and the drawn one share that
 // bracket (the proven bound). A sphere's diffuse term is exact (the cap's closed form with its
-// horizon), and a disk's wherever it lies wholly above the horizon (its Lambert vector). A tube is
+// horizon), and a disk's wherever it lies wholly above the horizon (its Lambert vector); a
+// sphere's specular is exact where its cap lies wholly above both horizons (cap_moments:
+// Funk-Hecke), its polygon elsewhere. A tube is
 // the polygon of its front-facing side: its two silhouette lines exact, its end arcs as
 // ARC_CHORDS chords and as tangent lines, weighed 1/3 and 2/3. A spot with a radius is a sphere
 // shaped by its cone (shaped_sphere). The specular is skipped where a bound over the light's
@@ -227,6 +229,8 @@ vec4 moments(vec3 w, int lo, int hi, bool both) {
     return max(tau, vec4(0.0));
 }
 
+vec3 bracket(vec4 t, float s);
+
 // tau_s(w) of g_poly (clipped to both hemispheres), any s > 0; for a non-integer s, (lower,
 // estimate, upper) of the bracket in .xyz (an integer: all three the closed form).
 vec3 lobe(vec3 w, float s) {
@@ -236,7 +240,14 @@ vec3 lobe(vec3 w, float s) {
         return vec3(t);
     }
     int lo = a >= 1.0 ? int(a) - 1 : 0;
-    vec4 t = moments(w, lo, 0, true);
+    return bracket(moments(w, lo, 0, true), s);
+}
+
+// The log-convex bracket of tau_s (non-integer s) from the four integer moments around it,
+// tau_lo .. tau_(lo+3) in t (lo = floor(s) - 1, or 0 below 1): (lower, estimate, upper).
+vec3 bracket(vec4 t, float s) {
+    float a = floor(s);
+    int lo = a >= 1.0 ? int(a) - 1 : 0;
     vec4 l = log(max(t, vec4(1e-37)));
     float x = s - float(lo);                  // s in units from lo: between 1 and 2 (or 0 and 1 from 0)
     // the bracket from log-convexity
@@ -313,6 +324,55 @@ float cap_diffuse(vec3 N, vec3 A, float sin2) {
     float sy = sqrt(max(1.0 - y * y, 0.0));
     float v = (ct * atan(sy, y) - x * st * sy) * sin2 + atan(st * sy, x);
     return max(v, 0.0);
+}
+
+// Integer moments tau_n(R) = integral of (R.u)^n over a cap of 1 - cos(alpha) = y about A,
+// x = R.A, for a cap wholly in R.u >= 0 (dot(R, A) >= sin(alpha)), by Funk-Hecke: t^n is the
+// Legendre sum of a_(n,l) P_l(t) (l = n, n-2, ..), a cap integrates P_l(R.u) to
+// P_l(x) 2 pi Q_l with Q_l = integral from cos(alpha) to 1 of P_l = (P_(l-1) - P_(l+1))(cos alpha) / (2l + 1),
+// exact. a_(n, n mod 2) = 1 / (n + 1) or 3 / (n + 2), a_(n,l+2) / a_(n,l) = (2l+5)(n-l) / ((2l+1)(n+l+3));
+// P_l(cos alpha) kept as 1 - delta_l (delta_(l+1) = ((2l+1)(y + delta_l (1 - y)) - l delta_(l-1)) / (l+1)),
+// so a small cap loses nothing to 1 - cos(alpha). With `both`, n = lo .. lo+3 in .xyzw; else n = hi in .x.
+// Each result is clamped to the cap's solid angle times the lobe's least and largest values over it.
+vec4 cap_moments(float x, float y, float sin_a, int lo, int hi, bool both) {
+    ivec4 n = both ? ivec4(lo, lo + 1, lo + 2, lo + 3) : ivec4(hi);
+    int top = both ? lo + 3 : hi;
+    vec4 a = vec4(0.0);
+    for (int q = 0; q < 4; ++q) {
+        a[q] = (n[q] & 1) == 0 ? 1.0 / float(n[q] + 1) : 3.0 / float(n[q] + 2);
+    }
+    vec4 total = vec4(0.0);
+    float pm = 1.0, pl = 1.0;            // P_(l-1)(x), P_l(x)
+    float dm = 0.0, d = 0.0;             // delta_(l-1), delta_l
+    for (int l = 0; l <= top; ++l) {
+        float pn = l == 0 ? x : (float(2 * l + 1) * x * pl - float(l) * pm) / float(l + 1);
+        float dn = l == 0 ? y : (float(2 * l + 1) * (y + d * (1.0 - y)) - float(l) * dm) / float(l + 1);
+        float Q = l == 0 ? y : (dn - dm) / float(2 * l + 1);
+        for (int q = 0; q < 4; ++q) {
+            if (l <= n[q] && ((n[q] - l) & 1) == 0) {
+                total[q] += a[q] * pl * Q;
+                a[q] *= float((2 * l + 5) * (n[q] - l)) / float((2 * l + 1) * (n[q] + l + 3));
+            }
+        }
+        pm = pl;
+        pl = pn;
+        dm = d;
+        d = dn;
+    }
+    float omega = 2.0 * AREA_PI * y;
+    float cos_a = 1.0 - y;
+    float sx = sqrt(max(1.0 - x * x, 0.0));
+    float near = x * cos_a + sx * sin_a;             // cos(gamma - alpha), or 1 with R inside the cap
+    if (x >= cos_a) {
+        near = 1.0;
+    }
+    float far = max(x * cos_a - sx * sin_a, 0.0);    // cos(gamma + alpha)
+    vec4 out_ = 2.0 * AREA_PI * total;
+    for (int q = 0; q < 4; ++q) {
+        float k = float(n[q]);
+        out_[q] = clamp(out_[q], omega * (n[q] == 0 ? 1.0 : pow(far, k)), omega * (n[q] == 0 ? 1.0 : pow(near, k)));
+    }
+    return out_;
 }
 
 // Le's factor at the point limit: a light of projected area `area` along unit l at distance d.
@@ -426,6 +486,17 @@ vec2 sphere_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
         if (sin_a < POINT_LIMIT / (1.0 + s)) {
             float rl = max(dot(R, A), 0.0);
             t = dot(N, A) > 0.0 && rl > 0.0 ? AREA_PI * sin2 * pow(rl, s) : 0.0;
+        } else if (dot(N, A) >= sin_a && dot(R, A) >= sin_a) {
+            // the cap wholly above both horizons: its moments exactly (Funk-Hecke)
+            float y = sin2 / (1.0 + sqrt(1.0 - sin2));      // 1 - cos(alpha), without cancellation
+            float x = dot(R, A);
+            float a = floor(s);
+            if (s == a) {
+                t = cap_moments(x, y, sin_a, 0, int(a), false).x;
+            } else {
+                int lo = a >= 1.0 ? int(a) - 1 : 0;
+                t = bracket(cap_moments(x, y, sin_a, lo, 0, true), s).y;
+            }
         } else {
             float cos_a = sqrt(1.0 - sin2);
             vec3 e1 = normalize(abs(A.x) < 0.9 ? cross(A, vec3(1.0, 0.0, 0.0)) : cross(A, vec3(0.0, 0.0, 1.0)));
