@@ -16,7 +16,7 @@ import os
 import sys
 
 import bpy
-from cycles_direct import add_camera, diffuse_material, direct_light_only
+from cycles_direct import add_camera, add_light, diffuse_material, direct_light_only
 
 out, w, h, samples = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 bpy.ops.wm.read_factory_settings(use_empty=True)
@@ -32,17 +32,7 @@ LIGHTS = {}
 
 
 def add(name, kind, loc, rot=(0.0, 0.0, 0.0), **kw):
-    data = bpy.data.lights.new(name, kind)
-    for k, v in kw.items():
-        setattr(data, k, v)
-    data.use_shadow = False
-    if hasattr(data, "use_soft_falloff"):
-        data.use_soft_falloff = False
-    obj = bpy.data.objects.new(name, data)
-    obj.location = loc
-    obj.rotation_euler = tuple(math.radians(a) for a in rot)
-    scene.collection.objects.link(obj)
-    LIGHTS[name] = obj
+    LIGHTS[name] = add_light(scene, name, kind, loc, rot, **kw)
 
 
 add("rect", "AREA", (-0.8, -0.4, 0.7), (25.0, -30.0, 10.0), energy=60.0, shape="RECTANGLE", size=1.6, size_y=0.5)

@@ -43,3 +43,19 @@ def direct_light_only(scene, w: int, h: int, samples: int) -> None:
     scene.world.color = (0.0, 0.0, 0.0)
     scene.render.image_settings.file_format = "OPEN_EXR"
     scene.render.image_settings.color_depth = "32"
+
+
+def add_light(scene, name, kind, loc, rot=(0.0, 0.0, 0.0), **kw):
+    """A light of ``kind`` ("AREA", "POINT", "SPOT", "SUN") with ``kw`` set on its data, shadows
+    and Blender's soft falloff off (USD has no such flag), placed and linked into ``scene``."""
+    data = bpy.data.lights.new(name, kind)
+    for k, v in kw.items():
+        setattr(data, k, v)
+    data.use_shadow = False
+    if hasattr(data, "use_soft_falloff"):
+        data.use_soft_falloff = False
+    obj = bpy.data.objects.new(name, data)
+    obj.location = loc
+    obj.rotation_euler = tuple(math.radians(a) for a in rot)
+    scene.collection.objects.link(obj)
+    return obj
