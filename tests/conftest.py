@@ -70,7 +70,7 @@ def app(tmp_path_factory, gl_ctx):
     os.environ["LIGHTEDITOR_DIALOGS"] = "imgui"      # the same dialogs on every machine
     from lighteditor.editor.app import create_app
 
-    a = create_app(None, window="headless", size=(1280, 1000))   # tall: the whole panel shows
+    a = create_app(None, window="headless", size=(1280, 1100))   # tall: the whole panel shows
     yield a
 
 

@@ -30,7 +30,7 @@ _DELETE = object()
 BAD = [
     ("format", "other", "format: must be 'lighteditor-preset'"),
     ("format", _DELETE, "format: missing"),
-    ("version", 6, "version: unsupported version 6 (this build reads 1, 2, 3, 4 and 5)"),
+    ("version", 7, "version: unsupported version 7 (this build reads 1, 2, 3, 4, 5 and 6)"),
     ("version", _DELETE, "version: missing"),
     ("version", True, "version: unsupported"),
     ("colour", 1, "colour: unknown key"),

@@ -52,7 +52,7 @@ def blender_config_path() -> Path | None:
         roots += list(spec.submodule_search_locations)
     bpy_python = os.environ.get("LIGHTEDITOR_BPY_PYTHON")
     if bpy_python:
-        venv = Path(bpy_python).resolve().parent.parent
+        venv = Path(bpy_python).absolute().parent.parent          # (not resolved: a venv's python is a link)
         roots += glob.glob(str(venv / "lib" / "python3*" / "site-packages" / "bpy"))
     here = Path(__file__).resolve().parents[2]
     roots += glob.glob(str(here / ".ci" / "bpy-venv" / "lib" / "python3*" / "site-packages" / "bpy"))

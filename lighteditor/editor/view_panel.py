@@ -76,9 +76,6 @@ def _settings_config(state, rects: dict, rect_of) -> None:
     """The settings' config file (what a preset's default config means before $OCIO): typed,
     applied on Enter where it loads (else the message says why and the old one stays)."""
     s = state.settings
-    if user_config() != s.ocio_config:             # the settings as loaded
-        set_user_config(s.ocio_config)
-        state.changed_view()
     changed, text = imgui.input_text("config file", s.ocio_config, imgui.InputTextFlags_.enter_returns_true)
     rects["view.config_file"] = rect_of()
     if imgui.is_item_hovered():
@@ -101,11 +98,28 @@ def _settings_config(state, rects: dict, rect_of) -> None:
 def view_section(state, rects: dict, rect_of) -> None:
     """Config, view, look and before/after for ``state.preset``; each choice one undo step."""
     p = state.preset
-    _settings_config(state, rects, rect_of)
     labels = [_CONFIG_LABELS[c] for c in CONFIGS]
     at = CONFIGS.index(p.color_config) if p.color_config in CONFIGS else -1
-    changed, idx = _combo("colour config", at if at >= 0 else len(CONFIGS),
+    style = imgui.get_style()
+    button = imgui.calc_text_size("file").x + 2 * style.frame_padding.x + style.item_inner_spacing.x
+    imgui.set_next_item_width(imgui.calc_item_width() - button)
+    changed, idx = _combo("##colour config", at if at >= 0 else len(CONFIGS),
                           labels + ([p.color_config] if at < 0 else []), rects, rect_of, "view.config")
+    imgui.same_line(0.0, style.item_inner_spacing.x)
+    if imgui.small_button("file"):
+        imgui.open_popup("colour config file")
+    rects["view.config_button"] = rect_of()
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("a config.ocio of your own, kept in the settings: what the default\n"
+                          "colour config means, before $OCIO and OCIO's built-in one")
+    imgui.same_line(0.0, style.item_inner_spacing.x)
+    imgui.text("colour config")
+    if imgui.begin_popup("colour config file"):
+        _settings_config(state, rects, rect_of)
+        imgui.end_popup()
+    elif user_config() != state.settings.ocio_config:      # the settings as loaded
+        set_user_config(state.settings.ocio_config)
+        state.changed_view()
     if changed and idx < len(CONFIGS) and CONFIGS[idx] != p.color_config:
         state.edit(f"colour config {labels[idx]}", "output.config").color_config = CONFIGS[idx]
     views, looks, problem = _choices(p.color_config, p.base_dir, p.display)
