@@ -254,3 +254,21 @@ def test_a_config_of_ones_own_in_the_settings(renderer, tmp_path):
         set_user_config("")
     b = renderer.render_image(p, (48, 32))
     assert renderer.view_note == "" and np.abs(a.astype(int) - b.astype(int)).max() <= 1
+
+
+def test_a_view_is_baked_in_the_renderers_own_context(renderer):
+    """Another context current (an editor's window, a second headless one) when a view is first
+    drawn: its textures are made in the renderer's context all the same (they were not: the
+    frame came out 27 codes off, or black)."""
+    import moderngl
+
+    renderer.render_image(lit_preset(), (64, 48))        # standard: the view is baked anew below
+    other = moderngl.create_standalone_context(backend="egl")
+    p = lit_preset(view="ACES 2.0 - SDR 100 nits (Rec.709)", color_config="builtin")   # (it samples two LUTs)
+    try:
+        other.__enter__()
+        got = renderer.render_image(p, (64, 48), samples=4).astype(int)
+    finally:
+        other.release()
+    ref = render_scene(p, 64, 48, samples=4)
+    assert np.abs(got - ref.image8.astype(int))[ref.reliable].max() <= 1

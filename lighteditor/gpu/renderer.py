@@ -364,6 +364,7 @@ class Renderer:
         linear HDR output); lighteditor/scene/samples.py has the positions."""
         if samples <= 1:
             return self.draw_radiance(preset, size)
+        self._activate()
         self._views.use(preset)
         limit = 2.0 ** -preset.exposure_ev if clamp and self._views.view is None else 3.0e38
         for k, off in enumerate(sample_offsets(samples)):

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..color import View, ViewError, resolve, spec_of
 from ..color.config import user_config
+from .context import activate
 
 __all__ = ["ViewStage", "ViewTextures"]
 
@@ -92,6 +93,7 @@ class ViewStage:
         try:
             view = resolve(spec[0])
             if view is not None:
+                activate(self.ctx)          # its textures in our context, not whichever is current
                 self.textures = ViewTextures(self.ctx, view)
                 self.view = view
         except ViewError as e:
