@@ -18,7 +18,6 @@ from ..scene.attenuation import OGRE_TABLE, match_row
 from ..scene.colour import KELVIN_MAX, KELVIN_MIN, kelvin_to_linear_srgb, to_linear3, to_srgb3
 from ..scene.groups import group_problem
 from ..scene.lights import (
-    ENCODINGS,
     LIGHT_TYPES,
     SCENES,
     AmbientLight,
@@ -32,7 +31,7 @@ from .cone_panel import cone_section
 from .ies_panel import profile_plot, profile_section
 from .state import EditorState, from_yaw_pitch, light_label, yaw_pitch
 from .ui_scale import px
-from .view_panel import view_section
+from .view_panel import output_section
 
 RECTS: dict[str, tuple[float, float, float, float]] = {}
 ATT_ITEMS = ["custom"] + [f"Ogre {r.distance}  ({r.constant:g}, {r.linear:g}, {r.quadratic:g})"
@@ -424,22 +423,7 @@ def _material(state: EditorState) -> None:
                                     "shadows (format v3; the preset's material)")
         if changed:
             state.edit("ground" if ground else "no ground").ground = ground
-    imgui.begin_disabled(p.view != "standard")       # a view encodes for its display itself
-    changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
-    imgui.end_disabled()
-    RECTS["encoding"] = _rect()
-    if changed:
-        state.edit("output encoding").encoding = ENCODINGS[idx]
-    changed, ev = imgui.drag_float("exposure", p.exposure_ev, 0.01, -32.0, 32.0, "%+.2f EV",
-                                   imgui.SliderFlags_.always_clamp)      # the format's whole range
-    _track(state, "output.exposure_ev")
-    if imgui.is_item_hovered():
-        imgui.set_tooltip("radiance times 2^EV before the 8-bit encoding (PNG, the view);\n"
-                          "EXR files record it and leave the radiance as it is.\n"
-                          "View > Clipping shows what clips; double-click to type")
-    if changed:
-        state.edit("exposure", "output.exposure_ev").exposure_ev = max(-32.0, min(32.0, float(ev)))
-    view_section(state, RECTS, _rect)                 # the view transform (editor/view_panel.py)
+    output_section(state, RECTS, _rect, _track)       # encoding, exposure, the view (editor/view_panel.py)
     changed, c = _colour_widget(state, "background", p.background, "background")
     if changed:
         state.edit("background", "background").background = c

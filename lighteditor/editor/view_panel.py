@@ -1,7 +1,8 @@
-"""The view transform in the panel's output section (lighteditor/color/): the config (the
-default: $OCIO or OCIO's built-in CG config; built-in; Blender's; a path typed in), its
-views ("standard": our clip and sRGB) and looks, and a before/after switch that shows the
-picture through standard without changing the preset. A view that cannot be applied says
+"""The panel's output section: the encoding, the exposure and the view transform
+(lighteditor/color/): the config (the default: the settings' file, $OCIO or OCIO's built-in
+CG config; built-in; Blender's; a path typed in), its views ("standard": our clip and sRGB)
+and looks, and a before/after switch that shows the picture through standard without
+changing the preset. A view that cannot be applied says
 why in one line, and the picture is drawn as standard (gpu/view_transform.py)."""
 
 from __future__ import annotations
@@ -23,8 +24,9 @@ from ..color import (
     view_choices,
 )
 from ..color.config import source_of
+from ..scene.lights import ENCODINGS
 
-__all__ = ["CONFIGS", "view_section"]
+__all__ = ["CONFIGS", "output_section", "view_section"]
 
 STANDARD_LABEL = "standard (clip at 1)"     # ours, not a config's "Standard"
 CONFIGS = ("", "builtin", "blender")          # the config choices besides a typed path
@@ -93,6 +95,28 @@ def _settings_config(state, rects: dict, rect_of) -> None:
         set_user_config(path)
         state.message = f"colour config file: {path or 'none'}"
         state.changed_view()
+
+
+def output_section(state, rects: dict, rect_of, track) -> None:
+    """The output: encoding (standard's), exposure (a drag: one undo step, ``track``) and the
+    view transform."""
+    p = state.preset
+    imgui.begin_disabled(p.view != "standard")       # a view encodes for its display itself
+    changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
+    imgui.end_disabled()
+    rects["encoding"] = rect_of()
+    if changed:
+        state.edit("output encoding").encoding = ENCODINGS[idx]
+    changed, ev = imgui.drag_float("exposure", p.exposure_ev, 0.01, -32.0, 32.0, "%+.2f EV",
+                                   imgui.SliderFlags_.always_clamp)      # the format's whole range
+    track(state, "output.exposure_ev")
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("radiance times 2^EV before the 8-bit encoding (PNG, the view);\n"
+                          "EXR files record it and leave the radiance as it is.\n"
+                          "View > Clipping shows what clips; double-click to type")
+    if changed:
+        state.edit("exposure", "output.exposure_ev").exposure_ev = max(-32.0, min(32.0, float(ev)))
+    view_section(state, rects, rect_of)
 
 
 def view_section(state, rects: dict, rect_of) -> None:
