@@ -16,17 +16,10 @@ import os
 import sys
 
 import bpy
-from cycles_direct import add_camera, add_light, diffuse_material, direct_light_only
+from cycles_direct import add_camera, add_light, direct_light_only, floor_and_box
 
 out, w, h, samples = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
-bpy.ops.wm.read_factory_settings(use_empty=True)
-scene = bpy.context.scene
-
-mat = diffuse_material("diffuse")
-bpy.ops.mesh.primitive_plane_add(size=10.0, location=(0.0, 0.0, 0.0))
-bpy.context.active_object.data.materials.append(mat)
-bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0.9, 0.6, 0.5), rotation=(0.0, 0.0, math.radians(25.0)))
-bpy.context.active_object.data.materials.append(mat)
+scene = floor_and_box((0.9, 0.6, 0.5), 25.0)
 
 LIGHTS = {}
 

@@ -59,3 +59,15 @@ def add_light(scene, name, kind, loc, rot=(0.0, 0.0, 0.0), **kw):
     obj.rotation_euler = tuple(math.radians(a) for a in rot)
     scene.collection.objects.link(obj)
     return obj
+
+
+def floor_and_box(box_location, box_turn_deg: float):
+    """Blender's empty scene with a floor (10 x 10 at z = 0) and a unit box on it, both one
+    Diffuse BSDF; returns the scene."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    mat = diffuse_material("diffuse")
+    bpy.ops.mesh.primitive_plane_add(size=10.0, location=(0.0, 0.0, 0.0))
+    bpy.context.active_object.data.materials.append(mat)
+    bpy.ops.mesh.primitive_cube_add(size=1.0, location=box_location, rotation=(0.0, 0.0, math.radians(box_turn_deg)))
+    bpy.context.active_object.data.materials.append(mat)
+    return bpy.context.scene
