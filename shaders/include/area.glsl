@@ -9,8 +9,9 @@
 //     recurrence), which telescopes to (n+1) tau_n = (b+1) tau_b - sum_(k = b+1, b+3 .. n-1) S_k
 //     (b = n mod 2; tau_0 the solid angle);
 //   a non-integer shininess: log tau_s is convex in s (Hoelder), so the closed forms at the four
-//     integers around s bracket it (the chord above, the secants below); the estimate is the cubic
-//     through their logarithms, clamped into that bracket.
+//     integers around s bracket it (the chord above, the secants below), and so do the two
+//     principal representations of those four moments (Markov-Krein: markov_krein); the estimate
+//     is the cubic through their logarithms, clamped into both brackets.
 // Rects are exact polygons. A disk and a sphere's cap are drawn as their equal-area polygons
 // (DISK_EDGES, CAP_EDGES), which lie between the inscribed and the circumscribed ones: the
 // integrands are >= 0 and the sets nest, so the shape's integral and the drawn one share that
@@ -230,6 +231,7 @@ vec4 moments(vec3 w, int lo, int hi, bool both) {
 }
 
 vec3 bracket(vec4 t, float s);
+vec2 markov_krein(vec4 m, float q, bool gauss_low);
 
 // tau_s(w) of g_poly (clipped to both hemispheres), any s > 0; for a non-integer s, (lower,
 // estimate, upper) of the bracket in .xyz (an integer: all three the closed form).
@@ -241,6 +243,51 @@ vec3 lobe(vec3 w, float s) {
     }
     int lo = a >= 1.0 ? int(a) - 1 : 0;
     return bracket(moments(w, lo, 0, true), s);
+}
+
+// Markov-Krein (Karlin and Studden 1966, ch. IV): over all measures on [0, 1] with the moments
+// m.x .. m.w (tau_lo .. tau_(lo+3): x^lo times the lobe's measure), the integral of x^q, whose
+// fourth derivative has one sign on (0, 1), is least and largest at the two principal
+// representations: the 2-point Gauss rule (exact to degree 3) and the Lobatto rule with nodes
+// 0, 1 and one between. q in (1, 2) (`gauss_low`): the fourth derivative is > 0, Gauss below,
+// Lobatto above; q in (0, 1): the other way. In logs, (lower, upper); (-inf, +inf) where the
+// moments are too near a single point's to resolve in float32 (relative variance under 3e-3,
+// where the log-convex bracket is under 1.5e-3 wide) or a rule's nodes or weights fall outside.
+vec2 markov_krein(vec4 m, float q, bool gauss_low) {
+    const vec2 none = vec2(-3.0e38, 3.0e38);
+    float var = m.x * m.z - m.y * m.y;                 // m0 m2 - m1^2 >= 0 (Cauchy-Schwarz)
+    if (!(m.x > 0.0) || !(var >= 3e-3 * m.y * m.y)) {
+        return none;
+    }
+    // Gauss: the nodes are the roots of x^2 + b x + c, orthogonal to 1 and x
+    float b = (m.y * m.z - m.x * m.w) / var;
+    float c = (m.y * m.w - m.z * m.z) / var;
+    float disc = b * b - 4.0 * c;
+    if (!(disc > 0.0)) {
+        return none;
+    }
+    float r = sqrt(disc);
+    float x2 = 0.5 * (-b + r);
+    float x1 = c / x2;                                 // the product of the roots: no cancellation
+    float w2 = (m.y - m.x * x1) / (x2 - x1);
+    float w1 = m.x - w2;
+    // Lobatto: x(1 - x) times the measure has moments m1 - m2, m2 - m3; its one node is xi
+    float d1 = m.y - m.z;
+    float d2 = m.z - m.w;
+    float xi = d2 / d1;
+    if (!(x1 > 0.0 && x2 < 1.0 && w1 > 0.0 && w2 > 0.0 && d1 > 0.0 && xi > 0.0 && xi < 1.0)) {
+        return none;
+    }
+    float wx = d1 / (xi * (1.0 - xi));
+    float wone = m.y - wx * xi;                        // the weight at 1 (at 0: m0 - wone - wx)
+    if (!(wone >= 0.0 && m.x - wone - wx >= 0.0)) {
+        return none;
+    }
+    float g = log(w1 * pow(x1, q) + w2 * pow(x2, q));
+    float l = log(max(wone + wx * pow(xi, q), 1e-37));
+    // widened by 2e-4 of the value: float32's rounding of the moments moves the rules' values by
+    // up to 7e-5 of it near the variance's threshold (tests/test_shininess_bracket.py)
+    return (gauss_low ? vec2(g, l) : vec2(l, g)) + vec2(-2e-4, 2e-4);
 }
 
 // The log-convex bracket of tau_s (non-integer s) from the four integer moments around it,
@@ -259,6 +306,12 @@ vec3 bracket(vec4 t, float s) {
     } else {                                  // 0 < s < 1: chord over (0, 1), the secant (1, 2)
         up = mix(l.x, l.y, x);
         low = l.y + (x - 1.0) * (l.z - l.y);
+    }
+    // and Markov-Krein's: no measure on [0, 1] with these four moments gives more or less
+    vec2 mk = markov_krein(t, x, a >= 1.0);
+    if (mk.x <= up && mk.y >= low) {          // (they meet but for float32's rounding)
+        low = max(low, mk.x);
+        up = min(up, mk.y);
     }
     // the cubic through the four logarithms at 0, 1, 2, 3 (in units from lo)
     float c0 = -(x - 1.0) * (x - 2.0) * (x - 3.0) / 6.0;

@@ -1,0 +1,113 @@
+"""A non-integer shininess's bracket (shaders/include/area.glsl, ``bracket`` and
+``markov_krein``) on the GPU, in float32, against the float64 truth: for measures of the lobe's
+cosine x = w.u over random regions of the sphere (caps cut by both horizons, sampled densely;
+a measure on [0, 1] is all the bracket assumes), the bracket from the four integer moments
+around s holds the value of x^s, and Markov-Krein's principal representations make it far
+narrower than log-convexity alone: within half an 8-bit step (relative width 4.4e-3, sRGB's
+steepest relative step) from s = 7.5 up. docs/lighting-model.md has the bounds."""
+
+from __future__ import annotations
+
+import re
+
+import moderngl
+import numpy as np
+import pytest
+
+from lighteditor.io.resources import data_dir
+
+HALF_STEP = 0.5 / (255 * 1.055 / 2.4)     # relative: c sRGB'(c) is at most 1.055 / 2.4 (at c = 1)
+
+
+def _function(src: str, name: str) -> str:
+    """The GLSL text of function ``name`` (its definition, to its closing brace at column 0)."""
+    m = re.search(rf"^\w+ {name}\([^;]*?\{{.*?^\}}\n", src, re.S | re.M)
+    assert m, name
+    return m.group(0)
+
+
+def _regions(n: int, seed: int = 5):
+    """``n`` sample sets of x = w.u over a random cap cut by w's and N's horizons."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        a = rng.normal(size=3)
+        a /= np.linalg.norm(a)
+        alpha = rng.uniform(0.01, 1.5)
+        z = rng.uniform(np.cos(alpha), 1.0, 20000)
+        ph = rng.uniform(0.0, 2 * np.pi, 20000)
+        e1 = np.cross(a, [0.3, 0.5, 0.8])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(a, e1)
+        r = np.sqrt(1 - z * z)
+        u = z[:, None] * a + r[:, None] * (np.cos(ph)[:, None] * e1 + np.sin(ph)[:, None] * e2)
+        w, nrm = rng.normal(size=(2, 3))
+        x = u @ (w / np.linalg.norm(w))
+        x = x[(x > 0) & (u @ nrm > 0)]
+        if len(x) >= 50:
+            out.append(x)
+    return out
+
+
+@pytest.fixture(scope="module")
+def gpu_bracket(gl_ctx):
+    src = (data_dir("shaders") / "include" / "area.glsl").read_text(encoding="utf-8")
+    body = _function(src, "markov_krein") + _function(src, "bracket")
+    prog = gl_ctx.program(
+        vertex_shader="#version 330\nvoid main() { vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);"
+                      " gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0); }",
+        fragment_shader="#version 330\nuniform sampler2D u_m; uniform float u_s; out vec4 o;\n"
+                        "vec2 markov_krein(vec4 m, float q, bool gauss_low);\n" + body +
+                        "void main() { o = vec4(bracket(texelFetch(u_m, ivec2(gl_FragCoord.xy), 0), u_s), 0.0); }\n")
+    vao = gl_ctx.vertex_array(prog, [])
+
+    def run(moments: np.ndarray, s: float) -> np.ndarray:
+        n = len(moments)
+        tex = gl_ctx.texture((n, 1), 4, moments.astype(np.float32).tobytes(), dtype="f4")
+        out = gl_ctx.texture((n, 1), 4, dtype="f4")
+        fbo = gl_ctx.framebuffer(color_attachments=[out])
+        try:
+            fbo.use()
+            fbo.viewport = (0, 0, n, 1)
+            gl_ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST)
+            tex.use(0)
+            prog["u_m"].value = 0
+            prog["u_s"].value = float(s)
+            vao.render(moderngl.TRIANGLES, vertices=3)
+            return np.frombuffer(fbo.read(components=4, dtype="f4"), np.float32).reshape(n, 4)[:, :3].astype(float)
+        finally:
+            fbo.release()
+            out.release()
+            tex.release()
+
+    return run
+
+
+def _log_convex_width(m: np.ndarray, s: float) -> np.ndarray:
+    """The log-convex bracket's relative width alone (s > 1: the chord, the two secants)."""
+    lam = s - np.floor(s)
+    lg = np.log(m)
+    up = (1 - lam) * lg[:, 1] + lam * lg[:, 2]
+    low = np.maximum(lg[:, 1] + lam * (lg[:, 1] - lg[:, 0]), lg[:, 2] + (lam - 1) * (lg[:, 3] - lg[:, 2]))
+    return np.exp(up - low) - 1
+
+
+@pytest.mark.parametrize("s", [0.5, 1.5, 2.5, 7.5, 20.5, 64.5])
+def test_the_bracket_holds_the_value(gpu_bracket, s):
+    regions = _regions(300)
+    lo = int(np.floor(s)) - 1 if s >= 1 else 0
+    m = np.array([[np.mean(x ** (lo + j)) for j in range(4)] for x in regions])
+    truth = np.array([np.mean(x ** s) for x in regions])
+    seen = truth > 1e-4 * np.array([np.mean(x) for x in regions])   # a lobe that lights the region at all
+    m, truth = m[seen], truth[seen]
+    low, est, up = gpu_bracket(m, s).T
+    slack = 2e-5 * truth                       # float32's rounding of the moments and the rules
+    bad = ~((low <= truth + slack) & (truth <= up + slack))
+    assert not bad.any(), (s, m[bad][:3], truth[bad][:3], low[bad][:3], up[bad][:3])
+    assert ((low <= est) & (est <= up)).all()
+    width = (up - low) / truth
+    if 1 < s < 10:
+        # Markov-Krein matters: the log-convex bracket alone is several times as wide
+        assert np.median(_log_convex_width(m, s) / np.maximum(width, 1e-12)) > 2.5
+    if s >= 7.5:
+        assert width.max() <= HALF_STEP, (s, width.max())
