@@ -25,17 +25,6 @@ BLENDER = blender_config_path()
 needs_blender = pytest.mark.skipif(BLENDER is None, reason="no Blender config.ocio here (.ci/bpy-venv or a Blender install)")
 
 
-@pytest.fixture(scope="module")
-def own(gl_ctx):
-    """A renderer on a GL context of this module's own. In the whole suite, frames through a
-    view on the session's shared renderer came out wrong after other modules' tests (every
-    subset tried passed; the cause is not found yet: docs/view-transforms.md), so these tests
-    draw on a context nothing else touches."""
-    from lighteditor.gpu.renderer import Renderer, create_headless_context
-
-    return Renderer(create_headless_context())
-
-
 def hdr_values(n: int = 12000, seed: int = 3) -> np.ndarray:
     """A grey ramp 0 .. 16 and random colours 0 .. 1e4 (log-uniform, some channels 0)."""
     rng = np.random.default_rng(seed)
@@ -151,27 +140,27 @@ def lit_preset(**kw) -> Preset:
 
 
 @pytest.mark.parametrize("samples", [1, 4])
-def test_render_through_a_view_matches_the_reference(own, samples):
+def test_render_through_a_view_matches_the_reference(renderer, samples):
     """A whole frame through ACES 2.0 (built-in config): within 1 code of the reference through
     OCIO's CPU processor; anti-aliased samples are averaged unclamped, as the reference does
     (clamped at 1 first, a highlight the view rolls off would be flattened)."""
     p = lit_preset(view="ACES 2.0 - SDR 100 nits (Rec.709)", color_config="builtin")
-    got = own.render_image(p, (96, 64), samples=samples).astype(int)
+    got = renderer.render_image(p, (96, 64), samples=samples).astype(int)
     ref = render_scene(p, 96, 64, samples=samples)
     diff = np.abs(got - ref.image8.astype(int))[ref.reliable]
     assert diff.max() <= 1
-    std = own.render_image(lit_preset(), (96, 64), samples=samples)
+    std = renderer.render_image(lit_preset(), (96, 64), samples=samples)
     assert (std == 255).any(axis=-1).mean() > 0.2          # standard blows the floor out
     assert (got >= 255).any(axis=-1).mean() < 0.01          # the view rolls it off
 
 
-def test_an_unresolvable_view_draws_standard_with_a_note(own, tmp_path):
+def test_an_unresolvable_view_draws_standard_with_a_note(renderer, tmp_path):
     p = lit_preset(view="AgX", color_config=str(tmp_path / "missing.ocio"))
-    img = own.render_image(p, (64, 48))
-    assert "missing.ocio" in own.view_note and "drawn as standard" in own.view_note
-    np.testing.assert_array_equal(img, own.render_image(lit_preset(), (64, 48)))
-    own.render_image(lit_preset(), (64, 48))
-    assert own.view_note == ""
+    img = renderer.render_image(p, (64, 48))
+    assert "missing.ocio" in renderer.view_note and "drawn as standard" in renderer.view_note
+    np.testing.assert_array_equal(img, renderer.render_image(lit_preset(), (64, 48)))
+    renderer.render_image(lit_preset(), (64, 48))
+    assert renderer.view_note == ""
 
 
 def test_presets_carry_the_view(tmp_path):
@@ -239,7 +228,7 @@ def test_the_reach_of_a_light_ends_at_the_views_step():
     assert light_range(lamp, q) < 0.6 * light_range(lamp, p)
 
 
-def test_a_config_of_ones_own_in_the_settings(own, tmp_path):
+def test_a_config_of_ones_own_in_the_settings(renderer, tmp_path):
     """The settings' config file is what a preset's default config means (before $OCIO): a
     config written to disk is read from there, a missing one is a note and standard, and the
     renderer notices the change although the preset did not change."""
@@ -256,30 +245,54 @@ def test_a_config_of_ones_own_in_the_settings(own, tmp_path):
         assert source_of("").where == str(mine.resolve())
         v = resolve(ViewSpec("Un-tone-mapped"))
         assert "settings" in v.describe()
-        a = own.render_image(p, (48, 32))
-        assert own.view_note == ""
+        a = renderer.render_image(p, (48, 32))
+        assert renderer.view_note == ""
         set_user_config(str(tmp_path / "gone.ocio"))
-        own.render_image(p, (48, 32))
-        assert "gone.ocio" in own.view_note
+        renderer.render_image(p, (48, 32))
+        assert "gone.ocio" in renderer.view_note
     finally:
         set_user_config("")
-    b = own.render_image(p, (48, 32))
-    assert own.view_note == "" and np.abs(a.astype(int) - b.astype(int)).max() <= 1
+    b = renderer.render_image(p, (48, 32))
+    assert renderer.view_note == "" and np.abs(a.astype(int) - b.astype(int)).max() <= 1
 
 
-def test_a_view_is_baked_in_the_renderers_own_context(own):
+def test_a_view_is_baked_in_the_renderers_own_context(renderer):
     """Another context current (an editor's window, a second headless one) when a view is first
     drawn: its textures are made in the renderer's context all the same (they were not: the
     frame came out 27 codes off, or black)."""
     import moderngl
 
-    own.render_image(lit_preset(), (64, 48))        # standard: the view is baked anew below
+    renderer.render_image(lit_preset(), (64, 48))        # standard: the view is baked anew below
     other = moderngl.create_standalone_context(backend="egl")
     p = lit_preset(view="ACES 2.0 - SDR 100 nits (Rec.709)", color_config="builtin")   # (it samples two LUTs)
     try:
         other.__enter__()
-        got = own.render_image(p, (64, 48), samples=4).astype(int)
+        got = renderer.render_image(p, (64, 48), samples=4).astype(int)
     finally:
         other.release()
     ref = render_scene(p, 64, 48, samples=4)
+    assert np.abs(got - ref.image8.astype(int))[ref.reliable].max() <= 1
+
+
+def test_a_views_program_is_compiled_in_the_renderers_own_context(gl_ctx):
+    """A view's encode program is compiled when a frame is first encoded through it; another
+    context current then (an editor's window, a second headless one), it was compiled there,
+    and every later frame through the view came out of another program (137 codes off after the
+    rest of the suite: docs/view-transforms.md). Now the encode makes our context current."""
+    from lighteditor.gpu.context import create_headless_context
+    from lighteditor.gpu.renderer import Renderer
+
+    r = Renderer(gl_ctx)
+    p = lit_preset(view="Un-tone-mapped", color_config="builtin")
+    r.draw_radiance(p, (64, 48))
+    fbo = gl_ctx.framebuffer(color_attachments=[gl_ctx.texture((64, 48), 4)])
+    other = create_headless_context()
+    try:
+        other.__enter__()
+        r.encode_to(fbo, p.encoding)               # the program is compiled now
+    finally:
+        other.release()
+        fbo.release()
+    got = r.render_image(p, (64, 48)).astype(int)
+    ref = render_scene(p, 64, 48)
     assert np.abs(got - ref.image8.astype(int))[ref.reliable].max() <= 1

@@ -7,6 +7,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from .context import activate
 from .programs import make_program
 
 __all__ = ["FullScreenPasses", "float_texture", "read_rgb8"]
@@ -52,6 +53,7 @@ class FullScreenPasses:
     def accumulate(self, tex: moderngl.Texture, clear: bool, clamp_max: float = 1.0) -> moderngl.Texture:
         """Add ``clamp(tex, 0, clamp_max)`` into the accumulation target (cleared first with
         ``clear``); returns the target (its sum)."""
+        activate(self.ctx)            # (another context may be current: ours, not it, gets the objects)
         acc_tex, acc_fbo = self._accum_target(tex.size)
         acc_fbo.use()
         if clear:
@@ -90,6 +92,7 @@ class FullScreenPasses:
         8-bit value clips in magenta and black stripes. ``rect``: only that part of the image
         (the rest of ``fbo`` holds its encoding already). ``view``: a view transform's GPU side
         (gpu/view_transform.ViewTextures) instead of the clamp and ``encoding``."""
+        activate(self.ctx)            # (another context may be current: ours, not it, gets the objects)
         fbo.use()
         vp = viewport or (0, 0, tex.size[0], tex.size[1])
         fbo.viewport = vp
@@ -127,6 +130,7 @@ class FullScreenPasses:
     def enlarge(self, tex8: moderngl.Texture, fbo: moderngl.Framebuffer, viewport) -> None:
         """An 8-bit image (already encoded) filtered up into ``viewport`` of ``fbo``: a moving
         view's frame at reduced resolution, at the cost of a read of 8 bits, not 32-bit floats."""
+        activate(self.ctx)            # (another context may be current: ours, not it, gets the objects)
         fbo.use()
         fbo.viewport = viewport
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
@@ -142,6 +146,7 @@ class FullScreenPasses:
 
     def offscreen_target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         """The RGBA8 target images are encoded into before they are read back."""
+        activate(self.ctx)            # (another context may be current: ours, not it, gets the objects)
         cur = self._out
         if cur is None or cur.size != size:
             if cur is not None:

@@ -407,6 +407,7 @@ class Renderer:
                   viewport: tuple[int, int, int, int] | None = None, exposure_ev: float = 0.0) -> None:
         """Encode the last image drawn (a pass or a mean of passes), times 2^``exposure_ev``,
         into ``fbo`` (whole, or the given viewport); ``clipping`` marks what clips."""
+        self._activate()            # a view's encode program is compiled here, in our context
         tex = self._shown if self._shown is not None else self._radiance[0]
         scale = self._shown_scale * 2.0 ** exposure_ev
         views = self._views.textures
