@@ -94,3 +94,19 @@ def test_bench_model_bad_arguments_are_one_line(tmp_path, capsys):
         assert main(["bench", "--model", str(target), *argv]) == 1
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and expected in err
+
+
+def test_side_by_side_turns_the_order_each_round(monkeypatch):
+    """Every key once a round, the order reversed each round, a median per round."""
+    from lighteditor.bench import frames
+
+    seen = []
+
+    def fake(renderer, preset, size, n):
+        seen.append(preset)
+        return [0.001 * len(seen)] * n
+
+    monkeypatch.setattr(frames, "time_frames", fake)
+    times = frames.side_by_side({"a": None, "b": None}, {"a": "A", "b": "B"}, (8, 8), 3, 3)
+    assert seen == ["A", "B", "B", "A", "A", "B"]
+    assert times == {"a": [0.001, 0.004, 0.005], "b": [0.002, 0.003, 0.006]}

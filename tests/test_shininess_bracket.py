@@ -1,10 +1,10 @@
-"""A non-integer shininess's bracket (shaders/include/area.glsl, ``bracket`` and
-``markov_krein``) on the GPU, in float32, against the float64 truth: for measures of the lobe's
-cosine x = w.u over random regions of the sphere (caps cut by both horizons, sampled densely;
-a measure on [0, 1] is all the bracket assumes), the bracket from the four integer moments
-around s holds the value of x^s, and Markov-Krein's principal representations make it far
-narrower than log-convexity alone: within half an 8-bit step (relative width 4.4e-3, sRGB's
-steepest relative step) from s = 7.5 up. docs/lighting-model.md has the bounds."""
+"""A non-integer shininess's bracket (shaders/include/area.glsl, ``bracket``, ``markov_krein``
+and ``markov_krein6``) on the GPU, in float32, against the float64 truth: for measures of the
+lobe's cosine x = w.u over random regions of the sphere (caps cut by both horizons, sampled
+densely; a measure on [0, 1] is all the bracket assumes), the bracket from the integer moments
+tau_lo .. tau_(lo+5) holds the value of x^s, and Markov-Krein's principal representations make it
+far narrower than log-convexity alone: within half an 8-bit step (relative width 4.4e-3, sRGB's
+steepest relative step) from s = 2 up. docs/lighting-model.md has the bounds."""
 
 from __future__ import annotations
 
@@ -52,18 +52,23 @@ def _regions(n: int, seed: int = 5):
 @pytest.fixture(scope="module")
 def gpu_bracket(gl_ctx):
     src = (data_dir("shaders") / "include" / "area.glsl").read_text(encoding="utf-8")
-    body = _function(src, "markov_krein") + _function(src, "bracket")
+    body = "".join(_function(src, f) for f in ("gauss2", "markov_krein", "markov_krein6", "bracket"))
     prog = gl_ctx.program(
         vertex_shader="#version 330\nvoid main() { vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);"
                       " gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0); }",
-        fragment_shader="#version 330\nuniform sampler2D u_m; uniform float u_s; out vec4 o;\n"
-                        "vec2 markov_krein(vec4 m, float q, bool gauss_low);\n" + body +
-                        "void main() { o = vec4(bracket(texelFetch(u_m, ivec2(gl_FragCoord.xy), 0), u_s), 0.0); }\n")
+        fragment_shader="#version 330\nuniform sampler2D u_m; uniform float u_s; out vec4 o;\n" + body +
+                        "void main() { ivec2 p = ivec2(gl_FragCoord.xy);\n"
+                        "  vec4 m = texelFetch(u_m, ivec2(p.x, 0), 0); vec2 more = texelFetch(u_m, ivec2(p.x, 1), 0).xy;\n"
+                        "  o = vec4(bracket(m, more, u_s), 0.0); }\n")
     vao = gl_ctx.vertex_array(prog, [])
 
     def run(moments: np.ndarray, s: float) -> np.ndarray:
+        """(lower, estimate, upper) from tau_lo .. tau_(lo+5) in each row of ``moments``."""
         n = len(moments)
-        tex = gl_ctx.texture((n, 1), 4, moments.astype(np.float32).tobytes(), dtype="f4")
+        rows = np.zeros((2, n, 4), np.float32)
+        rows[0] = moments[:, :4]
+        rows[1, :, :2] = moments[:, 4:6]
+        tex = gl_ctx.texture((n, 2), 4, rows.tobytes(), dtype="f4")
         out = gl_ctx.texture((n, 1), 4, dtype="f4")
         fbo = gl_ctx.framebuffer(color_attachments=[out])
         try:
@@ -92,11 +97,11 @@ def _log_convex_width(m: np.ndarray, s: float) -> np.ndarray:
     return np.exp(up - low) - 1
 
 
-@pytest.mark.parametrize("s", [0.5, 1.5, 2.5, 7.5, 20.5, 64.5])
+@pytest.mark.parametrize("s", [0.5, 1.5, 2.1, 2.5, 2.9, 3.5, 5.5, 7.5, 12.25, 20.5, 64.5, 150.5])
 def test_the_bracket_holds_the_value(gpu_bracket, s):
     regions = _regions(300)
     lo = int(np.floor(s)) - 1 if s >= 1 else 0
-    m = np.array([[np.mean(x ** (lo + j)) for j in range(4)] for x in regions])
+    m = np.array([[np.mean(x ** (lo + j)) for j in range(6)] for x in regions])
     truth = np.array([np.mean(x ** s) for x in regions])
     seen = truth > 1e-4 * np.array([np.mean(x) for x in regions])   # a lobe that lights the region at all
     m, truth = m[seen], truth[seen]
@@ -109,5 +114,5 @@ def test_the_bracket_holds_the_value(gpu_bracket, s):
     if 1 < s < 10:
         # Markov-Krein matters: the log-convex bracket alone is several times as wide
         assert np.median(_log_convex_width(m, s) / np.maximum(width, 1e-12)) > 2.5
-    if s >= 7.5:
+    if s >= 2:
         assert width.max() <= HALF_STEP, (s, width.max())

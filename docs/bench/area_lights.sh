@@ -7,18 +7,22 @@
 # and Lambert only (the area lights' specular compiled out); and each type's largest difference
 # from the float64 reference (reference/area_lights.py) over a 48x36 plane image, relative to
 # the value. llvmpipe here.
+# With `shininess` (docs/bench/shininess.txt): what a non-integer shininess costs (its bracket:
+# the moments tau_lo .. tau_(lo+5) and the Markov-Krein rules, shaders/include/area.glsl) against
+# the integer beside it, for the rect and the sphere: s = 8, 7.5, 32, 31.5, the ratio to s = 8.
 cd "$(dirname "$0")/../.." || exit 1
 . .venv/bin/activate
-python - <<'PY'
+python - "$@" <<'PY'
 import copy
 import json
 import statistics
+import sys
 
 import numpy as np
 
 import lighteditor as le
 from lighteditor.api.rendering import _context
-from lighteditor.bench import time_frames
+from lighteditor.bench.frames import side_by_side
 from lighteditor.gpu.renderer import Renderer
 from lighteditor.reference.area_lights import area_light
 from lighteditor.reference.plane import _hit_plane, pixel_rays
@@ -36,6 +40,20 @@ lights = {
     "spot r": SpotLight(position=at, direction=(0, -1, -0.3), radius=0.4, inner_cone_deg=50, outer_cone_deg=80,
                         cone_falloff="smooth", intensity=3.0),
 }
+if sys.argv[1:] == ["shininess"]:
+    for name in ("rect", "sphere"):
+        presets = {}
+        for s in (8.0, 7.5, 32.0, 31.5):
+            presets[s] = Preset(scene="showcase", lights=[AmbientLight(), copy.deepcopy(lights[name])])
+            presets[s].material.shininess = s
+        times = side_by_side({s: Renderer(ctx, "exact") for s in presets}, presets, size, frames, rounds)
+        base = statistics.median(times[8.0])
+        for s in presets:
+            ms = statistics.median(times[s])
+            print(json.dumps({"light": name, "shininess": s, "ms": round(1000 * ms, 1), "ratio_to_s8": round(ms / base, 2),
+                              "ratio_rounds": [round(a / b, 2) for a, b in zip(times[s], times[8.0])],
+                              "size": list(size), "renderer": ctx.info["GL_RENDERER"]}))
+    sys.exit(0)
 for spec in (True, False):
     presets = {}
     for name, light in lights.items():
@@ -43,12 +61,7 @@ for spec in (True, False):
         if not spec:
             p.material.specular = (0.0, 0.0, 0.0)
         presets[name] = p
-    renderers = {n: Renderer(ctx, "exact") for n in presets}
-    times = {n: [] for n in presets}
-    for k in range(rounds):
-        order = list(presets) if k % 2 == 0 else list(reversed(presets))
-        for n in order:
-            times[n].append(statistics.median(time_frames(renderers[n], presets[n], size, frames)))
+    times = side_by_side({n: Renderer(ctx, "exact") for n in presets}, presets, size, frames, rounds)
     base = statistics.median(times["point"])
     for n in presets:
         ms = statistics.median(times[n])

@@ -10,7 +10,7 @@ import numpy as np
 from ..gpu.renderer import Renderer
 from ..scene.lights import Preset
 
-__all__ = ['median', 'nudge', 'nudge_camera', 'time_frames']
+__all__ = ['median', 'nudge', 'nudge_camera', 'side_by_side', 'time_frames']
 
 
 def nudge(preset: Preset, frame: int) -> None:
@@ -43,6 +43,16 @@ def time_frames(renderer: Renderer, preset: Preset, size, frames: int, warmup: i
         renderer.clock.end()
         if i >= warmup:
             times.append(time.perf_counter() - t0)
+    return times
+
+
+def side_by_side(renderers: dict, presets: dict, size, frames: int, rounds: int) -> dict:
+    """Per key of ``presets``, the median edit frame (time_frames) of each of ``rounds`` rounds,
+    every key once a round, the order turned each round (drift and warm caches fall on all)."""
+    times = {k: [] for k in presets}
+    for r in range(rounds):
+        for k in (list(presets) if r % 2 == 0 else list(reversed(presets))):
+            times[k].append(median(time_frames(renderers[k], presets[k], size, frames)))
     return times
 
 

@@ -9,9 +9,9 @@
 //     recurrence), which telescopes to (n+1) tau_n = (b+1) tau_b - sum_(k = b+1, b+3 .. n-1) S_k
 //     (b = n mod 2; tau_0 the solid angle);
 //   a non-integer shininess: log tau_s is convex in s (Hoelder), so the closed forms at the four
-//     integers around s bracket it (the chord above, the secants below), and so do the two
-//     principal representations of those four moments (Markov-Krein: markov_krein); the estimate
-//     is the cubic through their logarithms, clamped into both brackets.
+//     integers around s bracket it (the chord above, the secants below), and so do the
+//     principal representations of those four moments and of six (Markov-Krein: markov_krein,
+//     markov_krein6); the estimate is the cubic through their logarithms, clamped into all three.
 // Rects are exact polygons. A disk and a sphere's cap are drawn as their equal-area polygons
 // (DISK_EDGES, CAP_EDGES), which lie between the inscribed and the circumscribed ones: the
 // integrands are >= 0 and the sets nest, so the shape's integral and the drawn one share that
@@ -127,15 +127,18 @@ float solid_angle() {
 }
 
 // Integer moments of g_poly about w from the telescoped recurrence: with `both`, tau_lo ..
-// tau_(lo+3) (lo >= 0: what a non-integer exponent's bracket needs) in .xyzw; else tau_hi in .x.
-vec4 moments(vec3 w, int lo, int hi, bool both) {
+// tau_(lo+3) (lo >= 0: what a non-integer exponent's bracket needs) in .xyzw and tau_(lo+4),
+// tau_(lo+5) in `more`; else tau_hi in .x.
+vec4 moments(vec3 w, int lo, int hi, bool both, out vec2 more) {
     vec4 tau = vec4(0.0);
+    more = vec2(0.0);
     if (g_n < 3) {
         return tau;
     }
     float omega = solid_angle();
     // U_n = (n+1) tau_n: U_n = U_(n-2) - S_(n-1), U_(-1) = 0, U_0 = omega
     vec4 acc = vec4(0.0);                 // per wanted n: sum over edges of (w.n_i) sum_k E_i^k
+    vec2 acc2 = vec2(0.0);                // .. for n = lo+4, lo+5
     vec3 e = g_poly[0];
     for (int i = 0; i < g_n; ++i) {
         vec3 f = g_poly[i + 1 < g_n ? i + 1 : 0];
@@ -167,7 +170,7 @@ vec4 moments(vec3 w, int lo, int hi, bool both) {
         float p0_even = a;
         float pT_odd = fT * fT;                            // for the next odd k (k = 3)
         float p0_odd = a * a;
-        int top = both ? lo + 2 : hi - 1;                  // the largest k wanted
+        int top = both ? lo + 4 : hi - 1;                  // the largest k wanted
         if (!both) {                                       // one parity's chain only: k = top, top - 2, ..
             if (top < 0) {
                 continue;
@@ -214,6 +217,9 @@ vec4 moments(vec3 w, int lo, int hi, bool both) {
                 for (int q = 0; q < 4; ++q) {
                     if (lo + q - 1 == k) acc[q] += wn * s;
                 }
+                for (int q = 0; q < 2; ++q) {
+                    if (lo + q + 3 == k) acc2[q] += wn * s;
+                }
             } else if (k == top) {
                 acc.x += wn * s;
             }
@@ -224,25 +230,55 @@ vec4 moments(vec3 w, int lo, int hi, bool both) {
             int n = lo + q;
             tau[q] = n == 0 ? omega : ((n & 1) == 0 ? omega - acc[q] : -acc[q]) / float(n + 1);
         }
+        for (int q = 0; q < 2; ++q) {
+            int n = lo + 4 + q;
+            more[q] = max(((n & 1) == 0 ? omega - acc2[q] : -acc2[q]) / float(n + 1), 0.0);
+        }
     } else {
         tau.x = hi == 0 ? omega : ((hi & 1) == 0 ? omega - acc.x : -acc.x) / float(hi + 1);
     }
     return max(tau, vec4(0.0));
 }
 
-vec3 bracket(vec4 t, float s);
+vec3 bracket(vec4 t, vec2 more, float s);
 vec2 markov_krein(vec4 m, float q, bool gauss_low);
+vec2 markov_krein6(vec4 m, vec2 more, float q, bool gauss_low);
 
 // tau_s(w) of g_poly (clipped to both hemispheres), any s > 0; for a non-integer s, (lower,
 // estimate, upper) of the bracket in .xyz (an integer: all three the closed form).
 vec3 lobe(vec3 w, float s) {
     float a = floor(s);
+    vec2 more;
     if (s == a) {
-        float t = moments(w, 0, int(a), false).x;
+        float t = moments(w, 0, int(a), false, more).x;
         return vec3(t);
     }
     int lo = a >= 1.0 ? int(a) - 1 : 0;
-    return bracket(moments(w, lo, 0, true), s);
+    vec4 t = moments(w, lo, 0, true, more);
+    return bracket(t, more, s);
+}
+
+// The 2-point Gauss rule of a measure on [0, 1] with moments m.x .. m.w: nodes x, weights wt;
+// false where float32 cannot resolve it (relative variance under 3e-3) or it falls outside.
+bool gauss2(vec4 m, out vec2 x, out vec2 wt) {
+    x = vec2(0.0);
+    wt = vec2(0.0);
+    float var = m.x * m.z - m.y * m.y;                 // m0 m2 - m1^2 >= 0 (Cauchy-Schwarz)
+    if (!(m.x > 0.0) || !(var >= 3e-3 * m.y * m.y)) {
+        return false;
+    }
+    // the nodes are the roots of x^2 + b x + c, orthogonal to 1 and x
+    float b = (m.y * m.z - m.x * m.w) / var;
+    float c = (m.y * m.w - m.z * m.z) / var;
+    float disc = b * b - 4.0 * c;
+    if (!(disc > 0.0)) {
+        return false;
+    }
+    x.y = 0.5 * (-b + sqrt(disc));
+    x.x = c / x.y;                                     // the product of the roots: no cancellation
+    wt.y = (m.y - m.x * x.x) / (x.y - x.x);
+    wt.x = m.x - wt.y;
+    return x.x > 0.0 && x.y < 1.0 && wt.x > 0.0 && wt.y > 0.0;
 }
 
 // Markov-Krein (Karlin and Studden 1966, ch. IV): over all measures on [0, 1] with the moments
@@ -255,27 +291,15 @@ vec3 lobe(vec3 w, float s) {
 // where the log-convex bracket is under 1.5e-3 wide) or a rule's nodes or weights fall outside.
 vec2 markov_krein(vec4 m, float q, bool gauss_low) {
     const vec2 none = vec2(-3.0e38, 3.0e38);
-    float var = m.x * m.z - m.y * m.y;                 // m0 m2 - m1^2 >= 0 (Cauchy-Schwarz)
-    if (!(m.x > 0.0) || !(var >= 3e-3 * m.y * m.y)) {
+    vec2 x, wt;
+    if (!gauss2(m, x, wt)) {
         return none;
     }
-    // Gauss: the nodes are the roots of x^2 + b x + c, orthogonal to 1 and x
-    float b = (m.y * m.z - m.x * m.w) / var;
-    float c = (m.y * m.w - m.z * m.z) / var;
-    float disc = b * b - 4.0 * c;
-    if (!(disc > 0.0)) {
-        return none;
-    }
-    float r = sqrt(disc);
-    float x2 = 0.5 * (-b + r);
-    float x1 = c / x2;                                 // the product of the roots: no cancellation
-    float w2 = (m.y - m.x * x1) / (x2 - x1);
-    float w1 = m.x - w2;
     // Lobatto: x(1 - x) times the measure has moments m1 - m2, m2 - m3; its one node is xi
     float d1 = m.y - m.z;
     float d2 = m.z - m.w;
     float xi = d2 / d1;
-    if (!(x1 > 0.0 && x2 < 1.0 && w1 > 0.0 && w2 > 0.0 && d1 > 0.0 && xi > 0.0 && xi < 1.0)) {
+    if (!(d1 > 0.0 && xi > 0.0 && xi < 1.0)) {
         return none;
     }
     float wx = d1 / (xi * (1.0 - xi));
@@ -283,16 +307,88 @@ vec2 markov_krein(vec4 m, float q, bool gauss_low) {
     if (!(wone >= 0.0 && m.x - wone - wx >= 0.0)) {
         return none;
     }
-    float g = log(w1 * pow(x1, q) + w2 * pow(x2, q));
+    float g = log(wt.x * pow(x.x, q) + wt.y * pow(x.y, q));
     float l = log(max(wone + wx * pow(xi, q), 1e-37));
     // widened by 2e-4 of the value: float32's rounding of the moments moves the rules' values by
     // up to 7e-5 of it near the variance's threshold (tests/test_shininess_bracket.py)
     return (gauss_low ? vec2(g, l) : vec2(l, g)) + vec2(-2e-4, 2e-4);
 }
 
+// The same with six moments (m, then tau_(lo+4), tau_(lo+5) in `more`): the 3-point Gauss rule
+// (exact to degree 5) and the Lobatto rule with nodes 0, 1 and two between; x^q's sixth
+// derivative has the fourth's sign, so they bound it the same way round, far tighter at small s.
+vec2 markov_krein6(vec4 m, vec2 more, float q, bool gauss_low) {
+    const vec2 none = vec2(-3.0e38, 3.0e38);
+    float var = m.x * m.z - m.y * m.y;
+    if (!(m.x > 0.0) || !(var >= 3e-3 * m.y * m.y)) {
+        return none;
+    }
+    // Gauss: x^3 + c2 x^2 + c1 x + c0 orthogonal to 1, x, x^2: the Hankel system H c = -(m3, m4, m5),
+    // by Cholesky (H is positive definite; Cramer's determinants cancel to nothing in float32)
+    float h00 = m.x, h10 = m.y, h20 = m.z, h11 = m.z, h21 = m.w, h22 = more.x;
+    float l00 = sqrt(h00);
+    float l10 = h10 / l00;
+    float l20 = h20 / l00;
+    float d11 = h11 - l10 * l10;
+    if (!(d11 > 0.0)) {
+        return none;
+    }
+    float l11 = sqrt(d11);
+    float l21 = (h21 - l20 * l10) / l11;
+    float d22 = h22 - l20 * l20 - l21 * l21;
+    if (!(d22 > 0.0)) {
+        return none;
+    }
+    float l22 = sqrt(d22);
+    float y0 = -m.w / l00;
+    float y1 = (-more.x - l10 * y0) / l11;
+    float y2 = (-more.y - l20 * y0 - l21 * y1) / l22;
+    float c2 = y2 / l22;
+    float c1 = (y1 - l21 * c2) / l11;
+    float c0 = (y0 - l10 * c1 - l20 * c2) / l00;
+    // its three real roots (trigonometric), each polished by a Newton step
+    float p = c1 - c2 * c2 / 3.0;
+    float r = sqrt(max(-p / 3.0, 0.0));
+    if (!(p < 0.0)) {
+        return none;
+    }
+    float qq = 2.0 * c2 * c2 * c2 / 27.0 - c2 * c1 / 3.0 + c0;
+    float ca = clamp(1.5 * qq / (p * r), -1.0, 1.0);
+    float th = atan(sqrt(max(1.0 - ca * ca, 0.0)), ca) / 3.0;
+    vec3 x = 2.0 * r * cos(vec3(th, th - 2.0943951, th - 4.1887902)) - c2 / 3.0;
+    for (int k = 0; k < 3; ++k) {
+        float f = ((x[k] + c2) * x[k] + c1) * x[k] + c0;
+        float df = (3.0 * x[k] + 2.0 * c2) * x[k] + c1;
+        x[k] -= df != 0.0 ? f / df : 0.0;
+    }
+    float g = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        float xj = x[(k + 1) % 3];
+        float xk = x[(k + 2) % 3];
+        float wk = (m.z - (xj + xk) * m.y + xj * xk * m.x) / ((x[k] - xj) * (x[k] - xk));
+        if (!(x[k] > 0.0 && x[k] < 1.0 && wk > 0.0)) {
+            return none;
+        }
+        g += wk * pow(x[k], q);
+    }
+    // Lobatto: the 2-point Gauss rule of x(1 - x) times the measure gives the nodes between
+    vec2 xi, v;
+    if (!gauss2(vec4(m.y - m.z, m.z - m.w, m.w - more.x, more.x - more.y), xi, v)) {
+        return none;
+    }
+    vec2 wx = v / (xi * (1.0 - xi));
+    float wone = m.y - dot(wx, xi);
+    if (!(wone >= 0.0 && m.x - wone - wx.x - wx.y >= 0.0)) {
+        return none;
+    }
+    float l = log(max(wone + wx.x * pow(xi.x, q) + wx.y * pow(xi.y, q), 1e-37));
+    g = log(max(g, 1e-37));
+    return (gauss_low ? vec2(g, l) : vec2(l, g)) + vec2(-2e-4, 2e-4);
+}
+
 // The log-convex bracket of tau_s (non-integer s) from the four integer moments around it,
 // tau_lo .. tau_(lo+3) in t (lo = floor(s) - 1, or 0 below 1): (lower, estimate, upper).
-vec3 bracket(vec4 t, float s) {
+vec3 bracket(vec4 t, vec2 more, float s) {
     float a = floor(s);
     int lo = a >= 1.0 ? int(a) - 1 : 0;
     vec4 l = log(max(t, vec4(1e-37)));
@@ -308,10 +404,12 @@ vec3 bracket(vec4 t, float s) {
         low = l.y + (x - 1.0) * (l.z - l.y);
     }
     // and Markov-Krein's: no measure on [0, 1] with these four moments gives more or less
-    vec2 mk = markov_krein(t, x, a >= 1.0);
-    if (mk.x <= up && mk.y >= low) {          // (they meet but for float32's rounding)
-        low = max(low, mk.x);
-        up = min(up, mk.y);
+    for (int k = 0; k < 2; ++k) {
+        vec2 mk = k == 0 ? markov_krein(t, x, a >= 1.0) : markov_krein6(t, more, x, a >= 1.0);
+        if (mk.x <= up && mk.y >= low) {      // (they meet but for float32's rounding)
+            low = max(low, mk.x);
+            up = min(up, mk.y);
+        }
     }
     // the cubic through the four logarithms at 0, 1, 2, 3 (in units from lo)
     float c0 = -(x - 1.0) * (x - 2.0) * (x - 3.0) / 6.0;
@@ -385,16 +483,23 @@ float cap_diffuse(vec3 N, vec3 A, float sin2) {
 // P_l(x) 2 pi Q_l with Q_l = integral from cos(alpha) to 1 of P_l = (P_(l-1) - P_(l+1))(cos alpha) / (2l + 1),
 // exact. a_(n, n mod 2) = 1 / (n + 1) or 3 / (n + 2), a_(n,l+2) / a_(n,l) = (2l+5)(n-l) / ((2l+1)(n+l+3));
 // P_l(cos alpha) kept as 1 - delta_l (delta_(l+1) = ((2l+1)(y + delta_l (1 - y)) - l delta_(l-1)) / (l+1)),
-// so a small cap loses nothing to 1 - cos(alpha). With `both`, n = lo .. lo+3 in .xyzw; else n = hi in .x.
+// so a small cap loses nothing to 1 - cos(alpha). With `both`, n = lo .. lo+3 in .xyzw and lo+4,
+// lo+5 in `more`; else n = hi in .x.
 // Each result is clamped to the cap's solid angle times the lobe's least and largest values over it.
-vec4 cap_moments(float x, float y, float sin_a, int lo, int hi, bool both) {
+vec4 cap_moments(float x, float y, float sin_a, int lo, int hi, bool both, out vec2 more) {
     ivec4 n = both ? ivec4(lo, lo + 1, lo + 2, lo + 3) : ivec4(hi);
-    int top = both ? lo + 3 : hi;
+    ivec2 n2 = ivec2(lo + 4, lo + 5);                  // `more` (with `both`)
+    int top = both ? lo + 5 : hi;
     vec4 a = vec4(0.0);
     for (int q = 0; q < 4; ++q) {
         a[q] = (n[q] & 1) == 0 ? 1.0 / float(n[q] + 1) : 3.0 / float(n[q] + 2);
     }
+    vec2 a2 = vec2(0.0);
+    for (int q = 0; q < 2; ++q) {
+        a2[q] = (n2[q] & 1) == 0 ? 1.0 / float(n2[q] + 1) : 3.0 / float(n2[q] + 2);
+    }
     vec4 total = vec4(0.0);
+    vec2 total2 = vec2(0.0);
     float pm = 1.0, pl = 1.0;            // P_(l-1)(x), P_l(x)
     float dm = 0.0, d = 0.0;             // delta_(l-1), delta_l
     for (int l = 0; l <= top; ++l) {
@@ -405,6 +510,12 @@ vec4 cap_moments(float x, float y, float sin_a, int lo, int hi, bool both) {
             if (l <= n[q] && ((n[q] - l) & 1) == 0) {
                 total[q] += a[q] * pl * Q;
                 a[q] *= float((2 * l + 5) * (n[q] - l)) / float((2 * l + 1) * (n[q] + l + 3));
+            }
+        }
+        for (int q = 0; q < 2; ++q) {
+            if (both && l <= n2[q] && ((n2[q] - l) & 1) == 0) {
+                total2[q] += a2[q] * pl * Q;
+                a2[q] *= float((2 * l + 5) * (n2[q] - l)) / float((2 * l + 1) * (n2[q] + l + 3));
             }
         }
         pm = pl;
@@ -424,6 +535,11 @@ vec4 cap_moments(float x, float y, float sin_a, int lo, int hi, bool both) {
     for (int q = 0; q < 4; ++q) {
         float k = float(n[q]);
         out_[q] = clamp(out_[q], omega * (n[q] == 0 ? 1.0 : pow(far, k)), omega * (n[q] == 0 ? 1.0 : pow(near, k)));
+    }
+    more = 2.0 * AREA_PI * total2;
+    for (int q = 0; q < 2; ++q) {
+        float k = float(n2[q]);
+        more[q] = clamp(more[q], omega * pow(far, k), omega * pow(near, k));
     }
     return out_;
 }
@@ -544,11 +660,13 @@ vec2 sphere_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
             float y = sin2 / (1.0 + sqrt(1.0 - sin2));      // 1 - cos(alpha), without cancellation
             float x = dot(R, A);
             float a = floor(s);
+            vec2 more;
             if (s == a) {
-                t = cap_moments(x, y, sin_a, 0, int(a), false).x;
+                t = cap_moments(x, y, sin_a, 0, int(a), false, more).x;
             } else {
                 int lo = a >= 1.0 ? int(a) - 1 : 0;
-                t = bracket(cap_moments(x, y, sin_a, lo, 0, true), s).y;
+                vec4 m = cap_moments(x, y, sin_a, lo, 0, true, more);
+                t = bracket(m, more, s).y;
             }
         } else {
             float cos_a = sqrt(1.0 - sin2);
