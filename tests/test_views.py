@@ -36,7 +36,10 @@ def hdr_values(n: int = 12000, seed: int = 3) -> np.ndarray:
 
 def gpu_view(renderer, view, values: np.ndarray) -> np.ndarray:
     """The encode pass of ``values`` (N, 3) through ``view``: (N, 3) uint8."""
+    from lighteditor.gpu.context import activate
+
     ctx = renderer.ctx
+    activate(ctx)               # our objects in our context (another may be current after other tests)
     w = 200
     h = -(-len(values) // w)
     pad = np.zeros((w * h, 4), np.float32)

@@ -30,6 +30,7 @@ class ViewTextures:
         import PyOpenColorIO as OCIO
         desc = view.gpu_shader()
         self.view = view
+        activate(ctx)               # its textures in ctx, not in whichever context is current
         self.text = desc.getShaderText()
         self._textures: list[tuple[str, moderngl.Texture]] = []
         for t in desc.getTextures():
@@ -93,7 +94,6 @@ class ViewStage:
         try:
             view = resolve(spec[0])
             if view is not None:
-                activate(self.ctx)          # its textures in our context, not whichever is current
                 self.textures = ViewTextures(self.ctx, view)
                 self.view = view
         except ViewError as e:
