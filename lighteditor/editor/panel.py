@@ -32,8 +32,10 @@ from .ies_panel import profile_plot, profile_section
 from .state import EditorState, from_yaw_pitch, light_label, yaw_pitch
 from .ui_scale import px
 from .view_panel import output_section
+from .widgets import RECTS
+from .widgets import checkbox as _checkbox
+from .widgets import item_rect as _rect
 
-RECTS: dict[str, tuple[float, float, float, float]] = {}
 ATT_ITEMS = ["custom"] + [f"Ogre {r.distance}  ({r.constant:g}, {r.linear:g}, {r.quadratic:g})"
                           for r in OGRE_TABLE]
 
@@ -149,21 +151,6 @@ def _light_list(state: EditorState) -> None:
     if imgui.arrow_button("down", imgui.Dir.down) and has:
         state.move_light(sel, +1)
     imgui.end_disabled()
-
-
-def _rect():
-    a, b = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-    return (a.x, a.y, b.x, b.y)
-
-
-def _checkbox(label: str, value: bool, rect: str, tooltip: str = "") -> tuple[bool, bool]:
-    """imgui.checkbox, its rectangle kept as RECTS[rect] (tests click it), its tooltip shown
-    on hover; returns (changed, value)."""
-    changed, value = imgui.checkbox(label, value)
-    RECTS[rect] = _rect()
-    if tooltip and imgui.is_item_hovered():
-        imgui.set_tooltip(tooltip)
-    return changed, value
 
 
 def _group(state: EditorState, i: int, light, k: str) -> None:
@@ -423,7 +410,7 @@ def _material(state: EditorState) -> None:
                                     "shadows (format v3; the preset's material)")
         if changed:
             state.edit("ground" if ground else "no ground").ground = ground
-    output_section(state, RECTS, _rect, _track)       # encoding, exposure, the view (editor/view_panel.py)
+    output_section(state, _track)                     # encoding, exposure, the view (editor/view_panel.py)
     changed, c = _colour_widget(state, "background", p.background, "background")
     if changed:
         state.edit("background", "background").background = c

@@ -25,6 +25,7 @@ from ..color import (
 )
 from ..color.config import source_of
 from ..scene.lights import ENCODINGS
+from .widgets import RECTS, checkbox, item_rect
 
 __all__ = ["CONFIGS", "output_section", "view_section"]
 
@@ -60,26 +61,26 @@ def _problem_in(spec: ViewSpec, user: str, env: str | None) -> str:
         return str(e)
 
 
-def _combo(label: str, now: int, items: list[str], rects: dict, rect_of, key: str | None = None):
-    """A combo whose items' rectangles are kept (``rects``: "view.<label>.item<k>"): (changed, index)."""
+def _combo(label: str, now: int, items: list[str], key: str | None = None):
+    """A combo whose items' rectangles are kept (RECTS: "view.<label>.item<k>"): (changed, index)."""
     key = key or f"view.{label}"
     pick = now
     if imgui.begin_combo(label, items[now] if 0 <= now < len(items) else ""):
         for k, item in enumerate(items):
             if imgui.selectable(item, k == now)[0]:
                 pick = k
-            rects[f"{key}.item{k}"] = rect_of()
+            RECTS[f"{key}.item{k}"] = item_rect()
         imgui.end_combo()
-    rects[key] = rect_of()
+    RECTS[key] = item_rect()
     return pick != now, pick
 
 
-def _settings_config(state, rects: dict, rect_of) -> None:
+def _settings_config(state) -> None:
     """The settings' config file (what a preset's default config means before $OCIO): typed,
     applied on Enter where it loads (else the message says why and the old one stays)."""
     s = state.settings
     changed, text = imgui.input_text("config file", s.ocio_config, imgui.InputTextFlags_.enter_returns_true)
-    rects["view.config_file"] = rect_of()
+    RECTS["view.config_file"] = item_rect()
     if imgui.is_item_hovered():
         imgui.set_tooltip("a config.ocio of your own (Enter to apply): what the default colour\n"
                           "config means, before $OCIO and OCIO's built-in one; empty for none")
@@ -97,14 +98,14 @@ def _settings_config(state, rects: dict, rect_of) -> None:
         state.changed_view()
 
 
-def output_section(state, rects: dict, rect_of, track) -> None:
+def output_section(state, track) -> None:
     """The output: encoding (standard's), exposure (a drag: one undo step, ``track``) and the
     view transform."""
     p = state.preset
     imgui.begin_disabled(p.view != "standard")       # a view encodes for its display itself
     changed, idx = imgui.combo("encoding", ENCODINGS.index(p.encoding), list(ENCODINGS))
     imgui.end_disabled()
-    rects["encoding"] = rect_of()
+    RECTS["encoding"] = item_rect()
     if changed:
         state.edit("output encoding").encoding = ENCODINGS[idx]
     changed, ev = imgui.drag_float("exposure", p.exposure_ev, 0.01, -32.0, 32.0, "%+.2f EV",
@@ -116,10 +117,10 @@ def output_section(state, rects: dict, rect_of, track) -> None:
                           "View > Clipping shows what clips; double-click to type")
     if changed:
         state.edit("exposure", "output.exposure_ev").exposure_ev = max(-32.0, min(32.0, float(ev)))
-    view_section(state, rects, rect_of)
+    view_section(state)
 
 
-def view_section(state, rects: dict, rect_of) -> None:
+def view_section(state) -> None:
     """Config, view, look and before/after for ``state.preset``; each choice one undo step."""
     p = state.preset
     labels = [_CONFIG_LABELS[c] for c in CONFIGS]
@@ -128,18 +129,18 @@ def view_section(state, rects: dict, rect_of) -> None:
     button = imgui.calc_text_size("file").x + 2 * style.frame_padding.x + style.item_inner_spacing.x
     imgui.set_next_item_width(imgui.calc_item_width() - button)
     changed, idx = _combo("##colour config", at if at >= 0 else len(CONFIGS),
-                          labels + ([p.color_config] if at < 0 else []), rects, rect_of, "view.config")
+                          labels + ([p.color_config] if at < 0 else []), "view.config")
     imgui.same_line(0.0, style.item_inner_spacing.x)
     if imgui.small_button("file"):
         imgui.open_popup("colour config file")
-    rects["view.config_button"] = rect_of()
+    RECTS["view.config_button"] = item_rect()
     if imgui.is_item_hovered():
         imgui.set_tooltip("a config.ocio of your own, kept in the settings: what the default\n"
                           "colour config means, before $OCIO and OCIO's built-in one")
     imgui.same_line(0.0, style.item_inner_spacing.x)
     imgui.text("colour config")
     if imgui.begin_popup("colour config file"):
-        _settings_config(state, rects, rect_of)
+        _settings_config(state)
         imgui.end_popup()
     elif user_config() != state.settings.ocio_config:      # the settings as loaded
         set_user_config(state.settings.ocio_config)
@@ -150,7 +151,7 @@ def view_section(state, rects: dict, rect_of) -> None:
     shown = views if p.view in views else [*views, p.view]
     labels = [STANDARD_LABEL if v == "standard" else v for v in shown]
     now = shown.index(p.view)
-    changed, idx = _combo("view", now, labels, rects, rect_of)
+    changed, idx = _combo("view", now, labels)
     if imgui.is_item_hovered():
         imgui.set_tooltip("the view transform after the exposure: \"standard\" clips at 1 and encodes\n"
                           "sRGB; AgX and Filmic (Blender's config) and ACES roll highlights off.\n"
@@ -164,16 +165,14 @@ def view_section(state, rects: dict, rect_of) -> None:
         names = ["none", *looks]
         cur = names.index(p.look) if p.look in names else 0
         changed, idx = _combo("look", cur, names if p.look in names or not p.look else [*names, p.look],
-                              rects, rect_of, "view.look")
+                              "view.look")
         if changed:
             look = "" if idx == 0 else names[idx] if idx < len(names) else p.look
             if look != p.look:
                 state.edit(f"look {look or 'none'}", "output.look").look = look
-        changed, before = imgui.checkbox("before (standard)", state.view_before)
-        rects["view.before"] = rect_of()
-        if imgui.is_item_hovered():
-            imgui.set_tooltip("show the picture through standard, as it was before the view;\n"
-                              "the preset keeps its view")
+        changed, before = checkbox("before (standard)", state.view_before, "view.before",
+                                   "show the picture through standard, as it was before the view;\n"
+                                   "the preset keeps its view")
         if changed:
             state.view_before = before
             state.changed_view()
