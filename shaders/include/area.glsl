@@ -12,19 +12,19 @@
 //     integers around s bracket it (the chord above, the secants below), and so do the
 //     principal representations of those four moments and of six (Markov-Krein: markov_krein,
 //     markov_krein6); the estimate is the cubic through their logarithms, clamped into all three.
-// Rects are exact polygons. A disk and a sphere's cap are drawn as their equal-area polygons
-// (DISK_EDGES, CAP_EDGES), which lie between the inscribed and the circumscribed ones: the
-// integrands are >= 0 and the sets nest, so the shape's integral and the drawn one share that
-// bracket (the proven bound). A sphere's diffuse term is exact (the cap's closed form with its
-// horizon), and a disk's wherever it lies wholly above the horizon (its Lambert vector); a
-// sphere's specular is exact where its cap lies wholly above both horizons (cap_moments:
-// Funk-Hecke), its polygon elsewhere. A tube is
-// the polygon of its front-facing side: its two silhouette lines exact, its end arcs as
-// ARC_CHORDS chords and as tangent lines, weighed 1/3 and 2/3. A spot with a radius is a sphere
+// Rects are exact polygons. A disk, a sphere's cap and a tube's end arcs lie between an inner
+// and an outer polygon (vertices on the rim, and tangent lines there): the integrands are >= 0
+// and the sets nest, so the shape's integral lies between theirs. The value drawn (weighed 1/3
+// and 2/3, which cancels their leading error) is certified within AREA_TOL of it by that
+// bracket, with more edges where the first do not (ring_terms, tube_terms: RING_EDGES,
+// ARC_CHORDS); g_err and g_certified say what was certified. A sphere's diffuse term is exact
+// (the cap's closed form with its horizon), and a disk's wherever it lies wholly above the
+// horizon (its Lambert vector); a sphere's specular is exact where its cap lies wholly above
+// both horizons (cap_moments: Funk-Hecke), its polygons elsewhere. A spot with a radius is a sphere
 // shaped by its cone (shaped_sphere). The specular is skipped where a bound over the light's
 // bounding cone says it is under SPEC_SKIP of that cone's weight (lobe_reaches). A light that
 // subtends under POINT_LIMIT / (1 + s) radians is its point limit (relative error about its
-// square / 8). Angles by atan2, never acos. Mirrored by reference/area_lights.py, which
+// square / 8). Angles by atan2 (arc: llvmpipe's atan is off by 1e-5), never acos. Mirrored by reference/area_lights.py, which
 // integrates over the light's surface instead.
 #ifndef AREA_KINDS
 #define AREA_KINDS 15
@@ -33,11 +33,14 @@
 #define AREA_SPEC 1
 #endif
 
-#define DISK_EDGES 16          // a disk's polygon (measured: 7.8e-4 of the value at worst, at the horizon)
-#define CAP_EDGES 12           // a sphere's cap's (1e-4)
-#define ARC_CHORDS 4           // a tube's end arcs, each (9.4e-4)
-#define AREA_MAXV 28
+#define AREA_MAXV 132          // a polygon's vertices: RING_EDGES' last, clipped twice
 const float SPEC_SKIP = 1e-6;  // the specular is skipped where its bound is under this share of Le x the light's solid angle
+// A disk's, a cap's and a tube's end arcs' polygons, inner and outer, refined until the bracket
+// they give certifies the drawn value within AREA_TOL of it (half an 8-bit step is 4.46e-3 of a
+// value at worst; the rest is float32's): 16, 48 and 128 edges around (a tube's arcs 4, 16, 60 each).
+const float AREA_TOL = 4e-3;
+const int RING_EDGES[3] = int[3](16, 48, 128);
+const int ARC_CHORDS[3] = int[3](4, 16, 60);
 #define AREA_RECT 0
 #define AREA_DISK 1
 #define AREA_SPHERE 2
@@ -52,6 +55,36 @@ vec3 g_c;
 vec3 g_poly[AREA_MAXV];
 vec3 g_tmp[AREA_MAXV];
 int g_n;
+// What the last disk_terms, sphere_terms or tube_terms certified: |drawn - exact| <= g_err on
+// (tau_1, tau_s) (in exact arithmetic), and whether that met AREA_TOL (tests read them).
+vec2 g_err;
+bool g_certified;
+
+// atan2(y, x) to float32's precision (llvmpipe's own is off by about 1e-5 of its value, which
+// Lambert's sum over a sliver near the horizon cancels into per cent): reduced to |t| <= tan(pi/8)
+// by atan t = pi/4 + atan((t - 1)/(t + 1)), then its Taylor series to t^17 (remainder < 3e-9).
+float arc(float y, float x) {
+    float ay = abs(y);
+    float ax = abs(x);
+    bool swap = ay > ax;
+    float t = swap ? ax / ay : ay / max(ax, 1e-38);       // in [0, 1]
+    bool shift = t > 0.41421356;
+    t = shift ? (t - 1.0) / (t + 1.0) : t;
+    float t2 = t * t;
+    float p = 1.0 / 17.0;
+    p = p * t2 - 1.0 / 15.0;
+    p = p * t2 + 1.0 / 13.0;
+    p = p * t2 - 1.0 / 11.0;
+    p = p * t2 + 1.0 / 9.0;
+    p = p * t2 - 1.0 / 7.0;
+    p = p * t2 + 1.0 / 5.0;
+    p = p * t2 - 1.0 / 3.0;
+    float a = t + t * t2 * p;
+    a = shift ? a + 0.78539816339745 : a;
+    a = swap ? 1.5707963267949 - a : a;
+    a = x < 0.0 ? AREA_PI - a : a;
+    return y < 0.0 ? -a : a;
+}
 
 // g_poly clipped to w.x >= 0.
 void clip_poly(vec3 w) {
@@ -94,7 +127,7 @@ float lambert(vec3 w) {
         vec3 c = edge_cross(e, f);
         float cl = length(c);
         if (cl > 0.0) {
-            t += atan(cl / (l * lf), dot(g_c + e, g_c + f) / (l * lf)) * dot(w, c) / cl;
+            t += arc(cl / (l * lf), dot(g_c + e, g_c + f) / (l * lf)) * dot(w, c) / cl;
         }
         e = f;
         l = lf;
@@ -118,7 +151,7 @@ float solid_angle() {
         float lc = length(c);
         float triple = dot(a, cross(eb - ea, ec - ea));
         float den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
-        t += 2.0 * atan(-triple, den);
+        t += 2.0 * arc(-triple, den);
         eb = ec;
         b = c;
         lb = lc;
@@ -151,7 +184,7 @@ vec4 moments(vec3 w, int lo, int hi, bool both, out vec2 more) {
             continue;
         }
         vec3 nrm = c / cl;                                 // the edge's side normal (outward)
-        float T = atan(length(cross(u, v)), dot(u, v));
+        float T = arc(length(cross(u, v)), dot(u, v));
         vec3 tang = cross(nrm, u);                         // the arc's unit tangent at u
         float a = dot(w, u);
         float b = dot(w, tang);
@@ -420,16 +453,46 @@ vec3 bracket(vec4 t, vec2 more, float s) {
     return exp(vec3(low, est, up));
 }
 
-// (tau_1(N), tau_s(R)) of the polygon in g_poly (the specular only with `spec`).
-vec2 poly_terms(vec3 N, vec3 R, float s, bool spec) {
+// (tau_1, tau_s) of the polygon in g_poly, clipped to both hemispheres: the diffuse in d, the
+// specular's bracket in t (lower, estimate, upper: all three the closed form for an integer s).
+void poly_bracket(vec3 N, vec3 R, float s, bool spec, out float d, out vec3 t) {
     clip_poly(N);
-    float d = lambert(N);
-    float t = 0.0;
+    d = lambert(N);
+    t = vec3(0.0);
     if (spec && g_n >= 3) {
         clip_poly(R);
-        t = lobe(R, s).y;
+        t = lobe(R, s);
     }
-    return vec2(d, t);
+}
+
+// A shape between an inner polygon's terms (di, ti) and an outer one's (dout, tout): its own lie
+// between the inner's lower and the outer's upper (the integrands are >= 0 and the sets nest).
+// The drawn value is wi x inner + (1 - wi) x outer, held in that bracket; g_err is its distance
+// to the bracket's farther end.
+vec2 nested(float di, vec3 ti, float dout, vec3 tout, float wi) {
+    vec2 low = vec2(min(di, dout), min(ti.x, tout.x));     // (float32 may swap what nests by a rounding)
+    vec2 up = vec2(max(di, dout), max(ti.z, tout.z));
+    vec2 est = clamp(vec2(mix(dout, di, wi), mix(tout.y, ti.y, wi)), low, up);
+    g_err = max(est - low, up - est);
+    return est;
+}
+
+// Whether g_err on the terms v certifies them: Le (kd tau_1 + ks tau_s) within AREA_TOL of the
+// least value the bracket allows, in every channel, but for the floor (area_floor: float32's
+// cancellations and the specular lobe_reaches skips lie under it).
+bool certifies(vec2 v, float base) {
+    vec3 e = g_kd * g_err.x + g_ks * g_err.y;
+    vec3 a = AREA_TOL * (g_kd * (v.x - g_err.x) + g_ks * (v.y - g_err.y)) + (g_kd + g_ks) * base;
+    return all(lessThanEqual(e, a));
+}
+
+// The floor of a light inside the ball of radius e about c (relative to P): 2e-6 pi sin^2 of the
+// ball's cone, a millionth of what a surface facing the light gets from it, over what a lobe
+// lobe_reaches skips (under SPEC_SKIP of the cone's solid angle, at most 2 pi sin^2) and what
+// float32 cancels near a horizon (the terms' rounding: a few 1e-7 of that).
+float area_floor(vec3 c, float e) {
+    float q = min(e * e / dot(c, c), 1.0);
+    return 2.0 * SPEC_SKIP * AREA_PI * q;
 }
 
 // A regular n-gon: centre o (g_c), vertices o + x cos + y sin (counter-clockwise seen from P for
@@ -473,7 +536,7 @@ float cap_diffuse(vec3 N, vec3 A, float sin2) {
     float x = sqrt(max(1.0 / sin2 - 1.0, 0.0));
     float y = -x * ct / max(st, 1e-30);
     float sy = sqrt(max(1.0 - y * y, 0.0));
-    float v = (ct * atan(sy, y) - x * st * sy) * sin2 + atan(st * sy, x);
+    float v = (ct * arc(sy, y) - x * st * sy) * sin2 + arc(st * sy, x);
     return max(v, 0.0);
 }
 
@@ -563,6 +626,8 @@ vec2 rect_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     float area = 4.0 * length(n);
     n = normalize(n);
     float cl = -dot(n, c);                 // > 0: P is in front of the emitting side
+    g_err = vec2(0.0);
+    g_certified = true;
     if (cl <= 0.0) {
         return vec2(0.0);
     }
@@ -577,7 +642,12 @@ vec2 rect_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     g_poly[2] = ex + ey;
     g_poly[3] = -ex + ey;
     g_n = 4;
-    return poly_terms(N, R, s, spec);
+    float diff;
+    vec3 t;
+    poly_bracket(N, R, s, spec, diff, t);
+    g_err = vec2(0.0, max(t.y - t.x, t.z - t.y));
+    g_certified = certifies(vec2(diff, t.y), area_floor(c, length(ex + ey)));
+    return vec2(diff, t.y);
 }
 
 // A disk's Lambert vector in closed form (the form factors of a differential element parallel
@@ -597,19 +667,61 @@ float disk_diffuse(vec3 c, vec3 n, float r, vec3 N) {
     return max(AREA_PI * (f_par * dot(N, -n) + f_perp * dot(N, -u)), 0.0);
 }
 
-// The scale of a regular n-gon's vertices over a circle's radius at which its area is the
-// circle's: between the inscribed (1) and the circumscribed (1 / cos(pi / n)), so its integral
-// lies between theirs (the integrands are >= 0 and the sets nest): their bracket bounds it.
-float equal_area(int n) {
-    float a = 2.0 * AREA_PI / float(n);
-    return sqrt(a / sin(a));
+// An n-gon about a disk (cap = false: centre o, its radii x and y) or a cap (true: unit axis o,
+// x and y unit, tan_a the tangent of its half angle, the n-gon in its tangent plane, where the
+// cap is a disk of radius tan_a and great arcs are lines), inscribed (vertices on the rim) or
+// circumscribed (tangent lines at those points). A disk's vertices crowd toward angle phi0 by
+// phi = phi0 + 2 atan(k tan(u / 2)), u in n equal steps (k = 1: regular), their spacing there k
+// times the mean and 1/k opposite: any vertices on the rim make an inscribed polygon, and the
+// tangent lines at them a circumscribed one.
+void ring(bool cap, vec3 o, vec3 x, vec3 y, float tan_a, int n, bool outer, float phi0, float k) {
+    if (cap) {
+        float tan_p = tan_a * (outer ? 1.0 / cos(AREA_PI / float(n)) : 1.0);
+        float cp = inversesqrt(1.0 + tan_p * tan_p);
+        ngon(o * cp, x * (tan_p * cp), y * (tan_p * cp), n);
+        return;
+    }
+    g_c = o;
+    float prev = 0.0;
+    for (int j = 0; j <= n; ++j) {
+        float u = AREA_PI * float(j) / float(n);           // half of the step's angle
+        float phi = phi0 + 2.0 * atan(k * sin(u), cos(u));
+        if (!outer && j < n) {
+            g_poly[j] = x * cos(phi) + y * sin(phi);
+        } else if (outer && j > 0) {
+            float mid = 0.5 * (prev + phi);
+            g_poly[j - 1] = (x * cos(mid) + y * sin(mid)) / cos(0.5 * (phi - prev));
+        }
+        prev = phi;
+    }
+    g_n = n;
 }
 
-// A disk as its equal-area DISK_EDGES-gon.
-vec2 disk_polygons(vec3 c, vec3 ex, vec3 ey, vec3 N, vec3 R, float s, bool spec) {
-    float k = equal_area(DISK_EDGES);
-    ngon(c, ex * k, ey * k, DISK_EDGES);
-    return poly_terms(N, R, s, spec);
+// A disk's or a cap's terms from its inscribed and circumscribed RING_EDGES-gons, weighed 1/3 and
+// 2/3 (the weights that cancel their leading error), with more edges until their bracket
+// certifies the value (g_certified; g_err its bound). diff >= 0: the diffuse term, known exactly.
+vec2 ring_terms(bool cap, vec3 o, vec3 x, vec3 y, float tan_a, vec3 N, vec3 R, float s, bool spec,
+                float diff, float base, float phi0, float k) {
+    vec2 est = vec2(0.0);
+    for (int level = 0; level < 3; ++level) {
+        int n = RING_EDGES[level];
+        float di, dout;
+        vec3 ti, tout;
+        ring(cap, o, x, y, tan_a, n, false, phi0, k);
+        poly_bracket(N, R, s, spec, di, ti);
+        ring(cap, o, x, y, tan_a, n, true, phi0, k);
+        poly_bracket(N, R, s, spec, dout, tout);
+        est = nested(di, ti, dout, tout, 1.0 / 3.0);
+        if (diff >= 0.0) {
+            est.x = diff;
+            g_err.x = 0.0;
+        }
+        g_certified = certifies(est, base);
+        if (g_certified) {
+            break;
+        }
+    }
+    return est;
 }
 
 vec2 disk_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
@@ -618,6 +730,8 @@ vec2 disk_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     vec3 ey = light.b.xyz;
     vec3 n = normalize(cross(ex, ey));
     float cl = -dot(n, c);
+    g_err = vec2(0.0);
+    g_certified = true;
     if (cl <= 0.0) {
         return vec2(0.0);
     }
@@ -628,21 +742,30 @@ vec2 disk_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     }
     spec = spec && lobe_reaches(c, r, R, s);
     vec3 Nt = N - dot(N, n) * n;
+    float diff = -1.0;
     if (dot(N, c) >= r * length(Nt)) {      // the whole disk above P's horizon: its diffuse exactly
-        float diff = disk_diffuse(c, n, r, N);
-        float t = 0.0;
-        if (spec) {
-            t = disk_polygons(c, ex, ey, N, R, s, true).y;
+        diff = disk_diffuse(c, n, r, N);
+        if (!spec) {
+            return vec2(diff, 0.0);
         }
-        return vec2(diff, t);
     }
-    return disk_polygons(c, ex, ey, N, R, s, spec);
+    // the vertices crowd toward the rim's nearest point to P, spaced about as its distance from P
+    // (what evens the slivers' share: theirs goes as the spacing cubed over the distance squared)
+    vec3 radial = -c - dot(-c, n) * n;
+    float rho = length(radial);
+    float h = cl;
+    float near = sqrt(h * h + (rho - r) * (rho - r));
+    float far = sqrt(h * h + (rho + r) * (rho + r));
+    float phi0 = atan(dot(radial, ey), dot(radial, ex));
+    return ring_terms(false, c, ex, ey, 0.0, N, R, s, spec, diff, area_floor(c, r), phi0, sqrt(near / far));
 }
 
 vec2 sphere_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     vec3 c = light.position.xyz - P;
     float r = light.a.w;
     float d = length(c);
+    g_err = vec2(0.0);
+    g_certified = true;
     if (d <= r) {
         return vec2(0.0);                  // inside the sphere: its surface emits outward
     }
@@ -665,30 +788,27 @@ vec2 sphere_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
                 t = cap_moments(x, y, sin_a, 0, int(a), false, more).x;
             } else {
                 int lo = a >= 1.0 ? int(a) - 1 : 0;
-                vec4 m = cap_moments(x, y, sin_a, lo, 0, true, more);
-                t = bracket(m, more, s).y;
+                vec3 b = bracket(cap_moments(x, y, sin_a, lo, 0, true, more), more, s);
+                t = b.y;
+                g_err.y = max(b.y - b.x, b.z - b.y);
+                g_certified = certifies(vec2(diff, t), area_floor(c, r));
             }
         } else {
             float cos_a = sqrt(1.0 - sin2);
             vec3 e1 = normalize(abs(A.x) < 0.9 ? cross(A, vec3(1.0, 0.0, 0.0)) : cross(A, vec3(0.0, 0.0, 1.0)));
             vec3 e2 = cross(e1, A);
-            // the cap's equal-area polygon in its tangent plane (vertices at tan(psi) = k tan(alpha),
-            // between the inscribed, on the rim, and the circumscribed, k = 1 / cos(pi / N))
-            float tan_p = sin_a / cos_a * equal_area(CAP_EDGES);
-            float cp = inversesqrt(1.0 + tan_p * tan_p);
-            ngon(A * cp, e1 * (tan_p * cp), e2 * (tan_p * cp), CAP_EDGES);
-            t = poly_terms(N, R, s, true).y;
+            t = ring_terms(true, A, e1, e2, sin_a / cos_a, N, R, s, true, diff, area_floor(c, r), 0.0, 1.0).y;
         }
     }
     return vec2(diff, t);
 }
 
-// The front-facing side of a tube as a polygon: its silhouette lines (exact) and its end arcs
-// as chords (tangent = false) or tangent lines (true), counter-clockwise seen from P.
-void tube_poly(vec3 c, vec3 h, vec3 e1, vec3 e2, float r, float delta, bool tangent) {
-    int m = ARC_CHORDS;
+// The front-facing side of a tube as a polygon: its silhouette lines (exact) and its end arcs,
+// m steps each, as chords or (tangent.x for the end at -h, .y at +h) tangent lines,
+// counter-clockwise seen from P.
+void tube_poly(vec3 c, vec3 h, vec3 e1, vec3 e2, float r, float delta, int m, bvec2 tangent) {
     float step = 2.0 * delta / float(m);
-    float k = tangent ? 1.0 / cos(0.5 * step) : 1.0;
+    float k = 1.0 / cos(0.5 * step);
     int n = 0;
     g_c = c;
     for (int end = 0; end < 2; ++end) {
@@ -696,7 +816,7 @@ void tube_poly(vec3 c, vec3 h, vec3 e1, vec3 e2, float r, float delta, bool tang
         float dir = end == 0 ? 1.0 : -1.0;
         float start = -dir * delta;
         g_poly[n++] = o + r * (e1 * cos(start) + e2 * sin(start));
-        if (tangent) {
+        if (tangent[end]) {
             for (int j = 0; j < m; ++j) {
                 float phi = start + dir * step * (float(j) + 0.5);
                 g_poly[n++] = o + (r * k) * (e1 * cos(phi) + e2 * sin(phi));
@@ -712,6 +832,12 @@ void tube_poly(vec3 c, vec3 h, vec3 e1, vec3 e2, float r, float delta, bool tang
     g_n = n;
 }
 
+// A tube: its side's polygon with its end arcs inside and outside the true ones, refined until
+// their bracket certifies the value. An end's chords lie inside the region P sees where P is
+// between the end planes (a ray to a point of the end's disk enters the side first) and outside
+// where P is beyond that end (the ray meets the disk first); its tangent lines the other way. Where
+// both ends nest alike, chords and tangent lines are weighed 1/3 and 2/3 (the weights that cancel
+// the slivers' leading error); where P is beyond an end, the bracket's middle is drawn.
 vec2 tube_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     vec3 c = light.position.xyz - P;
     vec3 h = light.a.xyz;
@@ -719,8 +845,11 @@ vec2 tube_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     float hl = length(h);
     vec3 t = h / hl;
     vec3 p = -c;                           // P relative to the centre
-    vec3 rho = p - dot(p, t) * t;
+    float z = dot(p, t);
+    vec3 rho = p - z * t;
     float rl = length(rho);
+    g_err = vec2(0.0);
+    g_certified = true;
     if (rl <= r) {
         return vec2(0.0);                  // inside the tube's radius: its side faces away
     }
@@ -734,11 +863,25 @@ vec2 tube_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     vec3 e1 = rho / rl;
     vec3 e2 = cross(t, e1);
     float delta = atan(sqrt(rl * rl - r * r), r);
-    tube_poly(c, h, e1, e2, r, delta, false);
-    vec2 lo = poly_terms(N, R, s, spec);
-    tube_poly(c, h, e1, e2, r, delta, true);
-    vec2 hi = poly_terms(N, R, s, spec);
-    return (lo + 2.0 * hi) / 3.0;
+    bvec2 beyond = bvec2(z < -hl, z > hl);  // the inner polygon's tangent ends
+    float wi = any(beyond) ? 0.5 : 1.0 / 3.0;
+    float base = area_floor(c, hl + r);
+    vec2 est = vec2(0.0);
+    for (int level = 0; level < 3; ++level) {
+        int m = ARC_CHORDS[level];
+        float di, dout;
+        vec3 ti, tout;
+        tube_poly(c, h, e1, e2, r, delta, m, beyond);
+        poly_bracket(N, R, s, spec, di, ti);
+        tube_poly(c, h, e1, e2, r, delta, m, not(beyond));
+        poly_bracket(N, R, s, spec, dout, tout);
+        est = nested(di, ti, dout, tout, wi);
+        g_certified = certifies(est, base);
+        if (g_certified) {
+            break;
+        }
+    }
+    return est;
 }
 
 // Le (kd tau_1 + ks tau_s) of one light with a size, its shape's terms `t`.
