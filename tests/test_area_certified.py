@@ -3,10 +3,11 @@
 reference's quadrature over the light's surface (reference/area_lights.py), one point at a
 time: a disk's, a cap's and a tube's polygons inside and outside the shape are refined until
 their bracket certifies the drawn value within AREA_TOL (4e-3) of it, less than half an 8-bit
-step (4.46e-3 of a value at worst). At random points around each light (straddling its horizon,
-grazing, nearly touching, narrow and wide lobes, integer and non-integer exponents), every point
-is certified and the reference lies inside the bracket (but for the reference's own error); the
-first polygons alone (16 edges, a tube's arcs 4 chords) would not certify most of them."""
+step (4.46e-3 of a value at worst), but for a floor of a millionth of the light's facing value.
+At random points around each light (0.05 to 4 of its size from it, its horizon cutting it
+often, narrow and wide lobes, integer and non-integer exponents) every point is certified, and
+the reference, where it has converged, lies within the bound; the first polygons alone (16
+edges, a tube's arcs 4 steps) would leave many points uncertified."""
 
 from __future__ import annotations
 
@@ -163,7 +164,7 @@ def _floor(light, P) -> np.ndarray:
     return 2e-6 * np.pi * q
 
 
-@pytest.mark.parametrize("s", [1.0, 2.0, 7.5, 64.0, 300.0])
+@pytest.mark.parametrize("s", [1.0, 1.5, 2.0, 7.5, 64.0, 300.0])
 @pytest.mark.parametrize("kind", sorted(LIGHTS))
 def test_every_point_is_certified(gpu_terms, kind, s):
     """Within AREA_TOL of the value (less than half an 8-bit step) but for the floor."""
