@@ -110,7 +110,21 @@ def test_batch_render_into_a_folder(tmp_path, capsys):
     assert main(["render", *files, "-o", str(tmp_path), "--size", "48x27"]) == 0
     assert sorted(p.name for p in tmp_path.glob("*.png")) == sorted(Path(f).stem + ".png" for f in files)
     assert main(["render", *files, "-o", str(tmp_path / "x.png")]) == 1
-    assert "must be an existing folder" in capsys.readouterr().err
+    assert "must be a folder" in capsys.readouterr().err and not (tmp_path / "x.png").exists()
+
+
+def test_batch_render_makes_its_folder_once_every_preset_loads(tmp_path, capsys, example_doc):
+    """The README's `render presets/*.json -o renders/` where renders/ does not exist yet; a bad
+    preset among them leaves no folder behind."""
+    files = [str(p) for p in shipped_presets()][:2]
+    example_doc["lights"][2]["attenuation"]["linear"] = -1
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(example_doc))
+    out = tmp_path / "renders" / "today"
+    assert main(["render", *files, str(bad), "-o", str(out), "--size", "48x27"]) == 1
+    assert "lights[2].attenuation.linear" in capsys.readouterr().err and not (tmp_path / "renders").exists()
+    assert main(["render", *files, "-o", str(out) + "/", "--size", "48x27"]) == 0
+    assert sorted(p.name for p in out.glob("*.png")) == sorted(Path(f).stem + ".png" for f in files)
 
 
 def test_turntable(tmp_path):

@@ -18,7 +18,7 @@ def add_render_parser(sub, examples: str) -> None:
                        epilog=examples, formatter_class=argparse.RawDescriptionHelpFormatter)
     r.add_argument("presets", nargs="+", metavar="PRESET")
     r.add_argument("-o", "--output", required=True,
-                   help="a .png or .exr file (one preset), or an existing folder (several, or --turntable)")
+                   help="a .png or .exr file (one preset), or a folder (several, or --turntable; made if missing)")
     r.add_argument("--size", type=size_arg, default=(1280, 720), help="WxH (default 1280x720)")
     r.add_argument("--samples", type=int, metavar="N", default=None,
                    help="anti-aliasing samples per pixel (default 4; 1: the exact single-sample image)")
@@ -54,8 +54,9 @@ def run_render(args) -> int:
     many = len(args.presets) > 1 or args.turntable is not None
     if args.turntable is not None and not (1 <= args.turntable <= 3600):
         raise CliError(f"--turntable must be between 1 and 3600, got {args.turntable}")
-    if many and not out.is_dir():
-        raise CliError(f"{out}: with several presets or --turntable, -o must be an existing folder")
+    if many and (out.exists() and not out.is_dir() or not out.exists() and out.suffix.lower() in FORMATS):
+        raise CliError(f"{out}: with several presets or --turntable, -o must be a folder "
+                       "(one that does not exist yet is made)")
     if not many:
         if out.is_dir():
             raise CliError(f"{out}: is a folder; give a .png or .exr file name")
@@ -84,6 +85,11 @@ def run_render(args) -> int:
         api._context()                     # no GL: one message before any image
     except api.NoContextError as e:
         raise CliError(str(e)) from None
+    if many and not out.is_dir():
+        try:
+            out.mkdir(parents=True)        # the README's `-o renders/`: made once every preset has loaded
+        except OSError as e:
+            raise CliError(f"{out}: cannot make the output folder: {e.strerror or e}") from None
     for n, (path, view, target) in enumerate(jobs):
         if len(jobs) > 1:
             progress(n, len(jobs), Path(path).name)
