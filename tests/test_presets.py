@@ -229,3 +229,19 @@ def test_a_smooth_cone_is_format_5_and_read_back(example_doc, tmp_path):
     doc["lights"][other]["cone_falloff"] = "smooth"
     with pytest.raises(PresetError, match=rf"lights\[{other}\]\.cone_falloff: unknown key"):
         loads(json.dumps(doc))
+
+
+def test_numbers_from_the_panel_are_saved_as_set(example_doc):
+    """The panel's widgets work in float32: 48.48 comes back as 48.47999954223633, and is written
+    as 48.48 (the same float32 when read back); a float64 the user typed stays as it is."""
+    import numpy as np
+
+    preset = loads(json.dumps(example_doc))
+    preset.lights[1].intensity = float(np.float32(48.48))
+    preset.camera.fov_y_deg = 0.1 + 0.2                # not a float32: kept exactly
+    text = dumps(preset)
+    assert "48.48," in text or "48.48\n" in text
+    assert "4799999" not in text
+    back = loads(text)
+    assert np.float32(back.lights[1].intensity) == np.float32(48.48)
+    assert back.camera.fov_y_deg == 0.1 + 0.2

@@ -14,6 +14,8 @@ import math
 import re
 from typing import Any
 
+import numpy as np
+
 from .area_lights import AREA_TYPES, SIZE_FIELDS, is_area, parse_area
 from .lighting import CONE_FALLOFFS
 from .lights import (
@@ -470,9 +472,22 @@ def _one_line_arrays(text: str) -> str:
     return _SHORT_ARRAY.sub(lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]", text)
 
 
+def _tidy(value):
+    """Numbers as the user set them: a float that a float32 holds exactly (what the panel's
+    widgets give, 48.47999954223633) is written as float32's shortest form (48.48), which reads
+    back to the same float32; every other number as it is."""
+    if isinstance(value, dict):
+        return {k: _tidy(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_tidy(v) for v in value]
+    if isinstance(value, float) and math.isfinite(value) and abs(value) < 3e38 and float(np.float32(value)) == value:
+        return float(str(np.float32(value)))
+    return value
+
+
 def dumps(preset: Preset) -> str:
-    """Indented JSON, with vectors and colours on one line each."""
-    data = preset_to_dict(preset)
+    """Indented JSON, with vectors and colours on one line each (numbers :func:`_tidy`)."""
+    data = _tidy(preset_to_dict(preset))
     text = _one_line_arrays(json.dumps(data, indent=2, allow_nan=False))
     # Refuse to write what we could not read back.
     preset_from_dict(json.loads(text))
