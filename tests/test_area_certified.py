@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import re
 
-import moderngl
 import numpy as np
 import pytest
 
@@ -21,6 +20,7 @@ from lighteditor.gpu.packing import pack_area
 from lighteditor.io.resources import data_dir
 from lighteditor.reference.area_lights import area_light, extent
 from lighteditor.scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight, radiance
+from tests.gpu_rows import program, run_rows
 
 AREA_TOL = 4e-3
 HALF_STEP = 0.5 / (255 * 1.055 / 2.4)     # relative: c sRGB'(c) is at most 1.055 / 2.4 (at c = 1)
@@ -86,36 +86,14 @@ def gpu_terms(gl_ctx):
     def run(light, P, N, V, kd, ks, s, first_edges=False):
         """(tau_1, tau_s, err_1, err_s) per point and whether each is certified."""
         if first_edges not in progs:
-            progs[first_edges] = gl_ctx.program(
-                vertex_shader="#version 330\nvoid main() { vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);"
-                              " gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0); }",
-                fragment_shader=HEAD + _spot_factor() + _area_source(first_edges) + MAIN)
-        prog = progs[first_edges]
+            progs[first_edges] = program(gl_ctx, HEAD + _spot_factor() + _area_source(first_edges) + MAIN)
         rec = pack_area([light], (0.0, 0.0, 0.0))[0]
-        n = len(P)
-        rows = np.zeros((3, n, 4), np.float32)
+        rows = np.zeros((3, len(P), 4), np.float32)
         rows[0, :, :3], rows[1, :, :3], rows[2, :, :3] = P, N, V
-        tex = gl_ctx.texture((n, 3), 4, rows.tobytes(), dtype="f4")
-        outs = [gl_ctx.texture((n, 1), 4, dtype="f4") for _ in range(2)]
-        fbo = gl_ctx.framebuffer(color_attachments=outs)
-        vao = gl_ctx.vertex_array(prog, [])
-        try:
-            fbo.use()
-            fbo.viewport = (0, 0, n, 1)
-            gl_ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST)
-            tex.use(0)
-            prog["u_in"].value = 0
-            prog["u_light"].write(np.concatenate([rec["position"], rec["color"], rec["a"], rec["b"]]).astype("f4").tobytes())
-            prog["u_kd"].value = tuple(kd)
-            prog["u_ks"].value = tuple(ks)
-            prog["u_s"].value = float(s)
-            vao.render(moderngl.TRIANGLES, vertices=3)
-            terms = np.frombuffer(outs[0].read(), np.float32).reshape(n, 4).astype(np.float64)
-            flags = np.frombuffer(outs[1].read(), np.float32).reshape(n, 4)[:, 0] > 0.5
-        finally:
-            for obj in (vao, fbo, tex, *outs):
-                obj.release()
-        return terms, flags
+        record = np.concatenate([rec["position"], rec["color"], rec["a"], rec["b"]]).astype("f4").tobytes()
+        terms, flags = run_rows(gl_ctx, progs[first_edges], rows, outputs=2, u_light=record,
+                                u_kd=tuple(kd), u_ks=tuple(ks), u_s=float(s))
+        return terms, flags[:, 0] > 0.5
 
     yield run
     for prog in progs.values():

@@ -10,11 +10,11 @@ from __future__ import annotations
 
 import re
 
-import moderngl
 import numpy as np
 import pytest
 
 from lighteditor.io.resources import data_dir
+from tests.gpu_rows import program, run_rows
 
 HALF_STEP = 0.5 / (255 * 1.055 / 2.4)     # relative: c sRGB'(c) is at most 1.055 / 2.4 (at c = 1)
 
@@ -53,39 +53,20 @@ def _regions(n: int, seed: int = 5):
 def gpu_bracket(gl_ctx):
     src = (data_dir("shaders") / "include" / "area.glsl").read_text(encoding="utf-8")
     body = "".join(_function(src, f) for f in ("gauss2", "markov_krein", "markov_krein6", "bracket"))
-    prog = gl_ctx.program(
-        vertex_shader="#version 330\nvoid main() { vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);"
-                      " gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0); }",
-        fragment_shader="#version 330\nuniform sampler2D u_m; uniform float u_s; out vec4 o;\n" + body +
-                        "void main() { ivec2 p = ivec2(gl_FragCoord.xy);\n"
-                        "  vec4 m = texelFetch(u_m, ivec2(p.x, 0), 0); vec2 more = texelFetch(u_m, ivec2(p.x, 1), 0).xy;\n"
-                        "  o = vec4(bracket(m, more, u_s), 0.0); }\n")
-    vao = gl_ctx.vertex_array(prog, [])
+    prog = program(gl_ctx, "#version 330\nuniform sampler2D u_m; uniform float u_s; out vec4 o;\n" + body +
+                   "void main() { ivec2 p = ivec2(gl_FragCoord.xy);\n"
+                   "  vec4 m = texelFetch(u_m, ivec2(p.x, 0), 0); vec2 more = texelFetch(u_m, ivec2(p.x, 1), 0).xy;\n"
+                   "  o = vec4(bracket(m, more, u_s), 0.0); }\n")
 
     def run(moments: np.ndarray, s: float) -> np.ndarray:
         """(lower, estimate, upper) from tau_lo .. tau_(lo+5) in each row of ``moments``."""
-        n = len(moments)
-        rows = np.zeros((2, n, 4), np.float32)
+        rows = np.zeros((2, len(moments), 4), np.float32)
         rows[0] = moments[:, :4]
         rows[1, :, :2] = moments[:, 4:6]
-        tex = gl_ctx.texture((n, 2), 4, rows.tobytes(), dtype="f4")
-        out = gl_ctx.texture((n, 1), 4, dtype="f4")
-        fbo = gl_ctx.framebuffer(color_attachments=[out])
-        try:
-            fbo.use()
-            fbo.viewport = (0, 0, n, 1)
-            gl_ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST)
-            tex.use(0)
-            prog["u_m"].value = 0
-            prog["u_s"].value = float(s)
-            vao.render(moderngl.TRIANGLES, vertices=3)
-            return np.frombuffer(fbo.read(components=4, dtype="f4"), np.float32).reshape(n, 4)[:, :3].astype(float)
-        finally:
-            fbo.release()
-            out.release()
-            tex.release()
+        return run_rows(gl_ctx, prog, rows, sampler="u_m", u_s=float(s))[0][:, :3]
 
-    return run
+    yield run
+    prog.release()
 
 
 def _log_convex_width(m: np.ndarray, s: float) -> np.ndarray:
