@@ -19,7 +19,7 @@ import pytest
 from lighteditor.gpu.packing import pack_area
 from lighteditor.io.resources import data_dir
 from lighteditor.reference.area_lights import area_light, extent
-from lighteditor.scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight, radiance
+from lighteditor.scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight, frame, radiance
 from tests.gpu_rows import program, run_rows
 
 AREA_TOL = 4e-3
@@ -199,3 +199,26 @@ def test_the_first_polygons_alone_would_not_certify(gpu_terms, kind):
     _, refined = gpu_terms(light, P, N, V, kd, ks, 7.5)
     assert refined.all()
     assert (~first).mean() > 0.2, (kind, float((~first).mean()))
+
+
+@pytest.mark.parametrize("gap", [1e-2, 1e-3])
+def test_a_disk_nearly_touching_its_rim(gpu_terms, gap):
+    """Points ``gap`` of the radius from a disk's rim (its polygons' vertices crowd there, but
+    never so far apart opposite that the outer polygon breaks): at a hundredth every one is
+    certified; at a thousandth 128 edges may not suffice (their spacing there is about the
+    distance) and the bracket says so. (The reference's panels do not converge this near.)"""
+    light = LIGHTS["disk"]
+    t, b, d = frame(light)
+    c = np.asarray(light.position)
+    rng = np.random.default_rng(11)
+    phi = rng.uniform(0.0, 2 * np.pi, 12)
+    rim = c + light.radius * (np.cos(phi)[:, None] * t + np.sin(phi)[:, None] * b)
+    P = rim + gap * light.radius * (d + rng.normal(size=(12, 3)) * 0.3)
+    P = P[((P - c) @ d) > 0.0]
+    N = np.tile(-d, (len(P), 1)) + rng.normal(size=(len(P), 3)) * 0.5
+    N /= np.linalg.norm(N, axis=1, keepdims=True)
+    V = np.tile(d, (len(P), 1))
+    terms, ok = gpu_terms(light, P, N, V, (0.6, 0.6, 0.6), (0.4, 0.4, 0.4), 7.5)
+    assert ok.all() if gap >= 1e-2 else ok.mean() >= 0.5, int((~ok).sum())
+    got, err = terms[:, :2], terms[:, 2:]
+    assert np.isfinite(terms).all() and (err >= 0.0).all() and (got >= 0.0).all()

@@ -682,6 +682,10 @@ void ring(bool cap, vec3 o, vec3 x, vec3 y, float tan_a, int n, bool outer, floa
         return;
     }
     g_c = o;
+    // the widest step, 4 atan(tan(pi / 2n) / k) opposite phi0, kept within a quarter turn (the
+    // outer polygon's vertex there at most sqrt(2) of the radius out; past a half turn its
+    // tangent lines would not meet)
+    k = max(k, tan(0.5 * AREA_PI / float(n)) / 0.41421356);
     float prev = 0.0;
     for (int j = 0; j <= n; ++j) {
         float u = AREA_PI * float(j) / float(n);           // half of the step's angle
