@@ -5,11 +5,20 @@ results to one row per colour target. What the shader tests of area.glsl's piece
 
 from __future__ import annotations
 
+import re
+
 import moderngl
 import numpy as np
 
 FULL_SCREEN_VS = ("#version 330\nvoid main() { vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);"
                   " gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0); }")
+
+
+def glsl_function(src: str, name: str) -> str:
+    """The GLSL text of function ``name`` in ``src`` (its definition, to its closing brace at column 0)."""
+    m = re.search(rf"^\w+ {name}\([^;]*?\{{.*?^\}}\n", src, re.DOTALL | re.MULTILINE)
+    assert m, name
+    return m.group(0)
 
 
 def program(ctx: moderngl.Context, fragment_shader: str) -> moderngl.Program:

@@ -11,8 +11,6 @@ edges, a tube's arcs 4 steps) would leave many points uncertified."""
 
 from __future__ import annotations
 
-import re
-
 import numpy as np
 import pytest
 
@@ -20,23 +18,20 @@ from lighteditor.gpu.packing import pack_area
 from lighteditor.io.resources import data_dir
 from lighteditor.reference.area_lights import area_light, extent
 from lighteditor.scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight, frame, radiance
-from tests.gpu_rows import program, run_rows
+from tests.gpu_rows import glsl_function, program, run_rows
 
 AREA_TOL = 4e-3
 HALF_STEP = 0.5 / (255 * 1.055 / 2.4)     # relative: c sRGB'(c) is at most 1.055 / 2.4 (at c = 1)
 
 
-def _spot_factor() -> str:
-    src = (data_dir("shaders") / "include" / "light_terms.glsl").read_text(encoding="utf-8")
-    m = re.search(r"^float spot_factor\(.*?^\}\n", src, re.DOTALL | re.MULTILINE)
-    assert m
-    return m.group(0)
+def _include(name: str) -> str:
+    return (data_dir("shaders") / "include" / name).read_text(encoding="utf-8")
 
 
 def _area_source(first_edges: bool) -> str:
     """area.glsl up to its light loop (which needs the light blocks); with ``first_edges``, the
     refinement stopped at its first polygons (what certifying them alone would give)."""
-    src = (data_dir("shaders") / "include" / "area.glsl").read_text(encoding="utf-8")
+    src = _include("area.glsl")
     src = src[:src.index("bool area_spec()")]
     if first_edges:
         assert src.count("for (int level = 0; level < 3; ++level)") == 2
@@ -86,7 +81,8 @@ def gpu_terms(gl_ctx):
     def run(light, P, N, V, kd, ks, s, first_edges=False):
         """(tau_1, tau_s, err_1, err_s) per point and whether each is certified."""
         if first_edges not in progs:
-            progs[first_edges] = program(gl_ctx, HEAD + _spot_factor() + _area_source(first_edges) + MAIN)
+            progs[first_edges] = program(gl_ctx, HEAD + glsl_function(_include("light_terms.glsl"), "spot_factor")
+                                         + _area_source(first_edges) + MAIN)
         rec = pack_area([light], (0.0, 0.0, 0.0))[0]
         rows = np.zeros((3, len(P), 4), np.float32)
         rows[0, :, :3], rows[1, :, :3], rows[2, :, :3] = P, N, V

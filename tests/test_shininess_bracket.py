@@ -8,22 +8,13 @@ steepest relative step) from s = 2 up. docs/lighting-model.md has the bounds."""
 
 from __future__ import annotations
 
-import re
-
 import numpy as np
 import pytest
 
 from lighteditor.io.resources import data_dir
-from tests.gpu_rows import program, run_rows
+from tests.gpu_rows import glsl_function, program, run_rows
 
 HALF_STEP = 0.5 / (255 * 1.055 / 2.4)     # relative: c sRGB'(c) is at most 1.055 / 2.4 (at c = 1)
-
-
-def _function(src: str, name: str) -> str:
-    """The GLSL text of function ``name`` (its definition, to its closing brace at column 0)."""
-    m = re.search(rf"^\w+ {name}\([^;]*?\{{.*?^\}}\n", src, re.S | re.M)
-    assert m, name
-    return m.group(0)
 
 
 def _regions(n: int, seed: int = 5):
@@ -52,7 +43,7 @@ def _regions(n: int, seed: int = 5):
 @pytest.fixture(scope="module")
 def gpu_bracket(gl_ctx):
     src = (data_dir("shaders") / "include" / "area.glsl").read_text(encoding="utf-8")
-    body = "".join(_function(src, f) for f in ("gauss2", "markov_krein", "markov_krein6", "bracket"))
+    body = "".join(glsl_function(src, f) for f in ("gauss2", "markov_krein", "markov_krein6", "bracket"))
     prog = program(gl_ctx, "#version 330\nuniform sampler2D u_m; uniform float u_s; out vec4 o;\n" + body +
                    "void main() { ivec2 p = ivec2(gl_FragCoord.xy);\n"
                    "  vec4 m = texelFetch(u_m, ivec2(p.x, 0), 0); vec2 more = texelFetch(u_m, ivec2(p.x, 1), 0).xy;\n"
