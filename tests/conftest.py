@@ -83,6 +83,8 @@ def ed(app, tmp_path):
     assert app.state.open(path)
     app.browser.close()
     app.confirm.action = None
+    app.guard.notice = ""                 # a test's caught panel error stays in that test (editor/guard.py)
+    app.show_help = False
     app.state.settings.screenshot_dir = str(tmp_path)
     app.state.settings.budget = type(app.state.settings)().budget   # a test's budget drag stays in that test
     for _ in range(3):

@@ -30,7 +30,7 @@ class FileActions:
         self.guarded(f"open {Path(path).name}", lambda: self.state.open(path))
 
     def open_dialog(self) -> None:
-        folder = self.state.path.parent if self.state.path else Path.cwd()
+        folder = self._folder()
         self.guarded("open another file",
                      lambda: self.file_dialog("open", self.state.open, folder,
                                               suffixes=(".json", ".gltf", ".glb", *USD_SUFFIXES),
@@ -45,7 +45,7 @@ class FileActions:
 
     def save_as_dialog(self) -> None:
         st = self.state
-        folder = st.path.parent if st.path and not st.is_shipped else st.settings.user_presets
+        folder = st.path.parent if st.path and not st.is_shipped else self._last_folder() or st.settings.user_presets
         try:
             folder.mkdir(parents=True, exist_ok=True)
         except OSError:
@@ -55,15 +55,27 @@ class FileActions:
 
     def file_dialog(self, mode: str, on_done, folder: Path, name: str = "",
                     suffixes: tuple[str, ...] = (".json",), title: str = "") -> None:
-        """The native dialog where the system has one, else the ImGui browser."""
-        if self.native is not None:
-            self.native.start(mode, on_done, folder, name, suffixes, title)
-        else:
-            self.browser.start(mode, on_done, folder, name, suffixes, title)
+        """The native dialog where the system has one, else the ImGui browser; the folder
+        of what it picks is where the next one starts."""
+        settings = self.state.settings
+
+        def picked(path: Path):
+            if mode != "folder":                  # (a screenshot folder is not where files open)
+                settings.last_folder = str(Path(path).resolve().parent)
+            return on_done(path)
+
+        dialog = self.native if self.native is not None else self.browser
+        dialog.start(mode, picked, folder, name, suffixes, title)
+
+    def _last_folder(self) -> Path | None:
+        last = Path(self.state.settings.last_folder) if self.state.settings.last_folder else None
+        return last if last is not None and last.is_dir() else None
 
     def _folder(self) -> Path:
+        """Where an Open dialog starts: the folder the last dialog picked from, else the
+        document's own (not the shipped presets'), else the working folder."""
         st = self.state
-        return st.path.parent if st.path and not st.is_shipped else Path.cwd()
+        return self._last_folder() or (st.path.parent if st.path and not st.is_shipped else Path.cwd())
 
     def open_model_dialog(self) -> None:
         self.file_dialog("open", self.open_model, self._folder(), suffixes=MODEL_SUFFIXES,

@@ -16,6 +16,7 @@ from . import look_through, navigation
 from .actions import FileActions
 from .complexity_view import ComplexityView, show_viewport
 from .footprint_view import FootprintMonitor
+from .guard import PanelGuard
 from .input import WHEEL_PAUSE, Input, keep_escape, window_keys
 from .layout import Layout, draw_ui
 from .menus import SHORTCUTS
@@ -147,6 +148,7 @@ class Editor(FileActions, Input):
         if not self.state.open(path, camera) and preset_path is None:
             self.state.new()
         self.recovery = Recovery.start(self.state)      # autosave; offers what a crash left
+        self.guard = PanelGuard(imgui, self.state)     # a panel's bug: a message (editor/guard.py)
         self.browser = FileBrowser()
         self.native = NativeDialog() if native_dialogs_available() else None
         self.confirm = Confirm()
@@ -182,7 +184,7 @@ class Editor(FileActions, Input):
         self._veto_close = False
         self._gizmo_lines = GizmoLines()
         self.tools = Tools()
-        self.layout = Layout()
+        self.layout = Layout(settings.panel_width)
         self.scaler = ResolutionScaler(settings.frame_budget_ms)
         self.scale = 1.0                  # the resolution scale of the image shown (1: full, exact)
         keep_escape(wnd)
@@ -234,6 +236,7 @@ class Editor(FileActions, Input):
 
     def shutdown(self) -> None:
         self.state.settings.keep_window(self.wnd, self.screenshot_size)
+        self.state.settings.panel_width = self.layout.panel_base
         self.imgui.save_ini_settings_to_disk(self._ini)
         self.state.settings.save()
         self.recovery.close()
@@ -318,7 +321,7 @@ class Editor(FileActions, Input):
         self.ui_scale.update(self.wnd)          # the interface scale chosen now (editor/ui_scale.py)
         imgui.new_frame()
         draw_ui(self)
-        self._viewport_input()     # now ImGui and ImGuizmo know what the mouse is over
+        self.guard.run("viewport tools", self._viewport_input)   # now ImGui and ImGuizmo know what the mouse is over
         imgui.render()
         screen.use()
         self.ui.render(imgui.get_draw_data())

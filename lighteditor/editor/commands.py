@@ -101,6 +101,10 @@ class History:
     def redo_label(self) -> str:
         return self._redo[-1][0].label if self._redo else ""
 
+    def drop_redo(self) -> None:
+        """Forget what redo would bring back (an edit taken back that was never the user's)."""
+        self._redo.clear()
+
     def mark_saved(self) -> None:
         self.saved_id = self.state_id
 

@@ -76,12 +76,15 @@ class FileBrowser:
                 if clicked:
                     self.folder = entry
             elif entry.suffix.lower() in self.suffixes and self.mode != "folder":
-                clicked, _ = imgui.selectable(entry.name, self.name == entry.name,
-                                              imgui.SelectableFlags_.no_auto_close_popups)
+                flags = imgui.SelectableFlags_.no_auto_close_popups | imgui.SelectableFlags_.allow_double_click
+                clicked, _ = imgui.selectable(entry.name, self.name == entry.name, flags)
+                RECTS[f"browser.entry.{entry.name}"] = _rect()
                 if clicked:
-                    self.name = entry.name
-                    if imgui.is_mouse_double_clicked(0):
+                    self.name, self._confirm_replace, self.error = entry.name, None, ""
+                    if imgui.is_mouse_double_clicked(0):      # a double-click opens (or saves over) it
                         self._finish()
+                        if not self.mode:
+                            break
         imgui.end_child()
         if self.mode != "folder":
             imgui.set_next_item_width(-px(90))

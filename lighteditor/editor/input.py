@@ -78,7 +78,7 @@ class Input:
         fn = actions.get(key)
         if fn is None:
             return False
-        fn()
+        self.guard.call("shortcut", fn)
         return True
 
     def on_char(self, char) -> None:
@@ -99,7 +99,7 @@ class Input:
             if self._pending_press is not None:    # a click within one frame: the press goes first
                 self._pending_release = (x, y)
                 return
-            self._release(x, y)
+            self.guard.call("release", self._release, x, y)
             return
         # decided in the next frame, once ImGui has seen the mouse at (x, y)
         self._pending_press = (x, y, b, bool(self.wnd.modifiers.shift))
@@ -150,11 +150,11 @@ class Input:
         self._touch()
         self.io.add_mouse_pos_event(float(x), float(y))
         if self._drag_mode == "tool":
-            self.tools.drag(self, x, y)
+            self.guard.call("tool", self.tools.drag, self, x, y)
         elif self._drag_mode == "orbit":
-            self.orbit(dx, dy)
+            self.guard.call("navigation", self.orbit, dx, dy)
         elif self._drag_mode == "pan":
-            self.pan(dx, dy)
+            self.guard.call("navigation", self.pan, dx, dy)
 
     def on_scroll(self, dx, dy) -> None:
         now = time.monotonic()

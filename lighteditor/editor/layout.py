@@ -27,9 +27,12 @@ TIMINGS_LEAST = 90.0   # the Timings window's height the Screenshot window leave
 
 
 class Layout:
-    def __init__(self) -> None:
+    def __init__(self, panel_base: float | None = None) -> None:
         self.rects: dict[str, tuple[float, float, float, float]] = {}
-        self.panel_base: float | None = None      # the panel's width at 100 % (the user's)
+        # the panel's width at 100 % (the user's; kept in settings.json, not as imgui.ini's pixels)
+        self.panel_base: float | None = None
+        if isinstance(panel_base, (int, float)) and 0 < panel_base < 10 * PANEL_MAX:
+            self.panel_base = float(panel_base)
         self._want: float | None = None            # the width last asked of it
         self._panel_now: float | None = None       # its width last frame
         self.panel_scroll = 0.0                    # how far the panel scrolls (0: all of it shows)
@@ -116,9 +119,10 @@ def draw_ui(editor) -> None:
     from .viewport import translate_gizmo
 
     imgui = editor.imgui
+    run = editor.guard.run                  # each window drawn through it: its bug is a message (editor/guard.py)
     editor.layout.rects.clear()
     editor.layout.line_height = imgui.get_text_line_height()
-    draw_menu(editor)
+    run("menu bar", draw_menu, editor)
     W, H = editor.wnd.size
     editor.layout.rects["menu"] = (0.0, 0.0, float(W), float(editor.menu_height))
 
@@ -128,21 +132,24 @@ def draw_ui(editor) -> None:
             imgui.text_disabled(f"moving: {editor.scale:.0%} resolution (View > Navigation)")
         draw_quality(editor.state, editor.renderer.lists)
 
-    editor.panel_width = draw_panel(editor.state, editor.menu_height, H, status, editor.layout)
-    serve_pick(editor)                      # a light's IES "Choose..." (editor/ies_panel.py)
-    editor.tools.toolbar(editor)
-    screenshot_window(editor)
+    width = run("panel", draw_panel, editor.state, editor.menu_height, H, status, editor.layout)
+    if width is not None:
+        editor.panel_width = width
+    run("IES profile picker", serve_pick, editor)       # a light's IES "Choose..." (editor/ies_panel.py)
+    run("tool bar", editor.tools.toolbar, editor)
+    run("Screenshot window", screenshot_window, editor)
     state = editor.state
     looking = state.look_through is not None and state.look_through == state.selected
-    editor._gizmo_active = not looking and translate_gizmo(state, imgui, editor.viewport(),
-                                                           editor.view_preset().camera)
+    editor._gizmo_active = not looking and bool(run("gizmo", translate_gizmo, state, imgui, editor.viewport(),
+                                                    editor.view_preset().camera))
     if editor.show_help:
-        draw_help(editor)
+        run("Help window", draw_help, editor)
     if editor.show_timings:
-        draw_timings(editor)
-    draw_legend(editor)                     # View > Light complexity (editor/complexity_view.py)
-    editor.browser.draw()
+        run("Timings window", draw_timings, editor)
+    run("complexity legend", draw_legend, editor)   # View > Light complexity (editor/complexity_view.py)
+    run("file browser", editor.browser.draw)
     if editor.native is not None:
-        editor.native.poll()
-    editor.confirm.draw(editor.save)
-    editor.recovery.draw()
+        run("file dialog", editor.native.poll)
+    run("unsaved-changes question", editor.confirm.draw, editor.save)
+    run("recovery question", editor.recovery.draw)
+    editor.guard.draw_notice(min(px(520.0), 0.8 * W))

@@ -162,16 +162,40 @@ def interface_size_menu(editor) -> None:
 
 
 def draw_help(editor) -> None:
-    """F1's window: every shortcut."""
+    """F1's window: every shortcut, its descriptions wrapped to the window (which fits the
+    screen at any interface scale and scrolls when short); Esc or its close box closes it."""
+    from .widgets import RECTS
+    from .widgets import item_rect as _rect
+
     imgui = editor.imgui
-    imgui.set_next_window_size(imgui.ImVec2(px(640), 0), imgui.Cond_.appearing)
+    W, H = editor.wnd.size
+    margin = px(16)
+    wide = max(px(200), min(px(640), W - 2 * margin))
+    imgui.set_next_window_pos(imgui.ImVec2(W / 2, H / 2), imgui.Cond_.appearing, imgui.ImVec2(0.5, 0.5))
+    imgui.set_next_window_size(imgui.ImVec2(wide, 0), imgui.Cond_.appearing)
+    imgui.set_next_window_size_constraints(imgui.ImVec2(px(200), px(80)),
+                                           imgui.ImVec2(W - 2 * margin, H - editor.menu_height - 2 * margin))
     _, editor.show_help = imgui.begin("Help", True)
-    if imgui.begin_table("shortcuts", 2, imgui.TableFlags_.row_bg):
+    RECTS["help"] = _rect_of_window(imgui)
+    if imgui.is_window_focused(imgui.FocusedFlags_.root_and_child_windows) and imgui.is_key_pressed(imgui.Key.escape):
+        editor.show_help = False
+    flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.sizing_stretch_prop
+    if imgui.begin_table("shortcuts", 2, flags):
+        imgui.table_setup_column("keys", imgui.TableColumnFlags_.width_stretch, 1.0)
+        imgui.table_setup_column("what", imgui.TableColumnFlags_.width_stretch, 2.0)
         for keys, what in SHORTCUTS:
             imgui.table_next_row()
             imgui.table_next_column()
-            imgui.text(keys)
+            imgui.text_wrapped(keys)
             imgui.table_next_column()
-            imgui.text_disabled(what)
+            imgui.push_style_color(imgui.Col_.text, imgui.get_style_color_vec4(imgui.Col_.text_disabled))
+            imgui.text_wrapped(what)
+            imgui.pop_style_color()
+            RECTS[f"help.{keys}"] = _rect()
         imgui.end_table()
     imgui.end()
+
+
+def _rect_of_window(imgui) -> tuple[float, float, float, float]:
+    p, s = imgui.get_window_pos(), imgui.get_window_size()
+    return (p.x, p.y, p.x + s.x, p.y + s.y)

@@ -28,6 +28,8 @@ class Settings:
     window_position: tuple[int, int] | None = None
     recent: list[str] = field(default_factory=list)
     screenshot_dir: str = ""
+    last_folder: str = ""        # where the last file dialog picked a file: the next one starts there
+    panel_width: float | None = None   # the panel's width at 100 % (the user's; editor/layout.py)
     screenshot_size: tuple[int, int] | None = None
     budget: float = 0.9          # culling error budget, steps of 8 bits
     footprints: bool = True      # the light list's footprints, measured at rest (editor/footprint_view.py)

@@ -246,9 +246,7 @@ class EditorState:
         self.solo = None
         self.look_through = None
         self.marked = set()
-        self.history.reset()
-        # a new document is unsaved until written
-        self.history.state_id, self.history.saved_id = -1, 0
+        self.history.reset()       # untouched, it has nothing to save (no "Save changes?" for it)
         self.version += 1
 
     def save(self, path: str | Path | None = None) -> bool:
@@ -256,9 +254,13 @@ class EditorState:
         if target is None:
             self.last_error = "no file name: use Save As"
             return False
+        renamed = self._name_after(target)
         try:
             written = preset_files.save(self.preset, target)
         except presets.PresetError as e:
+            if renamed:                     # the preset as it was: its name too
+                self.undo()
+                self.history.drop_redo()
             self.last_error = str(e)
             return False
         self.path = target
@@ -266,6 +268,20 @@ class EditorState:
         self.last_error = ""
         self.message = f"saved {written.describe()}"      # says so when through a symlink
         self.settings.add_recent(target)
+        return True
+
+
+    def _name_after(self, target: Path) -> bool:
+        """Save As a new file: a preset still named as its template (a shipped preset, an
+        untitled one, an opened scene) or as the file it came from takes the new file's name
+        (one undo step, saved with it)."""
+        if self.path is not None and target.resolve() == self.path.resolve():
+            return False
+        old = self.preset.name
+        inherited = self.path is None or self.is_shipped or old in ("", "Untitled", self.path.stem)
+        if not inherited or old == target.stem:
+            return False
+        self.edit(f"name the preset {target.stem}").name = target.stem
         return True
 
 
