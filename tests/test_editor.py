@@ -215,13 +215,13 @@ def test_viewport_changes_with_a_light_and_not_otherwise(ed):
     a = screen(ed).copy()
     frames(ed, 3)
     assert ed.scene_draws == draws                  # nothing changed: no 3D redraw
-    assert np.array_equal(a, screen(ed))
+    vx, vy, w, h = ed.viewport()
+    assert np.array_equal(a[vy:, vx:], screen(ed)[vy:, vx:])   # (the panel's Status shows the frames' time)
     lamp = [i for i, x in enumerate(ed.state.preset.lights) if x.type == "point"][0]
     ed.state.edit("test colour").lights[lamp].color = (0.0, 0.0, 1.0)
     settle(ed)
     assert ed.scene_draws == draws + 1
     b = screen(ed)
-    vx, vy, w, h = ed.viewport()
     assert not np.array_equal(a[vy:, vx:], b[vy:, vx:])
 
 

@@ -154,3 +154,31 @@ def test_the_panel_width_is_kept_at_100_percent(ed, tmp_path, monkeypatch):
     finally:
         ed.layout = keep
         frames(ed, 3)
+
+
+def test_the_frame_log_has_every_frame_whole_and_the_status_its_median(ed, tmp_path):
+    """``--frame-log``: a JSON line a frame, its parts adding up to its whole; a change draws
+    the scene, the frames after it only the interface (nothing to redraw) or refine."""
+    from lighteditor.cli import _parser
+    from lighteditor.editor.frame_clock import FrameClock
+
+    assert _parser().parse_args(["edit", "--frame-log", "f.jsonl"]).frame_log == "f.jsonl"
+    log = tmp_path / "frames.jsonl"
+    keep = ed.frame_clock
+    ed.frame_clock = FrameClock(log)
+    try:
+        ed.state.edit("brighter", key="light1.intensity").lights[1].intensity *= 1.1
+        frames(ed, 6)
+        ed.frame_clock.begin()                      # closes the last (a headless window has no swap)
+        ed.frame_clock.close()
+    finally:
+        ed.frame_clock = keep
+    rows = [json.loads(x) for x in log.read_text().splitlines()]
+    assert len(rows) == 6
+    assert rows[0]["kind"] == "scene" and rows[0]["scene"] > 0
+    assert {r["kind"] for r in rows[1:]} <= {"ui", "refine", "prime", "footprints"}
+    for r in rows:
+        parts = sum(v for k, v in r.items() if k in ("scene", "refine", "viewport", "gizmos", "ui", "swap"))
+        assert parts <= r["ms"] + 0.05 and parts >= 0.9 * r["ms"] - 0.5, r
+        assert {"viewport", "gizmos", "ui"} <= set(r)
+    assert len(ed.frame_clock.recent(60.0)) >= 1

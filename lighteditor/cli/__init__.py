@@ -68,6 +68,9 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument("--ui-scale", metavar="S", type=_ui_scale, default=None,
                    help="interface size for this run: 1.5 or 150%% (default: View > Interface size, "
                    "else $LIGHTEDITOR_UI_SCALE, else the display's dpi / 96)")
+    e.add_argument("--frame-log", metavar="FILE", default=None,
+                   help="append a JSON line a frame to FILE: its whole time and parts (scene, refine, "
+                   "viewport, gizmos, ui, swap), what it drew and at what resolution")
     add_render_parser(sub, EXAMPLES)
     add_gltf_parsers(sub)
     add_usd_parsers(sub)
@@ -105,7 +108,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "edit":
             from ..editor.app import run_editor
 
-            return run_editor(args.preset, camera=args.camera, ui_scale=args.ui_scale)
+            return run_editor(args.preset, camera=args.camera, ui_scale=args.ui_scale,
+                              frame_log=args.frame_log)
         _parser().print_help()
         return 2
     except CliError as e:

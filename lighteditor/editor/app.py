@@ -10,18 +10,20 @@ import time
 from collections import deque
 from pathlib import Path
 
-from ..gpu.resolution import ResolutionScaler, scaled_size
+from ..gpu.resolution import ResolutionScaler
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
 from .complexity_view import ComplexityView, show_viewport
 from .footprint_view import FootprintMonitor
+from .frame_clock import FrameClock
 from .guard import PanelGuard
 from .input import WHEEL_PAUSE, Input, keep_escape, window_keys
 from .layout import Layout, draw_ui
 from .menus import SHORTCUTS
 from .progressive import ProgressiveAA
 from .recovery import Recovery
+from .scene_step import AT_REST, scene_step
 from .screenshots import take_screenshot
 from .settings import Settings
 from .state import EditorState
@@ -31,18 +33,20 @@ from .viewport import GizmoDrawer, GizmoLines
 
 __all__ = ["SHORTCUTS", "Editor", "create_app", "run_editor"]
 
-AT_REST = 0.15      # seconds without input: the view refines (full resolution, then anti-aliasing)
 
 
 def run_editor(preset_path: str | None, window: str = "pyglet", camera: str | None = None,
-               ui_scale: str | None = None) -> int:
+               ui_scale: str | None = None, frame_log: str | None = None) -> int:
     """Open the editor (blocking) on a preset or a glTF scene (``camera``: the file's
-    camera of that name; ``ui_scale``: this run's interface scale, editor/ui_scale.py).
+    camera of that name; ``ui_scale``: this run's interface scale, editor/ui_scale.py;
+    ``frame_log``: a file that gets a line a frame, editor/frame_clock.py).
     Returns the exit status."""
     if window != "headless" and not has_display():
         print("lighteditor: no display: use `lighteditor render`, or set DISPLAY", file=sys.stderr)
         return 1
     app = create_app(preset_path, window=window, camera=camera, ui_scale=ui_scale)
+    if frame_log:
+        app.frame_clock = FrameClock(frame_log)
     if app.state.last_error and preset_path:
         print(f"lighteditor: {app.state.last_error}", file=sys.stderr)
     if app.ui_scale.error:
@@ -155,7 +159,8 @@ class Editor(FileActions, Input):
         self.show_help = False
         self.show_timings = False      # View > Timings (editor/timings.py): the renderer's pass clock on
         self.quit_requested = False
-        self.frame_ms: deque[float] = deque(maxlen=120)
+        self.frame_ms: deque[float] = deque(maxlen=120)     # the scene's draws (the Status shows the whole frame's)
+        self.frame_clock = FrameClock()
         self.scene_draws = 0
         self.frames = 0
         self._drawn = None
@@ -202,6 +207,7 @@ class Editor(FileActions, Input):
             if self.needs_frame():
                 wnd.render(time.monotonic(), 1 / 60)
                 wnd.swap_buffers()          # also dispatches events
+                self.frame_clock.end()      # the whole frame, its swap included
             else:
                 self.poll_events()
                 time.sleep(1 / 60)
@@ -240,6 +246,7 @@ class Editor(FileActions, Input):
         self.imgui.save_ini_settings_to_disk(self._ini)
         self.state.settings.save()
         self.recovery.close()
+        self.frame_clock.close()
         if not self.wnd.is_closing:
             self.wnd.close()
 
@@ -263,6 +270,8 @@ class Editor(FileActions, Input):
     def frame(self) -> None:
         imgui, io = self.imgui, self.io
         self.frames += 1
+        clock = self.frame_clock
+        clock.begin()
         io.display_size = imgui.ImVec2(*self.wnd.size)
         io.delta_time = 1 / 60
         W, H = self.wnd.buffer_size
@@ -274,49 +283,18 @@ class Editor(FileActions, Input):
         self.renderer.clock.begin()              # (nothing unless View > Timings is open)
         preset = self.view_preset()
         key = self._view_key()
-        idle = time.monotonic() - self._last_input
-        if self._drawn == key and self.scale < 1.0 and idle > AT_REST:
-            self._drawn = None                   # at rest after moving: full resolution, exact
-        if self._drawn != key:
-            t0 = time.perf_counter()
-            self.renderer.budget = self.state.settings.budget
-            self.renderer.heatmap = self.state.settings.complexity in ("shaded", "visible")
-            self.renderer.shadows = self.state.settings.shadows
-            changed = self.state.take_changed()
-            if changed is None or changed:
-                self.renderer.mark_dirty()       # edited in place (a camera move re-packs by itself)
-            s = self.state.settings
-            self.scaler.budget_ms = s.frame_budget_ms
-            self.scale = self.scaler.choose((w, h)) if s.adaptive and self._moving(changed, idle) else 1.0
-            size = scaled_size((w, h), self.scale) if self.scale < 1.0 else (w, h)
-            self.renderer.navigating = self.scale < 1.0
-            relit = self.renderer.stats.relights + self.renderer.stats.unchanged
-            try:
-                self.renderer.draw_edit(preset, size, changed)   # relights what changed
-                self.ctx.finish()
-            except Exception as e:  # noqa: BLE001 - RenderError: too many lights
-                self.state.last_error = str(e)
-            ms = 1000 * (time.perf_counter() - t0)
-            if self.renderer.stats.relights + self.renderer.stats.unchanged == relit:
-                self.scaler.record(ms, size)      # a full frame: what the next moving one costs
-            self.frame_ms.append(ms)
-            self.scene_draws += 1
-            self._drawn = key
-            self.aa.restart()
-        elif self.aa.pending(self.state.settings.samples) and idle > AT_REST:
-            self.aa.step(self.renderer, preset, (w, h), self.state.settings.samples)
-        elif self.aa.prime_due(self.state, key, idle):
-            self.aa.prime(self.renderer, self.state, preset, key, (w, h))   # its first drag: a relight
-        elif self.footprints.due(self, idle):
-            self.footprints.step(self)           # each light's footprint, at rest (editor/footprint_view.py)
+        clock.kind = scene_step(self, preset, key, (w, h))      # the scene's work this frame (editor/scene_step.py)
+        clock.mark("refine" if clock.kind in ("refine", "prime", "footprints") else "scene")
         screen = self.wnd.fbo
         screen.use()
         screen.viewport = (0, 0, W, H)
         screen.clear(0.1, 0.1, 0.11, 1.0)
         show_viewport(self, screen, preset, (vx, vy, w, h))     # (or View > Light complexity)
+        clock.mark("viewport")
         view_proj = self.renderer.view_proj(preset, (w, h))
         self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h),
                                self.ui_scale.scale)
+        clock.mark("gizmos")
         screen.viewport = (0, 0, W, H)
         self.ui_scale.update(self.wnd)          # the interface scale chosen now (editor/ui_scale.py)
         imgui.new_frame()
@@ -326,6 +304,7 @@ class Editor(FileActions, Input):
         screen.use()
         self.ui.render(imgui.get_draw_data())
         self.renderer.clock.mark("ui")
+        clock.mark("ui")
         self.renderer.clock.end()
         if self.state.title != self._last_title:
             self._last_title = self.state.title

@@ -127,7 +127,7 @@ def draw_ui(editor) -> None:
     editor.layout.rects["menu"] = (0.0, 0.0, float(W), float(editor.menu_height))
 
     def status():
-        draw_status(editor.state, np.array(editor.frame_ms), editor.ctx.info["GL_RENDERER"])
+        draw_status(editor.state, editor.frame_clock.recent(1.0), editor.ctx.info["GL_RENDERER"])
         if editor.scale < 1.0:
             imgui.text_disabled(f"moving: {editor.scale:.0%} resolution (View > Navigation)")
         draw_quality(editor.state, editor.renderer.lists)

@@ -457,10 +457,12 @@ def draw_status(state: EditorState, frame_ms: np.ndarray, renderer_name: str) ->
         counts[light.type] += 1
     # the four first always, the lights with a size where the scene has them; wrapped, never cut
     imgui.text_wrapped("  ".join(f"{t}: {n}" for t, n in counts.items() if n or t not in AREA_TYPES))
-    if len(frame_ms):
+    if len(frame_ms):          # the whole frame (editor/frame_clock.py), the last second's
         imgui.plot_lines("##frames", frame_ms.astype(np.float32), 0,
-                         f"frame {frame_ms[-1]:.1f} ms (median {np.median(frame_ms):.1f})",
+                         f"frame {np.median(frame_ms):.1f} ms (median, last second)",
                          0.0, float(max(frame_ms.max(), 1.0)), imgui.ImVec2(0, px(40)))
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("the whole frame: scene, gizmos, interface and swap, as you wait for it")
     imgui.text_disabled(renderer_name)
     if state.last_error:
         imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(1.0, 0.4, 0.35, 1.0))

@@ -46,8 +46,10 @@ def draw_timings(editor) -> None:
         else:
             values = np.array([[1000.0 * f.get(p, 0.0) for f in frames] for p in names], dtype=np.float64)
             med = editor.renderer.clock.medians()
-            imgui.text(f"frame {med.get('total', 0.0):.1f} ms (median of {len(editor.renderer.clock.frames)}): "
-                       + ", ".join(f"{p} {med[p]:.1f}" for p in names if med.get(p, 0.0) >= 0.05))
+            whole = editor.frame_clock.recent(1.0)     # the whole frame, swap included (editor/frame_clock.py)
+            imgui.text_wrapped(f"medians: whole frame {np.median(whole):.1f} ms (last second); passes "
+                               f"{med.get('total', 0.0):.1f} ms (of {len(editor.renderer.clock.frames)}): "
+                               + ", ".join(f"{p} {med[p]:.1f}" for p in names if med.get(p, 0.0) >= 0.05))
             if implot.begin_plot("passes##timings", imgui.ImVec2(-1, -1)):
                 implot.setup_axes("frame", "ms")
                 implot.setup_axes_limits(-1.0, float(len(frames)), 0.0, float(max(values.sum(axis=0).max(), 1.0)) * 1.1,
