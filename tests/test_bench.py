@@ -35,6 +35,9 @@ def test_single_bench_reports_error_for_plane_scenes(tmp_path, capsys):
         assert main(["bench", str(f), "--strategy", strategy, "--frames", "2", "--size", "64x36"]) == 0
         d = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
         assert d["strategy"] == strategy and d["max_error_steps"] <= 1 and d["median_ms"] > 0
+        assert "lights_visible_per_pixel" not in d           # the audit is opt-in: a plain bench stays quick
+        assert main(["bench", str(f), "--strategy", strategy, "--frames", "2", "--size", "64x36", "--audit"]) == 0
+        d = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
         # what it shades per pixel against what visibly changes a pixel (docs/audit.md)
         assert 0 < d["lights_visible_per_pixel"] <= d["lights_shaded_per_pixel"] <= 10
         shaded[strategy] = d["lights_shaded_per_pixel"]

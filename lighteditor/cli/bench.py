@@ -70,6 +70,9 @@ def add_bench_parser(sub) -> None:
                    help="--drag: relight or draw whole each edit frame (default auto: the cheaper, measured)")
     b.add_argument("--profiles", action="store_true",
                    help="the preset with its IES profiles and with them cleared, side by side (medians, ratio)")
+    b.add_argument("--audit", action="store_true",
+                   help="PRESET: also the lights shaded per pixel against the lights visible per pixel and "
+                   "those with no visible effect (docs/audit.md: each light drawn alone over its footprint)")
     b.add_argument("--quick", action="store_true", help="a small suite (for tests)")
     b.add_argument("--repeats", type=int, default=3, help="suite: repeats of --frames (default 3)")
     b.add_argument("--out-dir", default=".", help="suite/scaling: folder for the table and plots")
@@ -349,9 +352,10 @@ def run_bench(args) -> int:
         result["passes_ms"] = _passes(r, lambda: bench.time_frames(r, preset, args.size, args.frames, warmup=0,
                                                                    samples=args.samples))
     result.update(_errors(args, lambda: bench.error_stats(read_rgb8(fbo), preset, args.samples)))
-    from ..bench.complexity import complexity_fields
+    if args.audit:
+        from ..bench.complexity import complexity_fields
 
-    result.update(complexity_fields(r, preset, args.size))      # what it shades against what shows (docs/audit.md)
+        result.update(complexity_fields(r, preset, args.size))  # what it shades against what shows (docs/audit.md)
     print(json.dumps(result))
     if args.out:
         try:
