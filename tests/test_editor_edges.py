@@ -182,3 +182,29 @@ def test_the_frame_log_has_every_frame_whole_and_the_status_its_median(ed, tmp_p
         assert parts <= r["ms"] + 0.05 and parts >= 0.9 * r["ms"] - 0.5, r
         assert {"viewport", "gizmos", "ui"} <= set(r)
     assert len(ed.frame_clock.recent(60.0)) >= 1
+
+
+def test_many_lights_draw_icons_and_the_selected_and_hovered_whole(ed):
+    """hundred_short: a hundred cones hid the scene; now the selected light and the one
+    under the mouse (its row) draw their cone, the rest their icon; View's toggle draws all."""
+    from lighteditor.editor.gizmos import build_lines
+    from lighteditor.io.preset_files import load
+    from tests.test_editor import centre
+
+    p = load(ROOT / "presets" / "hundred_short.json")
+    spots = [i for i, x in enumerate(p.lights) if x.type == "spot"]
+    show = {"icons": True, "cones": True, "directions": True, "ranges": False}
+    icons = len(build_lines(p, None, {**show, "all": False}))
+    every = len(build_lines(p, None, {**show, "all": True}))
+    one = len(build_lines(p, spots[0], {**show, "all": False}))
+    two = len(build_lines(p, spots[0], {**show, "all": False}, hovered=spots[1]))
+    assert every > 4 * icons and icons < one < two           # a spot's cone: its lines, only its
+    assert two - one == one - icons
+    assert ed.state.open(ROOT / "presets" / "hundred_short.json")
+    frames(ed, 2)
+    ed.state.selected = None
+    x, y = centre(f"row{spots[2]}")
+    ed.on_mouse_move(x, y, 0, 0)
+    frames(ed, 3)
+    assert ed.state.hovered == spots[2]
+    assert len(ed._gizmo_lines.get(ed.state)) == one

@@ -29,7 +29,7 @@ from .settings import Settings
 from .state import EditorState
 from .tools import Tools
 from .ui_scale import UiScale, fit_window, has_display
-from .viewport import GizmoDrawer, GizmoLines
+from .viewport import GizmoDrawer, GizmoLines, hovered_light
 
 __all__ = ["SHORTCUTS", "Editor", "create_app", "run_editor"]
 
@@ -292,6 +292,7 @@ class Editor(FileActions, Input):
         show_viewport(self, screen, preset, (vx, vy, w, h))     # (or View > Light complexity)
         clock.mark("viewport")
         view_proj = self.renderer.view_proj(preset, (w, h))
+        self.state.hovered = hovered_light(self)      # drawn whole among many (editor/viewport.py)
         self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h),
                                self.ui_scale.scale)
         clock.mark("gizmos")

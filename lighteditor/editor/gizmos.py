@@ -67,8 +67,16 @@ def _reach_circles(p, r: float, colour, add) -> None:
             add(_circle(p, u, v, r), colour[:3] + (0.6,))
 
 
-def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> np.ndarray:
-    """(N, 7) float32 vertices, pairs of line end points, camera-relative."""
+FEW = 12      # up to this many lights, every light's gizmo is drawn whole
+
+
+def build_lines(preset: Preset, selected: int | None, show: dict[str, bool],
+                hovered: int | None = None) -> np.ndarray:
+    """(N, 7) float32 vertices, pairs of line end points, camera-relative. With more than
+    ``FEW`` lights (and View > Gizmos for every light off), only the selected and the hovered
+    light draw their cone, reach and direction; the rest their icon (a thicket of a hundred
+    cones hides the scene)."""
+    whole = show.get("all", False) or len(preset.lights) <= FEW
     eye = np.asarray(preset.camera.position, dtype=np.float64)
     target = np.asarray(preset.camera.target, dtype=np.float64)
     segs: list[tuple[np.ndarray, tuple]] = []
@@ -81,25 +89,31 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
         if not light.enabled:
             base = (0.4, 0.4, 0.4, 1.0)
         colour = SELECTED if i == selected else base
+        small = not (whole or i == selected or i == hovered)
+        if small:
+            show_i = {"icons": show.get("icons", True), "cones": False, "ranges": False,   # its icon only
+                      "directions": isinstance(light, DirectionalLight) and show.get("directions", True)}
+        else:
+            show_i = show
         if is_area(light):                      # its shape (editor/area_gizmo.py)
-            if show.get("icons", True):
+            if show_i.get("icons", True):
                 shape_lines(light, colour, add, _circle)
-            if show.get("ranges", False):
+            if show_i.get("ranges", False):
                 _reach_circles(np.asarray(light.position, dtype=np.float64), light_range(light, preset),
                                colour, add)
             continue
         if isinstance(light, (PointLight, SpotLight)):
             p = np.asarray(light.position, dtype=np.float64)
-            size = 0.04 * np.linalg.norm(p - eye)
-            if show.get("icons", True):
+            size = (0.02 if small else 0.04) * np.linalg.norm(p - eye)     # among many: a small icon
+            if show_i.get("icons", True):
                 for axis in np.eye(3):
                     add([p - size * axis, p + size * axis], colour)
                 for d in ([1, 1, 1], [1, -1, 1], [-1, 1, 1], [-1, -1, 1]):
                     v = unit(d) * size * 0.6
                     add([p - v, p + v], colour)
-            if show.get("ranges", False):
+            if show_i.get("ranges", False):
                 _reach_circles(p, light_range(light, preset), colour, add)
-        if isinstance(light, SpotLight) and light.radius > 0 and show.get("icons", True):   # its sphere
+        if isinstance(light, SpotLight) and light.radius > 0 and show_i.get("icons", True):   # its sphere
             for u, v in ((np.eye(3)[0], np.eye(3)[1]), (np.eye(3)[0], np.eye(3)[2]), (np.eye(3)[1], np.eye(3)[2])):
                 add(_circle(p, u, v, light.radius), colour)
         if isinstance(light, SpotLight) or profiled(light):
@@ -107,9 +121,9 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
             u, v = _perp(d)
             r = light_range(light, preset)
             length = min(r if math.isfinite(r) else 10.0, 0.25 * np.linalg.norm(p - eye) + 2.0)
-            if show.get("cones", True) and profiled(light):          # the profile's shape (editor/ies_gizmo.py)
+            if show_i.get("cones", True) and profiled(light):          # the profile's shape (editor/ies_gizmo.py)
                 profile_lines(light, p, 0.6 * length, colour, add)
-            elif show.get("cones", True):
+            elif show_i.get("cones", True):
                 for angle, alpha in ((light.inner_cone_deg, 1.0), (light.outer_cone_deg, 0.55)):
                     half = math.radians(min(angle, 179.0)) / 2.0
                     c = p + d * length * math.cos(half)
@@ -119,9 +133,9 @@ def build_lines(preset: Preset, selected: int | None, show: dict[str, bool]) -> 
                     for k in range(4):
                         t = k * math.pi / 2
                         add([p, c + rad * (math.cos(t) * u + math.sin(t) * v)], col)
-            if show.get("directions", True):
+            if show_i.get("directions", True):
                 add([p, p + d * length * 0.5], colour)
-        if isinstance(light, DirectionalLight) and show.get("directions", True):
+        if isinstance(light, DirectionalLight) and show_i.get("directions", True):
             d = unit(light.direction)
             scale = 0.15 * np.linalg.norm(target - eye)
             start = target - d * scale * 2.0

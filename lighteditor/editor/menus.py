@@ -7,6 +7,7 @@ from pathlib import Path
 from .complexity_view import complexity_menu
 from .files import preset_menu
 from .footprint_view import select_label, select_silent
+from .gizmos import FEW
 from .ui_scale import px
 
 __all__ = ["SHORTCUTS", "draw_help", "draw_menu"]
@@ -93,8 +94,12 @@ def draw_menu(editor) -> None:
     if imgui.begin_menu("View"):
         g = editor.state.settings.gizmos
         for key, label in (("icons", "Light icons"), ("cones", "Spot cones"),
-                           ("directions", "Directions"), ("ranges", "Light reach (1 step of 8 bits)")):
-            clicked, g[key] = imgui.menu_item(label, "", g.get(key, True))
+                           ("directions", "Directions"), ("ranges", "Light reach (1 step of 8 bits)"),
+                           ("all", "Cones and reach for every light")):
+            clicked, g[key] = imgui.menu_item(label, "", g.get(key, key not in ("ranges", "all")))
+            if key == "all" and imgui.is_item_hovered():
+                imgui.set_tooltip(f"off: with more than {FEW} lights, only the selected and the hovered light "
+                                  "draw their cone, reach and direction; the others their icon")
         s = editor.state.settings
         clicked, shadows = imgui.menu_item("Shadows", "", s.shadows)
         if clicked:

@@ -112,6 +112,7 @@ def _light_list(state: EditorState) -> None:
     imgui.begin_child("light list", imgui.ImVec2(0, min(px(220), imgui.get_frame_height_with_spacing() * len(lights)
                                         + 2 * imgui.get_style().window_padding.y)),
                       imgui.ChildFlags_.borders)
+    state.hovered_row = None
     for i, light in enumerate(lights):
         imgui.push_id(f"row{i}")
         changed, enabled = _checkbox("##on", light.enabled, f"row{i}.enabled")
@@ -129,6 +130,8 @@ def _light_list(state: EditorState) -> None:
         clicked, _ = imgui.selectable(label, state.selected == i or i in state.marked, 0,
                                       imgui.ImVec2(footprint_view.row_width(), 0))
         RECTS[f"row{i}"] = _rect()
+        if imgui.is_item_hovered():
+            state.hovered_row = i                      # its gizmo drawn whole (editor/gizmos.py)
         footprint_view.row_end(state, i, quiet)        # its footprint figure; why it has none
         if clicked:
             state.selected, state.marked = i, set()

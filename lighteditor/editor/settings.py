@@ -45,7 +45,7 @@ class Settings:
     ocio_config: str = ""        # a config.ocio a preset's default view config means (before $OCIO): color/config.py
     ui_scale: str | float = "auto"   # View > Interface size: "auto" (the display's) or a scale (editor/ui_scale.py)
     gizmos: dict[str, bool] = field(default_factory=lambda: {
-        "icons": True, "cones": True, "directions": True, "ranges": False})
+        "icons": True, "cones": True, "directions": True, "ranges": False, "all": False})
 
     @property
     def user_presets(self) -> Path:

@@ -35,6 +35,8 @@ class EditorState:
     selected: int | None = None
     solo: int | None = None
     look_through: int | None = None   # the light the viewport looks through (editor/look_through.py)
+    hovered: int | None = None        # the light under the mouse (its row, or its gizmo): drawn whole
+    hovered_row: int | None = None    # the light list's row under the mouse, last frame
     view_before: bool = False          # show the picture through standard, not the preset's view (editor/view_panel.py)
     history: History = field(default_factory=History)
     settings: Settings = field(default_factory=Settings)

@@ -13,10 +13,10 @@ from ..scene import camera as cam
 from ..scene.area_lights import is_area
 from ..scene.lights import PointLight, SpotLight
 from .area_gizmo import handle_frame, sizes_of_frame, turn_of_frame
-from .gizmos import build_lines, pick
+from .gizmos import FEW, build_lines, pick
 from .ui_scale import px
 
-__all__ = ["GizmoDrawer", "GizmoLines", "click", "translate_gizmo"]
+__all__ = ["GizmoDrawer", "GizmoLines", "click", "hovered_light", "translate_gizmo"]
 
 
 class GizmoDrawer:
@@ -85,12 +85,30 @@ class GizmoLines:
     def get(self, state, view=None) -> np.ndarray:
         """The lines of ``state``'s lights seen from ``view``'s camera (default the preset's)."""
         view = state.preset if view is None else view
-        key = (state.version, state.selected, tuple(state.settings.gizmos.items()), view.camera)
+        key = (state.version, state.selected, state.hovered, tuple(state.settings.gizmos.items()), view.camera)
         if key != self._key:
             self._key = key
             self._lines = build_lines(with_camera(state.preset, view.camera), state.selected,
-                                      state.settings.gizmos)
+                                      state.settings.gizmos, state.hovered)
         return self._lines
+
+
+def hovered_light(editor) -> int | None:
+    """The light whose whole gizmo shows for the hover (editor/gizmos.py): its row in the
+    light list, else its gizmo under the mouse in the viewport (only with more than
+    ``FEW`` lights, where the others show their icon only)."""
+    st = editor.state
+    if st.hovered_row is not None:
+        return st.hovered_row
+    if len(st.preset.lights) <= FEW or st.settings.gizmos.get("all", False) or editor.io.want_capture_mouse:
+        return None
+    m = editor.io.mouse_pos
+    vx, vy, w, h = editor.viewport()
+    if not (vx <= m.x < vx + w and vy <= m.y < vy + h):
+        return None
+    view = editor.view_preset()
+    shown = with_camera(st.preset, view.camera)
+    return pick(shown, editor.renderer.view_proj(view, (w, h)), (w, h), m.x - vx, m.y - vy, px(14.0))
 
 
 def translate_gizmo(state, imgui, rect: tuple[int, int, int, int], camera=None) -> bool:
