@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 import shutil
 
+import numpy as np
+
 from tests.test_editor import ROOT, click, frames, key
 
 
@@ -208,3 +210,26 @@ def test_many_lights_draw_icons_and_the_selected_and_hovered_whole(ed):
     frames(ed, 3)
     assert ed.state.hovered == spots[2]
     assert len(ed._gizmo_lines.get(ed.state)) == one
+
+
+def test_a_frame_of_the_interface_only_copies_the_kept_viewport(ed):
+    """Hovering redraws the interface; the viewport's 8 bits are copied from the last encode
+    (gpu/screen_cache.py), pixel for pixel what an encode pass writes, and a change encodes again."""
+    from tests.test_editor import screen, settle
+
+    settle(ed)
+    cache = ed.renderer._screen
+    vx, vy, w, h = ed.viewport()
+    hits = cache.hits
+    ed.on_mouse_move(vx + w / 2, vy + h / 2, 1, 0)
+    frames(ed, 3)
+    assert cache.hits >= hits + 3                      # no encode pass in these frames
+    kept = screen(ed)[vy:, vx:].copy()
+    cache.forget()                                     # the same frame, encoded afresh
+    frames(ed)
+    assert np.array_equal(kept, screen(ed)[vy:, vx:])
+    ed.state.edit("dimmer", key="light1.intensity").lights[1].intensity *= 0.5
+    hits = cache.hits
+    frames(ed)
+    assert cache.hits == hits                         # a change: encoded, not copied
+    assert not np.array_equal(kept, screen(ed)[vy:, vx:])

@@ -38,6 +38,7 @@ from .geometry import SceneParts, builtin_parts, model_parts, scene_key, vertex_
 from .packing import PackedLights, area_spec, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_float, read_rgb8
 from .programs import phong_program, set_uniform
+from .screen_cache import ScreenCache
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
 from .surfaces import blended, draw_blended, draw_item, surface_flags
@@ -85,6 +86,7 @@ class Renderer:
         self._vp_bytes = b""
         self._passes = FullScreenPasses(ctx)
         self._direct = DirectEncode(ctx)   # a single-sample frame's 8 bits from its own pass
+        self._screen = ScreenCache(ctx)    # a window's viewport, kept for frames of the interface only
         self._views = ViewStage(ctx)       # the preset's view transform (standard: none)
         self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or a sum of passes
         self._shown_scale = 1.0                        # ... times this (1 / the passes summed)
@@ -413,10 +415,18 @@ class Renderer:
         views = self._views.textures
         key = (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping,
                           None if views is None else views.view.key))
-        rect = self._direct.change_since(key, self._serial, self._change, fbo is self._passes.owned_target)
-        if rect is None and not self._direct.serve(tex, self._serial, scale, encoding, fbo, viewport,
-                                                   self.clipping, self._passes):
-            self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, view=views)
+        owned = fbo is self._passes.owned_target
+        rect = self._direct.change_since(key, self._serial, self._change, owned)
+        vp = tuple(viewport or (0, 0, *tex.size))
+        if not owned and self._screen.serve((key, self._serial), fbo, vp):
+            pass                                   # a window's frame that redraws only its interface
+        elif rect is None and not self._direct.serve(tex, self._serial, scale, encoding, fbo, viewport,
+                                                     self.clipping, self._passes):
+            target = fbo if owned else self._screen.target(vp[2:])      # a window's: kept (gpu/screen_cache.py)
+            self._passes.encode(tex, scale, target, encoding, vp if owned else (0, 0, *vp[2:]), self.clipping,
+                                view=views)
+            if not owned and not self._screen.kept((key, self._serial), fbo, vp):
+                self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, view=views)
         elif rect:                                 # only where the last frame changed (a relit light)
             self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, rect, view=views)
         self._direct.encoded(key, self._serial)
