@@ -30,6 +30,18 @@ EXAMPLE = {
 }
 
 
+def pytest_collection_modifyitems(config, items):
+    """``.ci/run`` runs the suite once per supported Python; the tests marked ``once`` (shader
+    and float64 numerics, the same on every Python: the area lights' proofs and references,
+    the soak) run under the first only: its later runs set LIGHTEDITOR_ONCE_RAN=1."""
+    if os.environ.get("LIGHTEDITOR_ONCE_RAN") != "1":
+        return
+    skip = pytest.mark.skip(reason="a `once` test: it ran under .ci/run's first Python (LIGHTEDITOR_ONCE_RAN=1)")
+    for item in items:
+        if item.get_closest_marker("once") is not None:
+            item.add_marker(skip)
+
+
 @pytest.fixture
 def example_doc() -> dict:
     return copy.deepcopy(EXAMPLE)

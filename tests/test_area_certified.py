@@ -20,6 +20,8 @@ from lighteditor.reference.area_lights import area_light, extent
 from lighteditor.scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight, frame, radiance
 from tests.gpu_rows import glsl_function, program, run_rows
 
+pytestmark = pytest.mark.once       # numerics alike on every Python: .ci/run's first only (conftest.py)
+
 AREA_TOL = 4e-3
 HALF_STEP = 0.5 / (255 * 1.055 / 2.4)     # relative: c sRGB'(c) is at most 1.055 / 2.4 (at c = 1)
 

@@ -18,6 +18,8 @@ from lighteditor.gpu.renderer import Renderer
 from lighteditor.scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight
 from lighteditor.scene.lights import Camera, Material, PointLight, Preset, SpotLight
 
+pytestmark = pytest.mark.once       # numerics alike on every Python: .ci/run's first only (conftest.py)
+
 KINDS = ["rect", "disk", "sphere", "tube", "spot"]
 
 

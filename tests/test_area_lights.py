@@ -19,6 +19,8 @@ from lighteditor.scene import presets
 from lighteditor.scene.area_lights import DiskLight, RectLight, SphereLight, TubeLight, frame, radiance
 from lighteditor.scene.lights import Attenuation, Camera, PointLight, Preset, SpotLight
 
+pytestmark = pytest.mark.once       # numerics alike on every Python: .ci/run's first only (conftest.py)
+
 W, H = 48, 36
 
 

@@ -32,6 +32,8 @@ import pytest
 
 from tests.test_move_identical import _cli, _old_tree
 
+pytestmark = pytest.mark.once       # numerics alike on every Python: .ci/run's first only (conftest.py)
+
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "tests" / "data"
 BEFORE_ROOMS = "a8bedb1"     # main before issue 40: io/ flat, api/ and bench/ one __init__ each

@@ -14,6 +14,8 @@ import pytest
 from lighteditor.io.resources import data_dir
 from tests.gpu_rows import glsl_function, program, run_rows
 
+pytestmark = pytest.mark.once       # numerics alike on every Python: .ci/run's first only (conftest.py)
+
 HALF_STEP = 0.5 / (255 * 1.055 / 2.4)     # relative: c sRGB'(c) is at most 1.055 / 2.4 (at c = 1)
 
 
