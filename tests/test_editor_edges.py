@@ -186,7 +186,7 @@ def test_the_frame_log_has_every_frame_whole_and_the_status_its_median(ed, tmp_p
     assert len(ed.frame_clock.recent(60.0)) >= 1
 
 
-def test_many_lights_draw_icons_and_the_selected_and_hovered_whole(ed):
+def test_many_lights_draw_icons_and_the_selected_and_hovered_whole(ed, monkeypatch):
     """hundred_short: a hundred cones hid the scene; now the selected light and the one
     under the mouse (its row) draw their cone, the rest their icon; View's toggle draws all."""
     from lighteditor.editor.gizmos import build_lines
@@ -202,6 +202,9 @@ def test_many_lights_draw_icons_and_the_selected_and_hovered_whole(ed):
     two = len(build_lines(p, spots[0], {**show, "all": False}, hovered=spots[1]))
     assert every > 4 * icons and icons < one < two           # a spot's cone: its lines, only its
     assert two - one == one - icons
+    from lighteditor.editor.settings import Settings
+
+    monkeypatch.setattr(ed.state.settings, "gizmos", dict(Settings().gizmos))   # (another test's toggles)
     assert ed.state.open(ROOT / "presets" / "hundred_short.json")
     frames(ed, 2)
     ed.state.selected = None
