@@ -67,7 +67,7 @@ def test_help_fits_the_window_and_esc_closes_it(ed):
     frames(ed, 3)
     assert ed.show_help
     W, H = ed.wnd.size
-    x0, y0, x1, y1 = RECTS["help"]
+    x0, y0, x1, y1 = ed.layout.rects["help"]
     assert 0 <= x0 and x1 <= W and 0 <= y0 and y1 <= H
     for name, rect in RECTS.items():                  # every description inside the window, wrapped
         if name.startswith("help."):

@@ -7,7 +7,6 @@ import logging
 import os
 import sys
 import time
-from collections import deque
 from pathlib import Path
 
 from ..gpu.resolution import ResolutionScaler
@@ -159,8 +158,7 @@ class Editor(FileActions, Input):
         self.show_help = False
         self.show_timings = False      # View > Timings (editor/timings.py): the renderer's pass clock on
         self.quit_requested = False
-        self.frame_ms: deque[float] = deque(maxlen=120)     # the scene's draws (the Status shows the whole frame's)
-        self.frame_clock = FrameClock()
+        self.frame_clock = FrameClock()    # the whole frame: the Status, --frame-log (editor/frame_clock.py)
         self.scene_draws = 0
         self.frames = 0
         self._drawn = None

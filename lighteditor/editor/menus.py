@@ -181,7 +181,7 @@ def draw_help(editor) -> None:
     imgui.set_next_window_size_constraints(imgui.ImVec2(px(200), px(80)),
                                            imgui.ImVec2(W - 2 * margin, H - editor.menu_height - 2 * margin))
     _, editor.show_help = imgui.begin("Help", True)
-    RECTS["help"] = _rect_of_window(imgui)
+    editor.layout.record(imgui, "help")
     if imgui.is_window_focused(imgui.FocusedFlags_.root_and_child_windows) and imgui.is_key_pressed(imgui.Key.escape):
         editor.show_help = False
     flags = imgui.TableFlags_.row_bg | imgui.TableFlags_.sizing_stretch_prop
@@ -200,7 +200,3 @@ def draw_help(editor) -> None:
         imgui.end_table()
     imgui.end()
 
-
-def _rect_of_window(imgui) -> tuple[float, float, float, float]:
-    p, s = imgui.get_window_pos(), imgui.get_window_size()
-    return (p.x, p.y, p.x + s.x, p.y + s.y)

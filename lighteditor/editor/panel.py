@@ -454,16 +454,16 @@ def draw_quality(state: EditorState, lists) -> None:
         imgui.text_disabled("few lights: every light is evaluated everywhere")
 
 
-def draw_status(state: EditorState, frame_ms: np.ndarray, renderer_name: str) -> None:
+def draw_status(state: EditorState, whole_ms: np.ndarray, renderer_name: str) -> None:
     counts = {t: 0 for t in LIGHT_TYPES}
     for light in state.preset.lights:
         counts[light.type] += 1
     # the four first always, the lights with a size where the scene has them; wrapped, never cut
     imgui.text_wrapped("  ".join(f"{t}: {n}" for t, n in counts.items() if n or t not in AREA_TYPES))
-    if len(frame_ms):          # the whole frame (editor/frame_clock.py), the last second's
-        imgui.plot_lines("##frames", frame_ms.astype(np.float32), 0,
-                         f"frame {np.median(frame_ms):.1f} ms (median, last second)",
-                         0.0, float(max(frame_ms.max(), 1.0)), imgui.ImVec2(0, px(40)))
+    if len(whole_ms):          # the whole frame (editor/frame_clock.py), the last second's
+        imgui.plot_lines("##frames", whole_ms.astype(np.float32), 0,
+                         f"frame {np.median(whole_ms):.1f} ms (median, last second)",
+                         0.0, float(max(whole_ms.max(), 1.0)), imgui.ImVec2(0, px(40)))
         if imgui.is_item_hovered():
             imgui.set_tooltip("the whole frame: scene, gizmos, interface and swap, as you wait for it")
     imgui.text_disabled(renderer_name)

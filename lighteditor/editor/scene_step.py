@@ -41,7 +41,6 @@ def scene_step(editor, preset, key, viewport_size) -> str:
         ms = 1000 * (time.perf_counter() - t0)
         if editor.renderer.stats.relights + editor.renderer.stats.unchanged == relit:
             editor.scaler.record(ms, size)      # a full frame: what the next moving one costs
-        editor.frame_ms.append(ms)
         editor.scene_draws += 1
         editor._drawn = key
         editor.aa.restart()
