@@ -99,6 +99,9 @@ def ed(app, tmp_path):
     app.show_help = False
     app.state.settings.screenshot_dir = str(tmp_path)
     app.state.settings.budget = type(app.state.settings)().budget   # a test's budget drag stays in that test
+    # frames drawn whole, as on a machine where they fit the frame budget (the tests of the
+    # budget, of reduced and banded frames, set one: test_frame_budget.py, test_editor_tools.py)
+    app.state.settings.frame_budget_ms = 1e6
     for _ in range(3):
         app.wnd.render(0.0, 1 / 60)
     return app

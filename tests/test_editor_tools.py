@@ -367,9 +367,15 @@ def test_orbit_draws_smaller_and_rest_is_the_exact_image(ed):
             assert ed.renderer.radiance_texture.size[0] <= ed.gl_viewport()[2]
         ed.on_mouse_button(x - 30, y, 1, False)
         assert min(scales) < 1.0 and ed.renderer.radiance_texture.size[0] < ed.gl_viewport()[2]
-        ed._last_input -= 5.0                                 # at rest
-        frames(ed, 2)
-        assert ed.scale == 1.0
+        frames(ed)                                            # (the release is handled in a frame)
+        ed._last_input -= 5.0                                 # at rest: the exact frame, in bands
+        bands = ed.rest.bands
+        for _ in range(400):
+            frames(ed)
+            if ed.scale == 1.0:
+                break
+            assert ed.rest.job is not None and ed.frame_clock.kind == "refine"
+        assert ed.scale == 1.0 and ed.rest.bands - bands > 4      # (each band within its budget: test_frame_budget)
         gx, gy, gw, gh = ed.gl_viewport()
         assert ed.renderer.radiance_texture.size == (gw, gh)
         from tests.test_editor import screen

@@ -17,12 +17,13 @@ from .complexity_view import ComplexityView, show_viewport
 from .footprint_view import FootprintMonitor
 from .frame_clock import FrameClock
 from .guard import PanelGuard
-from .input import WHEEL_PAUSE, Input, keep_escape, window_keys
+from .input import Input, keep_escape, window_keys
 from .layout import Layout, draw_ui
 from .menus import SHORTCUTS
 from .progressive import ProgressiveAA
 from .recovery import Recovery
-from .scene_step import AT_REST, scene_step
+from .rest_bands import RestBands
+from .scene_step import RelitCost, scene_step
 from .screenshots import take_screenshot
 from .settings import Settings
 from .state import EditorState
@@ -190,6 +191,8 @@ class Editor(FileActions, Input):
         self.layout = Layout(settings.panel_width)
         self.scaler = ResolutionScaler(settings.frame_budget_ms)
         self.scale = 1.0                  # the resolution scale of the image shown (1: full, exact)
+        self.rest = RestBands()           # the exact frame and samples at rest, in bands (editor/rest_bands.py)
+        self.relit = RelitCost()
         keep_escape(wnd)
         self.menu_height = 20.0
 
@@ -220,20 +223,9 @@ class Editor(FileActions, Input):
         """True after input (for a short while, so ImGui can settle) or when the view is stale."""
         idle = time.monotonic() - self._last_input
         waiting = self.native is not None and self.native.open
-        return (idle < 0.5 or waiting or self._drawn != self._view_key() or self.scale < 1.0
+        return (idle < 0.5 or waiting or self._drawn != self._view_key() or self.scale < 1.0 or self.rest.job is not None
                 or self.aa.pending(self.state.settings.samples) or self.footprints.due(self, idle)
                 or self.aa.prime_due(self.state, self._view_key(), idle))
-
-    def _moving(self, changed, idle: float) -> bool:
-        """A full-frame change under way: the camera moving (orbit, pan, zoom, steering a
-        light looked through) or a repeated edit that is not one light's (a material slider)."""
-        if idle > AT_REST:
-            return False
-        dragging = self._drag_mode in ("orbit", "pan") or time.monotonic() - self._last_wheel < WHEEL_PAUSE
-        # a material or background slider held (not the quality controls: their effect is the point)
-        held = self.state.history.held or ""
-        dragging = dragging or held.startswith(("material.", "background"))
-        return dragging and (changed is None or self.state.look_through is not None)
 
     def _view_key(self):
         return (self.state.version, self.gl_viewport())

@@ -24,7 +24,7 @@ PARTS = ("scene", "refine", "viewport", "gizmos", "ui", "swap")
 
 class FrameClock:
     def __init__(self, log: str | Path | None = None, keep: int = 600) -> None:
-        self.frames: deque[tuple[float, float, str]] = deque(maxlen=keep)   # (end, ms, kind)
+        self.frames: deque[tuple[float, float, str, float]] = deque(maxlen=keep)   # (end, ms, kind, rest ms)
         self._t0: float | None = None
         self._last = 0.0
         self._parts: dict[str, float] = {}
@@ -60,7 +60,8 @@ class FrameClock:
         now = time.perf_counter()
         total = 1000.0 * (now - self._t0)
         self._t0 = None
-        self.frames.append((now, total, self.kind))
+        rest = total - self._parts.get("scene", 0.0) - self._parts.get("refine", 0.0)
+        self.frames.append((now, total, self.kind, rest))
         if self._log is not None:
             row = {"t": round(now, 4), "ms": round(total, 2), "kind": self.kind, "scale": round(self.scale, 3),
                    **{p: round(self._parts[p], 2) for p in PARTS if p in self._parts}}
@@ -72,8 +73,15 @@ class FrameClock:
         if not self.frames:
             return np.zeros(0)
         now = time.perf_counter()
-        ms = [m for t, m, _ in self.frames if now - t <= seconds]
+        ms = [m for t, m, _, _ in self.frames if now - t <= seconds]
         return np.array(ms or [self.frames[-1][1]])
+
+    def rest_ms(self, seconds: float = 1.0) -> float:
+        """The median of what the frames of the last ``seconds`` spent beside the scene
+        (gizmos, interface, swap): what a frame budget leaves the scene (editor/scene_step.py)."""
+        now = time.perf_counter()
+        rest = [x for t, _, _, x in self.frames if now - t <= seconds]
+        return float(np.median(rest)) if rest else 0.0
 
     def close(self) -> None:
         if self._log is not None:

@@ -107,6 +107,17 @@ class Layout:
         imgui.set_next_window_size(imgui.ImVec2(min(px(520.0), wide), min(px(330.0), room)), imgui.Cond_.always)
 
 
+def quality_note(editor) -> str:
+    """What the image shown drops to hold the frame budget, or how far the exact one is."""
+    done, what = editor.rest.progress, editor.rest.what
+    if done is not None:
+        part = "the exact frame" if what == "exact" else f"sample {what + 1} of {editor.state.settings.samples}"
+        return f"refining in bands: {done:.0%} of {part}"
+    if editor.scale < 1.0:
+        return f"moving: {editor.scale:.0%} resolution, exact at rest (View > Navigation)"
+    return ""
+
+
 def draw_ui(editor) -> None:
     """The frame's interface: menu bar, panel, Screenshot and tool bar windows, the
     selected light's handles, the Help and Timings windows, dialogs."""
@@ -128,8 +139,9 @@ def draw_ui(editor) -> None:
 
     def status():
         draw_status(editor.state, editor.frame_clock.recent(1.0), editor.ctx.info["GL_RENDERER"])
-        if editor.scale < 1.0:
-            imgui.text_disabled(f"moving: {editor.scale:.0%} resolution (View > Navigation)")
+        note = quality_note(editor)
+        if note:
+            imgui.text_disabled(note)
         draw_quality(editor.state, editor.renderer.lists)
 
     width = run("panel", draw_panel, editor.state, editor.menu_height, H, status, editor.layout)

@@ -1,58 +1,136 @@
-"""The scene's work in one editor frame (``scene_step``): the view redrawn after a change
-(at a reduced resolution while a full-frame change moves, within View > Navigation's budget,
-exact at rest), else one slice of the work at rest: an anti-aliasing sample, the selected
-light's first relight, a light's footprint. Returns what it drew (editor/frame_clock.py)."""
+"""The scene's work in one editor frame (``scene_step``), held to View > Navigation's frame
+budget for every interaction.
+
+- **A change** (a gizmo drag, a slider, a colour pick, a placement tool, navigation, a
+  click) is drawn at once: relit (only the edited light) where relighting fits the budget,
+  else whole at full resolution where a full frame fits, else at the reduced resolution that
+  fits (gpu/resolution.py).
+- **At rest** (no button held, no wheel, AT_REST s without input) the exact image follows:
+  a frame that fits is drawn whole; one that does not is drawn in bands of rows, one per
+  editor frame, each within the budget (editor/rest_bands.py), so input is answered within
+  one budget and a change drops at most one band. Then the anti-aliasing samples, the same
+  way, then the selected light's first relight and the lights' footprints.
+- **Inside a gesture** (press to release, or a wheel's) nothing at rest starts: its pauses
+  draw no full frame that the next move would throw away.
+
+The budget is the whole frame's: the scene gets what the rest of the frame (gizmos,
+interface, swap; their median over the last second) leaves, at least ``MIN_SHARE`` of it.
+Returns what it drew (editor/frame_clock.py)."""
 
 from __future__ import annotations
 
 import time
+from collections import deque
+
+import numpy as np
 
 from ..gpu.resolution import scaled_size
+from .input import WHEEL_PAUSE
 
-__all__ = ["AT_REST", "scene_step"]
+__all__ = ["AT_REST", "MIN_SHARE", "in_gesture", "scene_budget", "scene_step"]
 
 AT_REST = 0.15      # seconds without input: the view refines (full resolution, then anti-aliasing)
+MIN_SHARE = 0.4     # of the frame budget, the scene's at least (when the rest of the frame overruns it)
+
+
+def in_gesture(editor) -> bool:
+    """A gesture under way: a mouse button held (a gizmo, slider, colour pick, tool, orbit,
+    pan) or a wheel's events still coming."""
+    imgui = editor.imgui
+    held = editor._drag_mode is not None or any(imgui.is_mouse_down(b) for b in range(3))
+    return held or time.monotonic() - editor._last_wheel < WHEEL_PAUSE
+
+
+def scene_budget(editor) -> float:
+    """The ms the scene may take this frame: the frame budget less what the rest of the
+    frame took lately (at least MIN_SHARE of the budget)."""
+    budget = editor.state.settings.frame_budget_ms
+    rest = editor.frame_clock.rest_ms()
+    return max(MIN_SHARE * budget, budget - rest)
+
+
+def _fits(editor, size, budget: float) -> bool:
+    """Whether a full frame of ``size`` is expected within ``budget`` (unmeasured: yes)."""
+    s = editor.scaler
+    return not editor.state.settings.adaptive or s.ms_per_pixel is None or s.predict(size) <= budget
+
+
+class RelitCost:
+    """What the last relit frames took (the relighter's frames are not full frames: the
+    resolution scaler does not see them)."""
+
+    def __init__(self) -> None:
+        self.ms: deque[float] = deque(maxlen=5)
+
+    def fits(self, budget: float) -> bool:
+        return not self.ms or float(np.median(self.ms)) <= budget
 
 
 def scene_step(editor, preset, key, viewport_size) -> str:
     w, h = viewport_size
     idle = time.monotonic() - editor._last_input
-    if editor._drawn == key and editor.scale < 1.0 and idle > AT_REST:
-        editor._drawn = None                   # at rest after moving: full resolution, exact
+    budget = scene_budget(editor)
+    editor.scaler.budget_ms = budget
     if editor._drawn != key:
-        t0 = time.perf_counter()
-        editor.renderer.budget = editor.state.settings.budget
-        editor.renderer.heatmap = editor.state.settings.complexity in ("shaded", "visible")
-        editor.renderer.shadows = editor.state.settings.shadows
-        changed = editor.state.take_changed()
-        if changed is None or changed:
-            editor.renderer.mark_dirty()       # edited in place (a camera move re-packs by itself)
-        s = editor.state.settings
-        editor.scaler.budget_ms = s.frame_budget_ms
-        editor.scale = editor.scaler.choose((w, h)) if s.adaptive and editor._moving(changed, idle) else 1.0
-        size = scaled_size((w, h), editor.scale) if editor.scale < 1.0 else (w, h)
-        editor.renderer.navigating = editor.scale < 1.0
-        relit = editor.renderer.stats.relights + editor.renderer.stats.unchanged
-        try:
-            editor.renderer.draw_edit(preset, size, changed)   # relights what changed
-            editor.ctx.finish()
-        except Exception as e:  # noqa: BLE001 - RenderError: too many lights
-            editor.state.last_error = str(e)
-        ms = 1000 * (time.perf_counter() - t0)
-        if editor.renderer.stats.relights + editor.renderer.stats.unchanged == relit:
-            editor.scaler.record(ms, size)      # a full frame: what the next moving one costs
-        editor.scene_draws += 1
-        editor._drawn = key
-        editor.aa.restart()
-        editor.frame_clock.scale = editor.scale
-        return "scene"
-    if editor.aa.pending(editor.state.settings.samples) and idle > AT_REST:
-        editor.aa.step(editor.renderer, preset, (w, h), editor.state.settings.samples)
+        editor.rest.cancel()
+        return _draw_change(editor, preset, key, (w, h), budget)
+    if in_gesture(editor) or idle <= AT_REST:
+        return "ui"
+    s = editor.state.settings
+    if editor.scale < 1.0:                       # at rest after a reduced frame: the exact one
+        if _fits(editor, (w, h), budget) or editor.renderer.heatmap:
+            editor._drawn = None
+            return _draw_change(editor, preset, key, (w, h), budget, exact=True)
+        if editor.rest.exact(editor, preset, (w, h), budget):
+            editor.scale = editor.frame_clock.scale = 1.0
+            editor.aa.restart()
         return "refine"
-    if editor.aa.prime_due(editor.state, key, idle):
+    if editor.aa.pending(s.samples):
+        if _fits(editor, (w, h), budget) or editor.renderer.heatmap:
+            editor.aa.step(editor.renderer, preset, (w, h), s.samples)
+        else:
+            editor.rest.sample(editor, preset, (w, h), budget)
+        return "refine"
+    if editor.aa.prime_due(editor.state, key, idle) and _fits(editor, (w, h), budget):
         editor.aa.prime(editor.renderer, editor.state, preset, key, (w, h))   # its first drag: a relight
         return "prime"
     if editor.footprints.due(editor, idle):
         editor.footprints.step(editor)           # each light's footprint, at rest (editor/footprint_view.py)
         return "footprints"
     return "ui"
+
+
+def _draw_change(editor, preset, key, size, budget: float, exact: bool = False) -> str:
+    """The view after a change: relit, whole, or at the scale that fits (``exact``: whole)."""
+    r, s = editor.renderer, editor.state.settings
+    t0 = time.perf_counter()
+    r.budget = s.budget
+    r.heatmap = s.complexity in ("shaded", "visible")
+    r.shadows = s.shadows
+    changed = editor.state.take_changed()
+    if changed is None or changed:
+        r.mark_dirty()                         # edited in place (a camera move re-packs by itself)
+    relight = bool(changed) and r._relighter_for(preset) is not None and editor.relit.fits(budget)
+    editor.scale = 1.0
+    if s.adaptive and not exact and not relight and not _fits(editor, size, budget):
+        editor.scale = editor.scaler.choose(size)
+    drawn = scaled_size(size, editor.scale) if editor.scale < 1.0 else size
+    r.navigating = editor.scale < 1.0
+    relights, unchanged, compiles = r.stats.relights, r.stats.unchanged, r.stats.compiles
+    try:
+        r.draw_edit(preset, drawn, changed)    # relights what changed
+        editor.ctx.finish()
+    except Exception as e:  # noqa: BLE001 - RenderError: too many lights
+        editor.state.last_error = str(e)
+    ms = 1000 * (time.perf_counter() - t0)
+    if r.stats.compiles > compiles:
+        pass                                   # (a program compiled: not what the next frame costs)
+    elif r.stats.relights > relights:
+        editor.relit.ms.append(ms)
+    elif r.stats.unchanged == unchanged:
+        editor.scaler.record(ms, drawn)        # a full frame: what the next one costs
+    editor.scene_draws += 1
+    editor._drawn = key
+    editor.aa.restart()
+    editor.frame_clock.scale = editor.scale
+    return "scene"

@@ -1,0 +1,90 @@
+"""The work at rest of a view whose full frame is over the frame budget, in bands.
+
+``RestBands`` draws the exact frame after a reduced one, then each anti-aliasing sample,
+as a ``gpu.bands.BandedPass``: one band of rows per editor frame, each sized to the scene's
+budget, while the image shown stays the last one. When a pass is complete it is shown (the
+exact frame) or added to the running mean (a sample, as editor/progressive.py adds one
+drawn whole). A change cancels what is under way (editor/scene_step.py)."""
+
+from __future__ import annotations
+
+from ..gpu.bands import BandedPass
+from ..scene.samples import sample_offsets
+
+__all__ = ["RestBands"]
+
+
+class RestBands:
+    def __init__(self) -> None:
+        self.job: BandedPass | None = None
+        self._what = None              # ("exact" | sample index, size) of the job
+        self._targets: list = []       # full-size radiance targets, reused (never the one shown)
+        self.bands = 0                 # bands drawn (tests read it)
+
+    @property
+    def progress(self) -> float | None:
+        """How much of the pass under way is drawn (None: none is)."""
+        return None if self.job is None else self.job.progress
+
+    @property
+    def what(self):
+        """The pass under way: "exact", or the anti-aliasing sample's index (None: none)."""
+        return None if self._what is None else self._what[0]
+
+    def cancel(self) -> None:
+        self.job, self._what = None, None
+
+    def _target(self, r, size):
+        """A full-size target whose texture is not the image shown (its 8 bits may be encoded again)."""
+        for t in self._targets:
+            if tuple(t[0].size) == tuple(size) and t[0] is not r._shown:
+                return t
+        for t in [t for t in self._targets if t[0] is not r._shown]:
+            self._targets.remove(t)
+            for obj in t:
+                obj.release()
+        self._targets.append(r.radiance_target(size))
+        return self._targets[-1]
+
+    def _step(self, editor, preset, size, budget: float, what, offset) -> BandedPass | None:
+        """Draw the next band of pass ``what``; the pass once complete (else None)."""
+        if self._what != (what, size):
+            self.cancel()
+            s = editor.scaler
+            per_row = s.predict(size) / size[1] if s.ms_per_pixel is not None else None
+            self.job = BandedPass(editor.renderer, preset, size, offset, budget, per_row,
+                                  self._target(editor.renderer, size))
+            self._what = (what, size)
+        r = editor.renderer
+        r.navigating = False
+        self.job.budget_ms = budget
+        self.bands += 1
+        compiles, rows = r.stats.compiles, self.job.rows
+        done = self.job.step()
+        if r.stats.compiles == compiles:       # a band is a frame of its rows: the scaler learns from it
+            editor.scaler.record(self.job.ms[-1], (size[0], rows))
+        if not done:
+            return None
+        job = self.job
+        self.cancel()
+        return job
+
+    def exact(self, editor, preset, size, budget: float) -> bool:
+        """One band of the exact frame; True when it is complete and shown."""
+        job = self._step(editor, preset, size, budget, "exact", (0.0, 0.0))
+        if job is None:
+            return False
+        self._targets.remove(job.target)        # the renderer's now (picking, the light complexity read it)
+        editor.renderer.adopt_radiance(job.target)
+        return True
+
+    def sample(self, editor, preset, size, budget: float) -> None:
+        """One band of the next anti-aliasing sample; a complete one joins the mean."""
+        aa, samples = editor.aa, editor.state.settings.samples
+        job = self._step(editor, preset, size, budget, aa.done, sample_offsets(samples)[aa.done])
+        if job is None:
+            return
+        r = editor.renderer
+        r.accumulate(job.texture, clear=aa.done == 0, clamp_max=2.0 ** -preset.exposure_ev)
+        r.finish()
+        aa.done += 1

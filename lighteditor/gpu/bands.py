@@ -1,0 +1,85 @@
+"""A frame too slow for the editor's frame budget, drawn a band of rows at a time.
+
+A model whose full frame takes two seconds on llvmpipe would hold the editor for two
+seconds at rest, and input with it. ``BandedPass`` draws one pass of such a frame (the
+exact one at pixel centres, or one anti-aliasing sample) as horizontal bands, one per
+editor frame, each sized to the budget from what the last band cost, so input is answered
+between bands and a change drops at most one band's work.
+
+Each band is the full frame's pass (the same projection, viewport and programs, culling,
+the shadow cache's passes, blended meshes) with its targets scissored to the band's rows
+(``Renderer.rows``, ``Renderer.band``): every pixel is the one the whole frame gives, bit
+for bit (tests compare), and a GPU (llvmpipe too) shades only the band's fragments. The
+pass draws into a target of its own, so the image shown stays the one shown before
+(``Renderer.show``'s state is kept across each band); when the last band is in, that target
+holds the pass."""
+
+from __future__ import annotations
+
+import time
+
+__all__ = ["MIN_ROWS", "BandedPass"]
+
+MIN_ROWS = 8          # a band is never thinner (each band repeats the per-frame work: vertices, setup)
+
+
+class BandedPass:
+    """One pass of a ``size`` frame at sample ``offset``, drawn ``step`` by ``step`` into
+    ``target`` (``Renderer.radiance_target``'s: texture, depth, framebuffer).
+
+    ``budget_ms``: what a band may take; the first band's rows come from ``ms_per_row``
+    (a full frame's cost spread over its rows; None: ``MIN_ROWS``), the next ones from
+    what the last took."""
+
+    def __init__(self, renderer, preset, size: tuple[int, int], offset=(0.0, 0.0), budget_ms: float = 33.0,
+                 ms_per_row: float | None = None, target=None) -> None:
+        self.r, self.preset = renderer, preset
+        self.size = (int(size[0]), int(size[1]))
+        self.offset = (float(offset[0]), float(offset[1]))
+        self.budget_ms = max(1.0, float(budget_ms))
+        self.y = 0                         # rows drawn so far, from the bottom
+        self.bands = 0
+        self.rows = self._rows(self.budget_ms / ms_per_row if ms_per_row else MIN_ROWS)
+        if target is None or tuple(target[0].size) != self.size:
+            target = renderer.radiance_target(self.size)
+        self.target = target
+        self.ms: list[float] = []          # each band's time
+
+    @property
+    def texture(self):
+        return self.target[0]
+
+    @property
+    def done(self) -> bool:
+        return self.y >= self.size[1]
+
+    @property
+    def progress(self) -> float:
+        return min(1.0, self.y / self.size[1])
+
+    def _rows(self, rows: float) -> int:
+        return int(min(self.size[1], max(MIN_ROWS, MIN_ROWS * int(rows // MIN_ROWS))))
+
+    def step(self) -> bool:
+        """Draw the next band (finished on the GPU, so its time is its cost); True once the
+        last is in."""
+        if self.done:
+            return True
+        r = self.r
+        rows = min(self.rows, self.size[1] - self.y)
+        t0 = time.perf_counter()
+        kept = (r._radiance, r._shown, r._shown_scale, r._change, r._serial)
+        r._radiance, r.rows = self.target, (self.y, rows)
+        try:
+            r.draw_radiance(self.preset, self.size, self.offset, encode=False)
+            r.ctx.finish()
+        finally:
+            r.rows = None
+            r._radiance, r._shown, r._shown_scale, r._change, r._serial = kept     # the image shown stays
+        ms = 1000.0 * (time.perf_counter() - t0)
+        self.ms.append(ms)
+        self.y += rows
+        self.bands += 1
+        # the next band: as many rows as the budget held for this one (at most twice as many)
+        self.rows = self._rows(min(2 * rows, self.budget_ms * rows / max(ms, 1e-3)))
+        return self.done
