@@ -77,10 +77,13 @@ class FrameClock:
         return np.array(ms or [self.frames[-1][1]])
 
     def rest_ms(self, seconds: float = 1.0) -> float:
-        """The median of what the frames of the last ``seconds`` spent beside the scene
-        (gizmos, interface, swap): what a frame budget leaves the scene (editor/scene_step.py)."""
+        """The median of what the frames of the last ``seconds`` that drew the scene (else
+        all of them) spent beside it (viewport, gizmos, interface, swap): what a frame budget
+        leaves the scene (editor/scene_step.py)."""
         now = time.perf_counter()
-        rest = [x for t, _, _, x in self.frames if now - t <= seconds]
+        recent = [(k, x) for t, _, k, x in self.frames if now - t <= seconds]
+        drawn = [x for k, x in recent if k != "ui"]      # (a frame that drew the scene encodes and waits more)
+        rest = drawn or [x for _, x in recent]
         return float(np.median(rest)) if rest else 0.0
 
     def close(self) -> None:

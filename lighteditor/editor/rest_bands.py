@@ -59,11 +59,8 @@ class RestBands:
         r.navigating = False
         self.job.budget_ms = budget
         self.bands += 1
-        compiles, rows = r.stats.compiles, self.job.rows
-        done = self.job.step()
-        if r.stats.compiles == compiles:       # a band is a frame of its rows: the scaler learns from it
-            editor.scaler.record(self.job.ms[-1], (size[0], rows))
-        if not done:
+        # (the scaler does not learn from bands: a band's cost is its rows' content more than their count)
+        if not self.job.step():
             return None
         job = self.job
         self.cancel()

@@ -91,7 +91,10 @@ def scene_step(editor, preset, key, viewport_size) -> str:
         else:
             editor.rest.sample(editor, preset, (w, h), budget)
         return "refine"
-    if editor.aa.prime_due(editor.state, key, idle) and _fits(editor, (w, h), budget):
+    if editor.aa.prime_due(editor.state, key, idle):
+        if not _fits(editor, (w, h), budget):     # priming is a full frame: not over the budget
+            editor.aa.primed = (key, editor.state.selected)
+            return "ui"
         editor.aa.prime(editor.renderer, editor.state, preset, key, (w, h))   # its first drag: a relight
         return "prime"
     if editor.footprints.due(editor, idle):

@@ -44,6 +44,7 @@ class BandedPass:
             target = renderer.radiance_target(self.size)
         self.target = target
         self.ms: list[float] = []          # each band's time
+        self.heights: list[int] = []       # ... and rows
 
     @property
     def texture(self):
@@ -78,6 +79,7 @@ class BandedPass:
             r._radiance, r._shown, r._shown_scale, r._change, r._serial = kept     # the image shown stays
         ms = 1000.0 * (time.perf_counter() - t0)
         self.ms.append(ms)
+        self.heights.append(rows)
         self.y += rows
         self.bands += 1
         # the next band: as many rows as the budget held for this one (at most twice as many)

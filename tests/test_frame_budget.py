@@ -1,0 +1,165 @@
+"""One frame budget for every interaction (issue 43): a change is drawn within the budget
+(relit, whole, or reduced), the exact frame and its samples at rest come in bands of rows,
+each within the budget, bit for bit the whole frame's; a change cancels them after at most
+one band; inside a gesture nothing at rest starts (editor/scene_step.py, editor/rest_bands.py,
+gpu/bands.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lighteditor.gpu.bands import MIN_ROWS, BandedPass
+from lighteditor.gpu.passes import read_float
+from lighteditor.gpu.renderer import Renderer
+from lighteditor.io.preset_files import load
+from lighteditor.io.resources import data_dir
+from tests.test_editor import frames
+from tests.test_editor_tools import _press_in_view_corner
+
+SIZE = (203, 157)
+
+
+def _presets():
+    from tests.test_bench_scenes import model_scenes
+
+    model = model_scenes(600)[0]          # a model on its ground, a casting lamp: the shadow cache's passes
+    model.ground = True
+    return [("three_lights", load(data_dir("presets") / "three_lights.json")),
+            ("hundred_short", load(data_dir("presets") / "hundred_short.json")), ("model", model)]
+
+
+@pytest.mark.parametrize("offset", [(0.0, 0.0), (0.375, -0.125)])
+def test_a_frame_in_bands_is_the_whole_frame_bit_for_bit(gl_ctx, offset):
+    r = Renderer(gl_ctx)
+    for name, p in _presets():
+        whole = read_float(r.draw_radiance(p, SIZE, offset, encode=False)).copy()
+        shown = (r._shown, r._serial)
+        job = BandedPass(r, p, SIZE, offset, budget_ms=1.0)     # bands as thin as they get
+        while not job.step():
+            assert (r._shown, r._serial) == shown, f"{name}: a band changed the image shown"
+        assert job.bands >= SIZE[1] // (2 * MIN_ROWS), (name, job.bands)
+        assert np.array_equal(read_float(job.texture), whole), name
+
+
+def test_a_band_is_sized_to_the_budget(gl_ctx):
+    r = Renderer(gl_ctx)
+    p = load(data_dir("presets") / "hundred_short.json")
+    size = (640, 480)
+    r.draw_radiance(p, size)
+    job = BandedPass(r, p, size, budget_ms=6.0)
+    while not job.step():
+        pass
+    assert job.bands >= 3
+    later = np.array(job.ms[1:-1])       # (the first from a guess, the last what is left)
+    thin = all(rows == MIN_ROWS for rows in job.heights[1:-1])     # (a band cannot be thinner)
+    assert np.median(later) <= 6.0 * 1.5 or thin, list(zip(job.ms, job.heights))
+    assert max(job.heights) > MIN_ROWS, "the bands never grew to the budget"
+    assert sum(job.heights) == size[1]
+
+
+@pytest.fixture
+def slow(ed):
+    """The editor with a budget no full frame fits (every frame on this machine is over it)."""
+    s = ed.state.settings
+    s.frame_budget_ms, s.samples = 4.0, 2
+    s.gizmos.update({k: False for k in s.gizmos})
+    yield ed
+    s.frame_budget_ms, s.samples = 1e6, type(s)().samples
+    s.gizmos.clear()
+    s.gizmos.update(type(s)().gizmos)
+
+
+def _orbit(ed, steps=4, release=True):
+    x, y = _press_in_view_corner(ed)
+    frames(ed)
+    for i in range(1, steps + 1):
+        ed.on_mouse_drag(x - 6 * i, y, -6, 0)
+        frames(ed)
+        assert ed.frame_clock.kind == "scene" and ed.scale < 1.0     # every moving frame reduced
+    if release:
+        ed.on_mouse_button(x - 6 * steps, y, 1, False)
+        frames(ed)
+    return x - 6 * steps, y
+
+
+def test_at_rest_the_exact_frame_and_samples_come_in_bands_then_idle(slow):
+    ed = slow
+    _orbit(ed)
+    ed._last_input -= 5.0
+    kinds, bands = [], ed.rest.bands
+    for _ in range(2000):
+        frames(ed)
+        ed._last_input = -1e9
+        kinds.append(ed.frame_clock.kind)
+        if not ed.needs_frame():
+            break
+    assert not ed.needs_frame(), "it never came to rest"
+    assert ed.scale == 1.0 and not ed.aa.pending(2)
+    assert ed.rest.bands - bands >= 3 * ed.gl_viewport()[3] // (2 * 64)   # the frame and 2 samples, in bands
+    assert "prime" not in kinds                        # (a full frame: not drawn over the budget)
+    # the image shown is the 2-sample one, exactly as render --samples 2 draws it
+    gx, gy, gw, gh = ed.gl_viewport()
+    from tests.test_editor import screen
+
+    shown = screen(ed)
+    top = shown.shape[0] - (gy + gh)
+    exact = ed.renderer.render_image(ed.view_preset(), (gw, gh), samples=2)
+    region = (slice(gh // 2, gh - 10), slice(60, gw - 60))      # below the tool bar and windows
+    assert np.array_equal(shown[top:top + gh, gx:gx + gw][region], exact[region])
+
+
+def test_a_move_during_refinement_is_answered_in_the_next_frame(slow):
+    ed = slow
+    x, y = _orbit(ed)
+    ed._last_input -= 5.0
+    for _ in range(3):
+        frames(ed)
+    assert ed.rest.job is not None and 0.0 < ed.rest.progress < 1.0, "no refinement under way"
+    ed.on_mouse_button(x, y, 1, True)
+    frames(ed)                                         # (the press is decided in a frame)
+    ed.on_mouse_drag(x - 6, y, -6, 0)
+    frames(ed)
+    assert ed.frame_clock.kind == "scene" and ed.scale < 1.0 and ed.rest.job is None
+    ed.on_mouse_button(x - 6, y, 1, False)
+    frames(ed)
+
+
+def test_a_gesture_that_pauses_draws_no_exact_frame(slow):
+    ed = slow
+    x, y = _orbit(ed, release=False)                   # the button still held
+    ed._last_input -= 5.0                              # a long pause
+    for _ in range(5):
+        frames(ed)
+        assert ed.frame_clock.kind == "ui" and ed.scale < 1.0 and ed.rest.job is None
+    ed.on_mouse_button(x, y, 1, False)                 # released: now it refines
+    frames(ed)
+    ed._last_input -= 5.0
+    frames(ed)
+    assert ed.frame_clock.kind == "refine"
+
+
+def test_a_light_and_a_material_edit_over_the_budget_are_drawn_reduced(slow):
+    ed = slow
+    frames(ed, 3)
+    st = ed.state
+    i = next(k for k, x in enumerate(st.preset.lights) if x.type == "point")
+    for step in range(3):                              # a slider held on a light's intensity
+        st.edit("light intensity", f"light{i}.intensity").lights[i].intensity *= 1.1
+        frames(ed)
+        assert ed.frame_clock.kind == "scene" and ed.scale < 1.0, step
+    for step in range(3):                              # and on the material's shininess
+        st.edit("shininess", "material.shininess").material.shininess += 1.0
+        frames(ed)
+        assert ed.frame_clock.kind == "scene" and ed.scale < 1.0, step
+
+
+def test_frames_that_fit_keep_full_resolution_and_draw_whole(ed):
+    st = ed.state
+    frames(ed, 2)
+    st.edit("shininess", "material.shininess").material.shininess += 1.0
+    frames(ed)
+    assert ed.scale == 1.0
+    ed._last_input -= 5.0
+    frames(ed)
+    assert ed.rest.job is None and ed.rest.progress is None
