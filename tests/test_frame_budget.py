@@ -6,6 +6,8 @@ gpu/bands.py)."""
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 
@@ -163,3 +165,90 @@ def test_frames_that_fit_keep_full_resolution_and_draw_whole(ed):
     ed._last_input -= 5.0
     frames(ed)
     assert ed.rest.job is None and ed.rest.progress is None
+
+
+def test_a_relit_light_encodes_only_where_it_changed(ed):
+    from tests.test_editor import screen
+
+    st = ed.state
+    st.settings.gizmos.update({k: False for k in st.settings.gizmos})
+    try:
+        assert st.open(data_dir("presets") / "hundred_short.json")
+        st.selected = 2
+        for _ in range(4):                      # at rest: primed for a relight of light 2
+            ed._last_input = -1e9
+            frames(ed)
+        relights, patches = ed.renderer.stats.relights, ed.renderer._screen.patches
+        for k in range(3):
+            st.edit("intensity", "light2.intensity").lights[2].intensity *= 1.5
+            ed._last_input = time.monotonic()
+            frames(ed)
+        assert ed.renderer.stats.relights > relights, "not relit: this test needs the relighter"
+        assert ed.renderer._screen.patches > patches
+        gx, gy, gw, gh = ed.gl_viewport()
+        top = screen(ed).shape[0] - (gy + gh)
+        region = (slice(top + gh // 2, top + gh - 10), slice(gx + 60, gx + gw - 60))   # below the windows
+        patched = screen(ed)[region].copy()
+        ed.renderer._screen.forget()            # the same image encoded whole
+        ed._last_input = time.monotonic()       # (not at rest: nothing else is drawn)
+        frames(ed)
+        assert ed.frame_clock.kind == "ui"
+        assert np.array_equal(patched, screen(ed)[region])
+        exact = ed.renderer.render_image(ed.view_preset(), (gw, gh))[gh // 2:gh - 10, 60:gw - 60]
+        assert np.abs(patched.astype(int) - exact).max() <= 1      # (relighting's own bound: test_relight)
+    finally:
+        st.settings.gizmos.update(type(st.settings)().gizmos)
+
+
+def test_gizmo_lines_rebuild_only_the_light_that_changed(ed):
+    from lighteditor.editor.gizmos import build_lines
+    from lighteditor.editor.viewport import GizmoLines
+
+    st = ed.state
+    assert st.open(data_dir("presets") / "hundred_short.json")
+    st.selected = 2
+    lines = GizmoLines()
+    first = lines.get(st)
+    st.changed_view()
+    lines.get(st)                                      # (the second frame keeps what each light drew)
+    assert lines.rebuilt == 2 * len(st.preset.lights)
+    for k, edit in enumerate([lambda p: setattr(p.lights[2], "intensity", 3.0),
+                              lambda p: setattr(p.lights[7], "position", (1.0, 2.0, 3.0)),
+                              lambda p: setattr(p.lights[7].attenuation, "quadratic", 0.5)]):   # nested, in place
+        before = lines.rebuilt
+        edit(st.edit("edit", f"light{k}.x"))
+        got = lines.get(st)
+        assert lines.rebuilt == before + 1, k
+        assert np.array_equal(got, build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered)), k
+    st.edit("shininess", "material.shininess").material.shininess += 10.0     # every light's reach
+    before = lines.rebuilt
+    assert np.array_equal(lines.get(st), build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered))
+    assert len(first) and lines.rebuilt == before        # (the reach depends on kd + ks, not the exponent)
+    st.edit("diffuse", "material.diffuse").material.diffuse = (0.2, 0.2, 0.2)         # it does on kd
+    before = lines.rebuilt
+    assert np.array_equal(lines.get(st), build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered))
+    assert lines.rebuilt == before + len(st.preset.lights)
+    st.changed_view()
+    lines.get(st)
+    assert lines.rebuilt == before + 2 * len(st.preset.lights)
+
+
+def test_the_audit_in_bands_finds_what_the_whole_audit_finds(gl_ctx):
+    from lighteditor.footprints.footprint import audit_steps
+
+    p = load(data_dir("presets") / "three_lights.json")
+
+    def run(band_ms):
+        steps, job = 0, audit_steps(Renderer(gl_ctx), p, (160, 96), band_ms)
+        while True:
+            try:
+                next(job)
+                steps += 1
+            except StopIteration as done:
+                return done.value, steps
+
+    whole, whole_steps = run(None)
+    banded, banded_steps = run(0.5)
+    assert banded_steps > 3 * whole_steps            # each image in bands
+    assert np.array_equal(banded.visible_per_pixel, whole.visible_per_pixel)
+    assert [(f.pixels, f.max_steps) for f in banded.lights] == [(f.pixels, f.max_steps) for f in whole.lights]

@@ -75,8 +75,9 @@ class FootprintMonitor:
         on = s.footprints or s.complexity == "visible"
         return self._settle > 0 or (on and idle > REST_S and self._key(editor) != self._done_key)
 
-    def step(self, editor) -> None:
-        """Run the audit for up to STEP_S (starting it for the view as it is now)."""
+    def step(self, editor, budget_ms: float | None = None) -> None:
+        """Run the audit for up to ``budget_ms`` (default STEP_S; its images drawn in bands
+        of about that: gpu/bands.py), starting it for the view as it is now."""
         key = self._key(editor)
         if self._settle > 0:
             self._settle -= 1            # a frame more after it finished: windows sized to what it says
@@ -92,12 +93,13 @@ class FootprintMonitor:
                 self._renderer = type(editor.renderer)(editor.ctx)
                 self._renderer.scenes = editor.renderer.scenes     # one copy of a model's buffers
             self._renderer.shadows = state.settings.shadows
-            self._job, self._job_key, self._spent = audit_steps(self._renderer, preset, key[1]), key, 0.0
+            self._job, self._job_key, self._spent = audit_steps(self._renderer, preset, key[1], budget_ms), key, 0.0
             self._lights = len(preset.lights)
             self.progress = (0, self._lights)
         t0 = time.perf_counter()
         try:
-            while time.perf_counter() - t0 < STEP_S:
+            limit = STEP_S if budget_ms is None else budget_ms / 1000.0
+            while time.perf_counter() - t0 < limit:
                 self.progress = next(self._job)
         except StopIteration as done:
             self.audit, self.version, self.lights = done.value, key[0], self._lights

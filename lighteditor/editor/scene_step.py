@@ -14,7 +14,8 @@ budget for every interaction.
   draw no full frame that the next move would throw away.
 
 The budget is the whole frame's: the scene gets what the rest of the frame (gizmos,
-interface, swap; their median over the last second) leaves, at least ``MIN_SHARE`` of it.
+interface, swap; their median over the last second) leaves of ``TARGET`` of it, at least
+``MIN_SHARE`` of it.
 Returns what it drew (editor/frame_clock.py)."""
 
 from __future__ import annotations
@@ -30,7 +31,8 @@ from .input import WHEEL_PAUSE
 __all__ = ["AT_REST", "MIN_SHARE", "in_gesture", "scene_budget", "scene_step"]
 
 AT_REST = 0.15      # seconds without input: the view refines (full resolution, then anti-aliasing)
-MIN_SHARE = 0.4     # of the frame budget, the scene's at least (when the rest of the frame overruns it)
+MIN_SHARE = 0.2     # of the frame budget, the scene's at least (when the rest of the frame overruns it)
+TARGET = 0.9        # of the frame budget, what frames aim at (their spread stays under the budget)
 
 
 def in_gesture(editor) -> bool:
@@ -46,7 +48,7 @@ def scene_budget(editor) -> float:
     frame took lately (at least MIN_SHARE of the budget)."""
     budget = editor.state.settings.frame_budget_ms
     rest = editor.frame_clock.rest_ms()
-    return max(MIN_SHARE * budget, budget - rest)
+    return max(MIN_SHARE * budget, TARGET * budget - rest)
 
 
 def _fits(editor, size, budget: float) -> bool:
@@ -56,11 +58,17 @@ def _fits(editor, size, budget: float) -> bool:
 
 
 class RelitCost:
-    """What the last relit frames took (the relighter's frames are not full frames: the
-    resolution scaler does not see them)."""
+    """What the last frames through the relighter took (relit, or drawn whole where it chose
+    to: gpu/chooser.py); the resolution scaler does not see them."""
 
     def __init__(self) -> None:
         self.ms: deque[float] = deque(maxlen=5)
+        self.gesture = False          # measured anew in each gesture (a slider and a move of one light differ)
+
+    def during(self, gesture: bool) -> None:
+        if gesture and not self.gesture:
+            self.ms.clear()
+        self.gesture = gesture
 
     def fits(self, budget: float) -> bool:
         return not self.ms or float(np.median(self.ms)) <= budget
@@ -71,10 +79,12 @@ def scene_step(editor, preset, key, viewport_size) -> str:
     idle = time.monotonic() - editor._last_input
     budget = scene_budget(editor)
     editor.scaler.budget_ms = budget
+    gesture = in_gesture(editor)
+    editor.relit.during(gesture)
     if editor._drawn != key:
         editor.rest.cancel()
         return _draw_change(editor, preset, key, (w, h), budget)
-    if in_gesture(editor) or idle <= AT_REST:
+    if gesture or idle <= AT_REST:
         return "ui"
     s = editor.state.settings
     if editor.scale < 1.0:                       # at rest after a reduced frame: the exact one
@@ -98,7 +108,7 @@ def scene_step(editor, preset, key, viewport_size) -> str:
         editor.aa.prime(editor.renderer, editor.state, preset, key, (w, h))   # its first drag: a relight
         return "prime"
     if editor.footprints.due(editor, idle):
-        editor.footprints.step(editor)           # each light's footprint, at rest (editor/footprint_view.py)
+        editor.footprints.step(editor, budget)   # each light's footprint, at rest (editor/footprint_view.py)
         return "footprints"
     return "ui"
 
@@ -128,9 +138,9 @@ def _draw_change(editor, preset, key, size, budget: float, exact: bool = False) 
     ms = 1000 * (time.perf_counter() - t0)
     if r.stats.compiles > compiles:
         pass                                   # (a program compiled: not what the next frame costs)
-    elif r.stats.relights > relights:
-        editor.relit.ms.append(ms)
-    elif r.stats.unchanged == unchanged:
+    elif relight:
+        editor.relit.ms.append(ms)             # the relighter's route (relit, or drawn whole as it chose)
+    elif r.stats.unchanged == unchanged and r.stats.relights == relights:
         editor.scaler.record(ms, drawn)        # a full frame: what the next one costs
     editor.scene_draws += 1
     editor._drawn = key

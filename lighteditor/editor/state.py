@@ -58,7 +58,7 @@ class EditorState:
         m = _LIGHT_KEY.match(key or "")
         if m and self.changed is not None:
             self.changed.add(int(m.group(1)))      # the renderer re-reads only this light
-        else:
+        elif not (key or "").startswith("camera"):  # (a camera move: the renderer sees it by itself)
             self.changed = None
         return self.preset
 

@@ -13,7 +13,7 @@ from ..scene import camera as cam
 from ..scene.area_lights import is_area
 from ..scene.lights import PointLight, SpotLight
 from .area_gizmo import handle_frame, sizes_of_frame, turn_of_frame
-from .gizmos import FEW, build_lines, pick
+from .gizmos import FEW, build_lines, light_lines, pick
 from .ui_scale import px
 
 __all__ = ["GizmoDrawer", "GizmoLines", "click", "hovered_light", "translate_gizmo"]
@@ -76,11 +76,15 @@ def with_camera(preset, camera):
 
 class GizmoLines:
     """The gizmos' line list, rebuilt only when the scene, the selection or the toggles
-    change (100 lights: ~40 ms to build)."""
+    change, and then only for the lights that changed (100 lights: ~4 ms to build whole; a
+    slider or drag on one light rebuilds that light's)."""
 
     def __init__(self) -> None:
         self._key = None
         self._lines = None
+        self._shared = None          # what every light's lines depend on
+        self._each: list = []        # per light: (a copy of it, its rows)
+        self.rebuilt = 0             # lights rebuilt (tests read it)
 
     def get(self, state, view=None) -> np.ndarray:
         """The lines of ``state``'s lights seen from ``view``'s camera (default the preset's)."""
@@ -88,9 +92,33 @@ class GizmoLines:
         key = (state.version, state.selected, state.hovered, tuple(state.settings.gizmos.items()), view.camera)
         if key != self._key:
             self._key = key
-            self._lines = build_lines(with_camera(state.preset, view.camera), state.selected,
-                                      state.settings.gizmos, state.hovered)
+            shown = with_camera(state.preset, view.camera)
+            self._lines = self._build(shown, state.selected, state.settings.gizmos, state.hovered)
         return self._lines
+
+    def _build(self, preset, selected, show, hovered) -> np.ndarray:
+        c, m = preset.camera, preset.material
+        shared = (selected, hovered, tuple(show.items()), c.position, c.target, m.diffuse, m.specular,
+                  preset.encoding, preset.view, getattr(preset, "look", ""), getattr(preset, "display", ""),
+                  getattr(preset, "color_config", ""), len(preset.lights))
+        if shared != self._shared:             # (the camera moving: every light anew in one batch, nothing kept)
+            self._shared, self._each = shared, []
+            self.rebuilt += len(preset.lights)
+            return build_lines(preset, selected, show, hovered)
+        each = self._each[:len(preset.lights)]
+        for i, light in enumerate(preset.lights):
+            if i < len(each) and each[i][0] == light:
+                continue
+            rows = light_lines(preset, i, selected, show, hovered)
+            self.rebuilt += 1
+            entry = (copy.deepcopy(light), rows)
+            if i < len(each):
+                each[i] = entry
+            else:
+                each.append(entry)
+        self._each = each
+        rows = [r for _, r in each if len(r)]
+        return np.concatenate(rows).astype(np.float32) if rows else np.zeros((0, 7), dtype=np.float32)
 
 
 def hovered_light(editor) -> int | None:

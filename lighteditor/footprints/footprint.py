@@ -103,21 +103,41 @@ def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
             return done.value
 
 
-def audit_steps(renderer, preset: Preset, size=(640, 360)):
+def _radiance(r, preset: Preset, size, band_ms, progress):
+    """``r.render_float(preset, size)``; with ``band_ms``, drawn in bands of about that many
+    ms (gpu/bands.py: bit for bit the whole pass), yielding ``progress`` after each."""
+    if band_ms is None:
+        return r.render_float(preset, size)
+    from ..gpu.bands import BandedPass
+    from ..gpu.passes import read_float
+
+    job = BandedPass(r, preset, size, budget_ms=band_ms)
+    while not job.step():
+        yield progress
+    try:
+        return read_float(job.texture)[..., :3].copy()
+    finally:
+        for obj in job.target:
+            obj.release()
+
+
+def audit_steps(renderer, preset: Preset, size=(640, 360), band_ms: float | None = None):
     """:func:`audit` a step at a time (the editor's, at rest: editor/footprint_view.py): a
     generator yielding (lights done, lights) after the whole image and after each light
-    drawn alone; its return value is the :class:`Audit`. The renderer is the caller's
-    between steps only if it does not draw with it meanwhile."""
+    drawn alone (with ``band_ms``, also after each band of them, each drawn in about that
+    many ms: the editor's frame budget); its return value is the :class:`Audit`. The
+    renderer is the caller's between steps only if it does not draw with it meanwhile."""
     w, h = (int(size[0]), int(size[1]))
     attach_profiles(preset)
     r = renderer
     strategy = r.strategy
     r.strategy = "exact"
     try:
-        full = r.render_float(preset, (w, h))
+        n = len(preset.lights)
+        full = yield from _radiance(r, preset, (w, h), band_ms, (0, n))
         dark = preset.copy()
         dark.lights, dark.background = [], (0.0, 0.0, 0.0)
-        emission = r.render_float(dark, (w, h))
+        emission = yield from _radiance(r, dark, (w, h), band_ms, (0, n))
         view = resolve_or_standard(preset)
         # a view's steps are not bounded (its slope is OCIO's): every light is measured through it
         settled = _bound_reasons(r, preset, (w, h)) if view is None else {}
@@ -131,7 +151,6 @@ def audit_steps(renderer, preset: Preset, size=(640, 360)):
         enc_full = encoded(full.astype(np.float64))
         count = np.zeros((h, w), np.int32)
         out = []
-        n = len(preset.lights)
         yield 0, n
         for i, x in enumerate(preset.lights):
             fp = LightFootprint(i, _label(x, i), x.type, x.enabled)
@@ -147,7 +166,7 @@ def audit_steps(renderer, preset: Preset, size=(640, 360)):
                 continue
             alone = dark.copy()
             alone.lights = [x]
-            c = r.render_float(alone, (w, h)).astype(np.float64) - emission
+            c = (yield from _radiance(r, alone, (w, h), band_ms, (i, n))).astype(np.float64) - emission
             change = np.abs(enc_full - encoded(np.maximum(full - c, 0.0))) * 255.0
             change = change.max(axis=-1)
             moved = change >= HALF_STEP

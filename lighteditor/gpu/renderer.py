@@ -444,6 +444,11 @@ class Renderer:
         vp = tuple(viewport or (0, 0, *tex.size))
         if not owned and self._screen.serve((key, self._serial), fbo, vp):
             pass                                   # a window's frame that redraws only its interface
+        elif not owned and self._screen.patchable(key, self._serial, self._change, tex.size):
+            # a window's frame after a relit light: only where it changed, into the kept 8 bits
+            self._screen.patch(lambda target, rect: self._passes.encode(
+                tex, scale, target, encoding, (0, 0, *vp[2:]), self.clipping, rect, view=views),
+                (key, self._serial), self._change, fbo, vp)
         elif rect is None and not self._direct.serve(tex, self._serial, scale, encoding, fbo, viewport,
                                                      self.clipping, self._passes):
             target = fbo if owned else self._screen.target(vp[2:])      # a window's: kept (gpu/screen_cache.py)

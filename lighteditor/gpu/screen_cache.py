@@ -5,7 +5,9 @@ again; an encode pass over it costs about 14 ns a pixel on llvmpipe (10 ms at 90
 third of a frame where only a hover changed). ``ScreenCache`` encodes a window's viewport
 once into an RGBA8 target of its own and copies that in (``glBlitFramebuffer``, pixel for
 pixel: 0.1 ms) for as long as the request is the same: the same image and draw (the
-renderer's ``show`` serial), exposure, encoding, viewport, clipping marks and view."""
+renderer's ``show`` serial), exposure, encoding, viewport, clipping marks and view. After a
+relit light (the next draw, which says where it changed the image) only that rectangle is
+encoded into the kept bits before they are copied in (``patch``)."""
 
 from __future__ import annotations
 
@@ -20,6 +22,7 @@ class ScreenCache:
         self._fbo: moderngl.Framebuffer | None = None
         self._key = None
         self.hits = 0            # frames served by a copy (tests read it)
+        self.patches = 0         # ... by a copy after encoding only what changed
 
     def serve(self, key, fbo: moderngl.Framebuffer, viewport) -> bool:
         """Copy the kept 8 bits into ``viewport`` of ``fbo`` if they were made for ``key``."""
@@ -43,6 +46,21 @@ class ScreenCache:
         """The target now holds ``key``'s encoding: copy it in, keep it for the next frames
         (or, where the copy cannot be made, forget it: the caller encodes each frame)."""
         self._key = key if self._blit(fbo, viewport) else None
+
+    def patchable(self, key, serial: int, change, size) -> bool:
+        """Whether the kept 8 bits are those of draw ``serial - 1`` of the same request, and
+        draw ``serial`` changed only ``change`` of them (a rectangle, or nothing: a relit light,
+        gpu/relight.py), at the target's size (no upscaling)."""
+        return (self._fbo is not None and change is not None and self._key is not None
+                and self._key == (key, serial - 1) and tuple(self._fbo.size) == tuple(size))
+
+    def patch(self, encode, key, change, fbo: moderngl.Framebuffer, viewport) -> None:
+        """``encode(target, rect)`` the changed rectangle into the kept bits, which are then
+        ``key``'s, and copy them into ``viewport`` of ``fbo``."""
+        if change:
+            encode(self._fbo, tuple(change))
+        self.patches += 1
+        self.kept(key, fbo, viewport)
 
     def forget(self) -> None:
         self._key = None
