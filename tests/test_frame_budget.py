@@ -252,3 +252,58 @@ def test_the_audit_in_bands_finds_what_the_whole_audit_finds(gl_ctx):
     assert banded_steps > 3 * whole_steps            # each image in bands
     assert np.array_equal(banded.visible_per_pixel, whole.visible_per_pixel)
     assert [(f.pixels, f.max_steps) for f in banded.lights] == [(f.pixels, f.max_steps) for f in whole.lights]
+
+
+class _Scaler:
+    """A resolution scaler that answers ``scale`` (editor/scene_step.py's _reduced asks it)."""
+
+    def __init__(self, scale, measured=True):
+        self.scale, self.ms_per_pixel, self.budget_ms, self.recorded = scale, 1.0 if measured else None, 0.0, []
+
+    def choose(self, size):
+        return self.scale
+
+    def predict(self, size, scale=1.0):
+        return 1e9 if scale >= 1.0 else 1.0          # a full frame never fits, a reduced one does
+
+    def record(self, ms, size):
+        self.recorded.append(size)
+
+
+def test_moving_frames_drop_the_shadows_first_where_that_keeps_them_readable(slow):
+    from lighteditor.editor.scene_step import READABLE, _reduced
+
+    ed = slow
+    real = ed.scaler, ed.scaler_bare
+    try:
+        for shadowed, bare, casts, want in [(0.2, 0.5, True, (0.5, True)), (0.2, 0.22, True, (0.2, False)),
+                                            (0.2, 0.5, False, (0.2, False)), (READABLE, 0.9, True, (READABLE, False))]:
+            ed.scaler, ed.scaler_bare = _Scaler(shadowed), _Scaler(bare)
+            assert _reduced(ed, (800, 600), casts, 10.0) == want, (shadowed, bare, casts)
+        ed.scaler, ed.scaler_bare = _Scaler(0.2), _Scaler(0.5, measured=False)
+        assert _reduced(ed, (800, 600), True, 10.0) == (0.2, True)      # unmeasured: tried (and measured)
+        # in the editor: an orbit on three shadowed lights draws without them, says so, and at
+        # rest the exact frame has them again
+        ed.scaler, ed.scaler_bare = _Scaler(0.2), _Scaler(0.5)
+        _orbit(ed)
+        assert ed.dropped == "shadows" and ed.scale == 0.5 and ed.scaler_bare.recorded
+        from lighteditor.editor.layout import quality_note
+
+        assert quality_note(ed).startswith("moving: shadows off, 50% resolution")
+    finally:
+        ed.scaler, ed.scaler_bare = real
+    ed._last_input -= 5.0
+    for _ in range(2000):
+        frames(ed)
+        ed._last_input = -1e9
+        if not ed.needs_frame():
+            break
+    assert ed.renderer.shadows and ed.scale == 1.0
+    gx, gy, gw, gh = ed.gl_viewport()
+    from tests.test_editor import screen
+
+    shown = screen(ed)
+    top = shown.shape[0] - (gy + gh)
+    exact = ed.renderer.render_image(ed.view_preset(), (gw, gh), samples=2)
+    region = (slice(gh // 2, gh - 10), slice(60, gw - 60))
+    assert np.array_equal(shown[top:top + gh, gx:gx + gw][region], exact[region])

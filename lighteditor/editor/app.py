@@ -193,6 +193,8 @@ class Editor(FileActions, Input):
         self.scale = 1.0                  # the resolution scale of the image shown (1: full, exact)
         self.rest = RestBands()           # the exact frame and samples at rest, in bands (editor/rest_bands.py)
         self.relit = RelitCost()
+        self.scaler_bare = ResolutionScaler(settings.frame_budget_ms)   # moving frames without shadows
+        self.dropped = ""                 # what the image shown drops besides resolution ("shadows")
         keep_escape(wnd)
         self.menu_height = 20.0
 

@@ -114,7 +114,8 @@ def quality_note(editor) -> str:
         part = "the exact frame" if what == "exact" else f"sample {what + 1} of {editor.state.settings.samples}"
         return f"refining in bands: {done:.0%} of {part}"
     if editor.scale < 1.0:
-        return f"moving: {editor.scale:.0%} resolution, exact at rest (View > Navigation)"
+        drop = f"{editor.dropped} off, " if editor.dropped else ""
+        return f"moving: {drop}{editor.scale:.0%} resolution, exact at rest (View > Navigation)"
     return ""
 
 

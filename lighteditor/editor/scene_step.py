@@ -2,9 +2,10 @@
 budget for every interaction.
 
 - **A change** (a gizmo drag, a slider, a colour pick, a placement tool, navigation, a
-  click) is drawn at once: relit (only the edited light) where relighting fits the budget,
-  else whole at full resolution where a full frame fits, else at the reduced resolution that
-  fits (gpu/resolution.py).
+  click) is drawn at once: relit (only the edited light) where relighting fits the budget
+  (or costs less than the reduced frame would), else whole at full resolution where a full
+  frame fits, else at the reduced resolution that fits (gpu/resolution.py), without the
+  shadows where that keeps the resolution above READABLE (``_reduced``).
 - **At rest** (no button held, no wheel, AT_REST s without input) the exact image follows:
   a frame that fits is drawn whole; one that does not is drawn in bands of rows, one per
   editor frame, each within the budget (editor/rest_bands.py), so input is answered within
@@ -33,6 +34,7 @@ __all__ = ["AT_REST", "MIN_SHARE", "in_gesture", "scene_budget", "scene_step"]
 AT_REST = 0.15      # seconds without input: the view refines (full resolution, then anti-aliasing)
 MIN_SHARE = 0.2     # of the frame budget, the scene's at least (when the rest of the frame overruns it)
 TARGET = 0.9        # of the frame budget, what frames aim at (their spread stays under the budget)
+READABLE = 0.5      # a moving frame's scale below which dropping the shadows is tried first
 
 
 def in_gesture(editor) -> bool:
@@ -70,8 +72,13 @@ class RelitCost:
             self.ms.clear()
         self.gesture = gesture
 
-    def fits(self, budget: float) -> bool:
-        return not self.ms or float(np.median(self.ms)) <= budget
+    def fits(self, budget: float, reduced_ms: float | None = None) -> bool:
+        """Whether relighting fits ``budget``, or costs no more than the reduced frame that
+        would be drawn instead (``reduced_ms``, predicted)."""
+        if not self.ms:
+            return True
+        ms = float(np.median(self.ms))
+        return ms <= budget or (reduced_ms is not None and ms <= reduced_ms)
 
 
 def scene_step(editor, preset, key, viewport_size) -> str:
@@ -87,6 +94,7 @@ def scene_step(editor, preset, key, viewport_size) -> str:
     if gesture or idle <= AT_REST:
         return "ui"
     s = editor.state.settings
+    editor.renderer.shadows = s.shadows          # (a moving frame may have dropped them)
     if editor.scale < 1.0:                       # at rest after a reduced frame: the exact one
         if _fits(editor, (w, h), budget) or editor.renderer.heatmap:
             editor._drawn = None
@@ -113,6 +121,22 @@ def scene_step(editor, preset, key, viewport_size) -> str:
     return "ui"
 
 
+def _reduced(editor, size, casts: bool, budget: float) -> tuple[float, bool]:
+    """The scale of a moving frame over the budget, and whether it drops the shadows: only
+    where with them it would fall below READABLE and without them it gains a third (thin
+    parts stay visible: a chair's legs vanish at a tenth of the resolution). The first such
+    frame without shadows measures what they cost."""
+    scale = editor.scaler.choose(size)
+    if not casts or scale >= READABLE:
+        return scale, False
+    bare = editor.scaler_bare
+    bare.budget_ms = budget
+    if bare.ms_per_pixel is None:
+        return scale, True
+    other = bare.choose(size)
+    return (other, True) if other > 1.3 * scale else (scale, False)
+
+
 def _draw_change(editor, preset, key, size, budget: float, exact: bool = False) -> str:
     """The view after a change: relit, whole, or at the scale that fits (``exact``: whole)."""
     r, s = editor.renderer, editor.state.settings
@@ -123,10 +147,15 @@ def _draw_change(editor, preset, key, size, budget: float, exact: bool = False) 
     changed = editor.state.take_changed()
     if changed is None or changed:
         r.mark_dirty()                         # edited in place (a camera move re-packs by itself)
-    relight = bool(changed) and r._relighter_for(preset) is not None and editor.relit.fits(budget)
-    editor.scale = 1.0
-    if s.adaptive and not exact and not relight and not _fits(editor, size, budget):
-        editor.scale = editor.scaler.choose(size)
+    fits = _fits(editor, size, budget)
+    reduced = None if fits else editor.scaler.predict(size, editor.scaler.choose(size))
+    relight = bool(changed) and r._relighter_for(preset) is not None and editor.relit.fits(budget, reduced)
+    editor.scale, editor.dropped = 1.0, ""
+    if s.adaptive and not exact and not relight and not fits:
+        casts = r.shadows and any(x.enabled and getattr(x, "cast_shadows", False) for x in preset.lights)
+        editor.scale, bare = _reduced(editor, size, casts, budget)
+        if bare:
+            r.shadows, editor.dropped = False, "shadows"
     drawn = scaled_size(size, editor.scale) if editor.scale < 1.0 else size
     r.navigating = editor.scale < 1.0
     relights, unchanged, compiles = r.stats.relights, r.stats.unchanged, r.stats.compiles
@@ -141,7 +170,8 @@ def _draw_change(editor, preset, key, size, budget: float, exact: bool = False) 
     elif relight:
         editor.relit.ms.append(ms)             # the relighter's route (relit, or drawn whole as it chose)
     elif r.stats.unchanged == unchanged and r.stats.relights == relights:
-        editor.scaler.record(ms, drawn)        # a full frame: what the next one costs
+        # a full frame: what the next one costs (with its shadows, or without)
+        (editor.scaler_bare if editor.dropped else editor.scaler).record(ms, drawn)
     editor.scene_draws += 1
     editor._drawn = key
     editor.aa.restart()
