@@ -8,7 +8,7 @@ drawn whole). A change cancels what is under way (editor/scene_step.py)."""
 
 from __future__ import annotations
 
-from ..gpu.bands import BandedPass
+from ..gpu.bands import BandedPass, adopt_radiance, radiance_target
 from ..scene.samples import sample_offsets
 
 __all__ = ["RestBands"]
@@ -43,7 +43,7 @@ class RestBands:
             self._targets.remove(t)
             for obj in t:
                 obj.release()
-        self._targets.append(r.radiance_target(size))
+        self._targets.append(radiance_target(r, size))
         return self._targets[-1]
 
     def _step(self, editor, preset, size, budget: float, what, offset) -> BandedPass | None:
@@ -72,7 +72,7 @@ class RestBands:
         if job is None:
             return False
         self._targets.remove(job.target)        # the renderer's now (picking, the light complexity read it)
-        editor.renderer.adopt_radiance(job.target)
+        adopt_radiance(editor.renderer, job.target)
         return True
 
     def sample(self, editor, preset, size, budget: float) -> None:

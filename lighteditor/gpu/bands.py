@@ -8,7 +8,7 @@ between bands and a change drops at most one band's work.
 
 Each band is the full frame's pass (the same projection, viewport and programs, culling,
 the shadow cache's passes, blended meshes) with its targets scissored to the band's rows
-(``Renderer.rows``, ``Renderer.band``): every pixel is the one the whole frame gives, bit
+(``Renderer.rows``, ``band_rows``): every pixel is the one the whole frame gives, bit
 for bit (tests compare), and a GPU (llvmpipe too) shades only the band's fragments. The
 pass draws into a target of its own, so the image shown stays the one shown before
 (``Renderer.show``'s state is kept across each band); when the last band is in, that target
@@ -18,9 +18,35 @@ from __future__ import annotations
 
 import time
 
-__all__ = ["MIN_ROWS", "BandedPass"]
+from .passes import float_texture
+
+__all__ = ["MIN_ROWS", "BandedPass", "adopt_radiance", "band_rows", "radiance_target"]
 
 MIN_ROWS = 8          # a band is never thinner (each band repeats the per-frame work: vertices, setup)
+
+
+def band_rows(r, fbo, size: tuple[int, int], on: bool = True) -> None:
+    """Scissor ``fbo`` to the rows of the band renderer ``r`` draws (``r.rows``; ``on=False``:
+    undo): each pass of a frame (the Phong pass, the shadow cache's) calls it on its target."""
+    if r.rows is not None:
+        fbo.scissor = (0, r.rows[0], size[0], r.rows[1]) if on else None
+
+
+def radiance_target(r, size: tuple[int, int]):
+    """A radiance target (texture, depth, framebuffer) of ``r``'s kind, not its own."""
+    tex = float_texture(r.ctx, size)
+    depth = r.ctx.depth_renderbuffer(size)
+    return tex, depth, r.ctx.framebuffer(color_attachments=[tex], depth_attachment=depth)
+
+
+def adopt_radiance(r, target) -> None:
+    """Make ``target`` (``radiance_target``'s, a pass drawn in bands) ``r``'s radiance target,
+    and show it."""
+    if r._radiance is not None and r._radiance is not target:
+        for obj in r._radiance:
+            obj.release()
+    r._radiance = target
+    r.show(target[0])
 
 
 class BandedPass:
@@ -41,7 +67,7 @@ class BandedPass:
         self.bands = 0
         self.rows = self._rows(self.budget_ms / ms_per_row if ms_per_row else MIN_ROWS)
         if target is None or tuple(target[0].size) != self.size:
-            target = renderer.radiance_target(self.size)
+            target = radiance_target(renderer, self.size)
         self.target = target
         self.ms: list[float] = []          # each band's time
         self.heights: list[int] = []       # ... and rows

@@ -22,6 +22,7 @@ from ..scene import camera as cam
 from ..scene.lights import Preset
 from ..scene.samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
 from . import shadows as shadows_mod
+from .bands import band_rows
 from .chooser import PathChooser, edit_frame
 from .context import RenderError, activate, create_headless_context
 from .culling import (
@@ -68,7 +69,7 @@ class Renderer:
         # camera (the specular peak by 1, every piece), looser but fixed, so a moving camera
         # re-culls nothing; still within the budget
         self.navigating = False
-        # a frame drawn in bands (gpu/bands.py): the rows this pass draws (first, count), else all
+        # a frame drawn in bands (gpu/bands.py, band_rows): the rows this pass draws (first, count), else all
         self.rows: tuple[int, int] | None = None
         self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
         self.emission = True          # a model's emission added (off in the light groups' passes)
@@ -219,31 +220,11 @@ class Renderer:
             self._radiance = (tex, depth, fbo)
         return self._radiance
 
-    def radiance_target(self, size: tuple[int, int]):
-        """A radiance target (texture, depth, framebuffer) of the renderer's kind, not its own."""
-        tex = float_texture(self.ctx, size)
-        depth = self.ctx.depth_renderbuffer(size)
-        return tex, depth, self.ctx.framebuffer(color_attachments=[tex], depth_attachment=depth)
-
-    def adopt_radiance(self, target) -> None:
-        """Make ``target`` (radiance_target's, drawn in bands: gpu/bands.py) the renderer's
-        radiance target, and show it."""
-        if self._radiance is not None and self._radiance is not target:
-            for obj in self._radiance:
-                obj.release()
-        self._radiance = target
-        self.show(target[0])
-
     @property
     def radiance_texture(self) -> moderngl.Texture | None:
         return None if self._radiance is None else self._radiance[0]
 
     # ---- drawing --------------------------------------------------------------
-    def band(self, fbo: moderngl.Framebuffer, size: tuple[int, int], on: bool = True) -> None:
-        """Scissor ``fbo`` to the rows of the band drawn (gpu/bands.py; ``on=False``: undo)."""
-        if self.rows is not None:
-            fbo.scissor = (0, self.rows[0], size[0], self.rows[1]) if on else None
-
     def view_proj(self, preset: Preset, size: tuple[int, int]) -> np.ndarray:
         """Clip-space matrix for camera-relative positions (gizmos, picking)."""
         return cam.scene_view_proj(preset.camera, size[0] / size[1], preset.camera.position)
@@ -326,7 +307,7 @@ class Renderer:
         if encode_out:
             fbo = self._direct.begin(self._radiance, preset, out_scale)
         else:
-            self.band(fbo, size)
+            band_rows(self, fbo, size)
             fbo.use()
             bg = (0.0, 0.0, 0.0) if self.heatmap else preset.background     # (heat: no lights there)
             fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)   # (the bits' target has depth_mask off: its depth stays)
@@ -363,7 +344,7 @@ class Renderer:
         ctx.disable(moderngl.CULL_FACE)
         ctx.cull_face = "back"
         ctx.depth_func = "<"
-        self.band(fbo, size, on=False)
+        band_rows(self, fbo, size, on=False)
         self.stats.frames += 1
         self.show(tex)
         if encode_out:
