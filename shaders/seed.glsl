@@ -39,6 +39,12 @@ uniform vec3 u_eye;
 in vec3 v_world_position;
 in vec3 v_normal;
 out vec4 f_color;
+#if ENCODE_OUT
+// as the deck draws: straight into an 8-bit framebuffer, the output encoding in this pass
+// (1 linear, 2 sRGB: encode.glsl's arithmetic), times 2^exposure_ev
+#include "include/encode_srgb.glsl"
+uniform float u_out_scale;
+#endif
 
 void main() {
     vec3 N = normalize(v_normal);
@@ -83,6 +89,14 @@ void main() {
             result += u_lights[i].color * (u_kd * NdotL + u_ks * spec) * attenuation * spot_cone_intensity;
         }
     }
+#if ENCODE_OUT
+    vec3 c = clamp(result * u_out_scale, 0.0, 1.0);
+#if ENCODE_OUT == 2
+    c = encode_srgb(c);
+#endif
+    f_color = vec4(c, 1.0);
+#else
     f_color = vec4(result, 1.0);
+#endif
 }
 #endif

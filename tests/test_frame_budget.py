@@ -307,3 +307,28 @@ def test_moving_frames_drop_the_shadows_first_where_that_keeps_them_readable(slo
     exact = ed.renderer.render_image(ed.view_preset(), (gw, gh), samples=2)
     region = (slice(gh // 2, gh - 10), slice(60, gw - 60))
     assert np.array_equal(shown[top:top + gh, gx:gx + gw][region], exact[region])
+
+
+def test_the_lean_seed_is_one_pass_into_8_bits_and_the_image_the_float_route_gives(gl_ctx):
+    """bench --strategy seed draws as the deck does (gpu/seed.py draw_lean): straight into an
+    8-bit framebuffer, the encoding in its shader; the image is the one its float target and
+    our encode pass give, bit for bit, through an exposure and both encodings."""
+    from lighteditor.bench.scenes import few_lights
+    from lighteditor.gpu.passes import read_rgb8
+
+    r = Renderer(gl_ctx, strategy="seed")
+    size = (160, 90)
+    for p in (few_lights(3), load(data_dir("presets") / "three_lights.json")):
+        for encoding, ev in (("srgb", 0.5), ("linear", -1.0)):
+            p.encoding, p.exposure_ev = encoding, ev
+            frames_before = r.stats.frames
+            fbo = r.render_frame(p, size)
+            assert r.stats.frames == frames_before + 1 and fbo.color_attachments[0].dtype == "f1"
+            lean = read_rgb8(fbo)
+            r.draw_radiance(p, size)                      # the float route, then our encode pass
+            out = r.offscreen_target(size)
+            r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
+            assert np.array_equal(lean, read_rgb8(out)), (p.name, encoding)
+            r.draw_edit(p, size, {1})                     # a drag frame: the lean frame, copied
+            r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
+            assert np.array_equal(read_rgb8(out), lean), (p.name, encoding, "drag")

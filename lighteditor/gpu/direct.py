@@ -21,7 +21,7 @@ from .culling import encode_output
 __all__ = ["DirectEncode"]
 
 
-def _encoded_background(bg, scale: float, encoding: str) -> tuple[float, float, float]:
+def encoded_background(bg, scale: float, encoding: str) -> tuple[float, float, float]:
     """The background as the encode pass writes it (clamped, then sRGB's curve)."""
     c = np.asarray(bg[:3], dtype=np.float32) * np.float32(scale)
     return tuple(float(x) for x in encode_output(c.astype(np.float64), encoding))
@@ -55,7 +55,7 @@ class DirectEncode:
         bg = preset.background
         fbo.use()
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
-        e = _encoded_background(bg, scale, preset.encoding)
+        e = encoded_background(bg, scale, preset.encoding)
         cur[3].use()
         cur[3].clear(e[0], e[1], e[2], 1.0)
         cur[2].use()

@@ -39,7 +39,7 @@ from .geometry import SceneParts, builtin_parts, model_parts, scene_key, vertex_
 from .packing import PackedLights, area_spec, bucket, casts_shadows, live_lights, pack
 from .passes import FullScreenPasses, float_texture, read_float, read_rgb8
 from .programs import phong_program, set_uniform
-from .screen_cache import ScreenCache
+from .screen_cache import ScreenCache, blit
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
 from .surfaces import blended, draw_blended, draw_item, surface_flags
@@ -83,6 +83,7 @@ class Renderer:
         self.chooser = PathChooser()  # an edit frame: relight or draw it whole (gpu/chooser.py)
         self._programs: dict[tuple, moderngl.Program] = {}
         self._seed = None
+        self._lean: moderngl.Framebuffer | None = None   # the seed's 8-bit frame last drawn by draw_edit
         self._aspect = 1.0
         self._culler = Culler()
         self._vp_key: tuple | None = None
@@ -255,6 +256,10 @@ class Renderer:
         Returns the linear radiance."""
         # navigating, every frame has another camera: the relighter's deep framebuffer would
         # be drawn for one frame only
+        if self.strategy == "seed":                # as the deck draws a frame (gpu/seed.py)
+            self._lean = self._seed_renderer().draw_lean(preset, size)
+            self.show(self._lean.color_attachments[0])
+            return self._shown
         relighter = None if self.navigating else self._relighter_for(preset)
         if relighter is not None:                   # relight or a full frame: the cheaper (gpu/chooser.py)
             return edit_frame(self, relighter, preset, size, changed)
@@ -415,6 +420,9 @@ class Renderer:
         """Encode the last image drawn (a pass or a mean of passes), times 2^``exposure_ev``,
         into ``fbo`` (whole, or the given viewport); ``clipping`` marks what clips."""
         self._activate()            # a view's encode program is compiled here, in our context
+        if self._lean is not None and self._shown is self._lean.color_attachments[0] \
+                and blit(self._lean, fbo, viewport or (0, 0, *self._lean.size)):
+            return                                 # the lean seed's frame: 8 bits already
         tex = self._shown if self._shown is not None else self._radiance[0]
         scale = self._shown_scale * 2.0 ** exposure_ev
         views = self._views.textures
@@ -450,7 +458,11 @@ class Renderer:
 
     # ---- offscreen ------------------------------------------------------------
     def render_frame(self, preset: Preset, size: tuple[int, int], samples: int = 1) -> moderngl.Framebuffer:
-        """Draw and encode into the offscreen RGBA8 target; returns it (not read back)."""
+        """Draw and encode into the offscreen RGBA8 target; returns it (not read back). The
+        seed strategy's single-sample frame is its own 8-bit framebuffer (gpu/seed.py)."""
+        if self.strategy == "seed" and samples <= 1:
+            self._activate()
+            return self._seed_renderer().draw_lean(preset, size)
         self.draw_samples(preset, size, samples)
         fbo = self.offscreen_target(size)
         self.encode_to(fbo, preset.encoding, exposure_ev=preset.exposure_ev)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import moderngl
 
-__all__ = ["ScreenCache"]
+__all__ = ["ScreenCache", "blit"]
 
 
 class ScreenCache:
@@ -66,21 +66,26 @@ class ScreenCache:
         self._key = None
 
     def _blit(self, fbo: moderngl.Framebuffer, viewport) -> bool:
-        try:
-            from OpenGL import GL
-        except ImportError:
-            return False
-        x, y, w, h = (int(v) for v in viewport)
-        src = self._fbo
-        if tuple(src.size) != (w, h):
-            return False
-        try:
-            GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
-            GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fbo.glo)
-            GL.glDisable(GL.GL_SCISSOR_TEST)
-            GL.glBlitFramebuffer(0, 0, w, h, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
-            ok = GL.glGetError() == GL.GL_NO_ERROR
-        except Exception:  # noqa: BLE001 - no GL entry point here: the caller encodes
-            ok = False
-        fbo.use()                  # moderngl's idea of the bound framebuffer is the truth again
-        return ok
+        return blit(self._fbo, fbo, viewport)
+
+
+def blit(src: moderngl.Framebuffer, fbo: moderngl.Framebuffer, viewport) -> bool:
+    """Copy ``src`` (whole, pixel for pixel) into ``viewport`` of ``fbo``; False where it
+    cannot be copied (another size, no GL entry point): the caller draws instead."""
+    try:
+        from OpenGL import GL
+    except ImportError:
+        return False
+    x, y, w, h = (int(v) for v in viewport)
+    if tuple(src.size) != (w, h):
+        return False
+    try:
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fbo.glo)
+        GL.glDisable(GL.GL_SCISSOR_TEST)
+        GL.glBlitFramebuffer(0, 0, w, h, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+        ok = GL.glGetError() == GL.GL_NO_ERROR
+    except Exception:  # noqa: BLE001 - no GL entry point here: the caller encodes
+        ok = False
+    fbo.use()                  # moderngl's idea of the bound framebuffer is the truth again
+    return ok

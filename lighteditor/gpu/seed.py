@@ -1,5 +1,6 @@
 """The seed course's design, kept as the baseline every figure is compared with (``bench
---strategy seed``): one Light struct array and one loop with a branch on the type."""
+--strategy seed``): one Light struct array and one loop with a branch on the type, drawn as
+lean as the deck draws it: one pass straight into an 8-bit framebuffer (``draw_lean``)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from ..scene.area_lights import drawn_with_size
 from ..scene.lighting import cone_cosines
 from ..scene.lights import AmbientLight, DirectionalLight, PointLight, Preset, SpotLight
 from .context import RenderError
+from .direct import encoded_background
 from .packing import bucket
 from .programs import make_program, set_uniform, write_matrix
 
@@ -33,20 +35,23 @@ class SeedRenderer:
     def __init__(self, owner) -> None:
         self.owner = owner
         self.ctx = owner.ctx
-        self._programs: dict[int, moderngl.Program] = {}
+        self._programs: dict[tuple[int, int], moderngl.Program] = {}
         self._sphere = None
+        self._lean: moderngl.Framebuffer | None = None
 
-    def program(self, n: int) -> moderngl.Program:
+    def program(self, n: int, encode_out: int = 0) -> moderngl.Program:
+        """The program for ``n`` lights; ``encode_out`` (1 linear, 2 sRGB): it writes the
+        encoded 8 bits itself, as the deck's shader writes its framebuffer (0: linear radiance)."""
         most = self.max_lights(self.ctx)
         if n > most:
             raise RenderError(f"{n} lights: the seed design holds at most {most} here "
                               f"(GL_MAX_FRAGMENT_UNIFORM_COMPONENTS = "
                               f"{self.ctx.info['GL_MAX_FRAGMENT_UNIFORM_COMPONENTS']})")
         cap = max(1, bucket(n))
-        prog = self._programs.get(cap)
+        prog = self._programs.get((cap, encode_out))
         if prog is None:
-            prog = make_program(self.ctx, "seed.glsl", {"MAX_LIGHTS": cap})
-            self._programs[cap] = prog
+            prog = make_program(self.ctx, "seed.glsl", {"MAX_LIGHTS": cap, "ENCODE_OUT": encode_out})
+            self._programs[(cap, encode_out)] = prog
             self.owner.stats.compiles += 1
         return prog
 
@@ -86,15 +91,33 @@ class SeedRenderer:
         return len(lights)
 
     def draw(self, preset: Preset, size: tuple[int, int]) -> moderngl.Texture:
+        """The linear radiance into the renderer's float target (for anti-aliasing's passes
+        and float readback; a frame shown is drawn by ``draw_lean``)."""
+        tex, _, fbo = self.owner._radiance_target(size)
+        self._draw(preset, size, fbo, self.program(sum(1 for x in preset.lights if x.enabled)), preset.background)
+        return tex
+
+    def draw_lean(self, preset: Preset, size: tuple[int, int]) -> moderngl.Framebuffer:
+        """The frame as the deck draws it: one pass straight into an 8-bit framebuffer (with
+        depth), its encoding in the shader: no float target, no encode pass. Returns it."""
+        if self._lean is None or tuple(self._lean.size) != tuple(size):
+            if self._lean is not None:
+                for obj in (*self._lean.color_attachments, self._lean.depth_attachment, self._lean):
+                    obj.release()
+            self._lean = self.ctx.framebuffer(color_attachments=[self.ctx.texture(size, 4)],
+                                              depth_attachment=self.ctx.depth_renderbuffer(size))
+        scale = 2.0 ** preset.exposure_ev
+        prog = self.program(sum(1 for x in preset.lights if x.enabled), 2 if preset.encoding == "srgb" else 1)
+        set_uniform(prog, "u_out_scale", scale)
+        self._draw(preset, size, self._lean, prog, encoded_background(preset.background, scale, preset.encoding))
+        return self._lean
+
+    def _draw(self, preset: Preset, size, fbo: moderngl.Framebuffer, prog, bg) -> None:
         owner = self.owner
-        n = sum(1 for x in preset.lights if x.enabled)
-        prog = self.program(n)
         self.set_uniforms(prog, preset)
         owner.stats.packs += 1
         owner.clock.mark("pack")
-        tex, _, fbo = owner._radiance_target(size)
         fbo.use()
-        bg = preset.background
         fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         m = preset.material
@@ -117,4 +140,3 @@ class SeedRenderer:
             vao.render(prog)
         owner.stats.frames += 1
         owner.clock.mark("phong")
-        return tex
