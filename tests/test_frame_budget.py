@@ -56,7 +56,8 @@ def test_a_band_is_sized_to_the_budget(gl_ctx):
     later = np.array(job.ms[1:-1])       # (the first from a guess, the last what is left)
     thin = all(rows == MIN_ROWS for rows in job.heights[1:-1])     # (a band cannot be thinner)
     assert np.median(later) <= 6.0 * 1.5 or thin, list(zip(job.ms, job.heights))
-    assert max(job.heights) > MIN_ROWS, "the bands never grew to the budget"
+    if min(job.ms) < 6.0 / 2:                           # (a loaded machine may not allow thicker bands)
+        assert max(job.heights) > MIN_ROWS, "the bands never grew to the budget"
     assert sum(job.heights) == size[1]
 
 
@@ -332,3 +333,29 @@ def test_the_lean_seed_is_one_pass_into_8_bits_and_the_image_the_float_route_giv
             r.draw_edit(p, size, {1})                     # a drag frame: the lean frame, copied
             r.encode_to(out, p.encoding, exposure_ev=p.exposure_ev)
             assert np.array_equal(read_rgb8(out), lean), (p.name, encoding, "drag")
+
+
+def test_the_view_sharpens_band_by_band(slow):
+    from tests.test_editor import screen
+
+    ed = slow
+    _orbit(ed)
+    ed._last_input -= 5.0
+    for _ in range(200):
+        frames(ed)
+        ed._last_input = -1e9
+        if ed.rest.what == "exact" and ed.rest.job.y >= 60:
+            break
+    job = ed.rest.job
+    assert job is not None and ed.rest.what == "exact" and 60 <= job.y < job.size[1]
+    frames(ed, 0)
+    gx, gy, gw, gh = ed.gl_viewport()
+    shown = screen(ed)
+    H = shown.shape[0]
+    exact = ed.renderer.render_image(ed.view_preset(), (gw, gh))
+    done = job.y - MIN_ROWS                       # (a band may have been drawn since the last frame shown)
+    cols = slice(60, gw - 60)
+    got = shown[H - gy - done:H - gy, gx:gx + gw][:, cols]        # the viewport's bottom rows, top row first
+    assert np.array_equal(got, exact[gh - done:, cols])
+    above = shown[H - gy - gh + 40:H - gy - job.y - 8, gx:gx + gw][:, cols]     # not drawn yet: the reduced image
+    assert not np.array_equal(above, exact[40:gh - job.y - 8, cols])

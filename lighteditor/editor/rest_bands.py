@@ -2,7 +2,8 @@
 
 ``RestBands`` draws the exact frame after a reduced one, then each anti-aliasing sample,
 as a ``gpu.bands.BandedPass``: one band of rows per editor frame, each sized to the scene's
-budget, while the image shown stays the last one. When a pass is complete it is shown (the
+budget, while the image shown stays the last one (the exact frame's rows drawn so far
+encoded over it: the view sharpens band by band). When a pass is complete it is shown (the
 exact frame) or added to the running mean (a sample, as editor/progressive.py adds one
 drawn whole). A change cancels what is under way (editor/scene_step.py)."""
 
@@ -60,7 +61,10 @@ class RestBands:
         self.job.budget_ms = budget
         self.bands += 1
         # (the scaler does not learn from bands: a band's cost is its rows' content more than their count)
+        y0 = self.job.y
         if not self.job.step():
+            if what == "exact":
+                _reveal(editor, preset, self.job, y0)
             return None
         job = self.job
         self.cancel()
@@ -85,3 +89,15 @@ class RestBands:
         r.accumulate(job.texture, clear=aa.done == 0, clamp_max=2.0 ** -preset.exposure_ev)
         r.finish()
         aa.done += 1
+
+
+def _reveal(editor, preset, job: BandedPass, y0: int) -> None:
+    """Encode the exact frame's rows drawn so far over the reduced image the window keeps
+    (gpu/screen_cache.py), so the view sharpens band by band as Blender's does."""
+    r = editor.renderer
+    kept = r._screen._fbo
+    if kept is None or r._screen._key is None or tuple(kept.size) != tuple(job.size):
+        return
+    w = job.size[0]
+    r._passes.encode(job.texture, 2.0 ** preset.exposure_ev, kept, preset.encoding, (0, 0, *job.size),
+                     r.clipping, (0, y0, w, job.y - y0), view=r._views.textures)

@@ -438,11 +438,11 @@ class Renderer:
             self._screen.patch(lambda target, rect: self._passes.encode(
                 tex, scale, target, encoding, (0, 0, *vp[2:]), self.clipping, rect, view=views),
                 (key, self._serial), self._change, fbo, vp)
-        elif rect is None and not self._direct.serve(tex, self._serial, scale, encoding, fbo, viewport,
-                                                     self.clipping, self._passes):
-            target = fbo if owned else self._screen.target(vp[2:])      # a window's: kept (gpu/screen_cache.py)
-            self._passes.encode(tex, scale, target, encoding, vp if owned else (0, 0, *vp[2:]), self.clipping,
-                                view=views)
+        elif rect is None:
+            # a window's viewport is kept (gpu/screen_cache.py; its bands revealed there, editor/rest_bands.py)
+            target, tvp = (fbo, viewport) if owned else (self._screen.target(vp[2:]), (0, 0, *vp[2:]))
+            if not self._direct.serve(tex, self._serial, scale, encoding, target, tvp, self.clipping, self._passes):
+                self._passes.encode(tex, scale, target, encoding, tvp or vp, self.clipping, view=views)
             if not owned and not self._screen.kept((key, self._serial), fbo, vp):
                 self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, view=views)
         elif rect:                                 # only where the last frame changed (a relit light)

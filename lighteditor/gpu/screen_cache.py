@@ -80,6 +80,9 @@ def blit(src: moderngl.Framebuffer, fbo: moderngl.Framebuffer, viewport) -> bool
     if tuple(src.size) != (w, h):
         return False
     try:
+        for _ in range(8):                 # (an error left by earlier calls is not this copy's)
+            if GL.glGetError() == GL.GL_NO_ERROR:
+                break
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
         GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fbo.glo)
         GL.glDisable(GL.GL_SCISSOR_TEST)
