@@ -166,3 +166,14 @@ def test_editor_options_may_come_before_the_file(monkeypatch, capsys):
         main(["--ui-scale", "huge", "scene.glb"])
     assert e.value.code == 2 and "--ui-scale: 'huge' is not a scale" in capsys.readouterr().err
     assert len(opened) == 3
+
+
+def test_bench_out_dir_is_made_and_a_file_in_its_way_is_named(tmp_path, capsys):
+    in_way = tmp_path / "table"
+    in_way.write_text("not a folder")
+    assert main(["bench", "--suite", "--quick", "--out-dir", str(in_way)]) == 1
+    err = capsys.readouterr().err
+    assert str(in_way) in err and "output folder" in err
+    assert main(["bench", "--suite", "--quick", "--frames", "1", "--repeats", "1",
+                 "--out-dir", str(tmp_path / "new" / "folder")]) == 0
+    assert any((tmp_path / "new" / "folder").iterdir())

@@ -15,7 +15,8 @@ import pytest
 
 from tests.test_window import ROOT, display, needs_x, start  # noqa: F401 - display: the fixture
 
-pytestmark = needs_x
+# (timings: the same on every Python, so under .ci/run's first only, as the other `once` tests)
+pytestmark = [needs_x, pytest.mark.once]
 
 BUDGET = 33.0                     # View > Navigation's default
 AT_REST_WORK = ("refine", "prime", "footprints")

@@ -192,8 +192,12 @@ def _bench_suite(args) -> int:
     from .. import bench
 
     out = Path(args.out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)     # (as `render -o` makes its folder)
+    except OSError as e:
+        raise CliError(f"{out}: cannot make the output folder: {e.strerror or e}") from None
     if not out.is_dir():
-        raise CliError(f"{out}: output folder does not exist")
+        raise CliError(f"{out}: not a folder")
     r = renderer()
     ctx = r.ctx
     machine = (f"{platform.machine()}, {os.cpu_count()} CPUs, {platform.system()} {platform.release()}; "
