@@ -201,6 +201,13 @@ def test_a_relit_light_encodes_only_where_it_changed(ed):
         st.settings.gizmos.update(type(st.settings)().gizmos)
 
 
+def _segments(lines):
+    """A line list's segments in a canonical order (the kept lines and build_lines may order
+    them differently: each light's own, or the icons in one batch)."""
+    seg = np.asarray(lines).reshape(-1, 14)
+    return seg[np.lexsort(seg.T[::-1])]
+
+
 def test_gizmo_lines_rebuild_only_the_light_that_changed(ed):
     from lighteditor.editor.gizmos import build_lines
     from lighteditor.editor.viewport import GizmoLines
@@ -220,14 +227,14 @@ def test_gizmo_lines_rebuild_only_the_light_that_changed(ed):
         edit(st.edit("edit", f"light{k}.x"))
         got = lines.get(st)
         assert lines.rebuilt == before + 1, k
-        assert np.array_equal(got, build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered)), k
+        assert np.array_equal(_segments(got), _segments(build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered))), k
     st.edit("shininess", "material.shininess").material.shininess += 10.0     # every light's reach
     before = lines.rebuilt
-    assert np.array_equal(lines.get(st), build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered))
+    assert np.array_equal(_segments(lines.get(st)), _segments(build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered)))
     assert len(first) and lines.rebuilt == before        # (the reach depends on kd + ks, not the exponent)
     st.edit("diffuse", "material.diffuse").material.diffuse = (0.2, 0.2, 0.2)         # it does on kd
     before = lines.rebuilt
-    assert np.array_equal(lines.get(st), build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered))
+    assert np.array_equal(_segments(lines.get(st)), _segments(build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered)))
     assert lines.rebuilt == before + len(st.preset.lights)
     st.changed_view()
     lines.get(st)
@@ -359,3 +366,23 @@ def test_the_view_sharpens_band_by_band(slow):
     assert np.array_equal(got, exact[gh - done:, cols])
     above = shown[H - gy - gh + 40:H - gy - job.y - 8, gx:gx + gw][:, cols]     # not drawn yet: the reduced image
     assert not np.array_equal(above, exact[40:gh - job.y - 8, cols])
+
+
+def test_a_hover_rebuilds_the_gizmo_lines_of_the_lights_it_changes_only(ed):
+    from lighteditor.editor.gizmos import build_lines
+    from lighteditor.editor.viewport import GizmoLines
+
+    st = ed.state
+    assert st.open(data_dir("presets") / "hundred_short.json")
+    st.selected, st.hovered = 2, None
+    lines = GizmoLines()
+    lines.get(st)
+    st.changed_view()
+    lines.get(st)
+    for hovered in (5, 9, None):
+        before = lines.rebuilt
+        st.hovered = hovered
+        got = lines.get(st)
+        assert lines.rebuilt - before <= 2, hovered
+        assert np.array_equal(_segments(got), _segments(build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered))), hovered
+    st.hovered = None

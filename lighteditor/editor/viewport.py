@@ -98,7 +98,7 @@ class GizmoLines:
 
     def _build(self, preset, selected, show, hovered) -> np.ndarray:
         c, m = preset.camera, preset.material
-        shared = (selected, hovered, tuple(show.items()), c.position, c.target, m.diffuse, m.specular,
+        shared = (tuple(show.items()), c.position, c.target, m.diffuse, m.specular,
                   preset.encoding, preset.view, getattr(preset, "look", ""), getattr(preset, "display", ""),
                   getattr(preset, "color_config", ""), len(preset.lights))
         if shared != self._shared:             # (the camera moving: every light anew in one batch, nothing kept)
@@ -107,17 +107,18 @@ class GizmoLines:
             return build_lines(preset, selected, show, hovered)
         each = self._each[:len(preset.lights)]
         for i, light in enumerate(preset.lights):
-            if i < len(each) and each[i][0] == light:
+            marks = (i == selected, i == hovered)       # (a hover rebuilds the two lights it changes)
+            if i < len(each) and each[i][2] == marks and each[i][0] == light:
                 continue
             rows = light_lines(preset, i, selected, show, hovered)
             self.rebuilt += 1
-            entry = (copy.deepcopy(light), rows)
+            entry = (copy.deepcopy(light), rows, marks)
             if i < len(each):
                 each[i] = entry
             else:
                 each.append(entry)
         self._each = each
-        rows = [r for _, r in each if len(r)]
+        rows = [r for _, r, _ in each if len(r)]
         return np.concatenate(rows).astype(np.float32) if rows else np.zeros((0, 7), dtype=np.float32)
 
 
