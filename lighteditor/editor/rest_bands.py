@@ -21,6 +21,8 @@ class RestBands:
         self._what = None              # ("exact" | sample index, size) of the job
         self._targets: list = []       # full-size radiance targets, reused (never the one shown)
         self.bands = 0                 # bands drawn (tests read it)
+        self._renderer = None
+        self._revealed = None          # the kept image the last rows were revealed into
 
     @property
     def progress(self) -> float | None:
@@ -34,6 +36,8 @@ class RestBands:
 
     def cancel(self) -> None:
         self.job, self._what = None, None
+        if self._renderer is not None:
+            self._renderer.keep_screen = False
 
     def _target(self, r, size):
         """A full-size target whose texture is not the image shown (its 8 bits may be encoded again)."""
@@ -58,13 +62,17 @@ class RestBands:
             self._what = (what, size)
         r = editor.renderer
         r.navigating = False
+        r.keep_screen = what == "exact"          # (the window's image kept, to reveal the rows drawn)
+        self._renderer = r
         self.job.budget_ms = budget
         self.bands += 1
         # (the scaler does not learn from bands: a band's cost is its rows' content more than their count)
         y0 = self.job.y
         if not self.job.step():
             if what == "exact":
-                _reveal(editor, preset, self.job, y0)
+                kept = r._screen._key
+                _reveal(editor, preset, self.job, y0 if kept is not None and kept == self._revealed else 0)
+                self._revealed = r._screen._key
             return None
         job = self.job
         self.cancel()

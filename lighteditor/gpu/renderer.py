@@ -71,6 +71,7 @@ class Renderer:
         self.navigating = False
         # a frame drawn in bands (gpu/bands.py, band_rows): the rows this pass draws (first, count), else all
         self.rows: tuple[int, int] | None = None
+        self.keep_screen = False      # a window's image kept in the screen cache even when its 8 bits are direct
         self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
         self.emission = True          # a model's emission added (off in the light groups' passes)
         self.shadow_cache_on = True   # reuse last frame's shadow rays where nothing they depend on changed
@@ -438,8 +439,12 @@ class Renderer:
             self._screen.patch(lambda target, rect: self._passes.encode(
                 tex, scale, target, encoding, (0, 0, *vp[2:]), self.clipping, rect, view=views),
                 (key, self._serial), self._change, fbo, vp)
+        elif rect is None and (owned or not self.keep_screen) and self._direct.serve(
+                tex, self._serial, scale, encoding, fbo, viewport, self.clipping, self._passes):
+            pass                                   # the pass's own 8 bits (enlarged while moving)
         elif rect is None:
-            # a window's viewport is kept (gpu/screen_cache.py; its bands revealed there, editor/rest_bands.py)
+            # a window's viewport is kept (gpu/screen_cache.py; while the exact frame comes in bands,
+            # its rows are revealed there: editor/rest_bands.py)
             target, tvp = (fbo, viewport) if owned else (self._screen.target(vp[2:]), (0, 0, *vp[2:]))
             if not self._direct.serve(tex, self._serial, scale, encoding, target, tvp, self.clipping, self._passes):
                 self._passes.encode(tex, scale, target, encoding, tvp or vp, self.clipping, view=views)
