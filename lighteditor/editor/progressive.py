@@ -44,7 +44,10 @@ class ProgressiveAA:
             self.done = samples
             return
         offset = sample_offsets(samples)[self.done]
-        renderer.accumulate(renderer.draw_radiance(preset, size, offset), clear=self.done == 0,
-                            clamp_max=2.0 ** -preset.exposure_ev)
+        self.add(renderer, renderer.draw_radiance(preset, size, offset), preset)
+
+    def add(self, renderer, tex, preset) -> None:
+        """Accumulate the next pass ``tex`` (drawn whole, or in bands: editor/rest_bands.py)."""
+        renderer.accumulate(tex, clear=self.done == 0, clamp_max=2.0 ** -preset.exposure_ev)
         renderer.finish()
         self.done += 1

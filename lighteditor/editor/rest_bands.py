@@ -91,12 +91,8 @@ class RestBands:
         """One band of the next anti-aliasing sample; a complete one joins the mean."""
         aa, samples = editor.aa, editor.state.settings.samples
         job = self._step(editor, preset, size, budget, aa.done, sample_offsets(samples)[aa.done])
-        if job is None:
-            return
-        r = editor.renderer
-        r.accumulate(job.texture, clear=aa.done == 0, clamp_max=2.0 ** -preset.exposure_ev)
-        r.finish()
-        aa.done += 1
+        if job is not None:
+            aa.add(editor.renderer, job.texture, preset)
 
 
 def _reveal(editor, preset, job: BandedPass, y0: int) -> None:
