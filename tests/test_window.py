@@ -25,7 +25,9 @@ def display():
     n = next(i for i in range(90, 200) if not Path(f"/tmp/.X{i}-lock").exists()
              and not Path(f"/tmp/.X11-unix/X{i}").exists())
     name = f":{n}"
-    proc = subprocess.Popen(["Xvfb", name, "-screen", "0", "1400x900x24", "-nolisten", "tcp"],
+    # -noreset: without it the server resets each time its last client (one test's editor)
+    # leaves, and the next editor can reach it mid-reset ("Cannot connect", CI stop 54)
+    proc = subprocess.Popen(["Xvfb", name, "-screen", "0", "1400x900x24", "-nolisten", "tcp", "-noreset"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 30
     while subprocess.run(["xdotool", "getdisplaygeometry"], env=dict(os.environ, DISPLAY=name),
