@@ -11,6 +11,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from lighteditor import reference as ref
@@ -205,3 +206,49 @@ def test_light_complexity_view_counts_lights_shaded_and_visible(ed, tmp_path):
     ed.state.changed_view()
     frames(ed, 2)
     assert view.showing == "off" and not ed.renderer.heatmap
+
+
+def test_each_light_is_drawn_alone_over_only_its_rectangle_and_finds_what_the_whole_frame_finds(gl_ctx):
+    """Issue 43 item 8: a light drawn alone over only the rectangle its bounds leave it gives the
+    footprint a whole frame of it alone gives (the oracle here: render_float of each light alone,
+    the whole frame, one pixel at a time), on the rig, hundred_short and a model on its ground
+    (the shadow cache's passes, scissored too); and the rectangles are smaller than the frame."""
+    from lighteditor.footprints.footprint import audit_steps
+    from lighteditor.gpu.renderer import Renderer
+    from lighteditor.io.preset_files import load
+    from lighteditor.io.resources import data_dir
+    from tests.test_bench_scenes import model_scenes
+
+    model = model_scenes(600)[0]
+    model.ground = True
+    size = (120, 80)
+    for name, p in [("rig", rig()), ("hundred_short", load(data_dir("presets") / "hundred_short.json")),
+                    ("model", model)]:
+        r = Renderer(gl_ctx)
+        steps = audit_steps(r, p, size)
+        while True:
+            try:
+                next(steps)
+            except StopIteration as done:
+                a = done.value
+                break
+        k = 2.0 ** p.exposure_ev
+        r.strategy = "exact"
+        full = r.render_float(p, size).astype(np.float64)
+        dark = p.copy()
+        dark.lights, dark.background = [], (0.0, 0.0, 0.0)
+        emission = r.render_float(dark, size).astype(np.float64)
+        enc_full = encode_output(full, p.encoding, k)
+        drawn = [f for f in a.lights if f.drawn]
+        assert drawn, name
+        for f in drawn:
+            alone = dark.copy()
+            alone.lights = [p.lights[f.index]]
+            c = r.render_float(alone, size).astype(np.float64) - emission
+            change = (np.abs(enc_full - encode_output(np.maximum(full - c, 0.0), p.encoding, k)) * 255.0).max(-1)
+            assert (f.pixels, f.max_steps) == (int((change >= 0.5).sum()), round(float(change.max()), 4)), \
+                (name, f.name)
+        shaded = sum(f.shaded for f in drawn) / (len(drawn) * size[0] * size[1])
+        # each light's own part (the model's one lamp reaches all of the view)
+        assert 0.0 < shaded <= {"rig": 0.9, "hundred_short": 0.6, "model": 1.0}[name], (name, shaded)
+        print(name, len(drawn), round(shaded, 3))

@@ -20,6 +20,7 @@ import numpy as np
 from ..gpu.culling import _bounds, encode_output, sized_bounds, visible_pieces
 from ..gpu.geometry import kd_range, ks_bound
 from ..gpu.packing import drawn
+from ..gpu.relight import box_extents, screen_rect
 from ..io.ies.lights import attach_profiles
 from ..scene import camera as cam
 from ..scene.area_lights import drawn_with_size
@@ -34,9 +35,11 @@ def _label(x, i: int) -> str:
     return x.name or f"{x.type} {i}"
 
 
-def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
+def _bound_reasons(r, preset: Preset, size) -> tuple[dict[int, str], dict[int, tuple | None]]:
     """Per point, spot or light with a size (index in the preset) proven to move no pixel by half a step,
-    why: out of view, facing away, below half a step."""
+    why: out of view, facing away, below half a step; and per such light the pixel rectangle
+    (x, y, w, h, GL's y up) outside which it adds nothing at all (its bound is 0 on every
+    piece in view there; None: nowhere), the part of the frame it is drawn alone over."""
     parts = r.scene_parts(preset)
     pieces = parts.pieces
     w, h = size
@@ -46,7 +49,7 @@ def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
     shaded = [(i, drawn(x)) for i, x in enumerate(preset.lights)
               if contributes(x) and (isinstance(x, (PointLight, SpotLight)) or drawn_with_size(x))]
     if not shaded or not visible.any():
-        return {i: "out of view" for i, _ in shaded}
+        return {i: "out of view" for i, _ in shaded}, {i: None for i, _ in shaded}
     kr = kd_range(preset, parts)
     ups, lows = {}, {}
     eye = np.asarray(preset.camera.position, float)
@@ -66,8 +69,11 @@ def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
     floor = float(np.min(np.asarray(ambient) * kd_lo)) if not isinstance(ambient, int) else 0.0
     low_all = floor + sum(lows.values())
     exposure = 2.0 ** preset.exposure_ev
-    out = {}
+    extents = box_extents(pieces.lo, pieces.hi, cam.scene_view_proj(preset.camera, w / h, (0.0, 0.0, 0.0)))
+    out, rects = {}, {}
     for i, up in ups.items():
+        reach = visible & ((up.max(axis=-1) if up.ndim > 1 else up) > 0.0)
+        rects[i] = screen_rect(extents[reach], size) if reach.any() else None
         others = np.maximum(low_all - lows[i], 0.0)
         err = (encode_output(others + up, preset.encoding, exposure)
                - encode_output(others, preset.encoding, exposure)) * 255.0
@@ -78,7 +84,7 @@ def _bound_reasons(r, preset: Preset, size) -> dict[int, str]:
                 out[i] = "out of view"
             else:
                 out[i] = "below half a step (bounded)"
-    return out
+    return out, rects
 
 
 def resolve_or_standard(preset: Preset):
@@ -103,19 +109,23 @@ def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
             return done.value
 
 
-def _radiance(r, preset: Preset, size, band_ms, progress):
+def _radiance(r, preset: Preset, size, band_ms, progress, rect=None):
     """``r.render_float(preset, size)``; with ``band_ms``, drawn in bands of about that many
-    ms (gpu/bands.py: bit for bit the whole pass), yielding ``progress`` after each."""
-    if band_ms is None:
+    ms (gpu/bands.py: bit for bit the whole pass), yielding ``progress`` after each. With
+    ``rect`` (x, y, w, h, GL's y up), only that part of the frame is drawn and returned
+    (its rows top first)."""
+    if band_ms is None and rect is None:
         return r.render_float(preset, size)
     from ..gpu.bands import BandedPass
     from ..gpu.passes import read_float
 
-    job = BandedPass(r, preset, size, budget_ms=band_ms)
+    job = BandedPass(r, preset, size, budget_ms=band_ms or 1.0, ms_per_row=0 if band_ms is None else None,
+                     rect=rect)
     while not job.step():
         yield progress
     try:
-        return read_float(job.texture)[..., :3].copy()
+        x, y, w, h = job.rect
+        return read_float(job.texture)[size[1] - y - h:size[1] - y, x:x + w, :3].copy()
     finally:
         for obj in job.target:
             obj.release()
@@ -139,8 +149,10 @@ def audit_steps(renderer, preset: Preset, size=(640, 360), band_ms: float | None
         dark.lights, dark.background = [], (0.0, 0.0, 0.0)
         emission = yield from _radiance(r, dark, (w, h), band_ms, (0, n))
         view = resolve_or_standard(preset)
-        # a view's steps are not bounded (its slope is OCIO's): every light is measured through it
-        settled = _bound_reasons(r, preset, (w, h)) if view is None else {}
+        # a view's steps are not bounded (its slope is OCIO's): every light adding anything in view
+        # is measured through it
+        reasons, rects = _bound_reasons(r, preset, (w, h))
+        settled = reasons if view is None else {i: why for i, why in reasons.items() if rects[i] is None}
         k = 2.0 ** preset.exposure_ev
 
         def encoded(radiance):
@@ -166,12 +178,16 @@ def audit_steps(renderer, preset: Preset, size=(640, 360), band_ms: float | None
                 continue
             alone = dark.copy()
             alone.lights = [x]
-            c = (yield from _radiance(r, alone, (w, h), band_ms, (i, n))).astype(np.float64) - emission
-            change = np.abs(enc_full - encoded(np.maximum(full - c, 0.0))) * 255.0
+            # drawn over only its rectangle (where its bound leaves it anything): it adds nothing elsewhere
+            rx, ry, rw, rh = rect = rects.get(i) or (0, 0, w, h)
+            part = (slice(h - ry - rh, h - ry), slice(rx, rx + rw))
+            c = (yield from _radiance(r, alone, (w, h), band_ms, (i, n), rect)).astype(np.float64) - emission[part]
+            change = np.abs(enc_full[part] - encoded(np.maximum(full[part] - c, 0.0))) * 255.0
             change = change.max(axis=-1)
             moved = change >= HALF_STEP
             fp.drawn, fp.pixels, fp.max_steps = True, int(moved.sum()), round(float(change.max(initial=0.0)), 4)
-            count += moved
+            fp.shaded = rw * rh
+            count[part] += moved
             if not fp.pixels:
                 fp.reason = "below half a step"
             yield i + 1, n

@@ -25,6 +25,7 @@ class LightFootprint:
     max_steps: float = 0.0
     reason: str = ""
     drawn: bool = False          # drawn alone (False: the bounds settled it, or it contributes nothing)
+    shaded: int = 0              # ... over this many pixels (its rectangle: footprints/footprint.py)
 
     @property
     def visible(self) -> bool:
@@ -55,7 +56,7 @@ class Audit:
         return int(self.visible_per_pixel.max(initial=0))
 
     def to_dict(self) -> dict:
-        return {"lights": [{k: v for k, v in asdict(x).items() if k != "drawn"} for x in self.lights],
+        return {"lights": [{k: v for k, v in asdict(x).items() if k not in ("drawn", "shaded")} for x in self.lights],
                 "size": list(self.size)}
 
     def table(self) -> str:

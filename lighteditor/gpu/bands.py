@@ -12,7 +12,11 @@ the shadow cache's passes, blended meshes) with its targets scissored to the ban
 for bit (tests compare), and a GPU (llvmpipe too) shades only the band's fragments. The
 pass draws into a target of its own, so the image shown stays the one shown before
 (``Renderer.show``'s state is kept across each band); when the last band is in, that target
-holds the pass."""
+holds the pass.
+
+A pass may cover a rectangle of the frame only (``rect``: the footprints audit draws a light
+alone over the rectangle its bounds leave it, footprints/footprint.py); its pixels are the
+whole frame's there, and the target's others are left as they were."""
 
 from __future__ import annotations
 
@@ -26,10 +30,11 @@ MIN_ROWS = 8          # a band is never thinner (each band repeats the per-frame
 
 
 def band_rows(r, fbo, size: tuple[int, int], on: bool = True) -> None:
-    """Scissor ``fbo`` to the rows of the band renderer ``r`` draws (``r.rows``; ``on=False``:
-    undo): each pass of a frame (the Phong pass, the shadow cache's) calls it on its target."""
+    """Scissor ``fbo`` to the region of the band renderer ``r`` draws (``r.rows``: x, y, w, h;
+    ``on=False``: undo): each pass of a frame (the Phong pass, the shadow cache's) calls it on
+    its target."""
     if r.rows is not None:
-        fbo.scissor = (0, r.rows[0], size[0], r.rows[1]) if on else None
+        fbo.scissor = tuple(r.rows) if on else None
 
 
 def radiance_target(r, size: tuple[int, int]):
@@ -55,17 +60,20 @@ class BandedPass:
 
     ``budget_ms``: what a band may take; the first band's rows come from ``ms_per_row``
     (a full frame's cost spread over its rows; None: ``MIN_ROWS``), the next ones from
-    what the last took."""
+    what the last took (``ms_per_row`` 0: the whole pass in one band). ``rect`` (x, y, w, h,
+    GL's y up): the part of the frame drawn (None: all of it)."""
 
     def __init__(self, renderer, preset, size: tuple[int, int], offset=(0.0, 0.0), budget_ms: float = 33.0,
-                 ms_per_row: float | None = None, target=None) -> None:
+                 ms_per_row: float | None = None, target=None, rect=None) -> None:
         self.r, self.preset = renderer, preset
         self.size = (int(size[0]), int(size[1]))
         self.offset = (float(offset[0]), float(offset[1]))
         self.budget_ms = max(1.0, float(budget_ms))
-        self.y = 0                         # rows drawn so far, from the bottom
+        self.rect = tuple(int(v) for v in rect) if rect is not None else (0, 0) + self.size
+        self.y = self.rect[1]              # the rows below are drawn (from the bottom)
         self.bands = 0
-        self.rows = self._rows(self.budget_ms / ms_per_row if ms_per_row else MIN_ROWS)
+        self.rows = self._rows(float(self.size[1]) if ms_per_row == 0 else
+                               self.budget_ms / ms_per_row if ms_per_row else MIN_ROWS)
         if target is None or tuple(target[0].size) != self.size:
             target = radiance_target(renderer, self.size)
         self.target = target
@@ -78,11 +86,11 @@ class BandedPass:
 
     @property
     def done(self) -> bool:
-        return self.y >= self.size[1]
+        return self.y >= self.rect[1] + self.rect[3]
 
     @property
     def progress(self) -> float:
-        return min(1.0, self.y / self.size[1])
+        return min(1.0, (self.y - self.rect[1]) / max(1, self.rect[3]))
 
     def _rows(self, rows: float) -> int:
         return int(min(self.size[1], max(MIN_ROWS, MIN_ROWS * int(rows // MIN_ROWS))))
@@ -93,10 +101,11 @@ class BandedPass:
         if self.done:
             return True
         r = self.r
-        rows = min(self.rows, self.size[1] - self.y)
+        x, y0, w, h = self.rect
+        rows = min(self.rows, y0 + h - self.y)
         t0 = time.perf_counter()
         kept = (r._radiance, r._shown, r._shown_scale, r._change, r._serial)
-        r._radiance, r.rows = self.target, (self.y, rows)
+        r._radiance, r.rows = self.target, (x, self.y, w, rows)
         try:
             r.draw_radiance(self.preset, self.size, self.offset, encode=False)
             r.ctx.finish()

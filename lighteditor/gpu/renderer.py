@@ -69,8 +69,8 @@ class Renderer:
         # camera (the specular peak by 1, every piece), looser but fixed, so a moving camera
         # re-culls nothing; still within the budget
         self.navigating = False
-        # a frame drawn in bands (gpu/bands.py, band_rows): the rows this pass draws (first, count), else all
-        self.rows: tuple[int, int] | None = None
+        # a frame drawn in bands (gpu/bands.py, band_rows): the region this pass draws (x, y, w, h), else all
+        self.rows: tuple[int, int, int, int] | None = None
         self.keep_screen = False      # a window's image kept in the screen cache even when its 8 bits are direct
         self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
         self.emission = True          # a model's emission added (off in the light groups' passes)
