@@ -236,3 +236,32 @@ def test_a_frame_of_the_interface_only_copies_the_kept_viewport(ed):
     frames(ed)
     assert cache.hits == hits                         # a change: encoded, not copied
     assert not np.array_equal(kept, screen(ed)[vy:, vx:])
+
+
+def test_the_light_list_builds_only_its_rows_in_view_and_scrolls_to_a_light_selected_elsewhere(ed):
+    """hundred_short: the list builds the rows its window shows (ImGui's list clipper), not a
+    hundred; a light selected in the viewport (its gizmo) or by an undo is scrolled into view
+    once, and a click on a row in view does not move the list."""
+    from lighteditor.editor.panel import RECTS
+    from tests.test_editor import click
+
+    assert ed.state.open(ROOT / "presets" / "hundred_short.json")
+    ed.state.selected = None
+    frames(ed, 2)
+
+    def rows():
+        return {int(k[3:]) for k in RECTS if k.startswith("row") and k[3:].isdigit()}
+
+    for k in [k for k in RECTS if k.startswith("row")]:
+        del RECTS[k]
+    frames(ed, 2)
+    built = rows()
+    assert 0 in built and 5 < len(built) < 30, sorted(built)
+    top, bottom = RECTS["add.point"][3], RECTS["duplicate"][1]
+    ed.state.selected = 80                       # as a click on its gizmo selects it
+    frames(ed, 3)
+    y0, y1 = RECTS["row80"][1], RECTS["row80"][3]
+    assert top < y0 < y1 < bottom, (top, y0, y1, bottom)
+    before = RECTS["row82"]
+    click(ed, "row82")
+    assert ed.state.selected == 82 and RECTS["row82"] == before

@@ -113,29 +113,19 @@ def _light_list(state: EditorState) -> None:
                                         + 2 * imgui.get_style().window_padding.y)),
                       imgui.ChildFlags_.borders)
     state.hovered_row = None
-    for i, light in enumerate(lights):
-        imgui.push_id(f"row{i}")
-        changed, enabled = _checkbox("##on", light.enabled, f"row{i}.enabled")
-        if changed:
-            state.edit("enable light" if enabled else "disable light").lights[i].enabled = enabled
-        imgui.same_line()
-        solo = state.solo == i
-        if imgui.small_button("S" if not solo else "S*"):
-            state.toggle_solo(i)
-        if imgui.is_item_hovered():
-            imgui.set_tooltip("solo: show only this light")
-        imgui.same_line()
-        label = f"{light_label(light, i)}  [{light.type}]"
-        quiet = footprint_view.row_begin(state, i)     # greyed: no visible effect (editor/footprint_view.py)
-        clicked, _ = imgui.selectable(label, state.selected == i or i in state.marked, 0,
-                                      imgui.ImVec2(footprint_view.row_width(), 0))
-        RECTS[f"row{i}"] = _rect()
-        if imgui.is_item_hovered():
-            state.hovered_row = i                      # its gizmo drawn whole (editor/gizmos.py)
-        footprint_view.row_end(state, i, quiet)        # its footprint figure; why it has none
-        if clicked:
-            state.selected, state.marked = i, set()
-        imgui.pop_id()
+    # a light selected elsewhere (its gizmo, an undo) is scrolled into view, once
+    follow = state.selected if state.selected != state.listed and (state.selected or 0) < len(lights) else None
+    state.listed = state.selected
+    clipper = imgui.ListClipper()          # only the rows in view are built (100 lights: a tenth of them)
+    clipper.begin(len(lights))
+    if follow is not None:
+        clipper.include_item_by_index(follow)
+    while clipper.step():
+        for i in range(clipper.display_start, clipper.display_end):
+            _light_row(state, i, lights[i])
+            if i == follow and not imgui.is_item_visible():
+                imgui.set_scroll_here_y(0.5)
+    clipper.end()
     imgui.end_child()
     sel = state.selected
     has = sel is not None and sel < len(lights)
@@ -154,6 +144,32 @@ def _light_list(state: EditorState) -> None:
     if imgui.arrow_button("down", imgui.Dir.down) and has:
         state.move_light(sel, +1)
     imgui.end_disabled()
+
+
+def _light_row(state: EditorState, i: int, light) -> None:
+    """One row of the light list: on, solo, its label (selects it), its footprint figure."""
+    imgui.push_id(f"row{i}")
+    changed, enabled = _checkbox("##on", light.enabled, f"row{i}.enabled")
+    if changed:
+        state.edit("enable light" if enabled else "disable light").lights[i].enabled = enabled
+    imgui.same_line()
+    solo = state.solo == i
+    if imgui.small_button("S" if not solo else "S*"):
+        state.toggle_solo(i)
+    if imgui.is_item_hovered():
+        imgui.set_tooltip("solo: show only this light")
+    imgui.same_line()
+    label = f"{light_label(light, i)}  [{light.type}]"
+    quiet = footprint_view.row_begin(state, i)     # greyed: no visible effect (editor/footprint_view.py)
+    clicked, _ = imgui.selectable(label, state.selected == i or i in state.marked, 0,
+                                  imgui.ImVec2(footprint_view.row_width(), 0))
+    RECTS[f"row{i}"] = _rect()
+    if imgui.is_item_hovered():
+        state.hovered_row = i                      # its gizmo drawn whole (editor/gizmos.py)
+    footprint_view.row_end(state, i, quiet)        # its footprint figure; why it has none
+    if clicked:
+        state.selected, state.marked = i, set()
+    imgui.pop_id()
 
 
 def _group(state: EditorState, i: int, light, k: str) -> None:

@@ -37,6 +37,7 @@ class EditorState:
     look_through: int | None = None   # the light the viewport looks through (editor/look_through.py)
     hovered: int | None = None        # the light under the mouse (its row, or its gizmo): drawn whole
     hovered_row: int | None = None    # the light list's row under the mouse, last frame
+    listed: int | None = None         # the selection the light list last scrolled to (editor/panel.py)
     view_before: bool = False          # show the picture through standard, not the preset's view (editor/view_panel.py)
     history: History = field(default_factory=History)
     settings: Settings = field(default_factory=Settings)

@@ -109,26 +109,30 @@ def audit(renderer, preset: Preset, size=(640, 360)) -> Audit:
             return done.value
 
 
-def _radiance(r, preset: Preset, size, band_ms, progress, rect=None):
+def _radiance(r, preset: Preset, size, band_ms, progress, rect=None, kept=None):
     """``r.render_float(preset, size)``; with ``band_ms``, drawn in bands of about that many
     ms (gpu/bands.py: bit for bit the whole pass), yielding ``progress`` after each. With
-    ``rect`` (x, y, w, h, GL's y up), only that part of the frame is drawn and returned
-    (its rows top first)."""
+    ``rect`` (x, y, w, h, GL's y up), only that part of the frame is drawn and read back (its
+    rows top first). ``kept``: a one-item list holding the target drawn into, kept for the
+    next call (its caller releases it), else the target is released here."""
     if band_ms is None and rect is None:
         return r.render_float(preset, size)
     from ..gpu.bands import BandedPass
-    from ..gpu.passes import read_float
 
     job = BandedPass(r, preset, size, budget_ms=band_ms or 1.0, ms_per_row=0 if band_ms is None else None,
-                     rect=rect)
+                     rect=rect, target=kept[0] if kept else None)
+    if kept is not None:
+        kept[0] = job.target
     while not job.step():
         yield progress
     try:
         x, y, w, h = job.rect
-        return read_float(job.texture)[size[1] - y - h:size[1] - y, x:x + w, :3].copy()
+        data = job.target[2].read(viewport=(x, y, w, h), components=4, dtype="f4")
+        return np.frombuffer(data, np.float32).reshape(h, w, 4)[::-1, :, :3]
     finally:
-        for obj in job.target:
-            obj.release()
+        if kept is None:
+            for obj in job.target:
+                obj.release()
 
 
 def audit_steps(renderer, preset: Preset, size=(640, 360), band_ms: float | None = None):
@@ -142,6 +146,7 @@ def audit_steps(renderer, preset: Preset, size=(640, 360), band_ms: float | None
     r = renderer
     strategy = r.strategy
     r.strategy = "exact"
+    kept = [None]                       # one target for the lights drawn alone
     try:
         n = len(preset.lights)
         full = yield from _radiance(r, preset, (w, h), band_ms, (0, n))
@@ -181,7 +186,7 @@ def audit_steps(renderer, preset: Preset, size=(640, 360), band_ms: float | None
             # drawn over only its rectangle (where its bound leaves it anything): it adds nothing elsewhere
             rx, ry, rw, rh = rect = rects.get(i) or (0, 0, w, h)
             part = (slice(h - ry - rh, h - ry), slice(rx, rx + rw))
-            c = (yield from _radiance(r, alone, (w, h), band_ms, (i, n), rect)).astype(np.float64) - emission[part]
+            c = (yield from _radiance(r, alone, (w, h), band_ms, (i, n), rect, kept)).astype(np.float64) - emission[part]
             change = np.abs(enc_full[part] - encoded(np.maximum(full[part] - c, 0.0))) * 255.0
             change = change.max(axis=-1)
             moved = change >= HALF_STEP
@@ -194,4 +199,6 @@ def audit_steps(renderer, preset: Preset, size=(640, 360), band_ms: float | None
     finally:
         r.strategy = strategy
         r.mark_dirty()
+        for obj in kept[0] or ():
+            obj.release()
     return Audit(out, (w, h), count)
