@@ -28,6 +28,7 @@ from .screenshots import take_screenshot
 from .settings import Settings
 from .state import EditorState
 from .tools import Tools
+from .ui_layer import UiLayer
 from .ui_scale import UiScale, fit_window, has_display
 from .viewport import GizmoDrawer, GizmoLines, hovered_light
 
@@ -141,7 +142,7 @@ class Editor(FileActions, Input):
         UiScale.add_fonts(imgui)
         self.ui_scale.update(wnd)
         fit_window(wnd, settings, self.ui_scale.scale)
-        self.ui = ProgrammablePipelineRenderer()
+        self.ui = UiLayer(ctx, ProgrammablePipelineRenderer())   # beside the viewport, kept (editor/ui_layer.py)
         self.renderer = renderer_cls(ctx)
         self.gizmo_drawer = gizmo_cls(ctx)
         self.state = EditorState(preset=None, settings=settings,  # type: ignore[arg-type]
@@ -295,7 +296,7 @@ class Editor(FileActions, Input):
         self.guard.run("viewport tools", self._viewport_input)   # now ImGui and ImGuizmo know what the mouse is over
         imgui.render()
         screen.use()
-        self.ui.render(imgui.get_draw_data())
+        self.ui.render(imgui.get_draw_data(), screen, (vx, vy, w, h), (W, H), io.display_framebuffer_scale)
         self.renderer.clock.mark("ui")
         clock.mark("ui")
         self.renderer.clock.end()

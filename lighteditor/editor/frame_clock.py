@@ -30,6 +30,7 @@ class FrameClock:
         self._parts: dict[str, float] = {}
         self.kind = "ui"
         self.scale = 1.0
+        self._shown, self._shown_at = None, 0.0
         self.log_path = Path(log) if log else None
         self._log = None
         if self.log_path is not None:
@@ -75,6 +76,15 @@ class FrameClock:
         now = time.perf_counter()
         ms = [m for t, m, _, _ in self.frames if now - t <= seconds]
         return np.array(ms or [self.frames[-1][1]])
+
+    def shown(self, seconds: float = 1.0, every: float = 0.25) -> np.ndarray:
+        """``recent(seconds)`` as the Status plots it: refreshed at most every ``every`` seconds
+        (a figure redrawn each frame cannot be read, and would redraw the whole panel each
+        frame where only the viewport changed: editor/ui_layer.py)."""
+        now = time.perf_counter()
+        if self._shown is None or now - self._shown_at >= every:
+            self._shown, self._shown_at = self.recent(seconds), now
+        return self._shown
 
     def rest_ms(self, seconds: float = 1.0) -> float:
         """The median of what the frames of the last ``seconds`` that drew the scene (else

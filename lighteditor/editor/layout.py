@@ -139,7 +139,7 @@ def draw_ui(editor) -> None:
     editor.layout.rects["menu"] = (0.0, 0.0, float(W), float(editor.menu_height))
 
     def status():
-        draw_status(editor.state, editor.frame_clock.recent(1.0), editor.ctx.info["GL_RENDERER"])
+        draw_status(editor.state, editor.frame_clock.shown(1.0), editor.ctx.info["GL_RENDERER"])
         note = quality_note(editor)
         if note:
             imgui.text_disabled(note)

@@ -1,0 +1,142 @@
+"""ImGui's draw data onto the screen, the part beside the viewport kept while it is the same.
+
+A window's back buffer holds nothing after a swap, so every frame draws the interface again.
+On llvmpipe its pixels are most of that (hundred_short at 1280x800: about 5 of the 6.5 ms the
+backend takes; with every draw scissored to one pixel, 1.1 ms), and in a frame where only the
+viewport changes (a hover, a drag, the exact image coming in bands) the panel, the menu bar
+and the Status are the same triangles as the last frame's. ``UiLayer`` sorts each draw
+command by where its pixels can fall: its vertices' box, within its clip rectangle, a pixel
+wider. Where every command lies either wholly beside the viewport or wholly inside it (the
+two sets touch no pixel in common, so their order does not matter), and the commands beside it
+are byte for byte the last frame's (vertices, indices, clip rectangles, textures; the screen
+and viewport the same), the screen beside the viewport is copied in from the pixels kept last
+time (``glBlitFramebuffer``) and only the commands inside the viewport are drawn. Otherwise
+everything is drawn, and the screen beside the viewport kept. A command over both (a menu
+opened over the viewport, a tooltip across its edge) draws the frame whole."""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+from imgui_bundle import imgui
+
+__all__ = ["UiLayer"]
+
+
+def _array(address: int, count: int, ctype) -> np.ndarray:
+    return np.ctypeslib.as_array((ctype * count).from_address(address)) if count else np.zeros(0, np.uint8)
+
+
+class UiLayer:
+    """Draws ImGui's draw data through ``backend`` (imgui-bundle's python_backends renderer)."""
+
+    def __init__(self, ctx, backend) -> None:
+        self.ctx, self.backend = ctx, backend
+        self.on = True
+        self._kept = None          # an RGBA8 framebuffer of the screen's size
+        self._key = None
+        self.hits = 0              # frames whose interface beside the viewport was copied in (tests)
+
+    def render(self, draw_data, screen, viewport, fb_size, fb_scale) -> None:
+        """Draw ``draw_data`` onto ``screen`` (framebuffer ``fb_size``, ``fb_scale`` framebuffer
+        pixels per window unit) whose ``viewport`` (x, y, w, h, GL's y up) is the scene's."""
+        W, H = (int(v) for v in fb_size)
+        vx, vy, vw, vh = (int(v) for v in viewport)
+        sx, sy = float(fb_scale[0]), float(fb_scale[1])
+        inside = (vx / sx, (H - vy - vh) / sy, (vx + vw) / sx, (H - vy) / sy)    # window units, y down
+        plan = self._plan(draw_data, inside, 0.49 / max(sx, sy)) if self.on else None
+        if plan is None:
+            self._key = None
+            self.backend.render(draw_data)
+            return
+        key, beside = plan
+        key = (key, W, H, vx, vy, vw, vh, sx, sy)
+        rects = _beside((W, H), (vx, vy, vw, vh))
+        if key == self._key and _blit(self._kept, screen, rects):
+            for cmd in beside:
+                cmd.elem_count = 0          # (the draw data is ImGui's own for this frame only)
+            self.backend.render(draw_data)
+            self.hits += 1
+            return
+        self.backend.render(draw_data)
+        if self._kept is None or tuple(self._kept.size) != (W, H):
+            if self._kept is not None:
+                self._kept.color_attachments[0].release()
+                self._kept.release()
+            self._kept = self.ctx.framebuffer(color_attachments=[self.ctx.texture((W, H), 4)])
+        self._key = key if _blit(screen, self._kept, rects) else None
+        screen.use()
+
+    def forget(self) -> None:
+        self._key = None
+
+    @staticmethod
+    def _plan(draw_data, inside, m: float):
+        """(the key of the commands beside the viewport, those commands), or None where a
+        command may fall on both sides. ``m``: just under half a framebuffer pixel."""
+        x0, y0, x1, y1 = inside
+        key, beside = [], []
+        for li, cl in enumerate(draw_data.cmd_lists):
+            nv, ni = cl.vtx_buffer.size(), cl.idx_buffer.size()
+            vtx = _array(cl.vtx_buffer.data_address(), nv * imgui.VERTEX_SIZE, ctypes.c_uint8)
+            pos = vtx.reshape(nv, imgui.VERTEX_SIZE)[:, :8].copy().view(np.float32) if nv else np.zeros((0, 2))
+            idx = _array(cl.idx_buffer.data_address(), ni,
+                         ctypes.c_uint16 if imgui.INDEX_SIZE == 2 else ctypes.c_uint32)
+            mine = []
+            cmds = cl.cmd_buffer
+            for ci in range(cmds.size()):
+                cmd = cmds[ci]                        # (by index: the command itself, not a copy)
+                n = cmd.elem_count
+                if not n:
+                    continue
+                c = cmd.clip_rect
+                used = pos[idx[cmd.idx_offset:cmd.idx_offset + n].astype(np.int64) + cmd.vtx_offset]
+                lo = np.maximum(used.min(axis=0), (c.x, c.y))
+                hi = np.minimum(used.max(axis=0), (c.z, c.w))
+                if (hi <= lo).any():
+                    continue                          # clipped away: no pixels
+                # (a triangle covers the pixels whose centres it holds: the viewport's edges are
+                # on pixel edges, so a box short of a pixel's centre leaves that pixel alone)
+                if hi[0] <= x0 + m or lo[0] >= x1 - m or hi[1] <= y0 + m or lo[1] >= y1 - m:
+                    try:
+                        tex = int(cmd.get_tex_id())
+                    except RuntimeError:              # a texture not uploaded yet (the first frame)
+                        return None
+                    mine.append((cmd.idx_offset, n, cmd.vtx_offset, c.x, c.y, c.z, c.w, tex))
+                    beside.append(cmd)
+                elif not (lo[0] >= x0 - m and hi[0] <= x1 + m and lo[1] >= y0 - m and hi[1] <= y1 + m):
+                    return None                       # over the viewport's edge
+            if mine:
+                key.append((li, vtx.tobytes(), idx.tobytes(), tuple(mine)))
+        return tuple(key), beside
+
+
+def _beside(size, viewport) -> list[tuple[int, int, int, int]]:
+    """The screen less the viewport, as rectangles (x, y, w, h, GL's y up)."""
+    W, H = size
+    vx, vy, vw, vh = viewport
+    out = [(0, 0, vx, H), (vx + vw, 0, W - vx - vw, H), (vx, 0, vw, vy), (vx, vy + vh, vw, H - vy - vh)]
+    return [r for r in out if r[2] > 0 and r[3] > 0]
+
+
+def _blit(src, dst, rects) -> bool:
+    """Copy ``rects`` of ``src`` into the same places of ``dst``; False where it cannot."""
+    if src is None:
+        return False
+    try:
+        from OpenGL import GL
+
+        for _ in range(8):                 # (an error left by earlier calls is not this copy's)
+            if GL.glGetError() == GL.GL_NO_ERROR:
+                break
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, dst.glo)
+        GL.glDisable(GL.GL_SCISSOR_TEST)
+        for x, y, w, h in rects:
+            GL.glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+        ok = GL.glGetError() == GL.GL_NO_ERROR
+    except Exception:  # noqa: BLE001 - no GL entry point here: the caller draws instead
+        ok = False
+    dst.use()
+    return ok
