@@ -126,7 +126,6 @@ class Editor(FileActions, Input):
     def __init__(self, wnd, ctx, settings: Settings, preset_path, renderer_cls, gizmo_cls, camera=None,
                  ui_scale=None):
         from imgui_bundle import imgui
-        from imgui_bundle.python_backends.opengl_backend_programmable import ProgrammablePipelineRenderer
 
         from .files import Confirm, FileBrowser, NativeDialog, native_dialogs_available
 
@@ -142,7 +141,7 @@ class Editor(FileActions, Input):
         UiScale.add_fonts(imgui)
         self.ui_scale.update(wnd)
         fit_window(wnd, settings, self.ui_scale.scale)
-        self.ui = UiLayer(ctx, ProgrammablePipelineRenderer())   # beside the viewport, kept (editor/ui_layer.py)
+        self.ui = UiLayer(ctx)          # ImGui's drawing, beside the viewport kept (editor/ui_layer.py)
         self.renderer = renderer_cls(ctx)
         self.gizmo_drawer = gizmo_cls(ctx)
         self.state = EditorState(preset=None, settings=settings,  # type: ignore[arg-type]

@@ -29,10 +29,12 @@ def _array(address: int, count: int, ctype) -> np.ndarray:
 
 
 class UiLayer:
-    """Draws ImGui's draw data through ``backend`` (imgui-bundle's python_backends renderer)."""
+    """Draws ImGui's draw data through imgui-bundle's python_backends renderer."""
 
-    def __init__(self, ctx, backend) -> None:
-        self.ctx, self.backend = ctx, backend
+    def __init__(self, ctx) -> None:
+        from imgui_bundle.python_backends.opengl_backend_programmable import ProgrammablePipelineRenderer
+
+        self.ctx, self.backend = ctx, ProgrammablePipelineRenderer()
         self.on = True
         self._kept = None          # an RGBA8 framebuffer of the screen's size
         self._key = None
