@@ -221,7 +221,7 @@ def test_a_frame_of_the_interface_only_copies_the_kept_viewport(ed):
     from tests.test_editor import screen, settle
 
     settle(ed)
-    cache = ed.renderer._screen
+    cache = ed.renderer.screen_cache
     vx, vy, w, h = ed.viewport()
     hits = cache.hits
     ed.on_mouse_move(vx + w / 2, vy + h / 2, 1, 0)

@@ -179,18 +179,18 @@ def test_a_relit_light_encodes_only_where_it_changed(ed):
         for _ in range(4):                      # at rest: primed for a relight of light 2
             ed._last_input = -1e9
             frames(ed)
-        relights, patches = ed.renderer.stats.relights, ed.renderer._screen.patches
+        relights, patches = ed.renderer.stats.relights, ed.renderer.screen_cache.patches
         for k in range(3):
             st.edit("intensity", "light2.intensity").lights[2].intensity *= 1.5
             ed._last_input = time.monotonic()
             frames(ed)
         assert ed.renderer.stats.relights > relights, "not relit: this test needs the relighter"
-        assert ed.renderer._screen.patches > patches
+        assert ed.renderer.screen_cache.patches > patches
         gx, gy, gw, gh = ed.gl_viewport()
         top = screen(ed).shape[0] - (gy + gh)
         region = (slice(top + gh // 2, top + gh - 10), slice(gx + 60, gx + gw - 60))   # below the windows
         patched = screen(ed)[region].copy()
-        ed.renderer._screen.forget()            # the same image encoded whole
+        ed.renderer.screen_cache.forget()            # the same image encoded whole
         ed._last_input = time.monotonic()       # (not at rest: nothing else is drawn)
         frames(ed)
         assert ed.frame_clock.kind == "ui"

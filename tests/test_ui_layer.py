@@ -1,7 +1,8 @@
 """The interface beside the viewport kept while it is the same (issue 43 item 3,
 editor/ui_layer.py): a frame whose panel, menu bar and Status are the last frame's copies them
 in and draws only what lies over the viewport, pixel for pixel the frame drawn whole; a change
-in the panel draws it again."""
+in the panel draws it again. The gizmos' lines over the same kept viewport likewise
+(editor/viewport.py GizmoDrawer)."""
 
 from __future__ import annotations
 
@@ -25,8 +26,9 @@ def _hover(app, k):
 
 
 def _whole(app):
-    """The same frame with everything drawn."""
+    """The same frame with everything drawn (the gizmos' lines too)."""
     app.ui.on = False
+    app.gizmo_drawer._key = None
     try:
         frames(app)
         return screen(app).copy()
@@ -42,10 +44,11 @@ def test_a_frame_whose_interface_beside_the_viewport_is_unchanged_copies_it_in(s
     for k in range(3):
         _hover(ed, k)
         frames(ed)
-    hits = ed.ui.hits
+    hits, lines = ed.ui.hits, ed.gizmo_drawer.hits
     _hover(ed, 3)
     frames(ed, 2)
     assert ed.ui.hits == hits + 2                      # the panel copied, not drawn
+    assert ed.gizmo_drawer.hits >= lines + 1           # the viewport with its lines too (the same hover)
     kept = screen(ed).copy()
     assert np.array_equal(kept, _whole(ed))
     vx = ed.gl_viewport()[0]
@@ -71,3 +74,40 @@ def test_a_change_in_the_panel_draws_it_again(still):
     frames(ed, 2)
     assert ed.ui.hits > hits
     assert np.array_equal(screen(ed), _whole(ed))
+
+
+def test_the_lines_are_drawn_anew_over_the_rows_each_band_reveals(ed):
+    """While the exact frame comes in bands, each band's rows are encoded over the kept bits in
+    place (editor/rest_bands.py): the viewport changes under the same key, so the lines' copy
+    is not reused and the view sharpens under its gizmos band by band."""
+    from tests.test_frame_budget import _orbit
+
+    s = ed.state.settings
+    s.frame_budget_ms, s.samples = 4.0, 2
+    try:
+        _orbit(ed)
+        gx, gy, gw, gh = ed.gl_viewport()
+        H = screen(ed).shape[0]
+        view = first = None
+        seen = 0
+        for _ in range(200):
+            ed._last_input = -1e9
+            lines = ed.gizmo_drawer.hits
+            frames(ed)
+            if ed.rest.what != "exact" or ed.rest.job is None:
+                if seen:
+                    break
+                continue
+            now = screen(ed)[H - gy - gh:H - gy, gx:gx + gw].copy()
+            if view is not None:
+                assert ed.gizmo_drawer.hits == lines            # drawn over the new rows
+                seen += 1
+            view = now
+            first = now if first is None else first
+            if seen >= 30:
+                break
+        assert seen >= 2
+        assert not np.array_equal(first, view)                  # the rows revealed show
+        assert len(ed._gizmo_lines.get(ed.state)) > 0           # (there are lines to draw)
+    finally:
+        s.frame_budget_ms, s.samples = 1e6, type(s)().samples

@@ -70,9 +70,9 @@ class RestBands:
         y0 = self.job.y
         if not self.job.step():
             if what == "exact":
-                kept = r._screen._key
+                kept = r.screen_cache._key
                 _reveal(editor, preset, self.job, y0 if kept is not None and kept == self._revealed else 0)
-                self._revealed = r._screen._key
+                self._revealed = r.screen_cache._key
             return None
         job = self.job
         self.cancel()
@@ -99,9 +99,10 @@ def _reveal(editor, preset, job: BandedPass, y0: int) -> None:
     """Encode the exact frame's rows drawn so far over the reduced image the window keeps
     (gpu/screen_cache.py), so the view sharpens band by band as Blender's does."""
     r = editor.renderer
-    kept = r._screen._fbo
-    if kept is None or r._screen._key is None or tuple(kept.size) != tuple(job.size):
+    kept = r.screen_cache._fbo
+    if kept is None or r.screen_cache._key is None or tuple(kept.size) != tuple(job.size):
         return
     w = job.size[0]
     r._passes.encode(job.texture, 2.0 ** preset.exposure_ev, kept, preset.encoding, (0, 0, *job.size),
                      r.clipping, (0, y0, w, job.y - y0), view=r._views.textures)
+    r.screen_cache.version += 1               # (the same key, other bits: what is drawn over them is anew)

@@ -21,6 +21,8 @@ import ctypes
 import numpy as np
 from imgui_bundle import imgui
 
+from ..gpu.screen_cache import blit_rects
+
 __all__ = ["UiLayer"]
 
 
@@ -55,7 +57,7 @@ class UiLayer:
         key, beside = plan
         key = (key, W, H, vx, vy, vw, vh, sx, sy)
         rects = _beside((W, H), (vx, vy, vw, vh))
-        if key == self._key and _blit(self._kept, screen, rects):
+        if key == self._key and blit_rects(self._kept, screen, rects):
             for cmd in beside:
                 cmd.elem_count = 0          # (the draw data is ImGui's own for this frame only)
             self.backend.render(draw_data)
@@ -67,7 +69,7 @@ class UiLayer:
                 self._kept.color_attachments[0].release()
                 self._kept.release()
             self._kept = self.ctx.framebuffer(color_attachments=[self.ctx.texture((W, H), 4)])
-        self._key = key if _blit(screen, self._kept, rects) else None
+        self._key = key if blit_rects(screen, self._kept, rects) else None
         screen.use()
 
     def forget(self) -> None:
@@ -120,25 +122,3 @@ def _beside(size, viewport) -> list[tuple[int, int, int, int]]:
     vx, vy, vw, vh = viewport
     out = [(0, 0, vx, H), (vx + vw, 0, W - vx - vw, H), (vx, 0, vw, vy), (vx, vy + vh, vw, H - vy - vh)]
     return [r for r in out if r[2] > 0 and r[3] > 0]
-
-
-def _blit(src, dst, rects) -> bool:
-    """Copy ``rects`` of ``src`` into the same places of ``dst``; False where it cannot."""
-    if src is None:
-        return False
-    try:
-        from OpenGL import GL
-
-        for _ in range(8):                 # (an error left by earlier calls is not this copy's)
-            if GL.glGetError() == GL.GL_NO_ERROR:
-                break
-        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
-        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, dst.glo)
-        GL.glDisable(GL.GL_SCISSOR_TEST)
-        for x, y, w, h in rects:
-            GL.glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
-        ok = GL.glGetError() == GL.GL_NO_ERROR
-    except Exception:  # noqa: BLE001 - no GL entry point here: the caller draws instead
-        ok = False
-    dst.use()
-    return ok

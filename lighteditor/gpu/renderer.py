@@ -91,7 +91,7 @@ class Renderer:
         self._vp_bytes = b""
         self._passes = FullScreenPasses(ctx)
         self._direct = DirectEncode(ctx)   # a single-sample frame's 8 bits from its own pass
-        self._screen = ScreenCache(ctx)    # a window's viewport, kept for frames of the interface only
+        self.screen_cache = ScreenCache(ctx)    # a window's viewport, kept for frames of the interface only
         self._views = ViewStage(ctx)       # the preset's view transform (standard: none)
         self._shown: moderngl.Texture | None = None   # what encode_to encodes: radiance or a sum of passes
         self._shown_scale = 1.0                        # ... times this (1 / the passes summed)
@@ -432,11 +432,11 @@ class Renderer:
         owned = fbo is self._passes.owned_target
         rect = self._direct.change_since(key, self._serial, self._change, owned)
         vp = tuple(viewport or (0, 0, *tex.size))
-        if not owned and self._screen.serve((key, self._serial), fbo, vp):
+        if not owned and self.screen_cache.serve((key, self._serial), fbo, vp):
             pass                                   # a window's frame that redraws only its interface
-        elif not owned and self._screen.patchable(key, self._serial, self._change, tex.size):
+        elif not owned and self.screen_cache.patchable(key, self._serial, self._change, tex.size):
             # a window's frame after a relit light: only where it changed, into the kept 8 bits
-            self._screen.patch(lambda target, rect: self._passes.encode(
+            self.screen_cache.patch(lambda target, rect: self._passes.encode(
                 tex, scale, target, encoding, (0, 0, *vp[2:]), self.clipping, rect, view=views),
                 (key, self._serial), self._change, fbo, vp)
         elif rect is None and (owned or not self.keep_screen) and self._direct.serve(
@@ -445,10 +445,10 @@ class Renderer:
         elif rect is None:
             # a window's viewport is kept (gpu/screen_cache.py; while the exact frame comes in bands,
             # its rows are revealed there: editor/rest_bands.py)
-            target, tvp = (fbo, viewport) if owned else (self._screen.target(vp[2:]), (0, 0, *vp[2:]))
+            target, tvp = (fbo, viewport) if owned else (self.screen_cache.target(vp[2:]), (0, 0, *vp[2:]))
             if not self._direct.serve(tex, self._serial, scale, encoding, target, tvp, self.clipping, self._passes):
                 self._passes.encode(tex, scale, target, encoding, tvp or vp, self.clipping, view=views)
-            if not owned and not self._screen.kept((key, self._serial), fbo, vp):
+            if not owned and not self.screen_cache.kept((key, self._serial), fbo, vp):
                 self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, view=views)
         elif rect:                                 # only where the last frame changed (a relit light)
             self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, rect, view=views)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import moderngl
 
-__all__ = ["ScreenCache", "blit"]
+__all__ = ["ScreenCache", "blit", "blit_rects"]
 
 
 class ScreenCache:
@@ -22,6 +22,10 @@ class ScreenCache:
         self._fbo: moderngl.Framebuffer | None = None
         self._key = None
         self.hits = 0            # frames served by a copy (tests read it)
+        # the key of the bits copied into a window's viewport this frame (None: drawn another way;
+        # the viewport's caller resets it each frame: editor/complexity_view.py show_viewport)
+        self.shown = None
+        self.version = 0         # bumped where the kept bits are drawn over in place (editor/rest_bands.py)
         self.patches = 0         # ... by a copy after encoding only what changed
 
     def serve(self, key, fbo: moderngl.Framebuffer, viewport) -> bool:
@@ -29,6 +33,7 @@ class ScreenCache:
         if self._fbo is None or key != self._key or not self._blit(fbo, viewport):
             return False
         self.hits += 1
+        self.shown = (key, self.version)
         return True
 
     def target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
@@ -46,6 +51,7 @@ class ScreenCache:
         """The target now holds ``key``'s encoding: copy it in, keep it for the next frames
         (or, where the copy cannot be made, forget it: the caller encodes each frame)."""
         self._key = key if self._blit(fbo, viewport) else None
+        self.shown = None if self._key is None else (key, self.version)
 
     def patchable(self, key, serial: int, change, size) -> bool:
         """Whether the kept 8 bits are those of draw ``serial - 1`` of the same request, and
@@ -91,4 +97,27 @@ def blit(src: moderngl.Framebuffer, fbo: moderngl.Framebuffer, viewport) -> bool
     except Exception:  # noqa: BLE001 - no GL entry point here: the caller encodes
         ok = False
     fbo.use()                  # moderngl's idea of the bound framebuffer is the truth again
+    return ok
+
+
+def blit_rects(src, dst, rects) -> bool:
+    """Copy ``rects`` (x, y, w, h) of ``src`` into the same places of ``dst``; False where it
+    cannot (no source, no GL entry point)."""
+    if src is None:
+        return False
+    try:
+        from OpenGL import GL
+
+        for _ in range(8):                 # (an error left by earlier calls is not this copy's)
+            if GL.glGetError() == GL.GL_NO_ERROR:
+                break
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, dst.glo)
+        GL.glDisable(GL.GL_SCISSOR_TEST)
+        for x, y, w, h in rects:
+            GL.glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+        ok = GL.glGetError() == GL.GL_NO_ERROR
+    except Exception:  # noqa: BLE001 - no GL entry point here: the caller draws instead
+        ok = False
+    dst.use()
     return ok
