@@ -14,8 +14,11 @@ from tests.test_editor import ROOT, frames, screen, settle
 
 @pytest.fixture
 def still(ed, monkeypatch):
-    """The Status's frame plot held still (it refreshes four times a second)."""
+    """The Status's frame plot held still (it refreshes four times a second); the gizmos shown."""
+    from lighteditor.editor.settings import Settings
+
     monkeypatch.setattr(ed.frame_clock, "shown", lambda *a, **k: np.array([20.0, 21.0, 19.0]))
+    monkeypatch.setattr(ed.state.settings, "gizmos", dict(Settings().gizmos))     # (another test's toggles)
     return ed
 
 
@@ -76,12 +79,13 @@ def test_a_change_in_the_panel_draws_it_again(still):
     assert np.array_equal(screen(ed), _whole(ed))
 
 
-def test_the_lines_are_drawn_anew_over_the_rows_each_band_reveals(ed):
+def test_the_lines_are_drawn_anew_over_the_rows_each_band_reveals(still):
     """While the exact frame comes in bands, each band's rows are encoded over the kept bits in
     place (editor/rest_bands.py): the viewport changes under the same key, so the lines' copy
     is not reused and the view sharpens under its gizmos band by band."""
     from tests.test_frame_budget import _orbit
 
+    ed = still
     s = ed.state.settings
     s.frame_budget_ms, s.samples = 4.0, 2
     try:
