@@ -26,7 +26,7 @@ class GizmoDrawer:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._kept, self._key = None, None     # the viewport with its lines, last drawn over kept bits
-        self.hits = 0
+        self.hits, self.keep = 0, True
         self.prog = make_program(ctx, "gizmo.glsl")
         self.buf = ctx.buffer(reserve=7 * 4 * 64, dynamic=True)
         self.vao = ctx.vertex_array(self.prog, [(self.buf, "3f 4f", "in_position", "in_color")])
@@ -40,7 +40,7 @@ class GizmoDrawer:
         if len(lines) == 0:
             return
         data = np.ascontiguousarray(lines, dtype="f4").tobytes()
-        key = None if under is None else (under, tuple(viewport), float(width),
+        key = None if under is None or not self.keep else (under, tuple(viewport), float(width),
                                           np.asarray(view_proj, "f4").tobytes(), data, tuple(fbo.size))
         rect = [tuple(int(v) for v in viewport)]
         if key is not None and key == self._key and blit_rects(self._kept, fbo, rect):
