@@ -29,9 +29,8 @@ def _hover(app, k):
 
 
 def _whole(app):
-    """The same frame with everything drawn (the gizmos' lines too)."""
+    """The same frame with everything drawn."""
     app.ui.on = False
-    app.gizmo_drawer._key = None
     try:
         frames(app)
         return screen(app).copy()
@@ -47,11 +46,10 @@ def test_a_frame_whose_interface_beside_the_viewport_is_unchanged_copies_it_in(s
     for k in range(3):
         _hover(ed, k)
         frames(ed)
-    hits, lines = ed.ui.hits, ed.gizmo_drawer.hits
+    hits = ed.ui.hits
     _hover(ed, 3)
     frames(ed, 2)
     assert ed.ui.hits == hits + 2                      # the panel copied, not drawn
-    assert ed.gizmo_drawer.hits >= lines + 1           # the viewport with its lines too (the same hover)
     kept = screen(ed).copy()
     assert np.array_equal(kept, _whole(ed))
     vx = ed.gl_viewport()[0]
@@ -78,40 +76,3 @@ def test_a_change_in_the_panel_draws_it_again(still):
     assert ed.ui.hits > hits
     assert np.array_equal(screen(ed), _whole(ed))
 
-
-def test_the_lines_are_drawn_anew_over_the_rows_each_band_reveals(still):
-    """While the exact frame comes in bands, each band's rows are encoded over the kept bits in
-    place (editor/rest_bands.py): the viewport changes under the same key, so the lines' copy
-    is not reused and the view sharpens under its gizmos band by band."""
-    from tests.test_frame_budget import _orbit
-
-    ed = still
-    s = ed.state.settings
-    s.frame_budget_ms, s.samples = 4.0, 2
-    try:
-        _orbit(ed)
-        gx, gy, gw, gh = ed.gl_viewport()
-        H = screen(ed).shape[0]
-        view = first = None
-        seen = 0
-        for _ in range(200):
-            ed._last_input = -1e9
-            lines = ed.gizmo_drawer.hits
-            frames(ed)
-            if ed.rest.what != "exact" or ed.rest.job is None:
-                if seen:
-                    break
-                continue
-            now = screen(ed)[H - gy - gh:H - gy, gx:gx + gw].copy()
-            if view is not None:
-                assert ed.gizmo_drawer.hits == lines            # drawn over the new rows
-                seen += 1
-            view = now
-            first = now if first is None else first
-            if seen >= 30:
-                break
-        assert seen >= 2
-        assert not np.array_equal(first, view)                  # the rows revealed show
-        assert len(ed._gizmo_lines.get(ed.state)) > 0           # (there are lines to draw)
-    finally:
-        s.frame_budget_ms, s.samples = 1e6, type(s)().samples

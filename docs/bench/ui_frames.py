@@ -2,8 +2,10 @@
 headless editor on a preset, side by side in one process: as before issue 43 (the viewport
 encoded every frame, every light's cone and reach drawn) against now (the viewport's kept
 8 bits copied in: gpu/screen_cache.py; among many lights, icons: editor/gizmos.py; the
-interface beside the viewport copied in: editor/ui_layer.py; the gizmos' lines over the same
-kept viewport copied in: editor/viewport.py), and each change alone. Whole frames, wall clock around ``ctx.finish()``; medians of alternating rounds.
+interface beside the viewport copied in: editor/ui_layer.py), and each change alone. Whole
+frames, wall clock around ``ctx.finish()``; medians of alternating rounds. (Finishing each
+frame leaves llvmpipe's rasterising no overlap with the next frame's Python, as a window's
+frames have: docs/benchmarks.md gives the real window's figures beside these.)
 
     python docs/bench/ui_frames.py presets/hundred_short.json 1280x800 1     # ui scale 1
     python docs/bench/ui_frames.py presets/hundred_short.json 1280x800 2     # 200 %
@@ -35,18 +37,16 @@ def main() -> None:
     vx, vy, vw, vh = app.viewport()
     serve = app.renderer.screen_cache.serve
     gizmos = app.state.settings.gizmos
-    configs = {"before (encode, every cone)": (False, True, False, False),
-               "kept viewport only": (True, True, False, False), "icons only": (False, False, False, False),
-               "kept viewport and icons": (True, False, False, False),
-               "... and the interface beside the viewport kept": (True, False, True, False),
-               "now (... and the lines over the kept viewport kept)": (True, False, True, True)}
+    configs = {"before (encode, every cone)": (False, True, False), "kept viewport only": (True, True, False),
+               "icons only": (False, False, False), "kept viewport and icons": (True, False, False),
+               "now (... and the interface beside the viewport kept)": (True, False, True)}
     times: dict[str, list[float]] = {k: [] for k in configs}
     step = 0
     for _ in range(5):
-        for name, (cache, every, layer, lines) in configs.items():
+        for name, (cache, every, layer) in configs.items():
             app.renderer.screen_cache.serve = serve if cache else (lambda *a: False)
             gizmos["all"] = every
-            app.ui.on, app.gizmo_drawer.keep = layer, lines
+            app.ui.on = layer
             for i in range(12):
                 step += 1
                 app.on_mouse_move(vx + vw * (0.3 + 0.4 * (step % 17) / 17), vy + vh * 0.5, 1, 0)

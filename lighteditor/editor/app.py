@@ -286,7 +286,7 @@ class Editor(FileActions, Input):
         view_proj = self.renderer.view_proj(preset, (w, h))
         self.state.hovered = hovered_light(self)      # drawn whole among many (editor/viewport.py)
         self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h),
-                               self.ui_scale.scale, self.renderer.screen_cache.shown)
+                               self.ui_scale.scale)
         clock.mark("gizmos")
         screen.viewport = (0, 0, W, H)
         self.ui_scale.update(self.wnd)          # the interface scale chosen now (editor/ui_scale.py)

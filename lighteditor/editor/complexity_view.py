@@ -97,7 +97,6 @@ def show_viewport(editor, screen, preset, rect) -> None:
     """The viewport's image: the renderer's (encoded, exposed) or, with View > Light
     complexity on, the counts in false colour."""
     r = editor.renderer
-    r.screen_cache.shown = None             # (set again where the kept bits are copied in)
     if r.radiance_texture is None:
         return
     mode = editor.state.settings.complexity

@@ -105,4 +105,3 @@ def _reveal(editor, preset, job: BandedPass, y0: int) -> None:
     w = job.size[0]
     r._passes.encode(job.texture, 2.0 ** preset.exposure_ev, kept, preset.encoding, (0, 0, *job.size),
                      r.clipping, (0, y0, w, job.y - y0), view=r._views.textures)
-    r.screen_cache.version += 1               # (the same key, other bits: what is drawn over them is anew)

@@ -9,7 +9,6 @@ import moderngl
 import numpy as np
 
 from ..gpu.programs import make_program, write_matrix
-from ..gpu.screen_cache import blit_rects
 from ..scene import camera as cam
 from ..scene.area_lights import is_area
 from ..scene.lights import PointLight, SpotLight
@@ -25,37 +24,16 @@ class GizmoDrawer:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self._kept, self._key = None, None     # the viewport with its lines, last drawn over kept bits
-        self.hits, self.keep = 0, True
         self.prog = make_program(ctx, "gizmo.glsl")
         self.buf = ctx.buffer(reserve=7 * 4 * 64, dynamic=True)
         self.vao = ctx.vertex_array(self.prog, [(self.buf, "3f 4f", "in_position", "in_color")])
 
     def draw(self, fbo: moderngl.Framebuffer, lines: np.ndarray, view_proj: np.ndarray,
-             viewport: tuple[int, int, int, int], width: float = 1.0, under=None) -> None:
-        """``width``: the lines' width in pixels (the interface scale). ``under``: the key of
-        the kept bits the viewport holds (gpu/screen_cache.py ``shown``; None: drawn afresh):
-        over the same bits, the same lines are the last frame's pixels, copied in (llvmpipe's
-        smooth lines: 2-3 ms for hundred_short's icons)."""
+             viewport: tuple[int, int, int, int], width: float = 1.0) -> None:
+        """``width``: the lines' width in pixels (the interface scale)."""
         if len(lines) == 0:
             return
         data = np.ascontiguousarray(lines, dtype="f4").tobytes()
-        key = None if under is None or not self.keep else (under, tuple(viewport), float(width),
-                                          np.asarray(view_proj, "f4").tobytes(), data, tuple(fbo.size))
-        rect = [tuple(int(v) for v in viewport)]
-        if key is not None and key == self._key and blit_rects(self._kept, fbo, rect):
-            self.hits += 1
-            return
-        self._draw(fbo, data, len(lines), view_proj, viewport, width)
-        if key is not None and (self._kept is None or tuple(self._kept.size) != tuple(fbo.size)):
-            if self._kept is not None:
-                self._kept.color_attachments[0].release()
-                self._kept.release()
-            self._kept = self.ctx.framebuffer(color_attachments=[self.ctx.texture(tuple(fbo.size), 4)])
-        self._key = key if key is not None and blit_rects(fbo, self._kept, rect) else None
-        fbo.use()
-
-    def _draw(self, fbo, data: bytes, n: int, view_proj, viewport, width: float) -> None:
         if len(data) > self.buf.size:
             self.buf.orphan(len(data))
         self.buf.write(data)
@@ -67,7 +45,7 @@ class GizmoDrawer:
         write_matrix(self.prog, "u_view_proj", view_proj)
         smooth = _line_smoothing(True)         # anti-aliased lines (coverage into alpha)
         self.ctx.line_width = max(1.0, float(width))
-        self.vao.render(moderngl.LINES, vertices=n)
+        self.vao.render(moderngl.LINES, vertices=len(lines))
         self.ctx.line_width = 1.0
         if smooth:
             _line_smoothing(False)

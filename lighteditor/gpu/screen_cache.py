@@ -22,10 +22,6 @@ class ScreenCache:
         self._fbo: moderngl.Framebuffer | None = None
         self._key = None
         self.hits = 0            # frames served by a copy (tests read it)
-        # the key of the bits copied into a window's viewport this frame (None: drawn another way;
-        # the viewport's caller resets it each frame: editor/complexity_view.py show_viewport)
-        self.shown = None
-        self.version = 0         # bumped where the kept bits are drawn over in place (editor/rest_bands.py)
         self.patches = 0         # ... by a copy after encoding only what changed
 
     def serve(self, key, fbo: moderngl.Framebuffer, viewport) -> bool:
@@ -33,7 +29,6 @@ class ScreenCache:
         if self._fbo is None or key != self._key or not self._blit(fbo, viewport):
             return False
         self.hits += 1
-        self.shown = (key, self.version)
         return True
 
     def target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
@@ -51,7 +46,6 @@ class ScreenCache:
         """The target now holds ``key``'s encoding: copy it in, keep it for the next frames
         (or, where the copy cannot be made, forget it: the caller encodes each frame)."""
         self._key = key if self._blit(fbo, viewport) else None
-        self.shown = None if self._key is None else (key, self.version)
 
     def patchable(self, key, serial: int, change, size) -> bool:
         """Whether the kept 8 bits are those of draw ``serial - 1`` of the same request, and
