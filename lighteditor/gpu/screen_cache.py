@@ -72,33 +72,20 @@ class ScreenCache:
 def blit(src: moderngl.Framebuffer, fbo: moderngl.Framebuffer, viewport) -> bool:
     """Copy ``src`` (whole, pixel for pixel) into ``viewport`` of ``fbo``; False where it
     cannot be copied (another size, no GL entry point): the caller draws instead."""
-    try:
-        from OpenGL import GL
-    except ImportError:
-        return False
     x, y, w, h = (int(v) for v in viewport)
     if tuple(src.size) != (w, h):
         return False
-    try:
-        for _ in range(8):                 # (an error left by earlier calls is not this copy's)
-            if GL.glGetError() == GL.GL_NO_ERROR:
-                break
-        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
-        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, fbo.glo)
-        GL.glDisable(GL.GL_SCISSOR_TEST)
-        GL.glBlitFramebuffer(0, 0, w, h, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
-        ok = GL.glGetError() == GL.GL_NO_ERROR
-    except Exception:  # noqa: BLE001 - no GL entry point here: the caller encodes
-        ok = False
-    fbo.use()                  # moderngl's idea of the bound framebuffer is the truth again
-    return ok
+    return _copy(src, fbo, [((0, 0, w, h), (x, y, w, h))])
 
 
 def blit_rects(src, dst, rects) -> bool:
     """Copy ``rects`` (x, y, w, h) of ``src`` into the same places of ``dst``; False where it
     cannot (no source, no GL entry point)."""
-    if src is None:
-        return False
+    return src is not None and _copy(src, dst, [(r, r) for r in rects])
+
+
+def _copy(src, dst, pairs) -> bool:
+    """``glBlitFramebuffer`` each (source rectangle, destination rectangle) of ``pairs``."""
     try:
         from OpenGL import GL
 
@@ -108,10 +95,11 @@ def blit_rects(src, dst, rects) -> bool:
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, src.glo)
         GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, dst.glo)
         GL.glDisable(GL.GL_SCISSOR_TEST)
-        for x, y, w, h in rects:
-            GL.glBlitFramebuffer(x, y, x + w, y + h, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+        for (sx, sy, sw, sh), (x, y, w, h) in pairs:
+            GL.glBlitFramebuffer(sx, sy, sx + sw, sy + sh, x, y, x + w, y + h, GL.GL_COLOR_BUFFER_BIT,
+                                 GL.GL_NEAREST)
         ok = GL.glGetError() == GL.GL_NO_ERROR
-    except Exception:  # noqa: BLE001 - no GL entry point here: the caller draws instead
+    except Exception:  # noqa: BLE001 - no PyOpenGL or no GL entry point here: the caller draws instead
         ok = False
-    dst.use()
+    dst.use()                  # moderngl's idea of the bound framebuffer is the truth again
     return ok
