@@ -72,9 +72,6 @@ class UiLayer:
         self._key = key if blit_rects(screen, self._kept, rects) else None
         screen.use()
 
-    def forget(self) -> None:
-        self._key = None
-
     @staticmethod
     def _plan(draw_data, inside, m: float):
         """(the key of the commands beside the viewport, those commands), or None where a

@@ -8,7 +8,7 @@ between bands and a change drops at most one band's work.
 
 Each band is the full frame's pass (the same projection, viewport and programs, culling,
 the shadow cache's passes, blended meshes) with its targets scissored to the band's rows
-(``Renderer.rows``, ``band_rows``): every pixel is the one the whole frame gives, bit
+(``Renderer.region``, ``band_scissor``): every pixel is the one the whole frame gives, bit
 for bit (tests compare), and a GPU (llvmpipe too) shades only the band's fragments. The
 pass draws into a target of its own, so the image shown stays the one shown before
 (``Renderer.show``'s state is kept across each band); when the last band is in, that target
@@ -24,17 +24,17 @@ import time
 
 from .passes import float_texture
 
-__all__ = ["MIN_ROWS", "BandedPass", "adopt_radiance", "band_rows", "radiance_target"]
+__all__ = ["MIN_ROWS", "BandedPass", "adopt_radiance", "band_scissor", "radiance_target"]
 
 MIN_ROWS = 8          # a band is never thinner (each band repeats the per-frame work: vertices, setup)
 
 
-def band_rows(r, fbo, size: tuple[int, int], on: bool = True) -> None:
-    """Scissor ``fbo`` to the region of the band renderer ``r`` draws (``r.rows``: x, y, w, h;
+def band_scissor(r, fbo, on: bool = True) -> None:
+    """Scissor ``fbo`` to the region of the band renderer ``r`` draws (``r.region``: x, y, w, h;
     ``on=False``: undo): each pass of a frame (the Phong pass, the shadow cache's) calls it on
     its target."""
-    if r.rows is not None:
-        fbo.scissor = tuple(r.rows) if on else None
+    if r.region is not None:
+        fbo.scissor = tuple(r.region) if on else None
 
 
 def radiance_target(r, size: tuple[int, int]):
@@ -56,7 +56,7 @@ def adopt_radiance(r, target) -> None:
 
 class BandedPass:
     """One pass of a ``size`` frame at sample ``offset``, drawn ``step`` by ``step`` into
-    ``target`` (``Renderer.radiance_target``'s: texture, depth, framebuffer).
+    ``target`` (``radiance_target``'s: texture, depth, framebuffer).
 
     ``budget_ms``: what a band may take; the first band's rows come from ``ms_per_row``
     (a full frame's cost spread over its rows; None: ``MIN_ROWS``), the next ones from
@@ -105,12 +105,12 @@ class BandedPass:
         rows = min(self.rows, y0 + h - self.y)
         t0 = time.perf_counter()
         kept = (r._radiance, r._shown, r._shown_scale, r._change, r._serial)
-        r._radiance, r.rows = self.target, (x, self.y, w, rows)
+        r._radiance, r.region = self.target, (x, self.y, w, rows)
         try:
             r.draw_radiance(self.preset, self.size, self.offset, encode=False)
             r.ctx.finish()
         finally:
-            r.rows = None
+            r.region = None
             r._radiance, r._shown, r._shown_scale, r._change, r._serial = kept     # the image shown stays
         ms = 1000.0 * (time.perf_counter() - t0)
         self.ms.append(ms)

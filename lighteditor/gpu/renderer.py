@@ -22,7 +22,7 @@ from ..scene import camera as cam
 from ..scene.lights import Preset
 from ..scene.samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
 from . import shadows as shadows_mod
-from .bands import band_rows
+from .bands import band_scissor
 from .chooser import PathChooser, edit_frame
 from .context import RenderError, activate, create_headless_context
 from .culling import (
@@ -69,8 +69,8 @@ class Renderer:
         # camera (the specular peak by 1, every piece), looser but fixed, so a moving camera
         # re-culls nothing; still within the budget
         self.navigating = False
-        # a frame drawn in bands (gpu/bands.py, band_rows): the region this pass draws (x, y, w, h), else all
-        self.rows: tuple[int, int, int, int] | None = None
+        # a frame drawn in bands (gpu/bands.py, band_scissor): the region this pass draws (x, y, w, h), else all
+        self.region: tuple[int, int, int, int] | None = None
         self.keep_screen = False      # a window's image kept in the screen cache even when its 8 bits are direct
         self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
         self.emission = True          # a model's emission added (off in the light groups' passes)
@@ -313,7 +313,7 @@ class Renderer:
         if encode_out:
             fbo = self._direct.begin(self._radiance, preset, out_scale)
         else:
-            band_rows(self, fbo, size)
+            band_scissor(self, fbo)
             fbo.use()
             bg = (0.0, 0.0, 0.0) if self.heatmap else preset.background     # (heat: no lights there)
             fbo.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)   # (the bits' target has depth_mask off: its depth stays)
@@ -350,7 +350,7 @@ class Renderer:
         ctx.disable(moderngl.CULL_FACE)
         ctx.cull_face = "back"
         ctx.depth_func = "<"
-        band_rows(self, fbo, size, on=False)
+        band_scissor(self, fbo, on=False)
         self.stats.frames += 1
         self.show(tex)
         if encode_out:

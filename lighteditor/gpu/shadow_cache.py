@@ -27,7 +27,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from .bands import band_rows
+from .bands import band_scissor
 from .packing import CACHE_BITS
 
 __all__ = ["ID_PASS", "SHADE_PASS", "VIS_PASS", "ShadowCache"]
@@ -103,7 +103,7 @@ class ShadowCache:
         self._targets(size)
         c = preset.camera
         view = ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), size, scene_key(preset),
-                tuple(parts.origin), renderer.rows)
+                tuple(parts.origin), renderer.region)
         keys = tuple(packed.casting)
         valid = 0
         if view == self._view:
@@ -142,7 +142,7 @@ class ShadowCache:
 
     def _draw_ids(self, renderer, preset, packed, parts, size) -> None:
         fbo = self._ids[1]
-        band_rows(renderer, fbo, size)      # (a frame in bands: this band's rows, gpu/bands.py)
+        band_scissor(renderer, fbo)      # (a frame in bands: this band's rows, gpu/bands.py)
         fbo.use()
         fbo.clear(depth=1.0)          # (the ids are read only where a fragment wrote them)
         self.ctx.enable_only(moderngl.DEPTH_TEST)
@@ -153,7 +153,7 @@ class ShadowCache:
                                     surface=(0, 0, surface_flags(preset, parts)[2], 0))      # cut-outs
         renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), False)
         renderer.draw_items(prog, parts, culled=False)
-        band_rows(renderer, fbo, size, on=False)
+        band_scissor(renderer, fbo, on=False)
 
     def _draw_vis(self, renderer, preset, packed, parts, size, valid: int) -> None:
         from .programs import set_uniform
@@ -162,7 +162,7 @@ class ShadowCache:
 
         self._vis.reverse()               # the new bits go to [0] (what bind() shows), read from the old [0]
         read, write = self._vis[1], self._vis[0]
-        band_rows(renderer, write[1], size)
+        band_scissor(renderer, write[1])
         write[1].use()
         self.ctx.enable_only(moderngl.DEPTH_TEST)
         self.ctx.depth_func = "=="
@@ -176,7 +176,7 @@ class ShadowCache:
         set_uniform(prog, "u_vis", VIS_UNIT)
         set_uniform(prog, "u_vis_valid", valid)
         renderer.draw_items(prog, parts, culled=renderer.uses_lists(packed.counts))
-        band_rows(renderer, write[1], size, on=False)
+        band_scissor(renderer, write[1], on=False)
         self.ctx.depth_func = "<"
 
     def release(self) -> None:
