@@ -113,3 +113,19 @@ def test_side_by_side_turns_the_order_each_round(monkeypatch):
     times = frames.side_by_side({"a": None, "b": None}, {"a": "A", "b": "B"}, (8, 8), 3, 3)
     assert seen == ["A", "B", "B", "A", "A", "B"]
     assert times == {"a": [0.001, 0.004, 0.005], "b": [0.002, 0.003, 0.006]}
+
+
+def test_suite_leaves_the_seed_out_of_a_scene_it_cannot_draw(gl_ctx, monkeypatch):
+    """The shipped luminaires (IES profiles): the seed design draws none of them, so the suite
+    times the other strategies there and says the seed is missing (it raised and ended the
+    suite, and with it every row already timed)."""
+    from lighteditor.bench import suite
+    from lighteditor.io.preset_files import load
+    from lighteditor.io.resources import shipped_presets
+
+    lum = next(load(p) for p in shipped_presets() if p.stem == "luminaires")
+    monkeypatch.setattr(suite, "suite_scenes", lambda quick: [lum])
+    rows = suite.run_suite(gl_ctx, (48, 27), frames=1, repeats=1, budgets=(0.9,))
+    assert rows and {r.strategy for r in rows} == {"exact", "culled", "windowed"}
+    assert all(r.speedup is None and r.ms > 0 for r in rows)
+    assert "- (no seed)" in suite.table(rows)

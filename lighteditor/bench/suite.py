@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..gpu.context import RenderError
 from ..gpu.renderer import Renderer, read_rgb8
 from ..progress import ProgressBar
 from ..scene.lights import Preset
@@ -27,7 +28,7 @@ class Row:
     budget: float | None
     lights: int
     ms: float
-    speedup: float
+    speedup: float | None          # the seed's ms over this row's (None: the seed draws none of the scene)
     error: ErrorStats | None
 
 
@@ -46,22 +47,33 @@ def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bo
         # frames with a camera move, which traces every ray again, are timed too
         edits = [("", nudge)] + ([(": camera moved", nudge_camera)] if _model_casts(preset) else [])
         for suffix, edit in edits:
-            renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in plans]
-            times: list[list[float]] = [[] for _ in plans]
+            renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in _drawable(ctx, preset, plans)]
+            times: list[list[float]] = [[] for _ in renderers]
             for _ in range(repeats):
                 progress(done, total, preset.name + suffix)
                 for k, r in enumerate(renderers):
                     times[k] += time_frames(r, preset, size, frames, edit=edit)
                 done += 1
-            seed_ms = 1000 * median(times[0])
-            for (strategy, budget), r, t in zip(plans, renderers, times):
+            seed_ms = 1000 * median(times[0]) if renderers[0].strategy == "seed" else None
+            for r, t in zip(renderers, times):
                 ms = 1000 * median(t)
                 image = read_rgb8(r.render_frame(preset, size))
-                rows.append(Row(preset.name + suffix, strategy, budget, len(preset.lights), ms, seed_ms / ms,
+                rows.append(Row(preset.name + suffix, r.strategy, r.budget if r.strategy == "culled" else None,
+                                len(preset.lights), ms, None if seed_ms is None else seed_ms / ms,
                                 error_stats(image, preset)))
         rows += _drag_rows(ctx, preset, plans, size, frames, repeats)
     progress(done, total, "done")
     return rows
+
+
+def _drawable(ctx, preset: Preset, plans):
+    """``plans`` less the seed where the seed design draws none of ``preset`` (an IES profile,
+    a light with a size: gpu/seed.py says which)."""
+    try:
+        Renderer(ctx, "seed").render_frame(preset, (8, 8))
+    except RenderError:
+        return [p for p in plans if p[0] != "seed"]
+    return plans
 
 
 def _model_casts(preset: Preset) -> bool:
@@ -75,18 +87,18 @@ def _drag_rows(ctx, preset: Preset, plans, size, frames: int, repeats: int) -> l
         drag_light_index(preset)
     except ValueError:
         return []
-    renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in plans]
-    times: list[list[float]] = [[] for _ in plans]
-    last: list = [None] * len(plans)
+    renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in _drawable(ctx, preset, plans)]
+    times: list[list[float]] = [[] for _ in renderers]
+    last: list = [None] * len(renderers)
     for _ in range(repeats):
         for k, r in enumerate(renderers):
             _, t, image, moved = run_drag(r, preset, size, frames)
             times[k] += t
             last[k] = (image, moved)
-    seed_ms = median(times[0])
-    return [Row(f"{preset.name}: drag", strategy, budget, len(preset.lights), median(t), seed_ms / median(t),
-                error_stats(last[k][0], last[k][1]))
-            for k, ((strategy, budget), t) in enumerate(zip(plans, times))]
+    seed_ms = median(times[0]) if renderers[0].strategy == "seed" else None
+    return [Row(f"{preset.name}: drag", r.strategy, r.budget if r.strategy == "culled" else None, len(preset.lights),
+                median(t), None if seed_ms is None else seed_ms / median(t), error_stats(last[k][0], last[k][1]))
+            for k, (r, t) in enumerate(zip(renderers, times))]
 
 
 def table(rows: list[Row]) -> str:
@@ -98,8 +110,9 @@ def table(rows: list[Row]) -> str:
         psnr = "-" if e is None else ("inf" if math.isinf(e.psnr) else f"{e.psnr:.1f}")
         flip = "-" if e is None or e.flip is None else f"{e.flip:.5f}"
         budget = "-" if r.budget is None else f"{r.budget:g}"
+        speedup = "- (no seed)" if r.speedup is None else f"{r.speedup:.2f}x"
         lines.append(f"| {r.scene} | {r.lights} | {r.strategy} | {budget} | {r.ms:.1f} | "
-                     f"{r.speedup:.2f}x | {err} | {psnr} | {flip} |")
+                     f"{speedup} | {err} | {psnr} | {flip} |")
     return "\n".join(lines)
 
 
