@@ -224,8 +224,12 @@ def test_a_frame_of_the_interface_only_copies_the_kept_viewport(ed):
     cache = ed.renderer.screen_cache
     vx, vy, w, h = ed.viewport()
     hits = cache.hits
-    ed.on_mouse_move(vx + w / 2, vy + h / 2, 1, 0)
-    frames(ed, 3)
+    ed.still.on = False                                # every frame drawn (none left still: test_still_frame.py)
+    try:
+        ed.on_mouse_move(vx + w / 2, vy + h / 2, 1, 0)
+        frames(ed, 3)
+    finally:
+        ed.still.on = True
     assert cache.hits >= hits + 3                      # no encode pass in these frames
     kept = screen(ed)[vy:, vx:].copy()
     cache.forget()                                     # the same frame, encoded afresh

@@ -19,6 +19,7 @@ def still(ed, monkeypatch):
 
     monkeypatch.setattr(ed.frame_clock, "shown", lambda *a, **k: np.array([20.0, 21.0, 19.0]))
     monkeypatch.setattr(ed.state.settings, "gizmos", dict(Settings().gizmos))     # (another test's toggles)
+    monkeypatch.setattr(ed.still, "on", False)         # every frame drawn (not left still: test_still_frame.py)
     return ed
 
 

@@ -4,7 +4,9 @@
 # its own --frame-log (the last 60 frames of kind "ui": median whole frame) and its CPU time
 # over the moves (/proc: utime + stime) per frame drawn.
 #   bash docs/bench/ui_window.sh TREE TAG [DPI]     # TREE: a checkout (PYTHONPATH), DPI 192: 200 %
-# Output: /tmp/xv/TAG.jsonl (the frame log), /tmp/xv/TAG.cpu (ticks, frames), /tmp/xv/TAG.png.
+# Output: /tmp/xv/TAG.jsonl (the frame log), /tmp/xv/TAG.cpu (ticks, frames), /tmp/xv/TAG.png,
+# and a line: the median whole frame of the interface-only frames in the moves (kinds "ui" and
+# "still": editor/still_frame.py), how many were still, the median of those drawn, the CPU.
 # docs/bench/ui_window.txt: three rounds, 92ab9bb against this tree, alternating.
 ROOT=$1; TAG=$2; DPI=${3:-96}
 D=:77
@@ -29,3 +31,15 @@ N1=$(wc -l < /tmp/xv/$TAG.jsonl)
 echo "$((C1-C0)) $((N1-N0))" > /tmp/xv/$TAG.cpu
 import -window root -crop 1280x800+0+0 /tmp/xv/$TAG.png
 kill $EP; sleep 1; kill $XP
+${PYTHON:-python} - "$TAG" "$N0" "$N1" "$((C1-C0))" <<'PY'
+import json, os, sys
+import numpy as np
+tag, n0, n1, ticks = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+rows = [json.loads(line) for line in open(f"/tmp/xv/{tag}.jsonl").read().splitlines()[n0:n1] if line.strip()]
+ui = [r for r in rows if r["kind"] in ("ui", "still")]
+drawn = [r["ms"] for r in ui if r["kind"] == "ui"]
+cpu = 1000.0 * ticks / os.sysconf("SC_CLK_TCK")
+print(f"{tag}: interface-only frames {len(ui)} of {len(rows)}, median {np.median([r['ms'] for r in ui]):.1f} ms; "
+      f"still {len(ui) - len(drawn)}; drawn: median {np.median(drawn) if drawn else float('nan'):.1f} ms; "
+      f"CPU {cpu:.0f} ms over the moves, {cpu / max(len(rows), 1):.1f} ms a frame")
+PY

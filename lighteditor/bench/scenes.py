@@ -7,8 +7,17 @@ from __future__ import annotations
 import colorsys
 import random
 
-from ..scene.lights import (AmbientLight, Attenuation, Camera, DirectionalLight, Material, PointLight, Preset,
-                           SpotLight)
+from ..scene.lights import (
+    AmbientLight,
+    Attenuation,
+    Camera,
+    DirectionalLight,
+    Material,
+    PointLight,
+    Preset,
+    SpotLight,
+)
+
 
 # ---- scenes -------------------------------------------------------------------------------
 def generated_scene(n: int, rows=(7, 13, 20), area: float = 40.0, ambient: float = 0.0,

@@ -140,8 +140,8 @@ class FileActions:
 
     def export_into(self, src: Path, path: Path) -> bool:
         from ..io.gltf.into import write_lights_into
-        from ..io.usd.stage import UsdError
         from ..io.usd.layer import write_usd_lights
+        from ..io.usd.stage import UsdError
 
         try:
             if src.suffix.lower() in USD_SUFFIXES:

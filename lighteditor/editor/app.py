@@ -13,7 +13,7 @@ from ..gpu.resolution import ResolutionScaler
 from ..io.resources import default_preset
 from . import look_through, navigation
 from .actions import FileActions
-from .complexity_view import ComplexityView, show_viewport
+from .complexity_view import ComplexityView
 from .footprint_view import FootprintMonitor
 from .frame_clock import FrameClock
 from .guard import PanelGuard
@@ -27,6 +27,7 @@ from .scene_step import RelitCost, scene_step
 from .screenshots import take_screenshot
 from .settings import Settings
 from .state import EditorState
+from .still_frame import StillFrame
 from .tools import Tools
 from .ui_layer import UiLayer
 from .ui_scale import UiScale, fit_window, has_display
@@ -142,6 +143,8 @@ class Editor(FileActions, Input):
         self.ui_scale.update(wnd)
         fit_window(wnd, settings, self.ui_scale.scale)
         self.ui = UiLayer(ctx)          # ImGui's drawing, beside the viewport kept (editor/ui_layer.py)
+        self.still = StillFrame()       # a frame that would draw what is on the screen draws nothing
+        self.presented = True           # the last frame drew something (else no swap)
         self.renderer = renderer_cls(ctx)
         self.gizmo_drawer = gizmo_cls(ctx)
         self.state = EditorState(preset=None, settings=settings,  # type: ignore[arg-type]
@@ -209,8 +212,11 @@ class Editor(FileActions, Input):
                 break
             if self.needs_frame():
                 wnd.render(time.monotonic(), 1 / 60)
-                wnd.swap_buffers()          # also dispatches events
-                self.frame_clock.end()      # the whole frame, its swap included
+                if self.presented:
+                    wnd.swap_buffers()      # also dispatches events
+                else:
+                    self.poll_events()      # (a still frame: the screen shows it already)
+                self.frame_clock.end(self.presented)   # the whole frame, its swap included
             else:
                 self.poll_events()
                 time.sleep(1 / 60)
@@ -277,25 +283,17 @@ class Editor(FileActions, Input):
         key = self._view_key()
         clock.kind = scene_step(self, preset, key, (w, h))      # the scene's work this frame (editor/scene_step.py)
         clock.mark("refine" if clock.kind in ("refine", "prime", "footprints") else "scene")
-        screen = self.wnd.fbo
-        screen.use()
-        screen.viewport = (0, 0, W, H)
-        screen.clear(0.1, 0.1, 0.11, 1.0)
-        show_viewport(self, screen, preset, (vx, vy, w, h))     # (or View > Light complexity)
-        clock.mark("viewport")
+        screen, rect = self.wnd.fbo, (vx, vy, w, h)
         view_proj = self.renderer.view_proj(preset, (w, h))
         self.state.hovered = hovered_light(self)      # drawn whole among many (editor/viewport.py)
-        self.gizmo_drawer.draw(screen, self._gizmo_lines.get(self.state, preset), view_proj, (vx, vy, w, h),
-                               self.ui_scale.scale)
-        clock.mark("gizmos")
-        screen.viewport = (0, 0, W, H)
+        # the clear, the viewport and the gizmos; not yet where the frame may be the last one again
+        self.still.begin(self, preset, screen, rect, self._gizmo_lines.get(self.state, preset), view_proj, (W, H))
         self.ui_scale.update(self.wnd)          # the interface scale chosen now (editor/ui_scale.py)
         imgui.new_frame()
         draw_ui(self)
         self.guard.run("viewport tools", self._viewport_input)   # now ImGui and ImGuizmo know what the mouse is over
         imgui.render()
-        screen.use()
-        self.ui.render(imgui.get_draw_data(), screen, (vx, vy, w, h), (W, H), io.display_framebuffer_scale)
+        self.presented = self.still.end(self, imgui.get_draw_data(), io.display_framebuffer_scale)   # False: still
         self.renderer.clock.mark("ui")
         clock.mark("ui")
         self.renderer.clock.end()

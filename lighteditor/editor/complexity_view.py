@@ -20,7 +20,7 @@ from imgui_bundle import imgui
 
 from .ui_scale import px
 
-__all__ = ["MODES", "ComplexityView", "complexity_menu", "draw_legend", "show_viewport"]
+__all__ = ["MODES", "ComplexityView", "complexity_menu", "draw_legend", "show_viewport", "shows_heatmap"]
 
 MODES = {"off": "Off", "shaded": "Lights shaded per pixel (after culling)",
          "visible": "Lights that visibly change each pixel"}
@@ -93,15 +93,19 @@ class ComplexityView:
         return max(1.0, self.shaded[1], self.visible[1] if self.visible else 0.0)
 
 
+def shows_heatmap(editor) -> bool:
+    """Whether the viewport shows View > Light complexity's counts, not the image."""
+    return editor.state.settings.complexity in ("shaded", "visible") and editor.renderer.heatmap
+
+
 def show_viewport(editor, screen, preset, rect) -> None:
     """The viewport's image: the renderer's (encoded, exposed) or, with View > Light
     complexity on, the counts in false colour."""
     r = editor.renderer
     if r.radiance_texture is None:
         return
-    mode = editor.state.settings.complexity
-    if mode in ("shaded", "visible") and r.heatmap:
-        editor.complexity.draw(editor, screen, rect, mode)
+    if shows_heatmap(editor):
+        editor.complexity.draw(editor, screen, rect, editor.state.settings.complexity)
         return
     editor.complexity.showing = "off"
     r.clipping = editor.state.settings.clipping

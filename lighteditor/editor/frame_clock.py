@@ -6,7 +6,9 @@ second (panel.py); ``lighteditor --frame-log FILE`` writes one JSON line a frame
 
 A frame's ``kind`` says what it drew: ``scene`` (the view redrawn after a change, at
 ``scale`` of full resolution), ``refine`` (an anti-aliasing sample at rest), ``prime``,
-``footprints`` (work at rest), or ``ui`` (the interface only, over the scene's last image)."""
+``footprints`` (work at rest), ``ui`` (the interface only, over the scene's last image) or
+``still`` (the interface built, and the frame the last one again: nothing drawn, no swap;
+editor/still_frame.py)."""
 
 from __future__ import annotations
 
@@ -92,8 +94,8 @@ class FrameClock:
         leaves the scene (editor/scene_step.py)."""
         now = time.perf_counter()
         recent = [(k, x) for t, _, k, x in self.frames if now - t <= seconds]
-        drawn = [x for k, x in recent if k != "ui"]      # (a frame that drew the scene encodes and waits more)
-        rest = drawn or [x for _, x in recent]
+        drawn = [x for k, x in recent if k not in ("ui", "still")]   # (a frame that drew the scene encodes and waits more)
+        rest = drawn or [x for k, x in recent if k != "still"]        # (a still frame neither draws nor swaps)
         return float(np.median(rest)) if rest else 0.0
 
     def close(self) -> None:

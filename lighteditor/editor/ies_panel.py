@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 from imgui_bundle import imgui
 
-from ..io.ies.lm63 import IesError
 from ..io.ies.lights import ies_path, load_profile
+from ..io.ies.lm63 import IesError
 from ..scene.lights import PointLight, SpotLight
 from .ui_scale import px
 

@@ -123,8 +123,8 @@ def draw_ui(editor) -> None:
     """The frame's interface: menu bar, panel, Screenshot and tool bar windows, the
     selected light's handles, the Help and Timings windows, dialogs."""
     from .complexity_view import draw_legend
-    from .menus import draw_help, draw_menu
     from .ies_panel import serve_pick
+    from .menus import draw_help, draw_menu
     from .panel import draw_panel, draw_quality, draw_status
     from .screenshots import screenshot_window
     from .timings import draw_timings

@@ -42,21 +42,29 @@ class UiLayer:
         self._key = None
         self.hits = 0              # frames whose interface beside the viewport was copied in (tests)
 
-    def render(self, draw_data, screen, viewport, fb_size, fb_scale) -> None:
-        """Draw ``draw_data`` onto ``screen`` (framebuffer ``fb_size``, ``fb_scale`` framebuffer
-        pixels per window unit) whose ``viewport`` (x, y, w, h, GL's y up) is the scene's."""
+    def plan(self, draw_data, viewport, fb_size, fb_scale):
+        """Sort this frame's commands (before ``render``) for the ``viewport`` (x, y, w, h, GL's y
+        up) of a framebuffer of ``fb_size`` (``fb_scale`` framebuffer pixels per window unit).
+        Its ``whole`` is the key of the whole draw data (None where it cannot be sorted: a
+        command over the viewport's edge, a texture not uploaded): two frames of the same key
+        draw the same pixels (editor/still_frame.py)."""
         W, H = (int(v) for v in fb_size)
         vx, vy, vw, vh = (int(v) for v in viewport)
         sx, sy = float(fb_scale[0]), float(fb_scale[1])
         inside = (vx / sx, (H - vy - vh) / sy, (vx + vw) / sx, (H - vy) / sy)    # window units, y down
-        plan = self._plan(draw_data, inside, 0.49 / max(sx, sy)) if self.on else None
-        if plan is None:
+        sorted_ = self._plan(draw_data, inside, 0.49 / max(sx, sy)) if self.on else None
+        return _Plan(draw_data, (W, H), (vx, vy, vw, vh), sorted_, (W, H, vx, vy, vw, vh, sx, sy))
+
+    def render(self, plan, screen) -> None:
+        """Draw ``plan``'s draw data onto ``screen``."""
+        draw_data, (W, H) = plan.draw_data, plan.size
+        if plan.sorted is None:
             self._key = None
             self.backend.render(draw_data)
             return
-        key, beside = plan
-        key = (key, W, H, vx, vy, vw, vh, sx, sy)
-        rects = _beside((W, H), (vx, vy, vw, vh))
+        key, beside, _ = plan.sorted
+        key = (key, plan.geometry)
+        rects = _beside((W, H), plan.viewport)
         if key == self._key and blit_rects(self._kept, screen, rects):
             for cmd in beside:
                 cmd.elem_count = 0          # (the draw data is ImGui's own for this frame only)
@@ -74,17 +82,18 @@ class UiLayer:
 
     @staticmethod
     def _plan(draw_data, inside, m: float):
-        """(the key of the commands beside the viewport, those commands), or None where a
-        command may fall on both sides. ``m``: just under half a framebuffer pixel."""
+        """(the key of the commands beside the viewport, those commands, the key of them all),
+        or None where a command may fall on both sides. ``m``: just under half a framebuffer
+        pixel."""
         x0, y0, x1, y1 = inside
-        key, beside = [], []
+        key, beside, whole = [], [], []
         for li, cl in enumerate(draw_data.cmd_lists):
             nv, ni = cl.vtx_buffer.size(), cl.idx_buffer.size()
             vtx = _array(cl.vtx_buffer.data_address(), nv * imgui.VERTEX_SIZE, ctypes.c_uint8)
             pos = vtx.reshape(nv, imgui.VERTEX_SIZE)[:, :8].copy().view(np.float32) if nv else np.zeros((0, 2))
             idx = _array(cl.idx_buffer.data_address(), ni,
                          ctypes.c_uint16 if imgui.INDEX_SIZE == 2 else ctypes.c_uint32)
-            mine = []
+            mine, every = [], []
             cmds = cl.cmd_buffer
             for ci in range(cmds.size()):
                 cmd = cmds[ci]                        # (by index: the command itself, not a copy)
@@ -99,18 +108,34 @@ class UiLayer:
                     continue                          # clipped away: no pixels
                 # (a triangle covers the pixels whose centres it holds: the viewport's edges are
                 # on pixel edges, so a box short of a pixel's centre leaves that pixel alone)
+                try:
+                    tex = int(cmd.get_tex_id())
+                except RuntimeError:                  # a texture not uploaded yet (the first frame)
+                    return None
+                this = (cmd.idx_offset, n, cmd.vtx_offset, c.x, c.y, c.z, c.w, tex)
                 if hi[0] <= x0 + m or lo[0] >= x1 - m or hi[1] <= y0 + m or lo[1] >= y1 - m:
-                    try:
-                        tex = int(cmd.get_tex_id())
-                    except RuntimeError:              # a texture not uploaded yet (the first frame)
-                        return None
-                    mine.append((cmd.idx_offset, n, cmd.vtx_offset, c.x, c.y, c.z, c.w, tex))
+                    mine.append(this)
                     beside.append(cmd)
                 elif not (lo[0] >= x0 - m and hi[0] <= x1 + m and lo[1] >= y0 - m and hi[1] <= y1 + m):
                     return None                       # over the viewport's edge
-            if mine:
-                key.append((li, vtx.tobytes(), idx.tobytes(), tuple(mine)))
-        return tuple(key), beside
+                every.append(this)
+            if every:
+                data = (li, vtx.tobytes(), idx.tobytes())
+                whole.append((*data, tuple(every)))
+                if mine:
+                    key.append((*data, tuple(mine)))
+        return tuple(key), beside, tuple(whole)
+
+
+class _Plan:
+    """A frame's draw data sorted by UiLayer.plan."""
+
+    def __init__(self, draw_data, size, viewport, sorted_, geometry) -> None:
+        self.draw_data, self.size, self.viewport, self.sorted, self.geometry = draw_data, size, viewport, sorted_, geometry
+
+    @property
+    def whole(self):
+        return None if self.sorted is None else (self.sorted[2], self.geometry)
 
 
 def _beside(size, viewport) -> list[tuple[int, int, int, int]]:

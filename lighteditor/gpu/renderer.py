@@ -25,14 +25,7 @@ from . import shadows as shadows_mod
 from .bands import band_scissor
 from .chooser import PathChooser, edit_frame
 from .context import RenderError, activate, create_headless_context
-from .culling import (
-    DEFAULT_BUDGET,
-    Culler,
-    LightLists,
-    many_lights,
-    window_ranges,
-    worth_lists,
-)
+from .culling import DEFAULT_BUDGET, Culler, LightLists, many_lights, window_ranges, worth_lists
 from .direct import DirectEncode
 from .frame_setup import bind_frame, cull_into
 from .geometry import SceneParts, builtin_parts, model_parts, scene_key, vertex_kd
@@ -424,11 +417,7 @@ class Renderer:
         if self._lean is not None and self._shown is self._lean.color_attachments[0] \
                 and blit(self._lean, fbo, viewport or (0, 0, *self._lean.size)):
             return                                 # the lean seed's frame: 8 bits already
-        tex = self._shown if self._shown is not None else self._radiance[0]
-        scale = self._shown_scale * 2.0 ** exposure_ev
-        views = self._views.textures
-        key = (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping,
-                          None if views is None else views.view.key))
+        tex, scale, views, key = self._request(fbo, encoding, viewport, exposure_ev)
         owned = fbo is self._passes.owned_target
         rect = self._direct.change_since(key, self._serial, self._change, owned)
         vp = tuple(viewport or (0, 0, *tex.size))
@@ -454,6 +443,20 @@ class Renderer:
             self._passes.encode(tex, scale, fbo, encoding, viewport, self.clipping, rect, view=views)
         self._direct.encoded(key, self._serial)
         self.clock.mark("encode")
+
+    def _request(self, fbo, encoding: str, viewport, exposure_ev: float):
+        """What encode_to draws: (image, its scale, the view's textures, the request's key)."""
+        tex = self._shown if self._shown is not None else self._radiance[0]
+        scale, views = self._shown_scale * 2.0 ** exposure_ev, self._views.textures
+        return tex, scale, views, (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping,
+                                              None if views is None else views.view.key))
+
+    def kept_key(self, fbo, encoding: str, viewport, exposure_ev: float = 0.0):
+        """The screen cache's key where encode_to would copy its kept 8 bits in as they are, else None."""
+        if self._radiance is None or self._lean is not None and self._shown is self._lean.color_attachments[0]:
+            return None
+        key = (self._request(fbo, encoding, viewport, exposure_ev)[3], self._serial)
+        return key if self.screen_cache.holds(key) else None
 
     def show(self, tex: moderngl.Texture, scale: float = 1.0, change=None) -> None:
         """``tex`` (times ``scale``) is the image encode_to encodes now; ``change``: where it

@@ -31,6 +31,10 @@ class ScreenCache:
         self.hits += 1
         return True
 
+    def holds(self, key) -> bool:
+        """Whether the kept 8 bits are ``key``'s."""
+        return self._fbo is not None and key == self._key
+
     def target(self, size: tuple[int, int]) -> moderngl.Framebuffer:
         """The RGBA8 target to encode a viewport of ``size`` into (what it held is forgotten)."""
         self._key = None

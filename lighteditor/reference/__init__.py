@@ -14,6 +14,7 @@ arrays, so it checks the packing too) and ``lighteditor.io`` (the model file, re
 own call). Never ``lighteditor.gpu``: it must not share the code it checks.
 """
 
+from ..io.texels import atlas_texel, sample_texture, srgb_decode, wrap, wrap_mode
 from .encode import encode, encode_srgb, to_8bit
 from .light_terms import attenuation, direct_light, light_vector, point_light, shade, spot_factor, spot_light
 from .model_kd import base_color_texture, model_kd
@@ -31,7 +32,6 @@ from .shadows import (
                       visibility,
 )
 from .surface import normal_mapped, surface_colours
-from ..io.texels import atlas_texel, sample_texture, srgb_decode, wrap, wrap_mode
 
 __all__ = ["PLANE_HALF", "SHADOW_VISIBLE", "Geometry", "Hits", "PlaneImage", "SceneImage", "TriangleTree",
            "atlas_texel", "attenuation", "base_color_texture", "box_blocks", "direct_light", "encode", "encode_srgb",

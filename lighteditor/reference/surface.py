@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .light_terms import _dot
 from ..io.texels import cut_out, sample_texture, surface_alpha
+from .light_terms import _dot
 
 __all__ = ["cut_out", "normal_mapped", "pbr_exponent", "surface_alpha", "surface_colours"]
 
