@@ -211,12 +211,15 @@ class Editor(FileActions, Input):
             if wnd.is_closing:
                 break
             if self.needs_frame():
-                wnd.render(time.monotonic(), 1 / 60)
+                t0 = time.monotonic()
+                wnd.render(t0, 1 / 60)
                 if self.presented:
                     wnd.swap_buffers()      # also dispatches events
                 else:
                     self.poll_events()      # (a still frame: the screen shows it already)
                 self.frame_clock.end(self.presented)   # the whole frame, its swap included
+                if not self.presented:      # no swap to wait for: the next frame at the display's pace
+                    time.sleep(max(0.0, 1 / 60 - (time.monotonic() - t0)))
             else:
                 self.poll_events()
                 time.sleep(1 / 60)
