@@ -77,3 +77,24 @@ def test_a_change_in_the_panel_draws_it_again(still):
     assert ed.ui.hits > hits
     assert np.array_equal(screen(ed), _whole(ed))
 
+
+
+def test_a_change_in_one_window_beside_the_viewport_draws_only_around_it(still, monkeypatch):
+    """The Status's frame plot refreshed (a child window, a draw list of its own): the rest of
+    the interface is copied in and only the rectangle around the plot drawn anew, pixel for
+    pixel the frame drawn whole."""
+    ed = still
+    settle(ed)
+    _hover(ed, 0)
+    frames(ed, 3)
+    for k in range(3):
+        frames(ed)                                     # (kept again after the frame drawn whole)
+        monkeypatch.setattr(ed.frame_clock, "shown", lambda *a, k=k, **kw: np.array([20.0, 25.0 + 3 * k, 19.0]))
+        damaged, hits = ed.ui.damaged, ed.ui.hits
+        _hover(ed, 1 + k % 2)
+        frames(ed)
+        assert ed.ui.damaged == damaged + 1 and ed.ui.hits == hits
+        shown = screen(ed).copy()
+        assert np.array_equal(shown, _whole(ed))
+    vx = ed.gl_viewport()[0]
+    assert shown[:, :vx].std() > 10

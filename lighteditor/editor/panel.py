@@ -477,11 +477,15 @@ def draw_status(state: EditorState, whole_ms: np.ndarray, renderer_name: str) ->
     # the four first always, the lights with a size where the scene has them; wrapped, never cut
     imgui.text_wrapped("  ".join(f"{t}: {n}" for t, n in counts.items() if n or t not in AREA_TYPES))
     if len(whole_ms):          # the whole frame (editor/frame_clock.py), the last second's
+        # (a child window: a draw list of its own, so its refresh redraws only it: editor/ui_layer.py)
+        imgui.begin_child("frame plot", imgui.ImVec2(0, px(40)), 0,
+                          imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse)
         imgui.plot_lines("##frames", whole_ms.astype(np.float32), 0,
                          f"frame {np.median(whole_ms):.1f} ms (median, last second)",
                          0.0, float(max(whole_ms.max(), 1.0)), imgui.ImVec2(0, px(40)))
         if imgui.is_item_hovered():
             imgui.set_tooltip("the whole frame: scene, gizmos, interface and swap, as you wait for it")
+        imgui.end_child()
     imgui.text_disabled(renderer_name)
     if state.last_error:
         imgui.push_style_color(imgui.Col_.text, imgui.ImVec4(1.0, 0.4, 0.35, 1.0))

@@ -24,6 +24,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from .complexity_view import show_viewport, shows_heatmap
+from .ui_layer import BACKDROP
 
 __all__ = ["StillFrame"]
 
@@ -91,7 +92,7 @@ class StillFrame:
         clock = editor.frame_clock
         screen.use()
         screen.viewport = (0, 0, *size)
-        screen.clear(0.1, 0.1, 0.11, 1.0)
+        screen.clear(*BACKDROP)
         if self._waiting is None or not editor.renderer.screen_cache.serve(self._waiting[0], screen, rect):
             show_viewport(editor, screen, preset, rect)          # (or View > Light complexity)
         clock.mark("viewport")

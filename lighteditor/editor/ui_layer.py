@@ -12,18 +12,29 @@ are byte for byte the last frame's (vertices, indices, clip rectangles, textures
 and viewport the same), the screen beside the viewport is copied in from the pixels kept last
 time (``glBlitFramebuffer``) and only the commands inside the viewport are drawn. Otherwise
 everything is drawn, and the screen beside the viewport kept. A command over both (a menu
-opened over the viewport, a tooltip across its edge) draws the frame whole."""
+opened over the viewport, a tooltip across its edge) draws the frame whole.
+
+Where some windows' commands beside the viewport changed (a draw list per window: the Status's
+frame plot, refreshed four times a second, is a child window of its own; the light list's
+hovered row), only the rectangle around them (their last frame's commands and this one's) is
+drawn anew: the rest is copied in, the rectangle cleared, and every command that reaches into
+it drawn again in order, scissored to it, so its pixels are those of the frame drawn whole.
+A rectangle that touches the viewport, or covers most of the screen beside it, draws the
+interface whole."""
 
 from __future__ import annotations
 
 import ctypes
+import math
 
 import numpy as np
 from imgui_bundle import imgui
 
 from ..gpu.screen_cache import blit_rects
 
-__all__ = ["UiLayer"]
+__all__ = ["BACKDROP", "UiLayer"]
+
+BACKDROP = (0.1, 0.1, 0.11, 1.0)   # the screen's clear colour, under the interface
 
 
 def _array(address: int, count: int, ctype) -> np.ndarray:
@@ -39,8 +50,10 @@ class UiLayer:
         self.ctx, self.backend = ctx, ProgrammablePipelineRenderer()
         self.on = True
         self._kept = None          # an RGBA8 framebuffer of the screen's size
-        self._key = None
+        self._lists = None         # the kept frame's commands beside the viewport: {list: (key, box)}
+        self._geometry = None      # ... and its screen, viewport and scale
         self.hits = 0              # frames whose interface beside the viewport was copied in (tests)
+        self.damaged = 0           # ... copied in, but for a rectangle drawn anew (tests)
 
     def plan(self, draw_data, viewport, fb_size, fb_scale):
         """Sort this frame's commands (before ``render``) for the ``viewport`` (x, y, w, h, GL's y
@@ -59,17 +72,31 @@ class UiLayer:
         """Draw ``plan``'s draw data onto ``screen``."""
         draw_data, (W, H) = plan.draw_data, plan.size
         if plan.sorted is None:
-            self._key = None
+            self._lists = None
             self.backend.render(draw_data)
             return
-        key, beside, _ = plan.sorted
-        key = (key, plan.geometry)
+        _, beside, _, lists = plan.sorted
         rects = _beside((W, H), plan.viewport)
-        if key == self._key and blit_rects(self._kept, screen, rects):
-            for cmd in beside:
-                cmd.elem_count = 0          # (the draw data is ImGui's own for this frame only)
+        damage = self._damage(lists, plan) if plan.geometry == self._geometry else None
+        if damage is not None and blit_rects(self._kept, screen, rects):
+            if damage:                      # only where some window's commands changed: drawn anew there
+                (x, y, w, h), clip = damage
+                screen.clear(*BACKDROP, viewport=(x, y, w, h))
+                for cmd, (lo, hi) in beside:
+                    c = cmd.clip_rect
+                    c = (max(c.x, clip[0]), max(c.y, clip[1]), min(c.z, clip[2]), min(c.w, clip[3]))
+                    if hi[0] <= c[0] or lo[0] >= c[2] or hi[1] <= c[1] or lo[1] >= c[3]:
+                        cmd.elem_count = 0
+                    else:
+                        cmd.clip_rect = imgui.ImVec4(*c)
+                self.damaged += 1
+            else:
+                for cmd, _ in beside:
+                    cmd.elem_count = 0      # (the draw data is ImGui's own for this frame only)
+                self.hits += 1
             self.backend.render(draw_data)
-            self.hits += 1
+            self._lists = lists if not damage or blit_rects(screen, self._kept, [damage[0]]) else None
+            screen.use()
             return
         self.backend.render(draw_data)
         if self._kept is None or tuple(self._kept.size) != (W, H):
@@ -77,23 +104,50 @@ class UiLayer:
                 self._kept.color_attachments[0].release()
                 self._kept.release()
             self._kept = self.ctx.framebuffer(color_attachments=[self.ctx.texture((W, H), 4)])
-        self._key = key if blit_rects(screen, self._kept, rects) else None
+        ok = blit_rects(screen, self._kept, rects)
+        self._lists, self._geometry = (lists, plan.geometry) if ok else (None, None)
         screen.use()
+
+    def _damage(self, lists, plan):
+        """Where the commands beside the viewport changed since the frame kept: () nowhere; else
+        (that rectangle in framebuffer pixels, GL's y up; the same in window units, y down),
+        one around every window whose commands changed (its last frame's and this one's);
+        None where that rectangle touches the viewport or is most of the screen beside it."""
+        old = self._lists
+        if old is None:
+            return None
+        changed = [li for li in set(old) | set(lists) if old.get(li, (None,))[0] != lists.get(li, (None,))[0]]
+        if not changed:
+            return ()
+        boxes = [d[li][1] for d in (old, lists) for li in changed if li in d]
+        W, H, vx, vy, vw, vh, sx, sy = plan.geometry
+        x0 = max(0, math.floor(min(b[0] for b in boxes) * sx) - 1)
+        x1 = min(W, math.ceil(max(b[2] for b in boxes) * sx) + 1)
+        top = max(0, math.floor(min(b[1] for b in boxes) * sy) - 1)            # framebuffer rows, y down
+        bottom = min(H, math.ceil(max(b[3] for b in boxes) * sy) + 1)
+        if x1 <= x0 or bottom <= top:
+            return ()
+        gl = (x0, H - bottom, x1 - x0, bottom - top)
+        over = x0 < vx + vw and x1 > vx and H - bottom < vy + vh and H - top > vy
+        if over or gl[2] * gl[3] > 0.5 * (W * H - vw * vh):
+            return None
+        return gl, (x0 / sx, top / sy, x1 / sx, bottom / sy)
 
     @staticmethod
     def _plan(draw_data, inside, m: float):
-        """(the key of the commands beside the viewport, those commands, the key of them all),
+        """(the key of the commands beside the viewport, those commands with their boxes, the
+        key of them all, {list: (its entry in the first key, the box of its commands beside)}),
         or None where a command may fall on both sides. ``m``: just under half a framebuffer
         pixel."""
         x0, y0, x1, y1 = inside
-        key, beside, whole = [], [], []
+        key, beside, whole, lists = [], [], [], {}
         for li, cl in enumerate(draw_data.cmd_lists):
             nv, ni = cl.vtx_buffer.size(), cl.idx_buffer.size()
             vtx = _array(cl.vtx_buffer.data_address(), nv * imgui.VERTEX_SIZE, ctypes.c_uint8)
             pos = vtx.reshape(nv, imgui.VERTEX_SIZE)[:, :8].copy().view(np.float32) if nv else np.zeros((0, 2))
             idx = _array(cl.idx_buffer.data_address(), ni,
                          ctypes.c_uint16 if imgui.INDEX_SIZE == 2 else ctypes.c_uint32)
-            mine, every = [], []
+            mine, every, box = [], [], [np.inf, np.inf, -np.inf, -np.inf]
             cmds = cl.cmd_buffer
             for ci in range(cmds.size()):
                 cmd = cmds[ci]                        # (by index: the command itself, not a copy)
@@ -115,7 +169,8 @@ class UiLayer:
                 this = (cmd.idx_offset, n, cmd.vtx_offset, c.x, c.y, c.z, c.w, tex)
                 if hi[0] <= x0 + m or lo[0] >= x1 - m or hi[1] <= y0 + m or lo[1] >= y1 - m:
                     mine.append(this)
-                    beside.append(cmd)
+                    beside.append((cmd, (lo, hi)))
+                    box = [min(box[0], lo[0]), min(box[1], lo[1]), max(box[2], hi[0]), max(box[3], hi[1])]
                 elif not (lo[0] >= x0 - m and hi[0] <= x1 + m and lo[1] >= y0 - m and hi[1] <= y1 + m):
                     return None                       # over the viewport's edge
                 every.append(this)
@@ -124,7 +179,8 @@ class UiLayer:
                 whole.append((*data, tuple(every)))
                 if mine:
                     key.append((*data, tuple(mine)))
-        return tuple(key), beside, tuple(whole)
+                    lists[li] = (key[-1], tuple(float(v) for v in box))
+        return tuple(key), beside, tuple(whole), lists
 
 
 class _Plan:
