@@ -386,3 +386,33 @@ def test_a_hover_rebuilds_the_gizmo_lines_of_the_lights_it_changes_only(ed):
         assert lines.rebuilt - before <= 2, hovered
         assert np.array_equal(_segments(got), _segments(build_lines(st.preset, st.selected, st.settings.gizmos, st.hovered))), hovered
     st.hovered = None
+
+
+def test_a_pass_after_another_sizes_its_bands_by_what_each_row_cost(gl_ctx):
+    """An anti-aliasing sample after the exact frame: each band takes the rows whose cost in
+    the earlier pass fits the budget (a model's rows cost more than the floor's), and its
+    pixels are still the whole frame's."""
+    r = Renderer(gl_ctx)
+    p = _presets()[-1][1]                               # the model on its ground, shadows cast
+    first = BandedPass(r, p, SIZE, budget_ms=4.0)
+    while not first.step():
+        pass
+    assert np.isfinite(first.row_ms).all() and first.row_ms.min() > 0
+    offset = (0.375, -0.125)
+    whole = read_float(r.draw_radiance(p, SIZE, offset, encode=False)).copy()
+    job = BandedPass(r, p, SIZE, offset, budget_ms=4.0, profile=first.row_ms)
+    while not job.step():
+        pass
+    assert np.array_equal(read_float(job.texture), whole)
+    assert sum(job.heights) == SIZE[1]
+    # the rule itself, on a made-up profile: 1 ms a row over the first 64 rows, 0.1 above
+    h = SIZE[1]
+    made = np.where(np.arange(h) < 64, 1.0, 0.1)
+    fit = BandedPass(r, p, SIZE, budget_ms=16.0, profile=made)
+    assert fit.rows == 16                               # 16 rows of 1 ms
+    fit.y = 64
+    assert fit._fit(1.0) == min(h - 64, 160) // MIN_ROWS * MIN_ROWS    # 160 rows of 0.1 ms
+    assert fit._fit(2.0) == 80                          # twice as slow as the profile said
+    partial = made.copy()
+    partial[100:] = np.nan                              # rows the earlier pass never reached
+    assert BandedPass(r, p, SIZE, budget_ms=16.0, profile=partial).rows == 16

@@ -23,6 +23,7 @@ class RestBands:
         self.bands = 0                 # bands drawn (tests read it)
         self._renderer = None
         self._revealed = None          # the kept image the last rows were revealed into
+        self._profile = None           # each row's cost in this view's last complete pass (gpu/bands.py)
 
     @property
     def progress(self) -> float | None:
@@ -33,6 +34,11 @@ class RestBands:
     def what(self):
         """The pass under way: "exact", or the anti-aliasing sample's index (None: none)."""
         return None if self._what is None else self._what[0]
+
+    def changed(self) -> None:
+        """The view changed: what is under way is dropped, and what its rows cost."""
+        self.cancel()
+        self._profile = None
 
     def cancel(self) -> None:
         self.job, self._what = None, None
@@ -58,7 +64,7 @@ class RestBands:
             s = editor.scaler
             per_row = s.predict(size) / size[1] if s.ms_per_pixel is not None else None
             self.job = BandedPass(editor.renderer, preset, size, offset, budget, per_row,
-                                  self._target(editor.renderer, size))
+                                  self._target(editor.renderer, size), profile=self._profile)
             self._what = (what, size)
         r = editor.renderer
         r.navigating = False
@@ -75,6 +81,7 @@ class RestBands:
                 self._revealed = r.screen_cache._key
             return None
         job = self.job
+        self._profile = job.row_ms           # (the next pass of this view: its bands sized by it)
         self.cancel()
         return job
 

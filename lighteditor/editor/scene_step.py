@@ -89,7 +89,7 @@ def scene_step(editor, preset, key, viewport_size) -> str:
     gesture = in_gesture(editor)
     editor.relit.during(gesture)
     if editor._drawn != key:
-        editor.rest.cancel()
+        editor.rest.changed()
         return _draw_change(editor, preset, key, (w, h), budget)
     if gesture or idle <= AT_REST:
         return "ui"

@@ -22,11 +22,14 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 from .passes import float_texture
 
 __all__ = ["MIN_ROWS", "BandedPass", "adopt_radiance", "band_scissor", "radiance_target"]
 
-MIN_ROWS = 8          # a band is never thinner (each band repeats the per-frame work: vertices, setup)
+MIN_ROWS = 4          # a band is never thinner (each band repeats the per-frame work: vertices, setup;
+                      # 4 rows of chair_model.obj at 900 px with its shadows traced: 10-15 ms, 8 rows 13-56)
 
 
 def band_scissor(r, fbo, on: bool = True) -> None:
@@ -61,10 +64,16 @@ class BandedPass:
     ``budget_ms``: what a band may take; the first band's rows come from ``ms_per_row``
     (a full frame's cost spread over its rows; None: ``MIN_ROWS``), the next ones from
     what the last took (``ms_per_row`` 0: the whole pass in one band). ``rect`` (x, y, w, h,
-    GL's y up): the part of the frame drawn (None: all of it)."""
+    GL's y up): the part of the frame drawn (None: all of it).
+
+    ``profile``: what each row cost in an earlier pass of the same frame (its ``row_ms``; an
+    anti-aliasing sample after the exact frame). A row's cost is its content (a model's rows
+    trace shadow rays, the floor's do not: on chair_model.obj they differ fivefold), so each
+    band then takes the rows whose earlier costs fit the budget, scaled by how the last band
+    compared with its own prediction."""
 
     def __init__(self, renderer, preset, size: tuple[int, int], offset=(0.0, 0.0), budget_ms: float = 33.0,
-                 ms_per_row: float | None = None, target=None, rect=None) -> None:
+                 ms_per_row: float | None = None, target=None, rect=None, profile=None) -> None:
         self.r, self.preset = renderer, preset
         self.size = (int(size[0]), int(size[1]))
         self.offset = (float(offset[0]), float(offset[1]))
@@ -79,6 +88,12 @@ class BandedPass:
         self.target = target
         self.ms: list[float] = []          # each band's time
         self.heights: list[int] = []       # ... and rows
+        self.row_ms = np.full(self.size[1], np.nan)    # each row's cost, as its band measured it
+        self.profile = None
+        if profile is not None and len(profile) == self.size[1] and np.isfinite(profile).any():
+            known = np.asarray(profile, np.float64)
+            self.profile = np.where(np.isfinite(known), known, np.nanmean(known))
+            self.rows = self._fit(1.0)
 
     @property
     def texture(self):
@@ -94,6 +109,11 @@ class BandedPass:
 
     def _rows(self, rows: float) -> int:
         return int(min(self.size[1], max(MIN_ROWS, MIN_ROWS * int(rows // MIN_ROWS))))
+
+    def _fit(self, drift: float) -> int:
+        """The rows from ``y`` whose cost in the profile, times ``drift``, fits the budget."""
+        cost = np.cumsum(self.profile[self.y:]) * drift
+        return self._rows(float(np.searchsorted(cost, self.budget_ms, side="right")))
 
     def step(self) -> bool:
         """Draw the next band (finished on the GPU, so its time is its cost); True once the
@@ -115,6 +135,13 @@ class BandedPass:
         ms = 1000.0 * (time.perf_counter() - t0)
         self.ms.append(ms)
         self.heights.append(rows)
+        self.row_ms[self.y:self.y + rows] = ms / rows
+        if self.profile is not None:          # the next band: the rows the earlier pass says fit
+            predicted = float(self.profile[self.y:self.y + rows].sum())
+            self.y += rows
+            self.bands += 1
+            self.rows = self._fit(min(4.0, max(0.25, ms / max(predicted, 1e-3))))
+            return self.done
         self.y += rows
         self.bands += 1
         # the next band: as many rows as the budget held for this one (at most twice as many)
