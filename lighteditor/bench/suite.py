@@ -43,11 +43,12 @@ def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bo
     rows: list[Row] = []
     done = 0
     for preset in scenes:
+        drawable = _drawable(ctx, preset, plans)      # (the seed left out where it draws none of it)
         # a model's shadows keep their rays through a light's edit (gpu/shadow_cache.py): its
         # frames with a camera move, which traces every ray again, are timed too
         edits = [("", nudge)] + ([(": camera moved", nudge_camera)] if _model_casts(preset) else [])
         for suffix, edit in edits:
-            renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in _drawable(ctx, preset, plans)]
+            renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in drawable]
             times: list[list[float]] = [[] for _ in renderers]
             for _ in range(repeats):
                 progress(done, total, preset.name + suffix)
@@ -61,7 +62,7 @@ def run_suite(ctx, size=(640, 360), frames: int = 5, repeats: int = 3, quick: bo
                 rows.append(Row(preset.name + suffix, r.strategy, r.budget if r.strategy == "culled" else None,
                                 len(preset.lights), ms, None if seed_ms is None else seed_ms / ms,
                                 error_stats(image, preset)))
-        rows += _drag_rows(ctx, preset, plans, size, frames, repeats)
+        rows += _drag_rows(ctx, preset, drawable, size, frames, repeats)
     progress(done, total, "done")
     return rows
 
@@ -87,7 +88,7 @@ def _drag_rows(ctx, preset: Preset, plans, size, frames: int, repeats: int) -> l
         drag_light_index(preset)
     except ValueError:
         return []
-    renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in _drawable(ctx, preset, plans)]
+    renderers = [Renderer(ctx, s, b if b is not None else 0.9) for s, b in plans]
     times: list[list[float]] = [[] for _ in renderers]
     last: list = [None] * len(renderers)
     for _ in range(repeats):

@@ -68,27 +68,27 @@ class StillFrame:
         """After the interface is built: draw it (over the screen composed now, if it waited)
         and return True, or, where the whole frame is the last one drawn, draw nothing, call
         the frame ``still`` and return False (no swap)."""
-        preset, screen, rect, lines, view_proj, size = self._frame
-        self._frame = None
+        _, screen, rect, _, _, size = self._frame
         plan = editor.ui.plan(draw_data, rect, size, fb_scale)
         if self._waiting is not None and plan.whole is not None and plan.whole == self._shown[1] \
                 and all(t.status == imgui.ImTextureStatus.ok for t in imgui.get_platform_io().textures):
             self.still += 1
             editor.frame_clock.kind = "still"
+            self._frame = None
             return False
         if self._waiting is not None:
-            self._compose(editor, (preset, screen, rect, lines, view_proj, size))
+            self._compose(editor)
         screen.use()
         editor.ui.render(plan, screen)
         self._shown = None if self._composed is None or plan.whole is None else (self._composed, plan.whole)
-        self._waiting = None
+        self._waiting, self._frame = None, None
         return True
 
-    def _compose(self, editor, frame=None) -> None:
+    def _compose(self, editor) -> None:
         """The screen under the interface: cleared, the viewport's image (a waiting frame's from
         the screen cache, whatever the interface did to the renderer meanwhile: a screenshot
         draws through it), the gizmos."""
-        preset, screen, rect, lines, view_proj, size = frame or self._frame
+        preset, screen, rect, lines, view_proj, size = self._frame
         clock = editor.frame_clock
         screen.use()
         screen.viewport = (0, 0, *size)

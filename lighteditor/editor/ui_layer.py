@@ -75,7 +75,7 @@ class UiLayer:
             self._lists = None
             self.backend.render(draw_data)
             return
-        _, beside, _, lists = plan.sorted
+        beside, _, lists = plan.sorted
         rects = _beside((W, H), plan.viewport)
         damage = self._damage(lists, plan) if plan.geometry == self._geometry else None
         if damage is not None and blit_rects(self._kept, screen, rects):
@@ -135,12 +135,11 @@ class UiLayer:
 
     @staticmethod
     def _plan(draw_data, inside, m: float):
-        """(the key of the commands beside the viewport, those commands with their boxes, the
-        key of them all, {list: (its entry in the first key, the box of its commands beside)}),
-        or None where a command may fall on both sides. ``m``: just under half a framebuffer
-        pixel."""
+        """(the commands beside the viewport with their boxes, the key of every command, {list:
+        (the key of its commands beside, their box)}), or None where a command may fall on both
+        sides. ``m``: just under half a framebuffer pixel."""
         x0, y0, x1, y1 = inside
-        key, beside, whole, lists = [], [], [], {}
+        beside, whole, lists = [], [], {}
         for li, cl in enumerate(draw_data.cmd_lists):
             nv, ni = cl.vtx_buffer.size(), cl.idx_buffer.size()
             vtx = _array(cl.vtx_buffer.data_address(), nv * imgui.VERTEX_SIZE, ctypes.c_uint8)
@@ -178,9 +177,8 @@ class UiLayer:
                 data = (li, vtx.tobytes(), idx.tobytes())
                 whole.append((*data, tuple(every)))
                 if mine:
-                    key.append((*data, tuple(mine)))
-                    lists[li] = (key[-1], tuple(float(v) for v in box))
-        return tuple(key), beside, tuple(whole), lists
+                    lists[li] = ((*data, tuple(mine)), tuple(float(v) for v in box))
+        return beside, tuple(whole), lists
 
 
 class _Plan:
@@ -191,7 +189,7 @@ class _Plan:
 
     @property
     def whole(self):
-        return None if self.sorted is None else (self.sorted[2], self.geometry)
+        return None if self.sorted is None else (self.sorted[1], self.geometry)
 
 
 def _beside(size, viewport) -> list[tuple[int, int, int, int]]:

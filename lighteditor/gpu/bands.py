@@ -136,14 +136,11 @@ class BandedPass:
         self.ms.append(ms)
         self.heights.append(rows)
         self.row_ms[self.y:self.y + rows] = ms / rows
-        if self.profile is not None:          # the next band: the rows the earlier pass says fit
-            predicted = float(self.profile[self.y:self.y + rows].sum())
-            self.y += rows
-            self.bands += 1
-            self.rows = self._fit(min(4.0, max(0.25, ms / max(predicted, 1e-3))))
-            return self.done
+        predicted = None if self.profile is None else float(self.profile[self.y:self.y + rows].sum())
         self.y += rows
         self.bands += 1
-        # the next band: as many rows as the budget held for this one (at most twice as many)
-        self.rows = self._rows(min(2 * rows, self.budget_ms * rows / max(ms, 1e-3)))
+        if predicted is not None:             # the next band: the rows the earlier pass says fit
+            self.rows = self._fit(min(4.0, max(0.25, ms / max(predicted, 1e-3))))
+        else:                                 # ... as many as the budget held for this one (at most twice)
+            self.rows = self._rows(min(2 * rows, self.budget_ms * rows / max(ms, 1e-3)))
         return self.done

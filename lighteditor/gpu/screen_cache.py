@@ -26,7 +26,7 @@ class ScreenCache:
 
     def serve(self, key, fbo: moderngl.Framebuffer, viewport) -> bool:
         """Copy the kept 8 bits into ``viewport`` of ``fbo`` if they were made for ``key``."""
-        if self._fbo is None or key != self._key or not self._blit(fbo, viewport):
+        if not self.holds(key) or not self._blit(fbo, viewport):
             return False
         self.hits += 1
         return True
