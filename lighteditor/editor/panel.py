@@ -478,11 +478,12 @@ def draw_status(state: EditorState, whole_ms: np.ndarray, renderer_name: str) ->
     imgui.text_wrapped("  ".join(f"{t}: {n}" for t, n in counts.items() if n or t not in AREA_TYPES))
     if len(whole_ms):          # the whole frame (editor/frame_clock.py), the last second's
         # (a child window: a draw list of its own, so its refresh redraws only it: editor/ui_layer.py)
-        imgui.begin_child("frame plot", imgui.ImVec2(0, px(40)), 0,
-                          imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse)
+        # (the panel's item width, as the plot had before it was a child: inside, the child's own)
+        size = imgui.ImVec2(imgui.calc_item_width(), px(40))
+        imgui.begin_child("frame plot", size, 0, imgui.WindowFlags_.no_scrollbar | imgui.WindowFlags_.no_scroll_with_mouse)
         imgui.plot_lines("##frames", whole_ms.astype(np.float32), 0,
                          f"frame {np.median(whole_ms):.1f} ms (median, last second)",
-                         0.0, float(max(whole_ms.max(), 1.0)), imgui.ImVec2(0, px(40)))
+                         0.0, float(max(whole_ms.max(), 1.0)), size)
         if imgui.is_item_hovered():
             imgui.set_tooltip("the whole frame: scene, gizmos, interface and swap, as you wait for it")
         imgui.end_child()
