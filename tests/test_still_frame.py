@@ -94,7 +94,7 @@ def test_a_screenshot_taken_by_the_interface_leaves_the_viewport_alone(held, mon
     _at(ed, 0.3)
     frames(ed, 3)
     before = screen(ed).copy()
-    ed.screenshot_size = [64, 40]
+    monkeypatch.setattr(ed, "screenshot_size", [64, 40])     # (the app is shared: put back after)
     real = app_mod.draw_ui
 
     def with_a_screenshot(editor):
