@@ -58,7 +58,7 @@ def test_a_band_is_sized_to_the_budget(gl_ctx):
     assert np.median(later) <= 6.0 * 1.5 or thin, list(zip(job.ms, job.heights))
     if min(job.ms) < 6.0 / 2:                           # (a loaded machine may not allow thicker bands)
         assert max(job.heights) > MIN_ROWS, "the bands never grew to the budget"
-    assert sum(job.heights) == size[1]
+    assert sum(h * w for h, w in zip(job.heights, job.widths)) == size[0] * size[1]
 
 
 @pytest.fixture
@@ -404,7 +404,7 @@ def test_a_pass_after_another_sizes_its_bands_by_what_each_row_cost(gl_ctx):
     while not job.step():
         pass
     assert np.array_equal(read_float(job.texture), whole)
-    assert sum(job.heights) == SIZE[1]
+    assert sum(h * w for h, w in zip(job.heights, job.widths)) == SIZE[0] * SIZE[1]
     # the rule itself, on a made-up profile: 1 ms a row over the first 64 rows, 0.1 above
     h = SIZE[1]
     made = np.where(np.arange(h) < 64, 1.0, 0.1)

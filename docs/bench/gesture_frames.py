@@ -46,6 +46,9 @@ def main() -> None:
     ap.add_argument("--select", default="120,106", help="window point that selects a light (its list row)")
     ap.add_argument("--gesture", action="append", default=[], help="name:x,y:dx (16 moves of dx pixels)")
     ap.add_argument("--display", default=":71")
+    ap.add_argument("--after", type=float, default=3.0, help="seconds after the release read as at rest")
+    ap.add_argument("--log", help="keep the editor's frame log here")
+    ap.add_argument("--budget", type=float, default=33.0, help="the frame budget (View > Navigation's)")
     a = ap.parse_args()
     tmp = Path(tempfile.mkdtemp())
     xvfb = subprocess.Popen(["Xvfb", a.display, "-screen", "0", "1400x900x24", "-nolisten", "tcp"],
@@ -77,28 +80,33 @@ def main() -> None:
                 time.sleep(0.3 if i % 4 == 3 else 0.04)
             up = time.perf_counter()
             _xd(env, "mouseup", "1")
-            time.sleep(3.0)
+            time.sleep(a.after)
             frames = [json.loads(line) for line in log.read_text().splitlines() if line.strip()]
             moving = [f for f in frames if down + 0.2 <= f["t"] <= up and f["kind"] == "scene"]
-            after = [f for f in frames if up + 0.1 <= f["t"] <= up + 3.0 and f["kind"] != "ui"]
+            after = [f for f in frames if up + 0.1 <= f["t"] <= up + a.after and f["kind"] not in ("ui", "still")]
             rows[name] = (moving, after)
         renderer = subprocess.run([sys.executable, "-c", "import moderngl; c = moderngl.create_standalone_context("
                                    "backend='egl'); print(c.info['GL_RENDERER'])"], capture_output=True, text=True,
                                   env=dict(os.environ)).stdout.strip()
         print(f"{Path(a.preset).name} at {float(a.scale):.0%}, source {a.source}, {renderer}, {os.cpu_count()} CPUs")
         print("| gesture | moving frames | median whole ms | median scene ms | smallest scale "
-              "| at rest: frames | median ms | longest ms |")
-        print("|---|---|---|---|---|---|---|---|")
+              f"| at rest: frames | median ms | p90 ms | longest ms | refine: median, longest ms | over {a.budget:g} ms |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|")
         for name, (moving, after) in rows.items():
             def med(fs, k):
                 return float(np.median([f.get(k, 0.0) for f in fs])) if fs else float("nan")
             scales = [f["scale"] for f in moving] or [float("nan")]
             print(f"| {name} | {len(moving)} | {med(moving, 'ms'):.1f} | {med(moving, 'scene'):.1f} | "
                   f"{min(scales):.3f} | {len(after)} | {med(after, 'ms'):.1f} | "
-                  f"{max((f['ms'] for f in after), default=float('nan')):.1f} |")
+                  f"{np.percentile([f['ms'] for f in after], 90) if after else float('nan'):.1f} | "
+                  f"{max((f['ms'] for f in after), default=float('nan')):.1f} | {med(after, 'refine'):.1f}, "
+                  f"{max((f.get('refine', 0.0) for f in after), default=float('nan')):.1f} | "
+                  f"{np.mean([f['ms'] > a.budget for f in after]) if after else float('nan'):.0%} |")
     finally:
         editor.terminate()
         editor.wait(20)
+        if a.log and log.exists():
+            Path(a.log).write_text(log.read_text())
         xvfb.terminate()
 
 

@@ -26,10 +26,13 @@ import numpy as np
 
 from .passes import float_texture
 
-__all__ = ["MIN_ROWS", "BandedPass", "adopt_radiance", "band_scissor", "radiance_target"]
+__all__ = ["MIN_COLS", "MIN_PIECE_MS", "MIN_ROWS", "BandedPass", "adopt_radiance", "band_scissor", "radiance_target"]
 
 MIN_ROWS = 4          # a band is never thinner (each band repeats the per-frame work: vertices, setup;
                       # 4 rows of chair_model.obj at 900 px with its shadows traced: 10-15 ms, 8 rows 13-56)
+MIN_COLS = 64         # a band too dear even at MIN_ROWS is drawn in pieces this wide at least,
+MIN_PIECE_MS = 4.0    # ... and expected to cost this at least (each piece repeats the pass's fixed
+                      # work, 1-2 ms on chair_model.obj: thinner pieces would mostly add it)
 
 
 def band_scissor(r, fbo, on: bool = True) -> None:
@@ -70,7 +73,12 @@ class BandedPass:
     anti-aliasing sample after the exact frame). A row's cost is its content (a model's rows
     trace shadow rays, the floor's do not: on chair_model.obj they differ fivefold), so each
     band then takes the rows whose earlier costs fit the budget, scaled by how the last band
-    compared with its own prediction."""
+    compared with its own prediction.
+
+    Where even ``MIN_ROWS`` rows are expected over the budget (4 rows of chair_model.obj at
+    900 px, its shadows traced: 10-30 ms), the band is drawn in pieces side by side, as many
+    as that cost needs (each at least ``MIN_COLS`` wide), one a step: a step is then a piece,
+    and the band's rows are complete when its last piece is in."""
 
     def __init__(self, renderer, preset, size: tuple[int, int], offset=(0.0, 0.0), budget_ms: float = 33.0,
                  ms_per_row: float | None = None, target=None, rect=None, profile=None) -> None:
@@ -80,20 +88,26 @@ class BandedPass:
         self.budget_ms = max(1.0, float(budget_ms))
         self.rect = tuple(int(v) for v in rect) if rect is not None else (0, 0) + self.size
         self.y = self.rect[1]              # the rows below are drawn (from the bottom)
-        self.bands = 0
+        self.x = self.rect[0]              # ... and of the band under way, the columns left of this
+        self.bands = 0                     # steps drawn (bands, or pieces of one)
         self.rows = self._rows(float(self.size[1]) if ms_per_row == 0 else
                                self.budget_ms / ms_per_row if ms_per_row else MIN_ROWS)
+        self._col_ms = np.full(self.rect[2], np.nan)   # each column's cost in the last band drawn in pieces
+        self._plan(ms_per_row * self.rows if ms_per_row else 0.0)   # the pieces of the band under way
+        self._band_ms = 0.0                # ... and their time so far
         if target is None or tuple(target[0].size) != self.size:
             target = radiance_target(renderer, self.size)
         self.target = target
-        self.ms: list[float] = []          # each band's time
-        self.heights: list[int] = []       # ... and rows
+        self.ms: list[float] = []          # each step's time
+        self.heights: list[int] = []       # ... its rows
+        self.widths: list[int] = []        # ... and columns
         self.row_ms = np.full(self.size[1], np.nan)    # each row's cost, as its band measured it
         self.profile = None
         if profile is not None and len(profile) == self.size[1] and np.isfinite(profile).any():
             known = np.asarray(profile, np.float64)
             self.profile = np.where(np.isfinite(known), known, np.nanmean(known))
             self.rows = self._fit(1.0)
+            self._plan(float(self.profile[self.y:self.y + self.rows].sum()))
 
     @property
     def texture(self):
@@ -105,10 +119,33 @@ class BandedPass:
 
     @property
     def progress(self) -> float:
-        return min(1.0, (self.y - self.rect[1]) / max(1, self.rect[3]))
+        x0, y0, w, h = self.rect
+        rows = min(self.rows, y0 + h - self.y)
+        return min(1.0, (self.y - y0 + rows * (self.x - x0) / max(1, w)) / max(1, h))
 
     def _rows(self, rows: float) -> int:
         return int(min(self.size[1], max(MIN_ROWS, MIN_ROWS * int(rows // MIN_ROWS))))
+
+    def _plan(self, cost: float) -> None:
+        """The pieces (``cols``; ``_ends``: each one's right edge) of a band of ``self.rows`` rows
+        expected to take ``cost`` ms: one unless it is as thin as a band gets and still over the
+        budget. Where the last band drawn in pieces measured its columns, the pieces share its
+        cost evenly (a model's columns cost more than the floor's), each ``MIN_COLS`` at least."""
+        x0, w = self.rect[0], self.rect[2]
+        cols = 1
+        if self.rows <= MIN_ROWS and cost > self.budget_ms:
+            cols = int(min(max(1, w // MIN_COLS), np.ceil(cost / max(self.budget_ms, MIN_PIECE_MS))))
+        edges = np.arange(1, cols) * w // cols                       # equal widths, unmeasured
+        if cols > 1 and np.isfinite(self._col_ms).all():
+            c = np.cumsum(self._col_ms)
+            edges = np.searchsorted(c, c[-1] * np.arange(1, cols) / cols) + 1
+        ends, last = [], 0
+        for e in edges:                                              # at least MIN_COLS each
+            if e - last >= MIN_COLS and w - e >= MIN_COLS:
+                ends.append(x0 + int(e))
+                last = e
+        self._ends = ends + [x0 + w]
+        self.cols = len(self._ends)
 
     def _fit(self, drift: float) -> int:
         """The rows from ``y`` whose cost in the profile, times ``drift``, fits the budget."""
@@ -116,16 +153,17 @@ class BandedPass:
         return self._rows(float(np.searchsorted(cost, self.budget_ms, side="right")))
 
     def step(self) -> bool:
-        """Draw the next band (finished on the GPU, so its time is its cost); True once the
-        last is in."""
+        """Draw the next band, or piece of one (finished on the GPU, so its time is its cost);
+        True once the last is in."""
         if self.done:
             return True
         r = self.r
-        x, y0, w, h = self.rect
+        x0, y0, w, h = self.rect
         rows = min(self.rows, y0 + h - self.y)
+        cols = next(e for e in self._ends if e > self.x) - self.x
         t0 = time.perf_counter()
         kept = (r._radiance, r._shown, r._shown_scale, r._change, r._serial)
-        r._radiance, r.region = self.target, (x, self.y, w, rows)
+        r._radiance, r.region = self.target, (self.x, self.y, cols, rows)
         try:
             r.draw_radiance(self.preset, self.size, self.offset, encode=False)
             r.ctx.finish()
@@ -135,12 +173,23 @@ class BandedPass:
         ms = 1000.0 * (time.perf_counter() - t0)
         self.ms.append(ms)
         self.heights.append(rows)
+        self.widths.append(cols)
+        self.bands += 1
+        self._band_ms += ms
+        if self.cols > 1:
+            self._col_ms[self.x - x0:self.x - x0 + cols] = ms / cols
+        self.x += cols
+        if self.x < x0 + w:
+            return False
+        ms, self._band_ms, self.x = self._band_ms, 0.0, x0      # the band's rows are in
         self.row_ms[self.y:self.y + rows] = ms / rows
         predicted = None if self.profile is None else float(self.profile[self.y:self.y + rows].sum())
         self.y += rows
-        self.bands += 1
         if predicted is not None:             # the next band: the rows the earlier pass says fit
-            self.rows = self._fit(min(4.0, max(0.25, ms / max(predicted, 1e-3))))
+            drift = min(4.0, max(0.25, ms / max(predicted, 1e-3)))
+            self.rows = self._fit(drift)
+            self._plan(drift * float(self.profile[self.y:self.y + self.rows].sum()))
         else:                                 # ... as many as the budget held for this one (at most twice)
             self.rows = self._rows(min(2 * rows, self.budget_ms * rows / max(ms, 1e-3)))
+            self._plan(ms * self.rows / rows)
         return self.done

@@ -22,6 +22,7 @@ from ..scene import camera as cam
 from ..scene.lights import Preset
 from ..scene.samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
 from . import shadows as shadows_mod
+from .band_faces import BandFaces
 from .bands import band_scissor
 from .chooser import PathChooser, edit_frame
 from .context import RenderError, activate, create_headless_context
@@ -62,8 +63,8 @@ class Renderer:
         # camera (the specular peak by 1, every piece), looser but fixed, so a moving camera
         # re-culls nothing; still within the budget
         self.navigating = False
-        # a frame drawn in bands (gpu/bands.py, band_scissor): the region this pass draws (x, y, w, h), else all
-        self.region: tuple[int, int, int, int] | None = None
+        self.region: tuple[int, int, int, int] | None = None   # a band's x, y, w, h (gpu/bands.py); None: all
+        self.band_faces = BandFaces()  # ... and of a model's faces those that can reach it (gpu/band_faces.py)
         self.keep_screen = False      # a window's image kept in the screen cache even when its 8 bits are direct
         self.clipping = False         # View > Clipping: mark the pixels an 8-bit output clips (encode.glsl)
         self.emission = True          # a model's emission added (off in the light groups' passes)
@@ -337,7 +338,7 @@ class Renderer:
             if impostor:
                 c = np.asarray(item.sphere[0], dtype=np.float64) - np.asarray(parts.origin, dtype=np.float64)
                 set_uniform(prog, "u_sphere", (float(c[0]), float(c[1]), float(c[2]), float(item.sphere[1])))
-            draw_item(prog, i, item, piece, mats, culled)
+            draw_item(prog, i, item, piece, mats, culled, self.band_faces.ranges(self, parts, i, mats))
         if blended(parts):
             draw_blended(self, preset, packed, parts, size, jitter, shadows)
         ctx.disable(moderngl.CULL_FACE)
@@ -355,7 +356,7 @@ class Renderer:
         """Every item of ``parts`` with ``prog`` (no impostors: the shadow cache's passes)."""
         self.ctx.disable(moderngl.CULL_FACE)
         for i, (item, piece, mats) in enumerate(zip(parts.items, parts.piece_of, parts.matrices())):
-            draw_item(prog, i, item, piece, mats, culled)
+            draw_item(prog, i, item, piece, mats, culled, self.band_faces.ranges(self, parts, i, mats))
 
     def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
                     shadows: bool) -> None:

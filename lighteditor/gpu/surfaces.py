@@ -175,7 +175,8 @@ def draw_blended(renderer, preset, packed, parts, size, jitter, shadows: bool) -
         culled = renderer.uses_lists(packed.counts)
         mats = parts.matrices()[i]
         for first, count, single, _ in order:
-            draw_item(prog, i, parts.items[i], parts.piece_of[i], mats, culled, [(first, single, count)])
+            draw_item(prog, i, parts.items[i], parts.piece_of[i], mats, culled,
+                      renderer.band_faces.ranges(renderer, parts, i, mats, [(first, single, count)]))
     finally:
         fbo.depth_mask = mask
         ctx.disable(moderngl.BLEND)
