@@ -73,7 +73,7 @@ class BandedPass:
     anti-aliasing sample after the exact frame). A row's cost is its content (a model's rows
     trace shadow rays, the floor's do not: on chair_model.obj they differ fivefold), so each
     band then takes the rows whose earlier costs fit the budget, scaled by how the last band
-    compared with its own prediction.
+    compared with its own prediction (and at most twice the last band's rows).
 
     Where even ``MIN_ROWS`` rows are expected over the budget (4 rows of chair_model.obj at
     900 px, its shadows traced: 10-30 ms), the band is drawn in pieces side by side, as many
@@ -185,9 +185,9 @@ class BandedPass:
         self.row_ms[self.y:self.y + rows] = ms / rows
         predicted = None if self.profile is None else float(self.profile[self.y:self.y + rows].sum())
         self.y += rows
-        if predicted is not None:             # the next band: the rows the earlier pass says fit
-            drift = min(4.0, max(0.25, ms / max(predicted, 1e-3)))
-            self.rows = self._fit(drift)
+        if predicted is not None:             # the next band: the rows the earlier pass says fit (at most twice:
+            drift = min(4.0, max(0.25, ms / max(predicted, 1e-3)))   # one band's drift may be its own noise)
+            self.rows = min(self._fit(drift), self._rows(2 * rows))
             self._plan(drift * float(self.profile[self.y:self.y + self.rows].sum()))
         else:                                 # ... as many as the budget held for this one (at most twice)
             self.rows = self._rows(min(2 * rows, self.budget_ms * rows / max(ms, 1e-3)))
