@@ -416,3 +416,22 @@ def test_a_pass_after_another_sizes_its_bands_by_what_each_row_cost(gl_ctx):
     partial = made.copy()
     partial[100:] = np.nan                              # rows the earlier pass never reached
     assert BandedPass(r, p, SIZE, budget_ms=16.0, profile=partial).rows == 16
+
+
+def test_the_first_band_after_a_change_is_sized_by_the_last_views_rows(slow):
+    """The scaler learns the moving frames (whose shadows may be dropped), so after a change the
+    first band's rows come from the last view's complete pass where that says a row costs more."""
+    ed = slow
+    rest = ed.rest
+    size = tuple(ed.gl_viewport()[2:])
+    rest._profile, rest._width = np.full(size[1], 50.0), size[0] // 2     # 50 ms a row, at half the width
+    rest.changed()
+    assert rest._row_ms == (50.0, size[0] // 2) and rest._profile is None
+    try:
+        rest.exact(ed, ed.view_preset(), size, 20.0)
+        job = rest.job
+        assert job.rows == MIN_ROWS and job.cols > 1       # 4 rows of "100 ms" (the width twice): in pieces
+        assert job.bands == 1 and job.x > 0
+    finally:
+        rest.changed()
+        rest._row_ms = None

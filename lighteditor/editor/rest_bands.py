@@ -9,6 +9,8 @@ drawn whole). A change cancels what is under way (editor/scene_step.py)."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..gpu.bands import BandedPass, adopt_radiance, radiance_target
 from ..scene.samples import sample_offsets
 
@@ -24,6 +26,8 @@ class RestBands:
         self._renderer = None
         self._revealed = None          # the kept image the last rows were revealed into
         self._profile = None           # each row's cost in this view's last complete pass (gpu/bands.py)
+        self._width = 0
+        self._row_ms = None            # ... the last view's mean a row and its width (the next view's first guess)
 
     @property
     def progress(self) -> float | None:
@@ -38,6 +42,8 @@ class RestBands:
     def changed(self) -> None:
         """The view changed: what is under way is dropped, and what its rows cost."""
         self.cancel()
+        if self._profile is not None and np.isfinite(self._profile).any():
+            self._row_ms = (float(np.nanmean(self._profile)), self._width)
         self._profile = None
 
     def cancel(self) -> None:
@@ -63,6 +69,8 @@ class RestBands:
             self.cancel()
             s = editor.scaler
             per_row = s.predict(size) / size[1] if s.ms_per_pixel is not None else None
+            if self._row_ms is not None and self._profile is None:     # (the scaler learns the moving frames,
+                per_row = max(per_row or 0.0, self._row_ms[0] * size[0] / self._row_ms[1])   # shadows dropped)
             self.job = BandedPass(editor.renderer, preset, size, offset, budget, per_row,
                                   self._target(editor.renderer, size), profile=self._profile)
             self._what = (what, size)
@@ -81,7 +89,7 @@ class RestBands:
                 self._revealed = r.screen_cache._key
             return None
         job = self.job
-        self._profile = job.row_ms           # (the next pass of this view: its bands sized by it)
+        self._profile, self._width = job.row_ms, size[0]    # (the next pass of this view: its bands sized by it)
         self.cancel()
         return job
 
