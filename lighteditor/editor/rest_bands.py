@@ -83,10 +83,10 @@ class RestBands:
         # (the scaler does not learn from bands: a band's cost is its rows' content more than their count)
         y0 = self.job.y
         if not self.job.step():
-            if what == "exact":
-                kept = r.screen_cache._key
-                _reveal(editor, preset, self.job, y0 if kept is not None and kept == self._revealed else 0)
-                self._revealed = r.screen_cache._key
+            if what == "exact":          # the rows drawn so far shown over the reduced image the window keeps
+                kept = r.screen_cache.key
+                y0 = y0 if kept is not None and kept == self._revealed else 0
+                self._revealed = r.reveal(self.job.texture, preset, (y0, self.job.y))
             return None
         job = self.job
         self._profile, self._width = job.row_ms, size[0]    # (the next pass of this view: its bands sized by it)
@@ -109,14 +109,3 @@ class RestBands:
         if job is not None:
             aa.add(editor.renderer, job.texture, preset)
 
-
-def _reveal(editor, preset, job: BandedPass, y0: int) -> None:
-    """Encode the exact frame's rows drawn so far over the reduced image the window keeps
-    (gpu/screen_cache.py), so the view sharpens band by band as Blender's does."""
-    r = editor.renderer
-    kept = r.screen_cache._fbo
-    if kept is None or r.screen_cache._key is None or tuple(kept.size) != tuple(job.size):
-        return
-    w = job.size[0]
-    r._passes.encode(job.texture, 2.0 ** preset.exposure_ev, kept, preset.encoding, (0, 0, *job.size),
-                     r.clipping, (0, y0, w, job.y - y0), view=r._views.textures)

@@ -1,9 +1,10 @@
 """A frame's setup that the conductor (gpu/renderer.py) and the passes beside it
-(gpu/shadow_cache.py, gpu/surfaces.py's blended draw) share: the per-piece light lists
-culled and uploaded, and the uniforms every draw of a frame reads."""
+(gpu/shadow_cache.py, and ``draw_blended`` here: a model's alphaMode BLEND meshes) share: the
+per-piece light lists culled and uploaded, and the uniforms every draw of a frame reads."""
 
 from __future__ import annotations
 
+import moderngl
 import numpy as np
 
 from ..scene import camera as cam
@@ -14,9 +15,9 @@ from .culling import cull_windowed, visible_pieces
 from .geometry import SceneParts, kd_range, ks_bound
 from .packing import PackedLights
 from .programs import set_bytes, set_uniform
-from .surfaces import bind_surface
+from .surfaces import bind_surface, draw_item, surface_flags, vertex_kd
 
-__all__ = ["area_table", "bind_frame", "cull_into"]
+__all__ = ["area_table", "bind_frame", "cull_into", "draw_blended"]
 
 
 def cull_into(r, preset: Preset, packed: PackedLights, lights, budget: float) -> None:
@@ -95,3 +96,34 @@ def bind_frame(r, prog, preset: Preset, packed: PackedLights, parts: SceneParts,
         shadows_mod.bind_occluders(prog, parts)
     if parts.mesh is not None:
         bind_surface(prog, preset, parts, r.emission)
+
+
+def draw_blended(renderer, preset, packed, parts, size, jitter, shadows: bool) -> None:
+    """The model's blended meshes over what is drawn: after the opaque geometry, each mesh
+    whole, back to front by the distance of its centre from the camera (as three.js sorts
+    its transparent objects), blended over (source alpha, the target's alpha kept), depth
+    tested against the opaque geometry and not written. Order-dependent where blended
+    meshes overlap (docs/lighting-model.md)."""
+    ctx = renderer.ctx
+    model_bvh = shadows_mod.model_storage(ctx, parts) if shadows else 0
+    flags = surface_flags(preset, parts)
+    prog = renderer.program_for(packed.counts, shadows, model_bvh, False, False, vertex_kd(preset, parts), 0,
+                                (*flags[:3], 1))
+    bind_frame(renderer, prog, preset, packed, parts, size, jitter, shadows)
+    eye = np.asarray(preset.camera.position, dtype=np.float64)
+    order = sorted(parts.mesh.blended, key=lambda b: -float(np.linalg.norm(np.asarray(b[3]) - eye)))
+    i = next(k for k, item in enumerate(parts.items) if item.sides is not None)
+    fbo = ctx.fbo
+    ctx.depth_func = "<"
+    ctx.enable(moderngl.BLEND)
+    ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO, moderngl.ONE)
+    mask, fbo.depth_mask = fbo.depth_mask, False
+    try:
+        culled = renderer.uses_lists(packed.counts)
+        mats = parts.matrices()[i]
+        for first, count, single, _ in order:
+            draw_item(prog, i, parts.items[i], parts.piece_of[i], mats, culled,
+                      renderer.band_faces.ranges(renderer, parts, i, mats, [(first, single, count)]))
+    finally:
+        fbo.depth_mask = mask
+        ctx.disable(moderngl.BLEND)

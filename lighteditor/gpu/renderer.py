@@ -23,20 +23,20 @@ from ..scene.lights import Preset
 from ..scene.samples import DEFAULT_SAMPLES, MAX_SAMPLES, sample_offsets
 from . import shadows as shadows_mod
 from .band_faces import BandFaces
-from .bands import band_scissor
+from .bands import band_scissor, radiance_target
 from .chooser import PathChooser, edit_frame
 from .context import RenderError, activate, create_headless_context
 from .culling import DEFAULT_BUDGET, Culler, LightLists, many_lights, window_ranges, worth_lists
 from .direct import DirectEncode
-from .frame_setup import bind_frame, cull_into
+from .frame_setup import bind_frame, cull_into, draw_blended
 from .geometry import SceneParts, builtin_parts, model_parts, scene_key, vertex_kd
 from .packing import PackedLights, area_spec, bucket, casts_shadows, live_lights, pack
-from .passes import FullScreenPasses, float_texture, read_float, read_rgb8
+from .passes import FullScreenPasses, read_float, read_rgb8
 from .programs import phong_program, set_uniform
 from .screen_cache import ScreenCache, blit
 from .shadow_cache import SHADE_PASS, ShadowCache
 from .stats import Stats
-from .surfaces import blended, draw_blended, draw_item, surface_flags
+from .surfaces import blended, draw_item, surface_flags
 from .timing import PassClock
 from .uploads import LightUploads
 from .view_transform import ViewStage
@@ -123,11 +123,8 @@ class Renderer:
         self._dirty = True
 
     def _update(self, preset: Preset) -> PackedLights:
-        # A different preset object or a moved camera re-packs by itself; edits made
-        # in place to the same preset need mark_dirty().
-        # the preset itself is kept (not its id, which Python reuses once it is freed)
-        # while navigating the lists are culled without the camera (_cull), so a camera move
-        # alone packs nothing again
+        # A different preset object (kept itself: Python reuses ids) or a moved camera re-packs by itself;
+        # edits in place need mark_dirty(). While navigating the lists are culled without the camera.
         self._views.use(preset)
         c = preset.camera
         view = None if self.navigating else ((c.position, c.target, c.up, c.fov_y_deg, c.near, c.far), self._aspect)
@@ -207,13 +204,9 @@ class Renderer:
     # ---- targets --------------------------------------------------------------
     def _radiance_target(self, size: tuple[int, int]):
         if self._radiance is None or self._radiance[0].size != size:
-            if self._radiance is not None:
-                for obj in self._radiance:
-                    obj.release()
-            tex = float_texture(self.ctx, size)
-            depth = self.ctx.depth_renderbuffer(size)
-            fbo = self.ctx.framebuffer(color_attachments=[tex], depth_attachment=depth)
-            self._radiance = (tex, depth, fbo)
+            for obj in self._radiance or ():
+                obj.release()
+            self._radiance = radiance_target(self, size)
         return self._radiance
 
     @property
@@ -325,7 +318,7 @@ class Renderer:
                                         SHADE_PASS if bits else 0, surface_flags(preset, parts), encode_out)
                 if encode_out:
                     set_uniform(prog, "u_out_scale", out_scale)
-                self._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
+                bind_frame(self, prog, preset, packed, parts, size, jitter, shadows)
                 if bits:
                     self._shadow_cache.bind(prog)
                 ready[impostor] = prog
@@ -357,11 +350,6 @@ class Renderer:
         self.ctx.disable(moderngl.CULL_FACE)
         for i, (item, piece, mats) in enumerate(zip(parts.items, parts.piece_of, parts.matrices())):
             draw_item(prog, i, item, piece, mats, culled, self.band_faces.ranges(self, parts, i, mats))
-
-    def _bind_frame(self, prog, preset: Preset, packed: PackedLights, parts: SceneParts, size, jitter,
-                    shadows: bool) -> None:
-        """What every draw of this frame shares (gpu/frame_setup.py)."""
-        bind_frame(self, prog, preset, packed, parts, size, jitter, shadows)
 
     def draw_samples(self, preset: Preset, size: tuple[int, int], samples: int = 1,
                      clamp: bool = True) -> moderngl.Texture:
@@ -451,6 +439,16 @@ class Renderer:
         scale, views = self._shown_scale * 2.0 ** exposure_ev, self._views.textures
         return tex, scale, views, (fbo, tex, (scale, encoding, tuple(viewport or (0, 0, *tex.size)), self.clipping,
                                               None if views is None else views.view.key))
+
+    def reveal(self, tex: moderngl.Texture, preset: Preset, rows: tuple[int, int]):
+        """Encode rows [y0, y1) of ``tex`` (a frame coming in bands, editor/rest_bands.py) over the
+        window's kept image (gpu/screen_cache.py) where that is ``tex``'s size; its key (None: none kept)."""
+        kept = self.screen_cache.image
+        if kept is None or tuple(kept.size) != tuple(tex.size) or rows[1] <= rows[0]:
+            return None if kept is None or tuple(kept.size) != tuple(tex.size) else self.screen_cache.key
+        self._passes.encode(tex, 2.0 ** preset.exposure_ev, kept, preset.encoding, (0, 0, *tex.size), self.clipping,
+                            (0, rows[0], tex.size[0], rows[1] - rows[0]), view=self._views.textures)
+        return self.screen_cache.key
 
     def kept_key(self, fbo, encoding: str, viewport, exposure_ev: float = 0.0):
         """The screen cache's key where encode_to would copy its kept 8 bits in as they are, else None."""

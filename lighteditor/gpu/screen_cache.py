@@ -31,6 +31,16 @@ class ScreenCache:
         self.hits += 1
         return True
 
+    @property
+    def key(self):
+        """The key of the image kept (None: none is)."""
+        return self._key
+
+    @property
+    def image(self) -> moderngl.Framebuffer | None:
+        """The kept 8 bits, where an image is kept."""
+        return self._fbo if self._key is not None else None
+
     def holds(self, key) -> bool:
         """Whether the kept 8 bits are ``key``'s."""
         return self._fbo is not None and key == self._key

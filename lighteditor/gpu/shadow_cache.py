@@ -28,6 +28,7 @@ import moderngl
 import numpy as np
 
 from .bands import band_scissor
+from .frame_setup import bind_frame
 from .packing import CACHE_BITS
 
 __all__ = ["ID_PASS", "SHADE_PASS", "VIS_PASS", "ShadowCache"]
@@ -151,7 +152,7 @@ class ShadowCache:
 
         prog = renderer.program_for({"directional": 0, "point": 0, "spot": 0}, shadow_pass=ID_PASS,
                                     surface=(0, 0, surface_flags(preset, parts)[2], 0))      # cut-outs
-        renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), False)
+        bind_frame(renderer, prog, preset, packed, parts, size, (0.0, 0.0), False)
         renderer.draw_items(prog, parts, culled=False)
         band_scissor(renderer, fbo, on=False)
 
@@ -169,7 +170,7 @@ class ShadowCache:
         normal_map, _, mask, _ = surface_flags(preset, parts)     # N.L with the mapped normal; cut-outs
         prog = renderer.program_for(packed.counts, True, model_storage(self.ctx, parts), shadow_pass=VIS_PASS,
                                     surface=(normal_map, 0, mask, 0))
-        renderer._bind_frame(prog, preset, packed, parts, size, (0.0, 0.0), True)
+        bind_frame(renderer, prog, preset, packed, parts, size, (0.0, 0.0), True)
         self._ids[0].use(IDS_UNIT)
         read[0].use(VIS_UNIT)
         set_uniform(prog, "u_ids", IDS_UNIT)

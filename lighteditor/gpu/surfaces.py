@@ -11,7 +11,7 @@ import numpy as np
 
 from .programs import set_bytes, set_uniform
 
-__all__ = ["TEXELS_UNIT", "bind_surface", "blended", "draw_blended", "draw_item", "draw_sides", "surface_buffers",
+__all__ = ["TEXELS_UNIT", "bind_surface", "blended", "draw_item", "draw_sides", "surface_buffers",
            "surface_flags", "surface_textures", "vertex_kd"]
 
 # texture units (10, 11: the shadow cache's; 3-7: lights, lists, shadows)
@@ -83,7 +83,7 @@ def vertex_kd(preset, parts) -> bool:
 def surface_flags(preset, parts) -> tuple[int, int, int, int]:
     """(NORMAL_MAP, SURFACE_TEX, ALPHA_MASK, ALPHA_BLEND: 0) of a frame: the normal map and
     cut-outs wherever the model has them (they are geometry), the colour maps and emission
-    only with the model's own colours drawn (ALPHA_BLEND is draw_blended's)."""
+    only with the model's own colours drawn (ALPHA_BLEND is frame_setup.draw_blended's)."""
     mesh = parts.mesh
     table = None if mesh is None else mesh.surface
     if table is None:
@@ -145,38 +145,5 @@ def draw_sides(prog, item, ranges=None) -> None:
 
 
 def blended(parts) -> bool:
-    """Whether the model has alphaMode BLEND meshes (drawn by draw_blended)."""
+    """Whether the model has alphaMode BLEND meshes (drawn by frame_setup.draw_blended)."""
     return parts.mesh is not None and bool(parts.mesh.blended)
-
-
-def draw_blended(renderer, preset, packed, parts, size, jitter, shadows: bool) -> None:
-    """The model's blended meshes over what is drawn: after the opaque geometry, each mesh
-    whole, back to front by the distance of its centre from the camera (as three.js sorts
-    its transparent objects), blended over (source alpha, the target's alpha kept), depth
-    tested against the opaque geometry and not written. Order-dependent where blended
-    meshes overlap (docs/lighting-model.md)."""
-    from . import shadows as shadows_mod
-
-    ctx = renderer.ctx
-    model_bvh = shadows_mod.model_storage(ctx, parts) if shadows else 0
-    flags = surface_flags(preset, parts)
-    prog = renderer.program_for(packed.counts, shadows, model_bvh, False, False, vertex_kd(preset, parts), 0,
-                                (*flags[:3], 1))
-    renderer._bind_frame(prog, preset, packed, parts, size, jitter, shadows)
-    eye = np.asarray(preset.camera.position, dtype=np.float64)
-    order = sorted(parts.mesh.blended, key=lambda b: -float(np.linalg.norm(np.asarray(b[3]) - eye)))
-    i = next(k for k, item in enumerate(parts.items) if item.sides is not None)
-    fbo = ctx.fbo
-    ctx.depth_func = "<"
-    ctx.enable(moderngl.BLEND)
-    ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ZERO, moderngl.ONE)
-    mask, fbo.depth_mask = fbo.depth_mask, False
-    try:
-        culled = renderer.uses_lists(packed.counts)
-        mats = parts.matrices()[i]
-        for first, count, single, _ in order:
-            draw_item(prog, i, parts.items[i], parts.piece_of[i], mats, culled,
-                      renderer.band_faces.ranges(renderer, parts, i, mats, [(first, single, count)]))
-    finally:
-        fbo.depth_mask = mask
-        ctx.disable(moderngl.BLEND)
