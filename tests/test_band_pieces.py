@@ -82,3 +82,20 @@ def test_the_pieces_share_a_bands_cost():
     job.rows = 2 * MIN_ROWS
     job._plan(35.0)
     assert job._ends == [640]                       # thicker than the thinnest: thinner rows first
+
+
+def test_a_rising_row_cost_is_expected_to_go_on_rising():
+    """Without an earlier pass, a pass climbing from the floor into a model (each band's rows
+    dearer than the last's) sizes the next band for the rise, not for the last band's cost."""
+    job = BandedPass.__new__(BandedPass)            # the rule alone
+    job.rect, job.size, job.budget_ms, job._per_row = (0, 0, 640, 480), (640, 480), 16.0, None
+    job._col_ms = np.full(640, np.nan)
+    job.rows = 32
+    job._grow(32, 8.0)                              # 0.25 ms a row: twice the rows, 16 ms expected
+    assert job.rows == 64 and job.cols == 1
+    job._grow(64, 32.0)                             # 0.5 a row, twice the last: expect 1.0 a row
+    assert job.rows == 16
+    job._grow(16, 8.0)                              # 0.5 again: no rise, 32 rows fit
+    assert job.rows == 32
+    job._grow(32, 128.0)                            # 4.0 a row, eightfold: expect twofold (8.0): the
+    assert job.rows == MIN_ROWS and job.cols == 2   # thinnest band, 32 ms, in 2 pieces

@@ -66,7 +66,9 @@ class BandedPass:
 
     ``budget_ms``: what a band may take; the first band's rows come from ``ms_per_row``
     (a full frame's cost spread over its rows; None: ``MIN_ROWS``), the next ones from
-    what the last took (``ms_per_row`` 0: the whole pass in one band). ``rect`` (x, y, w, h,
+    what the last took, a row's cost expected to rise as it rose from the band before (a pass
+    climbing from the floor into a model: up to fourfold a band on chair_model.obj; ``ms_per_row``
+    0: the whole pass in one band). ``rect`` (x, y, w, h,
     GL's y up): the part of the frame drawn (None: all of it).
 
     ``profile``: what each row cost in an earlier pass of the same frame (its ``row_ms``; an
@@ -95,6 +97,7 @@ class BandedPass:
         self._col_ms = np.full(self.rect[2], np.nan)   # each column's cost in the last band drawn in pieces
         self._plan(ms_per_row * self.rows if ms_per_row else 0.0)   # the pieces of the band under way
         self._band_ms = 0.0                # ... and their time so far
+        self._per_row = None               # what a row cost in the last band (no profile: the trend)
         if target is None or tuple(target[0].size) != self.size:
             target = radiance_target(renderer, self.size)
         self.target = target
@@ -189,7 +192,16 @@ class BandedPass:
             drift = min(4.0, max(0.25, ms / max(predicted, 1e-3)))   # one band's drift may be its own noise)
             self.rows = min(self._fit(drift), self._rows(2 * rows))
             self._plan(drift * float(self.profile[self.y:self.y + self.rows].sum()))
-        else:                                 # ... as many as the budget held for this one (at most twice)
-            self.rows = self._rows(min(2 * rows, self.budget_ms * rows / max(ms, 1e-3)))
-            self._plan(ms * self.rows / rows)
+        else:
+            self._grow(rows, ms)
         return self.done
+
+    def _grow(self, rows: int, ms: float) -> None:
+        """The next band without a profile, after one of ``rows`` rows took ``ms``: as many rows
+        as the budget holds (at most twice these), a row's cost expected to rise as fast as it
+        rose from the band before (at most twofold)."""
+        per_row = max(ms, 1e-3) / rows
+        expect = per_row * (min(2.0, max(1.0, per_row / self._per_row)) if self._per_row else 1.0)
+        self._per_row = per_row
+        self.rows = self._rows(min(2 * rows, self.budget_ms / expect))
+        self._plan(expect * self.rows)
