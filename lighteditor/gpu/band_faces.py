@@ -1,10 +1,11 @@
 """A band's faces: of a model's faces, only the runs that can reach the band's rows.
 
-A frame drawn in bands (gpu/bands.py) repeats every pass once a band, and on llvmpipe a pass
-costs its vertices before its fragments: the draw call shades and sets up every face of the
-model on the CPU whatever the scissor keeps. On chair_model.obj (12,756 faces) at 900x780
-that was 8 ms of a one-row band's 11 (three passes: the shadow cache's two and the Phong
-pass), so a band could not be made cheaper than that by making it thinner.
+A frame drawn in bands (gpu/bands.py) repeats every pass once a band (three on a casting
+model: the shadow cache's two and the Phong pass), and on llvmpipe each draw shades and sets up
+every face of the model on the CPU whatever the scissor keeps. That is a band's fixed work: on
+chair_model.obj (12,756 faces) at 900x780, 4 rows drawn again with their shadow rays known
+took 3.1-5.7 ms drawing every face, 2.2-3.6 ms drawing these (most of a band's cost is its
+pixels' shadow rays, which this leaves as they are).
 
 ``BandFaces`` projects the model's vertices once per view (float64, the matrices the vertex
 shader is given), keeps each face's box in pixels, and for a band (``Renderer.region``) gives
@@ -53,7 +54,7 @@ class BandFaces:
         self._key: tuple | None = None
         self._box: np.ndarray | None = None    # (faces, 4): x lo, x hi, y lo, y hi (GL pixels, y up)
 
-    def _boxes(self, r, parts, item, mats) -> np.ndarray:
+    def _boxes(self, r, parts, mats) -> np.ndarray:
         key = (id(parts.mesh), r._vp_key, mats[0])
         if key != self._key:
             size = r._vp_key[6]
@@ -83,7 +84,7 @@ class BandFaces:
         item = parts.items[i]
         if r.region is None or item.sides is None or parts.mesh is None or r._vp_key is None:
             return ranges
-        box = self._boxes(r, parts, item, mats)
+        box = self._boxes(r, parts, mats)
         x0, y0, w, h = r.region
         near = (box[:, 1] >= x0) & (box[:, 0] <= x0 + w) & (box[:, 3] >= y0) & (box[:, 2] <= y0 + h)
         out = []
