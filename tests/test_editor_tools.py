@@ -350,6 +350,18 @@ def _press_in_view_corner(ed) -> tuple[float, float]:
     return x, y
 
 
+def rest_steps(ed, passes: int = 1) -> int:
+    """The most frames the rest can take to draw ``passes`` banded passes (the exact frame, then
+    each sample) over the viewport: a band of MIN_ROWS rows each, in as many pieces as fit
+    across at MIN_COLS (gpu/bands.py), and a frame between passes. How many pieces a band needs
+    depends on its measured cost, so on the machine's load: a fixed count of 400 frames ran out
+    on a loaded CI machine (stop 57) with the rest still going, band after band."""
+    from lighteditor.gpu.bands import MIN_COLS, MIN_ROWS
+
+    _, _, gw, gh = ed.gl_viewport()
+    return passes * (-(-gh // MIN_ROWS) * max(1, gw // MIN_COLS) + 2) + 10
+
+
 def test_orbit_draws_smaller_and_rest_is_the_exact_image(ed):
     st = ed.state
     s = st.settings
@@ -370,7 +382,7 @@ def test_orbit_draws_smaller_and_rest_is_the_exact_image(ed):
         frames(ed)                                            # (the release is handled in a frame)
         ed._last_input -= 5.0                                 # at rest: the exact frame, in bands
         bands = ed.rest.bands
-        for _ in range(400):
+        for _ in range(rest_steps(ed)):
             frames(ed)
             if ed.scale == 1.0:
                 break

@@ -17,7 +17,7 @@ from lighteditor.gpu.renderer import Renderer
 from lighteditor.io.preset_files import load
 from lighteditor.io.resources import data_dir
 from tests.test_editor import frames
-from tests.test_editor_tools import _press_in_view_corner
+from tests.test_editor_tools import _press_in_view_corner, rest_steps
 
 SIZE = (203, 157)
 
@@ -91,7 +91,7 @@ def test_at_rest_the_exact_frame_and_samples_come_in_bands_then_idle(slow):
     _orbit(ed)
     ed._last_input -= 5.0
     kinds, bands = [], ed.rest.bands
-    for _ in range(2000):
+    for _ in range(rest_steps(ed, 1 + ed.state.settings.samples)):
         frames(ed)
         ed._last_input = -1e9
         kinds.append(ed.frame_clock.kind)
@@ -301,7 +301,7 @@ def test_moving_frames_drop_the_shadows_first_where_that_keeps_them_readable(slo
     finally:
         ed.scaler, ed.scaler_bare = real
     ed._last_input -= 5.0
-    for _ in range(2000):
+    for _ in range(rest_steps(ed, 1 + ed.state.settings.samples)):
         frames(ed)
         ed._last_input = -1e9
         if not ed.needs_frame():

@@ -15,22 +15,16 @@ import numpy as np
 import pytest
 from test_window import ROOT, grab, start
 
+from tests.xserver import start_x, stop_x
+
 needs_x = pytest.mark.skipif(not all(shutil.which(t) for t in ("Xvfb", "xdotool", "import", "xrdb")),
                              reason="Xvfb, xdotool, ImageMagick and xrdb are needed (.ci/run installs them)")
 
 
 def x_server(dpi: int):
     """An X server at ``dpi`` with Xft.dpi set; -noreset keeps the resource once xrdb leaves."""
-    n = next(i for i in range(300, 400) if not Path(f"/tmp/.X{i}-lock").exists()
-             and not Path(f"/tmp/.X11-unix/X{i}").exists())
-    name = f":{n}"
-    proc = subprocess.Popen(["Xvfb", name, "-screen", "0", "2000x1300x24", "-dpi", str(dpi), "-noreset",
-                             "-nolisten", "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc, name = start_x("2000x1300x24", "-dpi", str(dpi))
     env = dict(os.environ, DISPLAY=name)
-    deadline = time.monotonic() + 30
-    while subprocess.run(["xdotool", "getdisplaygeometry"], env=env, capture_output=True, check=False).returncode != 0:
-        assert proc.poll() is None and time.monotonic() < deadline, "Xvfb did not start"
-        time.sleep(0.2)
     subprocess.run(["xrdb", "-nocpp", "-merge"], input=f"Xft.dpi: {dpi}\n", text=True, env=env, check=True)
     assert f"Xft.dpi:\t{dpi}" in subprocess.run(["xrdb", "-query"], env=env, capture_output=True, text=True, check=False).stdout
     return proc, name
@@ -63,10 +57,11 @@ def shoot(tmp_path: Path, dpi: int, *args) -> tuple[np.ndarray, object, int, dic
 
 
 def stop(procs) -> None:
-    for p in procs:
-        if p.poll() is None:
-            p.kill()
-            p.wait(10)
+    editor, x = procs
+    if editor.poll() is None:
+        editor.kill()
+        editor.wait(10)
+    stop_x(x)
 
 
 @needs_x

@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tests.xserver import start_x, stop_x
+
 ROOT = Path(__file__).resolve().parent.parent
 needs_x = pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool") and shutil.which("import")),
                              reason="Xvfb, xdotool and ImageMagick are needed (.ci/run installs them)")
@@ -21,22 +23,9 @@ needs_x = pytest.mark.skipif(not (shutil.which("Xvfb") and shutil.which("xdotool
 
 @pytest.fixture(scope="module")
 def display():
-    # a display number with neither a lock nor a (possibly stale) socket
-    n = next(i for i in range(90, 200) if not Path(f"/tmp/.X{i}-lock").exists()
-             and not Path(f"/tmp/.X11-unix/X{i}").exists())
-    name = f":{n}"
-    # -noreset: without it the server resets each time its last client (one test's editor)
-    # leaves, and the next editor can reach it mid-reset ("Cannot connect", CI stop 54)
-    proc = subprocess.Popen(["Xvfb", name, "-screen", "0", "1400x900x24", "-nolisten", "tcp", "-noreset"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 30
-    while subprocess.run(["xdotool", "getdisplaygeometry"], env=dict(os.environ, DISPLAY=name),
-                         capture_output=True).returncode != 0:
-        assert proc.poll() is None and time.monotonic() < deadline, "Xvfb did not start"
-        time.sleep(0.2)
+    proc, name = start_x("1400x900x24")
     yield name
-    proc.terminate()
-    proc.wait(10)
+    stop_x(proc)
 
 
 def start(display, tmp_path, *args):
