@@ -76,6 +76,17 @@ void main() {
 """
 
 
+def run_light(ctx, prog, light, P, N, V, kd, ks, s):
+    """``prog`` (HEAD + area.glsl + MAIN) at points P with normals N and views V:
+    (tau_1, tau_s, err_1, err_s) per point and whether each is certified."""
+    rec = pack_area([light], (0.0, 0.0, 0.0))[0]
+    rows = np.zeros((3, len(P), 4), np.float32)
+    rows[0, :, :3], rows[1, :, :3], rows[2, :, :3] = P, N, V
+    record = np.concatenate([rec["position"], rec["color"], rec["a"], rec["b"]]).astype("f4").tobytes()
+    terms, flags = run_rows(ctx, prog, rows, outputs=2, u_light=record, u_kd=tuple(kd), u_ks=tuple(ks), u_s=float(s))
+    return terms, flags[:, 0] > 0.5
+
+
 @pytest.fixture(scope="module")
 def gpu_terms(gl_ctx):
     progs = {}
@@ -85,13 +96,7 @@ def gpu_terms(gl_ctx):
         if first_edges not in progs:
             progs[first_edges] = program(gl_ctx, HEAD + glsl_function(_include("light_terms.glsl"), "spot_factor")
                                          + _area_source(first_edges) + MAIN)
-        rec = pack_area([light], (0.0, 0.0, 0.0))[0]
-        rows = np.zeros((3, len(P), 4), np.float32)
-        rows[0, :, :3], rows[1, :, :3], rows[2, :, :3] = P, N, V
-        record = np.concatenate([rec["position"], rec["color"], rec["a"], rec["b"]]).astype("f4").tobytes()
-        terms, flags = run_rows(gl_ctx, progs[first_edges], rows, outputs=2, u_light=record,
-                                u_kd=tuple(kd), u_ks=tuple(ks), u_s=float(s))
-        return terms, flags[:, 0] > 0.5
+        return run_light(gl_ctx, progs[first_edges], light, P, N, V, kd, ks, s)
 
     yield run
     for prog in progs.values():

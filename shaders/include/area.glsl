@@ -22,9 +22,11 @@
 // horizon (its Lambert vector); a sphere's specular is exact where its cap lies wholly above
 // both horizons (cap_moments: Funk-Hecke), its polygons elsewhere. A spot with a radius is a sphere
 // shaped by its cone (shaped_sphere). The specular is skipped where a bound over the light's
-// bounding cone says it is under SPEC_SKIP of that cone's weight (lobe_reaches). A light that
-// subtends under POINT_LIMIT / (1 + s) radians is its point limit (relative error about its
-// square / 8). Angles by atan2 (arc: llvmpipe's atan is off by 1e-5), never acos. Mirrored by reference/area_lights.py, which
+// bounding cone says it is under SPEC_SKIP of that cone's weight (lobe_reaches). A rect, disk
+// or sphere under POINT_LIMIT of its distance is its point limit where a bound on the
+// integrand's second derivative proves it within POINT_TOL (flat_point_limit, cap_point_limit),
+// and a small polygon's terms come from the small-region rule in the gnomonic chart, with its own
+// bound (chart_bracket), where Lambert's and Arvo's sums would cancel in float32. Angles by atan2 (arc: llvmpipe's atan is off by 1e-5), never acos. Mirrored by reference/area_lights.py, which
 // integrates over the light's surface instead.
 #ifndef AREA_KINDS
 #define AREA_KINDS 15
@@ -39,6 +41,7 @@ const float SPEC_SKIP = 1e-6;  // the specular is skipped where its bound is und
 // they give certifies the drawn value within AREA_TOL of it (half an 8-bit step is 4.46e-3 of a
 // value at worst; the rest is float32's): 16, 48 and 128 edges around (a tube's arcs 4, 16, 60 each).
 const float AREA_TOL = 4e-3;
+const float POINT_TOL = 1e-3;   // a point limit or the small-region rule is taken where its bound is within this
 const int RING_EDGES[3] = int[3](16, 48, 128);
 const int ARC_CHORDS[3] = int[3](4, 16, 60);
 #define AREA_RECT 0
@@ -46,7 +49,7 @@ const int ARC_CHORDS[3] = int[3](4, 16, 60);
 #define AREA_SPHERE 2
 #define AREA_TUBE 3
 const float AREA_PI = 3.14159265358979;
-const float POINT_LIMIT = 0.03;
+const float POINT_LIMIT = 0.1;    // the point limit is tried where the light's size is under this of its distance
 
 // The polygon being integrated, counter-clockwise seen from P: vertex i at g_c + g_poly[i]
 // (relative to P). Kept as offsets from a centre so that the cross products of nearly parallel
@@ -455,9 +458,148 @@ vec3 bracket(vec4 t, vec2 more, float s) {
 
 // (tau_1, tau_s) of the polygon in g_poly, clipped to both hemispheres: the diffuse in d, the
 // specular's bracket in t (lower, estimate, upper: all three the closed form for an integer s).
-void poly_bracket(vec3 N, vec3 R, float s, bool spec, out float d, out vec3 t) {
+// The small-region rule (docs/lighting-model.md, "A small light"). In the gnomonic chart about
+// l = g_c / |g_c| (u = the tangent part of a direction over its l component: straight edges stay
+// straight, and so do both horizons, N.l + n.u >= 0 and R.l + r.u >= 0), tau_1 and tau_s are the
+// integrals over the clipped polygon of F = a q, a = N.l + n.u, q = (1 + |u|^2)^-2, and of
+// a^s (1 + |u|^2)^-(s + 3) / 2, a = R.l + r.u. Taken at the polygon's centroid u0 times its area
+// (the first-order term integrates to nothing about the centroid), each is within M J / 2,
+// J = the integral of |u - p|^2 over it (p any point: the vertices' mean) and M a bound of F's
+// second derivative along any line inside it (every vertex within U of the origin: |u| <= U):
+//   tau_1: 8 |n| U + 4 max a (1 + 6 U^2);
+//   tau_s: s |s - 1| max a^(s-2) |r|^2 + 4 k s max a^(s-1) |r| U + max a^s (2k + 4k (k+1) U^2), k = (s + 3) / 2.
+// A small light's terms come from it where every vertex is within CHART_MAX of l and the bounds
+// are under a quarter of AREA_TOL: near a horizon and where the lobe's tail crosses a light
+// subtending a thousandth of a radian, Lambert's and Arvo's sums cancel in float32 to per cent of
+// what the light gives a surface facing it; these sums carry no such cancellation.
+const float CHART_MAX = 0.05;
+vec2 g_u[AREA_MAXV];
+bool g_small;                  // the light's ball within CHART_MAX of its distance: the rule is tried at all
+
+// g_u's first n vertices clipped to a + b.u >= 0 (in place, through g_tmp); the count left.
+int clip_chart(int n, float a, vec2 b) {
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+        vec2 p = g_u[i];
+        vec2 q = g_u[i + 1 < n ? i + 1 : 0];
+        float dp = a + dot(b, p);
+        float dq = a + dot(b, q);
+        if (dp >= 0.0 && m < AREA_MAXV) {
+            g_tmp[m++].xy = p;
+        }
+        if ((dp >= 0.0) != (dq >= 0.0) && m < AREA_MAXV) {
+            g_tmp[m++].xy = p + (q - p) * (dp / (dp - dq));
+        }
+    }
+    for (int i = 0; i < m; ++i) {
+        g_u[i] = g_tmp[i].xy;
+    }
+    return m;
+}
+
+// Area, centroid and (an upper bound of) the second moment about the centroid of g_u's first n
+// vertices; U their largest |u|; (lo, hi) of a + b.u over them.
+vec4 chart_moments(int n, float a, vec2 b, out float U, out vec2 range) {
+    vec2 p = vec2(0.0);
+    for (int i = 0; i < n; ++i) {
+        p += g_u[i];
+    }
+    p /= float(max(n, 1));
+    float A = 0.0;
+    vec2 m1 = vec2(0.0);
+    float J = 0.0;
+    U = 0.0;
+    range = vec2(1e30, -1e30);
+    for (int i = 0; i < n; ++i) {
+        vec2 x = g_u[i] - p;
+        vec2 y = g_u[i + 1 < n ? i + 1 : 0] - p;
+        float cr = x.x * y.y - x.y * y.x;
+        A += cr;
+        m1 += cr * (x + y);
+        J += cr * (dot(x, x) + dot(x, y) + dot(y, y));
+        U = max(U, length(g_u[i]));
+        float v = a + dot(b, g_u[i]);
+        range = vec2(min(range.x, v), max(range.y, v));
+    }
+    if (n < 3 || A == 0.0) {
+        return vec4(0.0);
+    }
+    return vec4(0.5 * abs(A), p + m1 / (3.0 * A), abs(J) / 12.0);
+}
+
+// The largest x^e over x in [lo, hi], lo >= 0 (infinite where e < 0 and lo = 0).
+float pow_max(vec2 range, float e) {
+    return e >= 0.0 ? pow(range.y, e) : (range.x > 0.0 ? pow(range.x, e) : 1e30);
+}
+
+// g_poly's terms by the small-region rule, where it applies: diffuse and specular brackets
+// (lo, value, hi). False where g_poly is not small enough or the bounds too wide. Pass 0 clips
+// to N's horizon and gives tau_1, pass 1 clips that to R's and gives tau_s.
+bool chart_bracket(vec3 N, vec3 R, float s, bool spec, out vec3 d, out vec3 t) {
+    d = vec3(0.0);
+    t = vec3(0.0);
+    float dc = length(g_c);
+    vec3 l = g_c / dc;
+    vec3 t1 = normalize(abs(l.x) < 0.9 ? cross(l, vec3(1.0, 0.0, 0.0)) : cross(l, vec3(0.0, 0.0, 1.0)));
+    vec3 t2 = cross(l, t1);
+    for (int i = 0; i < g_n; ++i) {
+        float z = dc + dot(l, g_poly[i]);
+        if (z <= 0.0) {
+            return false;
+        }
+        g_u[i] = vec2(dot(t1, g_poly[i]), dot(t2, g_poly[i])) / z;
+        if (dot(g_u[i], g_u[i]) > CHART_MAX * CHART_MAX) {
+            return false;
+        }
+    }
+    int m = g_n;
+    vec2 e = vec2(0.0);
+    for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 1 && (!spec || m < 3)) {
+            break;
+        }
+        vec3 w = pass == 0 ? N : R;
+        float a = dot(w, l);
+        vec2 b = vec2(dot(w, t1), dot(w, t2));
+        m = clip_chart(m, a, b);
+        float U;
+        vec2 range;
+        vec4 mo = chart_moments(m, a, b, U, range);
+        float q = 1.0 + dot(mo.yz, mo.yz);
+        float bl = length(b);
+        float x = max(a + dot(b, mo.yz), 0.0);
+        float val, M;
+        if (pass == 0) {
+            val = mo.x * x / (q * q);
+            M = 8.0 * bl * U + 4.0 * max(range.y, 0.0) * (1.0 + 6.0 * U * U);
+        } else {
+            float k = 0.5 * (s + 3.0);
+            val = mo.x > 0.0 ? mo.x * pow(x, s) * pow(q, -k) : 0.0;
+            M = s * abs(s - 1.0) * pow_max(range, s - 2.0) * bl * bl + 4.0 * k * s * pow_max(range, s - 1.0) * bl * U
+              + pow_max(range, s) * (2.0 * k + 4.0 * k * (k + 1.0) * U * U);
+        }
+        e[pass] = mo.x > 0.0 ? 0.5 * mo.w * M : 0.0;
+        vec3 br = vec3(max(val - e[pass], 0.0), val, val + e[pass]);
+        if (pass == 0) {
+            d = br;
+        } else {
+            t = br;
+        }
+    }
+    vec3 err = g_kd * e.x + g_ks * e.y;
+    vec3 lim = POINT_TOL * (g_kd * d.x + g_ks * t.x);
+    return all(lessThanEqual(err, lim));
+}
+
+// g_poly's terms: diffuse and specular brackets (lo, value, hi) (consumes g_poly). By the
+// small-region rule where it applies, else the closed forms (the diffuse exact, the specular's
+// bracket only for a non-integer shininess).
+void poly_bracket(vec3 N, vec3 R, float s, bool spec, out vec3 d, out vec3 t) {
+    if (g_small && chart_bracket(N, R, s, spec, d, t)) {
+        return;
+    }
     clip_poly(N);
-    d = lambert(N);
+    d = vec3(lambert(N));
     t = vec3(0.0);
     if (spec && g_n >= 3) {
         clip_poly(R);
@@ -469,10 +611,10 @@ void poly_bracket(vec3 N, vec3 R, float s, bool spec, out float d, out vec3 t) {
 // between the inner's lower and the outer's upper (the integrands are >= 0 and the sets nest).
 // The drawn value is wi x inner + (1 - wi) x outer, held in that bracket; g_err is its distance
 // to the bracket's farther end.
-vec2 nested(float di, vec3 ti, float dout, vec3 tout, float wi) {
-    vec2 low = vec2(min(di, dout), min(ti.x, tout.x));     // (float32 may swap what nests by a rounding)
-    vec2 up = vec2(max(di, dout), max(ti.z, tout.z));
-    vec2 est = clamp(vec2(mix(dout, di, wi), mix(tout.y, ti.y, wi)), low, up);
+vec2 nested(vec3 di, vec3 ti, vec3 dout, vec3 tout, float wi) {
+    vec2 low = vec2(min(di.x, dout.x), min(ti.x, tout.x));     // (float32 may swap what nests by a rounding)
+    vec2 up = vec2(max(di.z, dout.z), max(ti.z, tout.z));
+    vec2 est = clamp(vec2(mix(dout.y, di.y, wi), mix(tout.y, ti.y, wi)), low, up);
     g_err = max(est - low, up - est);
     return est;
 }
@@ -480,10 +622,14 @@ vec2 nested(float di, vec3 ti, float dout, vec3 tout, float wi) {
 // Whether g_err on the terms v certifies them: Le (kd tau_1 + ks tau_s) within AREA_TOL of the
 // least value the bracket allows, in every channel, but for the floor (area_floor: float32's
 // cancellations and the specular lobe_reaches skips lie under it).
-bool certifies(vec2 v, float base) {
+bool within(vec2 v, float base, float tol) {
     vec3 e = g_kd * g_err.x + g_ks * g_err.y;
-    vec3 a = AREA_TOL * (g_kd * (v.x - g_err.x) + g_ks * (v.y - g_err.y)) + (g_kd + g_ks) * base;
+    vec3 a = tol * (g_kd * (v.x - g_err.x) + g_ks * (v.y - g_err.y)) + (g_kd + g_ks) * base;
     return all(lessThanEqual(e, a));
+}
+
+bool certifies(vec2 v, float base) {
+    return within(v, base, AREA_TOL);
 }
 
 // The floor of a light inside the ball of radius e about c (relative to P): 2e-6 pi sin^2 of the
@@ -506,6 +652,13 @@ void ngon(vec3 o, vec3 x, vec3 y, int n) {
     g_n = n;
 }
 
+// The cosine of the angle from unit w to a direction within beta of unit l (x = w.l), at its
+// least and its largest: cos(theta + beta) and cos(max(theta - beta, 0)).
+vec2 cone_range(float x, float sin_b, float cos_b) {
+    float y = sqrt(max(1.0 - x * x, 0.0));
+    return vec2(x * cos_b - y * sin_b, x >= cos_b ? 1.0 : x * cos_b + y * sin_b);
+}
+
 // Whether the specular lobe about R can matter for a light inside the ball of radius e about c
 // (relative to P): its largest value over the ball's cone, times that cone's solid angle, is
 // at least SPEC_SKIP of the cone's solid angle (a bound: the light's directions lie in the cone).
@@ -515,14 +668,8 @@ bool lobe_reaches(vec3 c, float e, vec3 R, float s) {
         return true;
     }
     float sin_b = e / d;
-    float cos_b = sqrt(1.0 - sin_b * sin_b);
-    float cos_g = dot(R, c) / d;
-    float sin_g = sqrt(max(1.0 - cos_g * cos_g, 0.0));
-    if (cos_g >= cos_b) {
-        return true;                        // R inside the cone
-    }
-    float m = cos_g * cos_b + sin_g * sin_b;  // cos(gamma - beta): the nearest direction's
-    return m > 0.0 && s * log(m) > log(SPEC_SKIP);
+    float m = cone_range(dot(R, c) / d, sin_b, sqrt(1.0 - sin_b * sin_b)).y;   // the nearest direction's
+    return m > 0.0 && s * log(m) > log(SPEC_SKIP);                            // (1: R inside the cone)
 }
 
 // The exact diffuse term of a uniform cap of sin(half angle)^2 sin2 about unit axis A: the
@@ -607,15 +754,78 @@ vec4 cap_moments(float x, float y, float sin_a, int lo, int hi, bool both, out v
     return out_;
 }
 
-// Le's factor at the point limit: a light of projected area `area` along unit l at distance d.
-vec2 point_limit(vec3 l, float d, float area, vec3 N, vec3 R, float s, bool spec) {
-    float nl = dot(N, l);
-    if (nl <= 0.0 || area <= 0.0) {
-        return vec2(0.0);
+const float W2 = 1.1548;               // |w''| <= W2 / r^2 along a line at distance r (2 / sqrt(3) = 1.15470)
+
+// Resets what a point limit that did not certify left in g_err, g_certified.
+bool not_certified() {
+    g_err = vec2(0.0);
+    g_certified = true;
+    return false;
+}
+
+// The point limit of a flat light, centrally symmetric about c (relative to P, d = |c|): area A,
+// P at height h > 0 in front of it, every point of it within rho of c, m2 the mean of |x - c|^2
+// over it. tau ~ A h / d^3 (N.l, (R.l)^s), l = c / d, with a proven bound (docs/lighting-model.md,
+// "The point limit"): over the light's area tau is the integral of F(x) = f(w(x)) h / |x - P|^3;
+// the symmetry takes its first-order term away, and along any line of the light F is within
+// M |x - c|^2 / 2 of its tangent, M = h / (d - rho)^5 (F2 + 6 F1 + 12 F0), F_k bounding
+// r^k |f^(k)| over the light's cone of half angle asin(rho / d). Where that certifies, t and
+// g_err are set and it returns true; a horizon cutting the cone (where the point's term is off
+// at first order) or a bound too wide falls through to the shape's own terms.
+bool flat_point_limit(vec3 c, float d, float h, float rho, float m2, float A, vec3 N, vec3 R, float s,
+                      bool spec, out vec2 t) {
+    t = vec2(0.0);
+    if (rho >= d) {
+        return false;
     }
-    float w = area / (d * d);
-    float rl = max(dot(R, l), 0.0);
-    return w * vec2(nl, spec && rl > 0.0 ? pow(rl, s) : 0.0);
+    float sin_b = rho / d;
+    float cos_b = sqrt(1.0 - sin_b * sin_b);
+    vec3 l = c / d;
+    vec2 nu = cone_range(dot(N, l), sin_b, cos_b);
+    if (nu.y <= 0.0) {
+        return true;                       // wholly behind P's horizon: nothing, exactly
+    }
+    vec2 mu = cone_range(dot(R, l), sin_b, cos_b);
+    spec = spec && mu.y > 0.0;             // wholly behind R's: no specular, exactly
+    if (nu.x <= 0.0 || (spec && mu.x <= 0.0)) {
+        return false;
+    }
+    float q = d - rho;
+    float k = 0.5 * m2 * A * h / (q * q * q * q * q);
+    vec2 f0 = vec2(nu.y, 0.0);
+    vec2 f1 = vec2(sqrt(1.0 - nu.x * nu.x), 0.0);
+    vec2 f2 = vec2(W2, 0.0);
+    t = A * h / (d * d * d) * vec2(dot(N, l), 0.0);
+    if (spec) {
+        float lo2 = 1.0 - mu.x * mu.x;
+        f0.y = pow(mu.y, s);
+        f1.y = s * pow_max(mu, s - 1.0) * sqrt(lo2);
+        f2.y = s * abs(s - 1.0) * pow_max(mu, s - 2.0) * lo2 + W2 * s * pow_max(mu, s - 1.0);
+        t.y = A * h / (d * d * d) * pow(dot(R, l), s);
+    }
+    g_err = k * (f2 + 6.0 * f1 + 12.0 * f0);
+    g_certified = within(t, area_floor(c, rho), POINT_TOL);
+    return g_certified || not_certified();
+}
+
+// A cap's specular at its point limit (the cap of half angle alpha about A wholly above both
+// horizons, x = R.A, y = 1 - cos alpha): tau_s ~ 2 pi y x^s, with a proven bound: in polar
+// coordinates about A the first-order term integrates to nothing, and along each great circle
+// from A (|w'| = 1, w'' = -w) (R.w)^s is within gamma^2 / 2 of its tangent times the largest
+// over the cap of F2 = s |s - 1| u^(s - 2) (1 - u^2) + s u^s; gamma^2 integrates over the cap to
+// under pi alpha^4 / 2.
+bool cap_point_limit(float x, float y, float sin_a, float cos_a, float s, float diff, float base, out float t) {
+    vec2 mu = cone_range(x, sin_a, cos_a);
+    t = 0.0;
+    if (mu.x <= 0.0) {
+        return false;
+    }
+    float alpha = arc(sin_a, cos_a);
+    float f2 = s * abs(s - 1.0) * pow_max(mu, s - 2.0) * (1.0 - mu.x * mu.x) + s * pow(mu.y, s);
+    t = 2.0 * AREA_PI * y * pow(x, s);
+    g_err = vec2(0.0, 0.25 * AREA_PI * alpha * alpha * alpha * alpha * f2);
+    g_certified = within(vec2(diff, t), base, POINT_TOL);
+    return g_certified || not_certified();
 }
 
 vec2 rect_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
@@ -632,22 +842,25 @@ vec2 rect_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
         return vec2(0.0);
     }
     float d = length(c);
-    if (length(ex) + length(ey) < d * POINT_LIMIT / (1.0 + s)) {
-        return point_limit(c / d, d, area * cl / d, N, R, s, spec);
-    }
+    g_small = length(ex + ey) < CHART_MAX * d;
     spec = spec && lobe_reaches(c, length(ex + ey), R, s);
+    vec2 t0;
+    if (length(ex + ey) < d * POINT_LIMIT
+        && flat_point_limit(c, d, cl, length(ex + ey), (dot(ex, ex) + dot(ey, ey)) / 3.0, area, N, R, s, spec, t0)) {
+        return t0;
+    }
     g_c = c;
     g_poly[0] = -ex - ey;
     g_poly[1] = ex - ey;
     g_poly[2] = ex + ey;
     g_poly[3] = -ex + ey;
     g_n = 4;
-    float diff;
+    vec3 diff;
     vec3 t;
     poly_bracket(N, R, s, spec, diff, t);
-    g_err = vec2(0.0, max(t.y - t.x, t.z - t.y));
-    g_certified = certifies(vec2(diff, t.y), area_floor(c, length(ex + ey)));
-    return vec2(diff, t.y);
+    g_err = vec2(max(diff.y - diff.x, diff.z - diff.y), max(t.y - t.x, t.z - t.y));
+    g_certified = certifies(vec2(diff.y, t.y), area_floor(c, length(ex + ey)));
+    return vec2(diff.y, t.y);
 }
 
 // A disk's Lambert vector in closed form (the form factors of a differential element parallel
@@ -709,8 +922,7 @@ vec2 ring_terms(bool cap, vec3 o, vec3 x, vec3 y, float tan_a, vec3 N, vec3 R, f
     vec2 est = vec2(0.0);
     for (int level = 0; level < 3; ++level) {
         int n = RING_EDGES[level];
-        float di, dout;
-        vec3 ti, tout;
+        vec3 di, dout, ti, tout;
         ring(cap, o, x, y, tan_a, n, false, phi0, k);
         poly_bracket(N, R, s, spec, di, ti);
         ring(cap, o, x, y, tan_a, n, true, phi0, k);
@@ -741,10 +953,12 @@ vec2 disk_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     }
     float d = length(c);
     float r = length(ex);
-    if (r < d * POINT_LIMIT / (1.0 + s)) {
-        return point_limit(c / d, d, AREA_PI * r * r * cl / d, N, R, s, spec);
-    }
+    g_small = r < CHART_MAX * d;
     spec = spec && lobe_reaches(c, r, R, s);
+    vec2 t0;
+    if (r < d * POINT_LIMIT && flat_point_limit(c, d, cl, r, 0.5 * r * r, AREA_PI * r * r, N, R, s, spec, t0)) {
+        return t0;
+    }
     vec3 Nt = N - dot(N, n) * n;
     float diff = -1.0;
     if (dot(N, c) >= r * length(Nt)) {      // the whole disk above P's horizon: its diffuse exactly
@@ -775,17 +989,20 @@ vec2 sphere_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     }
     vec3 A = c / d;
     float sin_a = r / d;
+    g_small = sin_a < CHART_MAX;
     float sin2 = sin_a * sin_a;
     float diff = cap_diffuse(N, A, sin2);
     float t = 0.0;
     if (spec && dot(N, A) > -sin_a && lobe_reaches(c, r, R, s)) {
-        if (sin_a < POINT_LIMIT / (1.0 + s)) {
-            float rl = max(dot(R, A), 0.0);
-            t = dot(N, A) > 0.0 && rl > 0.0 ? AREA_PI * sin2 * pow(rl, s) : 0.0;
-        } else if (dot(N, A) >= sin_a && dot(R, A) >= sin_a) {
-            // the cap wholly above both horizons: its moments exactly (Funk-Hecke)
+        if (dot(N, A) >= sin_a && dot(R, A) >= sin_a) {
+            // the cap wholly above both horizons: its point limit where proven, else its moments
+            // exactly (Funk-Hecke)
             float y = sin2 / (1.0 + sqrt(1.0 - sin2));      // 1 - cos(alpha), without cancellation
             float x = dot(R, A);
+            float cos_a = sqrt(1.0 - sin2);
+            if (sin_a < POINT_LIMIT && cap_point_limit(x, y, sin_a, cos_a, s, diff, area_floor(c, r), t)) {
+                return vec2(diff, t);
+            }
             float a = floor(s);
             vec2 more;
             if (s == a) {
@@ -857,12 +1074,7 @@ vec2 tube_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     if (rl <= r) {
         return vec2(0.0);                  // inside the tube's radius: its side faces away
     }
-    float d = length(c);
-    if (hl + r < d * POINT_LIMIT / (1.0 + s)) {
-        vec3 l = c / d;
-        float sin_g = length(cross(l, t));
-        return point_limit(l, d, 2.0 * r * (2.0 * hl) * sin_g, N, R, s, spec);
-    }
+    g_small = hl + r < CHART_MAX * length(c);
     spec = spec && lobe_reaches(c, hl + r, R, s);
     vec3 e1 = rho / rl;
     vec3 e2 = cross(t, e1);
@@ -873,8 +1085,7 @@ vec2 tube_terms(AreaLight light, vec3 P, vec3 N, vec3 R, float s, bool spec) {
     vec2 est = vec2(0.0);
     for (int level = 0; level < 3; ++level) {
         int m = ARC_CHORDS[level];
-        float di, dout;
-        vec3 ti, tout;
+        vec3 di, dout, ti, tout;
         tube_poly(c, h, e1, e2, r, delta, m, beyond);
         poly_bracket(N, R, s, spec, di, ti);
         tube_poly(c, h, e1, e2, r, delta, m, not(beyond));
