@@ -10,6 +10,8 @@
 # With `shininess` (docs/bench/shininess.txt): what a non-integer shininess costs (its bracket:
 # the moments tau_lo .. tau_(lo+5) and the Markov-Krein rules, shaders/include/area.glsl) against
 # the integer beside it, for the rect and the sphere: s = 8, 7.5, 32, 31.5, the ratio to s = 8.
+# With light names (`rect`, `disk`, ...): those lights only, beside the point light (to time one
+# light against a tree whose shader has a piece taken out: PYTHONPATH=TREE bash area_lights.sh rect).
 cd "$(dirname "$0")/../.." || exit 1
 . .venv/bin/activate
 python - "$@" <<'PY'
@@ -54,6 +56,11 @@ if sys.argv[1:] == ["shininess"]:
                               "ratio_rounds": [round(a / b, 2) for a, b in zip(times[s], times[8.0])],
                               "size": list(size), "renderer": ctx.info["GL_RENDERER"]}))
     sys.exit(0)
+if sys.argv[1:]:
+    unknown = [a for a in sys.argv[1:] if a not in lights]
+    if unknown:
+        sys.exit(f"area_lights.sh: no light {unknown[0]!r} (the lights: {', '.join(lights)}; or `shininess`)")
+    lights = {n: lights[n] for n in ["point"] + [a for a in sys.argv[1:] if a != "point"]}
 for spec in (True, False):
     presets = {}
     for name, light in lights.items():
