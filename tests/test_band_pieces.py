@@ -77,6 +77,10 @@ def test_the_pieces_share_a_bands_cost():
     widths = np.diff([0, *job._ends])
     assert job.cols == 4 and widths.min() >= MIN_COLS
     assert min(widths[0], widths[-1]) > 200 and max(widths[1:-1]) < 80         # ~254, 66, 66, 254
+    job._col_ms[:] = 0.01
+    job._col_ms[:20] = 5.0                          # one piece's hiccup, all in its first columns (CI, 3.11):
+    job._plan(35.0)                                 # the edges move on to MIN_COLS apart, not away
+    assert job.cols == 4 and np.diff([0, *job._ends]).min() >= MIN_COLS, job._ends
     job._plan(9.0)
     assert job._ends == [640]                       # within the budget: one piece
     job.rows = 2 * MIN_ROWS

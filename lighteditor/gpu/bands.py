@@ -143,10 +143,12 @@ class BandedPass:
             c = np.cumsum(self._col_ms)
             edges = np.searchsorted(c, c[-1] * np.arange(1, cols) / cols) + 1
         ends, last = [], 0
-        for e in edges:                                              # at least MIN_COLS each
-            if e - last >= MIN_COLS and w - e >= MIN_COLS:
-                ends.append(x0 + int(e))
-                last = e
+        for e in edges:           # at least MIN_COLS each: an edge too near the last moves on, so
+            e = max(int(e), last + MIN_COLS)      # a cost in a few columns still splits the band
+            if w - e < MIN_COLS:
+                break
+            ends.append(x0 + e)
+            last = e
         self._ends = ends + [x0 + w]
         self.cols = len(self._ends)
 
