@@ -31,16 +31,34 @@ def _presets():
             ("hundred_short", load(data_dir("presets") / "hundred_short.json")), ("model", model)]
 
 
+class _EveryBandTakesTheBudget:
+    """A clock for gpu/bands.py under which every band takes just under its 1 ms budget, so the
+    bands stay MIN_ROWS thin, one piece each, however fast the machine is (on a fast CI run,
+    three_lights' bands had grown to 12 rows on the wall clock: 13 seams, not 40)."""
+
+    def __init__(self):
+        self.t = 0.0
+
+    def perf_counter(self):
+        self.t += 1.0 / 1024       # (0.98 ms a band: exact in binary, just under the budget)
+        return self.t
+
+
 @pytest.mark.parametrize("offset", [(0.0, 0.0), (0.375, -0.125)])
-def test_a_frame_in_bands_is_the_whole_frame_bit_for_bit(gl_ctx, offset):
+def test_a_frame_in_bands_is_the_whole_frame_bit_for_bit(gl_ctx, offset, monkeypatch):
+    from lighteditor.gpu import bands
+
     r = Renderer(gl_ctx)
     for name, p in _presets():
         whole = read_float(r.draw_radiance(p, SIZE, offset, encode=False)).copy()
         shown = (r._shown, r._serial)
+        monkeypatch.setattr(bands, "time", _EveryBandTakesTheBudget())
         job = BandedPass(r, p, SIZE, offset, budget_ms=1.0)     # bands as thin as they get
         while not job.step():
             assert (r._shown, r._serial) == shown, f"{name}: a band changed the image shown"
-        assert job.bands >= SIZE[1] // (2 * MIN_ROWS), (name, job.bands)
+        monkeypatch.undo()
+        assert job.bands == -(-SIZE[1] // MIN_ROWS) and set(job.heights) == {MIN_ROWS, SIZE[1] % MIN_ROWS}, \
+            (name, job.bands, job.heights)
         assert np.array_equal(read_float(job.texture), whole), name
 
 
