@@ -1,7 +1,10 @@
 """A USD stage's meshes as the model's parts (io/models.py assembles them as it does glTF's):
 what USD itself composes (references, payloads, variants, sublayers, instancing: the
-stage is traversed with instance proxies), every ``UsdGeom.Mesh`` that is active, not
-invisible and whose purpose is default or render:
+stage is traversed with instance proxies), every ``UsdGeom.Mesh`` and implicit surface
+(Cube, Sphere, Cylinder, Cone, Capsule, Plane: io/usd/gprims.py) that is active, not
+invisible and whose purpose is default or render (as a final render draws it: not
+proxy or guide, nor a token that is no purpose), and a ``PointInstancer``'s prototypes at
+its instances (io/usd/instancer.py):
 
 - ``points``, ``faceVertexCounts`` and ``faceVertexIndices``, each polygon a fan of
   triangles (faces of fewer than 3 vertices dropped); ``orientation = "leftHanded"``
@@ -17,8 +20,8 @@ invisible and whose purpose is default or render:
   ``emissiveColor`` (a value), ``normal`` (a texture: a normal map, tangents from the
   coordinates); without a material ``primvars:displayColor`` is the mesh's colour.
 
-What is not drawn is said once per kind (other gprims such as Cube or Sphere, point
-instancers, other shaders)."""
+What is not drawn is said once per kind (other gprims such as Points, BasisCurves or
+NurbsPatch, other shaders)."""
 
 from __future__ import annotations
 
@@ -31,6 +34,8 @@ from ..gltf.instances import place
 from ..gltf.mesh import phong_from_pbr
 from ..mesh_common import FormatError, split_bad_normals
 from ..surface import Slot, Surface, tangents_from_uv
+from .gprims import GPRIM_TYPES, gprim_triangles
+from .instancer import instances
 from .stage import matrix, open_stage, pxr, stage_axes
 
 __all__ = ["usd_parts"]
@@ -54,37 +59,79 @@ def usd_parts(path: Path, notes: list[str], max_triangles: int | None = None) ->
         if not prim.IsA(UsdGeom.Imageable):
             continue
         img = UsdGeom.Imageable(prim)
-        if img.GetVisibilityAttr().Get() == UsdGeom.Tokens.invisible or \
-                str(img.GetPurposeAttr().Get()) in ("proxy", "guide"):
+        purpose = str(img.GetPurposeAttr().Get())
+        if img.GetVisibilityAttr().Get() == UsdGeom.Tokens.invisible or purpose not in ("default", "render"):
             it.PruneChildren()                   # (both inherit down the hierarchy)
-            continue
-        if prim.IsA(UsdGeom.PointInstancer):
-            skipped["PointInstancer"] += 1
-            it.PruneChildren()
-            continue
-        if not prim.IsA(UsdGeom.Mesh):
-            if prim.IsA(UsdGeom.Gprim):
-                skipped[str(prim.GetTypeName())] += 1
+            if purpose not in ("default", "render", "proxy", "guide"):
+                notes.append(f"{prim.GetPath()}: purpose {purpose!r} is not one of USD's: not drawn")
             continue
         world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
-        part = _mesh(UsdGeom.Mesh(prim), world, images, notes)
-        if part is None:
-            continue
-        total += len(part[2])
-        if max_triangles is not None and total > max_triangles:
-            raise FormatError(f"too many triangles ({total:,}+; the limit is {max_triangles:,})")
-        parts.append(part)
+        if prim.IsA(UsdGeom.PointInstancer):
+            it.PruneChildren()                   # (its prototypes are drawn at its instances only)
+            found = [_part(p, world @ m, images, notes, skipped)
+                     for p, m in instances(UsdGeom.PointInstancer(prim), cache, notes, skipped)]
+        else:
+            found = [_part(prim, world[None], images, notes, skipped)]
+        for part in found:
+            if part is None:
+                continue
+            total += len(part[2])
+            if max_triangles is not None and total > max_triangles:
+                raise FormatError(f"too many triangles ({total:,}+; the limit is {max_triangles:,})")
+            parts.append(part)
     for kind, n in sorted(skipped.items()):
-        notes.append(f"not drawn: {n} {kind} prim{'s' if n > 1 else ''} (meshes only)")
+        notes.append(f"not drawn: {n} {kind} prim{'s' if n > 1 else ''}")
     return parts
 
 
-def _array(attr, dtype, width: int | None = None):
+def _part(prim, worlds: np.ndarray, images: dict, notes: list[str], skipped: Counter):
+    """A Mesh's or implicit gprim's part at each of ``worlds`` (K, 4, 4), or None."""
+    _, UsdGeom, *_ = pxr()
+    kind = str(prim.GetTypeName())
+    if prim.IsA(UsdGeom.Mesh):
+        return _mesh(UsdGeom.Mesh(prim), worlds, images, notes)
+    if kind in GPRIM_TYPES:
+        return _gprim(UsdGeom.Gprim(prim), worlds, images, notes)
+    if prim.IsA(UsdGeom.Gprim):
+        skipped[kind] += 1
+    return None
+
+
+def _gprim(g, worlds: np.ndarray, images: dict, notes: list[str]):
+    """An implicit surface (io/usd/gprims.py): its displayColor one colour (its first value)."""
+    _, UsdGeom, *_ = pxr()
+    where = str(g.GetPath())
+    pos, nrm, *tri = gprim_triangles(g.GetPrim())
+    if pos is None:
+        notes.append(f"{where}: a {g.GetPrim().GetTypeName()} {nrm}: not drawn")
+        return None
+    colour = _primvar(UsdGeom.PrimvarsAPI(g), "displayColor", 3)
+    vc = None
+    if colour is not None:
+        vc = np.repeat(colour[0][:1], len(pos), axis=0)
+        if len(colour[0]) > 1:
+            notes.append(f"{where}: displayColor has {len(colour[0])} values ({colour[1]}) on an implicit "
+                         "surface: its first drawn over all of it")
+    return _surface(g, pos, nrm, tri[0], vc, None, _preview_surface(g), worlds, images, notes, where)
+
+
+def _array(attr, dtype, width: int | None = None, notes: list[str] | None = None, where: str = ""):
+    """An attribute's value as an array (n, ``width``), or None where unset. A ``width``'s
+    value must be an array of that many floats each (Vec3f, Vec3d, Vec3h arrays, whatever role
+    its type names), as Hydra reads it: anything else (a single vector, an int or double array
+    of the right size) is a note and None."""
     v = attr.Get() if attr else None
     if v is None:
         return None
-    a = np.asarray(v, dtype=dtype)
-    return a.reshape(-1, width) if width else a.reshape(-1)
+    if width:
+        a = np.asarray(v)
+        if a.ndim != 2 or a.shape[1] != width or a.dtype.kind != "f":
+            if notes is not None:
+                notes.append(f"{where}: {attr.GetName()} is {type(v).__name__}, not an array of "
+                             f"{width}-vectors: not read")
+            return None
+        return a.astype(dtype)
+    return np.asarray(v, dtype=dtype).reshape(-1)
 
 
 def _primvar(api, name: str, width: int):
@@ -126,10 +173,10 @@ def _per_corner(values, interp: str, idx: np.ndarray, corner_face: np.ndarray, n
     return None
 
 
-def _mesh(mesh, world: np.ndarray, images: dict, notes: list[str]):
+def _mesh(mesh, worlds: np.ndarray, images: dict, notes: list[str]):
     _, UsdGeom, *_ = pxr()
     where = str(mesh.GetPath())
-    pts = _array(mesh.GetPointsAttr(), np.float64, 3)
+    pts = _array(mesh.GetPointsAttr(), np.float64, 3, notes, where)
     counts = _array(mesh.GetFaceVertexCountsAttr(), np.int64)
     idx = _array(mesh.GetFaceVertexIndicesAttr(), np.int64)
     if pts is None or counts is None or idx is None or not len(counts):
@@ -150,7 +197,7 @@ def _mesh(mesh, world: np.ndarray, images: dict, notes: list[str]):
     api = UsdGeom.PrimvarsAPI(mesh)
     normals = _primvar(api, "normals", 3)
     if normals is None:
-        raw = _array(mesh.GetNormalsAttr(), np.float64, 3)
+        raw = _array(mesh.GetNormalsAttr(), np.float64, 3, notes, where)
         if raw is not None and len(raw):
             normals = raw, str(mesh.GetNormalsInterpolation())
     colour = _primvar(api, "displayColor", 3)
@@ -181,7 +228,13 @@ def _mesh(mesh, world: np.ndarray, images: dict, notes: list[str]):
                      "drawn as its control mesh with smooth normals")
     uv = None if uv_pv is None else at(uv_pv)
     vc = None if colour is None else at(colour)
-    surf = Surface(double_sided=bool(mesh.GetDoubleSidedAttr().Get()))
+    return _surface(mesh, pos, nrm, tri, vc, uv, shader, worlds, images, notes, where)
+
+
+def _surface(gprim, pos, nrm, tri, vc, uv, shader, worlds, images: dict, notes: list[str], where: str):
+    """A gprim's triangles with its material (or displayColor per vertex ``vc``), placed at
+    each of ``worlds``: (positions, normals, triangles, (factor, image, uv, spec), Surface)."""
+    surf = Surface(double_sided=bool(gprim.GetDoubleSidedAttr().Get()))
     factor, image, spec, normal_img = None, None, None, None
     if shader is not None:
         factor, image, spec, normal_img = _material(shader, surf, images, notes, where)
@@ -196,12 +249,16 @@ def _mesh(mesh, world: np.ndarray, images: dict, notes: list[str]):
     if surf.colors is not None:
         surf.colors = extra.pop(0)
     if uv is None:
+        if image is not None or normal_img is not None:
+            notes.append(f"{where}: a texture but no texture coordinates: its factor alone")
         image = normal_img = None
     if normal_img is not None:
         surf.normal = Slot(normal_img, uv)
         surf.tangents = tangents_from_uv(pos, nrm, tri, uv)
-    pos, nrm, tri, tangents, keep = place(pos, nrm, tri, surf.tangents, world[None])
+    pos, nrm, tri, tangents, keep = place(pos, nrm, tri, surf.tangents, worlds)
     if not keep.any():
+        if len(worlds) == 1:                 # (an instancer's hidden instances are scaled to 0 on purpose)
+            notes.append(f"{where}: its transform is singular (a scale of 0, or flat): not drawn")
         return None
     surf.tangents = tangents
     return pos, nrm, tri, (factor, image, uv, spec), surf

@@ -7,6 +7,7 @@ three.js show one) with its ``metersPerUnit`` said."""
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -54,7 +55,10 @@ def open_stage(path):
 
 
 def _first_line(e: Exception) -> str:
+    """pxr's message without its C++ location ("Error in 'pxrInternal_...::Parser' at line 48 in
+    file .../textParserHelpers.h : "), which says where usd-core noticed, not what is wrong."""
     text = " ".join(str(e).split())
+    text = re.sub(r"Error in '[^']*' at line \d+ in file \S+ : ", "", text)
     return text[:300]
 
 
@@ -74,5 +78,8 @@ def stage_axes(stage) -> tuple[np.ndarray, str]:
     if up == "Z":
         turn[:3, :3] = [[1, 0, 0], [0, 0, 1], [0, -1, 0]]
     unit = "m" if math.isclose(mpu, 1.0) else ("cm" if math.isclose(mpu, 0.01) else f"{mpu:g} m")
-    said = f"the stage is {up} up{' (turned to Y up)' if up == 'Z' else ''}, 1 unit = {unit} (metersPerUnit {mpu:g})"
-    return turn, said
+    if up not in ("Y", "Z"):             # (usdrecord 22.08 draws such a stage as if Z up)
+        said = f"the stage's upAxis {up!r} is not Y or Z: read as Y up, USD's fallback"
+    else:
+        said = f"the stage is {up} up{' (turned to Y up)' if up == 'Z' else ''}"
+    return turn, f"{said}, 1 unit = {unit} (metersPerUnit {mpu:g})"
