@@ -12,6 +12,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
+# USD stages are read here, not in a worker process (io/usd/worker.py: about a second a stage,
+# and some tests patch the readers): tests/test_usd_isolation.py reads them through the worker,
+# as the editor and the command line do, crashing stages included.
+os.environ.setdefault("LIGHTEDITOR_USD_IN_PROCESS", "1")
+
 EXAMPLE = {
     "format": "lighteditor-preset", "version": 1, "name": "Three lights", "scene": "plane",
     "camera": {"position": [0, 6, 12], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y_deg": 45,

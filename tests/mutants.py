@@ -1,8 +1,9 @@
 """The mutation fuzzer's parts (tests/test_mutations.py runs them): small model files
 written here without lighteditor code (a textured, normal-mapped glTF sheet with vertex
 colours, a hierarchy and a floor as GLB and as .gltf with its .bin and .png beside it, a
-GLB of EXT_mesh_gpu_instancing, an OBJ cube with its MTL and texture), seeded mutations
-of them, and the worker that loads mutants in a process of bounded memory and time.
+GLB of EXT_mesh_gpu_instancing, an OBJ cube with its MTL and texture, and a USD stage as
+.usda, .usdc and .usdz: tests/usd_mutants.py), seeded mutations of them, and the worker
+that loads mutants in a process of bounded memory and time.
 
 Mutations: of the glTF's structure (accessors' counts, offsets, component types and
 types; views' offsets, lengths and strides; buffers' and images' URIs; primitives'
@@ -11,9 +12,10 @@ meshes; instancing's accessors; textures, samplers and materials; any JSON leaf)
 bytes (flips, cuts, insertions, deletions) of every file, of the images (garbage, cut,
 400-megapixel headers, 16-bit, CMYK, GIF, empty), and of the OBJ's and MTL's lines.
 
-A mutant is a folder: its model file (``model.glb``, ``model.gltf`` or ``model.obj``) and
-what that refers to. ``python tests/mutants.py DIR...`` loads each model through
-io/models.py's ``load_mesh`` (what ``render`` and ``check`` call), a line of JSON each:
+A mutant is a folder: its model file (``model.glb``, ``model.gltf``, ``model.obj`` or
+``model.usd[acz]``) and what that refers to. ``python tests/mutants.py DIR...`` loads each
+model through io/models.py's ``load_mesh`` (what ``render`` and ``check`` call; a stage
+then opened whole too, as ``import-usd --scene`` and the editor open it), a line of JSON each:
 ``drawn`` (a mesh, checked sound), ``refused`` (one line of ModelError naming the file),
 or ``broken`` (anything else: another exception, a traceback, a mesh that is not sound,
 over the time allowed)."""
@@ -32,6 +34,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from sheet_files import solid, write_sheet
+from usd_mutants import USD_MODELS, usd_mutate, usd_seeds
 
 SECONDS = 20                     # one mutant's load, at most (they take milliseconds)
 MEMORY = 3 << 30                 # the worker's address space (the loaders' own limits are far below)
@@ -112,7 +115,12 @@ def seeds(tmp: Path) -> dict[str, dict[str, bytes]]:
     for k, q in enumerate(quads):
         lines.append("f " + " ".join(f"{i + 1}/{j + 1}/{k + 1}" for j, i in enumerate(q)))
     mtl = "newmtl paint\nKd 0.8 0.6 0.4\nKs 0.2 0.2 0.2\nNs 40\nmap_Kd -s 1 1 1 tex.png\n"
+    try:                                  # USD's seeds where usd-core is installed (tests/usd_mutants.py)
+        stages = usd_seeds(tmp, _png(ramp))
+    except ImportError:
+        stages = {}
     return {
+        **stages,
         "sheet_glb": {"model.glb": glb},
         "sheet_gltf": files,
         "instances_glb": {"model.glb": glb_bytes(idoc, iblob)},
@@ -122,7 +130,7 @@ def seeds(tmp: Path) -> dict[str, dict[str, bytes]]:
 
 
 def model_name(files: dict[str, bytes]) -> str:
-    return next(n for n in ("model.glb", "model.gltf", "model.obj") if n in files)
+    return next(n for n in ("model.glb", "model.gltf", "model.obj") + USD_MODELS if n in files)
 
 
 # ---- mutations ---------------------------------------------------------------------------------
@@ -349,6 +357,8 @@ def mutate(rng: random.Random, files: dict[str, bytes]) -> dict[str, bytes]:
     """One mutant of a seed: a structural, byte, image or line edit of one of its files."""
     out = dict(files)
     name = model_name(files)
+    if name in USD_MODELS:
+        return usd_mutate(rng, files, name, _bytes)
     kind = rng.choice(["structure", "structure", "structure", "bytes", "image", "lines"])
     if kind == "image" and any(n.endswith(".png") for n in files):
         out[rng.choice([n for n in files if n.endswith(".png")])] = _images(rng)
@@ -400,6 +410,7 @@ def load_one(folder: Path) -> dict:
     import traceback
 
     from lighteditor.io.models import ModelError, load_mesh
+    from lighteditor.io.usd.stage import UsdError
 
     model = folder / model_name({p.name: b"" for p in folder.iterdir()})
 
@@ -411,8 +422,12 @@ def load_one(folder: Path) -> dict:
     try:
         mesh = load_mesh(model)
         wrong = _sound(mesh)
+        if not wrong and model.name in USD_MODELS:        # and the stage whole: camera, lights
+            from lighteditor.io.usd.scene import open_usd_scene
+
+            open_usd_scene(model)
         return {"outcome": "broken", "why": wrong} if wrong else {"outcome": "drawn"}
-    except ModelError as e:
+    except (ModelError, UsdError) as e:
         msg = str(e)
         if "\n" in msg or str(model) not in msg or len(msg) > 1000:
             return {"outcome": "broken", "why": f"a message that is not one line naming the file: {msg!r}"}

@@ -31,14 +31,19 @@ PER_SEED = 90 * max(1, SCALE)
 BASE = 28_000 if SCALE == 0 else random.randrange(10**9)
 
 
-def _run(folders: list[Path]) -> dict[str, dict]:
+def _run(folders: list[Path], isolate: bool = False) -> dict[str, dict]:
     """Each folder's outcome from the worker; a worker that dies (a crash of C code, the
-    memory limit) marks the folder it was on broken and starts again after it."""
+    memory limit) marks the folder it was on broken and starts again after it. ``isolate``:
+    stages read in usd-core's own worker, as the editor reads them (io/usd/worker.py; the
+    corpus holds stages that crash usd-core), else in this worker (faster, and a crash is
+    a finding)."""
     out: dict[str, dict] = {}
     todo = [str(f) for f in folders]
+    env = {k: v for k, v in os.environ.items() if not (isolate and k == "LIGHTEDITOR_USD_IN_PROCESS")}
     while todo:
         proc = subprocess.run([sys.executable, str(HERE / "mutants.py"), *todo], check=False, capture_output=True, text=True,
-                              timeout=600, cwd=HERE.parent)
+                              errors="replace",               # (pxr warns quoting the mutant's bytes)
+                              timeout=600, cwd=HERE.parent, env=env)
         for line in proc.stdout.splitlines():
             rec = json.loads(line)
             out[rec.pop("folder")] = rec
@@ -68,11 +73,13 @@ def test_the_seeds_are_drawn(tmp_path, seed_files):
 def test_mutants_are_drawn_or_refused_in_one_line(tmp_path, seed_files):
     folders = sorted(p for p in CORPUS.iterdir() if p.is_dir()) if CORPUS.is_dir() else []
     corpus = len(folders)
+    got = _run(folders, isolate=True)
+    folders = []
     for name, files in seed_files.items():
         for k in range(PER_SEED):
             rng = random.Random(f"{BASE}-{name}-{k}")
             folders.append(write(tmp_path / f"{name}-{BASE}-{k}", mutate(rng, files)))
-    got = _run(folders)
+    got.update(_run(folders))
     broken = {f: r for f, r in got.items() if r["outcome"] == "broken"}
     found = []
     for f in broken:
@@ -102,9 +109,9 @@ def test_check_as_a_process_says_one_line(tmp_path, seed_files):
                                                   "direction": [0, -1, 0]}]}))
         cases.append(preset)
     proc = subprocess.run([sys.executable, "-m", "lighteditor", "check", *map(str, cases)], check=False, capture_output=True,
-                          text=True, timeout=300, cwd=tmp_path)
+                          text=True, errors="replace", timeout=300, cwd=tmp_path)
     assert "Traceback" not in proc.stderr, proc.stderr
-    errors = proc.stderr.splitlines()
+    errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("lighteditor: ")]   # (not usd-core's warnings)
     oks = [ln for ln in proc.stdout.splitlines() if ": ok (" in ln]
     assert len(errors) + len(oks) == len(cases), (proc.stdout, proc.stderr)
     assert proc.returncode == (1 if errors else 0)

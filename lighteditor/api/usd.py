@@ -34,12 +34,9 @@ def open_usd(path: str | os.PathLike[str], camera: str | None = None) -> Preset:
 
 def import_usd(path: str | os.PathLike[str], into: Preset | None = None) -> Preset:
     """The UsdLux lights of a stage as a preset (added to a copy of ``into`` if given)."""
-    from ..io.usd.lights import read_lights
-    from ..io.usd.stage import open_stage, stage_axes
+    from ..io.usd.worker import isolated
 
-    stage = open_stage(path)
-    turn, said = stage_axes(stage)
-    found, messages = read_lights(stage, turn)
+    said, found, messages = isolated("lighteditor.io.usd.scene:stage_lights", str(path), str(path))
     for m in [said, *messages]:
         warnings.warn(m, UsdImportWarning, stacklevel=2)
     preset = into.copy() if into is not None else Preset(name=Path(path).stem)

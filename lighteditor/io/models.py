@@ -21,7 +21,7 @@ from .obj.mesh import obj_parts
 from .reads import TooLarge, read_limited, read_or_fail
 from .surface_table import Atlas, pack_surfaces, twin_faces
 from .texels import srgb_decode
-from .usd.mesh import usd_parts
+from .usd.mesh import read_parts
 from .usd.stage import USD_SUFFIXES, UsdError
 
 MODEL_SUFFIXES = (".glb", ".gltf", ".obj", *USD_SUFFIXES)
@@ -120,18 +120,29 @@ def load_mesh(path: str | Path) -> Mesh:
     p = Path(path)
     if p.suffix.lower() not in MODEL_SUFFIXES:
         raise ModelError(f"{p}: not a model file (use {', '.join(MODEL_SUFFIXES)})")
-    try:
-        st = p.stat()
-        key = (str(p.resolve()), st.st_mtime_ns, st.st_size, st.st_ino)
-    except OSError:
-        key = None
+    key = _key(p)
     if key is not None and key in _CACHE:
         return _CACHE[key]
     mesh = _load(p)
+    remember(p, mesh, key)
+    return mesh
+
+
+def _key(p: Path):
+    try:
+        st = p.stat()
+        return str(p.resolve()), st.st_mtime_ns, st.st_size, st.st_ino
+    except OSError:
+        return None
+
+
+def remember(path: str | Path, mesh: Mesh, key=None) -> None:
+    """``mesh`` as what :func:`load_mesh` returns for ``path`` while the file is unchanged (a
+    stage's mesh read by the worker that read its scene: io/usd/scene.py)."""
+    key = key if key is not None else _key(Path(path))
     if key is not None:
         _CACHE.clear()                          # one model at a time: a million triangles is ~100 MB
         _CACHE[key] = mesh
-    return mesh
 
 
 _CACHE: dict[tuple, Mesh] = {}
@@ -143,7 +154,7 @@ def _load(p: Path) -> Mesh:
     if suffix in USD_SUFFIXES:                   # Pixar's bindings read the stage (and what it composes)
         try:
             with np.errstate(all="ignore"):
-                parts = usd_parts(p, notes, MAX_TRIANGLES)
+                parts, notes = read_parts(str(p), MAX_TRIANGLES)     # (in a worker: io/usd/worker.py)
         except UsdError as e:
             raise ModelError(str(e)) from None
         except FormatError as e:

@@ -29,6 +29,7 @@ from ..writes import WriteError, atomic_write
 from .area_lights import area_frame, area_usd_kind, author_area
 from .lights import light_json, read_lights, to_usd_values
 from .stage import UsdError, matrix, open_stage, pxr, stage_axes
+from .worker import isolated
 
 __all__ = ["write_usd_lights"]
 
@@ -56,7 +57,8 @@ def write_usd_lights(preset: Preset, out, into=None, in_place: bool = False, roo
         same = out.resolve() == into.resolve()
         if same and not in_place:
             raise UsdError(f"{out}: is the scene itself: refused (use --in-place to write the lights into it)")
-        scene = open_stage(into)
+        isolated("lighteditor.io.usd.scene:probe", str(into), str(into))   # (a stage that crashes
+        scene = open_stage(into)                                           # usd-core: refused first)
         turn, _ = stage_axes(scene)
         if same:
             stage, layer = scene, scene.GetRootLayer()

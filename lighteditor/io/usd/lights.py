@@ -41,7 +41,7 @@ from ...scene.lights import AmbientLight, Attenuation, DirectionalLight, Light, 
 from ...scene.presets import VERSION, _light_dict, _parse_light
 from ..ies.interop import profile_axis, read_profiles, rotation_of
 from .area_lights import AREA_KINDS, area_from_usd, area_usd_values
-from .stage import matrix, pxr
+from .stage import UsdError, matrix, pxr, pxr_message
 
 __all__ = ["LUMENS_PER_WATT", "from_usd", "read_lights", "temperature_tint", "to_usd_values"]
 
@@ -72,36 +72,52 @@ def read_lights(stage, turn: np.ndarray) -> tuple[list[tuple[str, Light]], list[
     Usd, UsdGeom, UsdLux, *_ = pxr()
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
     found, notes = [], []
-    for prim in Usd.PrimRange.Stage(stage, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)):
-        kind = str(prim.GetTypeName())
-        if not (prim.HasAPI(UsdLux.LightAPI) or kind.endswith("Light")):
-            continue
-        path = str(prim.GetPath())
-        if kind in NOT_DRAWN or (kind == "DomeLight" and _input(prim, "texture:file", None)
-                                 and _input(prim, "texture:file", None).path):
-            what = "a textured DomeLight" if kind == "DomeLight" else f"a {kind}"
-            notes.append(f"not drawn: {path}: {what} (kept as it is when lights are written back)")
-            continue
-        if kind not in ("SphereLight", "DistantLight", "DomeLight") + AREA_KINDS:
-            notes.append(f"not drawn: {path}: a {kind or 'typeless light'}")
-            continue
-        world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
-        problem = _problem(prim, world)
-        if problem:
-            notes.append(f"not drawn: {path}: {problem}")
-            continue
-        light, said = from_usd(prim, kind, world)
-        invisible = UsdGeom.Imageable(prim).ComputeVisibility() == UsdGeom.Tokens.invisible
-        light.enabled = light.enabled and not invisible
-        found.append((path, light))
-        notes.append(f"{path}: {said}")
     real = stage.GetRootLayer().realPath
+    try:
+        for prim in Usd.PrimRange.Stage(stage, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)):
+            try:
+                _light(prim, turn, cache, found, notes)
+            except UsdError:
+                raise
+            except Exception as e:  # noqa: BLE001 - what USD cannot give for one light (a corrupt value)
+                notes.append(f"not drawn: {prim.GetPath()}: cannot be read ({pxr_message(e)})")
+    except UsdError:
+        raise
+    except Exception as e:  # noqa: BLE001 - the walk itself failed
+        raise UsdError(f"{real or 'the stage'}: cannot be read: {pxr_message(e)}") from None
     read_profiles([x for _, x in found], Path(real).parent if real else Path.cwd(), notes)
     names = [p.rsplit("/", 1)[-1] for p, _ in found]
     for (path, light), name in zip(found, names):
         if not light.name:
             light.name = name if names.count(name) == 1 else path
     return found, notes
+
+
+def _light(prim, turn, cache, found: list, notes: list[str]) -> None:
+    """One prim of the walk: our light appended to ``found`` if it is one we draw, else a note."""
+    _, UsdGeom, UsdLux, *_ = pxr()
+    kind = str(prim.GetTypeName())
+    if not (prim.HasAPI(UsdLux.LightAPI) or kind.endswith("Light")):
+        return
+    path = str(prim.GetPath())
+    if kind in NOT_DRAWN or (kind == "DomeLight" and _input(prim, "texture:file", None)
+                             and _input(prim, "texture:file", None).path):
+        what = "a textured DomeLight" if kind == "DomeLight" else f"a {kind}"
+        notes.append(f"not drawn: {path}: {what} (kept as it is when lights are written back)")
+        return
+    if kind not in ("SphereLight", "DistantLight", "DomeLight") + AREA_KINDS:
+        notes.append(f"not drawn: {path}: a {kind or 'typeless light'}")
+        return
+    world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
+    problem = _problem(prim, world)
+    if problem:
+        notes.append(f"not drawn: {path}: {problem}")
+        return
+    light, said = from_usd(prim, kind, world)
+    invisible = UsdGeom.Imageable(prim).ComputeVisibility() == UsdGeom.Tokens.invisible
+    light.enabled = light.enabled and not invisible
+    found.append((path, light))
+    notes.append(f"{path}: {said}")
 
 
 LARGEST = 1e30        # a light's numbers at most (float32 on the GPU), as the preset format's

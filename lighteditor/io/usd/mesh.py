@@ -36,11 +36,22 @@ from ..mesh_common import FormatError, split_bad_normals
 from ..surface import Slot, Surface, tangents_from_uv
 from .gprims import GPRIM_TYPES, gprim_triangles
 from .instancer import instances
-from .stage import matrix, open_stage, pxr, stage_axes
+from .stage import UsdError, matrix, open_stage, pxr, pxr_message, stage_axes
+from .worker import isolated
 
-__all__ = ["usd_parts"]
+__all__ = ["read_parts", "usd_parts"]
 
 TEXTURE_BYTES = 64 * 2**20       # a texture file read at most
+
+
+def read_parts(path: str, max_triangles: int | None = None) -> tuple[list[tuple], list[str]]:
+    """(usd_parts, notes) of the stage, read in a worker process (io/usd/worker.py)."""
+    return isolated("lighteditor.io.usd.mesh:_parts_here", path, path, max_triangles)
+
+
+def _parts_here(path: str, max_triangles: int | None):
+    notes: list[str] = []
+    return usd_parts(Path(path), notes, max_triangles), notes
 
 
 def usd_parts(path: Path, notes: list[str], max_triangles: int | None = None) -> list[tuple]:
@@ -48,40 +59,69 @@ def usd_parts(path: Path, notes: list[str], max_triangles: int | None = None) ->
     in our world space (Y up); ``notes`` gets what was not drawn and the stage's axes."""
     Usd, UsdGeom, *_ = pxr()
     stage = open_stage(path)
-    turn, said = stage_axes(stage)
-    notes.append(said)
     cache = UsdGeom.XformCache(Usd.TimeCode.Default())
     skipped: Counter = Counter()
     parts, total = [], 0
     images: dict[str, np.ndarray | None] = {}
-    it = iter(Usd.PrimRange.Stage(stage, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
-    for prim in it:
-        if not prim.IsA(UsdGeom.Imageable):
-            continue
-        img = UsdGeom.Imageable(prim)
-        purpose = str(img.GetPurposeAttr().Get())
-        if img.GetVisibilityAttr().Get() == UsdGeom.Tokens.invisible or purpose not in ("default", "render"):
-            it.PruneChildren()                   # (both inherit down the hierarchy)
-            if purpose not in ("default", "render", "proxy", "guide"):
-                notes.append(f"{prim.GetPath()}: purpose {purpose!r} is not one of USD's: not drawn")
-            continue
-        world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
-        if prim.IsA(UsdGeom.PointInstancer):
-            it.PruneChildren()                   # (its prototypes are drawn at its instances only)
-            found = [_part(p, world @ m, images, notes, skipped)
-                     for p, m in instances(UsdGeom.PointInstancer(prim), cache, notes, skipped)]
-        else:
-            found = [_part(prim, world[None], images, notes, skipped)]
-        for part in found:
-            if part is None:
-                continue
-            total += len(part[2])
+    try:
+        turn, said = stage_axes(stage)
+        notes.append(said)
+        it = iter(Usd.PrimRange.Stage(stage, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
+        for prim in it:
+            found = _drawn(prim, it, turn, cache, images, notes, skipped)
+            parts += found
+            total += sum(len(part[2]) for part in found)
             if max_triangles is not None and total > max_triangles:
                 raise FormatError(f"too many triangles ({total:,}+; the limit is {max_triangles:,})")
-            parts.append(part)
+    except (FormatError, UsdError):
+        raise
+    except Exception as e:  # noqa: BLE001 - the stage's walk itself failed (pxr's errors, a corrupt file)
+        raise UsdError(f"{path}: cannot be read: {pxr_message(e)}") from None
     for kind, n in sorted(skipped.items()):
         notes.append(f"not drawn: {n} {kind} prim{'s' if n > 1 else ''}")
     return parts
+
+
+def _drawn(prim, it, turn, cache, images: dict, notes: list[str], skipped: Counter) -> list[tuple]:
+    """The parts of one prim of the walk (a point instancer's: its prototypes' at its instances);
+    what USD cannot give for it (a corrupt .usdc value, bytes that are not UTF-8) is a note
+    naming the prim, and the walk goes on."""
+    try:
+        return _parts_of(prim, it, turn, cache, images, notes, skipped)
+    except (FormatError, UsdError):
+        raise
+    except Exception as e:  # noqa: BLE001 - pxr raises Tf errors of its own
+        where = _path_of(prim)
+        notes.append(f"{where}: cannot be read ({pxr_message(e)}): not drawn")
+        return []
+
+
+def _path_of(prim) -> str:
+    try:
+        return str(prim.GetPath())
+    except Exception:  # noqa: BLE001 - (the path is the prim's, it should never fail)
+        return "a prim"
+
+
+def _parts_of(prim, it, turn, cache, images: dict, notes: list[str], skipped: Counter) -> list[tuple]:
+    _, UsdGeom, *_ = pxr()
+    if not prim.IsA(UsdGeom.Imageable):
+        return []
+    img = UsdGeom.Imageable(prim)
+    purpose = str(img.GetPurposeAttr().Get())
+    if img.GetVisibilityAttr().Get() == UsdGeom.Tokens.invisible or purpose not in ("default", "render"):
+        it.PruneChildren()                   # (both inherit down the hierarchy)
+        if purpose not in ("default", "render", "proxy", "guide"):
+            notes.append(f"{prim.GetPath()}: purpose {purpose!r} is not one of USD's: not drawn")
+        return []
+    world = turn @ matrix(cache.GetLocalToWorldTransform(prim))
+    if prim.IsA(UsdGeom.PointInstancer):
+        it.PruneChildren()                   # (its prototypes are drawn at its instances only)
+        found = [_part(p, world @ m, images, notes, skipped)
+                 for p, m in instances(UsdGeom.PointInstancer(prim), cache, notes, skipped)]
+    else:
+        found = [_part(prim, world[None], images, notes, skipped)]
+    return [part for part in found if part is not None]
 
 
 def _part(prim, worlds: np.ndarray, images: dict, notes: list[str], skipped: Counter):

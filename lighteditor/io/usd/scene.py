@@ -19,9 +19,10 @@ import numpy as np
 from ...scene.lights import Material, Preset
 from ..blender_view import blender_view
 from ..gltf.scene import finish_scene, view_camera
-from ..models import ModelError, load_mesh
+from ..models import ModelError, load_mesh, remember
 from .lights import LUMENS_PER_WATT, read_lights
-from .stage import UsdError, is_usd, matrix, open_stage, pxr, stage_axes
+from .stage import UsdError, is_usd, matrix, open_stage, pxr, pxr_message, stage_axes
+from .worker import isolated
 
 __all__ = ["open_usd_scene", "stage_camera"]
 
@@ -69,23 +70,62 @@ def open_usd_scene(path: str | os.PathLike, camera: str | None = None) -> tuple[
     p = Path(path).resolve()
     if not is_usd(p):
         raise UsdError(f"{p}: not a USD stage (.usd, .usda, .usdc or .usdz)")
-    try:
-        mesh = load_mesh(p)
-    except ModelError as e:
-        raise UsdError(str(e)) from None
-    stage = open_stage(p)
-    turn, _ = stage_axes(stage)
+    mesh, found, notes, lights, light_notes, doc = isolated("lighteditor.io.usd.scene:_scene_here", str(p),
+                                                            str(p), camera)
+    remember(p, mesh)                 # (read once, in the worker: load_mesh returns it from here on)
     lo, hi = mesh.bounds
-    msgs: list[str] = list(mesh.notes)
-    found, notes = stage_camera(stage, turn, camera, lo, hi, str(p))
-    msgs += notes
+    msgs: list[str] = list(mesh.notes) + notes
     preset = Preset(name=p.stem, scene="model", model=str(p), material=Material())
-    lights, light_notes = read_lights(stage, turn)
     preset.lights = [light for _, light in lights]
     msgs += light_notes
     # shown as Blender shows the stage: its watts are 683 lm each here
     finish_scene(preset, found, lo, hi, msgs, "UsdLux lights",
                  (-math.log2(LUMENS_PER_WATT), "the stage as Blender shows it (UsdLux read as Blender reads it, "
                                                "683 lm/W: docs/interop.md)"))
-    blender_view(preset, msgs, stage.GetRootLayer().documentation)
+    blender_view(preset, msgs, doc)
     return preset, msgs
+
+
+def _scene_here(path: str, camera: str | None):
+    """What a scene takes from its stage (in the worker: io/usd/worker.py): (the model's mesh,
+    the camera, its notes, the lights, their notes, the root layer's documentation)."""
+    try:
+        mesh = load_mesh(path)
+    except ModelError as e:
+        raise UsdError(str(e)) from None
+    lo, hi = mesh.bounds
+    stage = open_stage(path)
+    try:
+        turn, _ = stage_axes(stage)
+        found, notes = stage_camera(stage, turn, camera, lo, hi, path)
+        lights, light_notes = read_lights(stage, turn)
+        return mesh, found, notes, lights, light_notes, _documentation(stage)
+    except UsdError:
+        raise
+    except Exception as e:  # noqa: BLE001 - pxr's errors (a corrupt camera, metadata it cannot decode)
+        raise UsdError(f"{path}: cannot be read: {pxr_message(e)}") from None
+
+
+def stage_lights(path: str):
+    """(what the axes say, [(prim path, light)], notes) of a stage's UsdLux lights (in the worker)."""
+    stage = open_stage(path)
+    turn, said = stage_axes(stage)
+    found, messages = read_lights(stage, turn)
+    return said, found, messages
+
+
+def probe(path: str) -> None:
+    """Open the stage and walk it, as writing lights into it will (in the worker): a stage
+    that crashes usd-core is refused before it is opened here."""
+    stage = open_stage(path)
+    for prim in stage.Traverse():
+        prim.GetPropertyNames()
+
+
+def _documentation(stage) -> str:
+    """The root layer's documentation (Blender names itself there), or "" where its bytes are
+    not UTF-8 text (pxr's string conversion then fails)."""
+    try:
+        return str(stage.GetRootLayer().documentation or "")
+    except UnicodeDecodeError:
+        return ""

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["INSTALL", "USD_SUFFIXES", "UsdError", "is_usd", "matrix", "open_stage", "pxr", "stage_axes"]
+__all__ = ["INSTALL", "USD_SUFFIXES", "UsdError", "is_usd", "matrix", "open_stage", "pxr", "pxr_message",
+           "stage_axes"]
 
 USD_SUFFIXES = (".usd", ".usda", ".usdc", ".usdz")
 INSTALL = "USD needs Pixar's usd-core: pip install 'lighteditor[usd]' (or pip install usd-core)"
@@ -48,18 +49,29 @@ def open_stage(path):
     try:
         stage = Usd.Stage.Open(str(p), Usd.Stage.LoadAll)
     except Exception as e:  # noqa: BLE001 - pxr raises Tf errors of its own
-        raise UsdError(f"{p}: not a USD stage: {_first_line(e)}") from None
+        raise UsdError(f"{p}: not a USD stage: {pxr_message(e)}") from None
     if stage is None:
         raise UsdError(f"{p}: not a USD stage")
     return stage
 
 
-def _first_line(e: Exception) -> str:
-    """pxr's message without its C++ location ("Error in 'pxrInternal_...::Parser' at line 48 in
-    file .../textParserHelpers.h : "), which says where usd-core noticed, not what is wrong."""
-    text = " ".join(str(e).split())
-    text = re.sub(r"Error in '[^']*' at line \d+ in file \S+ : ", "", text)
-    return text[:300]
+def pxr_message(e: BaseException) -> str:
+    """An exception's message on one line, pxr's without its C++ location ("Error in
+    'pxrInternal_...::Parser' at line 48 in file .../textParserHelpers.h : "), which says where
+    usd-core noticed, not what is wrong. pxr's own ``str`` fails on a message quoting bytes
+    that are not UTF-8 (a corrupt .usda): then the parts that decode, or what happened."""
+    try:
+        text = str(e)
+    except Exception:  # noqa: BLE001 - pxr's Tf.ErrorException.__str__ decoding the file's bytes
+        parts = []
+        for a in getattr(e, "args", ()):
+            try:
+                parts.append(str(getattr(a, "commentary", a)))
+            except Exception:  # noqa: BLE001 - (the same, one error deep)
+                pass
+        text = " ".join(parts + ["(pxr's message quotes bytes that are not UTF-8 text)"])
+    text = re.sub(r"Error in '[^']*' at line \d+ in file \S+ : ", "", " ".join(text.split()))
+    return (text or type(e).__name__)[:300]
 
 
 def matrix(m) -> np.ndarray:
