@@ -117,3 +117,16 @@ def test_a_message_pxr_cannot_decode_is_one_line():
     with pytest.raises(UsdError) as e:
         open_usd_scene(path)
     assert "not UTF-8" in _one_line(e.value, path.resolve())
+
+
+def test_a_stage_that_claims_gigabytes_is_bounded_by_the_worker(isolated):
+    """One byte of the crate file (offset 624 of the fuzzer's stage): read in one process
+    without a limit, usd-core took 16.4 GB until the kernel killed it. In the worker (its
+    address space at most io/usd/worker.MEMORY) the allocation fails and the floor is a note."""
+    path = CORPUS / "usd-crate-byte-claims-gigabytes" / "model.usdc"
+    try:
+        preset, notes = open_usd_scene(path)
+    except UsdError as e:
+        _one_line(e, path.resolve())
+        return
+    assert any(n.startswith("/World/floor: cannot be read") for n in notes), notes

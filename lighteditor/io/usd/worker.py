@@ -24,9 +24,11 @@ __all__ = ["IN_PROCESS", "MEMORY", "SECONDS", "isolated"]
 
 IN_PROCESS = "LIGHTEDITOR_USD_IN_PROCESS"
 SECONDS = 600                 # one stage's reading at most (the 1.3M-triangle stage: about 2 s)
-# the worker's address space: half the machine's memory, 4 GiB at least (a stage that claims
-# more is refused, where it would otherwise push the machine into swap)
-MEMORY = max(4 << 30, os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2)
+# the worker's address space: 8 GiB, or half the machine's memory where that is less (2 GiB at
+# least). A crate file with one byte changed made usd-core take 16.4 GB in one process until
+# the kernel killed it (tests/fuzz_corpus/usd-crate-byte-claims-gigabytes); under the limit
+# its allocation fails and the prim is a note.
+MEMORY = max(2 << 30, min(8 << 30, os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2))
 
 
 def in_process() -> bool:
