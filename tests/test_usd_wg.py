@@ -107,3 +107,12 @@ def test_an_up_axis_that_is_not_y_or_z_is_read_as_y_and_said(up):
     mesh = load_mesh(Path(preset.model))
     green = np.all(np.isclose(mesh.colors, (0, 1, 0)), axis=1)
     assert np.isclose((mesh.positions[green] + mesh.origin)[:, 1].max(), 2.1)
+
+
+@pytest.mark.parametrize("layer", ["references/reference_invalid.usda", "payload/payload_invalid.usda",
+                                   "subLayer/sublayer_invalid.usda"])
+def test_an_arc_to_a_missing_file_is_a_note_and_the_rest_is_drawn(layer):
+    preset, notes = open_usd_scene(WG / FOUNDATION / layer)
+    said = [n for n in notes if n.startswith("not composed: ")]
+    assert len(said) == 1 and "file_does_not_exist.usda" in said[0], notes
+    assert len(_cubes(FOUNDATION + layer)) == 1

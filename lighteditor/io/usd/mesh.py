@@ -36,7 +36,7 @@ from ..mesh_common import FormatError, split_bad_normals
 from ..surface import Slot, Surface, tangents_from_uv
 from .gprims import GPRIM_TYPES, gprim_triangles
 from .instancer import instances
-from .stage import UsdError, matrix, open_stage, pxr, pxr_message, stage_axes
+from .stage import UsdError, composition_notes, matrix, open_stage, pxr, pxr_message, stage_axes
 from .worker import isolated
 
 __all__ = ["read_parts", "usd_parts"]
@@ -66,6 +66,7 @@ def usd_parts(path: Path, notes: list[str], max_triangles: int | None = None) ->
     try:
         turn, said = stage_axes(stage)
         notes.append(said)
+        notes += composition_notes(stage)
         it = iter(Usd.PrimRange.Stage(stage, Usd.TraverseInstanceProxies(Usd.PrimDefaultPredicate)))
         for prim in it:
             found = _drawn(prim, it, turn, cache, images, notes, skipped)

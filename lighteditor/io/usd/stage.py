@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["INSTALL", "USD_SUFFIXES", "UsdError", "is_usd", "matrix", "open_stage", "pxr", "pxr_message",
-           "stage_axes"]
+__all__ = ["INSTALL", "USD_SUFFIXES", "UsdError", "composition_notes", "is_usd", "matrix", "open_stage", "pxr",
+           "pxr_message", "stage_axes"]
 
 USD_SUFFIXES = (".usd", ".usda", ".usdc", ".usdz")
 INSTALL = "USD needs Pixar's usd-core: pip install 'lighteditor[usd]' (or pip install usd-core)"
@@ -95,3 +95,22 @@ def stage_axes(stage) -> tuple[np.ndarray, str]:
     else:
         said = f"the stage is {up} up{' (turned to Y up)' if up == 'Z' else ''}"
     return turn, f"{said}, 1 unit = {unit} (metersPerUnit {mpu:g})"
+
+
+def composition_notes(stage, most: int = 8) -> list[str]:
+    """What USD could not compose (a reference, payload or sublayer to a missing file, a
+    loop), one note each: the stage is drawn without it, as usdrecord draws it."""
+    try:
+        errors = list(stage.GetCompositionErrors())
+    except Exception:  # noqa: BLE001 - (an older usd-core without it, or its own error)
+        return []
+    notes = []
+    for e in errors[:most]:
+        try:
+            text = " ".join(str(e).split())
+        except Exception:  # noqa: BLE001 - a message pxr cannot decode
+            text = type(e).__name__
+        notes.append(f"not composed: {text[:300]}")
+    if len(errors) > most:
+        notes.append(f"not composed: {len(errors) - most} more arcs")
+    return notes
