@@ -1,8 +1,11 @@
 """The USD Working Group's assets (tests/data/usd_wg, Apache-2.0: usd-wg/assets at 274fa45)
 opened as ``import-usd LAYER --scene`` opens them (issue 44): every layer drawn or one line
 naming the file, and the foundation tests' composition as their READMEs describe it (and
-usdrecord's screenshots show it): which cubes are there, where, and of which colour. The
-expected scenes are written here from the layers' text, not read through usd-core."""
+usdrecord's screenshots show it): which cubes are there, where, and of which colour
+(active, purpose, classes, overs, references, payloads, sublayers, inherits and
+specializes, upAxis), and the composition puzzles' spheres as big as their READMEs' answers
+(variants against local opinions, payloads against references). The expected scenes are
+written here from the layers' text, not read through usd-core."""
 
 from __future__ import annotations
 
@@ -61,7 +64,7 @@ def _cubes(layer):
     return [(np.round(pos[k:k + 24].mean(0), 6), np.round(cols[k:k + 24].mean(0), 6)) for k in range(0, len(pos), 24)]
 
 
-GREEN, RED, BLUE, NONE = (0.0, 0.8, 0.0), (0.8, 0.0, 0.0), (0.0, 0.0, 0.8), (np.nan,) * 3
+GREEN, RED, BLUE, YELLOW, NONE = (0.0, 0.8, 0.0), (0.8, 0.0, 0.0), (0.0, 0.0, 0.8), (0.8, 0.8, 0.0), (np.nan,) * 3
 FOUNDATION = "test_assets/foundation/stage_composition/"
 # (layer, [(centre, displayColor)]) as each layer's text composes it
 SCENES = [
@@ -74,6 +77,10 @@ SCENES = [
     ("references/reference_parent_folder.usda", [((0, 0, 0), NONE)]),
     ("payload/payload_same_folder.usda", [((0, 0, 0), NONE)]),
     ("subLayer/sublayer_same_folder.usda", [((0, 0, 0), NONE)]),
+    # a local opinion beats what is specialized and what is inherited; referenced with its source
+    # overridden green, the inheriting cube turns green, the specializing one keeps its yellow
+    ("inherit_and_specialize.usda", [((0, 0, 0), RED), ((3, 0, 0), YELLOW), ((6, 0, 0), YELLOW),
+                                     ((0, 3, 0), GREEN), ((3, 3, 0), YELLOW), ((6, 3, 0), GREEN)]),
 ]
 
 
@@ -116,3 +123,19 @@ def test_an_arc_to_a_missing_file_is_a_note_and_the_rest_is_drawn(layer):
     said = [n for n in notes if n.startswith("not composed: ")]
     assert len(said) == 1 and "file_does_not_exist.usda" in said[0], notes
     assert len(_cubes(FOUNDATION + layer)) == 1
+
+
+PUZZLES = "docs/CompositionPuzzles/"
+
+
+@pytest.mark.parametrize("layer,radius", [
+    ("VariantSetAndLocal1/puzzle_1.usda", 1.0),        # a local opinion beats the variant's (LIVRPS)
+    ("VariantSetAndLocal2/puzzle_2.usda", 1.0),        # ... even from a weaker sublayer of the stack
+    ("VariantSetAndLocal3/puzzle_3.usda", 2.0),        # the default by reference: the variant wins
+    ("PayloadAndReference/problem/shot.usda", 11.0),   # the model's reference beats the cache's payload
+    ("PayloadAndReference/solution/shot.usda", 14.0),  # ... until the layers are ordered: the cache's
+])
+def test_the_composition_puzzles_come_out_as_their_readmes_say(layer, radius):
+    mesh = load_mesh(WG / PUZZLES / layer)
+    p = mesh.positions.astype(np.float64) + mesh.origin
+    assert np.allclose(p.max(0) - p.min(0), 2 * radius, rtol=1e-6), (layer, p.max(0) - p.min(0))
