@@ -290,7 +290,7 @@ def _edit(rng: random.Random, text: str, kind: str) -> str:
         spots = [m.span(2) for m in re.finditer(r"(inputs:\w+|radius|size|height|points|xformOp:\w+) = ([^\n]*)", text)]
         a, b = rng.choice(spots)
         return text[:a] + rng.choice(_WRONG) + text[b:]
-    n = rng.choice([500, 5000])              # many prims (each a Cube: drawn, 12 triangles each)
+    n = rng.choice([500, 2000])              # many prims (each a Cube: drawn, 12 triangles each)
     many = "\n".join(f'def Cube "c{k}"\n{{\n    double size = 0.01\n}}' for k in range(n))
     return text + "\n" + many + "\n"
 

@@ -41,7 +41,7 @@ def isolated(target: str, where: str, *args):
     module, name = target.split(":")
     if not module.startswith(__package__ + "."):
         raise ValueError(f"not a USD reader: {target}")
-    pxr()                             # (no usd-core: the message saying how to install it, from here)
+    _have_pxr()                       # (no usd-core: the message saying how to install it, from here)
     if in_process():
         import importlib
 
@@ -64,6 +64,19 @@ def isolated(target: str, where: str, *args):
     if not ok:
         raise value
     return value
+
+
+def _have_pxr() -> None:
+    """UsdError saying how to install usd-core where it is missing, without importing it here
+    (the editor's process need never load usd-core to read a stage)."""
+    import importlib.util
+
+    try:
+        found = "pxr" in sys.modules and sys.modules["pxr"] is not None or importlib.util.find_spec("pxr")
+    except (ImportError, ValueError):
+        found = None
+    if not found:
+        pxr()                         # (raises the UsdError that says how)
 
 
 def _main() -> None:
@@ -92,6 +105,8 @@ def _main() -> None:
         data = pickle.dumps((False, UsdError(" ".join(str(e).split())[:300] or type(e).__name__)))
     out.write(data)
     out.flush()
+    sys.stderr.flush()
+    os._exit(0)                       # (no teardown of usd-core's and numpy's memory: the caller waits on it)
 
 
 if __name__ == "__main__":
