@@ -35,6 +35,13 @@ _TO_AXIS = {"Z": np.eye(3), "X": np.array([[0.0, 0, 1], [1, 0, 0], [0, 1, 0]]),
             "Y": np.array([[0.0, 1, 0], [0, 0, 1], [1, 0, 0]])}
 
 
+def _frozen(*arrays):
+    """Arrays a cache hands out: read-only, so that no caller changes what the next one gets."""
+    for a in arrays:
+        a.setflags(write=False)
+    return arrays
+
+
 def _ring_segments(sag: float) -> int:
     """Sides of the coarsest regular polygon inscribed in a unit circle whose sides lie within
     ``sag`` of it (a side's midpoint is cos(pi/n) from the centre), a multiple of 4."""
@@ -72,7 +79,7 @@ def _unit_sphere(sag: float):
     while True:
         p, tri = _grid(n_lon // 2, n_lon)
         if sphere_sag(p.reshape(-1, 3), tri) <= sag:
-            return p, tri
+            return _frozen(p, tri)
         n_lon += 4
 
 
@@ -82,6 +89,7 @@ def _sphere(r: float, sag: float):
     return r * u, u.copy(), tri
 
 
+@lru_cache(maxsize=64)
 def _capsule(h: float, r: float, sag: float):
     """Two hemispheres of radius r at +-h/2 along z and the band between them."""
     p, _ = _unit_sphere(sag)
@@ -95,9 +103,10 @@ def _capsule(h: float, r: float, sag: float):
     eq_top = (top.shape[0] - 1) * (n_lon + 1) + np.arange(n_lon)          # the top's last ring
     eq_bot = k + np.arange(n_lon)                                          # the bottom's first
     band = np.concatenate([np.stack([eq_top, eq_bot, eq_bot + 1], 1), np.stack([eq_top, eq_bot + 1, eq_top + 1], 1)])
-    return pos, nrm, np.concatenate([t_top, t_bot + k, band if h > 0 else band[:0]])
+    return _frozen(pos, nrm, np.concatenate([t_top, t_bot + k, band if h > 0 else band[:0]]))
 
 
+@lru_cache(maxsize=64)             # (a stage of many like prims shares one; callers never write into it)
 def _frustum(h: float, r_bottom: float, r_top: float, sag: float):
     """The side between radius r_bottom at z = -h/2 and r_top at +h/2 (0: a cone's apex) and
     its caps (those of a radius above 0)."""
@@ -129,10 +138,17 @@ def _frustum(h: float, r_bottom: float, r_top: float, sag: float):
         t = np.stack([np.full(n, base + n), base + j, base + (j + 1) % n], 1)
         tri.append(t if up > 0 else t[:, ::-1])
         base += n + 1
-    return np.concatenate(pos), np.concatenate(nrm), np.concatenate(tri)
+    return _frozen(np.concatenate(pos), np.concatenate(nrm), np.concatenate(tri))
 
 
 def _cube(size: float):
+    pos, nrm, tri = _unit_cube()
+    return size * pos, nrm, tri
+
+
+@lru_cache(maxsize=1)
+def _unit_cube():
+    size = 1.0
     pos, nrm, tri = [], [], []
     for axis in range(3):
         for sign in (1.0, -1.0):
@@ -147,7 +163,7 @@ def _cube(size: float):
             pos.append([c + 0.5 * size * (su * u + sv * v) for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
             nrm.append(np.tile(n, (4, 1)))
             tri += [[k, k + 1, k + 2], [k, k + 2, k + 3]]
-    return np.concatenate(pos), np.concatenate(nrm), np.array(tri)
+    return _frozen(np.concatenate(pos), np.concatenate(nrm), np.array(tri))
 
 
 def _plane(width: float, length: float, axis: str):
